@@ -1,0 +1,194 @@
+"""Every error a user can cause, rooted at :class:`ImpedanceLabError`.
+
+Each exception carries the data a caller needs to act on it (the bad path, the frames that do
+exist, the dotted config key, ...) and its message says what was expected. The CLI turns any
+:class:`ImpedanceLabError` into a one-line message and a non-zero exit code, never a traceback.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+__all__ = [
+    "ConfigError",
+    "ControllerError",
+    "FrameNotFound",
+    "ImpedanceLabError",
+    "OutputExistsError",
+    "ParameterizationError",
+    "RobotNotFound",
+    "ShapeError",
+    "SimulationDiverged",
+    "SingularConfiguration",
+    "TaskSpaceError",
+    "URDFError",
+    "VizUnavailable",
+]
+
+
+class ImpedanceLabError(Exception):
+    """Root of every error this package raises on purpose."""
+
+
+class URDFError(ImpedanceLabError):
+    """A URDF file is missing, unreadable or malformed.
+
+    Attributes:
+        source: The path (or ``"<string>"``) that failed.
+        reason: What went wrong, in words.
+    """
+
+    def __init__(self, source: str, reason: str) -> None:
+        self.source = source
+        self.reason = reason
+        super().__init__(f"cannot load URDF {source}: {reason}")
+
+
+class RobotNotFound(ImpedanceLabError):
+    """A stock robot name that example-robot-data does not ship.
+
+    Attributes:
+        name: The requested name.
+        available: The names that do exist.
+    """
+
+    def __init__(self, name: str, available: Sequence[str]) -> None:
+        self.name = name
+        self.available = list(available)
+        shown = ", ".join(self.available[:40]) + (" ..." if len(self.available) > 40 else "")
+        super().__init__(f"no stock robot {name!r} in example-robot-data; available: {shown}")
+
+
+class FrameNotFound(ImpedanceLabError):
+    """A frame name that the robot model does not have.
+
+    Attributes:
+        frame: The requested frame name.
+        available: Every frame name of the model.
+    """
+
+    def __init__(self, frame: str, available: Sequence[str]) -> None:
+        self.frame = frame
+        self.available = list(available)
+        super().__init__(
+            f"frame {frame!r} not found in the robot model; frames are: {', '.join(self.available)}"
+        )
+
+
+class ShapeError(ImpedanceLabError):
+    """An array argument of the wrong shape.
+
+    Attributes:
+        name: The argument's name.
+        expected: The expected shape.
+        got: The shape that was passed.
+    """
+
+    def __init__(self, name: str, expected: tuple[int, ...], got: tuple[int, ...]) -> None:
+        self.name = name
+        self.expected = expected
+        self.got = got
+        super().__init__(f"{name}: expected shape {expected}, got {got}")
+
+
+class TaskSpaceError(ImpedanceLabError):
+    """Task coordinates that are not a non-empty, duplicate-free subset of the tool's 6-D ones.
+
+    Attributes:
+        axes: The requested coordinates.
+        available: The valid coordinate names.
+    """
+
+    def __init__(self, axes: Sequence[str], available: Sequence[str]) -> None:
+        self.axes = list(axes)
+        self.available = list(available)
+        super().__init__(
+            f"task axes {self.axes} are invalid: choose distinct names among {self.available}"
+        )
+
+
+class ParameterizationError(ImpedanceLabError):
+    """A robot does not fit a named parameterization (e.g. the paper's 5-parameter set)."""
+
+
+class ConfigError(ImpedanceLabError):
+    """An experiment configuration that cannot be used.
+
+    Attributes:
+        problems: ``(dotted_key, message)`` pairs, one per problem found.
+        source: The file the configuration came from, if any.
+    """
+
+    def __init__(self, problems: Sequence[tuple[str, str]], source: str | None = None) -> None:
+        self.problems = list(problems)
+        self.source = source
+        where = f" in {source}" if source else ""
+        lines = [f"{key}: {msg}" if key else msg for key, msg in self.problems]
+        if len(lines) == 1:
+            super().__init__(f"invalid configuration{where}: {lines[0]}")
+        else:
+            body = "\n".join(f"  - {line}" for line in lines)
+            super().__init__(f"invalid configuration{where} ({len(lines)} problems):\n{body}")
+
+
+class ControllerError(ImpedanceLabError):
+    """A controller that cannot be built from the given robot and gains."""
+
+
+class SingularConfiguration(ImpedanceLabError):
+    """The task Jacobian became too ill-conditioned to invert.
+
+    Attributes:
+        t: Time of the sample [s].
+        q: Joint positions at that sample [rad], shape (nq,).
+        sigma_min: Smallest singular value of the task Jacobian [m/rad].
+        bound: The configured lower bound [m/rad].
+    """
+
+    def __init__(self, t: float, q, sigma_min: float, bound: float) -> None:
+        self.t = t
+        self.q = q
+        self.sigma_min = sigma_min
+        self.bound = bound
+        qs = ", ".join(f"{v:+.4f}" for v in q)
+        super().__init__(
+            f"task Jacobian near-singular at t = {t:.4f} s, q = [{qs}] rad: smallest singular "
+            f"value {sigma_min:.3e} < bound {bound:.3e}"
+        )
+
+
+class SimulationDiverged(ImpedanceLabError):
+    """A simulation stopped early; the log up to ``t`` is kept in ``result``.
+
+    Attributes:
+        t: Time of the last good sample [s].
+        reason: Why it stopped.
+        result: The partial :class:`~impedance_lab.simulation.Result`.
+    """
+
+    def __init__(self, t: float, reason: str, result=None) -> None:
+        self.t = t
+        self.reason = reason
+        self.result = result
+        super().__init__(f"simulation diverged at t = {t:.4f} s: {reason}")
+
+
+class OutputExistsError(ImpedanceLabError):
+    """An output folder that already holds an earlier run; nothing is overwritten."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        super().__init__(
+            f"output folder {path} already exists and is not empty; choose another --out "
+            "(runs are never overwritten)"
+        )
+
+
+class VizUnavailable(ImpedanceLabError):
+    """meshcat (the ``viz`` extra) is not installed."""
+
+    def __init__(self, detail: str = "") -> None:
+        extra = f" ({detail})" if detail else ""
+        super().__init__(
+            "3-D viewing needs the 'viz' extra: pip install 'impedance_lab[viz]'" + extra
+        )

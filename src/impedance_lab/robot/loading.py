@@ -1,0 +1,109 @@
+"""Finding URDF files: plain paths, strings, and example-robot-data's stock robots.
+
+example-robot-data 6 ships only the model files (no Python loader) under its installed share
+folder; :func:`stock_robot_urdf` finds them and :func:`package_dirs_for` gives the folders that
+``package://`` mesh paths resolve against.
+"""
+
+from __future__ import annotations
+
+import sys
+from functools import lru_cache
+from pathlib import Path
+
+from ..exceptions import RobotNotFound, URDFError
+
+__all__ = [
+    "example_robot_data_root",
+    "package_dirs_for",
+    "resolve_package_uri",
+    "stock_robot_names",
+    "stock_robot_urdf",
+]
+
+
+@lru_cache(maxsize=1)
+def example_robot_data_root() -> Path | None:
+    """The installed ``share/example-robot-data`` folder, or None when the package is absent."""
+    candidates: list[Path] = []
+    for entry in sys.path:
+        if not entry:
+            continue
+        candidates.append(Path(entry) / "cmeel.prefix" / "share" / "example-robot-data")
+    candidates.append(Path(sys.prefix) / "share" / "example-robot-data")
+    for path in candidates:
+        if (path / "robots").is_dir():
+            return path
+    return None
+
+
+@lru_cache(maxsize=1)
+def _stock_index() -> dict[str, Path]:
+    root = example_robot_data_root()
+    if root is None:
+        return {}
+    index: dict[str, Path] = {}
+    for urdf in sorted((root / "robots").glob("*/urdf/*.urdf")):
+        index.setdefault(urdf.stem, urdf)
+    for urdf in sorted((root / "robots").glob("*/robots/*.urdf")):
+        index.setdefault(urdf.stem, urdf)
+    # Friendly aliases for the most used arms.
+    aliases = {"ur5": "ur5_robot", "ur3": "ur3_robot", "ur10": "ur10_robot", "panda": "panda"}
+    for alias, stem in aliases.items():
+        if stem in index and alias not in index:
+            index[alias] = index[stem]
+    return index
+
+
+def stock_robot_names() -> list[str]:
+    """Every URDF stem (and alias such as ``ur5``) that example-robot-data ships."""
+    return sorted(_stock_index())
+
+
+def stock_robot_urdf(name: str) -> Path:
+    """Path of the stock robot ``name`` of example-robot-data.
+
+    Raises:
+        RobotNotFound: ``name`` is unknown; the error lists the names that exist.
+    """
+    index = _stock_index()
+    if name not in index:
+        if not index:
+            raise RobotNotFound(name, ["(example-robot-data is not installed)"])
+        raise RobotNotFound(name, sorted(index))
+    return index[name]
+
+
+def package_dirs_for(urdf_path: Path) -> list[str]:
+    """Folders against which ``package://NAME/...`` URIs of ``urdf_path`` are resolved.
+
+    A ``package://NAME/rest`` URI maps to ``DIR/NAME/rest`` for the first ``DIR`` that holds it:
+    the folders above the URDF file (so ``robots/ur_description/urdf/x.urdf`` finds
+    ``robots/ur_description``) and example-robot-data's ``robots`` folder.
+    """
+    dirs: list[str] = []
+    for parent in list(urdf_path.resolve().parents)[:4]:
+        dirs.append(str(parent))
+    root = example_robot_data_root()
+    if root is not None:
+        dirs.append(str(root / "robots"))
+        dirs.append(str(root))
+    return dirs
+
+
+def resolve_package_uri(uri: str, package_dirs: list[str]) -> Path:
+    """Turn a ``package://`` or ``file://`` URI (or a plain path) into a file path.
+
+    Raises:
+        URDFError: No package folder holds the file.
+    """
+    if uri.startswith("file://"):
+        return Path(uri[len("file://") :])
+    if not uri.startswith("package://"):
+        return Path(uri)
+    rel = uri[len("package://") :]
+    for d in package_dirs:
+        candidate = Path(d) / rel
+        if candidate.exists():
+            return candidate
+    raise URDFError(uri, f"mesh not found under any of {package_dirs}")

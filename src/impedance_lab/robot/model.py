@@ -1,0 +1,490 @@
+"""RobotModel: a URDF arm seen through Pinocchio, with a chosen tool frame and task space.
+
+Everything here is computed by Pinocchio (kinematics, Jacobians and their time variation,
+CRBA, RNEA, ABA, Coriolis matrix, joint-torque regressor); nothing is hand-derived. The
+closed-form 2-link formulas live in the tests as the oracle.
+
+Joint-space dynamics (paper eq. 1, without friction):
+
+    M(q) q̈ + C(q, q̇) q̇ + g(q) = τ − Jᵀ(q) f_e
+
+Task coordinates are a subset of the tool's 6-D coordinates ``x y z rx ry rz`` in the world
+frame. Translational ones are the tool position [m]; rotational ones are components of the
+rotation vector log(R · R_refᵀ) [rad] of the tool orientation relative to a reference
+orientation ``R_ref`` (identity unless set), whose Jacobian is the world-aligned angular
+Jacobian mapped through the inverse left Jacobian of SO(3).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import FrameNotFound, ShapeError, TaskSpaceError, URDFError
+from .loading import package_dirs_for, stock_robot_urdf
+
+__all__ = ["TASK_AXES", "RobotModel", "TaskKinematics", "ToolPose"]
+
+#: The names of the tool's world coordinates that a task space may select.
+TASK_AXES: tuple[str, ...] = ("x", "y", "z", "rx", "ry", "rz")
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class ToolPose(NamedTuple):
+    """Pose of the tool frame in the world.
+
+    Attributes:
+        position_tool_in_world: Tool origin [m], shape (3,).
+        rotation_tool_in_world: Tool orientation, rotation matrix, shape (3, 3).
+    """
+
+    position_tool_in_world: np.ndarray
+    rotation_tool_in_world: np.ndarray
+
+
+class TaskKinematics(NamedTuple):
+    """Task-space kinematics at one state (q, q̇).
+
+    Attributes:
+        position: Task coordinates x [m | rad], shape (n,).
+        velocity: Task velocity ẋ = J q̇ [m/s | rad/s], shape (n,).
+        jacobian: Task Jacobian J(q) [m/rad | -], shape (n, nv).
+        jacobian_dot: Time derivative J̇(q, q̇), shape (n, nv).
+        jacobian_dot_times_dq: J̇ q̇ [m/s² | rad/s²], shape (n,).
+        position_tool_in_world: Tool origin [m], shape (3,).
+        rotation_tool_in_world: Tool orientation, shape (3, 3).
+        velocity_tool_in_world: Linear velocity of the tool origin [m/s], shape (3,).
+        jacobian_world_aligned: Full 6-D tool Jacobian (linear; angular) in the world-aligned
+            frame, shape (6, nv).
+    """
+
+    position: np.ndarray
+    velocity: np.ndarray
+    jacobian: np.ndarray
+    jacobian_dot: np.ndarray
+    jacobian_dot_times_dq: np.ndarray
+    position_tool_in_world: np.ndarray
+    rotation_tool_in_world: np.ndarray
+    velocity_tool_in_world: np.ndarray
+    jacobian_world_aligned: np.ndarray
+
+
+def _as_vector(name: str, value, size: int) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (size,):
+        raise ShapeError(name, (size,), tuple(arr.shape))
+    return arr
+
+
+class RobotModel:
+    """A fixed-base arm from URDF, its tool frame, task space and gravity.
+
+    Args:
+        model: A Pinocchio model (usually built by one of the ``from_*`` constructors).
+        tool_frame: Name of the end-effector frame.
+        task_axes: Task coordinates, a subset of ``TASK_AXES`` in that order, e.g. ``("x", "y")``.
+        gravity: Gravity acceleration in the world frame [m/s²], shape (3,).
+        source: Where the model came from (for messages and the viewer).
+        package_dirs: Folders resolving ``package://`` URIs of the URDF (for the viewer).
+        urdf_xml: The URDF text, kept so the viewer can draw the same robot.
+
+    Raises:
+        FrameNotFound: ``tool_frame`` is not a frame of the model (the error lists them).
+        ShapeError: ``gravity`` is not a 3-vector.
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        tool_frame: str,
+        task_axes: Sequence[str] = ("x", "y"),
+        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+        *,
+        source: str = "<model>",
+        package_dirs: Sequence[str] = (),
+        urdf_xml: str | None = None,
+    ) -> None:
+        self.model = model
+        self.source = source
+        self.package_dirs = list(package_dirs)
+        self.urdf_xml = urdf_xml
+        if not model.existFrame(tool_frame):
+            raise FrameNotFound(tool_frame, self.frame_names)
+        self.tool_frame = tool_frame
+        self.tool_frame_id = model.getFrameId(tool_frame)
+        axes = tuple(task_axes)
+        bad = [a for a in axes if a not in TASK_AXES]
+        if bad or len(set(axes)) != len(axes) or not axes:
+            raise TaskSpaceError(axes, TASK_AXES)
+        self.task_axes = tuple(a for a in TASK_AXES if a in axes)
+        self._rows = np.array([TASK_AXES.index(a) for a in self.task_axes])
+        self._lin = np.array([TASK_AXES.index(a) for a in self.task_axes if a in ("x", "y", "z")])
+        self._ang = np.array(
+            [TASK_AXES.index(a) - 3 for a in self.task_axes if a in ("rx", "ry", "rz")], dtype=int
+        )
+        self.rotation_reference = np.eye(3)
+        self.gravity = _as_vector("gravity", gravity, 3)
+        model.gravity = pin.Motion(self.gravity, np.zeros(3))
+        self.data = model.createData()
+        # A twin with gravity switched off, for the inertial part of regressors.
+        self._model_no_gravity = pin.Model(model)
+        self._model_no_gravity.gravity = pin.Motion.Zero()
+        self._data_no_gravity = self._model_no_gravity.createData()
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_urdf(
+        cls,
+        path: str | Path,
+        tool_frame: str,
+        task_axes: Sequence[str] = ("x", "y"),
+        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+    ) -> RobotModel:
+        """Build from a URDF file.
+
+        Raises:
+            URDFError: The file is missing or not valid URDF.
+            FrameNotFound: ``tool_frame`` is not in the file.
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise URDFError(str(path), "no such file")
+        try:
+            xml = path.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise URDFError(str(path), str(exc)) from None
+        return cls._from_xml(xml, tool_frame, task_axes, gravity, str(path), package_dirs_for(path))
+
+    @classmethod
+    def from_urdf_string(
+        cls,
+        xml: str,
+        tool_frame: str,
+        task_axes: Sequence[str] = ("x", "y"),
+        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+        package_dirs: Sequence[str] = (),
+    ) -> RobotModel:
+        """Build from URDF text.
+
+        Raises:
+            URDFError: The text is not valid URDF.
+        """
+        return cls._from_xml(xml, tool_frame, task_axes, gravity, "<string>", list(package_dirs))
+
+    @classmethod
+    def from_example_robot_data(
+        cls,
+        name: str,
+        tool_frame: str,
+        task_axes: Sequence[str] = ("x", "y"),
+        gravity: Sequence[float] = (0.0, 0.0, -9.81),
+    ) -> RobotModel:
+        """Build a stock robot of example-robot-data by URDF name (e.g. ``"ur5"``).
+
+        Raises:
+            RobotNotFound: The name is unknown (the error lists the names).
+        """
+        return cls.from_urdf(stock_robot_urdf(name), tool_frame, task_axes, gravity)
+
+    @classmethod
+    def _from_xml(cls, xml, tool_frame, task_axes, gravity, source, package_dirs) -> RobotModel:
+        import xml.etree.ElementTree as ET
+
+        try:
+            root = ET.fromstring(xml)
+        except ET.ParseError as exc:
+            raise URDFError(source, f"malformed XML: {exc}") from None
+        if root.tag != "robot":
+            raise URDFError(source, f"root element is <{root.tag}>, expected <robot>")
+        try:
+            model = pin.buildModelFromXML(xml)
+        except (RuntimeError, ValueError) as exc:
+            raise URDFError(source, str(exc).strip().splitlines()[0]) from None
+        if model.nv == 0:
+            raise URDFError(source, "the robot has no movable joint")
+        if model.nq != model.nv:
+            raise URDFError(
+                source, f"only arms with nq == nv are supported (got nq={model.nq}, nv={model.nv})"
+            )
+        return cls(
+            model,
+            tool_frame,
+            task_axes,
+            gravity,
+            source=source,
+            package_dirs=package_dirs,
+            urdf_xml=xml,
+        )
+
+    def copy(self) -> RobotModel:
+        """An independent model (own Pinocchio data) with the same settings."""
+        other = RobotModel(
+            pin.Model(self.model),
+            self.tool_frame,
+            self.task_axes,
+            self.gravity,
+            source=self.source,
+            package_dirs=self.package_dirs,
+            urdf_xml=self.urdf_xml,
+        )
+        other.rotation_reference = self.rotation_reference.copy()
+        return other
+
+    # ------------------------------------------------------------------ description
+    @property
+    def nq(self) -> int:
+        """Number of joint coordinates."""
+        return self.model.nq
+
+    @property
+    def nv(self) -> int:
+        """Number of joint velocities (= joints for revolute arms)."""
+        return self.model.nv
+
+    @property
+    def n_task(self) -> int:
+        """Dimension of the task space."""
+        return len(self.task_axes)
+
+    @property
+    def frame_names(self) -> list[str]:
+        """Names of every frame in the model."""
+        return [f.name for f in self.model.frames]
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of the movable joints, in q order."""
+        return list(self.model.names)[1:]
+
+    @property
+    def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper joint limits from the URDF [rad], each shape (nq,)."""
+        return self.model.lowerPositionLimit.copy(), self.model.upperPositionLimit.copy()
+
+    @property
+    def effort_limits(self) -> np.ndarray:
+        """Joint effort limits from the URDF [N·m], shape (nv,)."""
+        return self.model.effortLimit.copy()
+
+    @property
+    def translational_rows(self) -> np.ndarray:
+        """Indices (into x y z) of the task's translational coordinates."""
+        return self._lin
+
+    @property
+    def rotational_rows(self) -> np.ndarray:
+        """Indices (into rx ry rz) of the task's rotational coordinates."""
+        return self._ang
+
+    def check_q(self, q) -> np.ndarray:
+        """``q`` as a float vector of shape (nq,); raises :class:`ShapeError` otherwise."""
+        return _as_vector("q", q, self.nq)
+
+    # ------------------------------------------------------------------ kinematics
+    def tool_pose(self, q) -> ToolPose:
+        """Pose of the tool frame in the world at joint positions ``q`` [rad]."""
+        q = self.check_q(q)
+        pin.framesForwardKinematics(self.model, self.data, q)
+        oMf = self.data.oMf[self.tool_frame_id]
+        return ToolPose(oMf.translation.copy(), oMf.rotation.copy())
+
+    def jacobian_world_aligned(self, q) -> np.ndarray:
+        """6-D tool Jacobian (linear rows first) in the world-aligned frame, shape (6, nv)."""
+        q = self.check_q(q)
+        return pin.computeFrameJacobian(self.model, self.data, q, self.tool_frame_id, _LWA).copy()
+
+    def _orientation_coordinates(self, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation vector φ = log(R R_refᵀ) [rad] and the inverse left Jacobian Jl(φ)⁻¹."""
+        R_rel = R @ self.rotation_reference.T
+        phi = pin.log3(R_rel)
+        # ω_world = Jl(φ) φ̇ and Jl(φ)⁻¹ = Jr(φ)⁻ᵀ = Jlog3(R_rel)ᵀ.
+        jl_inv = pin.Jlog3(R_rel).T
+        return phi, jl_inv
+
+    def task_position(self, q) -> np.ndarray:
+        """Task coordinates x(q) [m | rad], shape (n,)."""
+        pose = self.tool_pose(q)
+        x = np.empty(self.n_task)
+        nl = len(self._lin)
+        x[:nl] = pose.position_tool_in_world[self._lin]
+        if len(self._ang):
+            x[nl:] = self._orientation_coordinates(pose.rotation_tool_in_world)[0][self._ang]
+        return x
+
+    def task_jacobian(self, q) -> np.ndarray:
+        """Task Jacobian J(q), shape (n, nv)."""
+        return self.kinematics(q, np.zeros(self.nv)).jacobian
+
+    def kinematics(self, q, dq) -> TaskKinematics:
+        """Task position, velocity, J, J̇ and J̇ q̇ at (q [rad], q̇ [rad/s]) in one Pinocchio pass.
+
+        Rotational rows use φ = log(R R_refᵀ): J_φ = Jl(φ)⁻¹ J_ω. Their J̇ keeps the term
+        Jl(φ)⁻¹ J̇_ω and neglects d/dt Jl(φ)⁻¹, which vanishes at φ = 0 (exact for planar rz).
+        """
+        q = self.check_q(q)
+        dq = _as_vector("dq", dq, self.nv)
+        model, data, fid = self.model, self.data, self.tool_frame_id
+        pin.computeJointJacobiansTimeVariation(model, data, q, dq)
+        pin.updateFramePlacement(model, data, fid)
+        J6 = pin.getFrameJacobian(model, data, fid, _LWA)  # (6, nv)
+        dJ6 = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)  # (6, nv)
+        oMf = data.oMf[fid]
+        p = oMf.translation.copy()  # [m], (3,)
+        R = oMf.rotation.copy()
+        lin = self._lin
+        if len(self._ang) == 0:
+            J = J6[lin]
+            dJ = dJ6[lin]
+            x = p[lin]
+        else:
+            phi, jl_inv = self._orientation_coordinates(R)
+            ang = self._ang
+            J = np.vstack([J6[lin], (jl_inv @ J6[3:])[ang]])
+            dJ = np.vstack([dJ6[lin], (jl_inv @ dJ6[3:])[ang]])
+            x = np.concatenate([p[lin], phi[ang]])
+        return TaskKinematics(
+            position=x,
+            velocity=J @ dq,
+            jacobian=J,
+            jacobian_dot=dJ,
+            jacobian_dot_times_dq=dJ @ dq,
+            position_tool_in_world=p,
+            rotation_tool_in_world=R,
+            velocity_tool_in_world=J6[:3] @ dq,
+            jacobian_world_aligned=J6,
+        )
+
+    # ------------------------------------------------------------------ dynamics
+    def mass_matrix(self, q) -> np.ndarray:
+        """Joint-space inertia matrix M(q) [kg·m²], symmetric, shape (nv, nv) (CRBA)."""
+        q = self.check_q(q)
+        M = pin.crba(self.model, self.data, q)
+        return np.triu(M) + np.triu(M, 1).T
+
+    def coriolis_matrix(self, q, dq) -> np.ndarray:
+        """Coriolis/centrifugal matrix C(q, q̇) [N·m·s], shape (nv, nv).
+
+        Pinocchio's matrix equals the Christoffel-symbol form (the tests check it against the
+        closed form and against the polarization of RNEA), so Ṁ − 2C is skew-symmetric.
+        """
+        q = self.check_q(q)
+        dq = _as_vector("dq", dq, self.nv)
+        return pin.computeCoriolisMatrix(self.model, self.data, q, dq).copy()
+
+    def gravity_torque(self, q) -> np.ndarray:
+        """Gravity torque g(q) [N·m], shape (nv,)."""
+        q = self.check_q(q)
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+    def rnea(self, q, dq, ddq) -> np.ndarray:
+        """Inverse dynamics τ = M q̈ + C q̇ + g [N·m], shape (nv,)."""
+        q = self.check_q(q)
+        return pin.rnea(
+            self.model, self.data, q, _as_vector("dq", dq, self.nv), _as_vector("ddq", ddq, self.nv)
+        ).copy()
+
+    def forward_dynamics(self, q, dq, tau, force_on_environment=None) -> np.ndarray:
+        """Joint acceleration q̈ [rad/s²] from eq. 1: M q̈ + C q̇ + g = τ − Jᵀ f_e (ABA).
+
+        Args:
+            q: Joint positions [rad], shape (nq,).
+            dq: Joint velocities [rad/s], shape (nv,).
+            tau: Joint torques [N·m], shape (nv,).
+            force_on_environment: Force f_e that the tool exerts on the environment, in world
+                axes [N], shape (3,); the robot feels −f_e at the tool origin. None for free motion.
+        """
+        q = self.check_q(q)
+        dq = _as_vector("dq", dq, self.nv)
+        tau = _as_vector("tau", tau, self.nv)
+        if force_on_environment is not None:
+            f = _as_vector("force_on_environment", force_on_environment, 3)
+            J6 = pin.computeFrameJacobian(self.model, self.data, q, self.tool_frame_id, _LWA)
+            tau = tau - J6[:3].T @ f
+        return pin.aba(self.model, self.data, q, dq, tau).copy()
+
+    def kinetic_energy(self, q, dq) -> float:
+        """Kinetic energy ½ q̇ᵀ M q̇ [J]."""
+        return float(pin.computeKineticEnergy(self.model, self.data, self.check_q(q), dq))
+
+    def potential_energy(self, q) -> float:
+        """Gravitational potential energy [J] (zero at the world origin height)."""
+        return float(pin.computePotentialEnergy(self.model, self.data, self.check_q(q)))
+
+    # ------------------------------------------------------------------ regressors
+    @property
+    def n_standard_parameters(self) -> int:
+        """10 inertial parameters per moving body."""
+        return 10 * (self.model.njoints - 1)
+
+    @property
+    def standard_parameter_names(self) -> list[str]:
+        """Names ``<joint>.<param>`` in Pinocchio's order m, mc_x, mc_y, mc_z, Ixx, Ixy, Iyy,
+        Ixz, Iyz, Izz (first moments [kg·m], inertias [kg·m²] about the joint frame)."""
+        names = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
+        return [f"{j}.{p}" for j in self.joint_names for p in names]
+
+    def standard_parameters(self) -> np.ndarray:
+        """Standard inertial parameters π of every body, shape (10·nb,) (see the names)."""
+        return np.concatenate(
+            [self.model.inertias[i].toDynamicParameters() for i in range(1, self.model.njoints)]
+        )
+
+    def torque_regressor(self, q, dq, ddq) -> np.ndarray:
+        """Joint-torque regressor Y with Y(q, q̇, q̈) π = RNEA(q, q̇, q̈), shape (nv, 10·nb)."""
+        q = self.check_q(q)
+        return pin.computeJointTorqueRegressor(
+            self.model, self.data, q, _as_vector("dq", dq, self.nv), _as_vector("ddq", ddq, self.nv)
+        ).copy()
+
+    def inertial_regressor(self, q, dq, dq_r, ddq_r) -> np.ndarray:
+        """Regressor of M(q) q̈_r + C(q, q̇) q̇_r (gravity off), shape (nv, 10·nb).
+
+        C(q, v) w is bilinear and symmetric in (v, w) (Christoffel form), so with gravity off
+        Y₀(q, v+w, 2a) − Y₀(q, v−w, −2a) = 4 M a + 4 C(q, v) w: two Pinocchio regressor calls.
+        """
+        q = self.check_q(q)
+        v = _as_vector("dq", dq, self.nv)
+        w = _as_vector("dq_r", dq_r, self.nv)
+        a = _as_vector("ddq_r", ddq_r, self.nv)
+        m0, d0 = self._model_no_gravity, self._data_no_gravity
+        Yp = pin.computeJointTorqueRegressor(m0, d0, q, v + w, 2.0 * a).copy()
+        Ym = pin.computeJointTorqueRegressor(m0, d0, q, v - w, -2.0 * a)
+        return 0.25 * (Yp - Ym)
+
+    def gravity_regressor(self, q) -> np.ndarray:
+        """Regressor of the gravity torque g(q), shape (nv, 10·nb)."""
+        q = self.check_q(q)
+        z = np.zeros(self.nv)
+        return pin.computeJointTorqueRegressor(self.model, self.data, q, z, z).copy()
+
+    def slotine_li_regressor(self, q, dq, dq_r, ddq_r) -> np.ndarray:
+        """Slotine–Li regressor: Y(q, q̇, q̇_r, q̈_r) π = M q̈_r + C(q, q̇) q̇_r + g, shape (nv, 10·nb)."""
+        return self.inertial_regressor(q, dq, dq_r, ddq_r) + self.gravity_regressor(q)
+
+    # ------------------------------------------------------------------ misc
+    def with_payload(self, mass: float, offset_in_tool=(0.0, 0.0, 0.0)) -> RobotModel:
+        """A copy with a point mass [kg] rigidly attached at ``offset_in_tool`` [m] of the tool."""
+        other = self.copy()
+        frame = other.model.frames[other.tool_frame_id]
+        joint = frame.parentJoint
+        placement = frame.placement * pin.SE3(np.eye(3), np.asarray(offset_in_tool, float))
+        # A point mass: no rotational inertia about its own centre.
+        inertia = pin.Inertia(float(mass), placement.translation, np.zeros((3, 3)))
+        other.model.inertias[joint] = other.model.inertias[joint] + inertia
+        other.data = other.model.createData()
+        other._model_no_gravity = pin.Model(other.model)
+        other._model_no_gravity.gravity = pin.Motion.Zero()
+        other._data_no_gravity = other._model_no_gravity.createData()
+        other.source = f"{self.source} + {mass:g} kg payload"
+        return other
+
+    def __repr__(self) -> str:
+        return (
+            f"RobotModel({self.source!r}, nv={self.nv}, tool={self.tool_frame!r}, "
+            f"task={self.task_axes}, gravity={self.gravity.tolist()})"
+        )
