@@ -451,14 +451,23 @@ class RobotModel:
         v = _as_vector("dq", dq, self.nv)
         w = _as_vector("dq_r", dq_r, self.nv)
         a = _as_vector("ddq_r", ddq_r, self.nv)
+        return self._inertial_regressor(q, v, w, a)
+
+    def _inertial_regressor(self, q, v, w, a) -> np.ndarray:
+        """:meth:`inertial_regressor` without argument checks (hot loops)."""
         m0, d0 = self._model_no_gravity, self._data_no_gravity
         Yp = pin.computeJointTorqueRegressor(m0, d0, q, v + w, 2.0 * a).copy()
         Ym = pin.computeJointTorqueRegressor(m0, d0, q, v - w, -2.0 * a)
-        return 0.25 * (Yp - Ym)
+        Yp -= Ym
+        Yp *= 0.25
+        return Yp
 
     def gravity_regressor(self, q) -> np.ndarray:
         """Regressor of the gravity torque g(q), shape (nv, 10·nb)."""
-        q = self.check_q(q)
+        return self._gravity_regressor(self.check_q(q))
+
+    def _gravity_regressor(self, q) -> np.ndarray:
+        """:meth:`gravity_regressor` without argument checks (hot loops)."""
         z = np.zeros(self.nv)
         return pin.computeJointTorqueRegressor(self.model, self.data, q, z, z).copy()
 

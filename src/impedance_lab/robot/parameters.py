@@ -117,9 +117,10 @@ class PaperParameterization(Parameterization):
         return np.concatenate([self.map_inertial @ pi, self.map_gravity @ pi])
 
     def regressor(self, q, dq, dq_r, ddq_r) -> np.ndarray:
-        Y_i = self.robot.inertial_regressor(q, dq, dq_r, ddq_r)  # (2, 20)
-        Y_g = self.robot.gravity_regressor(q)  # (2, 20)
-        return np.hstack([Y_i @ self._R_i, Y_g @ self._R_g])  # (2, 5)
+        W = np.empty((2, 5))
+        W[:, :3] = self.robot._inertial_regressor(q, dq, dq_r, ddq_r) @ self._R_i  # (2, 3)
+        W[:, 3:] = self.robot._gravity_regressor(q) @ self._R_g  # (2, 2)
+        return W
 
 
 class BaseParameterization(Parameterization):
@@ -180,7 +181,9 @@ class BaseParameterization(Parameterization):
         return self.map @ self.robot.standard_parameters()
 
     def regressor(self, q, dq, dq_r, ddq_r) -> np.ndarray:
-        Y = self.robot.slotine_li_regressor(q, dq, dq_r, ddq_r)  # (nv, 10·nb)
+        robot = self.robot
+        Y = robot._inertial_regressor(q, dq, dq_r, ddq_r)
+        Y += robot._gravity_regressor(q)  # (nv, 10·nb)
         return Y[:, self.independent]
 
     def torque_regressor(self, q, dq, ddq) -> np.ndarray:

@@ -1,0 +1,4 @@
+extends: _dac.yaml
+name: dac_1ms
+simulation:
+  dt: 0.001

@@ -1,0 +1,122 @@
+"""Direct adaptive controller, DAC (Colbaugh et al. 1995; paper Section 4.1, eqs. 8–14)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..robot.model import RobotModel
+from ..signals import Sample, Target
+from .controller import Controller
+
+__all__ = ["DirectAdaptiveController"]
+
+
+def _per_gain(name: str, value, count: int = 4) -> np.ndarray:
+    arr = np.broadcast_to(np.asarray(value, dtype=float), (count,)).copy()
+    if np.any(arr < 0):
+        raise ValueError(f"{name} must be non-negative")
+    return arr
+
+
+class DirectAdaptiveController(Controller):
+    """Non-model-based Cartesian adaptive controller.
+
+    With e_t = x_t − x and ė_t = ẋ_t − ẋ:
+
+        σ = ė_t + Λ e_t                                              (eq. 8)
+        ẋ_r = ẋ_t + Λ e_t,   ẍ_r = ẍ_t + Λ ė_t                        (eq. 9)
+        f_c = A ẍ_r + B ẋ_r + f_a + f_e + (K₁ + K_a) σ,  τ = Jᵀ f_c   (eq. 10)
+        ḟ_a = −α₁ f_a + β₁ σ                                         (eq. 11)
+        Ȧ  = −α₂ A + β₂ σ ẍ_rᵀ                                       (eq. 12)
+        Ḃ  = −α₃ B + β₃ σ ẋ_rᵀ                                       (eq. 13)
+        K̇_a = −α₄ K_a + β₄ σ σᵀ                                      (eq. 14)
+
+    with α_i = α_i0 + α_i1 ‖ẋ‖, integrated by forward Euler at T_s after f_c is computed.
+
+    Args:
+        robot: Model for the Jacobian (no dynamics are used).
+        dt: Control period [s].
+        K1: Diagonal of K₁ [N·s/m], shape (n,).
+        Lambda: Λ [1/s], a positive scalar.
+        alpha0: α_i0 [1/s], scalar or (4,) for (f_a, A, B, K_a).
+        alpha1: α_i1 [1/m], scalar or (4,).
+        beta: β_i, scalar or (4,) (units make each update consistent).
+        f_a0, A0, B0, K_a0: Initial adaptive gains (default zero).
+    """
+
+    name = "dac"
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        dt: float,
+        K1,
+        Lambda: float,
+        alpha0=0.001,
+        alpha1=0.0,
+        beta=1.0,
+        f_a0=None,
+        A0=None,
+        B0=None,
+        K_a0=None,
+    ) -> None:
+        super().__init__(robot, dt)
+        n = robot.n_task
+        self.K1 = np.diag(np.broadcast_to(np.asarray(K1, float), (n,)))
+        self.Lambda = float(Lambda)
+        self.alpha0 = _per_gain("alpha0", alpha0)
+        self.alpha1 = _per_gain("alpha1", alpha1)
+        self.beta = _per_gain("beta", beta)
+        # Plain floats for the per-step update.
+        self._alpha_pairs = [(float(a), float(b)) for a, b in zip(self.alpha0, self.alpha1, strict=True)]
+        self._alpha_constant = not np.any(self.alpha1)
+        self._keep = [1.0 - self.dt * a for a, _ in self._alpha_pairs]
+        self._dt_beta = [self.dt * float(b) for b in self.beta]
+        zero_v, zero_m = np.zeros(n), np.zeros((n, n))
+        self._initial = tuple(
+            np.array(v if v is not None else z, dtype=float)
+            for v, z in ((f_a0, zero_v), (A0, zero_m), (B0, zero_m), (K_a0, zero_m))
+        )
+        self.reset(None, None)
+
+    def reset(self, sample: Sample | None, target: Target | None) -> None:
+        self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)
+
+    def compute(self, sample: Sample, target: Target) -> np.ndarray:
+        lam = self.Lambda
+        e = target.x - sample.x  # e_t [m], (n,)
+        de = target.dx - sample.dx  # ė_t [m/s], (n,)
+        sigma = de + lam * e  # eq. 8 [m/s]
+        dx_r = target.dx + lam * e  # eq. 9 [m/s]
+        ddx_r = target.ddx + lam * de  # [m/s²]
+        f_c = (
+            self.A @ ddx_r
+            + self.B @ dx_r
+            + self.f_a
+            + sample.force
+            + (self.K1 + self.K_a) @ sigma
+        )  # eq. 10 [N], (n,)
+        tau = sample.kinematics.jacobian.T @ f_c  # [N·m], (nv,)
+        # Adaptation, eqs. 11–14 (forward Euler at T_s): X ← (1 − T_s α) X + T_s β (…).
+        if self._alpha_constant:
+            keep = self._keep
+        else:
+            speed = float(np.sqrt(sample.dx @ sample.dx))  # ‖ẋ‖ [m/s]
+            keep = [1.0 - self.dt * (a0 + a1 * speed) for a0, a1 in self._alpha_pairs]
+        g1, g2, g3, g4 = self._dt_beta
+        col = sigma[:, None]
+        self.f_a = keep[0] * self.f_a + g1 * sigma
+        self.A = keep[1] * self.A + g2 * (col * ddx_r)
+        self.B = keep[2] * self.B + g3 * (col * dx_r)
+        self.K_a = keep[3] * self.K_a + g4 * (col * sigma)
+        return tau
+
+    def state_norms(self) -> dict[str, float]:
+        return {
+            "norm_f_a": math.sqrt(float((self.f_a * self.f_a).sum())),
+            "norm_A": math.sqrt(float((self.A * self.A).sum())),
+            "norm_B": math.sqrt(float((self.B * self.B).sum())),
+            "norm_K_a": math.sqrt(float((self.K_a * self.K_a).sum())),
+        }

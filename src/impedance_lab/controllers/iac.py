@@ -1,0 +1,102 @@
+"""Passivity-based adaptive controller, IAC (Siciliano & Villani 1996; paper Section 4.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..exceptions import ControllerError
+from ..robot.model import RobotModel
+from ..robot.parameters import Parameterization
+from ..signals import Sample, Target
+from .controller import Controller
+
+__all__ = ["PassivityAdaptiveController"]
+
+
+class PassivityAdaptiveController(Controller):
+    """Model-based adaptive controller on a linear parameterization W p (eq. 16).
+
+    With Δx = x_t − x, Δẋ = ẋ_t − ẋ and Δf = S (f_d − f_e) (force subspace only):
+
+        ẋ_r = ẋ_t + λ₁ Δx + λ₂ ∫Δf dt                                 (eq. 20)
+        ẍ_r = ẍ_t + λ₁ Δẋ + λ₂ Δf                                      (eq. 21)
+        q̇_r = J⁻¹ ẋ_r,   q̈_r = J⁻¹ (ẍ_r − J̇ q̇_r)
+        τ = W(q, q̇, q̇_r, q̈_r) p̂ + Jᵀ K_D J (q̇_r − q̇) + Jᵀ f_e          (eq. 22)
+        dp̂/dt = Γ⁻¹ Wᵀ (q̇_r − q̇)                                      (eq. 23)
+
+    K_D is placed between Jᵀ and J so that it is a task-space gain [N·s/m] (the printed eq. 22
+    has K_D Jᵀ J, whose units do not work). ∫Δf and p̂ are integrated by forward Euler at T_s.
+
+    Args:
+        robot: The model the controller believes (kinematics).
+        dt: Control period [s].
+        parameterization: Gives W and the parameter order (paper's 5-set or base parameters).
+        K_D: Diagonal of K_D [N·s/m], shape (n,).
+        gamma: Diagonal of Γ, shape (m,) or scalar (units: those of p² per (N·m·rad/s·s)).
+        p0: Initial estimate p̂(0), shape (m,).
+        lambda1: λ₁ [1/s].
+        lambda2: λ₂ [m/(N·s)].
+        adapt: False freezes p̂ (a non-adaptive passivity-based controller).
+    """
+
+    name = "iac"
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        dt: float,
+        parameterization: Parameterization,
+        K_D,
+        gamma,
+        p0,
+        lambda1: float,
+        lambda2: float,
+        adapt: bool = True,
+    ) -> None:
+        super().__init__(robot, dt)
+        n, m = robot.n_task, parameterization.size
+        self.parameterization = parameterization
+        self.K_D = np.diag(np.broadcast_to(np.asarray(K_D, float), (n,)))
+        gamma = np.broadcast_to(np.asarray(gamma, float), (m,)).copy()
+        if np.any(gamma <= 0):
+            raise ControllerError("every entry of gamma (Γ) must be positive")
+        self.gamma_inv = 1.0 / gamma
+        self.p0 = np.asarray(p0, dtype=float)
+        if self.p0.shape != (m,):
+            raise ControllerError(
+                f"p0 has {self.p0.size} entries, the parameterization has {m}: "
+                + "; ".join(parameterization.names)
+            )
+        self.lambda1 = float(lambda1)
+        self.lambda2 = float(lambda2)
+        self.adapt = bool(adapt)
+        self.reset(None, None)
+
+    def reset(self, sample: Sample | None, target: Target | None) -> None:
+        self.p_hat = self.p0.copy()
+        self.force_integral = np.zeros(self.robot.n_task)  # ∫Δf dt [N·s]
+
+    def compute(self, sample: Sample, target: Target) -> np.ndarray:
+        kin = sample.kinematics
+        J = kin.jacobian
+        dx_err = target.x - sample.x  # Δx [m]
+        ddx_err = target.dx - sample.dx  # Δẋ [m/s]
+        df = target.selection @ (target.f_d - sample.force)  # Δf [N]
+        dx_r = target.dx + self.lambda1 * dx_err + self.lambda2 * self.force_integral  # eq. 20
+        ddx_r = target.ddx + self.lambda1 * ddx_err + self.lambda2 * df  # eq. 21
+        J_inv = np.linalg.inv(J)  # non-singular: the simulator checks σ_min(J)
+        dq_r = J_inv @ dx_r  # [rad/s]
+        ddq_r = J_inv @ (ddx_r - kin.jacobian_dot @ dq_r)  # [rad/s²]
+        W = self.parameterization.regressor(sample.q, sample.dq, dq_r, ddq_r)  # (nv, m)
+        s = dq_r - sample.dq  # [rad/s]
+        tau = W @ self.p_hat + J.T @ (self.K_D @ (J @ s)) + J.T @ sample.force  # eq. 22
+        if self.adapt:
+            self.p_hat = self.p_hat + self.dt * self.gamma_inv * (W.T @ s)  # eq. 23
+        self.force_integral = self.force_integral + self.dt * df
+        return tau
+
+    def state_norms(self) -> dict[str, float]:
+        out = {"norm_p_hat_error": float(np.linalg.norm(self.p_hat - self.p0))}
+        for i, v in enumerate(self.p_hat):
+            out[f"p_hat_{i + 1}"] = float(v)
+        return out

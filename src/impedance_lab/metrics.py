@@ -1,0 +1,102 @@
+"""Table 1's error measures and the run's cost (spec "Metrics").
+
+Over the samples k = 0 … N at t_k = k·T_s:
+
+    SSE(y)   = Σ ‖(I − S)(x_d − x)‖²   over translational rows (paper: Σ (y_d − y)²)   [m²]
+    SSE(ẏ)   = Σ ‖(I − S)(ẋ_d − ẋ)‖²                                               [m²/s²]
+    SSE(f_e) = Σ (f_d − f_e)²          normal force                                 [N²]
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .simulation.result import Result
+
+__all__ = ["Metrics", "compute_metrics"]
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """The numbers of one run (the keys of ``metrics.json``).
+
+    Attributes:
+        status: ``ok`` or ``diverged``.
+        reason: Why it stopped early ("" when ok).
+        controller: Controller name.
+        dt: Control period [s].
+        steps: Samples logged.
+        t_end: Time of the last sample [s].
+        sse_position: SSE of the tangent (impedance-subspace) position error [m²].
+        sse_velocity: SSE of the tangent velocity error [m²/s²].
+        sse_force: SSE of the normal force error [N²].
+        max_abs_position_error_mm: Largest tangent position error [mm].
+        max_abs_force_error: Largest |f_d − f_e| [N].
+        sse_orientation: SSE of rotational task errors [rad²] (0 for position-only tasks).
+        controller_us_per_step: Median wall time of one controller call [µs].
+        controller_us_mean: Mean wall time of one controller call [µs].
+        sim_wall_s: Wall time of the simulation loop alone [s].
+        real_time_factor: Simulated time / wall time.
+    """
+
+    status: str
+    reason: str
+    controller: str
+    dt: float
+    steps: int
+    t_end: float
+    sse_position: float
+    sse_velocity: float
+    sse_force: float
+    max_abs_position_error_mm: float
+    max_abs_force_error: float
+    sse_orientation: float
+    controller_us_per_step: float
+    controller_us_mean: float
+    sim_wall_s: float
+    real_time_factor: float
+
+    def as_dict(self) -> dict:
+        """Plain dict for JSON."""
+        return asdict(self)
+
+
+def _tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    n = len(result.task_axes)
+    nl = sum(1 for a in result.task_axes if a in ("x", "y", "z"))
+    P = np.eye(n) - result.selection
+    P[nl:, :] = 0.0
+    P[:, nl:] = 0.0
+    e = (result.x_d - result.x) @ P.T
+    de = (result.dx_d - result.dx) @ P.T
+    eo = (result.x_d - result.x)[:, nl:]
+    return e, de, eo
+
+
+def compute_metrics(result: Result) -> Metrics:
+    """Table 1's SSEs, the largest errors and the cost of ``result``."""
+    e, de, eo = _tangent_errors(result)
+    ef = result.f_d - result.f_e
+    ctrl_us = result.controller_seconds * 1e6
+    t_end = float(result.t[-1]) if result.steps else 0.0
+    pos_norm = np.sqrt(np.sum(e**2, axis=1))
+    return Metrics(
+        status=result.status,
+        reason=result.reason,
+        controller=result.controller,
+        dt=result.dt,
+        steps=result.steps,
+        t_end=t_end,
+        sse_position=float(np.sum(e**2)),
+        sse_velocity=float(np.sum(de**2)),
+        sse_force=float(np.sum(ef**2)),
+        max_abs_position_error_mm=float(np.max(pos_norm) * 1e3) if result.steps else float("nan"),
+        max_abs_force_error=float(np.max(np.abs(ef))) if result.steps else float("nan"),
+        sse_orientation=float(np.sum(eo**2)),
+        controller_us_per_step=float(np.median(ctrl_us)) if result.steps else float("nan"),
+        controller_us_mean=float(np.mean(ctrl_us)) if result.steps else float("nan"),
+        sim_wall_s=result.sim_wall_s,
+        real_time_factor=(t_end / result.sim_wall_s) if result.sim_wall_s > 0 else float("nan"),
+    )

@@ -1,0 +1,114 @@
+"""Outer hybrid impedance loop (paper Section 3, eqs. 4–7).
+
+The task space splits into a force-controlled subspace (projector S, along the wall normal)
+and an impedance-controlled one (I − S). With diagonal M_d, B_d, K_d:
+
+    ẍ_tf = M_d⁻¹ (−B_d ẋ + f_d − f_e)                                 (eq. 5)
+    ẍ_ti = ẍ_d + M_d⁻¹ [B_d (ẋ_d − ẋ) + K_d (x_d − x) − f_e]          (eq. 7)
+    ẍ_t  = S ẍ_tf + (I − S) ẍ_ti
+
+and the target trajectory is integrated once per control period by semi-implicit Euler,
+ẋ_t ← ẋ_t + T_s ẍ_t, then x_t ← x_t + T_s ẋ_t, from x_t(0) = x(0), ẋ_t(0) = ẋ(0).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .robot.model import RobotModel
+from .signals import Sample, Target
+from .trajectories import DesiredMotion
+
+__all__ = ["HybridImpedance", "critical_damping", "selection_from_normal"]
+
+
+def critical_damping(M_d, K_d) -> np.ndarray:
+    """B_d = 2·sqrt(M_d K_d) [N·s/m] per axis, for a critically damped impedance."""
+    return 2.0 * np.sqrt(np.asarray(M_d, float) * np.asarray(K_d, float))
+
+
+def selection_from_normal(robot: RobotModel, normal) -> tuple[np.ndarray, np.ndarray]:
+    """S = d dᵀ in task coordinates and d, the unit push direction (−n on translational rows).
+
+    Args:
+        robot: Defines which task rows are translational.
+        normal: Wall's outward normal in the world, shape (3,).
+
+    Returns:
+        (S, d): S of shape (n, n), d of shape (n,), with d the direction of f_e (into the wall).
+
+    Raises:
+        ValueError: The normal has no component in the task's translational coordinates.
+    """
+    n = np.asarray(normal, float)
+    n = n / np.linalg.norm(n)
+    d = np.zeros(robot.n_task)
+    lin = robot.translational_rows
+    d[: len(lin)] = -n[lin]
+    norm = np.linalg.norm(d)
+    if norm < 1e-9:
+        raise ValueError(
+            f"the wall normal {n.tolist()} has no component along the task axes {robot.task_axes}"
+        )
+    if norm < 1 - 1e-9:
+        raise ValueError(
+            f"the wall normal {n.tolist()} leaves the task's translational axes "
+            f"{[a for a in robot.task_axes if a in 'xyz']}: a task must contain the normal"
+        )
+    d = d / norm
+    return np.outer(d, d), d
+
+
+class HybridImpedance:
+    """Target generator of the hybrid impedance controller (eqs. 4–7).
+
+    Args:
+        M_d: Desired inertia per task axis [kg | kg·m²], shape (n,).
+        B_d: Desired damping per task axis [N·s/m | N·m·s/rad], shape (n,).
+        K_d: Desired stiffness per task axis [N/m | N·m/rad], shape (n,).
+        selection: S, projector on the force-controlled subspace, shape (n, n).
+        dt: Control period T_s [s].
+    """
+
+    def __init__(self, M_d, B_d, K_d, selection, dt: float) -> None:
+        self.M_d = np.asarray(M_d, float)
+        self.B_d = np.asarray(B_d, float)
+        self.K_d = np.asarray(K_d, float)
+        self.S = np.asarray(selection, float)
+        n = len(self.M_d)
+        self.I_minus_S = np.eye(n) - self.S
+        self.dt = float(dt)
+        self._M_inv = 1.0 / self.M_d
+        self.x_t = np.zeros(n)
+        self.dx_t = np.zeros(n)
+
+    def reset(self, x0, dx0) -> None:
+        """Start the target at the measured x(0) [m], ẋ(0) [m/s]."""
+        self.x_t = np.array(x0, dtype=float)
+        self.dx_t = np.array(dx0, dtype=float)
+
+    def target_acceleration(self, x, dx, f_e, desired: DesiredMotion, f_d) -> np.ndarray:
+        """ẍ_t = S ẍ_tf + (I − S) ẍ_ti from eqs. 5 and 7 [m/s²], shape (n,)."""
+        Minv, B, K = self._M_inv, self.B_d, self.K_d
+        ddx_tf = Minv * (-B * dx + f_d - f_e)  # eq. 5
+        ddx_ti = desired.acceleration + Minv * (
+            B * (desired.velocity - dx) + K * (desired.position - x) - f_e
+        )  # eq. 7
+        return self.S @ ddx_tf + self.I_minus_S @ ddx_ti
+
+    def step(self, sample: Sample, desired: DesiredMotion, f_d) -> Target:
+        """Target at this sample, then advance (x_t, ẋ_t) by one period (semi-implicit Euler)."""
+        ddx_t = self.target_acceleration(sample.x, sample.dx, sample.force, desired, f_d)
+        target = Target(
+            self.x_t.copy(),
+            self.dx_t.copy(),
+            ddx_t,
+            desired.position,
+            desired.velocity,
+            desired.acceleration,
+            f_d,
+            self.S,
+        )
+        self.dx_t = self.dx_t + self.dt * ddx_t
+        self.x_t = self.x_t + self.dt * self.dx_t
+        return target

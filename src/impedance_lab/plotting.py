@@ -1,0 +1,90 @@
+"""Figures (matplotlib, Agg backend): one run's errors, and the paper's Figure 4."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .simulation.result import Result  # noqa: E402
+
+__all__ = ["plot_comparison", "plot_figure4", "plot_run"]
+
+
+def _tangent_error_mm(result: Result) -> np.ndarray:
+    n = len(result.task_axes)
+    P = np.eye(n) - result.selection
+    nl = sum(1 for a in result.task_axes if a in ("x", "y", "z"))
+    P[nl:, :] = 0.0
+    e = (result.x_d - result.x) @ P.T
+    # Signed along the single tangent axis when there is one (the paper's y), else the norm.
+    tangent = np.flatnonzero(np.abs(np.diag(P)) > 0.5)
+    if len(tangent) == 1:
+        return e[:, tangent[0]] * 1e3
+    return np.linalg.norm(e, axis=1) * 1e3
+
+
+def _label(result: Result) -> str:
+    return f"{result.meta.get('name') or result.controller} (T_s = {result.dt * 1e3:g} ms)"
+
+
+def plot_run(result: Result, path: str | Path) -> None:
+    """Tangent position error [mm], contact force vs desired [N] and force error [N] vs t [s]."""
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    t = result.t
+    axes[0].plot(t, _tangent_error_mm(result), color="C0")
+    axes[0].set_ylabel("tangent error x_d − x [mm]")
+    axes[1].plot(t, result.f_d, "k--", label="f_d")
+    axes[1].plot(t, result.f_e, color="C1", label="f_e")
+    axes[1].set_ylabel("normal force [N]")
+    axes[1].legend(loc="best")
+    axes[2].plot(t, result.f_d - result.f_e, color="C3")
+    axes[2].set_ylabel("force error f_d − f_e [N]")
+    axes[2].set_xlabel("t [s]")
+    status = "" if result.ok else f" — {result.status}: {result.reason}"
+    fig.suptitle(_label(result) + status, fontsize=9)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_figure4(dac: Result, iac: Result, path: str | Path) -> None:
+    """The paper's Figure 4: a) DAC and b) IAC position and contact-force errors vs time."""
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    for col, (res, tag) in enumerate(((dac, "a) DAC"), (iac, "b) IAC"))):
+        axes[0, col].plot(res.t, _tangent_error_mm(res), color="C0")
+        axes[0, col].set_title(f"{tag}, T_s = {res.dt * 1e3:g} ms", fontsize=10)
+        axes[0, col].set_ylabel("y_d − y [mm]")
+        axes[1, col].plot(res.t, res.f_d - res.f_e, color="C3")
+        axes[1, col].set_ylabel("f_d − f_e [N]")
+        axes[1, col].set_xlabel("t [s]")
+        for ax in axes[:, col]:
+            ax.grid(True, alpha=0.3)
+    fig.suptitle("Position and contact force errors (cf. paper Figure 4)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_comparison(results: Mapping[str, Result], path: str | Path) -> None:
+    """Several runs on one figure: tangent error [mm] and force error [N] against t [s]."""
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for label, res in results.items():
+        axes[0].plot(res.t, _tangent_error_mm(res), label=label)
+        axes[1].plot(res.t, res.f_d - res.f_e, label=label)
+    axes[0].set_ylabel("tangent error [mm]")
+    axes[1].set_ylabel("f_d − f_e [N]")
+    axes[1].set_xlabel("t [s]")
+    axes[0].legend(loc="best", fontsize=8)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,161 @@
+"""Run configs and the paper's reproduction from Python (the CLI is a thin layer over this).
+
+Example:
+    >>> from impedance_lab.runner import run_config
+    >>> run = run_config("configs/paper/iac_1ms.yaml", overrides=["controller.K_D=[2000,2000]"])
+    >>> run.metrics.sse_force, run.metrics.max_abs_position_error_mm
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from .config import ExperimentConfig, build_experiment, config_to_yaml, load_config
+from .exceptions import ConfigError
+from .metrics import Metrics, compute_metrics
+from .outputs import default_out_dir, staged_dir, write_json, write_run, write_text_atomic
+from .paper import PAPER_RUNS, TABLE1
+from .simulation.result import Result
+
+__all__ = ["Run", "find_configs_dir", "format_table1", "reproduce", "run_config"]
+
+
+@dataclass
+class Run:
+    """One finished (or stopped) run.
+
+    Attributes:
+        config: The resolved configuration.
+        result: The log.
+        metrics: Its numbers.
+        out_dir: Where it was written (None when not written).
+    """
+
+    config: ExperimentConfig
+    result: Result
+    metrics: Metrics
+    out_dir: Path | None = None
+
+
+def run_config(
+    path: str | Path,
+    overrides: list[str] | None = None,
+    out_dir: str | Path | None = None,
+    write: bool = False,
+    observer: Callable | None = None,
+) -> Run:
+    """Load, validate, build and simulate a YAML experiment; optionally write its folder.
+
+    Args:
+        path: The YAML file.
+        overrides: ``KEY=VALUE`` strings (VALUE as YAML), e.g. ``controller.K1=[4000,4000]``.
+        out_dir: Destination folder (default ``runs/<name>-<time>`` when ``write``).
+        write: Write config.yaml, trajectory.csv, metrics.json and plot.png.
+        observer: ``observer(t, q, f_e)`` called every sample (live viewing).
+    """
+    cfg = load_config(path, overrides)
+    exp = build_experiment(cfg, str(path))
+    result = exp.run(observer)
+    metrics = compute_metrics(result)
+    run = Run(cfg, result, metrics)
+    if write or out_dir is not None:
+        dest = Path(out_dir) if out_dir is not None else default_out_dir(cfg.name)
+        run.out_dir = write_run(dest, result, metrics, config_to_yaml(cfg))
+    return run
+
+
+def find_configs_dir() -> Path:
+    """``configs/paper`` of this project: $IMPEDANCE_LAB_HOME, the working folder, or the source tree."""
+    candidates = []
+    if os.environ.get("IMPEDANCE_LAB_HOME"):
+        candidates.append(Path(os.environ["IMPEDANCE_LAB_HOME"]) / "configs" / "paper")
+    candidates.append(Path.cwd() / "configs" / "paper")
+    candidates.append(Path(__file__).resolve().parents[2] / "configs" / "paper")
+    for c in candidates:
+        if (c / f"{PAPER_RUNS[0]}.yaml").is_file():
+            return c
+    raise ConfigError(
+        [("", "cannot find configs/paper: run from the project folder or set IMPEDANCE_LAB_HOME")]
+    )
+
+
+_ROW_KEYS = (
+    "name", "controller", "dt", "status", "steps", "sse_position", "sse_velocity", "sse_force",
+    "max_abs_position_error_mm", "max_abs_force_error", "controller_us_per_step", "sim_wall_s",
+    "reason",
+)
+
+
+def _fmt(v: float | None, spec: str) -> str:
+    return "—" if v is None else format(v, spec)
+
+
+def format_table1(rows: list[dict]) -> str:
+    """Markdown: our SSEs beside the paper's Table 1, with ratios ours/paper."""
+    lines = [
+        "| run | status | SSE(y) ours | paper | ratio | SSE(ẏ) ours | paper | ratio | "
+        "SSE(f_e) ours | paper | ratio | max abs y err [mm] | max abs f err [N] | controller [µs/step] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        ref = TABLE1.get((r["controller"], round(r["dt"], 6)), {})
+        cells = [r["name"], r["status"]]
+        for key, spec in (("sse_position", ".3e"), ("sse_velocity", ".4f"), ("sse_force", ".2f")):
+            ours, theirs = r[key], ref.get(key)
+            ratio = ours / theirs if theirs and ours is not None and r["status"] == "ok" else None
+            cells += [_fmt(ours, spec), _fmt(theirs, spec), _fmt(ratio, ".2f")]
+        cells += [
+            _fmt(r["max_abs_position_error_mm"], ".3f"),
+            _fmt(r["max_abs_force_error"], ".3f"),
+            _fmt(r["controller_us_per_step"], ".1f"),
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(
+    out_dir: str | Path | None = None,
+    configs_dir: str | Path | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> tuple[Path, list[dict]]:
+    """Run the six paper configs; write table1.json, table1.md, figure4.png and each run's folder.
+
+    Returns:
+        (folder written, rows of table1.json).
+    """
+    from .plotting import plot_figure4
+
+    configs = Path(configs_dir) if configs_dir is not None else find_configs_dir()
+    dest = Path(out_dir) if out_dir is not None else default_out_dir("reproduce")
+    rows: list[dict] = []
+    runs: dict[str, Run] = {}
+    with staged_dir(dest) as stage:
+        for name in PAPER_RUNS:
+            run = run_config(configs / f"{name}.yaml", out_dir=stage / name)
+            runs[name] = run
+            row = {k: v for k, v in run.metrics.as_dict().items() if k in _ROW_KEYS}
+            row["name"] = name
+            rows.append({k: row.get(k) for k in _ROW_KEYS})
+            if progress is not None:
+                m = run.metrics
+                progress(
+                    f"{name:8s} {m.status:8s} SSE(y)={m.sse_position:.3e} SSE(dy)={m.sse_velocity:.4f} "
+                    f"SSE(f)={m.sse_force:.2f} ({m.sim_wall_s:.2f} s)"
+                )
+        write_json(stage / "table1.json", rows)
+        write_text_atomic(stage / "table1.md", _table_document(rows))
+        plot_figure4(runs["dac_2ms"].result, runs["iac_2ms"].result, stage / "figure4.png")
+    return dest, rows
+
+
+def _table_document(rows: list[dict]) -> str:
+    return (
+        "# Table 1, reproduced\n\n"
+        "Sum squared errors over the samples t_k = k·T_s, k = 0…N, of the tangent position y, "
+        "its velocity, and the normal contact force (paper Table 1). Ratio = ours / paper; the "
+        "paper has no 4 ms column (its text says the IAC stays usable at 4 ms).\n\n"
+        + format_table1(rows)
+    )

@@ -1,0 +1,62 @@
+"""What flows through one control period: a measured sample and the outer loop's target.
+
+Controllers see only these (and their own robot model), never the simulator's internals, so
+the same controller object could drive a real arm.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .robot.model import TaskKinematics
+
+__all__ = ["Sample", "Target"]
+
+
+class Sample(NamedTuple):
+    """Measurements at one sample instant, with the task kinematics computed from them.
+
+    Attributes:
+        t: Time [s].
+        q: Joint positions [rad], shape (nq,).
+        dq: Joint velocities [rad/s], shape (nv,).
+        x: Task position [m | rad], shape (n,).
+        dx: Task velocity [m/s | rad/s], shape (n,).
+        force: Measured force the tool exerts on the environment, task coordinates [N]
+            (zero on rotational rows), shape (n,).
+        kinematics: J, J̇, J̇q̇ and the tool pose at (q, q̇).
+    """
+
+    t: float
+    q: np.ndarray
+    dq: np.ndarray
+    x: np.ndarray
+    dx: np.ndarray
+    force: np.ndarray
+    kinematics: TaskKinematics
+
+
+class Target(NamedTuple):
+    """Outer-loop output: the target trajectory and the desired one it came from.
+
+    Attributes:
+        x: Target position x_t [m | rad], shape (n,).
+        dx: Target velocity ẋ_t [m/s | rad/s], shape (n,).
+        ddx: Target acceleration ẍ_t = [ẍ_tf ẍ_ti] (eqs. 5, 7) [m/s² | rad/s²], shape (n,).
+        x_d: Desired position [m | rad], shape (n,).
+        dx_d: Desired velocity [m/s | rad/s], shape (n,).
+        ddx_d: Desired acceleration [m/s² | rad/s²], shape (n,).
+        f_d: Desired force on the environment in task coordinates [N], shape (n,).
+        selection: S, projector on the force-controlled subspace, shape (n, n).
+    """
+
+    x: np.ndarray
+    dx: np.ndarray
+    ddx: np.ndarray
+    x_d: np.ndarray
+    dx_d: np.ndarray
+    ddx_d: np.ndarray
+    f_d: np.ndarray
+    selection: np.ndarray

@@ -1,0 +1,8 @@
+"""The fixed-step simulation loop, the plant, the integrator and the run's Result."""
+
+from .integrators import rk4_step
+from .plant import Contact, Plant
+from .result import Result
+from .simulator import DivergenceLimits, Experiment, simulate
+
+__all__ = ["Contact", "DivergenceLimits", "Experiment", "Plant", "Result", "rk4_step", "simulate"]

@@ -1,0 +1,91 @@
+"""The simulated plant: the arm of eq. 1 pushing on the wall of eq. 3, integrated by RK4."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..environment import Wall
+from ..robot.model import RobotModel
+from .integrators import rk4_step
+
+__all__ = ["Contact", "Plant"]
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class Contact(NamedTuple):
+    """True contact state at one instant.
+
+    Attributes:
+        position_tool_in_world: Tool origin [m], shape (3,).
+        velocity_tool_in_world: Tool linear velocity [m/s], shape (3,).
+        normal_force: |f_e| along the push direction −n [N] (eq. 3).
+        force_on_environment: f_e in world axes [N], shape (3,).
+        penetration: δ = n·(point − p) [m].
+    """
+
+    position_tool_in_world: np.ndarray
+    velocity_tool_in_world: np.ndarray
+    normal_force: float
+    force_on_environment: np.ndarray
+    penetration: float
+
+
+class Plant:
+    """Rigid arm + wall: ẏ = (q̇, ABA(q, q̇, τ + Jᵀ n f_n)), y = (q, q̇), τ held over a period.
+
+    The robot feels −f_e = f_n·n at the tool origin (eq. 1 with eq. 3).
+
+    Args:
+        robot: The simulated (true) robot.
+        wall: The environment, or None for free motion.
+        substeps: RK4 steps per control period (1 reproduces the paper).
+    """
+
+    def __init__(self, robot: RobotModel, wall: Wall | None, substeps: int = 1) -> None:
+        self.robot = robot
+        self.wall = wall
+        self.substeps = int(substeps)
+        self._model = robot.model
+        self._data = robot.model.createData()
+        self._fid = robot.tool_frame_id
+        self._nv = robot.nv
+        self._tau = np.zeros(robot.nv)
+        self._normal = wall.normal if wall is not None else np.zeros(3)
+
+    def contact(self, t: float, q: np.ndarray, dq: np.ndarray) -> Contact:
+        """True tool pose, velocity and contact force at (t [s], q [rad], q̇ [rad/s])."""
+        J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
+        p = self._data.oMf[self._fid].translation.copy()
+        v = J6[:3] @ dq
+        if self.wall is None:
+            return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
+        fn = self.wall.normal_force(t, p, v)
+        return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
+
+    def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
+        """ẏ at (t, y) with the torque held by :meth:`step` [rad/s, rad/s²], shape (2 nv,)."""
+        nv = self._nv
+        q, v = y[:nv], y[nv:]
+        tau = self._tau
+        wall = self.wall
+        if wall is not None:
+            J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
+            delta = wall._offset - float(self._normal @ self._data.oMf[self._fid].translation)
+            if delta > 0.0:  # in contact: eq. 3 with δ̇ = −nᵀ J q̇
+                Jn = self._normal @ J6[:3]  # nᵀ J_lin [m/rad], (nv,)
+                fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]
+                tau = tau + fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
+        ddq = pin.aba(self._model, self._data, q, v, tau)
+        return np.concatenate((v, ddq))
+
+    def step(self, t: float, y: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
+        """State after ``dt`` [s] with τ [N·m] held constant (zero-order hold), by RK4."""
+        self._tau = tau
+        h = dt / self.substeps
+        for i in range(self.substeps):
+            y = rk4_step(self.derivative, t + i * h, y, h)
+        return y

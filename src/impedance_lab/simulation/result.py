@@ -1,0 +1,113 @@
+"""The log of one run, kept even when the run stops early."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..exceptions import SimulationDiverged
+
+__all__ = ["Result"]
+
+
+@dataclass
+class Result:
+    """Everything logged at the samples k = 0 … K of a run (K = N when it finished).
+
+    Array fields have one row per sample. Units: time [s], joints [rad, rad/s], torques [N·m],
+    task coordinates [m | rad] and [m/s | rad/s], forces [N], stiffness [N/m].
+
+    Attributes:
+        t: Sample times, shape (K+1,).
+        q, dq, tau: Joint positions, velocities, torques, shape (K+1, nv).
+        x, dx: Task position and velocity, shape (K+1, n).
+        x_d, dx_d: Desired task position and velocity, shape (K+1, n).
+        x_t, dx_t: Target (outer loop) position and velocity, shape (K+1, n).
+        f_e: True normal contact force on the environment [N], shape (K+1,).
+        f_measured: Measured force in task coordinates [N], shape (K+1, n).
+        f_d: Desired normal force [N], shape (K+1,).
+        stiffness: K_e(t) [N/m], shape (K+1,).
+        states: Adaptive-state norms by name, each shape (K+1,).
+        controller_seconds: Wall time of each ``compute`` call [s], shape (K+1,).
+        status: ``"ok"`` or ``"diverged"``.
+        reason: Why the run stopped early ("" when ok).
+        dt: Control period [s].
+        controller: Controller name.
+        task_axes: Names of the task coordinates.
+        push_direction: d, unit direction of f_e in task coordinates, shape (n,).
+        selection: S, force-subspace projector, shape (n, n).
+        sim_wall_s: Wall time of the simulation loop alone [s].
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    tau: np.ndarray
+    x: np.ndarray
+    dx: np.ndarray
+    x_d: np.ndarray
+    dx_d: np.ndarray
+    x_t: np.ndarray
+    dx_t: np.ndarray
+    f_e: np.ndarray
+    f_measured: np.ndarray
+    f_d: np.ndarray
+    stiffness: np.ndarray
+    states: dict[str, np.ndarray]
+    controller_seconds: np.ndarray
+    status: str
+    reason: str
+    dt: float
+    controller: str
+    task_axes: tuple[str, ...]
+    push_direction: np.ndarray
+    selection: np.ndarray
+    sim_wall_s: float = 0.0
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def steps(self) -> int:
+        """Number of samples logged (K + 1)."""
+        return len(self.t)
+
+    @property
+    def ok(self) -> bool:
+        """True when the run reached its duration."""
+        return self.status == "ok"
+
+    def raise_for_status(self) -> Result:
+        """Raise :class:`SimulationDiverged` (holding this result) unless the run is ok."""
+        if not self.ok:
+            raise SimulationDiverged(float(self.t[-1]), self.reason, self)
+        return self
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Flat, named columns for ``trajectory.csv`` (one per scalar signal)."""
+        cols: dict[str, np.ndarray] = {"t": self.t}
+        nv = self.q.shape[1]
+        for j in range(nv):
+            cols[f"q{j + 1}"] = self.q[:, j]
+        for j in range(nv):
+            cols[f"dq{j + 1}"] = self.dq[:, j]
+        for j in range(nv):
+            cols[f"tau{j + 1}"] = self.tau[:, j]
+        names = self.task_axes
+        for label, arr in (
+            ("{}", self.x),
+            ("d{}", self.dx),
+            ("{}_d", self.x_d),
+            ("d{}_d", self.dx_d),
+            ("{}_t", self.x_t),
+            ("d{}_t", self.dx_t),
+        ):
+            for i, a in enumerate(names):
+                cols[label.format(a)] = arr[:, i]
+        cols["f_e"] = self.f_e
+        cols["f_d"] = self.f_d
+        for i, a in enumerate(names):
+            cols[f"f_meas_{a}"] = self.f_measured[:, i]
+        cols["K_e"] = self.stiffness
+        cols.update(self.states)
+        cols["controller_us"] = self.controller_seconds * 1e6
+        return cols

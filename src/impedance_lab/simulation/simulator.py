@@ -1,0 +1,243 @@
+"""The fixed-step loop of the paper's experiment (spec "Timing").
+
+Every control period T_s:
+
+1. sample: exact q, q̇ of the plant; true contact force (eq. 3); the sensor's reading of it;
+   task kinematics from the controller's own model;
+2. outer loop: desired x_d, f_d and the hybrid impedance target ẍ_t, x_t, ẋ_t (eqs. 4–7);
+3. inner controller: τ (DAC eqs. 8–14, IAC eqs. 15–23, baseline);
+4. plant: RK4 over T_s with τ held (zero-order hold), ``substeps`` RK4 steps per period.
+
+A run stops early with status ``diverged`` — keeping everything logged so far — when the state
+is not finite, a joint speed or torque exceeds its bound, or the task Jacobian's smallest
+singular value falls below its bound.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..controllers.controller import Controller
+from ..environment import ForceSensor
+from ..outer_loop import HybridImpedance
+from ..robot.model import RobotModel
+from ..signals import Sample, Target
+from ..trajectories import ForceProfile, PositionProfile
+from .plant import Plant
+from .result import Result
+
+__all__ = ["DivergenceLimits", "Experiment", "simulate"]
+
+
+@dataclass(frozen=True)
+class DivergenceLimits:
+    """Bounds beyond which a run is declared diverged.
+
+    Attributes:
+        max_joint_speed: Largest |q̇_i| allowed [rad/s].
+        max_torque: Largest |τ_i| allowed [N·m].
+        min_singular_value: Smallest singular value of J allowed [m/rad]; 0 disables the check.
+    """
+
+    max_joint_speed: float = 50.0
+    max_torque: float = 1.0e5
+    min_singular_value: float = 1.0e-3
+
+
+@dataclass
+class Experiment:
+    """Everything one run needs; usually built from YAML by :mod:`impedance_lab.config`.
+
+    Attributes:
+        plant: The simulated arm and wall.
+        controller_robot: The model the controller believes (kinematics for the loop).
+        controller: The inner-loop controller.
+        outer_loop: The hybrid impedance target generator.
+        position_profile: x_d(t).
+        force_profile: f_d(t) [N].
+        push_direction: d, direction of f_e in task coordinates, shape (n,).
+        sensor: Force sensor.
+        q0: Initial joint positions [rad], shape (nq,).
+        dq0: Initial joint velocities [rad/s], shape (nv,).
+        dt: Control period T_s [s].
+        duration: Length of the run T [s].
+        limits: Divergence bounds.
+        name: Label of the run.
+    """
+
+    plant: Plant
+    controller_robot: RobotModel
+    controller: Controller
+    outer_loop: HybridImpedance
+    position_profile: PositionProfile
+    force_profile: ForceProfile
+    push_direction: np.ndarray
+    sensor: ForceSensor
+    q0: np.ndarray
+    dq0: np.ndarray
+    dt: float
+    duration: float
+    limits: DivergenceLimits = DivergenceLimits()
+    name: str = "run"
+
+    @property
+    def steps(self) -> int:
+        """N = T / T_s control periods (N + 1 samples)."""
+        return int(round(self.duration / self.dt))
+
+    def run(self, observer: Callable[[float, np.ndarray, float], None] | None = None) -> Result:
+        """Simulate; see :func:`simulate`."""
+        return simulate(self, observer)
+
+
+def _may_be_singular(J: np.ndarray, limits: DivergenceLimits) -> bool:
+    """False when the cheap bound σ_min ≥ |det J| / ‖J‖_F^(n−1) already clears the limit."""
+    n = J.shape[0]
+    if n != J.shape[1]:
+        return True
+    if n == 2:
+        det = abs(J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
+    else:
+        det = abs(float(np.linalg.det(J)))
+    fro = float(np.sqrt((J * J).sum()))
+    return det < limits.min_singular_value * fro ** (n - 1)
+
+
+def simulate(
+    exp: Experiment, observer: Callable[[float, np.ndarray, float], None] | None = None
+) -> Result:
+    """Run ``exp`` for N = T/T_s periods and return the log (status ``ok`` or ``diverged``).
+
+    Args:
+        exp: The experiment.
+        observer: Called as ``observer(t, q, f_e)`` after each sample (e.g. a live viewer).
+    """
+    plant, robot, ctrl, outer = exp.plant, exp.controller_robot, exp.controller, exp.outer_loop
+    N, dt = exp.steps, exp.dt
+    nv, n = robot.nv, robot.n_task
+    lin = robot.translational_rows
+    nl = len(lin)
+    d = np.asarray(exp.push_direction, float)
+    limits = exp.limits
+    exp.sensor.reset()
+
+    rows = N + 1
+    log = {
+        key: np.full((rows, width), np.nan)
+        for key, width in (
+            ("q", nv), ("dq", nv), ("tau", nv), ("x", n), ("dx", n), ("x_d", n), ("dx_d", n),
+            ("x_t", n), ("dx_t", n), ("f_measured", n),
+        )
+    }
+    t_log = np.arange(rows) * dt
+    f_e_log = np.full(rows, np.nan)
+    f_d_log = np.full(rows, np.nan)
+    k_log = np.full(rows, np.nan)
+    ctrl_s = np.full(rows, np.nan)
+    states: dict[str, np.ndarray] = {}
+
+    y = np.concatenate([np.asarray(exp.q0, float), np.asarray(exp.dq0, float)])
+    status, reason, last = "ok", "", N
+    stiffness = plant.wall.stiffness if plant.wall is not None else None
+    perf = time.perf_counter
+    wall_start = perf()
+    for k in range(rows):
+        t = k * dt
+        q, dq = y[:nv], y[nv:]
+        contact = plant.contact(t, q, dq)
+        f_meas_world = exp.sensor.measure(contact.force_on_environment)
+        f_task = np.zeros(n)
+        f_task[:nl] = f_meas_world[lin]  # [N], (n,)
+        kin = robot.kinematics(q, dq)
+        if limits.min_singular_value > 0.0 and _may_be_singular(kin.jacobian, limits):
+            sigma_min = float(np.linalg.svd(kin.jacobian, compute_uv=False)[-1])
+            if sigma_min < limits.min_singular_value:
+                status, last = "diverged", k - 1
+                qs = ", ".join(f"{v:+.4f}" for v in q)
+                reason = (
+                    f"task Jacobian near-singular at t = {t:.4f} s, q = [{qs}] rad: smallest "
+                    f"singular value {sigma_min:.3e} < min_singular_value "
+                    f"{limits.min_singular_value:.3e}"
+                )
+                break
+        sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
+        desired = exp.position_profile(t)
+        f_d = exp.force_profile(t)
+        if k == 0:
+            outer.reset(kin.position, kin.velocity)
+        target: Target = outer.step(sample, desired, f_d * d)
+        if k == 0:
+            ctrl.reset(sample, target)
+        c0 = perf()
+        tau = ctrl.compute(sample, target)
+        ctrl_s[k] = perf() - c0
+
+        log["q"][k], log["dq"][k], log["tau"][k] = q, dq, tau
+        log["x"][k], log["dx"][k] = kin.position, kin.velocity
+        log["x_d"][k], log["dx_d"][k] = desired.position, desired.velocity
+        log["x_t"][k], log["dx_t"][k] = target.x, target.dx
+        log["f_measured"][k] = f_task
+        f_e_log[k], f_d_log[k] = contact.normal_force, f_d
+        if stiffness is not None:
+            k_log[k] = stiffness(t)
+        for name, value in ctrl.state_norms().items():
+            arr = states.get(name)
+            if arr is None:
+                arr = states[name] = np.full(rows, np.nan)
+            arr[k] = value
+        if observer is not None:
+            observer(t, q, contact.normal_force)
+
+        if k == N:
+            break
+        if not np.all(np.isfinite(tau)):
+            status, reason, last = "diverged", f"non-finite torque at t = {t:.4f} s", k
+            break
+        peak = float(np.max(np.abs(tau)))
+        if peak > limits.max_torque:
+            j = int(np.argmax(np.abs(tau)))
+            status, last = "diverged", k
+            reason = (
+                f"torque of joint {j + 1} reached {tau[j]:.4g} N·m at t = {t:.4f} s, beyond "
+                f"max_torque {limits.max_torque:g} N·m"
+            )
+            break
+        y = plant.step(t, y, tau, dt)
+        if not np.all(np.isfinite(y)):
+            status, last = "diverged", k
+            reason = f"state became non-finite between t = {t:.4f} s and {t + dt:.4f} s"
+            break
+        speed = np.abs(y[nv:])
+        if float(speed.max()) > limits.max_joint_speed:
+            j = int(np.argmax(speed))
+            status, last = "diverged", k
+            reason = (
+                f"speed of joint {j + 1} reached {y[nv + j]:.4g} rad/s at t = {t + dt:.4f} s, "
+                f"beyond max_joint_speed {limits.max_joint_speed:g} rad/s"
+            )
+            break
+    sim_wall = perf() - wall_start
+
+    keep = slice(0, max(last, -1) + 1)
+    return Result(
+        t=t_log[keep],
+        **{key: arr[keep] for key, arr in log.items()},
+        f_e=f_e_log[keep],
+        f_d=f_d_log[keep],
+        stiffness=k_log[keep],
+        states={name: arr[keep] for name, arr in states.items()},
+        controller_seconds=ctrl_s[keep],
+        status=status,
+        reason=reason,
+        dt=dt,
+        controller=ctrl.name,
+        task_axes=robot.task_axes,
+        push_direction=d,
+        selection=outer.S,
+        sim_wall_s=sim_wall,
+        meta={"name": exp.name},
+    )
