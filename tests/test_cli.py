@@ -1,0 +1,81 @@
+"""The impedance-lab command end to end, as a user runs it."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import pytest
+
+from impedance_lab.cli import main
+
+from .conftest import CONFIGS
+
+PAPER = CONFIGS / "paper"
+
+
+@pytest.mark.parametrize("name", ["dac_1ms", "iac_1ms", "dac_2ms", "iac_2ms"])
+def test_run_meets_the_papers_error_claims(tmp_path, name, capsys):
+    """`impedance-lab run` writes the run folder, and its metrics meet Section 5's claims:
+    |y_d − y| < 0.3 mm and |f_d − f_e| < 0.6 N over the whole run, at 1 and 2 ms."""
+    out = tmp_path / name
+    assert main(["run", str(PAPER / f"{name}.yaml"), "--out", str(out)]) == 0
+    assert {p.name for p in out.iterdir()} == {"config.yaml", "trajectory.csv", "metrics.json", "plot.png"}
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["status"] == "ok" and m["steps"] == 3000 // int(name[4]) + 1
+    assert m["max_abs_position_error_mm"] < 0.3
+    assert m["max_abs_force_error"] < 0.6
+    for key in ("controller", "dt", "sse_position", "sse_velocity", "sse_force", "controller_us_per_step", "sim_wall_s"):
+        assert key in m
+    with open(out / "trajectory.csv") as fh:
+        header = next(csv.reader(fh))
+    for col in ("t", "q1", "dq1", "tau1", "x", "dy", "y_d", "dy_d", "y_t", "f_e", "f_d", "K_e"):
+        assert col in header
+
+
+def test_run_never_overwrites(tmp_path, capsys):
+    """A second run into a used folder is refused with exit 2 and the first run is untouched."""
+    out = tmp_path / "run"
+    assert main(["run", str(PAPER / "iac_4ms.yaml"), "--out", str(out), "--no-plot"]) == 0
+    before = (out / "metrics.json").read_bytes()
+    assert main(["run", str(PAPER / "dac_4ms.yaml"), "--out", str(out)]) == 2
+    assert "already exists" in capsys.readouterr().err
+    assert (out / "metrics.json").read_bytes() == before
+
+
+def test_diverged_run_keeps_its_log_and_says_why(tmp_path, capsys):
+    """DAC at T_s = 4 ms diverges: exit 3, a message with the time and the reason, and the
+    log up to the stop is written (status diverged, as many CSV rows as samples)."""
+    out = tmp_path / "dac4"
+    assert main(["run", str(PAPER / "dac_4ms.yaml"), "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "t = " in err and "max_joint_speed" in err
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["status"] == "diverged" and 1 < m["steps"] < 751
+    with open(out / "trajectory.csv") as fh:
+        assert sum(1 for _ in fh) == m["steps"] + 1
+
+
+def test_set_override_reaches_the_run(tmp_path, capsys):
+    """--set controller.K1=[4000,4000] ends up in the written config.yaml."""
+    out = tmp_path / "k1"
+    assert main(["run", str(PAPER / "dac_1ms.yaml"), "--out", str(out), "--no-plot", "--set", "controller.K1=[4000,4000]"]) == 0
+    assert "- 4000.0" in (out / "config.yaml").read_text()
+
+
+def test_user_errors_are_one_line_without_traceback(tmp_path):
+    """A bad key, a missing file and a bad --set end with exit 2 and one 'error:' line."""
+    cases = [
+        ["run", str(PAPER / "dac_1ms.yaml"), "--set", "controller.K9=1", "--out", str(tmp_path / "a")],
+        ["run", str(tmp_path / "missing.yaml")],
+        ["run", str(PAPER / "dac_1ms.yaml"), "--set", "robot.urdf=nowhere.urdf", "--out", str(tmp_path / "b")],
+    ]
+    for args in cases:
+        proc = subprocess.run(
+            [sys.executable, "-m", "impedance_lab.cli", *args], capture_output=True, text=True
+        )
+        assert proc.returncode == 2, proc.stderr
+        assert "Traceback" not in proc.stderr
+        assert proc.stderr.startswith("impedance-lab: error:")

@@ -1,0 +1,119 @@
+"""YAML loading, extends, overrides and validation messages."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from impedance_lab.config import build_experiment, load_config, load_raw
+from impedance_lab.exceptions import ConfigError, FrameNotFound
+
+from .conftest import CONFIGS
+
+DAC = CONFIGS / "paper" / "dac_1ms.yaml"
+
+
+def _error(overrides, path=DAC) -> ConfigError:
+    with pytest.raises(ConfigError) as info:
+        build_experiment(load_config(path, overrides))
+    return info.value
+
+
+def test_paper_configs_follow_the_spec():
+    """Every paper config resolves to the spec's values (Section 5 and the reconstruction)."""
+    for ctrl in ("dac", "iac"):
+        for ms in (1, 2, 4):
+            cfg = load_config(CONFIGS / "paper" / f"{ctrl}_{ms}ms.yaml")
+            assert cfg.simulation.dt == pytest.approx(ms / 1000)
+            assert cfg.impedance.M_d == [2.5, 2.5] and cfg.impedance.K_d == [250, 250]
+            assert cfg.environment.wall.point == [0.432, 0, 0] and cfg.environment.damping == 5
+            assert cfg.task.force.magnitude == 50 and cfg.task.duration == 3
+            assert cfg.controller.kind == ctrl
+    iac = load_config(CONFIGS / "paper" / "iac_1ms.yaml").controller
+    assert iac.gamma == [0.02, 0.02, 0.02, 0.002, 0.002] and iac.p0 == [3.0, 1.6, 0.4, 70.0, 12.0]
+    assert (iac.lambda1, iac.lambda2, iac.K_D) == (30, 0.15, [1500, 1500])
+    dac = load_config(DAC).controller
+    assert (dac.K1, dac.Lambda, dac.alpha0, dac.alpha1, dac.beta) == ([3500, 3500], 30, 0.001, 0, 1)
+
+
+def test_unknown_key_names_dotted_path_and_valid_keys():
+    """A misspelt key is reported with its dotted path and the keys valid at that place."""
+    err = _error(["controller.K2=[1, 2]"])
+    assert err.problems[0][0] == "controller.K2"
+    assert "K1" in err.problems[0][1] and "Lambda" in err.problems[0][1]
+
+
+def test_wrong_vector_length_says_what_was_expected():
+    """A gain of the wrong length names the key and the expected count per task axis."""
+    err = _error(["controller.K1=[1, 2, 3]"])
+    assert err.problems == [("controller.K1", "expected 2 numbers (one per task axis x, y), got 3")]
+
+
+def test_wrong_value_type_and_range():
+    """A negative dt and a non-number are reported under their dotted keys."""
+    assert _error(["simulation.dt=-0.001"]).problems[0][0] == "simulation.dt"
+    err = _error(["controller.K1=[1, fast]"])
+    assert err.problems[0][0] == "controller.K1[1]"
+
+
+def test_unknown_controller_kind_lists_the_kinds():
+    """kind: pid is refused with the list of known controllers."""
+    err = _error(["controller.kind=pid"])
+    assert err.problems[0][0] == "controller" and "'dac'" in err.problems[0][1] and "'baseline'" in err.problems[0][1]
+
+
+def test_dt_must_divide_the_duration():
+    """T_s = 0.7 ms does not divide 3 s into whole steps."""
+    assert _error(["simulation.dt=0.0007"]).problems[0][0] == "simulation.dt"
+
+
+def test_unknown_tool_frame_lists_frames():
+    """A tool frame that is not in the URDF gives FrameNotFound with the frames."""
+    with pytest.raises(FrameNotFound, match="link2"):
+        build_experiment(load_config(DAC, ["robot.tool_frame=hand"]))
+
+
+def test_extends_merges_deeply_and_overrides_apply(tmp_path):
+    """A child file overrides one nested key and keeps its siblings; --set wins over both."""
+    child = tmp_path / "child.yaml"
+    child.write_text(f"extends: {DAC}\nname: child\ncontroller:\n  Lambda: 20\n")
+    raw = load_raw(child)
+    assert raw["controller"]["Lambda"] == 20 and raw["controller"]["K1"] == [3500.0, 3500.0]
+    cfg = load_config(child, ["controller.Lambda=25", "impedance.B_d=[40, 40]"])
+    assert cfg.controller.Lambda == 25 and cfg.impedance.B_d == [40, 40] and cfg.name == "child"
+
+
+def test_extends_cycle_and_missing_file(tmp_path):
+    """A file extending itself, or a missing parent, is a ConfigError under 'extends'."""
+    a = tmp_path / "a.yaml"
+    a.write_text("extends: a.yaml\n")
+    with pytest.raises(ConfigError, match="cycle"):
+        load_raw(a)
+    b = tmp_path / "b.yaml"
+    b.write_text("extends: nothere.yaml\n")
+    with pytest.raises(ConfigError, match="nothere.yaml"):
+        load_raw(b)
+
+
+def test_yaml_syntax_error_gives_the_line(tmp_path):
+    """Broken YAML is reported with its line number."""
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\ncontroller: [1, 2\n")
+    with pytest.raises(ConfigError, match="line"):
+        load_config(bad)
+
+
+def test_missing_section_is_reported(tmp_path):
+    """A config with no controller section names the missing key."""
+    raw = load_raw(DAC)
+    del raw["controller"]
+    path = tmp_path / "x.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    err = _error([], path)
+    assert ("controller", "missing required key") in err.problems
+
+
+def test_set_without_equals_is_explained():
+    """--set needs KEY=VALUE."""
+    with pytest.raises(ConfigError, match="KEY=VALUE"):
+        load_config(DAC, ["controller.K1"])

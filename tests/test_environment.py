@@ -1,0 +1,86 @@
+"""Contact law (eq. 3), stiffness profiles (eq. 24) and the force sensor."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from impedance_lab.environment import (
+    ConstantStiffness,
+    ForceSensor,
+    PaperStiffness,
+    TabulatedStiffness,
+    Wall,
+)
+
+
+def paper_wall(k=10000.0, b=5.0):
+    return Wall([0.432, 0, 0], [-1, 0, 0], ConstantStiffness(k), b)
+
+
+def test_force_is_spring_damper_along_the_push_direction():
+    """Inside the wall, f_e = (K δ + B δ̇)(−n): 1 mm at 0.1 m/s inward gives 10.5 N along +x."""
+    f = paper_wall().force_on_environment(0.0, [0.433, 0.2, 0], [0.1, 3.0, 0])
+    np.testing.assert_allclose(f, [10000 * 1e-3 + 5 * 0.1, 0, 0], atol=1e-12)
+
+
+def test_contact_is_unilateral():
+    """Outside or exactly at the surface, the force is zero whatever the velocity."""
+    wall = paper_wall()
+    assert wall.normal_force(0.0, [0.431, 0, 0], [1.0, 0, 0]) == 0.0
+    assert wall.normal_force(0.0, [0.432, 0, 0], [1.0, 0, 0]) == 0.0
+
+
+def test_wall_is_frictionless():
+    """Tangential velocity changes nothing: the force has no tangential part."""
+    wall = paper_wall()
+    f1 = wall.force_on_environment(0.0, [0.433, 0, 0], [0.0, 0.0, 0])
+    f2 = wall.force_on_environment(0.0, [0.433, 0, 0], [0.0, 5.0, -2.0])
+    np.testing.assert_array_equal(f1, f2)
+
+
+def test_oblique_wall_penetration_and_direction():
+    """For a wall with normal (1, 1, 0)/√2 the force is along −n with |f| = K δ."""
+    n = np.array([1.0, 1.0, 0.0]) / math.sqrt(2)
+    wall = Wall([0, 0, 0], n, ConstantStiffness(1000.0), 0.0)
+    p = -0.01 * n + np.array([0.3, -0.3, 0.0])  # 1 cm inside, moved along the surface
+    f = wall.force_on_environment(0.0, p, np.zeros(3))
+    np.testing.assert_allclose(f, -10.0 * n, atol=1e-12)
+
+
+def test_paper_stiffness_eq24_values_and_continuity():
+    """K_e(0) = 10000, K_e(1) = 11000, K_e(2⁻) → 10000 = K_e(2), K_e(3) = 10000 e^(−0.25) N/m."""
+    K = PaperStiffness()
+    assert K(0.0) == pytest.approx(10000.0)
+    assert K(1.0) == pytest.approx(11000.0)
+    assert K(2.0 - 1e-9) == pytest.approx(10000.0, rel=1e-8)
+    assert K(2.0) == pytest.approx(10000.0)
+    assert K(3.0) == pytest.approx(10000.0 * math.exp(-0.25))
+
+
+def test_tabulated_stiffness_interpolates_and_holds():
+    """Linear interpolation inside the table, the end values outside it."""
+    K = TabulatedStiffness([0.0, 1.0, 3.0], [100.0, 300.0, 0.0])
+    assert K(0.5) == pytest.approx(200.0)
+    assert K(2.0) == pytest.approx(150.0)
+    assert K(-1.0) == 100.0 and K(10.0) == 0.0
+
+
+def test_tabulated_stiffness_rejects_unsorted_times():
+    """Times that do not increase are refused."""
+    with pytest.raises(ValueError, match="increasing"):
+        TabulatedStiffness([0.0, 2.0, 1.0], [1.0, 2.0, 3.0])
+
+
+def test_sensor_is_exact_by_default_and_noise_is_repeatable():
+    """σ = 0 returns the true force; σ > 0 gives the same sequence after reset (seeded)."""
+    f = np.array([10.0, 0.0, 0.0])
+    assert ForceSensor().measure(f) is f
+    s = ForceSensor(noise_std=0.5, seed=3)
+    a = [s.measure(f) for _ in range(5)]
+    s.reset()
+    b = [s.measure(f) for _ in range(5)]
+    np.testing.assert_array_equal(a, b)
+    assert np.std(np.array(a)[:, 0] - 10.0) > 0

@@ -1,0 +1,26 @@
+"""The paper's reproduction (`impedance-lab reproduce`)."""
+
+from __future__ import annotations
+
+import json
+
+from impedance_lab.paper import TABLE1
+from impedance_lab.runner import reproduce
+
+
+def test_reproduction_lands_within_a_factor_two_of_table1(tmp_path):
+    """Every SSE cell of Table 1 (DAC and IAC at 1 and 2 ms) is within ×2 of the paper;
+    the IAC is still stable at 4 ms; the folder holds table1.json/.md and figure4.png."""
+    dest, rows = reproduce(tmp_path / "rep")
+    assert {"table1.json", "table1.md", "figure4.png"} <= {p.name for p in dest.iterdir()}
+    by_name = {r["name"]: r for r in rows}
+    assert json.loads((dest / "table1.json").read_text()) == rows
+    for (ctrl, dt), ref in TABLE1.items():
+        row = by_name[f"{ctrl}_{round(dt * 1000)}ms"]
+        assert row["status"] == "ok"
+        for key in ("sse_position", "sse_velocity", "sse_force"):
+            ratio = row[key] / ref[key]
+            assert 0.5 <= ratio <= 2.0, (row["name"], key, ratio)
+    assert by_name["iac_4ms"]["status"] == "ok"
+    assert by_name["iac_4ms"]["max_abs_position_error_mm"] < 0.3
+    assert "| dac_1ms | ok |" in (dest / "table1.md").read_text()
