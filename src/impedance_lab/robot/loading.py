@@ -86,8 +86,8 @@ def package_dirs_for(urdf_path: Path) -> list[str]:
         dirs.append(str(parent))
     root = example_robot_data_root()
     if root is not None:
-        dirs.append(str(root / "robots"))
-        dirs.append(str(root))
+        # URIs are package://example-robot-data/robots/<robot>/... or package://<robot>/...
+        dirs.extend([str(root.parent), str(root / "robots"), str(root)])
     return dirs
 
 

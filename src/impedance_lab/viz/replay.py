@@ -1,0 +1,196 @@
+"""Replays of run folders: in a live meshcat viewer, or as a self-contained HTML file."""
+
+from __future__ import annotations
+
+import csv
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..config import build_experiment, load_config, validate_config
+from ..environment import Wall
+from ..exceptions import ConfigError, ImpedanceLabError
+from ..outputs import write_text_atomic
+from ..robot.model import RobotModel
+from .scene import MeshcatScene
+
+__all__ = ["LiveViewer", "RunData", "export_html", "load_run", "replay"]
+
+
+@dataclass
+class RunData:
+    """What a viewer needs from a run folder.
+
+    Attributes:
+        robot: The simulated robot.
+        wall: The wall.
+        t: Sample times [s], (N,).
+        q: Joint positions [rad], (N, nq).
+        force: Normal contact force [N], (N,).
+        tool_path: Tool origin in the world [m], (N, 3).
+        desired_path: Desired tool position in the world [m], (N, 3).
+        name: The run's name.
+    """
+
+    robot: RobotModel
+    wall: Wall | None
+    t: np.ndarray
+    q: np.ndarray
+    force: np.ndarray
+    tool_path: np.ndarray
+    desired_path: np.ndarray
+    name: str
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray]:
+    with open(path, newline="") as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        rows = [[float(v) for v in row] for row in reader if row]
+    data = np.array(rows, dtype=float).reshape(-1, len(header))
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def load_run(run_dir: str | Path) -> RunData:
+    """Read ``config.yaml`` and ``trajectory.csv`` of a run folder.
+
+    Raises:
+        ImpedanceLabError: The folder is not a run folder (missing files are named).
+    """
+    run_dir = Path(run_dir)
+    missing = [n for n in ("config.yaml", "trajectory.csv") if not (run_dir / n).is_file()]
+    if missing:
+        raise ImpedanceLabError(
+            f"{run_dir} is not a run folder: missing {', '.join(missing)} "
+            "(write one with 'impedance-lab run CONFIG --out DIR')"
+        )
+    raw = yaml.safe_load((run_dir / "config.yaml").read_text())
+    cfg = validate_config(raw, str(run_dir / "config.yaml"))
+    exp = build_experiment(cfg, str(run_dir / "config.yaml"))
+    robot = exp.plant.robot
+    cols = _read_csv(run_dir / "trajectory.csv")
+    nq = robot.nq
+    try:
+        t = cols["t"]
+        q = np.column_stack([cols[f"q{j + 1}"] for j in range(nq)])
+        force = cols["f_e"]
+    except KeyError as exc:
+        raise ImpedanceLabError(f"{run_dir / 'trajectory.csv'} has no column {exc}") from None
+    tool = np.array([robot.tool_pose(qk).position_tool_in_world for qk in q])
+    desired = tool.copy()
+    for axis_i, axis in enumerate("xyz"):
+        key = f"{axis}_d"
+        if key in cols:
+            desired[:, axis_i] = cols[key]
+    return RunData(robot, exp.plant.wall, t, q, force, tool, desired, cfg.name)
+
+
+def _scene_for(data: RunData) -> MeshcatScene:
+    scene = MeshcatScene(data.robot, data.wall)
+    scene.draw_paths(data.tool_path, data.desired_path)
+    base = data.robot.tool_pose(data.q[0]).position_tool_in_world * 0.0
+    points = np.vstack([data.tool_path, base[None, :]])
+    centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
+    scene.set_camera(centre, extent)
+    scene.show(data.q[0], float(data.force[0]))
+    return scene
+
+
+def export_html(run_dir: str | Path, html_path: str | Path, fps: float = 30.0) -> Path:
+    """Write a self-contained HTML animation of a run (meshcat's static HTML, offline).
+
+    The meshcat server used to build it is ended before returning.
+    """
+    data = load_run(run_dir)
+    html_path = Path(html_path)
+    with _scene_for(data) as scene:
+        scene.animate(data.t, data.q, data.force, fps=fps, repetitions=1000)
+        html = scene.static_html()
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(html_path, html)
+    return html_path
+
+
+def replay(
+    run_dir: str | Path,
+    speed: float = 1.0,
+    loop: bool = False,
+    fps: float = 30.0,
+    announce: Callable[[str], None] = print,
+) -> None:
+    """Play a run in a meshcat server on loopback at ``speed`` × real time.
+
+    Prints the viewer URL; works without a display. Ends the server on return or Ctrl-C.
+    """
+    if speed <= 0:
+        raise ConfigError([("--speed", f"must be positive, got {speed}")])
+    data = load_run(run_dir)
+    with _scene_for(data) as scene:
+        announce(f"meshcat: {scene.url}  ({data.name}, {data.t[-1]:.2f} s at {speed:g}x; Ctrl-C to stop)")
+        while True:
+            start = time.perf_counter()
+            frame_times = np.arange(data.t[0], data.t[-1] + 1e-12, 1.0 / fps)
+            for tk in frame_times:
+                qk = np.array([np.interp(tk, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
+                scene.show(qk, float(np.interp(tk, data.t, data.force)))
+                delay = start + (tk - data.t[0]) / speed - time.perf_counter()
+                if delay > 0:
+                    time.sleep(delay)
+            if not loop:
+                break
+
+
+class LiveViewer:
+    """Shows a simulation while it runs, throttled to ``speed`` × real time.
+
+    Use :meth:`observe` as the simulator's observer; :meth:`close` ends the server.
+    """
+
+    def __init__(self, robot: RobotModel, wall: Wall | None, speed: float = 1.0, fps: float = 30.0):
+        self.scene = MeshcatScene(robot, wall)
+        self.speed = float(speed)
+        self.period = 1.0 / fps
+        self._next = 0.0
+        self._start: float | None = None
+        self._path: list[np.ndarray] = []
+
+    @classmethod
+    def for_config(cls, config: str | Path, overrides: list[str] | None = None, **kwargs) -> LiveViewer:
+        """A viewer for the robot and wall of a YAML experiment."""
+        exp = build_experiment(load_config(config, overrides), str(config))
+        viewer = cls(exp.plant.robot, exp.plant.wall, **kwargs)
+        reach = float(np.sum([np.linalg.norm(p.translation) for p in exp.plant.robot.model.jointPlacements]))
+        tool = exp.plant.robot.tool_pose(exp.q0).position_tool_in_world
+        viewer.scene.set_camera(0.5 * tool, max(reach, 0.5))
+        viewer.scene.show(exp.q0)
+        return viewer
+
+    @property
+    def url(self) -> str:
+        """Address of the viewer page."""
+        return self.scene.url
+
+    def observe(self, t: float, q: np.ndarray, force: float) -> None:
+        """Simulator observer: redraw at most every frame period of run time."""
+        if t + 1e-12 < self._next:
+            return
+        now = time.perf_counter()
+        if self._start is None:
+            self._start = now - t / self.speed
+        self.scene.show(q, force)
+        self._path.append(self.scene.robot.tool_pose(q).position_tool_in_world)
+        if len(self._path) > 1 and len(self._path) % 10 == 0:
+            self.scene.draw_paths(np.array(self._path))
+        self._next = t + self.period
+        delay = self._start + t / self.speed - time.perf_counter()
+        if delay > 0:
+            time.sleep(delay)
+
+    def close(self) -> None:
+        """End the meshcat server."""
+        self.scene.close()

@@ -1,0 +1,320 @@
+"""A meshcat scene of one experiment: robot (URDF visuals), wall, paths and force arrow.
+
+The robot is drawn by Pinocchio's ``MeshcatVisualizer`` from the URDF's visual geometry
+(primitives and meshes, ``package://`` URIs resolved). Everything sits under one root node
+rotated so that gravity points down the screen (meshcat's −z).
+
+meshcat 0.3.2 starts its server as a subprocess and its ``Visualizer.close()`` does not stop
+it: :class:`MeshcatScene` ends that process by its id in :meth:`MeshcatScene.close` (also on
+garbage collection and at interpreter exit), so no server outlives its command.
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import io
+import os
+import signal
+import subprocess
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..environment import Wall
+from ..exceptions import VizUnavailable
+from ..robot.model import RobotModel
+
+__all__ = ["MeshcatScene", "SceneStyle"]
+
+ROOT = "impedance_lab"
+
+
+def _import_meshcat():
+    try:
+        import meshcat
+        import meshcat.geometry as g
+        import meshcat.transformations as tf
+        from pinocchio.visualize import MeshcatVisualizer
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise VizUnavailable(str(exc)) from None
+    return meshcat, g, tf, MeshcatVisualizer
+
+
+@dataclass(frozen=True)
+class SceneStyle:
+    """Colours and sizes of the scene.
+
+    Attributes:
+        wall_rgb: Wall colour (0xRRGGBB); drawn translucent.
+        wall_opacity: 0 … 1.
+        wall_size: Edge of the square slab [m].
+        wall_thickness: Slab thickness [m].
+        force_rgb: Force arrow colour.
+        force_scale: Arrow length per newton [m/N].
+        force_radius: Arrow shaft radius [m].
+        path_rgb: Colour of the tool's actual path.
+        desired_rgb: Colour of the desired path.
+    """
+
+    wall_rgb: int = 0x2E8B57
+    wall_opacity: float = 0.35
+    wall_size: float = 1.4
+    wall_thickness: float = 0.03
+    force_rgb: int = 0xE0119D
+    force_scale: float = 0.008
+    force_radius: float = 0.012
+    path_rgb: int = 0x1F77B4
+    desired_rgb: int = 0xFFA500
+
+
+def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A rotation matrix R with R a = b for unit vectors a, b."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    v = np.cross(a, b)
+    c = float(a @ b)
+    if np.linalg.norm(v) < 1e-12:
+        if c > 0:
+            return np.eye(3)
+        # 180°: any axis orthogonal to a.
+        axis = np.cross(a, [1.0, 0.0, 0.0])
+        if np.linalg.norm(axis) < 1e-6:
+            axis = np.cross(a, [0.0, 1.0, 0.0])
+        return pin.exp3(np.pi * axis / np.linalg.norm(axis))
+    return pin.exp3(v / np.linalg.norm(v) * np.arctan2(np.linalg.norm(v), c))
+
+
+def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = p
+    return T
+
+
+class MeshcatScene:
+    """Draws one robot and its wall in a meshcat server started on loopback.
+
+    Args:
+        robot: Robot to draw (its URDF text and package folders are used for the visuals).
+        wall: The wall, or None.
+        style: Colours and sizes.
+    """
+
+    def __init__(self, robot: RobotModel, wall: Wall | None, style: SceneStyle | None = None):
+        meshcat, g, tf, MeshcatVisualizer = _import_meshcat()
+        self._g, self._tf = g, tf
+        self.robot = robot
+        self.wall = wall
+        self.style = style or SceneStyle()
+        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
+            self.vis = meshcat.Visualizer()
+        self._server_proc: subprocess.Popen | None = getattr(self.vis.window, "server_proc", None)
+        atexit.register(self.close)
+        self.root = self.vis[ROOT]
+        # Gravity down the screen: map −ĝ to meshcat's +z.
+        g_dir = robot.gravity if np.linalg.norm(robot.gravity) > 0 else np.array([0, 0, -1.0])
+        self.R_view = _rotation_taking(-g_dir, np.array([0.0, 0.0, 1.0]))
+        self.root.set_transform(_homogeneous(self.R_view, np.zeros(3)))
+
+        model = robot.model
+        if robot.urdf_xml is None:
+            raise VizUnavailable("the robot was not built from URDF, nothing to draw")
+        self.visual_model = pin.buildGeomFromUrdfString(
+            model, robot.urdf_xml, pin.GeometryType.VISUAL, package_dirs=robot.package_dirs
+        )
+        self.viz = MeshcatVisualizer(model, pin.GeometryModel(), self.visual_model)
+        self.viz.initViewer(viewer=self.root)
+        self.viz.loadViewerModel(rootNodeName="robot")
+        self._data = model.createData()
+        self._visual_data = pin.GeometryData(self.visual_model)
+        self._draw_wall()
+        self._draw_force_arrow()
+
+    # ------------------------------------------------------------------ static parts
+    def _draw_wall(self) -> None:
+        if self.wall is None:
+            return
+        g, s = self._g, self.style
+        n = self.wall.normal
+        R = _rotation_taking(np.array([1.0, 0.0, 0.0]), n)  # box x along the normal
+        centre = self.wall.point - n * (s.wall_thickness / 2)  # surface at the wall's point
+        self.root["wall"].set_object(
+            g.Box([s.wall_thickness, s.wall_size, s.wall_size]),
+            g.MeshLambertMaterial(color=s.wall_rgb, opacity=s.wall_opacity, transparent=True),
+        )
+        self.root["wall"].set_transform(_homogeneous(R, centre))
+
+    def _draw_force_arrow(self) -> None:
+        g, s = self._g, self.style
+        material = g.MeshLambertMaterial(color=s.force_rgb)
+        arrow = self.root["force"]
+        # Along the node's +y (meshcat cylinders are along y): a unit shaft scaled to the
+        # force's length, and a cone head moved to its tip.
+        self._head_length = 5.0 * s.force_radius
+        arrow["shaft"].set_object(g.Cylinder(1.0, s.force_radius), material)
+        arrow["head"].set_object(
+            g.Cylinder(self._head_length, radiusTop=0.0, radiusBottom=2.5 * s.force_radius), material
+        )
+        self._place_arrow(self.root, 1e-6)
+
+    def _place_arrow(self, node, length: float) -> None:
+        """Shaft from 0 to ``length`` [m] and head beyond it, on a live node or animation frame."""
+        mid, tip = [0.0, length / 2, 0.0], [0.0, length + self._head_length / 2, 0.0]
+        if hasattr(node["force/shaft"], "set_object"):  # live viewer
+            node["force/shaft"].set_transform(self._tf.translation_matrix(mid) @ np.diag([1.0, length, 1.0, 1.0]))
+            node["force/head"].set_transform(self._tf.translation_matrix(tip))
+        else:  # animation frame: position and scale tracks
+            node["force/shaft"].set_property("position", "vector3", mid)
+            node["force/shaft"].set_property("scale", "vector3", [1.0, length, 1.0])
+            node["force/head"].set_property("position", "vector3", tip)
+
+    def draw_paths(self, tool_path: np.ndarray, desired_path: np.ndarray | None = None) -> None:
+        """Lines through the tool's actual and desired positions in the world [m], (N, 3)."""
+        g, s = self._g, self.style
+        if len(tool_path) > 1:
+            self.root["paths/tool"].set_object(
+                g.Line(g.PointsGeometry(np.asarray(tool_path, float).T), g.LineBasicMaterial(color=s.path_rgb, linewidth=3))
+            )
+        if desired_path is not None and len(desired_path) > 1:
+            self.root["paths/desired"].set_object(
+                g.Line(g.PointsGeometry(np.asarray(desired_path, float).T), g.LineBasicMaterial(color=s.desired_rgb, linewidth=2))
+            )
+
+    def set_camera(self, target: np.ndarray, extent: float) -> None:
+        """Point the default camera at ``target`` (world [m]) from a distance set by ``extent``.
+
+        A planar arm (all joint axes parallel) is seen along its joint axis; others diagonally.
+        """
+        target_view = self.R_view @ np.asarray(target, float)
+        J = self.robot.jacobian_world_aligned(pin.neutral(self.robot.model))[3:]
+        axes = [c / np.linalg.norm(c) for c in J.T if np.linalg.norm(c) > 1e-9]
+        planar = len(axes) > 0 and all(abs(abs(a @ axes[0]) - 1.0) < 1e-6 for a in axes)
+        if planar:
+            direction = self.R_view @ axes[0]
+            if direction @ np.array([0.0, -1.0, 0.0]) < 0:
+                direction = -direction
+            # Slightly from above, and from the robot's side of the wall to see its face.
+            side = np.zeros(3)
+            if self.wall is not None:
+                side = self.R_view @ self.wall.normal
+                side = side - (side @ direction) * direction
+            direction = direction + 0.5 * side + np.array([0.0, 0.0, 0.25])
+        else:
+            direction = np.array([1.0, -1.4, 0.8])
+        direction = direction / np.linalg.norm(direction)
+        offset = direction * max(extent, 0.3) * 1.7  # meshcat world frame
+        self.vis["/Cameras/default"].set_transform(self._tf.translation_matrix(target_view))
+        # The camera's own frame is y-up: (x, y, z)_cam = (x, z, −y)_world.
+        self.vis["/Cameras/default/rotated/<object>"].set_property(
+            "position", [float(offset[0]), float(offset[2]), float(-offset[1])]
+        )
+
+    # ------------------------------------------------------------------ moving parts
+    def _force_transform(self, tool: np.ndarray, force: float) -> tuple[np.ndarray, float]:
+        """Arrow pose (world, before R_view) and its length [m]: the wall's push on the robot."""
+        n = self.wall.normal if self.wall is not None else np.array([1.0, 0.0, 0.0])
+        R = _rotation_taking(np.array([0.0, 1.0, 0.0]), n)
+        length = max(abs(force) * self.style.force_scale, 1e-6)
+        if force < 0:
+            R = R @ np.diag([1.0, -1.0, -1.0])
+        return _homogeneous(R, tool), length
+
+    def visual_transforms(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Homogeneous transform of each robot visual at ``q``, by viewer node name."""
+        model, data = self.robot.model, self._data
+        pin.forwardKinematics(model, data, q)
+        pin.updateGeometryPlacements(model, data, self.visual_model, self._visual_data)
+        out = {}
+        for i, obj in enumerate(self.visual_model.geometryObjects):
+            T = self._visual_data.oMg[i].homogeneous.copy()
+            scale = np.asarray(obj.meshScale, float)
+            if not np.allclose(scale, 1.0):
+                T[:3, :3] = T[:3, :3] @ np.diag(scale)
+            out[self.viz.getViewerNodeName(obj, pin.GeometryType.VISUAL)] = T
+        return out
+
+    def show(self, q: np.ndarray, force: float = 0.0) -> None:
+        """Place the robot at ``q`` [rad] and the force arrow for ``force`` [N]."""
+        self.viz.display(np.asarray(q, float))
+        tool = self.robot.tool_pose(q).position_tool_in_world
+        T, length = self._force_transform(tool, force)
+        self.root["force"].set_transform(T)
+        self._place_arrow(self.root, length)
+
+    def animate(self, t: np.ndarray, q: np.ndarray, force: np.ndarray, fps: float = 30.0, repetitions: int = 1):
+        """Load a meshcat Animation of the run, sampled at ``fps`` frames per second of run time.
+
+        Args:
+            t: Sample times [s], (N,).
+            q: Joint positions [rad], (N, nq).
+            force: Normal contact force [N], (N,).
+            fps: Frames per second.
+            repetitions: How many times the browser plays it.
+
+        Returns:
+            The number of frames.
+        """
+        from meshcat.animation import Animation
+
+        anim = Animation(default_framerate=fps)
+        frames = max(int(np.floor((t[-1] - t[0]) * fps)) + 1, 1)
+        for k in range(frames):
+            tk = t[0] + k / fps
+            qk = np.array([np.interp(tk, t, q[:, j]) for j in range(q.shape[1])])
+            fk = float(np.interp(tk, t, force))
+            with anim.at_frame(self.root, k) as frame:
+                for node, T in self.visual_transforms(qk).items():
+                    frame[node].set_transform(T)
+                tool = self.robot.tool_pose(qk).position_tool_in_world
+                T, length = self._force_transform(tool, fk)
+                frame["force"].set_transform(T)
+                self._place_arrow(frame, length)
+        self.root.set_animation(anim, play=True, repetitions=repetitions)
+        return frames
+
+    # ------------------------------------------------------------------ output
+    @property
+    def url(self) -> str:
+        """Address of the viewer page (loopback)."""
+        return self.vis.url()
+
+    def static_html(self) -> str:
+        """meshcat's self-contained HTML of the current scene, animation included."""
+        return self.vis.static_html()
+
+    def close(self) -> None:
+        """End the meshcat server process this scene started (by its process id)."""
+        proc = self._server_proc
+        self._server_proc = None
+        if proc is None:
+            return
+        with contextlib.suppress(AttributeError, ValueError, TypeError):
+            atexit.unregister(self.close)
+        if proc.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(proc.pid, signal.SIGTERM)
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=5)
+        with contextlib.suppress(Exception):
+            self.vis.window.zmq_socket.close(linger=0)
+
+    @property
+    def server_pid(self) -> int | None:
+        """Process id of the meshcat server (None once closed)."""
+        return self._server_proc.pid if self._server_proc is not None else None
+
+    def __enter__(self) -> MeshcatScene:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # pragma: no cover - best effort
+        with contextlib.suppress(Exception):
+            self.close()

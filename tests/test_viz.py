@@ -1,0 +1,191 @@
+"""meshcat replay, live view and HTML export; rendering checked in headless Chromium."""
+
+from __future__ import annotations
+
+import base64
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("meshcat", reason="the viz extra (meshcat) is not installed")
+
+from impedance_lab.cli import main  # noqa: E402
+from impedance_lab.runner import run_config  # noqa: E402
+from impedance_lab.viz import MeshcatScene, export_html, load_run, replay  # noqa: E402
+
+from .conftest import CONFIGS  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    """A 1.5 s paper run (IAC, T_s = 2 ms) written to disk."""
+    out = tmp_path_factory.mktemp("viz") / "iac"
+    run_config(
+        CONFIGS / "paper" / "iac_2ms.yaml",
+        ["task.duration=1.5", "task.position.duration=3.0", "task.force.duration=3.0"],
+        out_dir=out,
+    )
+    return out
+
+
+@pytest.fixture(scope="module")
+def html_file(run_dir, tmp_path_factory):
+    return export_html(run_dir, tmp_path_factory.mktemp("html") / "run.html", fps=30)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as fh:  # a zombie is not alive
+        return fh.read().split()[2] != "Z"
+
+
+def _commands(html: str) -> list[dict]:
+    import umsgpack
+
+    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
+
+
+def test_html_export_holds_the_whole_animation(html_file):
+    """The HTML is self-contained (meshcat's JS inlined, no http(s) fetches) and carries one
+    set_animation command with a track per robot visual and the force arrow, 46 frames for
+    1.5 s at 30 fps (frame times 0 … 45)."""
+    html = html_file.read_text()
+    assert "MeshCat.Viewer" in html and "http://" not in html.split("<script>")[0]
+    cmds = _commands(html)
+    anims = [c for c in cmds if c["type"] == "set_animation"]
+    assert len(anims) == 1
+    clips = {a["path"]: a["clip"] for a in anims[0]["animations"]}
+    assert any(p.endswith("/force") for p in clips)
+    assert any("/robot/visuals/" in p for p in clips)
+    force_clip = next(c for p, c in clips.items() if p.endswith("/force/shaft"))
+    scale = next(t for t in force_clip["tracks"] if t["name"] == ".scale")
+    times = [k["time"] for k in scale["keys"]]
+    assert times[0] == 0 and times[-1] == 45 and len(times) == 46
+    lengths = [k["value"][1] for k in scale["keys"]]
+    assert lengths[0] < 1e-3 < lengths[-1]  # the arrow grows with the contact force
+    objects = {c["path"] for c in cmds if c["type"] == "set_object"}
+    assert any(p.endswith("/wall") for p in objects)
+    assert any(p.endswith("/paths/tool") for p in objects)
+
+
+def test_no_meshcat_server_outlives_its_scene(run_dir):
+    """The server process a scene starts is gone (not even a zombie) after close()."""
+    data = load_run(run_dir)
+    scene = MeshcatScene(data.robot, data.wall)
+    pid = scene.server_pid
+    assert pid is not None and _alive(pid)
+    scene.close()
+    assert not _alive(pid)
+
+
+def test_cli_view_html_and_no_leftover_server(run_dir, tmp_path):
+    """`impedance-lab view RUN --html FILE` writes the file and leaves no meshcat-server."""
+    before = _meshcat_pids()
+    out = tmp_path / "out.html"
+    assert main(["view", str(run_dir), "--html", str(out)]) == 0
+    assert out.stat().st_size > 100_000
+    assert _meshcat_pids() <= before
+
+
+def test_replay_plays_at_the_requested_speed_and_stops_its_server(run_dir):
+    """A replay at 15× real time of a 1.5 s run lasts ≈ 0.1 s, prints the URL, and ends its server."""
+    import time
+
+    lines = []
+    before = _meshcat_pids()
+    t0 = time.perf_counter()
+    replay(run_dir, speed=15.0, announce=lines.append)
+    elapsed = time.perf_counter() - t0
+    assert lines and "http://127.0.0.1" in lines[0]
+    assert elapsed > 0.1
+    assert _meshcat_pids() <= before
+
+
+def test_live_view_during_a_run(tmp_path):
+    """`run --view` simulates with the viewer attached and still writes the same metrics."""
+    from impedance_lab.viz import LiveViewer
+
+    cfg = CONFIGS / "paper" / "iac_4ms.yaml"
+    overrides = ["task.duration=0.4", "task.position.duration=3.0", "task.force.duration=3.0"]
+    viewer = LiveViewer.for_config(cfg, overrides, speed=50.0)
+    pid = viewer.scene.server_pid
+    try:
+        run = run_config(cfg, overrides, observer=viewer.observe)
+    finally:
+        viewer.close()
+    plain = run_config(cfg, overrides)
+    assert run.metrics.sse_force == plain.metrics.sse_force
+    assert not _alive(pid)
+
+
+def test_stock_robot_meshes_resolve_through_package_uris():
+    """UR5 of example-robot-data loads with its package:// meshes and is drawn."""
+    from impedance_lab.robot import RobotModel
+
+    robot = RobotModel.from_example_robot_data("ur5", "tool0", ("x", "y", "z", "rx", "ry", "rz"))
+    with MeshcatScene(robot, None) as scene:
+        names = [o.meshPath for o in scene.visual_model.geometryObjects]
+        assert len(names) >= 6 and all(os.path.isfile(p) for p in names if p)
+        scene.show(np.zeros(robot.nq))
+
+
+def test_missing_viz_extra_says_how_to_install(monkeypatch, run_dir, capsys):
+    """Without meshcat, `view` exits 2 with the pip command of the viz extra."""
+    monkeypatch.setitem(sys.modules, "meshcat", None)
+    assert main(["view", str(run_dir), "--html", "never.html"]) == 2
+    assert "impedance_lab[viz]" in capsys.readouterr().err
+
+
+def _meshcat_pids() -> set[int]:
+    out = subprocess.run(["pgrep", "-f", "meshcat.servers.zmqserver"], capture_output=True, text=True)
+    return {int(p) for p in out.stdout.split()}
+
+
+def _chromium() -> str | None:
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.mark.browser
+def test_headless_chromium_renders_arm_wall_and_force_arrow(html_file, tmp_path):
+    """The exported page, opened offline in headless Chromium (WebGL on SwiftShader), renders a
+    non-blank canvas; 1.2 s into the animation the screenshot shows the arm's orange and blue
+    links, the green wall and the magenta force arrow."""
+    browser = _chromium()
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("CI must run the browser test: .ci/run installs Debian's chromium")
+        pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
+    shot = tmp_path / "shot.png"
+    cmd = [
+        browser, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update",
+        "--disable-sync", "--no-first-run", "--disable-quic", f"--user-data-dir={tmp_path / 'profile'}",
+        "--window-size=900,700", "--virtual-time-budget=1200", f"--screenshot={shot}",
+        html_file.as_uri(),
+    ]
+    subprocess.run(cmd, capture_output=True, timeout=120, check=False)
+    assert shot.is_file(), "Chromium wrote no screenshot"
+    import matplotlib.image as mpimg
+
+    img = (mpimg.imread(shot)[:, :, :3] * 255).astype(int)
+    assert img.std() > 20  # not blank
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 500
+
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    magenta = int(np.sum((r > 150) & (g < 90) & (b > 90) & (b < 220)))
+    orange = int(np.sum((r > 180) & (g > 90) & (g < 190) & (b < 80)))
+    blue = int(np.sum((b > 170) & (r < 90) & (g > 60) & (g < 170)))
+    wall = int(np.sum((g > r + 20) & (g > b - 10) & (r < 140)))
+    assert magenta > 150, magenta
+    assert orange > 300, orange
+    assert blue > 300, blue
+    assert wall > 5000, wall
