@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
+import pinocchio as pin
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
@@ -75,6 +76,11 @@ class RobotConfig(_Strict):
     task_axes: list[Literal["x", "y", "z", "rx", "ry", "rz"]] = ["x", "y"]
     gravity: Vector = Field([0.0, -9.81, 0.0], description="World gravity [m/s²].")
     payload: PayloadConfig | None = Field(None, description="Unknown to the controller.")
+    orientation_reference: Literal["initial", "identity"] | list[float] = Field(
+        "initial",
+        description="Where rotational task coordinates are 0: the initial tool orientation, "
+        "the world axes, or roll-pitch-yaw [rad].",
+    )
     controller_urdf: str | None = Field(
         None, description="URDF the controller believes; default: the plant's."
     )
@@ -556,21 +562,40 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     if (ist.q is None) == (ist.ik is None):
         problems.append(("initial_state", "give exactly one of initial_state.q or initial_state.ik"))
         fail()
+    # Rotational task coordinates are measured from a reference orientation.
+    ref = rc.orientation_reference
+    seed = None
+    if ist.ik is not None:
+        seed = _vec(
+            problems, "initial_state.ik.seed", ist.ik.seed if ist.ik.seed is not None else np.zeros(nv),
+            nv, "joint positions in rad",
+        )
+    if ref == "identity":
+        R_ref = np.eye(3)
+    elif ref == "initial":
+        q_ref = ist.q if ist.q is not None else seed
+        R_ref = None
+        if q_ref is not None and len(q_ref) == plant_robot.nq:
+            R_ref = plant_robot.tool_pose(q_ref).rotation_tool_in_world
+    else:
+        rpy = _vec(problems, "robot.orientation_reference", ref, 3, "roll, pitch, yaw in rad")
+        R_ref = pin.rpy.rpyToMatrix(*rpy) if rpy is not None else None
+    if R_ref is not None:
+        plant_robot.set_rotation_reference(R_ref)
+        controller_robot.set_rotation_reference(R_ref)
+
     if ist.q is not None:
         q0 = _vec(problems, "initial_state.q", ist.q, plant_robot.nq, "joint positions in rad")
     else:
         target = _vec(problems, "initial_state.ik.position", ist.ik.position, n, per_axis)
         q0 = None
-        if target is not None:
+        if target is not None and seed is not None:
             try:
-                if nv == 2 and plant_robot.task_axes == ("x", "y"):
+                if nv == 2 and plant_robot.task_axes == ("x", "y") and ist.ik.seed is None:
                     q0 = planar_2link_ik(plant_robot, target, ist.ik.elbow).q
                 else:
-                    seed = ist.ik.seed if ist.ik.seed is not None else np.zeros(nv)
-                    seed = _vec(problems, "initial_state.ik.seed", seed, nv, "joint positions in rad")
-                    if seed is not None:
-                        q0 = solve_ik(plant_robot, target, seed).q
-            except UnreachableTarget as exc:
+                    q0 = solve_ik(plant_robot, target, seed).q
+            except (UnreachableTarget, ImpedanceLabError) as exc:
                 problems.append(("initial_state.ik.position", str(exc)))
     dq0 = _vec(problems, "initial_state.dq", ist.dq if ist.dq is not None else np.zeros(nv), nv, "rad/s")
 
@@ -633,7 +658,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     except ValueError as exc:
         problems.append(("environment.wall.normal", str(exc)))
         fail()
-    outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt)
+    outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
 
     # Controller.
     cc = cfg.controller

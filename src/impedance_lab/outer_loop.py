@@ -68,9 +68,11 @@ class HybridImpedance:
         K_d: Desired stiffness per task axis [N/m | N·m/rad], shape (n,).
         selection: S, projector on the force-controlled subspace, shape (n, n).
         dt: Control period T_s [s].
+        difference: Task error a ⊖ b (default a − b); a robot's ``task_difference`` makes
+            orientation errors geodesic.
     """
 
-    def __init__(self, M_d, B_d, K_d, selection, dt: float) -> None:
+    def __init__(self, M_d, B_d, K_d, selection, dt: float, difference=None) -> None:
         self.M_d = np.asarray(M_d, float)
         self.B_d = np.asarray(B_d, float)
         self.K_d = np.asarray(K_d, float)
@@ -79,6 +81,7 @@ class HybridImpedance:
         self.I_minus_S = np.eye(n) - self.S
         self.dt = float(dt)
         self._M_inv = 1.0 / self.M_d
+        self._difference = difference if difference is not None else np.subtract
         self.x_t = np.zeros(n)
         self.dx_t = np.zeros(n)
 
@@ -92,7 +95,7 @@ class HybridImpedance:
         Minv, B, K = self._M_inv, self.B_d, self.K_d
         ddx_tf = Minv * (-B * dx + f_d - f_e)  # eq. 5
         ddx_ti = desired.acceleration + Minv * (
-            B * (desired.velocity - dx) + K * (desired.position - x) - f_e
+            B * (desired.velocity - dx) + K * self._difference(desired.position, x) - f_e
         )  # eq. 7
         return self.S @ ddx_tf + self.I_minus_S @ ddx_ti
 

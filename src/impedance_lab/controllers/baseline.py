@@ -38,6 +38,7 @@ class InverseDynamicsController(Controller):
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics
-        a = target.ddx + self.Kv * (target.dx - sample.dx) + self.Kp * (target.x - sample.x)
+        e = self.robot.task_difference(target.x, sample.x)  # [m | rad]
+        a = target.ddx + self.Kv * (target.dx - sample.dx) + self.Kp * e
         ddq = np.linalg.solve(kin.jacobian, a - kin.jacobian_dot_times_dq)  # [rad/s²]
         return self.robot.rnea(sample.q, sample.dq, ddq) + kin.jacobian.T @ sample.force

@@ -86,7 +86,7 @@ class DirectAdaptiveController(Controller):
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         lam = self.Lambda
-        e = target.x - sample.x  # e_t [m], (n,)
+        e = self.robot.task_difference(target.x, sample.x)  # e_t [m | rad], (n,)
         de = target.dx - sample.dx  # ė_t [m/s], (n,)
         sigma = de + lam * e  # eq. 8 [m/s]
         dx_r = target.dx + lam * e  # eq. 9 [m/s]

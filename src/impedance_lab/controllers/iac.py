@@ -79,7 +79,7 @@ class PassivityAdaptiveController(Controller):
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics
         J = kin.jacobian
-        dx_err = target.x - sample.x  # Δx [m]
+        dx_err = self.robot.task_difference(target.x, sample.x)  # Δx [m | rad]
         ddx_err = target.dx - sample.dx  # Δẋ [m/s]
         df = target.selection @ (target.f_d - sample.force)  # Δf [N]
         dx_r = target.dx + self.lambda1 * dx_err + self.lambda2 * self.force_integral  # eq. 20

@@ -83,11 +83,13 @@ def solve_ik(
     *,
     damping: float = 1e-6,
     tol: float = 1e-10,
-    max_iter: int = 200,
+    max_iter: int = 500,
+    max_step: float = 0.2,
 ) -> IKSolution:
     """Damped-least-squares IK on the task coordinates, from ``q_seed`` [rad].
 
-    Iterates q ← q + Jᵀ(JJᵀ + λI)⁻¹ (x_target − x(q)).
+    Iterates q ← q + Δq with Δq = Jᵀ(JJᵀ + λI)⁻¹ (x_target ⊖ x(q)), its norm capped at
+    ``max_step`` [rad] so that long moves do not overshoot.
 
     Raises:
         UnreachableTarget: No convergence to ``tol`` within ``max_iter`` iterations.
@@ -97,12 +99,16 @@ def solve_ik(
     err = np.inf
     for _ in range(max_iter):
         kin = robot.kinematics(q, np.zeros(robot.nv))
-        e = target - kin.position
+        e = robot.task_difference(target, kin.position)
         err = float(np.linalg.norm(e))
         if err < tol:
             return IKSolution(q, err)
         J = kin.jacobian
-        q = q + J.T @ np.linalg.solve(J @ J.T + damping * np.eye(len(e)), e)
+        step = J.T @ np.linalg.solve(J @ J.T + damping * np.eye(len(e)), e)
+        norm = float(np.linalg.norm(step))
+        if norm > max_step:
+            step *= max_step / norm
+        q = q + step
     raise UnreachableTarget(
         f"IK did not converge to {target.tolist()} from q = {np.asarray(q_seed).tolist()}: "
         f"residual {err:.3e} after {max_iter} iterations"

@@ -81,6 +81,11 @@ def _as_vector(name: str, value, size: int) -> np.ndarray:
     return arr
 
 
+def _jl_inv(phi: np.ndarray) -> np.ndarray:
+    """Inverse left Jacobian of SO(3) at rotation vector φ: ω_world = Jl(φ) φ̇."""
+    return pin.Jlog3(pin.exp3(phi)).T
+
+
 class RobotModel:
     """A fixed-base arm from URDF, its tool frame, task space and gravity.
 
@@ -303,8 +308,7 @@ class RobotModel:
         R_rel = R @ self.rotation_reference.T
         phi = pin.log3(R_rel)
         # ω_world = Jl(φ) φ̇ and Jl(φ)⁻¹ = Jr(φ)⁻ᵀ = Jlog3(R_rel)ᵀ.
-        jl_inv = pin.Jlog3(R_rel).T
-        return phi, jl_inv
+        return phi, pin.Jlog3(R_rel).T
 
     def task_position(self, q) -> np.ndarray:
         """Task coordinates x(q) [m | rad], shape (n,)."""
@@ -323,8 +327,9 @@ class RobotModel:
     def kinematics(self, q, dq) -> TaskKinematics:
         """Task position, velocity, J, J̇ and J̇ q̇ at (q [rad], q̇ [rad/s]) in one Pinocchio pass.
 
-        Rotational rows use φ = log(R R_refᵀ): J_φ = Jl(φ)⁻¹ J_ω. Their J̇ keeps the term
-        Jl(φ)⁻¹ J̇_ω and neglects d/dt Jl(φ)⁻¹, which vanishes at φ = 0 (exact for planar rz).
+        Rotational rows use φ = log(R R_refᵀ): J_φ = Jl(φ)⁻¹ J_ω and
+        J̇_φ = d/dt[Jl(φ)⁻¹] J_ω + Jl(φ)⁻¹ J̇_ω, the first term by a central difference of
+        Jl⁻¹ along φ̇ (step 1e-6 s).
         """
         q = self.check_q(q)
         dq = _as_vector("dq", dq, self.nv)
@@ -343,9 +348,13 @@ class RobotModel:
             x = p[lin]
         else:
             phi, jl_inv = self._orientation_coordinates(R)
+            Jw = J6[3:]
+            dphi = jl_inv @ (Jw @ dq)  # φ̇ [rad/s]
+            h = 1e-6
+            djl_inv = (_jl_inv(phi + h * dphi) - _jl_inv(phi - h * dphi)) / (2 * h)
             ang = self._ang
-            J = np.vstack([J6[lin], (jl_inv @ J6[3:])[ang]])
-            dJ = np.vstack([dJ6[lin], (jl_inv @ dJ6[3:])[ang]])
+            J = np.vstack([J6[lin], (jl_inv @ Jw)[ang]])
+            dJ = np.vstack([dJ6[lin], (djl_inv @ Jw + jl_inv @ dJ6[3:])[ang]])
             x = np.concatenate([p[lin], phi[ang]])
         return TaskKinematics(
             position=x,
@@ -358,6 +367,33 @@ class RobotModel:
             velocity_tool_in_world=J6[:3] @ dq,
             jacobian_world_aligned=J6,
         )
+
+    @property
+    def has_full_orientation(self) -> bool:
+        """True when the task holds all three rotational coordinates rx, ry, rz."""
+        return len(self._ang) == 3
+
+    def task_difference(self, a, b) -> np.ndarray:
+        """Task error a ⊖ b [m | rad], shape (n,).
+
+        Translational rows: a − b. Rotational rows: with all three of rx, ry, rz the error is
+        geodesic, Jl(φ_b)⁻¹ log(R_a R_bᵀ) with R = exp(φ) R_ref (equal to φ_a − φ_b to first
+        order, and the true rotation between the two orientations); with a subset (planar
+        arms, rotation about one fixed axis) it is φ_a − φ_b, exact there.
+        """
+        d = a - b
+        if len(self._ang) == 3:
+            nl = len(self._lin)
+            Ra, Rb = pin.exp3(a[nl:]), pin.exp3(b[nl:])
+            d[nl:] = _jl_inv(b[nl:]) @ pin.log3(Ra @ Rb.T)
+        return d
+
+    def set_rotation_reference(self, rotation) -> None:
+        """Make ``rotation`` (3×3) the orientation at which the rotational coordinates are 0."""
+        R = np.asarray(rotation, dtype=float)
+        if R.shape != (3, 3):
+            raise ShapeError("rotation_reference", (3, 3), R.shape)
+        self.rotation_reference = R.copy()
 
     # ------------------------------------------------------------------ dynamics
     def mass_matrix(self, q) -> np.ndarray:

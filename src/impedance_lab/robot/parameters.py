@@ -144,8 +144,10 @@ class BaseParameterization(Parameterization):
         self.robot = robot
         rng = np.random.default_rng(seed)
         lo, hi = robot.position_limits
-        lo = np.where(np.isfinite(lo) & (lo > -10), lo, -np.pi)
-        hi = np.where(np.isfinite(hi) & (hi < 10), hi, np.pi)
+        # Sample inside the URDF limits; where they are missing, empty or huge, use [−π, π].
+        usable = np.isfinite(lo) & np.isfinite(hi) & (hi - lo > 1e-3) & (lo > -10) & (hi < 10)
+        lo = np.where(usable, lo, -np.pi)
+        hi = np.where(usable, hi, np.pi)
         rows = []
         for _ in range(samples):
             q = rng.uniform(lo, hi)

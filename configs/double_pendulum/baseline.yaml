@@ -1,0 +1,3 @@
+extends: _base.yaml
+name: double_pendulum_baseline
+controller: {kind: baseline, Kp: 900.0, Kv: 60.0}
