@@ -47,13 +47,18 @@ def main() -> None:
     plant, robot = exp.plant, exp.controller_robot
     q = np.array([-1.2, 1.3])
     dq = np.array([0.3, -0.2])
-    y = np.concatenate([q + [0.0, 0.0], dq])
+    y = np.concatenate([[*q, 0.0, 0.0], dq])
     tau = np.array([10.0, 5.0])
     # A state in contact, so the contact branch is timed.
     y[:2] = exp.q0
     y[2:] = [0.0, 0.01]
     rows = []
-    rows.append(("plant RK4 step (4 ABA + contact)", per_call_us(lambda: plant.step(0.1, y, tau, 1e-3), 2000, reps)))
+    rows.append(
+        (
+            "plant RK4 step (4 ABA + contact)",
+            per_call_us(lambda: plant.step(0.1, y, tau, 1e-3), 2000, reps),
+        )
+    )
 
     def sampling():
         c = plant.contact(0.1, y[:2], y[2:])
@@ -65,14 +70,24 @@ def main() -> None:
     desired = exp.position_profile(0.1)
     fd = exp.force_profile(0.1) * exp.push_direction
     exp.outer_loop.reset(kin.position, kin.velocity)
-    rows.append(("outer loop (eqs. 5, 7 + integration)", per_call_us(lambda: exp.outer_loop.step(sample, desired, fd), 2000, reps)))
+    rows.append(
+        (
+            "outer loop (eqs. 5, 7 + integration)",
+            per_call_us(lambda: exp.outer_loop.step(sample, desired, fd), 2000, reps),
+        )
+    )
     target = exp.outer_loop.step(sample, desired, fd)
 
     runs = []
     for name in ("dac_1ms", "iac_1ms", "baseline_1ms"):
         e = build_experiment(load_config(PAPER / f"{name}.yaml"))
         e.controller.reset(sample, target)
-        rows.append((f"controller {e.controller.name}.compute", per_call_us(lambda e=e: e.controller.compute(sample, target), 2000, reps)))
+        rows.append(
+            (
+                f"controller {e.controller.name}.compute",
+                per_call_us(lambda e=e: e.controller.compute(sample, target), 2000, reps),
+            )
+        )
         walls = []
         for _ in range(reps):
             res = e.run()

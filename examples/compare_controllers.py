@@ -1,6 +1,6 @@
 """Compare DAC, IAC and the exact-model baseline on one plot.
 
-    python examples/compare_controllers.py   # writes compare.png
+python examples/compare_controllers.py   # writes compare.png
 """
 
 from pathlib import Path
@@ -13,6 +13,8 @@ results = {}
 for name in ("dac_1ms", "iac_1ms", "baseline_1ms"):
     run = run_config(CONFIGS / f"{name}.yaml")
     results[name] = run.result
-    print(f"{name:13s} SSE(y) = {run.metrics.sse_position:.3e} m²  SSE(f_e) = {run.metrics.sse_force:.2f} N²")
+    print(
+        f"{name:13s} SSE(y) = {run.metrics.sse_position:.3e} m²  SSE(f_e) = {run.metrics.sse_force:.2f} N²"
+    )
 plot_comparison(results, "compare.png")
 print("wrote compare.png")

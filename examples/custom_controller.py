@@ -37,6 +37,8 @@ config = Path(__file__).resolve().parents[1] / "configs" / "paper" / "dac_1ms.ya
 exp = build_experiment(load_config(config))
 exp.controller = TaskPD(exp.controller_robot, exp.dt)  # swap the inner loop
 m = compute_metrics(exp.run())
-print(f"{m.controller}: {m.status}, SSE(y) = {m.sse_position:.3e} m², SSE(f_e) = {m.sse_force:.2f} N², "
-      f"max |y error| = {m.max_abs_position_error_mm:.3f} mm")
+print(
+    f"{m.controller}: {m.status}, SSE(y) = {m.sse_position:.3e} m², SSE(f_e) = {m.sse_force:.2f} N², "
+    f"max |y error| = {m.max_abs_position_error_mm:.3f} mm"
+)
 assert np.isfinite(m.sse_force)

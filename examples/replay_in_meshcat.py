@@ -1,6 +1,6 @@
 """Run a paper config, then export its 3-D replay as a self-contained HTML file.
 
-    python examples/replay_in_meshcat.py   # writes runs/example-iac/ and iac.html
+python examples/replay_in_meshcat.py   # writes runs/example-iac/ and iac.html
 """
 
 from pathlib import Path

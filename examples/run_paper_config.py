@@ -1,6 +1,6 @@
 """Run one paper config from Python, change a gain, and print the Table 1 numbers.
 
-    python examples/run_paper_config.py
+python examples/run_paper_config.py
 """
 
 from pathlib import Path

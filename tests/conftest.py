@@ -84,7 +84,10 @@ class TwoLink:
             [
                 [
                     ddqr[0],
-                    2 * c2 * ddqr[0] + c2 * ddqr[1] - s2 * dq[1] * dqr[0] - s2 * (dq[0] + dq[1]) * dqr[1],
+                    2 * c2 * ddqr[0]
+                    + c2 * ddqr[1]
+                    - s2 * dq[1] * dqr[0]
+                    - s2 * (dq[0] + dq[1]) * dqr[1],
                     ddqr[1],
                     c1,
                     c12,

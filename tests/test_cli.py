@@ -22,12 +22,25 @@ def test_run_meets_the_papers_error_claims(tmp_path, name, capsys):
     |y_d − y| < 0.3 mm and |f_d − f_e| < 0.6 N over the whole run, at 1 and 2 ms."""
     out = tmp_path / name
     assert main(["run", str(PAPER / f"{name}.yaml"), "--out", str(out)]) == 0
-    assert {p.name for p in out.iterdir()} == {"config.yaml", "trajectory.csv", "metrics.json", "plot.png"}
+    assert {p.name for p in out.iterdir()} == {
+        "config.yaml",
+        "trajectory.csv",
+        "metrics.json",
+        "plot.png",
+    }
     m = json.loads((out / "metrics.json").read_text())
     assert m["status"] == "ok" and m["steps"] == 3000 // int(name[4]) + 1
     assert m["max_abs_position_error_mm"] < 0.3
     assert m["max_abs_force_error"] < 0.6
-    for key in ("controller", "dt", "sse_position", "sse_velocity", "sse_force", "controller_us_per_step", "sim_wall_s"):
+    for key in (
+        "controller",
+        "dt",
+        "sse_position",
+        "sse_velocity",
+        "sse_force",
+        "controller_us_per_step",
+        "sim_wall_s",
+    ):
         assert key in m
     with open(out / "trajectory.csv") as fh:
         header = next(csv.reader(fh))
@@ -61,16 +74,43 @@ def test_diverged_run_keeps_its_log_and_says_why(tmp_path, capsys):
 def test_set_override_reaches_the_run(tmp_path, capsys):
     """--set controller.K1=[4000,4000] ends up in the written config.yaml."""
     out = tmp_path / "k1"
-    assert main(["run", str(PAPER / "dac_1ms.yaml"), "--out", str(out), "--no-plot", "--set", "controller.K1=[4000,4000]"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                str(PAPER / "dac_1ms.yaml"),
+                "--out",
+                str(out),
+                "--no-plot",
+                "--set",
+                "controller.K1=[4000,4000]",
+            ]
+        )
+        == 0
+    )
     assert "- 4000.0" in (out / "config.yaml").read_text()
 
 
 def test_user_errors_are_one_line_without_traceback(tmp_path):
     """A bad key, a missing file and a bad --set end with exit 2 and one 'error:' line."""
     cases = [
-        ["run", str(PAPER / "dac_1ms.yaml"), "--set", "controller.K9=1", "--out", str(tmp_path / "a")],
+        [
+            "run",
+            str(PAPER / "dac_1ms.yaml"),
+            "--set",
+            "controller.K9=1",
+            "--out",
+            str(tmp_path / "a"),
+        ],
         ["run", str(tmp_path / "missing.yaml")],
-        ["run", str(PAPER / "dac_1ms.yaml"), "--set", "robot.urdf=nowhere.urdf", "--out", str(tmp_path / "b")],
+        [
+            "run",
+            str(PAPER / "dac_1ms.yaml"),
+            "--set",
+            "robot.urdf=nowhere.urdf",
+            "--out",
+            str(tmp_path / "b"),
+        ],
     ]
     for args in cases:
         proc = subprocess.run(

@@ -59,7 +59,11 @@ def test_wrong_value_type_and_range():
 def test_unknown_controller_kind_lists_the_kinds():
     """kind: pid is refused with the list of known controllers."""
     err = _error(["controller.kind=pid"])
-    assert err.problems[0][0] == "controller" and "'dac'" in err.problems[0][1] and "'baseline'" in err.problems[0][1]
+    assert (
+        err.problems[0][0] == "controller"
+        and "'dac'" in err.problems[0][1]
+        and "'baseline'" in err.problems[0][1]
+    )
 
 
 def test_dt_must_divide_the_duration():
@@ -91,7 +95,7 @@ def test_extends_cycle_and_missing_file(tmp_path):
         load_raw(a)
     b = tmp_path / "b.yaml"
     b.write_text("extends: nothere.yaml\n")
-    with pytest.raises(ConfigError, match="nothere.yaml"):
+    with pytest.raises(ConfigError, match=r"nothere\.yaml"):
         load_raw(b)
 
 

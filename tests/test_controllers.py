@@ -66,7 +66,9 @@ def test_iac_torque_is_eq22_computed_from_the_dynamics(paper_robot, rng):
     q̇_r = J⁻¹ẋ_r and q̈_r = J⁻¹(ẍ_r − J̇q̇_r) from eqs. 20–21 (first step: ∫Δf = 0)."""
     P = PaperParameterization(paper_robot)
     lam1, lam2 = 30.0, 0.15
-    c = PassivityAdaptiveController(paper_robot, 1e-3, P, [1500, 1500], 0.02, P.true_parameters(), lam1, lam2)
+    c = PassivityAdaptiveController(
+        paper_robot, 1e-3, P, [1500, 1500], 0.02, P.true_parameters(), lam1, lam2
+    )
     s, t = _sample_and_target(paper_robot, rng)
     J, dJ = s.kinematics.jacobian, s.kinematics.jacobian_dot
     df = t.selection @ (t.f_d - s.force)
@@ -93,15 +95,24 @@ def test_baseline_is_inverse_dynamics_of_the_resolved_acceleration(paper_robot, 
     s, t = _sample_and_target(paper_robot, rng)
     a = t.ddx + 60 * (t.dx - s.dx) + 900 * (t.x - s.x)
     ddq = np.linalg.solve(s.kinematics.jacobian, a - s.kinematics.jacobian_dot_times_dq)
-    M, C, g = paper_robot.mass_matrix(s.q), paper_robot.coriolis_matrix(s.q, s.dq), paper_robot.gravity_torque(s.q)
-    np.testing.assert_allclose(c.compute(s, t), M @ ddq + C @ s.dq + g + s.kinematics.jacobian.T @ s.force, rtol=1e-9)
+    M, C, g = (
+        paper_robot.mass_matrix(s.q),
+        paper_robot.coriolis_matrix(s.q, s.dq),
+        paper_robot.gravity_torque(s.q),
+    )
+    np.testing.assert_allclose(
+        c.compute(s, t), M @ ddq + C @ s.dq + g + s.kinematics.jacobian.T @ s.force, rtol=1e-9
+    )
 
 
 @pytest.mark.parametrize("name", ["dac_1ms", "iac_1ms"])
 def test_adaptive_errors_shrink_and_states_stay_bounded(name):
     """On the paper task (first 1.5 s), the tangent error after 0.5 s is under a third of its
     start-up peak, and every adaptive state stays finite and bounded."""
-    run = run_config(PAPER / f"{name}.yaml", ["task.duration=1.5", "task.position.duration=3.0", "task.force.duration=3.0"])
+    run = run_config(
+        PAPER / f"{name}.yaml",
+        ["task.duration=1.5", "task.position.duration=3.0", "task.force.duration=3.0"],
+    )
     res = run.result
     assert res.ok
     e = np.abs(res.x_d[:, 1] - res.x[:, 1])
@@ -111,7 +122,9 @@ def test_adaptive_errors_shrink_and_states_stay_bounded(name):
     for name_, values in res.states.items():
         assert np.all(np.isfinite(values)), name_
     if "norm_p_hat_error" in res.states:
-        assert res.states["norm_p_hat_error"].max() < 0.5 * np.linalg.norm([3.0, 1.6, 0.4, 70.0, 12.0])
+        assert res.states["norm_p_hat_error"].max() < 0.5 * np.linalg.norm(
+            [3.0, 1.6, 0.4, 70.0, 12.0]
+        )
     else:
         assert max(v.max() for v in res.states.values()) < 1e3
 
@@ -121,7 +134,10 @@ def test_iac_with_true_parameters_and_no_adaptation_equals_exact_baseline(paper_
     baseline: both drive the target error to zero, so trajectories agree to < 5 µm and
     contact forces to < 0.01 N (their own errors are 0.26 mm and 0.2 N scale)."""
     p = PaperParameterization(paper_robot).true_parameters().tolist()
-    iac = run_config(PAPER / "iac_1ms.yaml", [f"controller.p0={p}", "controller.adapt=false", "controller.lambda2=0"])
+    iac = run_config(
+        PAPER / "iac_1ms.yaml",
+        [f"controller.p0={p}", "controller.adapt=false", "controller.lambda2=0"],
+    )
     base = run_config(PAPER / "baseline_1ms.yaml")
     assert iac.result.ok and base.result.ok
     assert np.abs(iac.result.x - base.result.x).max() < 5e-6

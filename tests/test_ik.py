@@ -28,7 +28,7 @@ def test_paper_initial_state_is_the_positive_elbow_branch(paper_robot):
 
 def test_unreachable_point_is_reported(paper_robot):
     """A point farther than l1 + l2 raises UnreachableTarget giving the reach."""
-    with pytest.raises(UnreachableTarget, match="0.8640"):
+    with pytest.raises(UnreachableTarget, match=r"0\.8640"):
         planar_2link_ik(paper_robot, [1.0, 0.0])
 
 

@@ -61,8 +61,10 @@ def test_impedance_subspace_is_a_critically_damped_mass_spring_damper():
     w = math.sqrt(K / M)
 
     def worst_error(dt):
-        steps = int(round(1.0 / dt))
-        loop = HybridImpedance([M, M], critical_damping([M, M], [K, K]), [K, K], np.diag([1.0, 0.0]), dt)
+        steps = round(1.0 / dt)
+        loop = HybridImpedance(
+            [M, M], critical_damping([M, M], [K, K]), [K, K], np.diag([1.0, 0.0]), dt
+        )
         loop.reset([0.0, e0], [0.0, 0.0])
         desired = DesiredMotion(np.zeros(2), np.zeros(2), np.zeros(2))
         xs = _drive(loop, steps, dt, desired, np.zeros(2), lambda x, dx: np.zeros(2))
@@ -84,14 +86,22 @@ def test_force_subspace_settles_on_the_desired_force_like_a_spring_mass():
     loop.reset([0.0, 0.0], [0.0, 0.0])
     desired = DesiredMotion(np.zeros(2), np.zeros(2), np.zeros(2))
     xs = _drive(
-        loop, steps, dt, desired, np.array([fd, 0.0]),
+        loop,
+        steps,
+        dt,
+        desired,
+        np.array([fd, 0.0]),
         lambda x, dx: np.array([Ke * max(x[0], 0.0), 0.0]),
     )
     t = np.arange(steps) * dt
     w = math.sqrt(Ke / M)
     z = B / (2 * math.sqrt(M * Ke))
     wd = w * math.sqrt(1 - z * z)
-    exact = fd / Ke * (1 - np.exp(-z * w * t) * (np.cos(wd * t) + z / math.sqrt(1 - z * z) * np.sin(wd * t)))
+    exact = (
+        fd
+        / Ke
+        * (1 - np.exp(-z * w * t) * (np.cos(wd * t) + z / math.sqrt(1 - z * z) * np.sin(wd * t)))
+    )
     np.testing.assert_allclose(xs[:, 0], exact, atol=0.01 * fd / Ke)
     assert Ke * xs[-1, 0] == pytest.approx(fd, rel=np.exp(-z * w * 0.5))  # f_e → f_d
 
@@ -104,7 +114,11 @@ def test_target_starts_at_the_measurement_and_integrates_semi_implicitly():
     from impedance_lab.signals import Sample
 
     desired = DesiredMotion(np.zeros(2), np.zeros(2), np.zeros(2))
-    target = loop.step(Sample(0.0, None, None, np.array([1.0, 2.0]), np.zeros(2), np.zeros(2), None), desired, np.array([3.0, 0.0]))
+    target = loop.step(
+        Sample(0.0, None, None, np.array([1.0, 2.0]), np.zeros(2), np.zeros(2), None),
+        desired,
+        np.array([3.0, 0.0]),
+    )
     np.testing.assert_array_equal(target.x, [1.0, 2.0])
     assert target.ddx[0] == pytest.approx(3.0)
     np.testing.assert_allclose(loop.dx_t, [dt * 3.0, 0.0])

@@ -24,7 +24,9 @@ def test_paper_regressor_matches_spong_closed_form(paper_robot, two_link, rng):
     P = PaperParameterization(paper_robot)
     for _ in range(25):
         q, dq, dqr, ddqr = rng.uniform(-np.pi, np.pi, 2), *rng.normal(0, 3, (3, 2))
-        np.testing.assert_allclose(P.regressor(q, dq, dqr, ddqr), two_link.regressor(q, dq, dqr, ddqr), atol=1e-9)
+        np.testing.assert_allclose(
+            P.regressor(q, dq, dqr, ddqr), two_link.regressor(q, dq, dqr, ddqr), atol=1e-9
+        )
 
 
 def test_paper_regressor_times_p_true_is_rnea(paper_robot, rng):
@@ -33,7 +35,9 @@ def test_paper_regressor_times_p_true_is_rnea(paper_robot, rng):
     p = P.true_parameters()
     for _ in range(25):
         q, dq, ddq = rng.uniform(-np.pi, np.pi, 2), *rng.normal(0, 3, (2, 2))
-        np.testing.assert_allclose(P.regressor(q, dq, dq, ddq) @ p, paper_robot.rnea(q, dq, ddq), atol=1e-9)
+        np.testing.assert_allclose(
+            P.regressor(q, dq, dq, ddq) @ p, paper_robot.rnea(q, dq, ddq), atol=1e-9
+        )
 
 
 def test_paper_parameterization_rejects_other_arms():
@@ -56,7 +60,9 @@ def test_base_regressor_reproduces_rnea(paper_robot, rng):
     pb = B.true_parameters()
     for _ in range(25):
         q, dq, ddq = rng.uniform(-np.pi, np.pi, 2), *rng.normal(0, 3, (2, 2))
-        np.testing.assert_allclose(B.torque_regressor(q, dq, ddq) @ pb, paper_robot.rnea(q, dq, ddq), atol=1e-9)
+        np.testing.assert_allclose(
+            B.torque_regressor(q, dq, ddq) @ pb, paper_robot.rnea(q, dq, ddq), atol=1e-9
+        )
         dqr = rng.normal(0, 3, 2)
         expected = (
             paper_robot.mass_matrix(q) @ ddq
@@ -79,7 +85,7 @@ def _chain_urdf(n: int) -> str:
         for i in range(1, n + 1)
     )
     joints = "".join(
-        f'<joint name="j{i}" type="revolute"><parent link="{"base" if i == 1 else f"l{i-1}"}"/>'
+        f'<joint name="j{i}" type="revolute"><parent link="{"base" if i == 1 else f"l{i - 1}"}"/>'
         f'<child link="l{i}"/><origin xyz="{0 if i == 1 else 0.3} 0 0"/><axis xyz="0 0 1"/>'
         f'<limit lower="-3" upper="3" effort="100" velocity="5"/></joint>'
         for i in range(1, n + 1)

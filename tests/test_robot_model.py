@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from impedance_lab.exceptions import FrameNotFound, ImpedanceLabError, ShapeError, TaskSpaceError, URDFError
+from impedance_lab.exceptions import (
+    FrameNotFound,
+    ImpedanceLabError,
+    ShapeError,
+    TaskSpaceError,
+    URDFError,
+)
 from impedance_lab.robot import RobotModel
 from impedance_lab.simulation.integrators import rk4_step
 
@@ -72,7 +78,9 @@ def test_coriolis_is_polarization_of_rnea(paper_robot, rng):
         g = paper_robot.gravity_torque(q)
         cp = paper_robot.rnea(q, v + w, np.zeros(2)) - g
         cm = paper_robot.rnea(q, v - w, np.zeros(2)) - g
-        np.testing.assert_allclose(paper_robot.coriolis_matrix(q, v) @ w, 0.25 * (cp - cm), atol=1e-9)
+        np.testing.assert_allclose(
+            paper_robot.coriolis_matrix(q, v) @ w, 0.25 * (cp - cm), atol=1e-9
+        )
 
 
 def test_mdot_minus_2c_is_skew_symmetric(paper_robot, rng):
@@ -87,7 +95,9 @@ def test_mdot_minus_2c_is_skew_symmetric(paper_robot, rng):
 def test_gravity_matches_closed_form(paper_robot, two_link, rng):
     """g(q) equals the closed form to 1e-6 relative."""
     for q, _, _ in random_states(rng):
-        np.testing.assert_allclose(paper_robot.gravity_torque(q), two_link.gravity(q), rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(
+            paper_robot.gravity_torque(q), two_link.gravity(q), rtol=1e-6, atol=1e-9
+        )
 
 
 def test_rnea_and_aba_are_inverse(paper_robot, two_link, rng):
@@ -124,7 +134,9 @@ def test_slotine_li_regressor_with_equal_velocities_is_rnea(paper_robot, rng):
     pi = paper_robot.standard_parameters()
     for q, dq, ddq in random_states(rng):
         np.testing.assert_allclose(
-            paper_robot.slotine_li_regressor(q, dq, dq, ddq) @ pi, paper_robot.rnea(q, dq, ddq), atol=1e-9
+            paper_robot.slotine_li_regressor(q, dq, dq, ddq) @ pi,
+            paper_robot.rnea(q, dq, ddq),
+            atol=1e-9,
         )
 
 
@@ -145,6 +157,7 @@ def test_rk4_conserves_energy_of_free_undamped_arm(paper_robot):
     The arm starts 1 rad from hanging with 1 rad/s per joint (E ≈ 100 J scale): RK4's global
     error O(h⁴) makes the drift far below the 1e-6 J bound; h = 20 ms breaks it (drift > 1e-6).
     """
+
     def f(_t, y):
         return np.concatenate([y[2:], paper_robot.forward_dynamics(y[:2], y[2:], np.zeros(2))])
 
@@ -155,7 +168,7 @@ def test_rk4_conserves_energy_of_free_undamped_arm(paper_robot):
         y = np.array([-np.pi / 2 + 1.0, 0.5, 1.0, 1.0])
         e0 = energy(y)
         worst = 0.0
-        for k in range(int(round(2.0 / h))):
+        for k in range(round(2.0 / h)):
             y = rk4_step(f, k * h, y, h)
             worst = max(worst, abs(energy(y) - e0))
         return worst, e0
@@ -171,7 +184,8 @@ def test_potential_energy_gradient_is_gravity_torque(paper_robot, rng):
     h = 1e-6
     for q, _, _ in random_states(rng, 10):
         grad = [
-            (paper_robot.potential_energy(q + h * e) - paper_robot.potential_energy(q - h * e)) / (2 * h)
+            (paper_robot.potential_energy(q + h * e) - paper_robot.potential_energy(q - h * e))
+            / (2 * h)
             for e in np.eye(2)
         ]
         np.testing.assert_allclose(grad, paper_robot.gravity_torque(q), rtol=1e-6, atol=1e-6)
@@ -181,7 +195,7 @@ def test_potential_energy_gradient_is_gravity_torque(paper_robot, rng):
 def test_missing_urdf_file_names_the_path(tmp_path):
     """A URDF path that does not exist raises URDFError naming the path."""
     missing = tmp_path / "nope.urdf"
-    with pytest.raises(URDFError, match="nope.urdf"):
+    with pytest.raises(URDFError, match=r"nope\.urdf"):
         RobotModel.from_urdf(missing, "tool")
 
 

@@ -90,7 +90,9 @@ def test_base_regressor_reproduces_rnea_exactly(robot_name, planar3, ur5, rng):
     robot = {
         "planar3": planar3,
         "ur5": ur5,
-        "double_pendulum": RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("y", "z")),
+        "double_pendulum": RobotModel.from_example_robot_data(
+            "double_pendulum_simple", "link3", ("y", "z")
+        ),
     }[robot_name]
     B = BaseParameterization(robot, seed=7)
     pb = B.true_parameters()
@@ -98,8 +100,14 @@ def test_base_regressor_reproduces_rnea_exactly(robot_name, planar3, ur5, rng):
         q = rng.uniform(-3, 3, robot.nq)
         dq, ddq, dqr = rng.normal(0, 2, (3, robot.nv))
         tau = robot.rnea(q, dq, ddq)
-        np.testing.assert_allclose(B.torque_regressor(q, dq, ddq) @ pb, tau, rtol=1e-9, atol=1e-9 * np.abs(tau).max())
-        sl = robot.mass_matrix(q) @ ddq + robot.coriolis_matrix(q, dq) @ dqr + robot.gravity_torque(q)
+        np.testing.assert_allclose(
+            B.torque_regressor(q, dq, ddq) @ pb, tau, rtol=1e-9, atol=1e-9 * np.abs(tau).max()
+        )
+        sl = (
+            robot.mass_matrix(q) @ ddq
+            + robot.coriolis_matrix(q, dq) @ dqr
+            + robot.gravity_torque(q)
+        )
         np.testing.assert_allclose(B.regressor(q, dq, dqr, ddq) @ pb, sl, rtol=1e-9, atol=1e-8)
 
 
@@ -116,10 +124,18 @@ def test_base_parameter_counts():
 
 
 SHIPPED = [
-    ("planar3/dac", 30.0), ("planar3/iac", 30.0), ("planar3/baseline", 30.0),
-    ("double_pendulum/dac", 2.0), ("double_pendulum/iac", 2.0), ("double_pendulum/baseline", 2.0),
-    ("ur5/dac", 20.0), ("ur5/iac", 20.0), ("ur5/baseline", 20.0),
-    ("paper/payload_iac_1ms", 50.0), ("paper/payload_dac_1ms", 50.0), ("paper/payload_baseline_1ms", 50.0),
+    ("planar3/dac", 30.0),
+    ("planar3/iac", 30.0),
+    ("planar3/baseline", 30.0),
+    ("double_pendulum/dac", 2.0),
+    ("double_pendulum/iac", 2.0),
+    ("double_pendulum/baseline", 2.0),
+    ("ur5/dac", 20.0),
+    ("ur5/iac", 20.0),
+    ("ur5/baseline", 20.0),
+    ("paper/payload_iac_1ms", 50.0),
+    ("paper/payload_dac_1ms", 50.0),
+    ("paper/payload_baseline_1ms", 50.0),
 ]
 
 
@@ -154,8 +170,14 @@ def test_payload_iac_keeps_paper_bounds_and_beats_the_wrong_model_baseline():
 def test_controller_urdf_is_a_separate_key(tmp_path):
     """robot.controller_urdf makes the controller believe another URDF than the plant's."""
     heavy = tmp_path / "heavy.urdf"
-    heavy.write_text((ROOT / "urdf" / "puma560_planar.urdf").read_text().replace('value="11.36"', 'value="13.36"'))
-    exp = build_experiment(load_config(CONFIGS / "paper" / "iac_1ms.yaml", [f"robot.controller_urdf={heavy}"]))
+    heavy.write_text(
+        (ROOT / "urdf" / "puma560_planar.urdf")
+        .read_text()
+        .replace('value="11.36"', 'value="13.36"')
+    )
+    exp = build_experiment(
+        load_config(CONFIGS / "paper" / "iac_1ms.yaml", [f"robot.controller_urdf={heavy}"])
+    )
     p_plant = PaperParameterization(exp.plant.robot).true_parameters()
     p_ctrl = PaperParameterization(exp.controller_robot).true_parameters()
     assert p_ctrl[4] == pytest.approx(p_plant[4] * 13.36 / 11.36)
@@ -174,6 +196,10 @@ def test_near_singular_arm_stops_with_time_and_joints():
         ],
     )
     assert run.metrics.status == "diverged"
-    assert "near-singular" in run.metrics.reason and "q = [" in run.metrics.reason and "t = " in run.metrics.reason
+    assert (
+        "near-singular" in run.metrics.reason
+        and "q = [" in run.metrics.reason
+        and "t = " in run.metrics.reason
+    )
     assert 0.5 < run.metrics.t_end < 3.0
     assert np.all(np.isfinite(run.result.q))

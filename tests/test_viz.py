@@ -14,11 +14,11 @@ import pytest
 
 pytest.importorskip("meshcat", reason="the viz extra (meshcat) is not installed")
 
-from impedance_lab.cli import main  # noqa: E402
-from impedance_lab.runner import run_config  # noqa: E402
-from impedance_lab.viz import MeshcatScene, export_html, load_run, replay  # noqa: E402
+from impedance_lab.cli import main
+from impedance_lab.runner import run_config
+from impedance_lab.viz import MeshcatScene, export_html, load_run, replay
 
-from .conftest import CONFIGS  # noqa: E402
+from .conftest import CONFIGS
 
 
 @pytest.fixture(scope="module")
@@ -146,7 +146,9 @@ def test_missing_viz_extra_says_how_to_install(monkeypatch, run_dir, capsys):
 
 
 def _meshcat_pids() -> set[int]:
-    out = subprocess.run(["pgrep", "-f", "meshcat.servers.zmqserver"], capture_output=True, text=True)
+    out = subprocess.run(
+        ["pgrep", "-f", "meshcat.servers.zmqserver"], capture_output=True, text=True
+    )
     return {int(p) for p in out.stdout.split()}
 
 
@@ -166,10 +168,21 @@ def test_headless_chromium_renders_arm_wall_and_force_arrow(html_file, tmp_path)
         pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
     shot = tmp_path / "shot.png"
     cmd = [
-        browser, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
-        "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update",
-        "--disable-sync", "--no-first-run", "--disable-quic", f"--user-data-dir={tmp_path / 'profile'}",
-        "--window-size=900,700", "--virtual-time-budget=1200", f"--screenshot={shot}",
+        browser,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        "--disable-quic",
+        f"--user-data-dir={tmp_path / 'profile'}",
+        "--window-size=900,700",
+        "--virtual-time-budget=1200",
+        f"--screenshot={shot}",
         html_file.as_uri(),
     ]
     subprocess.run(cmd, capture_output=True, timeout=120, check=False)

@@ -41,7 +41,9 @@ def _parser() -> argparse.ArgumentParser:
 
     rep = sub.add_parser("reproduce", help="run the paper's six configs: Table 1 and Figure 4")
     rep.add_argument("--out", type=Path, help="output folder (default runs/reproduce-<time>)")
-    rep.add_argument("--configs", type=Path, help="folder of the paper configs (default configs/paper)")
+    rep.add_argument(
+        "--configs", type=Path, help="folder of the paper configs (default configs/paper)"
+    )
 
     view = sub.add_parser("view", help="replay a run folder in meshcat, or export it to HTML")
     view.add_argument("run_dir", type=Path, help="a folder written by 'run' or 'reproduce'")
@@ -64,7 +66,9 @@ def _cmd_run(args) -> int:
         print(f"meshcat: {viewer.url}", flush=True)
         observer = viewer.observe
     try:
-        run = run_config(args.config, args.overrides, out_dir=args.out, write=True, observer=observer)
+        run = run_config(
+            args.config, args.overrides, out_dir=args.out, write=True, observer=observer
+        )
     finally:
         if viewer is not None:
             viewer.close()
@@ -76,7 +80,9 @@ def _cmd_run(args) -> int:
     )
     print(f"written to {run.out_dir}")
     if m.status != "ok":
-        print(f"impedance-lab: run stopped: {m.reason} (the log up to then is kept)", file=sys.stderr)
+        print(
+            f"impedance-lab: run stopped: {m.reason} (the log up to then is kept)", file=sys.stderr
+        )
         return EXIT_DIVERGED
     return 0
 

@@ -279,7 +279,9 @@ def _read_yaml(path: Path) -> dict:
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise ConfigError([("", f"top level must be a mapping, got {type(data).__name__}")], str(path))
+        raise ConfigError(
+            [("", f"top level must be a mapping, got {type(data).__name__}")], str(path)
+        )
     return data
 
 
@@ -323,7 +325,9 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
 
 def _parse_override(item: str) -> tuple[list[str], Any]:
     if "=" not in item:
-        raise ConfigError([("--set", f"{item!r}: expected KEY=VALUE, e.g. controller.K1=[4000,4000]")])
+        raise ConfigError(
+            [("--set", f"{item!r}: expected KEY=VALUE, e.g. controller.K1=[4000,4000]")]
+        )
     key, raw = item.split("=", 1)
     parts = key.strip().split(".")
     if not all(parts):
@@ -347,9 +351,15 @@ def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) ->
                 nxt = node[part] = {}
             if not isinstance(nxt, dict):
                 where = ".".join(parts[: i + 1])
-                raise ConfigError([(where, f"is a value, not a section; cannot set {'.'.join(parts)}")])
+                raise ConfigError(
+                    [(where, f"is a value, not a section; cannot set {'.'.join(parts)}")]
+                )
             node = nxt
-        if parts[0] == "robot" and parts[-1] in ("urdf", "controller_urdf") and isinstance(value, str):
+        if (
+            parts[0] == "robot"
+            and parts[-1] in ("urdf", "controller_urdf")
+            and isinstance(value, str)
+        ):
             value = str(((cwd or Path.cwd()) / value).resolve())
         node[parts[-1]] = value
     return out
@@ -383,7 +393,9 @@ def _model_at(loc: tuple) -> type[BaseModel] | None:
             return None
         if len(members) > 1:
             tag = parts.pop(0) if parts else None
-            members = [m for m in members if tag in typing.get_args(m.model_fields["kind"].annotation)]
+            members = [
+                m for m in members if tag in typing.get_args(m.model_fields["kind"].annotation)
+            ]
             if not members:
                 return None
         current = members[0]
@@ -443,7 +455,8 @@ def _dotted(loc: tuple) -> str:
             members = [
                 m
                 for m in members
-                if "kind" in m.model_fields and tag in typing.get_args(m.model_fields["kind"].annotation)
+                if "kind" in m.model_fields
+                and tag in typing.get_args(m.model_fields["kind"].annotation)
             ]
         current = members[0] if members else None
         if current is None and parts and isinstance(parts[0], str) and not parts[0].isidentifier():
@@ -534,13 +547,17 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
 
     def load(urdf: str | None):
         if rc.stock is not None and urdf is None:
-            return RobotModel.from_example_robot_data(rc.stock, rc.tool_frame, rc.task_axes, gravity)
+            return RobotModel.from_example_robot_data(
+                rc.stock, rc.tool_frame, rc.task_axes, gravity
+            )
         return RobotModel.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
 
     plant_robot = load(rc.urdf)
     controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
     if rc.payload is not None and rc.payload.mass > 0:
-        offset = _vec(problems, "robot.payload.offset", rc.payload.offset, 3, "tool-frame x, y, z in m")
+        offset = _vec(
+            problems, "robot.payload.offset", rc.payload.offset, 3, "tool-frame x, y, z in m"
+        )
         if problems:
             fail()
         plant_robot = plant_robot.with_payload(rc.payload.mass, offset)
@@ -560,15 +577,20 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     # Initial state.
     ist = cfg.initial_state
     if (ist.q is None) == (ist.ik is None):
-        problems.append(("initial_state", "give exactly one of initial_state.q or initial_state.ik"))
+        problems.append(
+            ("initial_state", "give exactly one of initial_state.q or initial_state.ik")
+        )
         fail()
     # Rotational task coordinates are measured from a reference orientation.
     ref = rc.orientation_reference
     seed = None
     if ist.ik is not None:
         seed = _vec(
-            problems, "initial_state.ik.seed", ist.ik.seed if ist.ik.seed is not None else np.zeros(nv),
-            nv, "joint positions in rad",
+            problems,
+            "initial_state.ik.seed",
+            ist.ik.seed if ist.ik.seed is not None else np.zeros(nv),
+            nv,
+            "joint positions in rad",
         )
     if ref == "identity":
         R_ref = np.eye(3)
@@ -597,7 +619,9 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
                     q0 = solve_ik(plant_robot, target, seed).q
             except (UnreachableTarget, ImpedanceLabError) as exc:
                 problems.append(("initial_state.ik.position", str(exc)))
-    dq0 = _vec(problems, "initial_state.dq", ist.dq if ist.dq is not None else np.zeros(nv), nv, "rad/s")
+    dq0 = _vec(
+        problems, "initial_state.dq", ist.dq if ist.dq is not None else np.zeros(nv), nv, "rad/s"
+    )
 
     # Environment.
     ec = cfg.environment
@@ -621,7 +645,9 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         start = _vec(problems, "task.position.start", pc.start, n, per_axis)
         goal = _vec(problems, "task.position.goal", pc.goal, n, per_axis)
         position_profile = (
-            CycloidalPosition(start, goal, pc.duration or tc.duration) if start is not None and goal is not None else None
+            CycloidalPosition(start, goal, pc.duration or tc.duration)
+            if start is not None and goal is not None
+            else None
         )
     else:
         pos = _vec(problems, "task.position.position", pc.position, n, per_axis)
@@ -647,7 +673,10 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     steps = tc.duration / sim.dt
     if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
         problems.append(
-            ("simulation.dt", f"{sim.dt} s does not divide task.duration {tc.duration} s into whole steps")
+            (
+                "simulation.dt",
+                f"{sim.dt} s does not divide task.duration {tc.duration} s into whole steps",
+            )
         )
     if problems:
         fail()
@@ -665,7 +694,13 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     if cc.kind == "dac":
         K1 = _vec(problems, "controller.K1", cc.K1, n, per_axis)
         for key in ("alpha0", "alpha1", "beta"):
-            _vec(problems, f"controller.{key}", getattr(cc, key), 4, "one value, or one per gain f_a, A, B, K_a")
+            _vec(
+                problems,
+                f"controller.{key}",
+                getattr(cc, key),
+                4,
+                "one value, or one per gain f_a, A, B, K_a",
+            )
         if problems:
             fail()
         controller = DirectAdaptiveController(
@@ -679,7 +714,9 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
                 else BaseParameterization(controller_robot)
             )
         except ImpedanceLabError as exc:
-            problems.append(("controller.parameters", f"{exc} (use parameters: base for other arms)"))
+            problems.append(
+                ("controller.parameters", f"{exc} (use parameters: base for other arms)")
+            )
             fail()
         m = param.size
         what = f"one per parameter: {'; '.join(param.names)}"

@@ -92,7 +92,11 @@ def write_json(path: str | Path, data) -> None:
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
     """Columns of equal length as CSV with a header row."""
     names = list(columns)
-    data = np.column_stack([np.asarray(columns[n], float) for n in names]) if names else np.empty((0, 0))
+    data = (
+        np.column_stack([np.asarray(columns[n], float) for n in names])
+        if names
+        else np.empty((0, 0))
+    )
     with open(path, "w", newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(names)

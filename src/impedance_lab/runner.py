@@ -83,8 +83,18 @@ def find_configs_dir() -> Path:
 
 
 _ROW_KEYS = (
-    "name", "controller", "dt", "status", "steps", "sse_position", "sse_velocity", "sse_force",
-    "max_abs_position_error_mm", "max_abs_force_error", "controller_us_per_step", "sim_wall_s",
+    "name",
+    "controller",
+    "dt",
+    "status",
+    "steps",
+    "sse_position",
+    "sse_velocity",
+    "sse_force",
+    "max_abs_position_error_mm",
+    "max_abs_force_error",
+    "controller_us_per_step",
+    "sim_wall_s",
     "reason",
 )
 

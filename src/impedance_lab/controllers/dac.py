@@ -70,7 +70,9 @@ class DirectAdaptiveController(Controller):
         self.alpha1 = _per_gain("alpha1", alpha1)
         self.beta = _per_gain("beta", beta)
         # Plain floats for the per-step update.
-        self._alpha_pairs = [(float(a), float(b)) for a, b in zip(self.alpha0, self.alpha1, strict=True)]
+        self._alpha_pairs = [
+            (float(a), float(b)) for a, b in zip(self.alpha0, self.alpha1, strict=True)
+        ]
         self._alpha_constant = not np.any(self.alpha1)
         self._keep = [1.0 - self.dt * a for a, _ in self._alpha_pairs]
         self._dt_beta = [self.dt * float(b) for b in self.beta]
@@ -92,11 +94,7 @@ class DirectAdaptiveController(Controller):
         dx_r = target.dx + lam * e  # eq. 9 [m/s]
         ddx_r = target.ddx + lam * de  # [m/s²]
         f_c = (
-            self.A @ ddx_r
-            + self.B @ dx_r
-            + self.f_a
-            + sample.force
-            + (self.K1 + self.K_a) @ sigma
+            self.A @ ddx_r + self.B @ dx_r + self.f_a + sample.force + (self.K1 + self.K_a) @ sigma
         )  # eq. 10 [N], (n,)
         tau = sample.kinematics.jacobian.T @ f_c  # [N·m], (nv,)
         # Adaptation, eqs. 11–14 (forward Euler at T_s): X ← (1 − T_s α) X + T_s β (…).

@@ -83,7 +83,10 @@ class PaperParameterization(Parameterization):
                         "joint about z"
                     )
             placement = model.jointPlacements[2]
-            if not np.allclose(placement.rotation, np.eye(3)) or abs(placement.translation[1]) > 1e-12:
+            if (
+                not np.allclose(placement.rotation, np.eye(3))
+                or abs(placement.translation[1]) > 1e-12
+            ):
                 problems.append("joint 2 must sit on link 1's x axis with no rotation")
             for j in (1, 2):
                 c = model.inertias[j].lever

@@ -87,7 +87,7 @@ class Experiment:
     @property
     def steps(self) -> int:
         """N = T / T_s control periods (N + 1 samples)."""
-        return int(round(self.duration / self.dt))
+        return round(self.duration / self.dt)
 
     def run(self, observer: Callable[[float, np.ndarray, float], None] | None = None) -> Result:
         """Simulate; see :func:`simulate`."""
@@ -129,8 +129,16 @@ def simulate(
     log = {
         key: np.full((rows, width), np.nan)
         for key, width in (
-            ("q", nv), ("dq", nv), ("tau", nv), ("x", n), ("dx", n), ("x_d", n), ("dx_d", n),
-            ("x_t", n), ("dx_t", n), ("f_measured", n),
+            ("q", nv),
+            ("dq", nv),
+            ("tau", nv),
+            ("x", n),
+            ("dx", n),
+            ("x_d", n),
+            ("dx_d", n),
+            ("x_t", n),
+            ("dx_t", n),
+            ("f_measured", n),
         )
     }
     t_log = np.arange(rows) * dt

@@ -7,4 +7,12 @@ core package, and meshcat itself is imported only when a scene is created.
 from .replay import LiveViewer, RunData, export_html, load_run, replay
 from .scene import MeshcatScene, SceneStyle
 
-__all__ = ["LiveViewer", "MeshcatScene", "RunData", "SceneStyle", "export_html", "load_run", "replay"]
+__all__ = [
+    "LiveViewer",
+    "MeshcatScene",
+    "RunData",
+    "SceneStyle",
+    "export_html",
+    "load_run",
+    "replay",
+]

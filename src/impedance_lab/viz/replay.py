@@ -131,7 +131,9 @@ def replay(
         raise ConfigError([("--speed", f"must be positive, got {speed}")])
     data = load_run(run_dir)
     with _scene_for(data) as scene:
-        announce(f"meshcat: {scene.url}  ({data.name}, {data.t[-1]:.2f} s at {speed:g}x; Ctrl-C to stop)")
+        announce(
+            f"meshcat: {scene.url}  ({data.name}, {data.t[-1]:.2f} s at {speed:g}x; Ctrl-C to stop)"
+        )
         while True:
             start = time.perf_counter()
             frame_times = np.arange(data.t[0], data.t[-1] + 1e-12, 1.0 / fps)
@@ -160,11 +162,15 @@ class LiveViewer:
         self._path: list[np.ndarray] = []
 
     @classmethod
-    def for_config(cls, config: str | Path, overrides: list[str] | None = None, **kwargs) -> LiveViewer:
+    def for_config(
+        cls, config: str | Path, overrides: list[str] | None = None, **kwargs
+    ) -> LiveViewer:
         """A viewer for the robot and wall of a YAML experiment."""
         exp = build_experiment(load_config(config, overrides), str(config))
         viewer = cls(exp.plant.robot, exp.plant.wall, **kwargs)
-        reach = float(np.sum([np.linalg.norm(p.translation) for p in exp.plant.robot.model.jointPlacements]))
+        reach = float(
+            np.sum([np.linalg.norm(p.translation) for p in exp.plant.robot.model.jointPlacements])
+        )
         tool = exp.plant.robot.tool_pose(exp.q0).position_tool_in_world
         viewer.scene.set_camera(0.5 * tool, max(reach, 0.5))
         viewer.scene.show(exp.q0)

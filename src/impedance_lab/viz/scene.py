@@ -155,7 +155,8 @@ class MeshcatScene:
         self._head_length = 5.0 * s.force_radius
         arrow["shaft"].set_object(g.Cylinder(1.0, s.force_radius), material)
         arrow["head"].set_object(
-            g.Cylinder(self._head_length, radiusTop=0.0, radiusBottom=2.5 * s.force_radius), material
+            g.Cylinder(self._head_length, radiusTop=0.0, radiusBottom=2.5 * s.force_radius),
+            material,
         )
         self._place_arrow(self.root, 1e-6)
 
@@ -163,7 +164,9 @@ class MeshcatScene:
         """Shaft from 0 to ``length`` [m] and head beyond it, on a live node or animation frame."""
         mid, tip = [0.0, length / 2, 0.0], [0.0, length + self._head_length / 2, 0.0]
         if hasattr(node["force/shaft"], "set_object"):  # live viewer
-            node["force/shaft"].set_transform(self._tf.translation_matrix(mid) @ np.diag([1.0, length, 1.0, 1.0]))
+            node["force/shaft"].set_transform(
+                self._tf.translation_matrix(mid) @ np.diag([1.0, length, 1.0, 1.0])
+            )
             node["force/head"].set_transform(self._tf.translation_matrix(tip))
         else:  # animation frame: position and scale tracks
             node["force/shaft"].set_property("position", "vector3", mid)
@@ -175,11 +178,17 @@ class MeshcatScene:
         g, s = self._g, self.style
         if len(tool_path) > 1:
             self.root["paths/tool"].set_object(
-                g.Line(g.PointsGeometry(np.asarray(tool_path, float).T), g.LineBasicMaterial(color=s.path_rgb, linewidth=3))
+                g.Line(
+                    g.PointsGeometry(np.asarray(tool_path, float).T),
+                    g.LineBasicMaterial(color=s.path_rgb, linewidth=3),
+                )
             )
         if desired_path is not None and len(desired_path) > 1:
             self.root["paths/desired"].set_object(
-                g.Line(g.PointsGeometry(np.asarray(desired_path, float).T), g.LineBasicMaterial(color=s.desired_rgb, linewidth=2))
+                g.Line(
+                    g.PointsGeometry(np.asarray(desired_path, float).T),
+                    g.LineBasicMaterial(color=s.desired_rgb, linewidth=2),
+                )
             )
 
     def set_camera(self, target: np.ndarray, extent: float) -> None:
@@ -243,7 +252,14 @@ class MeshcatScene:
         self.root["force"].set_transform(T)
         self._place_arrow(self.root, length)
 
-    def animate(self, t: np.ndarray, q: np.ndarray, force: np.ndarray, fps: float = 30.0, repetitions: int = 1):
+    def animate(
+        self,
+        t: np.ndarray,
+        q: np.ndarray,
+        force: np.ndarray,
+        fps: float = 30.0,
+        repetitions: int = 1,
+    ):
         """Load a meshcat Animation of the run, sampled at ``fps`` frames per second of run time.
 
         Args:
