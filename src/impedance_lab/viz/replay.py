@@ -92,8 +92,8 @@ def load_run(run_dir: str | Path) -> RunData:
 def _scene_for(data: RunData) -> MeshcatScene:
     scene = MeshcatScene(data.robot, data.wall)
     scene.draw_paths(data.tool_path, data.desired_path)
-    base = data.robot.tool_pose(data.q[0]).position_tool_in_world * 0.0
-    points = np.vstack([data.tool_path, base[None, :]])
+    scene.fit_wall_to(data.tool_path)
+    points = np.vstack([data.tool_path, np.zeros((1, 3))])  # the tool's path and the base
     centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
     extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
     scene.set_camera(centre, extent)

@@ -133,18 +133,38 @@ class MeshcatScene:
         self._draw_force_arrow()
 
     # ------------------------------------------------------------------ static parts
-    def _draw_wall(self) -> None:
+    def _draw_wall(self, centre: np.ndarray | None = None, size: float | None = None) -> None:
+        """The wall as a translucent slab whose surface lies on the wall plane.
+
+        Args:
+            centre: A point near which to centre the slab (projected onto the plane) [m];
+                default the wall's own point.
+            size: Edge of the square slab [m]; default the style's.
+        """
         if self.wall is None:
             return
         g, s = self._g, self.style
         n = self.wall.normal
+        size = s.wall_size if size is None else size
+        on_plane = (
+            self.wall.point
+            if centre is None
+            else centre - n * float(n @ (centre - self.wall.point))
+        )
         R = _rotation_taking(np.array([1.0, 0.0, 0.0]), n)  # box x along the normal
-        centre = self.wall.point - n * (s.wall_thickness / 2)  # surface at the wall's point
         self.root["wall"].set_object(
-            g.Box([s.wall_thickness, s.wall_size, s.wall_size]),
+            g.Box([s.wall_thickness, size, size]),
             g.MeshLambertMaterial(color=s.wall_rgb, opacity=s.wall_opacity, transparent=True),
         )
-        self.root["wall"].set_transform(_homogeneous(R, centre))
+        self.root["wall"].set_transform(_homogeneous(R, on_plane - n * (s.wall_thickness / 2)))
+
+    def fit_wall_to(self, points: np.ndarray) -> None:
+        """Centre and size the wall slab on the tool's path (world points [m], (N, 3)), so that
+        it shows where the contact happens without cutting through the robot."""
+        points = np.asarray(points, float)
+        centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
+        extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
+        self._draw_wall(centre, max(0.5, 2.0 * extent))
 
     def _draw_force_arrow(self) -> None:
         g, s = self._g, self.style
@@ -213,7 +233,8 @@ class MeshcatScene:
         else:
             direction = np.array([1.0, -1.4, 0.8])
         direction = direction / np.linalg.norm(direction)
-        offset = direction * max(extent, 0.3) * 1.7  # meshcat world frame
+        distance = max(extent, 0.3) * (1.7 if planar else 2.4)
+        offset = direction * distance  # meshcat world frame
         self.vis["/Cameras/default"].set_transform(self._tf.translation_matrix(target_view))
         # The camera's own frame is y-up: (x, y, z)_cam = (x, z, −y)_world.
         self.vis["/Cameras/default/rotated/<object>"].set_property(
