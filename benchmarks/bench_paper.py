@@ -45,13 +45,9 @@ def main() -> None:
 
     exp = build_experiment(load_config(PAPER / "iac_1ms.yaml"))
     plant, robot = exp.plant, exp.controller_robot
-    q = np.array([-1.2, 1.3])
-    dq = np.array([0.3, -0.2])
-    y = np.concatenate([[*q, 0.0, 0.0], dq])
+    # The paper's start, touching the wall and moving into it, so the contact branch is timed.
+    y = np.concatenate([exp.q0, [0.0, 0.01]])
     tau = np.array([10.0, 5.0])
-    # A state in contact, so the contact branch is timed.
-    y[:2] = exp.q0
-    y[2:] = [0.0, 0.01]
     rows = []
     rows.append(
         (

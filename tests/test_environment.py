@@ -84,3 +84,38 @@ def test_sensor_is_exact_by_default_and_noise_is_repeatable():
     b = [s.measure(f) for _ in range(5)]
     np.testing.assert_array_equal(a, b)
     assert np.std(np.array(a)[:, 0] - 10.0) > 0
+
+
+from hypothesis import assume, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+finite = st.floats(-1.0, 1.0, allow_nan=False)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    normal=st.tuples(finite, finite, finite).filter(lambda n: np.linalg.norm(n) > 0.1),
+    depth=st.floats(-0.05, 0.05, allow_nan=False),
+    slide=st.tuples(finite, finite, finite),
+    velocity=st.tuples(finite, finite, finite),
+    k=st.floats(0.0, 1e5),
+    b=st.floats(0.0, 100.0),
+)
+def test_contact_law_for_any_wall(normal, depth, slide, velocity, k, b):
+    """For any wall, point and velocity: f_e = (K δ + B δ̇)(−n) when δ > 0, else 0, and it
+    never has a tangential component (eq. 3, frictionless). Depths within 1e-9 m of the surface
+    are skipped: there the constructed point's side is decided by round-off."""
+    assume(abs(depth) > 1e-9)
+    n = np.array(normal) / np.linalg.norm(normal)
+    point = np.array([0.1, -0.2, 0.3])
+    wall = Wall(point, n, ConstantStiffness(k), b)
+    s = np.array(slide)
+    p = point - depth * n + (s - (s @ n) * n)  # depth along −n, anywhere along the surface
+    v = np.array(velocity)
+    f = wall.force_on_environment(0.0, p, v)
+    if depth <= 0:
+        np.testing.assert_array_equal(f, 0.0)
+    else:
+        expected = (k * depth + b * float(-(n @ v))) * -n
+        np.testing.assert_allclose(f, expected, rtol=1e-9, atol=1e-9 * (k + b + 1))
+    np.testing.assert_allclose(f - (f @ n) * n, 0.0, atol=1e-9 * (k + b + 1))

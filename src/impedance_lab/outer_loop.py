@@ -102,9 +102,10 @@ class HybridImpedance:
     def step(self, sample: Sample, desired: DesiredMotion, f_d) -> Target:
         """Target at this sample, then advance (x_t, ẋ_t) by one period (semi-implicit Euler)."""
         ddx_t = self.target_acceleration(sample.x, sample.dx, sample.force, desired, f_d)
+        # x_t, ẋ_t are rebound (never mutated) below, so the target can hold them as they are.
         target = Target(
-            self.x_t.copy(),
-            self.dx_t.copy(),
+            self.x_t,
+            self.dx_t,
             ddx_t,
             desired.position,
             desired.velocity,

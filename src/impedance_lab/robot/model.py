@@ -132,6 +132,12 @@ class RobotModel:
         self._ang = np.array(
             [TASK_AXES.index(a) - 3 for a in self.task_axes if a in ("rx", "ry", "rz")], dtype=int
         )
+        # Contiguous translational rows (the usual case) are sliced, not fancy-indexed.
+        lin = self._lin
+        if len(lin) and np.array_equal(lin, np.arange(lin[0], lin[0] + len(lin))):
+            self._lin_index: slice | np.ndarray = slice(int(lin[0]), int(lin[0]) + len(lin))
+        else:
+            self._lin_index = lin
         self.rotation_reference = np.eye(3)
         self.gravity = _as_vector("gravity", gravity, 3)
         model.gravity = pin.Motion(self.gravity, np.zeros(3))
@@ -341,7 +347,7 @@ class RobotModel:
         oMf = data.oMf[fid]
         p = oMf.translation.copy()  # [m], (3,)
         R = oMf.rotation.copy()
-        lin = self._lin
+        lin = self._lin_index
         if len(self._ang) == 0:
             J = J6[lin]
             dJ = dJ6[lin]

@@ -9,7 +9,6 @@ import pinocchio as pin
 
 from ..environment import Wall
 from ..robot.model import RobotModel
-from .integrators import rk4_step
 
 __all__ = ["Contact", "Plant"]
 
@@ -66,10 +65,8 @@ class Plant:
         fn = self.wall.normal_force(t, p, v)
         return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
 
-    def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
-        """ẏ at (t, y) with the torque held by :meth:`step` [rad/s, rad/s²], shape (2 nv,)."""
-        nv = self._nv
-        q, v = y[:nv], y[nv:]
+    def acceleration(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """q̈ [rad/s²] at (t, q, q̇) with the torque held by :meth:`step` (eq. 1 with eq. 3)."""
         tau = self._tau
         wall = self.wall
         if wall is not None:
@@ -79,13 +76,34 @@ class Plant:
                 Jn = self._normal @ J6[:3]  # nᵀ J_lin [m/rad], (nv,)
                 fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]
                 tau = tau + fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
-        ddq = pin.aba(self._model, self._data, q, v, tau)
-        return np.concatenate((v, ddq))
+        return pin.aba(self._model, self._data, q, v, tau)
+
+    def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
+        """ẏ = (q̇, q̈) at (t, y) with the torque held by :meth:`step`, shape (2 nv,)."""
+        nv = self._nv
+        return np.concatenate((y[nv:], self.acceleration(t, y[:nv], y[nv:])))
 
     def step(self, t: float, y: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
-        """State after ``dt`` [s] with τ [N·m] held constant (zero-order hold), by RK4."""
+        """State after ``dt`` [s] with τ [N·m] held constant (zero-order hold), by RK4.
+
+        The classic RK4 of :func:`~impedance_lab.simulation.integrators.rk4_step` on
+        y = (q, q̇), written out on q and q̇ so that no stage builds a stacked vector (the same
+        arithmetic, to the last bit; a test checks it).
+        """
         self._tau = tau
+        nv = self._nv
+        q, v = y[:nv], y[nv:]
         h = dt / self.substeps
+        acc = self.acceleration
         for i in range(self.substeps):
-            y = rk4_step(self.derivative, t + i * h, y, h)
-        return y
+            ti = t + i * h
+            a1 = acc(ti, q, v)
+            q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
+            a2 = acc(ti + 0.5 * h, q2, v2)
+            q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
+            a3 = acc(ti + 0.5 * h, q3, v3)
+            q4, v4 = q + h * v3, v + h * a3
+            a4 = acc(ti + h, q4, v4)
+            q = q + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4)
+            v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        return np.concatenate((q, v))

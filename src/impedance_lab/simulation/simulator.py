@@ -202,31 +202,32 @@ def simulate(
 
         if k == N:
             break
-        if not np.all(np.isfinite(tau)):
-            status, reason, last = "diverged", f"non-finite torque at t = {t:.4f} s", k
-            break
-        peak = float(np.max(np.abs(tau)))
-        if peak > limits.max_torque:
-            j = int(np.argmax(np.abs(tau)))
+        # One reduction per check: a NaN fails every comparison, so "not (x <= bound)"
+        # catches both a non-finite value and an exceeded bound.
+        peak = float(np.abs(tau).max())
+        if not peak <= limits.max_torque:
             status, last = "diverged", k
-            reason = (
-                f"torque of joint {j + 1} reached {tau[j]:.4g} N·m at t = {t:.4f} s, beyond "
-                f"max_torque {limits.max_torque:g} N·m"
-            )
+            if not np.all(np.isfinite(tau)):
+                reason = f"non-finite torque at t = {t:.4f} s"
+            else:
+                j = int(np.argmax(np.abs(tau)))
+                reason = (
+                    f"torque of joint {j + 1} reached {tau[j]:.4g} N·m at t = {t:.4f} s, beyond "
+                    f"max_torque {limits.max_torque:g} N·m"
+                )
             break
         y = plant.step(t, y, tau, dt)
-        if not np.all(np.isfinite(y)):
+        speed = float(np.abs(y).max() if not np.isfinite(y[:nv].sum()) else np.abs(y[nv:]).max())
+        if not speed <= limits.max_joint_speed:
             status, last = "diverged", k
-            reason = f"state became non-finite between t = {t:.4f} s and {t + dt:.4f} s"
-            break
-        speed = np.abs(y[nv:])
-        if float(speed.max()) > limits.max_joint_speed:
-            j = int(np.argmax(speed))
-            status, last = "diverged", k
-            reason = (
-                f"speed of joint {j + 1} reached {y[nv + j]:.4g} rad/s at t = {t + dt:.4f} s, "
-                f"beyond max_joint_speed {limits.max_joint_speed:g} rad/s"
-            )
+            if not np.all(np.isfinite(y)):
+                reason = f"state became non-finite between t = {t:.4f} s and {t + dt:.4f} s"
+            else:
+                j = int(np.argmax(np.abs(y[nv:])))
+                reason = (
+                    f"speed of joint {j + 1} reached {y[nv + j]:.4g} rad/s at t = {t + dt:.4f} s, "
+                    f"beyond max_joint_speed {limits.max_joint_speed:g} rad/s"
+                )
             break
     sim_wall = perf() - wall_start
 
