@@ -13,7 +13,6 @@ Relative paths (URDF files) are resolved against the directory of the file that 
 from __future__ import annotations
 
 import copy
-import math
 import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -40,7 +39,7 @@ NonNegativeFloat = Annotated[float, Field(ge=0)]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------- robot
@@ -740,9 +739,6 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         controller = InverseDynamicsController(controller_robot, sim.dt, Kp, Kv)
 
     limits = DivergenceLimits(sim.max_joint_speed, sim.max_torque, sim.min_singular_value)
-    if not math.isfinite(tc.duration):
-        problems.append(("task.duration", "must be finite"))
-        fail()
     return Experiment(
         plant=Plant(plant_robot, wall, sim.substeps),
         controller_robot=controller_robot,

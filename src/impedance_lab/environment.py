@@ -121,16 +121,17 @@ class Wall:
         self.stiffness = stiffness
         self.damping = float(damping)
         self._n0, self._n1, self._n2 = (float(c) for c in self.normal)
-        self._offset = float(self.normal @ self.point)
+        #: n·point [m]: the penetration of a point p is δ = offset − n·p.
+        self.offset = float(self.normal @ self.point)
 
     def penetration(self, position) -> float:
         """δ = n·(point − p) [m]; positive when the tool is inside the wall."""
-        return self._offset - float(self.normal @ np.asarray(position, float))
+        return self.offset - float(self.normal @ np.asarray(position, float))
 
     def normal_force(self, t: float, position, velocity) -> float:
         """Magnitude of f_e along −n [N] for tool position [m] and velocity [m/s] (eq. 3)."""
         n0, n1, n2 = self._n0, self._n1, self._n2
-        delta = self._offset - (n0 * position[0] + n1 * position[1] + n2 * position[2])
+        delta = self.offset - (n0 * position[0] + n1 * position[1] + n2 * position[2])
         if delta <= 0.0:
             return 0.0
         delta_dot = -(n0 * velocity[0] + n1 * velocity[1] + n2 * velocity[2])  # [m/s]

@@ -153,7 +153,7 @@ class SingularConfiguration(ImpedanceLabError):
         qs = ", ".join(f"{v:+.4f}" for v in q)
         super().__init__(
             f"task Jacobian near-singular at t = {t:.4f} s, q = [{qs}] rad: smallest singular "
-            f"value {sigma_min:.3e} < bound {bound:.3e}"
+            f"value {sigma_min:.3e} < min_singular_value {bound:.3e}"
         )
 
 

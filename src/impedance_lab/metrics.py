@@ -15,7 +15,7 @@ import numpy as np
 
 from .simulation.result import Result
 
-__all__ = ["Metrics", "compute_metrics"]
+__all__ = ["Metrics", "compute_metrics", "tangent_errors"]
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,9 @@ class Metrics:
         return asdict(self)
 
 
-def _tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(I − S)(x_d − x) and (I − S)(ẋ_d − ẋ) on translational rows, each (K+1, n) [m, m/s],
+    and the rotational rows of x_d − x, (K+1, n_rot) [rad]."""
     n = len(result.task_axes)
     nl = sum(1 for a in result.task_axes if a in ("x", "y", "z"))
     P = np.eye(n) - result.selection
@@ -77,7 +79,7 @@ def _tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 
 def compute_metrics(result: Result) -> Metrics:
     """Table 1's SSEs, the largest errors and the cost of ``result``."""
-    e, de, eo = _tangent_errors(result)
+    e, de, eo = tangent_errors(result)
     ef = result.f_d - result.f_e
     ctrl_us = result.controller_seconds * 1e6
     t_end = float(result.t[-1]) if result.steps else 0.0

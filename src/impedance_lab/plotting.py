@@ -11,19 +11,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .metrics import tangent_errors
 from .simulation.result import Result
 
 __all__ = ["plot_comparison", "plot_figure4", "plot_run"]
 
 
 def _tangent_error_mm(result: Result) -> np.ndarray:
+    """Tangent position error [mm]: signed along the single tangent axis when there is one
+    (the paper's y), else its norm."""
+    e = tangent_errors(result)[0]
     n = len(result.task_axes)
-    P = np.eye(n) - result.selection
     nl = sum(1 for a in result.task_axes if a in ("x", "y", "z"))
-    P[nl:, :] = 0.0
-    e = (result.x_d - result.x) @ P.T
-    # Signed along the single tangent axis when there is one (the paper's y), else the norm.
-    tangent = np.flatnonzero(np.abs(np.diag(P)) > 0.5)
+    P = np.eye(n) - result.selection
+    tangent = [i for i in range(nl) if abs(P[i, i]) > 0.5]
     if len(tangent) == 1:
         return e[:, tangent[0]] * 1e3
     return np.linalg.norm(e, axis=1) * 1e3

@@ -141,9 +141,12 @@ class RobotModel:
         self.rotation_reference = np.eye(3)
         self.gravity = _as_vector("gravity", gravity, 3)
         model.gravity = pin.Motion(self.gravity, np.zeros(3))
-        self.data = model.createData()
-        # A twin with gravity switched off, for the inertial part of regressors.
-        self._model_no_gravity = pin.Model(model)
+        self._rebuild_data()
+
+    def _rebuild_data(self) -> None:
+        """Fresh Pinocchio data, and the gravity-free twin used by the inertial regressor."""
+        self.data = self.model.createData()
+        self._model_no_gravity = pin.Model(self.model)
         self._model_no_gravity.gravity = pin.Motion.Zero()
         self._data_no_gravity = self._model_no_gravity.createData()
 
@@ -527,10 +530,7 @@ class RobotModel:
         # A point mass: no rotational inertia about its own centre.
         inertia = pin.Inertia(float(mass), placement.translation, np.zeros((3, 3)))
         other.model.inertias[joint] = other.model.inertias[joint] + inertia
-        other.data = other.model.createData()
-        other._model_no_gravity = pin.Model(other.model)
-        other._model_no_gravity.gravity = pin.Motion.Zero()
-        other._data_no_gravity = other._model_no_gravity.createData()
+        other._rebuild_data()
         other.source = f"{self.source} + {mass:g} kg payload"
         return other
 

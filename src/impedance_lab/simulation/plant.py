@@ -71,7 +71,7 @@ class Plant:
         wall = self.wall
         if wall is not None:
             J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
-            delta = wall._offset - float(self._normal @ self._data.oMf[self._fid].translation)
+            delta = wall.offset - float(self._normal @ self._data.oMf[self._fid].translation)
             if delta > 0.0:  # in contact: eq. 3 with δ̇ = −nᵀ J q̇
                 Jn = self._normal @ J6[:3]  # nᵀ J_lin [m/rad], (nv,)
                 fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..controllers.controller import Controller
 from ..environment import ForceSensor
+from ..exceptions import SingularConfiguration
 from ..outer_loop import HybridImpedance
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
@@ -165,12 +166,7 @@ def simulate(
             sigma_min = float(np.linalg.svd(kin.jacobian, compute_uv=False)[-1])
             if sigma_min < limits.min_singular_value:
                 status, last = "diverged", k - 1
-                qs = ", ".join(f"{v:+.4f}" for v in q)
-                reason = (
-                    f"task Jacobian near-singular at t = {t:.4f} s, q = [{qs}] rad: smallest "
-                    f"singular value {sigma_min:.3e} < min_singular_value "
-                    f"{limits.min_singular_value:.3e}"
-                )
+                reason = str(SingularConfiguration(t, q, sigma_min, limits.min_singular_value))
                 break
         sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
         desired = exp.position_profile(t)
