@@ -23,6 +23,9 @@ def _parser() -> argparse.ArgumentParser:
         prog="impedance-lab",
         description="Simulate and compare force/impedance controllers (Pinocchio, URDF, YAML).",
     )
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"impedance-lab {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     run = sub.add_parser("run", help="run one YAML experiment and write its folder")
@@ -116,6 +119,10 @@ def main(argv: list[str] | None = None) -> int:
         return handler(args)
     except ImpedanceLabError as exc:
         print(f"impedance-lab: error: {exc}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except OSError as exc:  # e.g. an output folder that cannot be written
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"impedance-lab: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
         print("impedance-lab: interrupted", file=sys.stderr)

@@ -266,8 +266,10 @@ def _deep_merge(base: dict, over: dict) -> dict:
 
 
 def _read_yaml(path: Path) -> dict:
-    if not path.is_file():
+    if not path.exists():
         raise ConfigError([("", f"config file {path} does not exist")])
+    if not path.is_file():
+        raise ConfigError([("", f"{path} is a folder, not a YAML config file")])
     try:
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:

@@ -14,6 +14,7 @@ __all__ = [
     "ControllerError",
     "FrameNotFound",
     "ImpedanceLabError",
+    "OutputError",
     "OutputExistsError",
     "ParameterizationError",
     "RobotNotFound",
@@ -182,6 +183,20 @@ class OutputExistsError(ImpedanceLabError):
             f"output folder {path} already exists and is not empty; choose another --out "
             "(runs are never overwritten)"
         )
+
+
+class OutputError(ImpedanceLabError):
+    """An output folder that cannot be created or written.
+
+    Attributes:
+        path: The folder asked for.
+        reason: The operating system's words.
+    """
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path = path
+        self.reason = reason
+        super().__init__(f"cannot write output folder {path}: {reason}")
 
 
 class VizUnavailable(ImpedanceLabError):

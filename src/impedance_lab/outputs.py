@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .exceptions import OutputExistsError
+from .exceptions import OutputError, OutputExistsError
 from .metrics import Metrics
 from .simulation.result import Result
 
@@ -50,11 +50,14 @@ def staged_dir(path: str | Path) -> Iterator[Path]:
     """
     path = Path(path)
     _check_free(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     staging = path.parent / f".{path.name}.partial-{os.getpid()}"
-    if staging.exists():
-        shutil.rmtree(staging)
-    staging.mkdir()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if staging.exists():
+            shutil.rmtree(staging)
+        staging.mkdir()
+    except OSError as exc:
+        raise OutputError(str(path), exc.strerror or str(exc)) from None
     try:
         yield staging
         _check_free(path)  # nobody took it meanwhile
