@@ -156,17 +156,17 @@ def _chromium() -> str | None:
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-@pytest.mark.browser
-def test_headless_chromium_renders_arm_wall_and_force_arrow(html_file, tmp_path):
-    """The exported page, opened offline in headless Chromium (WebGL on SwiftShader), renders a
-    non-blank canvas; 1.2 s into the animation the screenshot shows the arm's orange and blue
-    links, the green wall and the magenta force arrow."""
+def _need_browser() -> str:
     browser = _chromium()
     if browser is None:
         if os.environ.get("CI"):
             pytest.fail("CI must run the browser test: .ci/run installs Debian's chromium")
         pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
-    shot = tmp_path / "shot.png"
+    return browser
+
+
+def _screenshot(browser: str, page, shot, profile, budget_ms: int) -> np.ndarray:
+    """RGB pixels (0–255) of ``page`` rendered headless after ``budget_ms`` of virtual time."""
     cmd = [
         browser,
         "--headless",
@@ -179,20 +179,37 @@ def test_headless_chromium_renders_arm_wall_and_force_arrow(html_file, tmp_path)
         "--disable-sync",
         "--no-first-run",
         "--disable-quic",
-        f"--user-data-dir={tmp_path / 'profile'}",
+        f"--user-data-dir={profile}",
         "--window-size=900,700",
-        "--virtual-time-budget=1200",
+        f"--virtual-time-budget={budget_ms}",
         f"--screenshot={shot}",
-        html_file.as_uri(),
+        page.as_uri(),
     ]
     subprocess.run(cmd, capture_output=True, timeout=120, check=False)
     assert shot.is_file(), "Chromium wrote no screenshot"
     import matplotlib.image as mpimg
 
-    img = (mpimg.imread(shot)[:, :, :3] * 255).astype(int)
+    return (mpimg.imread(shot)[:, :, :3] * 255).astype(int)
+
+
+@pytest.fixture(scope="module")
+def still_file(run_dir, tmp_path_factory):
+    """The export opening paused on the instant t = 1.2 s (f_e ≈ 15 N)."""
+    out = tmp_path_factory.mktemp("html") / "still.html"
+    return export_html(run_dir, out, fps=30, at=1.2, autoplay=False)
+
+
+@pytest.mark.browser
+def test_headless_chromium_renders_arm_wall_and_force_arrow(still_file, tmp_path):
+    """The exported page, opened offline in headless Chromium (WebGL on SwiftShader), renders a
+    non-blank canvas showing, at t = 1.2 s, the arm's orange and blue links, the green wall and
+    the magenta force arrow; the paused still is the same picture whenever it is taken."""
+    browser = _need_browser()
+    img = _screenshot(browser, still_file, tmp_path / "a.png", tmp_path / "pa", 1500)
+    again = _screenshot(browser, still_file, tmp_path / "b.png", tmp_path / "pb", 3000)
+    assert np.abs(img - again).mean() < 1.0
     assert img.std() > 20  # not blank
     assert len(np.unique(img.reshape(-1, 3), axis=0)) > 500
-
     r, g, b = img[..., 0], img[..., 1], img[..., 2]
     magenta = int(np.sum((r > 150) & (g < 90) & (b > 90) & (b < 220)))
     orange = int(np.sum((r > 180) & (g > 90) & (g < 190) & (b < 80)))
@@ -202,3 +219,18 @@ def test_headless_chromium_renders_arm_wall_and_force_arrow(html_file, tmp_path)
     assert orange > 300, orange
     assert blue > 300, blue
     assert wall > 5000, wall
+
+
+@pytest.mark.browser
+def test_headless_chromium_plays_the_animation(html_file, tmp_path):
+    """The autoplaying export renders and moves: screenshots at two virtual times differ."""
+    browser = _need_browser()
+    early = _screenshot(browser, html_file, tmp_path / "a.png", tmp_path / "pa", 300)
+    late = _screenshot(browser, html_file, tmp_path / "b.png", tmp_path / "pb", 1000)
+    assert early.std() > 20 and late.std() > 20
+    assert np.abs(early - late).mean() > 0.05
+
+
+def test_still_outside_the_run_is_refused(run_dir, tmp_path):
+    """--at beyond the run's duration is a one-line user error (exit 2)."""
+    assert main(["view", str(run_dir), "--html", str(tmp_path / "x.html"), "--at", "9"]) == 2

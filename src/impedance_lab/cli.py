@@ -54,6 +54,10 @@ def _parser() -> argparse.ArgumentParser:
     view.add_argument("--speed", type=float, default=1.0, help="playback speed factor")
     view.add_argument("--loop", action="store_true", help="replay until interrupted")
     view.add_argument("--fps", type=float, default=30.0, help="animation frames per second")
+    view.add_argument("--at", type=float, help="with --html: the instant [s] shown before playing")
+    view.add_argument(
+        "--no-autoplay", action="store_true", help="with --html: wait for the Play control"
+    )
     return p
 
 
@@ -104,7 +108,9 @@ def _cmd_view(args) -> int:
     from .viz import export_html, replay
 
     if args.html is not None:
-        path = export_html(args.run_dir, args.html, fps=args.fps)
+        path = export_html(
+            args.run_dir, args.html, fps=args.fps, at=args.at, autoplay=not args.no_autoplay
+        )
         print(f"wrote {path}")
         return 0
     replay(args.run_dir, speed=args.speed, loop=args.loop, announce=print)

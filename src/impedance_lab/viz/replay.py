@@ -101,15 +101,35 @@ def _scene_for(data: RunData) -> MeshcatScene:
     return scene
 
 
-def export_html(run_dir: str | Path, html_path: str | Path, fps: float = 30.0) -> Path:
+def export_html(
+    run_dir: str | Path,
+    html_path: str | Path,
+    fps: float = 30.0,
+    at: float | None = None,
+    autoplay: bool = True,
+) -> Path:
     """Write a self-contained HTML animation of a run (meshcat's static HTML, offline).
+
+    Args:
+        run_dir: A run folder.
+        html_path: The file to write.
+        fps: Animation frames per second of run time.
+        at: Time [s] of the still the page shows before (or without) playing; default the start.
+        autoplay: Play (looping) as soon as the page opens; False waits for the Play control.
 
     The meshcat server used to build it is ended before returning.
     """
     data = load_run(run_dir)
     html_path = Path(html_path)
+    if at is not None and not data.t[0] <= at <= data.t[-1]:
+        raise ConfigError(
+            [("--at", f"{at} s is outside the run [{data.t[0]:g}, {data.t[-1]:g}] s")]
+        )
     with _scene_for(data) as scene:
-        scene.animate(data.t, data.q, data.force, fps=fps, repetitions=1000)
+        scene.animate(data.t, data.q, data.force, fps=fps, repetitions=1000, play=autoplay)
+        if at is not None:
+            q_at = np.array([np.interp(at, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
+            scene.show(q_at, float(np.interp(at, data.t, data.force)))
         html = scene.static_html()
     html_path.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(html_path, html)

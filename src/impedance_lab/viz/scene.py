@@ -280,6 +280,7 @@ class MeshcatScene:
         force: np.ndarray,
         fps: float = 30.0,
         repetitions: int = 1,
+        play: bool = True,
     ):
         """Load a meshcat Animation of the run, sampled at ``fps`` frames per second of run time.
 
@@ -289,6 +290,7 @@ class MeshcatScene:
             force: Normal contact force [N], (N,).
             fps: Frames per second.
             repetitions: How many times the browser plays it.
+            play: Start playing when the page opens (else it waits for the Play control).
 
         Returns:
             The number of frames.
@@ -308,7 +310,7 @@ class MeshcatScene:
                 T, length = self._force_transform(tool, fk)
                 frame["force"].set_transform(T)
                 self._place_arrow(frame, length)
-        self.root.set_animation(anim, play=True, repetitions=repetitions)
+        self.root.set_animation(anim, play=play, repetitions=repetitions)
         return frames
 
     # ------------------------------------------------------------------ output
