@@ -126,35 +126,22 @@ def simulate(
     limits = exp.limits
     exp.sensor.reset()
 
-    rows = N + 1
-    log = {
-        key: np.full((rows, width), np.nan)
-        for key, width in (
-            ("q", nv),
-            ("dq", nv),
-            ("tau", nv),
-            ("x", n),
-            ("dx", n),
-            ("x_d", n),
-            ("dx_d", n),
-            ("x_t", n),
-            ("dx_t", n),
-            ("f_measured", n),
-        )
-    }
-    t_log = np.arange(rows) * dt
-    f_e_log = np.full(rows, np.nan)
-    f_d_log = np.full(rows, np.nan)
-    k_log = np.full(rows, np.nan)
-    ctrl_s = np.full(rows, np.nan)
-    states: dict[str, np.ndarray] = {}
+    # One list per signal, appended each sample (cheap) and stacked once at the end.
+    keys = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured")
+    log: dict[str, list] = {key: [] for key in keys}
+    f_e_log: list[float] = []
+    f_d_log: list[float] = []
+    k_log: list[float] = []
+    ctrl_s: list[float] = []
+    state_log: list[dict[str, float]] = []
+    append = {key: log[key].append for key in keys}
 
     y = np.concatenate([np.asarray(exp.q0, float), np.asarray(exp.dq0, float)])
     status, reason, last = "ok", "", N
     stiffness = plant.wall.stiffness if plant.wall is not None else None
     perf = time.perf_counter
     wall_start = perf()
-    for k in range(rows):
+    for k in range(N + 1):
         t = k * dt
         q, dq = y[:nv], y[nv:]
         contact = plant.contact(t, q, dq)
@@ -178,21 +165,17 @@ def simulate(
             ctrl.reset(sample, target)
         c0 = perf()
         tau = ctrl.compute(sample, target)
-        ctrl_s[k] = perf() - c0
+        ctrl_s.append(perf() - c0)
 
-        log["q"][k], log["dq"][k], log["tau"][k] = q, dq, tau
-        log["x"][k], log["dx"][k] = kin.position, kin.velocity
-        log["x_d"][k], log["dx_d"][k] = desired.position, desired.velocity
-        log["x_t"][k], log["dx_t"][k] = target.x, target.dx
-        log["f_measured"][k] = f_task
-        f_e_log[k], f_d_log[k] = contact.normal_force, f_d
-        if stiffness is not None:
-            k_log[k] = stiffness(t)
-        for name, value in ctrl.state_norms().items():
-            arr = states.get(name)
-            if arr is None:
-                arr = states[name] = np.full(rows, np.nan)
-            arr[k] = value
+        append["q"](q), append["dq"](dq), append["tau"](tau)
+        append["x"](kin.position), append["dx"](kin.velocity)
+        append["x_d"](desired.position), append["dx_d"](desired.velocity)
+        append["x_t"](target.x), append["dx_t"](target.dx)
+        append["f_measured"](f_task)
+        f_e_log.append(contact.normal_force)
+        f_d_log.append(f_d)
+        k_log.append(stiffness(t) if stiffness is not None else float("nan"))
+        state_log.append(ctrl.state_norms())
         if observer is not None:
             observer(t, q, contact.normal_force)
 
@@ -227,15 +210,21 @@ def simulate(
             break
     sim_wall = perf() - wall_start
 
-    keep = slice(0, max(last, -1) + 1)
+    K = max(last, -1) + 1  # samples 0 … last are kept
+
+    def stack(values: list, width: int) -> np.ndarray:
+        return np.array(values[:K], dtype=float).reshape(K, width)
+
+    widths = {"q": nv, "dq": nv, "tau": nv, "f_measured": n}
+    state_names = list(state_log[0]) if state_log else []
     return Result(
-        t=t_log[keep],
-        **{key: arr[keep] for key, arr in log.items()},
-        f_e=f_e_log[keep],
-        f_d=f_d_log[keep],
-        stiffness=k_log[keep],
-        states={name: arr[keep] for name, arr in states.items()},
-        controller_seconds=ctrl_s[keep],
+        t=np.arange(K) * dt,
+        **{key: stack(log[key], widths.get(key, n)) for key in keys},
+        f_e=np.array(f_e_log[:K], dtype=float),
+        f_d=np.array(f_d_log[:K], dtype=float),
+        stiffness=np.array(k_log[:K], dtype=float),
+        states={name: np.array([row[name] for row in state_log[:K]]) for name in state_names},
+        controller_seconds=np.array(ctrl_s[:K], dtype=float),
         status=status,
         reason=reason,
         dt=dt,
