@@ -7,7 +7,6 @@ import pytest
 
 from impedance_lab.environment import ConstantStiffness, Wall
 from impedance_lab.simulation import Plant, rk4_step
-from impedance_lab.simulation.simulator import DivergenceLimits
 
 from .conftest import CONFIGS
 
@@ -79,7 +78,16 @@ def test_torque_bound_stops_the_run_and_keeps_the_log():
     assert run.result.steps == 1 and np.all(np.isfinite(run.result.tau))
 
 
-def test_default_limits_are_documented_values():
-    """Defaults: 50 rad/s, 1e5 N·m, σ_min(J) 1e-3."""
-    d = DivergenceLimits()
-    assert (d.max_joint_speed, d.max_torque, d.min_singular_value) == (50.0, 1e5, 1e-3)
+def test_raise_for_status_carries_the_partial_log():
+    """From Python, a diverged Result raises SimulationDiverged with the time, the reason and
+    the log up to the stop; an ok Result returns itself."""
+    from impedance_lab.exceptions import SimulationDiverged
+    from impedance_lab.runner import run_config
+
+    bad = run_config(CONFIGS / "paper" / "dac_4ms.yaml").result
+    with pytest.raises(SimulationDiverged, match="max_joint_speed") as info:
+        bad.raise_for_status()
+    assert info.value.result is bad and info.value.t == pytest.approx(bad.t[-1])
+    assert 1 < bad.steps < 751 and np.all(np.isfinite(bad.q))
+    ok = run_config(CONFIGS / "paper" / "iac_4ms.yaml").result
+    assert ok.raise_for_status() is ok

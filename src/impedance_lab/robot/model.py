@@ -377,11 +377,6 @@ class RobotModel:
             jacobian_world_aligned=J6,
         )
 
-    @property
-    def has_full_orientation(self) -> bool:
-        """True when the task holds all three rotational coordinates rx, ry, rz."""
-        return len(self._ang) == 3
-
     def task_difference(self, a, b) -> np.ndarray:
         """Task error a ⊖ b [m | rad], shape (n,).
 
