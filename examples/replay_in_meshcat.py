@@ -12,5 +12,5 @@ from impedance_lab.viz import export_html
 CONFIGS = Path(__file__).resolve().parents[1] / "configs" / "paper"
 run = run_config(CONFIGS / "iac_2ms.yaml", out_dir=default_out_dir("example-iac"))
 print("run written to", run.out_dir)
-print("wrote", export_html(run.out_dir, "iac.html"))
+print("wrote", export_html(run.out_dir, f"{run.out_dir}.html"))
 # For a live replay instead: from impedance_lab.viz import replay; replay(run.out_dir, loop=True)

@@ -234,3 +234,12 @@ def test_headless_chromium_plays_the_animation(html_file, tmp_path):
 def test_still_outside_the_run_is_refused(run_dir, tmp_path):
     """--at beyond the run's duration is a one-line user error (exit 2)."""
     assert main(["view", str(run_dir), "--html", str(tmp_path / "x.html"), "--at", "9"]) == 2
+
+
+def test_html_export_never_overwrites(run_dir, tmp_path, capsys):
+    """Exporting onto an existing file is refused (exit 2) and the file is left as it was."""
+    out = tmp_path / "keep.html"
+    out.write_text("earlier")
+    assert main(["view", str(run_dir), "--html", str(out)]) == 2
+    assert "already exists" in capsys.readouterr().err
+    assert out.read_text() == "earlier"

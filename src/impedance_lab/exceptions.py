@@ -175,14 +175,15 @@ class SimulationDiverged(ImpedanceLabError):
 
 
 class OutputExistsError(ImpedanceLabError):
-    """An output folder that already holds an earlier run; nothing is overwritten."""
+    """An output folder (or file) that already holds earlier results; nothing is overwritten."""
 
-    def __init__(self, path: str) -> None:
+    def __init__(self, path: str, what: str = "output folder") -> None:
         self.path = path
-        super().__init__(
-            f"output folder {path} already exists and is not empty; choose another --out "
-            "(runs are never overwritten)"
-        )
+        if what == "output folder":
+            advice = "already exists and is not empty; choose another --out"
+        else:
+            advice = "already exists; choose another name"
+        super().__init__(f"{what} {path} {advice} (outputs are never overwritten)")
 
 
 class OutputError(ImpedanceLabError):

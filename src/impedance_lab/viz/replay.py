@@ -13,7 +13,7 @@ import yaml
 
 from ..config import build_experiment, load_config, validate_config
 from ..environment import Wall
-from ..exceptions import ConfigError, ImpedanceLabError
+from ..exceptions import ConfigError, ImpedanceLabError, OutputExistsError
 from ..outputs import write_text_atomic
 from ..robot.model import RobotModel
 from .scene import MeshcatScene
@@ -119,8 +119,10 @@ def export_html(
 
     The meshcat server used to build it is ended before returning.
     """
-    data = load_run(run_dir)
     html_path = Path(html_path)
+    if html_path.exists():
+        raise OutputExistsError(str(html_path), "HTML file")
+    data = load_run(run_dir)
     if at is not None and not data.t[0] <= at <= data.t[-1]:
         raise ConfigError(
             [("--at", f"{at} s is outside the run [{data.t[0]:g}, {data.t[-1]:g}] s")]
