@@ -15,7 +15,7 @@ from __future__ import annotations
 import copy
 import typing
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -26,8 +26,10 @@ from .exceptions import ConfigError, ImpedanceLabError
 
 __all__ = [
     "ExperimentConfig",
+    "PlantSetup",
     "apply_overrides",
     "build_experiment",
+    "build_plant",
     "load_config",
     "load_raw",
     "validate_config",
@@ -501,40 +503,33 @@ def _vec(problems, key: str, value, size: int, what: str) -> np.ndarray | None:
     return arr
 
 
-def build_experiment(cfg: ExperimentConfig, source: str | None = None):
-    """Build the :class:`~impedance_lab.simulation.Experiment` of a validated config.
+class PlantSetup(NamedTuple):
+    """The physical side of an experiment, built from the robot, initial-state and
+    environment sections (what a viewer needs, without controller or task).
 
-    Robot-dependent shapes are checked here, before anything runs.
-
-    Raises:
-        ConfigError: A shape or value that does not fit the robot (dotted key named).
-        URDFError, FrameNotFound, RobotNotFound: From loading the robot.
+    Attributes:
+        plant_robot: The simulated robot (payload included).
+        controller_robot: The model the controller believes.
+        wall: The environment (None only while problems are pending).
+        q0: Initial joint positions [rad], shape (nq,).
+        dq0: Initial joint velocities [rad/s], shape (nv,).
     """
-    from .controllers import (
-        DirectAdaptiveController,
-        InverseDynamicsController,
-        PassivityAdaptiveController,
-    )
-    from .environment import (
-        ConstantStiffness,
-        ForceSensor,
-        PaperStiffness,
-        TabulatedStiffness,
-        Wall,
-    )
-    from .outer_loop import HybridImpedance, critical_damping, selection_from_normal
-    from .robot import (
-        BaseParameterization,
-        PaperParameterization,
-        RobotModel,
-        planar_2link_ik,
-        solve_ik,
-    )
-    from .robot.ik import UnreachableTarget
-    from .simulation import DivergenceLimits, Experiment, Plant
-    from .trajectories import ConstantForce, ConstantPosition, CycloidalForce, CycloidalPosition
 
-    problems: list[tuple[str, str]] = []
+    plant_robot: Any
+    controller_robot: Any
+    wall: Any
+    q0: np.ndarray | None
+    dq0: np.ndarray | None
+
+
+def _build_plant_setup(cfg: ExperimentConfig, source: str | None, problems: list) -> PlantSetup:
+    """Robots, initial state and wall; appends shape/value problems to ``problems``.
+
+    Raises ConfigError at once only where later steps cannot go on without the value.
+    """
+    from .environment import ConstantStiffness, PaperStiffness, TabulatedStiffness, Wall
+    from .robot import RobotModel, planar_2link_ik, solve_ik
+    from .robot.ik import UnreachableTarget
 
     def fail():
         raise ConfigError(problems, source)
@@ -638,6 +633,53 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         stiffness = PaperStiffness(sc.base, sc.amplitude, sc.switch_time, sc.decay_rate)
     else:
         stiffness = TabulatedStiffness(sc.times, sc.values)
+    wall = (
+        Wall(point, normal, stiffness, ec.damping)
+        if point is not None and normal is not None
+        else None
+    )
+    return PlantSetup(plant_robot, controller_robot, wall, q0, dq0)
+
+
+def build_plant(cfg: ExperimentConfig, source: str | None = None) -> PlantSetup:
+    """Only the physical side of a config (robots, initial state, wall): no controller is
+    built, no base parameters identified. Raises :class:`ConfigError` on any problem."""
+    problems: list[tuple[str, str]] = []
+    setup = _build_plant_setup(cfg, source, problems)
+    if problems:
+        raise ConfigError(problems, source)
+    return setup
+
+
+def build_experiment(cfg: ExperimentConfig, source: str | None = None):
+    """Build the :class:`~impedance_lab.simulation.Experiment` of a validated config.
+
+    Robot-dependent shapes are checked here, before anything runs.
+
+    Raises:
+        ConfigError: A shape or value that does not fit the robot (dotted key named).
+        URDFError, FrameNotFound, RobotNotFound: From loading the robot.
+    """
+    from .controllers import (
+        DirectAdaptiveController,
+        InverseDynamicsController,
+        PassivityAdaptiveController,
+    )
+    from .environment import ForceSensor
+    from .outer_loop import HybridImpedance, critical_damping, selection_from_normal
+    from .robot import BaseParameterization, PaperParameterization
+    from .simulation import DivergenceLimits, Experiment, Plant
+    from .trajectories import ConstantForce, ConstantPosition, CycloidalForce, CycloidalPosition
+
+    problems: list[tuple[str, str]] = []
+
+    def fail():
+        raise ConfigError(problems, source)
+
+    plant_robot, controller_robot, wall, q0, dq0 = _build_plant_setup(cfg, source, problems)
+    n = plant_robot.n_task
+    per_axis = f"one per task axis {', '.join(plant_robot.task_axes)}"
+    ec = cfg.environment
 
     # Task.
     tc = cfg.task
@@ -682,7 +724,6 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     if problems:
         fail()
 
-    wall = Wall(point, normal, stiffness, ec.damping)
     try:
         S, push = selection_from_normal(controller_robot, wall.normal)
     except ValueError as exc:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..config import build_experiment, load_config, validate_config
+from ..config import build_plant, load_config, validate_config
 from ..environment import Wall
 from ..exceptions import ConfigError, ImpedanceLabError, OutputExistsError
 from ..outputs import write_text_atomic
@@ -70,8 +70,8 @@ def load_run(run_dir: str | Path) -> RunData:
         )
     raw = yaml.safe_load((run_dir / "config.yaml").read_text())
     cfg = validate_config(raw, str(run_dir / "config.yaml"))
-    exp = build_experiment(cfg, str(run_dir / "config.yaml"))
-    robot = exp.plant.robot
+    setup = build_plant(cfg, str(run_dir / "config.yaml"))  # no controller needed to draw
+    robot = setup.plant_robot
     cols = _read_csv(run_dir / "trajectory.csv")
     nq = robot.nq
     try:
@@ -86,7 +86,7 @@ def load_run(run_dir: str | Path) -> RunData:
         key = f"{axis}_d"
         if key in cols:
             desired[:, axis_i] = cols[key]
-    return RunData(robot, exp.plant.wall, t, q, force, tool, desired, cfg.name)
+    return RunData(robot, setup.wall, t, q, force, tool, desired, cfg.name)
 
 
 def _scene_for(data: RunData) -> MeshcatScene:
@@ -188,14 +188,13 @@ class LiveViewer:
         cls, config: str | Path, overrides: list[str] | None = None, **kwargs
     ) -> LiveViewer:
         """A viewer for the robot and wall of a YAML experiment."""
-        exp = build_experiment(load_config(config, overrides), str(config))
-        viewer = cls(exp.plant.robot, exp.plant.wall, **kwargs)
-        reach = float(
-            np.sum([np.linalg.norm(p.translation) for p in exp.plant.robot.model.jointPlacements])
-        )
-        tool = exp.plant.robot.tool_pose(exp.q0).position_tool_in_world
+        setup = build_plant(load_config(config, overrides), str(config))
+        robot = setup.plant_robot
+        viewer = cls(robot, setup.wall, **kwargs)
+        reach = float(np.sum([np.linalg.norm(p.translation) for p in robot.model.jointPlacements]))
+        tool = robot.tool_pose(setup.q0).position_tool_in_world
         viewer.scene.set_camera(0.5 * tool, max(reach, 0.5))
-        viewer.scene.show(exp.q0)
+        viewer.scene.show(setup.q0)
         return viewer
 
     @property
