@@ -17,6 +17,7 @@ __all__ = [
     "OutputError",
     "OutputExistsError",
     "ParameterizationError",
+    "PluginConflict",
     "RobotNotFound",
     "ShapeError",
     "SimulationDiverged",
@@ -127,9 +128,29 @@ class ConfigError(ImpedanceLabError):
         lines = [f"{key}: {msg}" if key else msg for key, msg in self.problems]
         if len(lines) == 1:
             super().__init__(f"invalid configuration{where}: {lines[0]}")
-        else:
-            body = "\n".join(f"  - {line}" for line in lines)
-            super().__init__(f"invalid configuration{where} ({len(lines)} problems):\n{body}")
+        else:  # still one line: the CLI prints every error on a single line
+            super().__init__(
+                f"invalid configuration{where} ({len(lines)} problems): " + "; ".join(lines)
+            )
+
+
+class PluginConflict(ImpedanceLabError):
+    """Two plug-ins claim the same kind.
+
+    Attributes:
+        concept: What kind of plug-in ("controller", "stiffness profile", ...).
+        kind: The contested kind.
+        claimants: Where each claimant comes from (entry point value and distribution).
+    """
+
+    def __init__(self, concept: str, kind: str, claimants: Sequence[str]) -> None:
+        self.concept = concept
+        self.kind = kind
+        self.claimants = list(claimants)
+        super().__init__(
+            f"two {concept} plug-ins claim the kind {kind!r}: {' and '.join(self.claimants)}; "
+            "uninstall or rename one of them"
+        )
 
 
 class ControllerError(ImpedanceLabError):

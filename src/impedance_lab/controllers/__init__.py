@@ -1,7 +1,8 @@
 """Inner-loop controllers: one abstract base and one file per controller.
 
-Adding a controller means adding a file with a :class:`Controller` subclass (and, to use it
-from YAML, a config model in :mod:`impedance_lab.config`).
+Adding a controller means adding one file: a :class:`Controller` subclass with its ``Config``
+model and ``from_config`` builder, registered by an entry point in the group
+``impedance_lab.controllers`` or named in YAML by import path.
 """
 
 from .baseline import InverseDynamicsController

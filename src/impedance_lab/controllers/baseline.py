@@ -2,13 +2,27 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Annotated, Any
 
+import numpy as np
+from pydantic import Field
+
+from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller
 
 __all__ = ["InverseDynamicsController"]
+
+
+Positive = Annotated[float, Field(gt=0)]
+
+
+class BaselineConfig(PluginConfig):
+    """Exact-model inverse dynamics tracking ẍ_t (non-adaptive, not in the paper)."""
+
+    Kp: Positive | list[Positive] = Field(900.0, description="K_p, scalar or per task axis [1/s²]")
+    Kv: Positive | list[Positive] = Field(60.0, description="K_v, scalar or per task axis [1/s]")
 
 
 class InverseDynamicsController(Controller):
@@ -29,12 +43,20 @@ class InverseDynamicsController(Controller):
     """
 
     name = "baseline"
+    Config = BaselineConfig
 
     def __init__(self, robot: RobotModel, dt: float, Kp, Kv) -> None:
         super().__init__(robot, dt)
         n = robot.n_task
         self.Kp = np.broadcast_to(np.asarray(Kp, float), (n,)).copy()
         self.Kv = np.broadcast_to(np.asarray(Kv, float), (n,)).copy()
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> InverseDynamicsController:
+        Kp = ctx.per_axis("Kp", config.Kp)
+        Kv = ctx.per_axis("Kv", config.Kv)
+        ctx.check()
+        return cls(ctx.robot, ctx.dt, Kp, Kv)
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics

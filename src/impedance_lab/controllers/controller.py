@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import abc
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from pydantic import BaseModel
 
+from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 
@@ -19,17 +21,34 @@ class Controller(abc.ABC):
     Subclasses implement :meth:`compute` (and :meth:`reset` when they have state). They see the
     measurements and their own robot model only (which may differ from the simulated plant).
 
+    A controller is a plug-in: its file also holds ``Config``, its pydantic config model (a
+    :class:`~impedance_lab.plugins.PluginConfig`, a unit in each field's description), and
+    :meth:`from_config`, its builder; it is registered under its ``kind`` by an entry point in
+    the group ``impedance_lab.controllers``, or named in YAML by import path
+    (``kind: "my_pkg.my_module:MyController"``).
+
     Args:
         robot: The model the controller believes (kinematics, and dynamics if it uses them).
         dt: Control period T_s [s]; adaptation laws are integrated by forward Euler at T_s.
     """
 
-    #: Short name used in tables, file names and the ``kind`` key of configs.
+    #: Short name used in tables and logs.
     name: ClassVar[str] = "controller"
+    #: The config model of this controller's YAML section (without ``kind``).
+    Config: ClassVar[type[BaseModel]] = PluginConfig
 
     def __init__(self, robot: RobotModel, dt: float) -> None:
         self.robot = robot
         self.dt = float(dt)
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> Controller:
+        """Build from a validated config: by default ``cls(robot, dt, **keys)``.
+
+        Override it to check shapes against the robot (``ctx.per_axis``, ``ctx.vector``,
+        then ``ctx.check()``) or to convert values.
+        """
+        return cls(ctx.robot, ctx.dt, **config.model_dump(exclude={"kind"}))
 
     def reset(self, sample: Sample, target: Target) -> None:  # noqa: B027 - optional hook
         """Prepare for a new run starting at ``sample``; stateless controllers need nothing."""

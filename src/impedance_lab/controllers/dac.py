@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
+from typing import Annotated, Any
 
 import numpy as np
+from pydantic import Field
 
+from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller
@@ -18,6 +21,27 @@ def _per_gain(name: str, value, count: int = 4) -> np.ndarray:
     if np.any(arr < 0):
         raise ValueError(f"{name} must be non-negative")
     return arr
+
+
+NonNegative = Annotated[float, Field(ge=0)]
+Positive = Annotated[float, Field(gt=0)]
+_PER_GAIN = "one value, or one per gain f_a, A, B, K_a"
+
+
+class DACConfig(PluginConfig):
+    """Direct adaptive controller (eqs. 8–14), gains of the paper's Section 5."""
+
+    K1: list[Positive] = Field(description="diag K₁, one per task axis [N·s/m]")
+    Lambda: Positive = Field(description="Λ (eqs. 8, 9) [1/s]")
+    alpha0: NonNegative | list[NonNegative] = Field(
+        0.001, description="α_i0 of eqs. 11–14, scalar or 4 (f_a, A, B, K_a) [1/s]"
+    )
+    alpha1: NonNegative | list[NonNegative] = Field(
+        0.0, description="α_i1 of eqs. 11–14, scalar or 4 [1/m]"
+    )
+    beta: Positive | list[Positive] = Field(
+        1.0, description="β_i of eqs. 11–14, scalar or 4 [units make each update consistent]"
+    )
 
 
 class DirectAdaptiveController(Controller):
@@ -47,6 +71,7 @@ class DirectAdaptiveController(Controller):
     """
 
     name = "dac"
+    Config = DACConfig
 
     def __init__(
         self,
@@ -82,6 +107,16 @@ class DirectAdaptiveController(Controller):
             for v, z in ((f_a0, zero_v), (A0, zero_m), (B0, zero_m), (K_a0, zero_m))
         )
         self.reset(None, None)
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> DirectAdaptiveController:
+        K1 = ctx.per_axis("K1", config.K1)
+        for key in ("alpha0", "alpha1", "beta"):
+            ctx.vector(key, getattr(config, key), 4, _PER_GAIN)
+        ctx.check()
+        return cls(
+            ctx.robot, ctx.dt, K1, config.Lambda, config.alpha0, config.alpha1, config.beta
+        )
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)

@@ -2,15 +2,46 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Annotated, Any, Literal
 
-from ..exceptions import ControllerError
+import numpy as np
+from pydantic import Field
+
+from ..exceptions import ControllerError, ImpedanceLabError
+from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
-from ..robot.parameters import Parameterization
+from ..robot.parameters import BaseParameterization, PaperParameterization, Parameterization
 from ..signals import Sample, Target
 from .controller import Controller
 
 __all__ = ["PassivityAdaptiveController"]
+
+
+Positive = Annotated[float, Field(gt=0)]
+
+
+class IACConfig(PluginConfig):
+    """Passivity-based adaptive controller (eqs. 15–23), gains of the paper's Section 5."""
+
+    K_D: list[Positive] = Field(description="diag K_D (eq. 22), one per task axis [N·s/m]")
+    gamma: Positive | list[Positive] = Field(
+        description="diag Γ (eq. 23), scalar or one per parameter [p² per N·m·rad]"
+    )
+    parameters: Literal["paper", "base"] = Field(
+        "paper",
+        description="paper: Spong's 5-parameter set (2R arms); base: identified base parameters [-]",
+    )
+    p0: list[float] | None = Field(None, description="p̂(0), one per parameter [units of p]")
+    p0_scale: float | list[float] | None = Field(
+        None, description="p̂(0) = scale · p_true instead of p0 [-]"
+    )
+    lambda1: Positive = Field(description="λ₁ (eqs. 20, 21) [1/s]")
+    lambda2: float = Field(ge=0, description="λ₂ (eqs. 20, 21) [m/(N·s)]")
+    adapt: bool = Field(True, description="false freezes p̂ (eq. 23 off) [-]")
+
+    def model_post_init(self, __context: Any) -> None:
+        if (self.p0 is None) == (self.p0_scale is None):
+            raise ValueError("give exactly one of p0 or p0_scale")
 
 
 class PassivityAdaptiveController(Controller):
@@ -40,6 +71,7 @@ class PassivityAdaptiveController(Controller):
     """
 
     name = "iac"
+    Config = IACConfig
 
     def __init__(
         self,
@@ -71,6 +103,32 @@ class PassivityAdaptiveController(Controller):
         self.lambda2 = float(lambda2)
         self.adapt = bool(adapt)
         self.reset(None, None)
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> PassivityAdaptiveController:
+        try:
+            param = (
+                PaperParameterization(ctx.robot)
+                if config.parameters == "paper"
+                else BaseParameterization(ctx.robot)
+            )
+        except ImpedanceLabError as exc:
+            ctx.problem("parameters", f"{exc} (use parameters: base for other arms)")
+            ctx.check()
+            raise  # unreachable: check() raised
+        m = param.size
+        what = f"one per parameter: {'; '.join(param.names)}"
+        K_D = ctx.per_axis("K_D", config.K_D)
+        gamma = ctx.vector("gamma", config.gamma, m, what)
+        if config.p0 is not None:
+            p0 = ctx.vector("p0", config.p0, m, what)
+        else:
+            scale = ctx.vector("p0_scale", config.p0_scale, m, what)
+            p0 = scale * param.true_parameters() if scale is not None else None
+        ctx.check()
+        return cls(
+            ctx.robot, ctx.dt, param, K_D, gamma, p0, config.lambda1, config.lambda2, config.adapt
+        )
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.p_hat = self.p0.copy()

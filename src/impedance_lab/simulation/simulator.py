@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..controllers.controller import Controller
-from ..environment import ForceSensor
+from ..environment import ForceSensorModel
 from ..exceptions import SingularConfiguration
 from ..outer_loop import HybridImpedance
 from ..robot.model import RobotModel
@@ -77,7 +77,7 @@ class Experiment:
     position_profile: PositionProfile
     force_profile: ForceProfile
     push_direction: np.ndarray
-    sensor: ForceSensor
+    sensor: ForceSensorModel
     q0: np.ndarray
     dq0: np.ndarray
     dt: float

@@ -1,0 +1,222 @@
+"""Building an :class:`~impedance_lab.simulation.Experiment` from a validated config.
+
+Shapes that depend on the robot (one value per task axis, per joint, per parameter) are checked
+here, still before the simulation starts, each problem under its dotted key. Plug-in sections
+(controller, profiles, sensor) are built by their own ``from_config``; nothing here depends on
+which kind they are.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import ConfigError, ImpedanceLabError
+from ..plugins import REGISTRIES, BuildContext
+from .schema import ExperimentConfig
+
+__all__ = ["PlantSetup", "build_experiment", "build_plant"]
+
+
+class PlantSetup(NamedTuple):
+    """The physical side of an experiment, built from the robot, initial-state and
+    environment sections (what a viewer needs, without controller or task).
+
+    Attributes:
+        plant_robot: The simulated robot (payload included).
+        controller_robot: The model the controller believes.
+        wall: The environment (None only while problems are pending).
+        q0: Initial joint positions [rad], shape (nq,).
+        dq0: Initial joint velocities [rad/s], shape (nv,).
+    """
+
+    plant_robot: Any
+    controller_robot: Any
+    wall: Any
+    q0: np.ndarray | None
+    dq0: np.ndarray | None
+
+
+def _plugin(ctx: BuildContext, section: str, config: Any) -> Any:
+    """Build the plug-in configured at ``section`` by its own ``from_config``."""
+    return REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
+
+
+def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
+    from ..robot import RobotModel
+
+    rc = cfg.robot
+    if len(set(rc.task_axes)) != len(rc.task_axes):
+        ctx.problems.append(("robot.task_axes", f"duplicate axes in {rc.task_axes}"))
+    gravity = ctx.at("robot").vector("gravity", rc.gravity, 3, "x, y, z in m/s²")
+    ctx.check()
+
+    def load(urdf: str | None):
+        if rc.stock is not None and urdf is None:
+            return RobotModel.from_example_robot_data(rc.stock, rc.tool_frame, rc.task_axes, gravity)
+        return RobotModel.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
+
+    plant_robot = load(rc.urdf)
+    controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
+    if rc.payload is not None and rc.payload.mass > 0:
+        offset = ctx.at("robot.payload").vector(
+            "offset", rc.payload.offset, 3, "tool-frame x, y, z in m"
+        )
+        ctx.check()
+        plant_robot = plant_robot.with_payload(rc.payload.mass, offset)
+    n, nv = plant_robot.n_task, plant_robot.nv
+    if n != nv:
+        ctx.problems.append(
+            (
+                "robot.task_axes",
+                f"{n} task axes {rc.task_axes} for {nv} joints: the controllers need a square "
+                f"(non-redundant) task, choose {nv} axes among x y z rx ry rz",
+            )
+        )
+        ctx.check()
+    return plant_robot, controller_robot
+
+
+def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot):
+    from ..robot import planar_2link_ik, solve_ik
+    from ..robot.ik import UnreachableTarget
+
+    ist, rc = cfg.initial_state, cfg.robot
+    n, nv = plant_robot.n_task, plant_robot.nv
+    at = ctx.at("initial_state")
+    if (ist.q is None) == (ist.ik is None):
+        at.problem("", "give exactly one of initial_state.q or initial_state.ik")
+        ctx.check()
+    # Rotational task coordinates are measured from a reference orientation.
+    ref = rc.orientation_reference
+    seed = None
+    if ist.ik is not None:
+        seed_value = ist.ik.seed if ist.ik.seed is not None else np.zeros(nv)
+        seed = at.vector("ik.seed", seed_value, nv, "joint positions in rad")
+    if ref == "identity":
+        R_ref = np.eye(3)
+    elif ref == "initial":
+        q_ref = ist.q if ist.q is not None else seed
+        R_ref = None
+        if q_ref is not None and len(q_ref) == plant_robot.nq:
+            R_ref = plant_robot.tool_pose(q_ref).rotation_tool_in_world
+    else:
+        rpy = ctx.at("robot").vector("orientation_reference", ref, 3, "roll, pitch, yaw in rad")
+        R_ref = pin.rpy.rpyToMatrix(*rpy) if rpy is not None else None
+    if R_ref is not None:
+        plant_robot.set_rotation_reference(R_ref)
+        controller_robot.set_rotation_reference(R_ref)
+
+    q0 = None
+    if ist.q is not None:
+        q0 = at.vector("q", ist.q, plant_robot.nq, "joint positions in rad")
+    else:
+        axes = ", ".join(plant_robot.task_axes)
+        target = at.vector("ik.position", ist.ik.position, n, f"one per task axis {axes}")
+        if target is not None and seed is not None:
+            try:
+                if nv == 2 and plant_robot.task_axes == ("x", "y") and ist.ik.seed is None:
+                    q0 = planar_2link_ik(plant_robot, target, ist.ik.elbow).q
+                else:
+                    q0 = solve_ik(plant_robot, target, seed).q
+            except (UnreachableTarget, ImpedanceLabError) as exc:
+                at.problem("ik.position", str(exc))
+    dq_value = ist.dq if ist.dq is not None else np.zeros(nv)
+    dq0 = at.vector("dq", dq_value, nv, "joint velocities in rad/s")
+    return q0, dq0
+
+
+def _wall(cfg: ExperimentConfig, ctx: BuildContext):
+    from ..environment import Wall
+
+    ec = cfg.environment
+    at = ctx.at("environment.wall")
+    point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
+    normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")
+    if normal is not None and np.linalg.norm(normal) == 0:
+        at.problem("normal", "must be non-zero")
+        normal = None
+    stiffness = _plugin(ctx, "environment.stiffness", ec.stiffness)
+    if point is None or normal is None:
+        return None
+    return Wall(point, normal, stiffness, ec.damping)
+
+
+def _setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, BuildContext]:
+    ctx = BuildContext("", None, None, cfg.simulation.dt, cfg.task.duration, [], source)
+    plant_robot, controller_robot = _robots(cfg, ctx)
+    ctx.robot, ctx.plant_robot = controller_robot, plant_robot
+    q0, dq0 = _initial_state(cfg, ctx, plant_robot, controller_robot)
+    wall = _wall(cfg, ctx)
+    return PlantSetup(plant_robot, controller_robot, wall, q0, dq0), ctx
+
+
+def build_plant(cfg: ExperimentConfig, source: str | None = None) -> PlantSetup:
+    """Only the physical side of a config (robots, initial state, wall): no controller is
+    built, no base parameters identified. Raises :class:`ConfigError` on any problem."""
+    setup, ctx = _setup(cfg, source)
+    ctx.check()
+    return setup
+
+
+def build_experiment(cfg: ExperimentConfig, source: str | None = None):
+    """Build the :class:`~impedance_lab.simulation.Experiment` of a validated config.
+
+    Raises:
+        ConfigError: A shape or value that does not fit the robot (dotted key named).
+        URDFError, FrameNotFound, RobotNotFound: From loading the robot.
+    """
+    from ..outer_loop import HybridImpedance, critical_damping, selection_from_normal
+    from ..simulation import DivergenceLimits, Experiment, Plant
+
+    (plant_robot, controller_robot, wall, q0, dq0), ctx = _setup(cfg, source)
+    tc, sim = cfg.task, cfg.simulation
+    position_profile = _plugin(ctx, "task.position", tc.position)
+    force_profile = _plugin(ctx, "task.force", tc.force)
+    sensor = _plugin(ctx, "environment.sensor", cfg.environment.sensor)
+
+    ic = ctx.at("impedance")
+    M_d = ic.per_axis("M_d", cfg.impedance.M_d)
+    K_d = ic.per_axis("K_d", cfg.impedance.K_d)
+    if cfg.impedance.B_d == "critical":
+        B_d = critical_damping(M_d, K_d) if M_d is not None and K_d is not None else None
+    else:
+        B_d = ic.per_axis("B_d", cfg.impedance.B_d)
+
+    steps = tc.duration / sim.dt
+    if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+        ctx.problems.append(
+            (
+                "simulation.dt",
+                f"{sim.dt} s does not divide task.duration {tc.duration} s into whole steps",
+            )
+        )
+    ctx.check()
+
+    try:
+        S, push = selection_from_normal(controller_robot, wall.normal)
+    except ValueError as exc:
+        raise ConfigError([("environment.wall.normal", str(exc))], source) from None
+    outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
+    controller = _plugin(ctx, "controller", cfg.controller)
+    ctx.check()
+
+    limits = DivergenceLimits(sim.max_joint_speed, sim.max_torque, sim.min_singular_value)
+    return Experiment(
+        plant=Plant(plant_robot, wall, sim.substeps),
+        controller_robot=controller_robot,
+        controller=controller,
+        outer_loop=outer,
+        position_profile=position_profile,
+        force_profile=force_profile,
+        push_direction=push,
+        sensor=sensor,
+        q0=q0,
+        dq0=dq0,
+        dt=sim.dt,
+        duration=tc.duration,
+        limits=limits,
+        name=cfg.name,
+    )

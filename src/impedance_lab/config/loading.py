@@ -1,0 +1,272 @@
+"""Loading experiment YAML: files, ``extends:``, ``--set`` overrides, validation.
+
+A config file is a mapping; ``extends: other.yaml`` (or a list) deep-merges this file over the
+named ones (paths relative to this file). ``--set a.b=VALUE`` overrides parse VALUE as YAML.
+Relative paths (URDF files, ``./plugin.py:Class`` kinds) are resolved against the folder of
+the file that set them (the working folder for ``--set``).
+
+YAML is read with ``safe_load`` only, must be UTF-8, and may not expand through aliases to
+more than :data:`MAX_YAML_VALUES` values (a "billion laughs" document is refused at once).
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import ValidationError
+
+from ..exceptions import ConfigError
+from ..plugins import REGISTRIES
+from .errors import format_errors, short_repr
+from .schema import ExperimentConfig, experiment_model
+
+__all__ = [
+    "MAX_YAML_VALUES",
+    "apply_overrides",
+    "config_to_yaml",
+    "load_config",
+    "load_raw",
+    "parse_override",
+    "read_yaml_text",
+    "validate_config",
+]
+
+#: Largest number of values a YAML document may expand to (aliases counted each time used).
+MAX_YAML_VALUES = 200_000
+_PATH_KEYS = (("robot", "urdf"), ("robot", "controller_urdf"))
+
+
+def _expanded_size(node: Any, memo: dict[int, int], depth: int = 0) -> int:
+    """Values in ``node`` with shared (aliased) parts counted once per use; memoized by id."""
+    if depth > 200:
+        raise ConfigError([("", "YAML nests deeper than 200 levels")])
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    if isinstance(node, dict):
+        size = 1 + sum(_expanded_size(v, memo, depth + 1) for v in node.values()) + len(node)
+    elif isinstance(node, list):
+        size = 1 + sum(_expanded_size(v, memo, depth + 1) for v in node)
+    else:
+        size = 1
+    memo[key] = size
+    return size
+
+
+def read_yaml_text(data: bytes, source: str) -> Any:
+    """Parse YAML bytes safely: UTF-8, ``safe_load``, bounded expansion; errors name ``source``."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            [("", f"not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})")], source
+        ) from None
+    if "\x00" in text:
+        raise ConfigError([("", "contains a NUL byte: not a YAML text file")], source)
+    try:
+        loaded = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError([("", f"YAML syntax error{where}: {problem}")], source) from None
+    except RecursionError:
+        raise ConfigError([("", "YAML nests too deeply")], source) from None
+    if _expanded_size(loaded, {}) > MAX_YAML_VALUES:
+        raise ConfigError(
+            [("", f"YAML expands through aliases to more than {MAX_YAML_VALUES} values "
+                  "(a 'billion laughs' document?); refused")],
+            source,
+        )
+    return loaded
+
+
+def _read_yaml(path: Path) -> dict:
+    if not path.exists():
+        raise ConfigError([("", f"config file {path} does not exist")])
+    if not path.is_file():
+        raise ConfigError([("", f"{path} is a folder, not a YAML config file")])
+    try:
+        raw_bytes = path.read_bytes()
+    except OSError as exc:
+        raise ConfigError([("", f"cannot read {path}: {exc.strerror or exc}")]) from None
+    data = read_yaml_text(raw_bytes, str(path))
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(
+            [("", f"top level must be a mapping, got {type(data).__name__}")], str(path)
+        )
+    return data
+
+
+def _deep_merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _deep_merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _section(raw: dict, dotted: str) -> Any:
+    node: Any = raw
+    for part in dotted.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node
+
+
+def _absolute_plugin_path(kind: Any, base_dir: Path) -> Any:
+    """``./x.py:Class`` → ``/abs/x.py:Class`` (module import paths are left alone)."""
+    if isinstance(kind, str) and ":" in kind:
+        module, _, attr = kind.rpartition(":")
+        if module.endswith(".py") and not Path(module).is_absolute():
+            return f"{(base_dir / module).resolve()}:{attr}"
+    return kind
+
+
+def _absolutize(data: dict, base_dir: Path) -> dict:
+    """Resolve this file's relative paths against its folder."""
+    data = copy.deepcopy(data)
+    for section, key in _PATH_KEYS:
+        node = data.get(section)
+        if isinstance(node, dict) and isinstance(node.get(key), str):
+            if not Path(node[key]).is_absolute():
+                node[key] = str((base_dir / node[key]).resolve())
+    for dotted in REGISTRIES:
+        node = _section(data, dotted)
+        if isinstance(node, dict) and "kind" in node:
+            node["kind"] = _absolute_plugin_path(node["kind"], base_dir)
+    return data
+
+
+def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
+    """The merged mapping of ``path`` and everything it ``extends``, paths made absolute.
+
+    Raises:
+        ConfigError: A missing or unreadable file, bad YAML, or an ``extends`` cycle.
+    """
+    path = Path(path).resolve()
+    if path in _seen:
+        chain = " -> ".join(p.name for p in (*_seen, path))
+        raise ConfigError([("extends", f"cycle: {chain}")], str(path))
+    if len(_seen) > 32:
+        raise ConfigError([("extends", "more than 32 levels of extends")], str(path))
+    data = _absolutize(_read_yaml(path), path.parent)
+    parents = data.pop("extends", [])
+    if isinstance(parents, str):
+        parents = [parents]
+    if not isinstance(parents, list) or not all(isinstance(p, str) for p in parents):
+        raise ConfigError([("extends", "expected a file name or a list of file names")], str(path))
+    merged: dict = {}
+    for parent in parents:
+        parent_path = path.parent / parent
+        if not parent_path.is_file():
+            raise ConfigError([("extends", f"{parent_path} does not exist")], str(path))
+        merged = _deep_merge(merged, load_raw(parent_path, (*_seen, path)))
+    return _deep_merge(merged, data)
+
+
+def parse_override(item: str) -> tuple[list[str], Any]:
+    """``"a.b=VALUE"`` → (["a", "b"], VALUE parsed as YAML)."""
+    if not isinstance(item, str) or "=" not in item:
+        raise ConfigError(
+            [("--set", f"{short_repr(item)}: expected KEY=VALUE, e.g. controller.K1=[4000,4000]")]
+        )
+    key, raw = item.split("=", 1)
+    parts = key.strip().split(".")
+    if not all(p.strip() for p in parts):
+        raise ConfigError([("--set", f"{short_repr(key)} is not a dotted key")])
+    try:
+        value = read_yaml_text(raw.encode("utf-8", "surrogateescape"), f"--set {key}")
+    except ConfigError as exc:
+        raise ConfigError([(key, f"value {short_repr(raw)} is not valid YAML: {exc.problems[0][1]}")]) from None
+    return [p.strip() for p in parts], value
+
+
+def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) -> dict:
+    """Apply ``KEY=VALUE`` overrides (VALUE parsed as YAML) to a raw mapping."""
+    out = copy.deepcopy(raw)
+    base = cwd or Path.cwd()
+    for item in overrides:
+        parts, value = parse_override(item)
+        node = out
+        for i, part in enumerate(parts[:-1]):
+            nxt = node.get(part)
+            if nxt is None:
+                nxt = node[part] = {}
+            if not isinstance(nxt, dict):
+                where = ".".join(parts[: i + 1])
+                raise ConfigError(
+                    [(where, f"is a value, not a section; cannot set {'.'.join(parts)}")]
+                )
+            node = nxt
+        if tuple(parts) in _PATH_KEYS and isinstance(value, str):
+            value = str((base / value).resolve())
+        if parts[-1] == "kind" and ".".join(parts[:-1]) in REGISTRIES:
+            value = _absolute_plugin_path(value, base)
+        node[parts[-1]] = value
+    return out
+
+
+def _check_kinds(raw: dict, source: str | None) -> None:
+    """Every plug-in section names a registered kind, or an import path that imports."""
+    problems: list[tuple[str, str]] = []
+    for dotted, registry in REGISTRIES.items():
+        node = _section(raw, dotted)
+        if not isinstance(node, dict):
+            continue  # missing or not a mapping: the schema says so
+        kind = node.get("kind", registry.default_kind)
+        if kind is None:
+            listed = ", ".join(repr(k) for k in registry.builtin_kinds())
+            problems.append((dotted, f"needs a 'kind' key: one of {listed}, or an import path"))
+        elif not isinstance(kind, str):
+            problems.append((f"{dotted}.kind", f"must be a string, got {short_repr(kind)}"))
+        elif ":" in kind:
+            try:
+                registry.get(kind, f"{dotted}.kind")
+            except ConfigError as exc:
+                problems.extend(exc.problems)
+        elif kind not in registry.kinds():
+            problems.append((dotted, registry.unknown_kind_message(kind)))
+    if problems:
+        raise ConfigError(problems, source)
+
+
+def validate_config(raw: dict, source: str | None = None) -> ExperimentConfig:
+    """Validate a raw mapping; raises :class:`ConfigError` listing every problem."""
+    if not isinstance(raw, dict):
+        raise ConfigError([("", f"top level must be a mapping, got {type(raw).__name__}")], source)
+    _check_kinds(raw, source)
+    model = experiment_model()
+    try:
+        return model.model_validate(raw)
+    except ValidationError as exc:
+        raise ConfigError(format_errors(exc, model), source) from None
+
+
+def load_config(path: str | Path, overrides: list[str] | None = None) -> ExperimentConfig:
+    """Load, merge ``extends``, apply overrides and validate a YAML experiment."""
+    raw = load_raw(path)
+    if overrides:
+        raw = apply_overrides(raw, overrides)
+    return validate_config(raw, str(path))
+
+
+def _kind_first(node: Any) -> Any:
+    if isinstance(node, dict):
+        ordered = {"kind": node["kind"]} if "kind" in node else {}
+        ordered.update((k, _kind_first(v)) for k, v in node.items() if k != "kind")
+        return ordered
+    if isinstance(node, list):
+        return [_kind_first(v) for v in node]
+    return node
+
+
+def config_to_yaml(cfg: ExperimentConfig) -> str:
+    """The resolved configuration as YAML (what ``config.yaml`` of a run holds)."""
+    return yaml.safe_dump(_kind_first(cfg.model_dump(mode="json")), sort_keys=False)

@@ -1,0 +1,199 @@
+"""The shared schema of an experiment YAML (pydantic v2, strict, unknown keys forbidden).
+
+The sections that plug-ins fill (``controller``, ``task.position``, ``task.force``,
+``environment.stiffness``, ``environment.sensor``) are typed ``Any`` in the static classes
+below; :func:`experiment_model` generates the model actually used for validation, with each of
+those sections a discriminated union of the registered kinds (one member per plug-in, from
+:mod:`impedance_lab.plugins`). The generated classes subclass the static ones, so
+``isinstance(cfg, ExperimentConfig)`` holds for every validated config.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
+
+from ..plugins import CONTROLLERS, FORCE_PROFILES, POSITION_PROFILES, SENSORS, STIFFNESS_PROFILES
+from ..plugins import schema_version
+
+__all__ = [
+    "EnvironmentConfig",
+    "ExperimentConfig",
+    "IKStart",
+    "ImpedanceConfig",
+    "InitialState",
+    "PayloadConfig",
+    "RobotConfig",
+    "SimulationConfig",
+    "TaskConfig",
+    "WallConfig",
+    "experiment_model",
+]
+
+Vector = list[float]
+PositiveFloat = Annotated[float, Field(gt=0)]
+NonNegativeFloat = Annotated[float, Field(ge=0)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
+
+
+# --------------------------------------------------------------------------- robot
+class IKStart(_Strict):
+    """Initial joints from the tool position: closed form for planar 2R, else numerical."""
+
+    position: Vector = Field(description="tool target in task coordinates [m | rad]")
+    elbow: Literal[1, -1] = Field(1, description="planar 2R branch: sign of q2 [-]")
+    seed: Vector | None = Field(None, description="numerical IK seed, non-2R arms [rad]")
+
+
+class InitialState(_Strict):
+    """Initial state of the plant: give q or ik."""
+
+    q: Vector | None = Field(None, description="joint positions [rad]")
+    ik: IKStart | None = None
+    dq: Vector | None = Field(None, description="joint velocities; default zero [rad/s]")
+
+
+class PayloadConfig(_Strict):
+    """A point mass rigidly attached to the tool of the simulated robot."""
+
+    mass: NonNegativeFloat = Field(description="[kg]")
+    offset: Vector = Field([0.0, 0.0, 0.0], description="offset in the tool frame [m]")
+
+
+class RobotConfig(_Strict):
+    """The simulated robot and the one the controller believes."""
+
+    urdf: str | None = Field(None, description="URDF path, relative to the config file")
+    stock: str | None = Field(None, description="example-robot-data robot name, e.g. ur5")
+    tool_frame: str = Field("tool", description="end-effector frame name")
+    task_axes: list[Literal["x", "y", "z", "rx", "ry", "rz"]] = Field(
+        ["x", "y"], description="task coordinates among x y z [m] and rx ry rz [rad]"
+    )
+    gravity: Vector = Field([0.0, -9.81, 0.0], description="world gravity [m/s²]")
+    payload: PayloadConfig | None = Field(None, description="unknown to the controller")
+    orientation_reference: Literal["initial", "identity"] | list[float] = Field(
+        "initial",
+        description="where rotational task coordinates are 0: the initial tool orientation, "
+        "the world axes, or roll-pitch-yaw [rad]",
+    )
+    controller_urdf: str | None = Field(
+        None, description="URDF the controller believes; default: the plant's"
+    )
+
+    def model_post_init(self, __context: Any) -> None:
+        if (self.urdf is None) == (self.stock is None):
+            raise ValueError("give exactly one of robot.urdf or robot.stock")
+
+
+# --------------------------------------------------------------------------- environment
+class WallConfig(_Strict):
+    """A plane wall (eq. 3)."""
+
+    point: Vector = Field(description="a point of the wall, 3 numbers [m]")
+    normal: Vector = Field(description="outward normal (towards the robot), 3 numbers [-]")
+
+
+class EnvironmentConfig(_Strict):
+    """The wall, its stiffness profile K_e(t) and the force sensor."""
+
+    wall: WallConfig
+    stiffness: Any = Field(description="a stiffness-profile plug-in: kind and its keys")
+    damping: NonNegativeFloat = Field(description="B_e [N·s/m]")
+    sensor: Any = Field(None, description="a sensor-model plug-in; default exact readings")
+
+
+# --------------------------------------------------------------------------- task
+class TaskConfig(_Strict):
+    """The desired motion and force."""
+
+    duration: PositiveFloat = Field(description="T [s]")
+    position: Any = Field(description="a position-profile plug-in: kind and its keys")
+    force: Any = Field(description="a force-profile plug-in: kind and its keys")
+
+
+class ImpedanceConfig(_Strict):
+    """Target impedance of eqs. 4–7 (diagonal), one value per task axis."""
+
+    M_d: list[PositiveFloat] = Field(description="[kg | kg·m²]")
+    K_d: list[NonNegativeFloat] = Field(description="[N/m | N·m/rad]")
+    B_d: Literal["critical"] | list[NonNegativeFloat] = Field(
+        "critical", description="[N·s/m] or 'critical' = 2 sqrt(M_d K_d)"
+    )
+
+
+class SimulationConfig(_Strict):
+    """Timing and the bounds that stop a diverging run."""
+
+    dt: PositiveFloat = Field(description="control period T_s [s]")
+    substeps: Annotated[int, Field(ge=1, le=1000)] = Field(
+        1, description="RK4 steps per control period [-]"
+    )
+    max_joint_speed: PositiveFloat = Field(50.0, description="divergence bound [rad/s]")
+    max_torque: PositiveFloat = Field(1.0e5, description="divergence bound [N·m]")
+    min_singular_value: NonNegativeFloat = Field(
+        1.0e-3, description="smallest singular value of J allowed, 0 = off [m/rad]"
+    )
+
+
+class ExperimentConfig(_Strict):
+    """A whole experiment (validate with :func:`impedance_lab.config.validate_config`)."""
+
+    name: str = Field("run", description="label of the run and its folder")
+    description: str = ""
+    robot: RobotConfig
+    initial_state: InitialState
+    environment: EnvironmentConfig
+    task: TaskConfig
+    impedance: ImpedanceConfig
+    controller: Any = Field(description="a controller plug-in: kind and its keys")
+    simulation: SimulationConfig
+
+    @field_validator("name")
+    @classmethod
+    def _name_is_a_file_name(cls, v: str) -> str:
+        if not v or "/" in v or v.startswith("."):
+            raise ValueError("must be a plain name (no '/', not starting with '.')")
+        return v
+
+
+_cache: dict[int, type[ExperimentConfig]] = {}
+
+
+def experiment_model() -> type[ExperimentConfig]:
+    """The validation model for the plug-ins registered now (cached until a registry changes)."""
+    version = schema_version()
+    model = _cache.get(version)
+    if model is None:
+        sensor_default = SENSORS.default_kind
+        environment = create_model(
+            "EnvironmentConfig",
+            __base__=EnvironmentConfig,
+            stiffness=(STIFFNESS_PROFILES.union(), Field(description=EnvironmentConfig.model_fields["stiffness"].description)),
+            sensor=(
+                SENSORS.union(),
+                Field(
+                    default_factory=lambda: SENSORS.entry_model(sensor_default)(kind=sensor_default),
+                    description=EnvironmentConfig.model_fields["sensor"].description,
+                ),
+            ),
+        )
+        task = create_model(
+            "TaskConfig",
+            __base__=TaskConfig,
+            position=(POSITION_PROFILES.union(), Field(description=TaskConfig.model_fields["position"].description)),
+            force=(FORCE_PROFILES.union(), Field(description=TaskConfig.model_fields["force"].description)),
+        )
+        model = create_model(
+            "ExperimentConfig",
+            __base__=ExperimentConfig,
+            environment=(environment, ...),
+            task=(task, ...),
+            controller=(CONTROLLERS.union(), Field(description=ExperimentConfig.model_fields["controller"].description)),
+        )
+        _cache.clear()
+        _cache[schema_version()] = model
+    return model

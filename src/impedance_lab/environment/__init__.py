@@ -1,0 +1,25 @@
+"""The environment: a plane wall with a unilateral spring–damper contact (paper eq. 3), its
+stiffness profile K_e(t) and the force sensor that measures the contact force.
+
+Stiffness profiles and sensor models are plug-ins (one file each, registered by ``kind``).
+"""
+
+from .sensors import ForceSensor, ForceSensorModel, GaussianSensor
+from .stiffness import (
+    ConstantStiffness,
+    PaperStiffness,
+    StiffnessProfile,
+    TabulatedStiffness,
+)
+from .wall import Wall
+
+__all__ = [
+    "ConstantStiffness",
+    "ForceSensor",
+    "ForceSensorModel",
+    "GaussianSensor",
+    "PaperStiffness",
+    "StiffnessProfile",
+    "TabulatedStiffness",
+    "Wall",
+]

@@ -1,0 +1,48 @@
+"""Exact force readings plus optional zero-mean Gaussian noise."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ...plugins import PluginConfig
+from .sensor import ForceSensorModel
+
+__all__ = ["ForceSensor", "GaussianSensor"]
+
+
+class GaussianSensorConfig(PluginConfig):
+    """Measured = true + N(0, σ²) per axis, seeded (σ = 0: exact readings)."""
+
+    noise_std: float = Field(0.0, ge=0, description="σ per axis [N]")
+    seed: int = Field(0, description="seed of the noise generator [-]")
+
+
+class GaussianSensor(ForceSensorModel):
+    """Wrist force sensor: measured = true + zero-mean Gaussian noise (σ in N), seeded.
+
+    Args:
+        noise_std: Standard deviation of the noise per axis [N]; 0 gives exact readings.
+        seed: Seed of the noise generator (runs are repeatable).
+    """
+
+    Config = GaussianSensorConfig
+
+    def __init__(self, noise_std: float = 0.0, seed: int = 0) -> None:
+        self.noise_std = float(noise_std)
+        self.seed = int(seed)
+        self.reset()
+
+    def reset(self) -> None:
+        """Restart the noise sequence."""
+        self._rng = np.random.default_rng(self.seed)
+
+    def measure(self, force: np.ndarray) -> np.ndarray:
+        """A reading of ``force`` [N]."""
+        if self.noise_std == 0.0:
+            return force
+        return force + self._rng.normal(0.0, self.noise_std, size=force.shape)
+
+
+#: The historical name of :class:`GaussianSensor`.
+ForceSensor = GaussianSensor

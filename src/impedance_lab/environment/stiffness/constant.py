@@ -1,0 +1,32 @@
+"""Constant wall stiffness."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from ...plugins import PluginConfig
+from .profile import StiffnessProfile
+
+__all__ = ["ConstantStiffness"]
+
+
+class ConstantStiffnessConfig(PluginConfig):
+    """K_e(t) = value."""
+
+    value: float = Field(ge=0, description="K_e [N/m]")
+
+
+class ConstantStiffness(StiffnessProfile):
+    """K_e(t) = value [N/m].
+
+    Args:
+        value: Stiffness [N/m].
+    """
+
+    Config = ConstantStiffnessConfig
+
+    def __init__(self, value: float) -> None:
+        self.value = float(value)
+
+    def __call__(self, t: float) -> float:
+        return self.value

@@ -1,0 +1,405 @@
+"""Plug-ins: controllers, stiffness profiles, position and force profiles, sensor models.
+
+A plug-in is one class in one file. It carries
+
+* ``Config``: its pydantic config model (a :class:`PluginConfig`: strict, unknown keys are
+  errors, a unit in every field's description), without the ``kind`` key;
+* ``from_config(config, ctx)``: a classmethod building the object from a validated config and
+  a :class:`BuildContext` (robot, T_s, task duration, and shape checks with dotted keys).
+
+It is registered under its ``kind`` through an entry point, the built-ins exactly as a
+third-party package would register its own (``pyproject.toml``)::
+
+    [project.entry-points."impedance_lab.controllers"]
+    dac = "impedance_lab.controllers.dac:DirectAdaptiveController"
+
+A config may also name a class by import path, ``kind: "my_pkg.my_module:MyController"``, or a
+Python file beside the config, ``kind: "./my_controller.py:MyController"``. The schema's unions
+(one member per kind, ``kind`` added by the registry), the "unknown kind … expected one of …"
+message and ``impedance-lab list`` are all generated from the registries below.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.metadata as metadata
+import importlib.util
+import re
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, ClassVar, Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+from .exceptions import ConfigError, PluginConflict
+
+__all__ = [
+    "CONTROLLERS",
+    "FORCE_PROFILES",
+    "POSITION_PROFILES",
+    "REGISTRIES",
+    "SENSORS",
+    "STIFFNESS_PROFILES",
+    "BuildContext",
+    "PluginConfig",
+    "Registry",
+]
+
+_KIND = re.compile(r"^[a-z][a-z0-9_]*$")
+_version = 0  # bumped on every registration: invalidates generated schemas
+
+
+class PluginConfig(BaseModel):
+    """Base of every plug-in's config model: strict types (no ``true`` for a number),
+    unknown keys forbidden, no inf/NaN, immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
+
+
+@dataclass
+class BuildContext:
+    """What a plug-in's builder gets, besides its own config.
+
+    Attributes:
+        section: Dotted key of the plug-in's config section, e.g. ``controller``.
+        robot: The model the controller believes (task axes, kinematics, dynamics).
+        plant_robot: The simulated robot.
+        dt: Control period T_s [s].
+        duration: Task duration T [s].
+        problems: ``(dotted_key, message)`` collected so far (shared by all sections).
+        source: The config file, for messages.
+    """
+
+    section: str
+    robot: Any
+    plant_robot: Any
+    dt: float
+    duration: float
+    problems: list[tuple[str, str]] = field(default_factory=list)
+    source: str | None = None
+
+    def at(self, section: str) -> BuildContext:
+        """The same context for another section (problems stay shared)."""
+        return BuildContext(
+            section, self.robot, self.plant_robot, self.dt, self.duration, self.problems, self.source
+        )
+
+    def key(self, name: str) -> str:
+        """Dotted key of ``name`` in this section."""
+        return f"{self.section}.{name}" if name else self.section
+
+    def problem(self, name: str, message: str) -> None:
+        """Record a problem with key ``name`` of this section."""
+        self.problems.append((self.key(name), message))
+
+    def vector(self, name: str, value: Any, size: int, what: str) -> np.ndarray | None:
+        """``value`` as a finite (size,) array (a scalar is broadcast), else a problem: None."""
+        arr = np.asarray(value, dtype=float)
+        if arr.ndim == 0:
+            arr = np.full(size, float(arr))
+        if arr.shape != (size,):
+            got = len(np.atleast_1d(arr)) if arr.ndim <= 1 else f"shape {arr.shape}"
+            self.problem(name, f"expected {size} numbers ({what}), got {got}")
+            return None
+        if not np.all(np.isfinite(arr)):
+            self.problem(name, "values must be finite")
+            return None
+        return arr
+
+    def per_axis(self, name: str, value: Any) -> np.ndarray | None:
+        """One value per task axis of the controller's robot (see :meth:`vector`)."""
+        axes = ", ".join(self.robot.task_axes)
+        return self.vector(name, value, self.robot.n_task, f"one per task axis {axes}")
+
+    def check(self) -> None:
+        """Raise :class:`ConfigError` with every problem collected so far, if any."""
+        if self.problems:
+            raise ConfigError(self.problems, self.source)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = f"{type(exc).__name__}: {exc}".strip()
+    return text.splitlines()[0][:300] if text else type(exc).__name__
+
+
+class Registry:
+    """The plug-ins of one concept, by kind.
+
+    Args:
+        concept: Human name ("controller", "stiffness profile", ...).
+        group: Entry-point group, e.g. ``impedance_lab.controllers``.
+        base: Import path of the base class every plug-in must subclass.
+        default_kind: Kind used when a config section gives none (None: ``kind`` is required).
+    """
+
+    def __init__(self, concept: str, group: str, base: str, default_kind: str | None = None):
+        self.concept = concept
+        self.group = group
+        self._base_path = base
+        self.default_kind = default_kind
+        self._plugins: dict[str, type] | None = None
+        self._origin: dict[str, str] = {}
+        self._entries: dict[str, type[BaseModel]] = {}
+
+    # ---------------------------------------------------------------- discovery
+    @property
+    def base(self) -> type:
+        module, name = self._base_path.split(":")
+        return getattr(importlib.import_module(module), name)
+
+    def _entry_points(self) -> list[tuple[str, str, str]]:
+        """(name, value, distribution) of this group; from pyproject.toml in a bare checkout."""
+        found = [
+            (ep.name, ep.value, getattr(ep.dist, "name", "?"))
+            for ep in metadata.entry_points(group=self.group)
+        ]
+        if not any(dist.replace("-", "_") == "impedance_lab" for *_, dist in found):
+            found += _source_tree_entry_points(self.group)
+        return found
+
+    def _load(self) -> dict[str, type]:
+        if self._plugins is None:
+            plugins: dict[str, type] = {}
+            self._plugins = plugins
+            seen: dict[str, tuple[str, str]] = {}
+            for name, value, dist in self._entry_points():
+                if name in seen:
+                    if seen[name][0] == value:
+                        continue  # the same package seen twice on sys.path
+                    self._plugins = None
+                    raise PluginConflict(
+                        self.concept, name, [f"{v} ({d})" for v, d in (seen[name], (value, dist))]
+                    )
+                seen[name] = (value, dist)
+                module, _, attr = value.partition(":")
+                try:
+                    cls = getattr(importlib.import_module(module), attr)
+                except Exception as exc:
+                    self._plugins = None
+                    raise ConfigError(
+                        [("", f"{self.concept} plug-in {name!r} = {value!r} ({dist}) does not "
+                              f"import: {_one_line(exc)}")]
+                    ) from None
+                self._add(name, cls, f"{value} ({dist})", "")
+        return self._plugins
+
+    def reload(self) -> None:
+        """Forget what was loaded (entry points are read again on next use)."""
+        global _version
+        self._plugins = None
+        self._origin.clear()
+        self._entries.clear()
+        _version += 1
+
+    def _add(self, kind: str, cls: Any, origin: str, key: str) -> None:
+        global _version
+        problem = self._problem_with(cls)
+        if problem:
+            raise ConfigError([(key, f"{origin}: {problem}")])
+        plugins = self._plugins if self._plugins is not None else self._load()
+        if kind in plugins and plugins[kind] is not cls:
+            raise PluginConflict(self.concept, kind, [self._origin[kind], origin])
+        plugins[kind] = cls
+        self._origin[kind] = origin
+        _version += 1
+
+    def _problem_with(self, cls: Any) -> str:
+        base = self.base
+        if not (isinstance(cls, type) and issubclass(cls, base)):
+            return f"is not a {base.__name__} subclass ({self.concept} plug-ins derive from {self._base_path})"
+        if getattr(cls, "__abstractmethods__", None):
+            return f"is abstract: implement {', '.join(sorted(cls.__abstractmethods__))}"
+        config = getattr(cls, "Config", None)
+        if not (isinstance(config, type) and issubclass(config, BaseModel)):
+            return "has no Config model (a pydantic BaseModel class attribute)"
+        return ""
+
+    def register(self, kind: str, cls: type, origin: str = "") -> None:
+        """Register ``cls`` under ``kind`` (a lower-case name) by hand, e.g. in a notebook."""
+        if not _KIND.match(kind):
+            raise ConfigError([("", f"{self.concept} kind {kind!r} must match {_KIND.pattern}")])
+        self._add(kind, cls, origin or f"{cls.__module__}:{cls.__qualname__}", "")
+
+    # ---------------------------------------------------------------- lookup
+    def kinds(self) -> list[str]:
+        """Registered kinds (entry points and import paths resolved so far), sorted."""
+        return sorted(self._load())
+
+    def builtin_kinds(self) -> list[str]:
+        """Kinds that are names (not import paths)."""
+        return [k for k in self.kinds() if ":" not in k]
+
+    def origin(self, kind: str) -> str:
+        """Where ``kind`` came from (entry point and distribution, or import path)."""
+        self._load()
+        return self._origin[kind]
+
+    def get(self, kind: str, key: str = "kind") -> type:
+        """The class registered as ``kind``, importing it first when ``kind`` is a path.
+
+        Raises:
+            ConfigError: Unknown kind (listing the valid ones), or an import path that does not
+                import or does not name a plug-in of this concept; ``key`` is the dotted key.
+        """
+        plugins = self._load()
+        if kind in plugins:
+            return plugins[kind]
+        if ":" in kind:
+            return self._import(kind, key)
+        raise ConfigError([(key, self.unknown_kind_message(kind))])
+
+    def unknown_kind_message(self, kind: Any) -> str:
+        """The one-line error for a kind that is not registered."""
+        listed = ", ".join(repr(k) for k in self.builtin_kinds())
+        return (
+            f"unknown {self.concept} kind {_short(kind)}; expected one of {listed}, "
+            "or an import path 'package.module:Class'"
+        )
+
+    def _import(self, path: str, key: str) -> type:
+        module_name, _, attr = path.rpartition(":")
+        try:
+            if module_name.endswith(".py"):
+                file = Path(module_name)
+                if not file.is_file():
+                    raise FileNotFoundError(f"no file {file}")
+                mod_name = "impedance_lab_plugin_" + re.sub(r"\W", "_", str(file.resolve()))
+                spec = importlib.util.spec_from_file_location(mod_name, file)
+                assert spec is not None and spec.loader is not None
+                module = importlib.util.module_from_spec(spec)
+                sys.modules[mod_name] = module
+                spec.loader.exec_module(module)
+            else:
+                module = importlib.import_module(module_name)
+            cls = getattr(module, attr)
+        except Exception as exc:
+            raise ConfigError(
+                [(key, f"cannot import {self.concept} {path!r}: {_one_line(exc)}")]
+            ) from None
+        self._add(path, cls, path, key)
+        return cls
+
+    # ---------------------------------------------------------------- schema
+    def entry_model(self, kind: str) -> type[BaseModel]:
+        """The plug-in's Config with ``kind: Literal[kind]`` added (one member of the union)."""
+        if kind not in self._entries:
+            config = self.get(kind).Config
+            namespace = {
+                "__annotations__": {"kind": Literal[kind]},
+                "kind": Field(description=f"{self.concept} kind"),
+                "model_config": ConfigDict(
+                    extra="forbid", frozen=True, allow_inf_nan=False, strict=True
+                ),
+                "__module__": config.__module__,
+                "__doc__": config.__doc__,
+            }
+            self._entries[kind] = type(config.__name__, (config,), namespace)
+        return self._entries[kind]
+
+    def union(self) -> Any:
+        """Annotated, discriminated union of every registered kind's entry model."""
+        members = tuple(self.entry_model(k) for k in self.kinds())
+        annotation: Any = members[0] if len(members) == 1 else Union[members]  # noqa: UP007
+        default = self.default_kind
+
+        def fill_default(value: Any) -> Any:
+            if default is not None and isinstance(value, dict) and "kind" not in value:
+                return {"kind": default, **value}
+            return value
+
+        return Annotated[annotation, Field(discriminator="kind"), BeforeValidator(fill_default)]
+
+    def describe(self) -> list[dict]:
+        """For listings: kind, origin, summary and each key's type, default and description."""
+        out = []
+        for kind in self.kinds():
+            cls = self.get(kind)
+            keys = []
+            for name, f in cls.Config.model_fields.items():
+                default = "required" if f.is_required() else repr(f.get_default(call_default_factory=True))
+                keys.append(
+                    {"key": name, "type": _type_name(f.annotation), "default": default,
+                     "description": f.description or ""}
+                )
+            doc = (cls.__doc__ or "").strip().splitlines()
+            out.append(
+                {"kind": kind, "origin": self._origin.get(kind, ""), "summary": doc[0] if doc else "",
+                 "keys": keys}
+            )
+        return out
+
+
+def _type_name(annotation: Any) -> str:
+    text = getattr(annotation, "__name__", None) if isinstance(annotation, type) else None
+    text = text or str(annotation)
+    return re.sub(r"typing\.|Annotated\[(\w+), .*?\]", lambda m: m.group(1) or "", text)
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _source_tree_entry_points(group: str) -> list[tuple[str, str, str]]:
+    """Entry points of this group from pyproject.toml, when running from a checkout that was
+    never installed (so the built-ins are still found the way pip would find them)."""
+    pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
+    if not pyproject.is_file():
+        return []
+    try:
+        import tomllib
+    except ImportError:  # Python 3.10
+        return []
+    table = tomllib.loads(pyproject.read_text()).get("project", {}).get("entry-points", {})
+    return [(k, v, "impedance_lab (source tree)") for k, v in table.get(group, {}).items()]
+
+
+def schema_version() -> int:
+    """Changes whenever a registry changes (generated schemas are cached on it)."""
+    return _version
+
+
+CONTROLLERS = Registry(
+    "controller", "impedance_lab.controllers", "impedance_lab.controllers.controller:Controller"
+)
+STIFFNESS_PROFILES = Registry(
+    "stiffness profile",
+    "impedance_lab.stiffness_profiles",
+    "impedance_lab.environment.stiffness.profile:StiffnessProfile",
+)
+POSITION_PROFILES = Registry(
+    "position profile",
+    "impedance_lab.position_profiles",
+    "impedance_lab.trajectories.profile:PositionProfile",
+)
+FORCE_PROFILES = Registry(
+    "force profile", "impedance_lab.force_profiles", "impedance_lab.trajectories.profile:ForceProfile"
+)
+SENSORS = Registry(
+    "sensor model",
+    "impedance_lab.sensors",
+    "impedance_lab.environment.sensors.sensor:ForceSensorModel",
+    default_kind="gaussian",
+)
+
+#: Every registry by the dotted config key of the section it fills.
+REGISTRIES: dict[str, Registry] = {
+    "controller": CONTROLLERS,
+    "environment.stiffness": STIFFNESS_PROFILES,
+    "environment.sensor": SENSORS,
+    "task.position": POSITION_PROFILES,
+    "task.force": FORCE_PROFILES,
+}
+
+
+def builder(registry: Registry, kind: str) -> Callable[..., Any]:
+    """``from_config`` of the plug-in registered as ``kind``."""
+    return registry.get(kind).from_config
+
+
+def plugin_sections() -> Sequence[tuple[str, Registry]]:
+    """(dotted section, registry) pairs, for walking a raw config."""
+    return list(REGISTRIES.items())
