@@ -48,6 +48,16 @@ def _parser() -> argparse.ArgumentParser:
         "--configs", type=Path, help="folder of the paper configs (default configs/paper)"
     )
 
+    lst = sub.add_parser(
+        "list", help="every registered controller, profile and sensor model, with keys and units"
+    )
+    lst.add_argument(
+        "section",
+        nargs="?",
+        help="only this config section: controller, task.position, task.force, "
+        "environment.stiffness, environment.sensor",
+    )
+
     view = sub.add_parser("view", help="replay a run folder in meshcat, or export it to HTML")
     view.add_argument("run_dir", type=Path, help="a folder written by 'run' or 'reproduce'")
     view.add_argument("--html", type=Path, help="write a self-contained HTML animation and exit")
@@ -104,6 +114,18 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+def _cmd_list(args) -> int:
+    from .listing import format_listing
+    from .plugins import REGISTRIES
+
+    if args.section is not None and args.section not in REGISTRIES:
+        raise ImpedanceLabError(
+            f"no config section {args.section!r} takes plug-ins; choose one of {', '.join(REGISTRIES)}"
+        )
+    print(format_listing(args.section), end="")
+    return 0
+
+
 def _cmd_view(args) -> int:
     from .viz import export_html, replay
 
@@ -121,7 +143,12 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``impedance-lab``; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        handler = {"run": _cmd_run, "reproduce": _cmd_reproduce, "view": _cmd_view}[args.command]
+        handler = {
+            "run": _cmd_run,
+            "reproduce": _cmd_reproduce,
+            "view": _cmd_view,
+            "list": _cmd_list,
+        }[args.command]
         return handler(args)
     except ImpedanceLabError as exc:
         print(f"impedance-lab: error: {exc}", file=sys.stderr)

@@ -18,6 +18,7 @@ __all__ = [
     "OutputExistsError",
     "ParameterizationError",
     "PluginConflict",
+    "PluginError",
     "RobotNotFound",
     "ShapeError",
     "SimulationDiverged",
@@ -151,6 +152,10 @@ class PluginConflict(ImpedanceLabError):
             f"two {concept} plug-ins claim the kind {kind!r}: {' and '.join(self.claimants)}; "
             "uninstall or rename one of them"
         )
+
+
+class PluginError(ImpedanceLabError):
+    """An installed plug-in (entry point) that does not import or is not a plug-in class."""
 
 
 class ControllerError(ImpedanceLabError):

@@ -26,15 +26,14 @@ import importlib.metadata as metadata
 import importlib.util
 import re
 import sys
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, ClassVar, Literal, Union
+from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
-from .exceptions import ConfigError, PluginConflict
+from .exceptions import ConfigError, PluginConflict, PluginError
 
 __all__ = [
     "CONTROLLERS",
@@ -84,7 +83,13 @@ class BuildContext:
     def at(self, section: str) -> BuildContext:
         """The same context for another section (problems stay shared)."""
         return BuildContext(
-            section, self.robot, self.plant_robot, self.dt, self.duration, self.problems, self.source
+            section,
+            self.robot,
+            self.plant_robot,
+            self.dt,
+            self.duration,
+            self.problems,
+            self.source,
         )
 
     def key(self, name: str) -> str:
@@ -162,27 +167,33 @@ class Registry:
 
     def _load(self) -> dict[str, type]:
         if self._plugins is None:
+            claims: dict[str, dict[str, str]] = {}  # kind -> {value: distribution}
+            for name, value, dist in self._entry_points():
+                claims.setdefault(name, {}).setdefault(value, dist)  # same value twice: once
+            for name, values in claims.items():
+                if len(values) > 1:
+                    raise PluginConflict(
+                        self.concept, name, [f"{v} ({d})" for v, d in values.items()]
+                    )
             plugins: dict[str, type] = {}
             self._plugins = plugins
-            seen: dict[str, tuple[str, str]] = {}
-            for name, value, dist in self._entry_points():
-                if name in seen:
-                    if seen[name][0] == value:
-                        continue  # the same package seen twice on sys.path
-                    self._plugins = None
-                    raise PluginConflict(
-                        self.concept, name, [f"{v} ({d})" for v, d in (seen[name], (value, dist))]
-                    )
-                seen[name] = (value, dist)
+            for name, values in sorted(claims.items()):
+                ((value, dist),) = values.items()
                 module, _, attr = value.partition(":")
                 try:
                     cls = getattr(importlib.import_module(module), attr)
                 except Exception as exc:
                     self._plugins = None
-                    raise ConfigError(
-                        [("", f"{self.concept} plug-in {name!r} = {value!r} ({dist}) does not "
-                              f"import: {_one_line(exc)}")]
+                    raise PluginError(
+                        f"{self.concept} plug-in {name!r} = {value!r} ({dist}) does not import: "
+                        f"{_one_line(exc)}"
                     ) from None
+                problem = self._problem_with(cls)
+                if problem:
+                    self._plugins = None
+                    raise PluginError(
+                        f"{self.concept} plug-in {name!r} = {value!r} ({dist}) {problem}"
+                    )
                 self._add(name, cls, f"{value} ({dist})", "")
         return self._plugins
 
@@ -319,23 +330,63 @@ class Registry:
             cls = self.get(kind)
             keys = []
             for name, f in cls.Config.model_fields.items():
-                default = "required" if f.is_required() else repr(f.get_default(call_default_factory=True))
+                constraints = [m for m in f.metadata]
+                annotation = (
+                    Annotated[(f.annotation, *constraints)] if constraints else f.annotation
+                )
+                default = (
+                    "required"
+                    if f.is_required()
+                    else repr(f.get_default(call_default_factory=True))
+                )
                 keys.append(
-                    {"key": name, "type": _type_name(f.annotation), "default": default,
-                     "description": f.description or ""}
+                    {
+                        "key": name,
+                        "type": _type_name(annotation),
+                        "default": default,
+                        "description": f.description or "",
+                    }
                 )
             doc = (cls.__doc__ or "").strip().splitlines()
             out.append(
-                {"kind": kind, "origin": self._origin.get(kind, ""), "summary": doc[0] if doc else "",
-                 "keys": keys}
+                {
+                    "kind": kind,
+                    "origin": self._origin.get(kind, ""),
+                    "summary": doc[0] if doc else "",
+                    "keys": keys,
+                }
             )
         return out
 
 
 def _type_name(annotation: Any) -> str:
-    text = getattr(annotation, "__name__", None) if isinstance(annotation, type) else None
-    text = text or str(annotation)
-    return re.sub(r"typing\.|Annotated\[(\w+), .*?\]", lambda m: m.group(1) or "", text)
+    """A readable type: ``float > 0 | list[float > 0]``, ``'paper' | 'base'``."""
+    import typing
+
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if annotation is type(None):
+        return "None"
+    if origin is Annotated:
+        inner = _type_name(args[0])
+        bounds = []
+        for meta in args[1:]:
+            for attr, sign in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+                value = getattr(meta, attr, None)
+                if value is not None:
+                    bounds.append(f"{sign} {value:g}")
+            for item in getattr(meta, "metadata", []):
+                for attr, sign in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+                    value = getattr(item, attr, None)
+                    if value is not None:
+                        bounds.append(f"{sign} {value:g}")
+        return f"{inner} {' '.join(bounds)}".strip()
+    if origin is Literal:
+        return " | ".join(repr(a) for a in args)
+    if origin is Union or type(annotation).__name__ == "UnionType":
+        return " | ".join(_type_name(a) for a in args)
+    if origin is list:
+        return f"list[{_type_name(args[0])}]" if args else "list"
+    return getattr(annotation, "__name__", str(annotation))
 
 
 def _short(value: Any, limit: int = 60) -> str:
@@ -376,7 +427,9 @@ POSITION_PROFILES = Registry(
     "impedance_lab.trajectories.profile:PositionProfile",
 )
 FORCE_PROFILES = Registry(
-    "force profile", "impedance_lab.force_profiles", "impedance_lab.trajectories.profile:ForceProfile"
+    "force profile",
+    "impedance_lab.force_profiles",
+    "impedance_lab.trajectories.profile:ForceProfile",
 )
 SENSORS = Registry(
     "sensor model",
@@ -393,13 +446,3 @@ REGISTRIES: dict[str, Registry] = {
     "task.position": POSITION_PROFILES,
     "task.force": FORCE_PROFILES,
 }
-
-
-def builder(registry: Registry, kind: str) -> Callable[..., Any]:
-    """``from_config`` of the plug-in registered as ``kind``."""
-    return registry.get(kind).from_config
-
-
-def plugin_sections() -> Sequence[tuple[str, Registry]]:
-    """(dotted section, registry) pairs, for walking a raw config."""
-    return list(REGISTRIES.items())

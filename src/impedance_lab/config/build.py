@@ -41,7 +41,9 @@ class PlantSetup(NamedTuple):
 
 def _plugin(ctx: BuildContext, section: str, config: Any) -> Any:
     """Build the plug-in configured at ``section`` by its own ``from_config``."""
-    return REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
+    return (
+        REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
+    )
 
 
 def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
@@ -55,7 +57,9 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
 
     def load(urdf: str | None):
         if rc.stock is not None and urdf is None:
-            return RobotModel.from_example_robot_data(rc.stock, rc.tool_frame, rc.task_axes, gravity)
+            return RobotModel.from_example_robot_data(
+                rc.stock, rc.tool_frame, rc.task_axes, gravity
+            )
         return RobotModel.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
 
     plant_robot = load(rc.urdf)

@@ -77,8 +77,13 @@ def read_yaml_text(data: bytes, source: str) -> Any:
         raise ConfigError([("", "YAML nests too deeply")], source) from None
     if _expanded_size(loaded, {}) > MAX_YAML_VALUES:
         raise ConfigError(
-            [("", f"YAML expands through aliases to more than {MAX_YAML_VALUES} values "
-                  "(a 'billion laughs' document?); refused")],
+            [
+                (
+                    "",
+                    f"YAML expands through aliases to more than {MAX_YAML_VALUES} values "
+                    "(a 'billion laughs' document?); refused",
+                )
+            ],
             source,
         )
     return loaded
@@ -184,7 +189,9 @@ def parse_override(item: str) -> tuple[list[str], Any]:
     try:
         value = read_yaml_text(raw.encode("utf-8", "surrogateescape"), f"--set {key}")
     except ConfigError as exc:
-        raise ConfigError([(key, f"value {short_repr(raw)} is not valid YAML: {exc.problems[0][1]}")]) from None
+        raise ConfigError(
+            [(key, f"value {short_repr(raw)} is not valid YAML: {exc.problems[0][1]}")]
+        ) from None
     return [p.strip() for p in parts], value
 
 

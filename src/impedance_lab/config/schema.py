@@ -14,8 +14,14 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
 
-from ..plugins import CONTROLLERS, FORCE_PROFILES, POSITION_PROFILES, SENSORS, STIFFNESS_PROFILES
-from ..plugins import schema_version
+from ..plugins import (
+    CONTROLLERS,
+    FORCE_PROFILES,
+    POSITION_PROFILES,
+    SENSORS,
+    STIFFNESS_PROFILES,
+    schema_version,
+)
 
 __all__ = [
     "EnvironmentConfig",
@@ -172,11 +178,16 @@ def experiment_model() -> type[ExperimentConfig]:
         environment = create_model(
             "EnvironmentConfig",
             __base__=EnvironmentConfig,
-            stiffness=(STIFFNESS_PROFILES.union(), Field(description=EnvironmentConfig.model_fields["stiffness"].description)),
+            stiffness=(
+                STIFFNESS_PROFILES.union(),
+                Field(description=EnvironmentConfig.model_fields["stiffness"].description),
+            ),
             sensor=(
                 SENSORS.union(),
                 Field(
-                    default_factory=lambda: SENSORS.entry_model(sensor_default)(kind=sensor_default),
+                    default_factory=lambda: SENSORS.entry_model(sensor_default)(
+                        kind=sensor_default
+                    ),
                     description=EnvironmentConfig.model_fields["sensor"].description,
                 ),
             ),
@@ -184,15 +195,24 @@ def experiment_model() -> type[ExperimentConfig]:
         task = create_model(
             "TaskConfig",
             __base__=TaskConfig,
-            position=(POSITION_PROFILES.union(), Field(description=TaskConfig.model_fields["position"].description)),
-            force=(FORCE_PROFILES.union(), Field(description=TaskConfig.model_fields["force"].description)),
+            position=(
+                POSITION_PROFILES.union(),
+                Field(description=TaskConfig.model_fields["position"].description),
+            ),
+            force=(
+                FORCE_PROFILES.union(),
+                Field(description=TaskConfig.model_fields["force"].description),
+            ),
         )
         model = create_model(
             "ExperimentConfig",
             __base__=ExperimentConfig,
             environment=(environment, ...),
             task=(task, ...),
-            controller=(CONTROLLERS.union(), Field(description=ExperimentConfig.model_fields["controller"].description)),
+            controller=(
+                CONTROLLERS.union(),
+                Field(description=ExperimentConfig.model_fields["controller"].description),
+            ),
         )
         _cache.clear()
         _cache[schema_version()] = model

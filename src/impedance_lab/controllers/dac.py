@@ -114,9 +114,7 @@ class DirectAdaptiveController(Controller):
         for key in ("alpha0", "alpha1", "beta"):
             ctx.vector(key, getattr(config, key), 4, _PER_GAIN)
         ctx.check()
-        return cls(
-            ctx.robot, ctx.dt, K1, config.Lambda, config.alpha0, config.alpha1, config.beta
-        )
+        return cls(ctx.robot, ctx.dt, K1, config.Lambda, config.alpha0, config.alpha1, config.beta)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)

@@ -17,7 +17,9 @@ class CycloidalPositionConfig(PluginConfig):
     """From start to goal along the cycloidal law s(t)."""
 
     start: list[float] = Field(description="task coordinates at t = 0, one per task axis [m | rad]")
-    goal: list[float] = Field(description="task coordinates at the end, one per task axis [m | rad]")
+    goal: list[float] = Field(
+        description="task coordinates at the end, one per task axis [m | rad]"
+    )
     duration: float | None = Field(None, gt=0, description="[s]; default task.duration")
     start_time: float = Field(0.0, ge=0, description="when the motion starts [s]")
 

@@ -1,0 +1,48 @@
+"""Regenerate tests/data/golden_metrics.json from the shipped configs (after a deliberate change)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy
+import pinocchio
+
+from impedance_lab.runner import run_config
+
+FIELDS = (
+    "status",
+    "reason",
+    "steps",
+    "t_end",
+    "sse_position",
+    "sse_velocity",
+    "sse_force",
+    "max_abs_position_error_mm",
+    "max_abs_force_error",
+    "sse_orientation",
+)
+
+
+def shipped_configs(root: Path) -> list[Path]:
+    """Every runnable shipped config (files starting with '_' are fragments)."""
+    return [p for p in sorted(root.glob("*/*.yaml")) if not p.name.startswith("_")]
+
+
+def golden(root: Path) -> dict:
+    out = {}
+    for path in shipped_configs(root):
+        m = run_config(path).metrics.as_dict()
+        out[f"{path.parent.name}/{path.stem}"] = {k: m[k] for k in FIELDS}
+    return out
+
+
+if __name__ == "__main__":
+    here = Path(__file__).resolve().parent
+    data = {
+        "versions": {"numpy": numpy.__version__, "pin": pinocchio.__version__},
+        "configs": golden(here.parent / "configs"),
+    }
+    (here / "data" / "golden_metrics.json").write_text(json.dumps(data, indent=1) + "\n")
+    print(f"wrote {len(data['configs'])} configs", file=sys.stderr)

@@ -1,0 +1,40 @@
+"""Every shipped config reproduces its recorded metrics to the last digit."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy
+import pinocchio
+import pytest
+
+from .conftest import CONFIGS
+from .make_golden import FIELDS, shipped_configs
+
+GOLDEN = json.loads((Path(__file__).parent / "data" / "golden_metrics.json").read_text())
+SAME_LIBRARIES = GOLDEN["versions"] == {"numpy": numpy.__version__, "pin": pinocchio.__version__}
+
+
+def test_golden_table_covers_every_shipped_config():
+    """The golden table has one row per shipped config, no more, no less."""
+    names = {f"{p.parent.name}/{p.stem}" for p in shipped_configs(CONFIGS)}
+    assert names == set(GOLDEN["configs"])
+
+
+@pytest.mark.parametrize("name", sorted(GOLDEN["configs"]))
+def test_shipped_config_reproduces_its_golden_metrics(name):
+    """Status, reason, steps and every SSE and max error equal the recorded ones bit for bit
+    (with the recorded numpy and pin; other library versions may move the last bits, so there
+    they must agree to 1e-12 relative)."""
+    from impedance_lab.runner import run_config
+
+    m = run_config(CONFIGS / f"{name}.yaml").metrics.as_dict()
+    want = GOLDEN["configs"][name]
+    for key in FIELDS:
+        got, expected = m[key], want[key]
+        if isinstance(expected, float) and not SAME_LIBRARIES:
+            assert math.isclose(got, expected, rel_tol=1e-12, abs_tol=1e-300), key
+        else:
+            assert got == expected, f"{name}: {key} = {got!r}, golden {expected!r}"
