@@ -1,35 +1,71 @@
-"""The ``impedance-lab`` command: run, reproduce, view.
+"""The ``impedance-lab`` command: run, reproduce, view, list, configs.
 
-User mistakes (bad YAML, missing files, unknown frames, taken output folders) end with one
-line on stderr and exit code 2; a run that diverges writes what it logged and exits with 3.
+Exit codes: 0 ok; 2 a user mistake (bad YAML, key, value, file, option, taken output folder),
+always one line on stderr and never a traceback; 3 a run that diverged (its folder is still
+written, with the log up to then); 1 an internal error (one line, a bug to report; set
+``IMPEDANCE_LAB_DEBUG=1`` for the traceback); 130 / 143 interrupted by Ctrl-C / SIGTERM, after
+removing any half-written output.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
+import os
+import signal
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 from .exceptions import ImpedanceLabError
 
 __all__ = ["main"]
 
+EXIT_INTERNAL = 1
 EXIT_USER_ERROR = 2
 EXIT_DIVERGED = 3
+PROG = "impedance-lab"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage mistake is one line and exit 2 (no usage block)."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{PROG}: error: {message} (see '{self.prog} --help')", file=sys.stderr)
+        raise SystemExit(EXIT_USER_ERROR)
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def _add_host(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address the meshcat viewer binds (default 127.0.0.1: this machine only; "
+        "0.0.0.0 exposes it to the network)",
+    )
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="impedance-lab",
-        description="Simulate and compare force/impedance controllers (Pinocchio, URDF, YAML).",
-    )
     from . import __version__
 
-    p.add_argument("--version", action="version", version=f"impedance-lab {__version__}")
-    sub = p.add_subparsers(dest="command", required=True)
+    p = _Parser(
+        prog=PROG,
+        description="Simulate and compare force/impedance controllers (Pinocchio, URDF, YAML).",
+    )
+    p.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run = sub.add_parser("run", help="run one YAML experiment and write its folder")
-    run.add_argument("config", type=Path, help="YAML experiment file")
+    run.add_argument("config", help="YAML experiment file, or a shipped config (paper/iac_1ms)")
     run.add_argument("--out", type=Path, help="output folder (default runs/<name>-<time>)")
     run.add_argument(
         "--set",
@@ -41,12 +77,25 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--view", action="store_true", help="watch in meshcat while it simulates")
     run.add_argument("--no-plot", action="store_true", help="skip plot.png")
+    _add_host(run)
 
     rep = sub.add_parser("reproduce", help="run the paper's six configs: Table 1 and Figure 4")
     rep.add_argument("--out", type=Path, help="output folder (default runs/reproduce-<time>)")
     rep.add_argument(
-        "--configs", type=Path, help="folder of the paper configs (default configs/paper)"
+        "--configs", type=Path, help="folder of the paper configs (default: the shipped ones)"
     )
+
+    view = sub.add_parser("view", help="replay a run folder in meshcat, or export it to HTML")
+    view.add_argument("run_dir", type=Path, help="a folder written by 'run' or 'reproduce'")
+    view.add_argument("--html", type=Path, help="write a self-contained HTML animation and exit")
+    view.add_argument("--speed", type=_number, default=1.0, help="playback speed, 0.01 to 100")
+    view.add_argument("--loop", action="store_true", help="replay until interrupted")
+    view.add_argument("--fps", type=_number, default=30.0, help="frames per second, up to 240")
+    view.add_argument("--at", type=_number, help="with --html: the instant [s] shown first")
+    view.add_argument(
+        "--no-autoplay", action="store_true", help="with --html: wait for the Play control"
+    )
+    _add_host(view)
 
     lst = sub.add_parser(
         "list", help="every registered controller, profile and sensor model, with keys and units"
@@ -57,48 +106,54 @@ def _parser() -> argparse.ArgumentParser:
         help="only this config section: controller, task.position, task.force, "
         "environment.stiffness, environment.sensor",
     )
-
-    view = sub.add_parser("view", help="replay a run folder in meshcat, or export it to HTML")
-    view.add_argument("run_dir", type=Path, help="a folder written by 'run' or 'reproduce'")
-    view.add_argument("--html", type=Path, help="write a self-contained HTML animation and exit")
-    view.add_argument("--speed", type=float, default=1.0, help="playback speed factor")
-    view.add_argument("--loop", action="store_true", help="replay until interrupted")
-    view.add_argument("--fps", type=float, default=30.0, help="animation frames per second")
-    view.add_argument("--at", type=float, help="with --html: the instant [s] shown before playing")
-    view.add_argument(
-        "--no-autoplay", action="store_true", help="with --html: wait for the Play control"
-    )
+    sub.add_parser("configs", help="the shipped configs, runnable by name from any folder")
     return p
 
 
+def _fmt(value: float, spec: str, ok: bool) -> str:
+    return format(value, spec) if ok else "—"
+
+
 def _cmd_run(args) -> int:
+    from .resources import resolve_config
     from .runner import run_config
 
+    config = resolve_config(args.config)
     observer = None
     viewer = None
     if args.view:
         from .viz import LiveViewer
 
-        viewer = LiveViewer.for_config(args.config, args.overrides)
+        viewer = LiveViewer.for_config(config, args.overrides, host=args.host)
         print(f"meshcat: {viewer.url}", flush=True)
         observer = viewer.observe
     try:
         run = run_config(
-            args.config, args.overrides, out_dir=args.out, write=True, observer=observer
+            config,
+            args.overrides,
+            out_dir=args.out,
+            write=True,
+            observer=observer,
+            plot=not args.no_plot,
         )
     finally:
         if viewer is not None:
             viewer.close()
     m = run.metrics
+    ok = m.status == "ok"
     print(
-        f"{run.config.name}: {m.status}  SSE(position)={m.sse_position:.4e} m²  "
-        f"SSE(velocity)={m.sse_velocity:.4e} m²/s²  SSE(force)={m.sse_force:.4f} N²  "
-        f"max|e_pos|={m.max_abs_position_error_mm:.4f} mm  max|e_f|={m.max_abs_force_error:.4f} N"
+        f"{run.config.name}: {m.status}  SSE(position)={_fmt(m.sse_position, '.4e', ok)} m²  "
+        f"SSE(velocity)={_fmt(m.sse_velocity, '.4e', ok)} m²/s²  "
+        f"SSE(force)={_fmt(m.sse_force, '.4f', ok)} N²  "
+        f"max|e_pos|={_fmt(m.max_abs_position_error_mm, '.4f', ok)} mm  "
+        f"max|e_f|={_fmt(m.max_abs_force_error, '.4f', ok)} N"
     )
     print(f"written to {run.out_dir}")
-    if m.status != "ok":
+    if not ok:
         print(
-            f"impedance-lab: run stopped: {m.reason} (the log up to then is kept)", file=sys.stderr
+            f"{PROG}: run stopped at t = {m.t_end:.4f} s: {m.reason} (the log up to then is "
+            "kept; its metrics.json has the SSEs up to that time)",
+            file=sys.stderr,
         )
         return EXIT_DIVERGED
     return 0
@@ -114,6 +169,24 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+def _cmd_view(args) -> int:
+    from .viz import export_html, replay
+
+    if args.html is not None:
+        path = export_html(
+            args.run_dir,
+            args.html,
+            fps=args.fps,
+            at=args.at,
+            autoplay=not args.no_autoplay,
+            host=args.host,
+        )
+        print(f"wrote {path}")
+        return 0
+    replay(args.run_dir, speed=args.speed, loop=args.loop, fps=args.fps, host=args.host)
+    return 0
+
+
 def _cmd_list(args) -> int:
     from .listing import format_listing
     from .plugins import REGISTRIES
@@ -126,40 +199,64 @@ def _cmd_list(args) -> int:
     return 0
 
 
-def _cmd_view(args) -> int:
-    from .viz import export_html, replay
+def _cmd_configs(args) -> int:
+    from .resources import configs_dir, shipped_configs
 
-    if args.html is not None:
-        path = export_html(
-            args.run_dir, args.html, fps=args.fps, at=args.at, autoplay=not args.no_autoplay
-        )
-        print(f"wrote {path}")
-        return 0
-    replay(args.run_dir, speed=args.speed, loop=args.loop, announce=print)
+    items = shipped_configs()
+    width = max(len(name) for name, _, _ in items)
+    for name, _, about in items:
+        print(f"{name:<{width}}  {about}")
+    print(f"\n{len(items)} configs in {configs_dir()}; run one with '{PROG} run NAME'")
     return 0
+
+
+def _terminate(signum, frame) -> NoReturn:
+    raise SystemExit(128 + signum)  # unwinds: half-written outputs are removed
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``impedance-lab``; returns the exit code."""
     args = _parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    handler = {
+        "run": _cmd_run,
+        "reproduce": _cmd_reproduce,
+        "view": _cmd_view,
+        "list": _cmd_list,
+        "configs": _cmd_configs,
+    }[args.command]
     try:
-        handler = {
-            "run": _cmd_run,
-            "reproduce": _cmd_reproduce,
-            "view": _cmd_view,
-            "list": _cmd_list,
-        }[args.command]
         return handler(args)
     except ImpedanceLabError as exc:
-        print(f"impedance-lab: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_USER_ERROR
     except OSError as exc:  # e.g. an output folder that cannot be written
         where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
-        print(f"impedance-lab: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
+        print(f"{PROG}: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
-        print("impedance-lab: interrupted", file=sys.stderr)
+        print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
+    except SystemExit as exc:
+        if exc.code == 128 + signal.SIGTERM:
+            print(f"{PROG}: terminated", file=sys.stderr)
+        raise
+    except Exception as exc:  # a bug, not the user's mistake: still one line
+        if os.environ.get("IMPEDANCE_LAB_DEBUG"):
+            raise
+        print(
+            f"{PROG}: internal error: {type(exc).__name__}: {_one_line(exc)} (please report "
+            "it; IMPEDANCE_LAB_DEBUG=1 shows the traceback)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= 2000 else text[:1997] + "..."
 
 
 if __name__ == "__main__":  # pragma: no cover

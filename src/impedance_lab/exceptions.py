@@ -25,6 +25,7 @@ __all__ = [
     "SingularConfiguration",
     "TaskSpaceError",
     "URDFError",
+    "ViewerError",
     "VizUnavailable",
 ]
 
@@ -234,3 +235,7 @@ class VizUnavailable(ImpedanceLabError):
         super().__init__(
             "3-D viewing needs the 'viz' extra: pip install 'impedance_lab[viz]'" + extra
         )
+
+
+class ViewerError(ImpedanceLabError):
+    """The 3-D viewer cannot draw (a mesh that cannot be read, a server that did not start)."""

@@ -7,7 +7,9 @@ that already holds files is refused (:class:`~impedance_lab.exceptions.OutputExi
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import hashlib
 import json
 import os
 import shutil
@@ -22,18 +24,48 @@ from .exceptions import OutputError, OutputExistsError
 from .metrics import Metrics
 from .simulation.result import Result
 
-__all__ = ["default_out_dir", "staged_dir", "write_json", "write_run", "write_text_atomic"]
+__all__ = [
+    "default_out_dir",
+    "override_suffix",
+    "staged_dir",
+    "write_json",
+    "write_run",
+    "write_text_atomic",
+]
 
 
-def default_out_dir(name: str, root: str | Path = "runs") -> Path:
-    """``runs/<name>-<YYYYmmdd-HHMMSS>`` (with a numeric suffix if that exists already)."""
+def override_suffix(overrides: list[str] | None) -> str:
+    """A short, stable tag of a list of ``--set`` overrides: ``set-1a2b3c`` ("" for none)."""
+    if not overrides:
+        return ""
+    digest = hashlib.sha1("\n".join(overrides).encode("utf-8", "surrogateescape")).hexdigest()
+    return f"set-{digest[:6]}"
+
+
+def default_out_dir(name: str, root: str | Path = "runs", suffix: str = "") -> Path:
+    """A new, reserved folder ``runs/<name>[-<suffix>]-<YYYYmmdd-HHMMSS>[-k]``.
+
+    The folder is created empty here (``mkdir`` fails if another process took the name
+    first, and then the next ``-k`` is tried), so two runs started in the same second never
+    collide; :func:`staged_dir` then renames the finished run onto it.
+    """
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = Path(root) / f"{name}-{stamp}"
-    path, i = base, 2
-    while path.exists():
-        path = base.with_name(f"{base.name}-{i}")
-        i += 1
-    return path
+    stem = f"{name}-{suffix}-{stamp}" if suffix else f"{name}-{stamp}"
+    root = Path(root)
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(str(root), exc.strerror or str(exc)) from None
+    for i in range(1, 10_000):
+        path = root / (stem if i == 1 else f"{stem}-{i}")
+        try:
+            path.mkdir()
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            raise OutputError(str(path), exc.strerror or str(exc)) from None
+        return path
+    raise OutputError(str(root / stem), "no free name")  # pragma: no cover
 
 
 def _check_free(path: Path) -> None:
@@ -45,11 +77,16 @@ def _check_free(path: Path) -> None:
 def staged_dir(path: str | Path) -> Iterator[Path]:
     """Yield a staging folder; on success it becomes ``path`` by one rename, else it is removed.
 
+    ``path`` may be an empty folder (e.g. reserved by :func:`default_out_dir`): the rename
+    replaces it atomically. On failure or interruption (Ctrl-C, SIGTERM) the staging folder is
+    removed, and so is ``path`` if this call created it or it was an empty reservation.
+
     Raises:
         OutputExistsError: ``path`` exists and is not an empty folder.
     """
     path = Path(path)
     _check_free(path)
+    reserved = path.is_dir()
     staging = path.parent / f".{path.name}.partial-{os.getpid()}"
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -58,15 +95,20 @@ def staged_dir(path: str | Path) -> Iterator[Path]:
         staging.mkdir()
     except OSError as exc:
         raise OutputError(str(path), exc.strerror or str(exc)) from None
+    done = False
     try:
         yield staging
-        _check_free(path)  # nobody took it meanwhile
-        if path.exists():
-            path.rmdir()
-        os.rename(staging, path)
+        try:
+            os.rename(staging, path)  # replaces an empty folder; fails on a non-empty one
+        except OSError:
+            raise OutputExistsError(str(path)) from None
+        done = True
     finally:
         if staging.exists():
             shutil.rmtree(staging, ignore_errors=True)
+        if not done and reserved and path.is_dir() and not any(path.iterdir()):
+            with contextlib.suppress(OSError):
+                path.rmdir()
 
 
 def write_text_atomic(path: str | Path, text: str) -> None:
@@ -113,19 +155,36 @@ def write_run(
     metrics: Metrics,
     config_yaml: str,
     plot: bool = True,
+    provenance: dict | None = None,
 ) -> Path:
-    """Write a run folder: config.yaml, trajectory.csv, metrics.json and plot.png.
+    """Write a run folder: config.yaml, trajectory.csv, metrics.json and (unless ``plot`` is
+    False) plot.png.
+
+    Args:
+        provenance: ``source`` (the config file) and ``overrides`` (the ``--set`` items): put
+            in metrics.json and, as comments, at the top of config.yaml.
 
     Returns:
         The folder written.
     """
     out_dir = Path(out_dir)
+    provenance = provenance or {}
+    header = ""
+    if provenance:
+
+        def one_line(text: object) -> str:
+            return str(text).replace("\r", "\\r").replace("\n", "\\n")
+
+        header = f"# resolved from {one_line(provenance.get('source', '?'))}\n"
+        for item in provenance.get("overrides") or []:
+            header += f"# --set {one_line(item)}\n"
     with staged_dir(out_dir) as stage:
-        (stage / "config.yaml").write_text(config_yaml)
+        (stage / "config.yaml").write_text(header + config_yaml, encoding="utf-8")
         write_csv(stage / "trajectory.csv", result.columns())
         data = metrics.as_dict()
         data["name"] = result.meta.get("name", "")
         data["task_axes"] = list(result.task_axes)
+        data.update(provenance)
         write_json(stage / "metrics.json", data)
         if plot and result.steps > 1:
             from .plotting import plot_run

@@ -8,16 +8,22 @@ Example:
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 from .config import ExperimentConfig, build_experiment, config_to_yaml, load_config
-from .exceptions import ConfigError
 from .metrics import Metrics, compute_metrics
-from .outputs import default_out_dir, staged_dir, write_json, write_run, write_text_atomic
+from .outputs import (
+    default_out_dir,
+    override_suffix,
+    staged_dir,
+    write_json,
+    write_run,
+    write_text_atomic,
+)
 from .paper import PAPER_RUNS, TABLE1
+from .resources import configs_dir, resolve_config
 from .simulation.result import Result
 
 __all__ = ["Run", "find_configs_dir", "format_table1", "reproduce", "run_config"]
@@ -46,40 +52,41 @@ def run_config(
     out_dir: str | Path | None = None,
     write: bool = False,
     observer: Callable | None = None,
+    plot: bool = True,
 ) -> Run:
     """Load, validate, build and simulate a YAML experiment; optionally write its folder.
 
     Args:
-        path: The YAML file.
+        path: The YAML file, or a shipped config's name (``paper/iac_1ms``).
         overrides: ``KEY=VALUE`` strings (VALUE as YAML), e.g. ``controller.K1=[4000,4000]``.
-        out_dir: Destination folder (default ``runs/<name>-<time>`` when ``write``).
-        write: Write config.yaml, trajectory.csv, metrics.json and plot.png.
+        out_dir: Destination folder (default ``runs/<name>[-set-<hash>]-<time>`` when
+            ``write``; the suffix tags runs with overrides).
+        write: Write config.yaml, trajectory.csv, metrics.json (and plot.png).
         observer: ``observer(t, q, f_e)`` called every sample (live viewing).
+        plot: Also write plot.png.
     """
+    path = resolve_config(path)
     cfg = load_config(path, overrides)
     exp = build_experiment(cfg, str(path))
     result = exp.run(observer)
     metrics = compute_metrics(result)
     run = Run(cfg, result, metrics)
     if write or out_dir is not None:
-        dest = Path(out_dir) if out_dir is not None else default_out_dir(cfg.name)
-        run.out_dir = write_run(dest, result, metrics, config_to_yaml(cfg))
+        provenance = {"source": str(path), "overrides": list(overrides or [])}
+        dest = (
+            Path(out_dir)
+            if out_dir is not None
+            else default_out_dir(cfg.name, suffix=override_suffix(overrides))
+        )
+        run.out_dir = write_run(
+            dest, result, metrics, config_to_yaml(cfg), plot=plot, provenance=provenance
+        )
     return run
 
 
 def find_configs_dir() -> Path:
-    """``configs/paper`` of this project: $IMPEDANCE_LAB_HOME, the working folder, or the source tree."""
-    candidates = []
-    if os.environ.get("IMPEDANCE_LAB_HOME"):
-        candidates.append(Path(os.environ["IMPEDANCE_LAB_HOME"]) / "configs" / "paper")
-    candidates.append(Path.cwd() / "configs" / "paper")
-    candidates.append(Path(__file__).resolve().parents[2] / "configs" / "paper")
-    for c in candidates:
-        if (c / f"{PAPER_RUNS[0]}.yaml").is_file():
-            return c
-    raise ConfigError(
-        [("", "cannot find configs/paper: run from the project folder or set IMPEDANCE_LAB_HOME")]
-    )
+    """The shipped ``configs/paper`` folder (inside the installed package, or the checkout)."""
+    return configs_dir() / "paper"
 
 
 _ROW_KEYS = (

@@ -157,6 +157,53 @@ def _setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, Build
     return PlantSetup(plant_robot, controller_robot, wall, q0, dq0), ctx
 
 
+def _fmt(v: np.ndarray) -> str:
+    return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
+
+
+def _check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> None:
+    """The initial tool is at task.position's start and on the wall (not inside it), within
+    ``initial_state.tolerance``: a moved wall or start must not silently begin deep in it."""
+    tol = cfg.initial_state.tolerance
+    x0 = robot.kinematics(q0, np.zeros(robot.nv)).position  # [m | rad], (n,)
+    x_d0 = np.asarray(position_profile(0.0).position, float)
+    gap = np.abs(robot.task_difference(x_d0, x0)) if x_d0.shape == x0.shape else None
+    if gap is not None and gap.max() > tol:
+        nl = len(robot.translational_rows)
+        where = [f"{gap[:nl].max() * 1e3:.3g} mm"] if nl and gap[:nl].max() > tol else []
+        if gap[nl:].size and gap[nl:].max() > tol:
+            where.append(f"{gap[nl:].max() * 1e3:.3g} mrad")
+        ctx.problems.append(
+            (
+                "initial_state",
+                f"the initial tool {_fmt(x0)} is {' and '.join(where)} from task.position's "
+                f"start {_fmt(x_d0)} [m | rad] (tolerance {tol:g}): move one of them",
+            )
+        )
+    if wall is not None:
+        p0 = robot.tool_pose(q0).position_tool_in_world
+        depth = wall.penetration(p0)  # [m], > 0 inside
+        if depth > tol:
+            force = wall.stiffness(0.0) * depth
+            ctx.problems.append(
+                (
+                    "initial_state",
+                    f"the initial tool {_fmt(p0)} m starts {depth * 1e3:.3g} mm inside the wall "
+                    f"(about {force:.3g} N at t = 0; tolerance {tol * 1e3:g} mm)",
+                )
+            )
+        elif cfg.initial_state.on_wall and depth < -tol:
+            ctx.problems.append(
+                (
+                    "initial_state",
+                    f"the initial tool {_fmt(p0)} m is {-depth * 1e3:.3g} mm off the wall "
+                    f"through {_fmt(wall.point)} m (tolerance {tol * 1e3:g} mm); set "
+                    "initial_state.on_wall: false for a start in free space",
+                )
+            )
+    ctx.check()
+
+
 def build_plant(cfg: ExperimentConfig, source: str | None = None) -> PlantSetup:
     """Only the physical side of a config (robots, initial state, wall): no controller is
     built, no base parameters identified. Raises :class:`ConfigError` on any problem."""
@@ -197,7 +244,19 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
                 f"{sim.dt} s does not divide task.duration {tc.duration} s into whole steps",
             )
         )
+    elif round(steps) > sim.max_steps:
+        nv, n = plant_robot.nv, plant_robot.n_task
+        per_sample = 8 * (3 * nv + 7 * n + 4) + 1500  # final arrays + list entries [bytes]
+        ctx.problems.append(
+            (
+                "simulation.max_steps",
+                f"task.duration / simulation.dt = {round(steps):.4g} control periods exceeds "
+                f"max_steps {sim.max_steps:.4g} (the log alone would need about "
+                f"{round(steps) * per_sample / 1e9:.2g} GB); raise max_steps to run it anyway",
+            )
+        )
     ctx.check()
+    _check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 
     try:
         S, push = selection_from_normal(controller_robot, wall.normal)

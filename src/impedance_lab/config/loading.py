@@ -5,13 +5,14 @@ named ones (paths relative to this file). ``--set a.b=VALUE`` overrides parse VA
 Relative paths (URDF files, ``./plugin.py:Class`` kinds) are resolved against the folder of
 the file that set them (the working folder for ``--set``).
 
-YAML is read with ``safe_load`` only, must be UTF-8, and may not expand through aliases to
+YAML is read with a ``SafeLoader`` only (no Python objects), must be UTF-8, and may not expand through aliases to
 more than :data:`MAX_YAML_VALUES` values (a "billion laughs" document is refused at once).
 """
 
 from __future__ import annotations
 
 import copy
+import re
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +38,24 @@ __all__ = [
 #: Largest number of values a YAML document may expand to (aliases counted each time used).
 MAX_YAML_VALUES = 200_000
 _PATH_KEYS = (("robot", "urdf"), ("robot", "controller_urdf"))
+
+
+class _SafeLoader(yaml.SafeLoader):
+    """``safe_load``'s loader, with YAML 1.2's floats: ``1e-9`` is a number, not a string."""
+
+
+_SafeLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
 
 
 def _expanded_size(node: Any, memo: dict[int, int], depth: int = 0) -> int:
@@ -67,7 +86,7 @@ def read_yaml_text(data: bytes, source: str) -> Any:
     if "\x00" in text:
         raise ConfigError([("", "contains a NUL byte: not a YAML text file")], source)
     try:
-        loaded = yaml.safe_load(text)
+        loaded = yaml.load(text, Loader=_SafeLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -170,8 +189,18 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
     merged: dict = {}
     for parent in parents:
         parent_path = path.parent / parent
+        if not parent_path.is_file() and not parent.startswith("."):
+            from ..resources import resolve_config  # a shipped config by name: paper/_base
+
+            try:
+                parent_path = resolve_config(parent)
+            except ConfigError:
+                pass
         if not parent_path.is_file():
-            raise ConfigError([("extends", f"{parent_path} does not exist")], str(path))
+            raise ConfigError(
+                [("extends", f"{parent_path} does not exist (nor a shipped config {parent!r})")],
+                str(path),
+            )
         merged = _deep_merge(merged, load_raw(parent_path, (*_seen, path)))
     return _deep_merge(merged, data)
 
@@ -257,7 +286,13 @@ def validate_config(raw: dict, source: str | None = None) -> ExperimentConfig:
 
 
 def load_config(path: str | Path, overrides: list[str] | None = None) -> ExperimentConfig:
-    """Load, merge ``extends``, apply overrides and validate a YAML experiment."""
+    """Load, merge ``extends``, apply overrides and validate a YAML experiment.
+
+    ``path`` is a file or a shipped config's name (``paper/iac_1ms``).
+    """
+    from ..resources import resolve_config
+
+    path = resolve_config(path)
     raw = load_raw(path)
     if overrides:
         raw = apply_overrides(raw, overrides)

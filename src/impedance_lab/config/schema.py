@@ -61,6 +61,16 @@ class InitialState(_Strict):
     q: Vector | None = Field(None, description="joint positions [rad]")
     ik: IKStart | None = None
     dq: Vector | None = Field(None, description="joint velocities; default zero [rad/s]")
+    on_wall: bool = Field(
+        True,
+        description="the tool starts on the wall surface; false allows a free-space start "
+        "(never inside the wall) [-]",
+    )
+    tolerance: PositiveFloat = Field(
+        1.0e-3,
+        description="how far the initial tool may be from task.position's start and from the "
+        "wall surface [m | rad]",
+    )
 
 
 class PayloadConfig(_Strict):
@@ -143,6 +153,9 @@ class SimulationConfig(_Strict):
     min_singular_value: NonNegativeFloat = Field(
         1.0e-3, description="smallest singular value of J allowed, 0 = off [m/rad]"
     )
+    max_steps: Annotated[int, Field(ge=1)] = Field(
+        10_000_000, description="a run of more control periods is refused before it starts [-]"
+    )
 
 
 class ExperimentConfig(_Strict):
@@ -161,8 +174,12 @@ class ExperimentConfig(_Strict):
     @field_validator("name")
     @classmethod
     def _name_is_a_file_name(cls, v: str) -> str:
-        if not v or "/" in v or v.startswith("."):
-            raise ValueError("must be a plain name (no '/', not starting with '.')")
+        if not v or len(v) > 100 or v.startswith(".") or any(c in v for c in "/\\"):
+            raise ValueError(
+                "must be a plain name of 1–100 characters (no '/', '\\', no leading '.')"
+            )
+        if not v.isprintable():
+            raise ValueError("must be printable (no NUL, newline or other control character)")
         return v
 
 

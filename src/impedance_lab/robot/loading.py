@@ -78,11 +78,12 @@ def package_dirs_for(urdf_path: Path) -> list[str]:
     """Folders against which ``package://NAME/...`` URIs of ``urdf_path`` are resolved.
 
     A ``package://NAME/rest`` URI maps to ``DIR/NAME/rest`` for the first ``DIR`` that holds it:
-    the folders above the URDF file (so ``robots/ur_description/urdf/x.urdf`` finds
-    ``robots/ur_description``) and example-robot-data's ``robots`` folder.
+    the two folders above the URDF's own (so ``robots/ur_description/urdf/x.urdf`` finds
+    ``robots/ur_description``) and example-robot-data's folders. No folder higher up is
+    searched (see :func:`~impedance_lab.robot.inspection.check_mesh_paths`).
     """
     dirs: list[str] = []
-    for parent in list(urdf_path.resolve().parents)[:4]:
+    for parent in list(urdf_path.resolve().parents)[1:3]:
         dirs.append(str(parent))
     root = example_robot_data_root()
     if root is not None:

@@ -172,7 +172,9 @@ class RobotModel:
             xml = path.read_text()
         except (OSError, UnicodeDecodeError) as exc:
             raise URDFError(str(path), str(exc)) from None
-        return cls._from_xml(xml, tool_frame, task_axes, gravity, str(path), package_dirs_for(path))
+        return cls._from_xml(
+            xml, tool_frame, task_axes, gravity, str(path), package_dirs_for(path), path.parent
+        )
 
     @classmethod
     def from_urdf_string(
@@ -188,7 +190,9 @@ class RobotModel:
         Raises:
             URDFError: The text is not valid URDF.
         """
-        return cls._from_xml(xml, tool_frame, task_axes, gravity, "<string>", list(package_dirs))
+        return cls._from_xml(
+            xml, tool_frame, task_axes, gravity, "<string>", list(package_dirs), None
+        )
 
     @classmethod
     def from_example_robot_data(
@@ -206,8 +210,12 @@ class RobotModel:
         return cls.from_urdf(stock_robot_urdf(name), tool_frame, task_axes, gravity)
 
     @classmethod
-    def _from_xml(cls, xml, tool_frame, task_axes, gravity, source, package_dirs) -> RobotModel:
+    def _from_xml(
+        cls, xml, tool_frame, task_axes, gravity, source, package_dirs, urdf_dir
+    ) -> RobotModel:
         import xml.etree.ElementTree as ET
+
+        from .inspection import check_inertias, check_mesh_paths
 
         try:
             root = ET.fromstring(xml)
@@ -215,6 +223,8 @@ class RobotModel:
             raise URDFError(source, f"malformed XML: {exc}") from None
         if root.tag != "robot":
             raise URDFError(source, f"root element is <{root.tag}>, expected <robot>")
+        check_inertias(xml, source)
+        check_mesh_paths(xml, source, list(package_dirs), urdf_dir)
         try:
             model = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as exc:
@@ -225,6 +235,14 @@ class RobotModel:
             raise URDFError(
                 source, f"only arms with nq == nv are supported (got nq={model.nq}, nv={model.nv})"
             )
+        for j in range(1, model.njoints):
+            if not model.inertias[j].mass > 0:
+                bodies = [f.name for f in model.frames if f.parentJoint == j and f.type == pin.BODY]
+                raise URDFError(
+                    source,
+                    f"joint {model.names[j]!r} moves no mass (links {', '.join(bodies) or '?'}): "
+                    "every moving body needs a positive mass",
+                )
         return cls(
             model,
             tool_frame,

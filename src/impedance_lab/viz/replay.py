@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 import csv
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from ..config import build_plant, load_config, validate_config
+from ..config.loading import read_yaml_text
 from ..environment import Wall
-from ..exceptions import ConfigError, ImpedanceLabError, OutputExistsError
+from ..exceptions import ImpedanceLabError, OutputExistsError
 from ..outputs import write_text_atomic
 from ..robot.model import RobotModel
 from .scene import MeshcatScene
@@ -46,12 +47,58 @@ class RunData:
     name: str
 
 
+#: Bounds of the playback options (a frame rate of 10⁹ would never finish).
+MAX_FPS = 240.0
+SPEED_RANGE = (0.01, 100.0)
+
+
+def check_playback(fps: float | None = None, speed: float | None = None) -> None:
+    """Refuse a frame rate outside (0, 240] or a speed outside [0.01, 100] (NaN included).
+
+    Raises:
+        ImpedanceLabError: Naming ``--fps`` or ``--speed``.
+    """
+    if fps is not None and not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
+        raise ImpedanceLabError(f"--fps must be a number in (0, {MAX_FPS:g}] frames/s, got {fps}")
+    lo, hi = SPEED_RANGE
+    if speed is not None and not (math.isfinite(speed) and lo <= speed <= hi):
+        raise ImpedanceLabError(
+            f"--speed must be a number in [{lo:g}, {hi:g}] × real time, got {speed}"
+        )
+
+
 def _read_csv(path: Path) -> dict[str, np.ndarray]:
-    with open(path, newline="") as fh:
-        reader = csv.reader(fh)
-        header = next(reader)
-        rows = [[float(v) for v in row] for row in reader if row]
-    data = np.array(rows, dtype=float).reshape(-1, len(header))
+    """Columns of a run's trajectory.csv; a damaged file is a one-line error naming it."""
+
+    def damaged(why: str) -> ImpedanceLabError:
+        return ImpedanceLabError(f"{path} is damaged: {why} (write the run again)")
+
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise damaged("not UTF-8 text") from None
+    if "\x00" in text:
+        raise damaged("binary content")
+    try:
+        rows = list(csv.reader(text.splitlines()))
+    except csv.Error as exc:
+        raise damaged(str(exc)) from None
+    if not rows:
+        raise damaged("empty")
+    header, body = rows[0], [r for r in rows[1:] if r]
+    if not header or "t" not in header:
+        raise damaged("no header with a 't' column")
+    if not body:
+        raise damaged("a header but no samples")
+    for i, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise damaged(f"line {i} has {len(row)} values, the header {len(header)} (truncated?)")
+    try:
+        data = np.array(body, dtype=float)
+    except ValueError:
+        raise damaged("a value that is not a number") from None
+    if not np.all(np.isfinite(data[:, header.index("t")])):
+        raise damaged("non-finite times")
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
@@ -59,18 +106,22 @@ def load_run(run_dir: str | Path) -> RunData:
     """Read ``config.yaml`` and ``trajectory.csv`` of a run folder.
 
     Raises:
-        ImpedanceLabError: The folder is not a run folder (missing files are named).
+        ImpedanceLabError: The folder is not a run folder (missing files are named) or one of
+            its files is damaged.
     """
     run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise ImpedanceLabError(f"{run_dir} is not a folder (give a folder written by 'run')")
     missing = [n for n in ("config.yaml", "trajectory.csv") if not (run_dir / n).is_file()]
     if missing:
         raise ImpedanceLabError(
             f"{run_dir} is not a run folder: missing {', '.join(missing)} "
             "(write one with 'impedance-lab run CONFIG --out DIR')"
         )
-    raw = yaml.safe_load((run_dir / "config.yaml").read_text())
-    cfg = validate_config(raw, str(run_dir / "config.yaml"))
-    setup = build_plant(cfg, str(run_dir / "config.yaml"))  # no controller needed to draw
+    config_path = run_dir / "config.yaml"
+    raw = read_yaml_text(config_path.read_bytes(), str(config_path))
+    cfg = validate_config(raw, str(config_path))
+    setup = build_plant(cfg, str(config_path))  # no controller needed to draw
     robot = setup.plant_robot
     cols = _read_csv(run_dir / "trajectory.csv")
     nq = robot.nq
@@ -80,17 +131,23 @@ def load_run(run_dir: str | Path) -> RunData:
         force = cols["f_e"]
     except KeyError as exc:
         raise ImpedanceLabError(f"{run_dir / 'trajectory.csv'} has no column {exc}") from None
+    if not np.all(np.isfinite(q)):
+        finite = np.all(np.isfinite(q), axis=1)
+        keep = int(np.argmin(finite)) if not finite.all() else len(t)
+        t, q, force = t[:keep], q[:keep], force[:keep]  # a diverged run: draw up to the end
+        if keep == 0:
+            raise ImpedanceLabError(f"{run_dir / 'trajectory.csv'} has no finite joint positions")
     tool = np.array([robot.tool_pose(qk).position_tool_in_world for qk in q])
     desired = tool.copy()
     for axis_i, axis in enumerate("xyz"):
         key = f"{axis}_d"
         if key in cols:
-            desired[:, axis_i] = cols[key]
+            desired[:, axis_i] = cols[key][: len(t)]
     return RunData(robot, setup.wall, t, q, force, tool, desired, cfg.name)
 
 
-def _scene_for(data: RunData) -> MeshcatScene:
-    scene = MeshcatScene(data.robot, data.wall)
+def _scene_for(data: RunData, host: str = "127.0.0.1") -> MeshcatScene:
+    scene = MeshcatScene(data.robot, data.wall, host=host)
     scene.draw_paths(data.tool_path, data.desired_path)
     scene.fit_wall_to(data.tool_path)
     points = np.vstack([data.tool_path, np.zeros((1, 3))])  # the tool's path and the base
@@ -107,6 +164,7 @@ def export_html(
     fps: float = 30.0,
     at: float | None = None,
     autoplay: bool = True,
+    host: str = "127.0.0.1",
 ) -> Path:
     """Write a self-contained HTML animation of a run (meshcat's static HTML, offline).
 
@@ -116,18 +174,18 @@ def export_html(
         fps: Animation frames per second of run time.
         at: Time [s] of the still the page shows before (or without) playing; default the start.
         autoplay: Play (looping) as soon as the page opens; False waits for the Play control.
+        host: Address of the temporary meshcat server used to build the page.
 
     The meshcat server used to build it is ended before returning.
     """
     html_path = Path(html_path)
+    check_playback(fps=fps)
     if html_path.exists():
         raise OutputExistsError(str(html_path), "HTML file")
     data = load_run(run_dir)
-    if at is not None and not data.t[0] <= at <= data.t[-1]:
-        raise ConfigError(
-            [("--at", f"{at} s is outside the run [{data.t[0]:g}, {data.t[-1]:g}] s")]
-        )
-    with _scene_for(data) as scene:
+    if at is not None and not (math.isfinite(at) and data.t[0] <= at <= data.t[-1]):
+        raise ImpedanceLabError(f"--at {at} s is outside the run [{data.t[0]:g}, {data.t[-1]:g}] s")
+    with _scene_for(data, host) as scene:
         scene.animate(data.t, data.q, data.force, fps=fps, repetitions=1000, play=autoplay)
         if at is not None:
             q_at = np.array([np.interp(at, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
@@ -144,15 +202,16 @@ def replay(
     loop: bool = False,
     fps: float = 30.0,
     announce: Callable[[str], None] = print,
+    host: str = "127.0.0.1",
 ) -> None:
-    """Play a run in a meshcat server on loopback at ``speed`` × real time.
+    """Play a run in a meshcat server bound to ``host`` (loopback by default) at ``speed`` ×
+    real time.
 
     Prints the viewer URL; works without a display. Ends the server on return or Ctrl-C.
     """
-    if speed <= 0:
-        raise ConfigError([("--speed", f"must be positive, got {speed}")])
+    check_playback(fps=fps, speed=speed)
     data = load_run(run_dir)
-    with _scene_for(data) as scene:
+    with _scene_for(data, host) as scene:
         announce(
             f"meshcat: {scene.url}  ({data.name}, {data.t[-1]:.2f} s at {speed:g}x; Ctrl-C to stop)"
         )
@@ -175,8 +234,16 @@ class LiveViewer:
     Use :meth:`observe` as the simulator's observer; :meth:`close` ends the server.
     """
 
-    def __init__(self, robot: RobotModel, wall: Wall | None, speed: float = 1.0, fps: float = 30.0):
-        self.scene = MeshcatScene(robot, wall)
+    def __init__(
+        self,
+        robot: RobotModel,
+        wall: Wall | None,
+        speed: float = 1.0,
+        fps: float = 30.0,
+        host: str = "127.0.0.1",
+    ):
+        check_playback(fps=fps, speed=speed)
+        self.scene = MeshcatScene(robot, wall, host=host)
         self.speed = float(speed)
         self.period = 1.0 / fps
         self._next = 0.0
@@ -194,7 +261,8 @@ class LiveViewer:
         reach = float(np.sum([np.linalg.norm(p.translation) for p in robot.model.jointPlacements]))
         tool = robot.tool_pose(setup.q0).position_tool_in_world
         viewer.scene.set_camera(0.5 * tool, max(reach, 0.5))
-        viewer.scene.show(setup.q0)
+        if setup.q0 is not None:
+            viewer.scene.show(setup.q0)
         return viewer
 
     @property

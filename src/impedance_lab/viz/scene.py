@@ -4,9 +4,11 @@ The robot is drawn by Pinocchio's ``MeshcatVisualizer`` from the URDF's visual g
 (primitives and meshes, ``package://`` URIs resolved). Everything sits under one root node
 rotated so that gravity points down the screen (meshcat's −z).
 
-meshcat 0.3.2 starts its server as a subprocess and its ``Visualizer.close()`` does not stop
-it: :class:`MeshcatScene` ends that process by its id in :meth:`MeshcatScene.close` (also on
-garbage collection and at interpreter exit), so no server outlives its command.
+meshcat 0.3.2's own server listens on every network interface; :class:`MeshcatScene` instead
+starts meshcat's server class through :mod:`impedance_lab.viz.server`, bound to ``host``
+(127.0.0.1 unless the user asks otherwise), and ends that process by its id in
+:meth:`MeshcatScene.close` (also on garbage collection and at interpreter exit), so no server
+outlives its command.
 """
 
 from __future__ import annotations
@@ -17,13 +19,16 @@ import io
 import os
 import signal
 import subprocess
+import sys
+import tempfile
+import time
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
 from ..environment import Wall
-from ..exceptions import VizUnavailable
+from ..exceptions import ViewerError, VizUnavailable
 from ..robot.model import RobotModel
 
 __all__ = ["MeshcatScene", "SceneStyle"]
@@ -69,6 +74,42 @@ class SceneStyle:
     desired_rgb: int = 0xFFA500
 
 
+def start_server(host: str = "127.0.0.1", timeout: float = 20.0):
+    """Start a meshcat server bound to ``host``; returns (process, zmq_url, web_url).
+
+    Raises:
+        ViewerError: The server did not start (its own message is included).
+    """
+    log = tempfile.TemporaryFile()
+    proc = subprocess.Popen(
+        [sys.executable, "-u", "-m", "impedance_lab.viz.server", "--host", host],
+        stdout=subprocess.PIPE,
+        stderr=log,
+        stdin=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    assert proc.stdout is not None
+    urls: dict[str, str] = {}
+    deadline = time.monotonic() + timeout
+    while len(urls) < 2:
+        line = proc.stdout.readline().decode("utf-8", "replace").strip()
+        if "=" in line:
+            key, _, value = line.partition("=")
+            urls[key] = value
+        if (not line and proc.poll() is not None) or time.monotonic() > deadline:
+            with contextlib.suppress(ProcessLookupError):
+                proc.kill()
+            proc.wait()
+            log.seek(0)
+            detail = log.read().decode("utf-8", "replace").strip().splitlines()
+            raise ViewerError(
+                f"the meshcat server on {host} did not start"
+                + (f": {detail[-1]}" if detail else "")
+            )
+    log.close()
+    return proc, urls["zmq_url"], urls["web_url"]
+
+
 def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """A rotation matrix R with R a = b for unit vectors a, b."""
     a = a / np.linalg.norm(a)
@@ -100,18 +141,34 @@ class MeshcatScene:
         robot: Robot to draw (its URDF text and package folders are used for the visuals).
         wall: The wall, or None.
         style: Colours and sizes.
+        host: Address the viewer's web server binds (default loopback only).
     """
 
-    def __init__(self, robot: RobotModel, wall: Wall | None, style: SceneStyle | None = None):
+    def __init__(
+        self,
+        robot: RobotModel,
+        wall: Wall | None,
+        style: SceneStyle | None = None,
+        host: str = "127.0.0.1",
+    ):
         meshcat, g, tf, MeshcatVisualizer = _import_meshcat()
         self._g, self._tf = g, tf
         self.robot = robot
         self.wall = wall
         self.style = style or SceneStyle()
-        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
-            self.vis = meshcat.Visualizer()
-        self._server_proc: subprocess.Popen | None = getattr(self.vis.window, "server_proc", None)
+        self._server_proc: subprocess.Popen | None = None
+        proc, zmq_url, _ = start_server(host)
+        self._server_proc = proc
         atexit.register(self.close)
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
+                self.vis = meshcat.Visualizer(zmq_url=zmq_url)
+            self._build(robot, MeshcatVisualizer)
+        except BaseException:
+            self.close()
+            raise
+
+    def _build(self, robot: RobotModel, MeshcatVisualizer) -> None:
         self.root = self.vis[ROOT]
         # Gravity down the screen: map −ĝ to meshcat's +z.
         g_dir = robot.gravity if np.linalg.norm(robot.gravity) > 0 else np.array([0, 0, -1.0])
@@ -121,12 +178,18 @@ class MeshcatScene:
         model = robot.model
         if robot.urdf_xml is None:
             raise VizUnavailable("the robot was not built from URDF, nothing to draw")
-        self.visual_model = pin.buildGeomFromUrdfString(
-            model, robot.urdf_xml, pin.GeometryType.VISUAL, package_dirs=robot.package_dirs
-        )
-        self.viz = MeshcatVisualizer(model, pin.GeometryModel(), self.visual_model)
-        self.viz.initViewer(viewer=self.root)
-        self.viz.loadViewerModel(rootNodeName="robot")
+        try:
+            self.visual_model = pin.buildGeomFromUrdfString(
+                model, robot.urdf_xml, pin.GeometryType.VISUAL, package_dirs=robot.package_dirs
+            )
+            self.viz = MeshcatVisualizer(model, pin.GeometryModel(), self.visual_model)
+            self.viz.initViewer(viewer=self.root)
+            self.viz.loadViewerModel(rootNodeName="robot")
+        except Exception as exc:  # an unreadable or corrupt mesh file
+            text = str(exc).strip().splitlines()
+            raise ViewerError(
+                f"cannot draw {robot.source}: {type(exc).__name__}: {text[0] if text else ''}"
+            ) from None
         self._data = model.createData()
         self._visual_data = pin.GeometryData(self.visual_model)
         self._draw_wall()
@@ -342,6 +405,8 @@ class MeshcatScene:
                 proc.wait(timeout=5)
         with contextlib.suppress(Exception):
             self.vis.window.zmq_socket.close(linger=0)
+        if proc.stdout is not None:
+            proc.stdout.close()
 
     @property
     def server_pid(self) -> int | None:

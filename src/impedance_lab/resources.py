@@ -1,0 +1,86 @@
+"""The configs and URDFs shipped with the package, by name, from anywhere.
+
+A wheel carries the top-level ``configs/`` and ``urdf/`` folders as package data under
+``impedance_lab/_data/`` (copied at build time, see ``setup.py``); a source checkout or an
+editable install reads them in place. Shipped configs are named by their path below
+``configs/`` without ``.yaml``: ``paper/iac_1ms``, ``ur5/dac``.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+from pathlib import Path
+
+from .exceptions import ConfigError, ImpedanceLabError
+
+__all__ = ["configs_dir", "data_root", "resolve_config", "shipped_configs"]
+
+
+def data_root() -> Path:
+    """The folder holding ``configs/`` and ``urdf/`` (package data, else the source tree).
+
+    Raises:
+        ImpedanceLabError: Neither exists (a broken install).
+    """
+    packaged = Path(str(importlib.resources.files("impedance_lab"))) / "_data"
+    if (packaged / "configs").is_dir():
+        return packaged
+    source = Path(__file__).resolve().parents[2]
+    if (source / "configs" / "paper").is_dir():
+        return source
+    raise ImpedanceLabError(
+        "the shipped configs are missing from this install: reinstall impedance_lab"
+    )
+
+
+def configs_dir() -> Path:
+    """The shipped ``configs/`` folder."""
+    return data_root() / "configs"
+
+
+def shipped_configs() -> list[tuple[str, Path, str]]:
+    """(name, path, first comment line) of every runnable shipped config, sorted by name.
+
+    Files starting with ``_`` are fragments that others extend, not listed.
+    """
+    root = configs_dir()
+    out = []
+    for path in sorted(root.glob("*/*.yaml")):
+        if path.name.startswith("_"):
+            continue
+        first = ""
+        for line in path.read_text(encoding="utf-8").splitlines():
+            if line.startswith("#"):
+                first = line.lstrip("# ").strip()
+                break
+        out.append((f"{path.parent.name}/{path.stem}", path, first))
+    return out
+
+
+def resolve_config(name_or_path: str | Path) -> Path:
+    """A config file: ``name_or_path`` itself if it exists, else the shipped config of that name.
+
+    Raises:
+        ConfigError: Neither a file nor a shipped name (the message says how to list them).
+    """
+    path = Path(name_or_path)
+    if path.exists():
+        return path
+    text = str(name_or_path)
+    name = text[: -len(".yaml")] if text.endswith(".yaml") else text
+    try:
+        root = configs_dir().resolve()
+        candidate = (root / f"{name}.yaml").resolve()
+        if candidate.is_file() and candidate.is_relative_to(root):
+            return candidate
+    except (ImpedanceLabError, OSError, ValueError):
+        pass
+    raise ConfigError(
+        [
+            (
+                "",
+                f"config file {text} does not exist and is not a shipped config "
+                "(e.g. paper/iac_1ms; 'impedance-lab configs' lists them)",
+            )
+        ]
+    )

@@ -1,0 +1,41 @@
+"""meshcat's own server (its ``ZMQWebSocketBridge``), bound to one address.
+
+meshcat 0.3.2's server listens for browsers on every interface (tornado's ``listen(port)``
+with no address), whatever its ``host`` says. This entry point runs the same bridge class with
+its web server bound to ``--host`` (default 127.0.0.1, loopback only), so nothing outside this
+machine can reach the viewer unless the user asks for it.
+
+    python -m impedance_lab.viz.server --host 127.0.0.1
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Start the bridge; print ``zmq_url=…`` and ``web_url=…`` as meshcat's server does."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
+    args = parser.parse_args(argv)
+
+    from meshcat.servers.zmqserver import ZMQWebSocketBridge
+
+    class BoundBridge(ZMQWebSocketBridge):
+        def make_app(self):
+            app = super().make_app()
+            app.listen = functools.partial(app.listen, address=self.host)
+            return app
+
+    bridge = BoundBridge(host=args.host)
+    print(f"zmq_url={bridge.zmq_url}", flush=True)
+    print(f"web_url={bridge.web_url}", flush=True)
+    try:
+        bridge.run()
+    except KeyboardInterrupt:
+        pass
+
+
+if __name__ == "__main__":
+    main()
