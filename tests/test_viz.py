@@ -243,3 +243,71 @@ def test_html_export_never_overwrites(run_dir, tmp_path, capsys):
     assert main(["view", str(run_dir), "--html", str(out)]) == 2
     assert "already exists" in capsys.readouterr().err
     assert out.read_text() == "earlier"
+
+
+def _listening(pid: int) -> list[str]:
+    """Local addresses of the TCP sockets process ``pid`` listens on (from /proc)."""
+    inodes = set()
+    for fd in os.listdir(f"/proc/{pid}/fd"):
+        try:
+            target = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    out = []
+    for table, width in (("tcp", 8), ("tcp6", 32)):
+        with open(f"/proc/{pid}/net/{table}") as fh:
+            for line in fh.readlines()[1:]:
+                cols = line.split()
+                if cols[3] != "0A" or cols[9] not in inodes:  # 0A: LISTEN
+                    continue
+                hex_ip = cols[1].split(":")[0]
+                raw = bytes.fromhex(hex_ip)
+                # /proc prints each 32-bit word in host (little-endian) order.
+                ip = b"".join(raw[i : i + 4][::-1] for i in range(0, len(raw), 4))
+                import ipaddress
+
+                out.append(str(ipaddress.ip_address(ip)))
+    return out
+
+
+def _children(pid: int) -> list[int]:
+    kids = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as fh:
+                    if int(fh.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        kids.append(int(entry))
+            except (OSError, IndexError, ValueError):
+                continue
+    return kids
+
+
+@pytest.mark.parametrize("host", [None, "127.0.0.2"])
+def test_view_server_listens_on_loopback_only(run_dir, host):
+    """`impedance-lab view` (and its meshcat server child) listens only on the loopback address
+    it was given (127.0.0.1 by default, --host otherwise), never on 0.0.0.0 or [::]; SIGTERM
+    then ends the command and its server."""
+    import signal
+    import time
+
+    args = [sys.executable, "-m", "impedance_lab.cli", "view", str(run_dir), "--speed", "0.01"]
+    if host:
+        args += ["--host", host]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        assert line.startswith("meshcat: http://" + (host or "127.0.0.1")), line
+        servers = _children(proc.pid)
+        assert servers, "no meshcat server process"
+        addresses = [a for pid in [proc.pid, *servers] for a in _listening(pid)]
+        assert addresses, "nothing listening"
+        assert set(addresses) == {host or "127.0.0.1"}, addresses
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=20)
+    assert proc.returncode == 128 + signal.SIGTERM
+    time.sleep(0.2)
+    assert not any(_alive(pid) for pid in servers)

@@ -206,7 +206,11 @@ class OutputExistsError(ImpedanceLabError):
 
     def __init__(self, path: str, what: str = "output folder") -> None:
         self.path = path
-        if what == "output folder":
+        import os
+
+        if what == "output folder" and os.path.isfile(path):
+            advice = "is a file, not a folder; choose another --out"
+        elif what == "output folder":
             advice = "already exists and is not empty; choose another --out"
         else:
             advice = "already exists; choose another name"

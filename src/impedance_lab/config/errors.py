@@ -95,10 +95,13 @@ def format_errors(exc: ValidationError, model: type[BaseModel]) -> list[tuple[st
             msg = err["msg"]
             if msg.startswith("Value error, "):
                 msg = msg[len("Value error, ") :]
-            if "input" in err and kind not in ("model_type", "dict_type"):
-                msg = f"{msg} (got {short_repr(err['input'])})"
+            value = err.get("input")
+            if isinstance(value, dict):
+                pass  # a whole section failed a check of its own: the message says which
+            elif "input" in err and kind not in ("model_type", "dict_type"):
+                msg = f"{msg} (got {short_repr(value)})"
             elif "input" in err:
-                msg = f"{msg} (got {type(err['input']).__name__})"
+                msg = f"{msg} (got {type(value).__name__})"
         problems.append((key, msg))
     # A value failing every branch of a union gives one error per branch: merge them.
     merged: dict[str, list[str]] = {}

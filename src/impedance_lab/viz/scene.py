@@ -186,10 +186,10 @@ class MeshcatScene:
             self.viz.initViewer(viewer=self.root)
             self.viz.loadViewerModel(rootNodeName="robot")
         except Exception as exc:  # an unreadable or corrupt mesh file
-            text = str(exc).strip().splitlines()
-            raise ViewerError(
-                f"cannot draw {robot.source}: {type(exc).__name__}: {text[0] if text else ''}"
-            ) from None
+            lines = [ln.strip() for ln in str(exc).strip().splitlines() if ln.strip()]
+            said = [ln[len("message:") :].strip() for ln in lines if ln.startswith("message:")]
+            text = said[0] if said else (lines[0] if lines else type(exc).__name__)
+            raise ViewerError(f"cannot draw {robot.source}: {text}") from None
         self._data = model.createData()
         self._visual_data = pin.GeometryData(self.visual_model)
         self._draw_wall()

@@ -1,0 +1,316 @@
+"""A corpus of malformed inputs, as a careless or a hostile user would give them.
+
+Every case is one ``impedance-lab`` command. Each must end with exit code 2, exactly one line
+on stderr (``impedance-lab: error: …``), no traceback, nothing written to disk, within 10 s.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from impedance_lab.cli import main
+
+from .conftest import CONFIGS, PAPER_URDF
+
+DAC = str(CONFIGS / "paper" / "dac_1ms.yaml")
+IAC = str(CONFIGS / "paper" / "iac_1ms.yaml")
+PLANAR3 = str(CONFIGS / "planar3" / "iac.yaml")
+
+
+# --------------------------------------------------------------------------- helpers
+def _file(d: Path, name: str, content: str | bytes) -> str:
+    path = d / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    else:
+        path.write_text(content, encoding="utf-8")
+    return str(path)
+
+
+def _config(d: Path, body: str, base: str = DAC) -> str:
+    return _file(d, "exp.yaml", f"extends: {base}\n{body}")
+
+
+def _urdf(d: Path, edit) -> str:
+    """The paper's URDF with one edit, and a config that uses it."""
+    text = edit(PAPER_URDF.read_text())
+    urdf = _file(d, "robot/urdf/robot.urdf", text)
+    return _config(d, f"robot: {{urdf: {urdf}}}\n")
+
+
+def _link2_inertial(mass: str, inertia: str):
+    def edit(text: str) -> str:
+        # link2's inertial element is the second one in the file.
+        parts = re.split(r"(<inertial>.*?</inertial>)", text, flags=re.S)
+        idx = [i for i, p in enumerate(parts) if p.startswith("<inertial>")][1]
+        parts[idx] = (
+            f'<inertial><origin xyz="0.216 0 0"/><mass value="{mass}"/>'
+            f"<inertia {inertia}/></inertial>"
+        )
+        return "".join(parts)
+
+    return edit
+
+
+def _mesh(filename: str):
+    def edit(text: str) -> str:
+        deco = (
+            f'<link name="deco"><visual><geometry><mesh filename="{filename}"/></geometry>'
+            '</visual></link><joint name="deco_j" type="fixed"><parent link="link2"/>'
+            '<child link="deco"/></joint></robot>'
+        )
+        return text.replace("</robot>", deco)
+
+    return edit
+
+
+@pytest.fixture(scope="module")
+def good_run(tmp_path_factory) -> Path:
+    """A short, valid run folder to damage."""
+    from impedance_lab.runner import run_config
+
+    out = tmp_path_factory.mktemp("good") / "run"
+    run_config(
+        CONFIGS / "paper" / "iac_2ms.yaml",
+        ["task.duration=0.1", "task.position.duration=3.0", "task.force.duration=3.0"],
+        out_dir=out,
+        plot=False,
+    )
+    return out
+
+
+def _damaged(d: Path, good: Path, csv: bytes | None = None, config: str | None = None) -> str:
+    run = d / "run"
+    shutil.copytree(good, run)
+    if csv is not None:
+        (run / "trajectory.csv").write_bytes(csv)
+    if config is not None:
+        (run / "config.yaml").write_text(config)
+    return str(run)
+
+
+def _truncated(good: Path) -> bytes:
+    data = (good / "trajectory.csv").read_bytes()
+    return data[: len(data) // 2 + 7]
+
+
+def _header_only(good: Path) -> bytes:
+    return (good / "trajectory.csv").read_bytes().split(b"\n")[0] + b"\n"
+
+
+BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{c}: &{c} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n"
+    for p, c in zip("abcdefgh", "bcdefghi", strict=True)
+)
+
+# Each case: (id, function(inputs_dir, work_dir, good_run) -> argv, text expected in the line).
+CASES = [
+    # ---- files and YAML
+    ("config-missing", lambda d, w, g: ["run", str(d / "nope.yaml")], "does not exist"),
+    ("config-is-folder", lambda d, w, g: ["run", str(d)], "is a folder"),
+    ("config-not-utf8", lambda d, w, g: ["run", _file(d, "x.yaml", b"name: \xff\xfe\n")], "not UTF-8"),
+    (
+        "extends-not-utf8",
+        lambda d, w, g: ["run", _file(d, "c.yaml", "extends: " + _file(d, "p.yaml", b"a: \xe9") + "\n")],
+        "not UTF-8",
+    ),
+    ("yaml-syntax", lambda d, w, g: ["run", _file(d, "x.yaml", "a: [1, 2\n")], "YAML syntax error"),
+    ("yaml-top-list", lambda d, w, g: ["run", _file(d, "x.yaml", "- 1\n- 2\n")], "mapping"),
+    ("yaml-top-scalar", lambda d, w, g: ["run", _file(d, "x.yaml", "42\n")], "mapping"),
+    ("yaml-empty", lambda d, w, g: ["run", _file(d, "x.yaml", "")], "missing required key"),
+    ("yaml-nul-byte", lambda d, w, g: ["run", _file(d, "x.yaml", b"name: a\x00b\n")], "NUL"),
+    ("yaml-billion-laughs", lambda d, w, g: ["run", _file(d, "x.yaml", BOMB)], "billion laughs"),
+    ("yaml-deep-nesting", lambda d, w, g: ["run", _file(d, "x.yaml", "a: " + "[" * 400 + "]" * 400)], "deep"),
+    ("yaml-python-object", lambda d, w, g: ["run", _file(d, "x.yaml", "a: !!python/object/apply:os.system [ls]\n")], "YAML"),
+    ("extends-cycle", lambda d, w, g: ["run", _file(d, "a.yaml", "extends: a.yaml\n")], "cycle"),
+    ("extends-missing", lambda d, w, g: ["run", _file(d, "a.yaml", "extends: gone.yaml\n")], "gone.yaml"),
+    ("extends-not-names", lambda d, w, g: ["run", _file(d, "a.yaml", "extends: 5\n")], "extends"),
+    ("shipped-name-unknown", lambda d, w, g: ["run", "paper/no_such_run"], "shipped config"),
+    ("shipped-name-traversal", lambda d, w, g: ["run", "../../../etc/passwd"], "does not exist"),
+    # ---- keys, types, values
+    ("unknown-top-key", lambda d, w, g: ["run", DAC, "--set", "colour=red"], "colour: unknown key"),
+    ("unknown-nested-key", lambda d, w, g: ["run", DAC, "--set", "controller.K2=1"], "valid keys here"),
+    ("dt-bool", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=true"], "simulation.dt"),
+    ("dt-negative", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=-0.001"], "simulation.dt"),
+    ("dt-string", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=fast"], "simulation.dt"),
+    ("dt-nan", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=.nan"], "simulation.dt"),
+    ("dt-inf", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=.inf"], "simulation.dt"),
+    ("dt-not-dividing", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=0.0007"], "whole steps"),
+    ("max-steps", lambda d, w, g: ["run", DAC, "--set", "simulation.dt=1e-9"], "max_steps"),
+    ("substeps-zero", lambda d, w, g: ["run", DAC, "--set", "simulation.substeps=0"], "simulation.substeps"),
+    ("substeps-float", lambda d, w, g: ["run", DAC, "--set", "simulation.substeps=2.5"], "simulation.substeps"),
+    ("k1-length", lambda d, w, g: ["run", DAC, "--set", "controller.K1=[1,2,3]"], "expected 2 numbers"),
+    ("k1-element", lambda d, w, g: ["run", DAC, "--set", "controller.K1=[1,fast]"], "controller.K1[1]"),
+    ("k1-bool", lambda d, w, g: ["run", DAC, "--set", "controller.K1=[true,1]"], "controller.K1[0]"),
+    ("alpha-length", lambda d, w, g: ["run", DAC, "--set", "controller.alpha0=[1,2]"], "f_a, A, B, K_a"),
+    ("kind-unknown", lambda d, w, g: ["run", DAC, "--set", "controller.kind=pid"], "'dac'"),
+    ("kind-number", lambda d, w, g: ["run", DAC, "--set", "controller.kind=5"], "must be a string"),
+    ("kind-import-fails", lambda d, w, g: ["run", DAC, "--set", "controller.kind=nowhere_mod:X"], "cannot import"),
+    ("kind-not-controller", lambda d, w, g: ["run", DAC, "--set", "controller.kind=pathlib:Path"], "not a Controller"),
+    ("kind-missing", lambda d, w, g: ["run", DAC, "--set", "environment.stiffness={value: 1.0}"], "needs a 'kind'"),
+    ("stiffness-table-lengths", lambda d, w, g: ["run", DAC, "--set", "environment.stiffness={kind: table, times: [0, 1], values: [1]}"], "same length"),
+    ("stiffness-table-order", lambda d, w, g: ["run", DAC, "--set", "environment.stiffness={kind: table, times: [1, 0], values: [1, 2]}"], "increasing"),
+    ("damping-negative", lambda d, w, g: ["run", DAC, "--set", "environment.damping=-5"], "environment.damping"),
+    ("wall-normal-zero", lambda d, w, g: ["run", DAC, "--set", "environment.wall.normal=[0,0,0]"], "non-zero"),
+    ("wall-point-length", lambda d, w, g: ["run", DAC, "--set", "environment.wall.point=[1,2]"], "expected 3 numbers"),
+    ("wall-moved-into-tool", lambda d, w, g: ["run", DAC, "--set", "environment.wall.point=[0.4,0,0]"], "inside the wall"),
+    ("wall-moved-away", lambda d, w, g: ["run", DAC, "--set", "environment.wall.point=[0.5,0,0]"], "off the wall"),
+    ("start-off-profile", lambda d, w, g: ["run", DAC, "--set", "task.position.start=[0.432,-0.40]"], "task.position's start"),
+    ("sensor-noise-negative", lambda d, w, g: ["run", DAC, "--set", "environment.sensor.noise_std=-1"], "noise_std"),
+    ("gravity-length", lambda d, w, g: ["run", DAC, "--set", "robot.gravity=[0,-9.81]"], "robot.gravity"),
+    ("task-axis-invalid", lambda d, w, g: ["run", DAC, "--set", "robot.task_axes=[x,w]"], "robot.task_axes"),
+    ("task-axis-duplicate", lambda d, w, g: ["run", DAC, "--set", "robot.task_axes=[x,x]"], "duplicate"),
+    ("task-axes-too-many", lambda d, w, g: ["run", DAC, "--set", "robot.task_axes=[x,y,z]"], "task axes"),
+    ("tool-frame-missing", lambda d, w, g: ["run", DAC, "--set", "robot.tool_frame=hand"], "frames are"),
+    ("urdf-missing", lambda d, w, g: ["run", DAC, "--set", "robot.urdf=nowhere.urdf"], "no such file"),
+    ("urdf-and-stock", lambda d, w, g: ["run", DAC, "--set", "robot.stock=ur5"], "exactly one"),
+    ("stock-unknown", lambda d, w, g: ["run", _config(d, "robot: {urdf: null, stock: robo9000}\n")], "available"),
+    ("urdf-not-xml", lambda d, w, g: ["run", _config(d, f"robot: {{urdf: {_file(d, 'x.urdf', 'not xml')}}}\n")], "malformed XML"),
+    ("urdf-negative-mass", lambda d, w, g: ["run", _urdf(d, _link2_inertial("-11.36", 'ixx="0" ixy="0" ixz="0" iyy="0.17" iyz="0" izz="0.17"'))], "negative"),
+    ("urdf-triangle", lambda d, w, g: ["run", _urdf(d, _link2_inertial("11.36", 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.5"'))], "triangle"),
+    ("urdf-not-psd", lambda d, w, g: ["run", _urdf(d, _link2_inertial("11.36", 'ixx="-0.1" ixy="0" ixz="0" iyy="0.17" iyz="0" izz="0.17"'))], "semi-definite"),
+    ("urdf-massless-moving", lambda d, w, g: ["run", _urdf(d, _link2_inertial("0", 'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"'))], "moves no mass"),
+    ("urdf-mass-nan", lambda d, w, g: ["run", _urdf(d, _link2_inertial("nan", 'ixx="0" ixy="0" ixz="0" iyy="0.17" iyz="0" izz="0.17"'))], "link"),
+    ("urdf-mesh-package-escape", lambda d, w, g: ["run", _urdf(d, _mesh("package://../../../../tmp/x/secret.obj"))], "leaves the robot's package folders"),
+    ("urdf-mesh-absolute-escape", lambda d, w, g: ["run", _urdf(d, _mesh("/etc/passwd"))], "leaves the robot's package folders"),
+    ("urdf-mesh-relative-escape", lambda d, w, g: ["run", _urdf(d, _mesh("../../../../../etc/hosts"))], "leaves the robot's package folders"),
+    ("name-nul", lambda d, w, g: ["run", _config(d, 'name: "a\\0b"\n')], "name"),
+    ("name-slash", lambda d, w, g: ["run", DAC, "--set", "name=a/b"], "name"),
+    ("q-and-ik", lambda d, w, g: ["run", DAC, "--set", "initial_state.ik={position: [0.432, -0.432]}"], "exactly one"),
+    ("q-length", lambda d, w, g: ["run", DAC, "--set", "initial_state.q=[0,0,0]"], "initial_state.q"),
+    ("iac-p0-and-scale", lambda d, w, g: ["run", IAC, "--set", "controller.p0_scale=1.0"], "exactly one of p0"),
+    ("iac-gamma-length", lambda d, w, g: ["run", IAC, "--set", "controller.gamma=[1,2]"], "one per parameter"),
+    ("iac-paper-params-on-3r", lambda d, w, g: ["run", PLANAR3, "--set", "controller.parameters=paper", "--set", "controller.gamma=1.0"], "parameters: base"),
+    ("payload-negative", lambda d, w, g: ["run", DAC, "--set", "robot.payload={mass: -2}"], "robot.payload.mass"),
+    ("bd-bad-literal", lambda d, w, g: ["run", DAC, "--set", "impedance.B_d=overdamped"], "impedance.B_d"),
+    ("orientation-ref-bad", lambda d, w, g: ["run", DAC, "--set", "robot.orientation_reference=[1,2]"], "orientation_reference"),
+    # ---- --set syntax
+    ("set-no-equals", lambda d, w, g: ["run", DAC, "--set", "controller.K1"], "KEY=VALUE"),
+    ("set-empty-key", lambda d, w, g: ["run", DAC, "--set", "controller..K1=1"], "dotted key"),
+    ("set-bad-yaml", lambda d, w, g: ["run", DAC, "--set", "controller.K1=[1,"], "not valid YAML"),
+    ("set-into-value", lambda d, w, g: ["run", DAC, "--set", "simulation.dt.x=1"], "not a section"),
+    # ---- outputs
+    ("out-not-empty", lambda d, w, g: ["run", DAC, "--out", str(Path(_file(d, "full/f.txt", "x")).parent)], "already exists"),
+    ("out-is-file", lambda d, w, g: ["run", DAC, "--out", _file(d, "afile", "x")], "is a file"),
+    # ---- view
+    ("view-missing", lambda d, w, g: ["view", str(d / "nothing")], "not a folder"),
+    ("view-not-run", lambda d, w, g: ["view", str(d)], "missing config.yaml"),
+    ("view-csv-empty", lambda d, w, g: ["view", _damaged(d, g, csv=b""), "--html", str(w / "x.html")], "empty"),
+    ("view-csv-truncated", lambda d, w, g: ["view", _damaged(d, g, csv=_truncated(g)), "--html", str(w / "x.html")], "truncated"),
+    ("view-csv-header-only", lambda d, w, g: ["view", _damaged(d, g, csv=_header_only(g)), "--html", str(w / "x.html")], "no samples"),
+    ("view-csv-binary", lambda d, w, g: ["view", _damaged(d, g, csv=os.urandom(512) + b"\x00"), "--html", str(w / "x.html")], "damaged"),
+    ("view-config-syntax", lambda d, w, g: ["view", _damaged(d, g, config="robot: [\n"), "--html", str(w / "x.html")], "YAML syntax error"),
+    ("view-fps-zero", lambda d, w, g: ["view", str(g), "--fps", "0"], "--fps"),
+    ("view-fps-negative", lambda d, w, g: ["view", str(g), "--fps", "-5"], "--fps"),
+    ("view-fps-huge", lambda d, w, g: ["view", str(g), "--html", str(w / "x.html"), "--fps", "1e9"], "--fps"),
+    ("view-fps-nan", lambda d, w, g: ["view", str(g), "--fps", "nan"], "--fps"),
+    ("view-speed-negative", lambda d, w, g: ["view", str(g), "--speed", "-1"], "--speed"),
+    ("view-speed-nan", lambda d, w, g: ["view", str(g), "--speed", "nan"], "--speed"),
+    ("view-speed-word", lambda d, w, g: ["view", str(g), "--speed", "fast"], "--speed"),
+    ("view-at-outside", lambda d, w, g: ["view", str(g), "--html", str(w / "x.html"), "--at", "99"], "--at"),
+    ("view-html-exists", lambda d, w, g: ["view", str(g), "--html", _file(d, "old.html", "<html/>")], "already exists"),
+    # ---- commands
+    ("unknown-command", lambda d, w, g: ["frobnicate"], "invalid choice"),
+    ("run-no-config", lambda d, w, g: ["run"], "required"),
+    ("unknown-option", lambda d, w, g: ["run", DAC, "--colour"], "unrecognized"),
+    ("list-unknown-section", lambda d, w, g: ["list", "robot"], "takes plug-ins"),
+    ("reproduce-configs-missing", lambda d, w, g: ["reproduce", "--configs", str(d / "none"), "--out", str(w / "r")], "does not exist"),
+]
+
+
+def _snapshot(folder: Path) -> dict[str, str]:
+    out = {}
+    for path in sorted(folder.rglob("*")):
+        rel = str(path.relative_to(folder))
+        out[rel] = hashlib.sha1(path.read_bytes()).hexdigest() if path.is_file() else "dir"
+    return out
+
+
+class _Timeout(Exception):
+    pass
+
+
+def _alarm(signum, frame):
+    raise _Timeout("the command took more than 10 s")
+
+
+def test_corpus_is_large_and_covers_every_class():
+    """At least 60 distinct malformed inputs."""
+    assert len(CASES) >= 60 and len({c[0] for c in CASES}) == len(CASES)
+
+
+@pytest.mark.parametrize(("case", "make", "expected"), CASES, ids=[c[0] for c in CASES])
+def test_malformed_input_is_one_line_exit_2_and_leaves_nothing(
+    case, make, expected, tmp_path, good_run, monkeypatch, capsys
+):
+    """Exit code 2; exactly one stderr line, ``impedance-lab: error: …`` saying what was
+    wrong; no traceback; nothing written (working folder still empty, inputs untouched);
+    within 10 s."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    argv = make(inputs, work, good_run)
+    before = _snapshot(inputs)
+    good_before = _snapshot(good_run)
+    monkeypatch.chdir(work)
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.alarm(10)
+    start = time.monotonic()
+    try:
+        try:
+            code = main(argv)
+        except SystemExit as exc:  # argparse usage errors
+            code = exc.code
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    elapsed = time.monotonic() - start
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert code == 2, err
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("impedance-lab: error:") and "Traceback" not in err
+    assert expected in lines[0], lines[0]
+    assert len(lines[0]) < 2100
+    assert elapsed < 10
+    assert _snapshot(work) == {}, "something was written"
+    assert _snapshot(inputs) == before and _snapshot(good_run) == good_before
+
+
+def test_sigterm_removes_the_half_written_run(tmp_path):
+    """SIGTERM during a run ends it with exit 143 and leaves no run or staging folder."""
+    args = [sys.executable, "-m", "impedance_lab.cli", "run", IAC, "--set", "task.duration=30"]
+    args += ["--set", "task.position.duration=3", "--set", "task.force.duration=3"]
+    proc = subprocess.Popen(args, cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    time.sleep(4.0)  # importing and building done, simulating
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err and err.strip().splitlines() == ["impedance-lab: terminated"]
+    leftovers = list((tmp_path / "runs").rglob("*")) if (tmp_path / "runs").exists() else []
+    assert leftovers == []
+
+
+def test_yaml_stays_safe_load(tmp_path):
+    """A YAML tag constructing a Python object is refused, not executed."""
+    marker = tmp_path / "pwned"
+    cfg = _file(tmp_path, "x.yaml", f"a: !!python/object/apply:os.system ['touch {marker}']\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "impedance_lab.cli", "run", cfg],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=60,
+    )
+    assert proc.returncode == 2 and not marker.exists()
