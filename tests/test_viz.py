@@ -256,7 +256,7 @@ def _listening(pid: int) -> list[str]:
         if target.startswith("socket:["):
             inodes.add(target[8:-1])
     out = []
-    for table, width in (("tcp", 8), ("tcp6", 32)):
+    for table in ("tcp", "tcp6"):
         with open(f"/proc/{pid}/net/{table}") as fh:
             for line in fh.readlines()[1:]:
                 cols = line.split()

@@ -145,7 +145,7 @@ class Registry:
         self.group = group
         self._base_path = base
         self.default_kind = default_kind
-        self._plugins: dict[str, type] | None = None
+        self._plugins: dict[str, Any] | None = None
         self._origin: dict[str, str] = {}
         self._entries: dict[str, type[BaseModel]] = {}
 
@@ -165,7 +165,7 @@ class Registry:
             found += _source_tree_entry_points(self.group)
         return found
 
-    def _load(self) -> dict[str, type]:
+    def _load(self) -> dict[str, Any]:
         if self._plugins is None:
             claims: dict[str, dict[str, str]] = {}  # kind -> {value: distribution}
             for name, value, dist in self._entry_points():
@@ -175,7 +175,7 @@ class Registry:
                     raise PluginConflict(
                         self.concept, name, [f"{v} ({d})" for v, d in values.items()]
                     )
-            plugins: dict[str, type] = {}
+            plugins: dict[str, Any] = {}
             self._plugins = plugins
             for name, values in sorted(claims.items()):
                 ((value, dist),) = values.items()
@@ -221,8 +221,9 @@ class Registry:
         base = self.base
         if not (isinstance(cls, type) and issubclass(cls, base)):
             return f"is not a {base.__name__} subclass ({self.concept} plug-ins derive from {self._base_path})"
-        if getattr(cls, "__abstractmethods__", None):
-            return f"is abstract: implement {', '.join(sorted(cls.__abstractmethods__))}"
+        abstract = getattr(cls, "__abstractmethods__", None)
+        if abstract:
+            return f"is abstract: implement {', '.join(sorted(abstract))}"
         config = getattr(cls, "Config", None)
         if not (isinstance(config, type) and issubclass(config, BaseModel)):
             return "has no Config model (a pydantic BaseModel class attribute)"
@@ -248,7 +249,7 @@ class Registry:
         self._load()
         return self._origin[kind]
 
-    def get(self, kind: str, key: str = "kind") -> type:
+    def get(self, kind: str, key: str = "kind") -> Any:
         """The class registered as ``kind``, importing it first when ``kind`` is a path.
 
         Raises:
@@ -270,7 +271,7 @@ class Registry:
             "or an import path 'package.module:Class'"
         )
 
-    def _import(self, path: str, key: str) -> type:
+    def _import(self, path: str, key: str) -> Any:
         module_name, _, attr = path.rpartition(":")
         try:
             if module_name.endswith(".py"):

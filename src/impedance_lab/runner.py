@@ -95,6 +95,7 @@ _ROW_KEYS = (
     "dt",
     "status",
     "steps",
+    "t_end",
     "sse_position",
     "sse_velocity",
     "sse_force",
@@ -119,14 +120,17 @@ def format_table1(rows: list[dict]) -> str:
     ]
     for r in rows:
         ref = TABLE1.get((r["controller"], round(r["dt"], 6)), {})
-        cells = [r["name"], r["status"]]
+        ok = r["status"] == "ok"
+        # A stopped run's errors cover only its truncated log: shown as "—", not compared.
+        status = r["status"] if ok else f"{r['status']} (t = {r.get('t_end', float('nan')):.3f} s)"
+        cells = [r["name"], status]
         for key, spec in (("sse_position", ".3e"), ("sse_velocity", ".4f"), ("sse_force", ".2f")):
-            ours, theirs = r[key], ref.get(key)
-            ratio = ours / theirs if theirs and ours is not None and r["status"] == "ok" else None
+            ours, theirs = (r[key] if ok else None), ref.get(key)
+            ratio = ours / theirs if theirs and ours is not None else None
             cells += [_fmt(ours, spec), _fmt(theirs, spec), _fmt(ratio, ".2f")]
         cells += [
-            _fmt(r["max_abs_position_error_mm"], ".3f"),
-            _fmt(r["max_abs_force_error"], ".3f"),
+            _fmt(r["max_abs_position_error_mm"] if ok else None, ".3f"),
+            _fmt(r["max_abs_force_error"] if ok else None, ".3f"),
             _fmt(r["controller_us_per_step"], ".1f"),
         ]
         lines.append("| " + " | ".join(cells) + " |")
@@ -158,10 +162,14 @@ def reproduce(
             rows.append({k: row.get(k) for k in _ROW_KEYS})
             if progress is not None:
                 m = run.metrics
-                progress(
-                    f"{name:8s} {m.status:8s} SSE(y)={m.sse_position:.3e} SSE(dy)={m.sse_velocity:.4f} "
-                    f"SSE(f)={m.sse_force:.2f} ({m.sim_wall_s:.2f} s)"
-                )
+                if m.status == "ok":
+                    numbers = (
+                        f"SSE(y)={m.sse_position:.3e} SSE(dy)={m.sse_velocity:.4f} "
+                        f"SSE(f)={m.sse_force:.2f}"
+                    )
+                else:
+                    numbers = f"stopped at t = {m.t_end:.3f} s: {m.reason}"
+                progress(f"{name:8s} {m.status:8s} {numbers} ({m.sim_wall_s:.2f} s)")
         write_json(stage / "table1.json", rows)
         write_text_atomic(stage / "table1.md", _table_document(rows))
         plot_figure4(runs["dac_2ms"].result, runs["iac_2ms"].result, stage / "figure4.png")

@@ -52,11 +52,13 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
     rc = cfg.robot
     if len(set(rc.task_axes)) != len(rc.task_axes):
         ctx.problems.append(("robot.task_axes", f"duplicate axes in {rc.task_axes}"))
-    gravity = ctx.at("robot").vector("gravity", rc.gravity, 3, "x, y, z in m/s²")
+    gravity_or_none = ctx.at("robot").vector("gravity", rc.gravity, 3, "x, y, z in m/s²")
     ctx.check()
+    gravity = [float(g) for g in np.asarray(gravity_or_none)]  # [m/s²], (3,)
 
     def load(urdf: str | None):
-        if rc.stock is not None and urdf is None:
+        if urdf is None:
+            assert rc.stock is not None  # the schema requires exactly one of urdf, stock
             return RobotModel.from_example_robot_data(
                 rc.stock, rc.tool_frame, rc.task_axes, gravity
             )
@@ -116,7 +118,7 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
     q0 = None
     if ist.q is not None:
         q0 = at.vector("q", ist.q, plant_robot.nq, "joint positions in rad")
-    else:
+    elif ist.ik is not None:
         axes = ", ".join(plant_robot.task_axes)
         target = at.vector("ik.position", ist.ik.position, n, f"one per task axis {axes}")
         if target is not None and seed is not None:
@@ -265,6 +267,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
     controller = _plugin(ctx, "controller", cfg.controller)
     ctx.check()
+    assert q0 is not None and dq0 is not None  # else a problem was recorded and raised
 
     limits = DivergenceLimits(sim.max_joint_speed, sim.max_torque, sim.min_singular_value)
     return Experiment(

@@ -191,7 +191,7 @@ def experiment_model() -> type[ExperimentConfig]:
     version = schema_version()
     model = _cache.get(version)
     if model is None:
-        sensor_default = SENSORS.default_kind
+        sensor_default = SENSORS.default_kind or "gaussian"
         environment = create_model(
             "EnvironmentConfig",
             __base__=EnvironmentConfig,

@@ -108,7 +108,7 @@ class RobotModel:
         model: pin.Model,
         tool_frame: str,
         task_axes: Sequence[str] = ("x", "y"),
-        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+        gravity: Sequence[float] | np.ndarray = (0.0, -9.81, 0.0),
         *,
         source: str = "<model>",
         package_dirs: Sequence[str] = (),
@@ -157,7 +157,7 @@ class RobotModel:
         path: str | Path,
         tool_frame: str,
         task_axes: Sequence[str] = ("x", "y"),
-        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+        gravity: Sequence[float] | np.ndarray = (0.0, -9.81, 0.0),
     ) -> RobotModel:
         """Build from a URDF file.
 
@@ -182,7 +182,7 @@ class RobotModel:
         xml: str,
         tool_frame: str,
         task_axes: Sequence[str] = ("x", "y"),
-        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+        gravity: Sequence[float] | np.ndarray = (0.0, -9.81, 0.0),
         package_dirs: Sequence[str] = (),
     ) -> RobotModel:
         """Build from URDF text.
@@ -200,7 +200,7 @@ class RobotModel:
         name: str,
         tool_frame: str,
         task_axes: Sequence[str] = ("x", "y"),
-        gravity: Sequence[float] = (0.0, 0.0, -9.81),
+        gravity: Sequence[float] | np.ndarray = (0.0, 0.0, -9.81),
     ) -> RobotModel:
         """Build a stock robot of example-robot-data by URDF name (e.g. ``"ur5"``).
 
