@@ -1,4 +1,4 @@
-"""The ``impedance-lab`` command: run, reproduce, view, list, configs.
+"""The ``impedance-lab`` command: run, reproduce, view, list, configs, sweep, sweep-plot.
 
 Exit codes: 0 ok; 2 a user mistake (bad YAML, key, value, file, option, taken output folder),
 always one line on stderr and never a traceback; 3 a run that diverged (its folder is still
@@ -107,6 +107,25 @@ def _parser() -> argparse.ArgumentParser:
         "environment.stiffness, environment.sensor",
     )
     sub.add_parser("configs", help="the shipped configs, runnable by name from any folder")
+
+    sw = sub.add_parser("sweep", help="run a sweep file (or a shipped study) on Dask")
+    sw.add_argument("sweep", help="sweep YAML, or a shipped study (sample_rate_stability)")
+    sw.add_argument("--out", type=Path, required=True, help="the sweep's folder (reused to resume)")
+    sw.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
+    sw.add_argument(
+        "--scheduler",
+        help="address of an existing Dask scheduler, e.g. tcp://host:8786 "
+        "(default $DASK_SCHEDULER_ADDRESS, else a local cluster)",
+    )
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
+    sw.add_argument("--keep-runs", action="store_true", help="also write each cell's run folder")
+
+    sp = sub.add_parser("sweep-plot", help="heatmap or lines of a sweep's results")
+    sp.add_argument("sweep_dir", type=Path, help="a folder written by 'sweep'")
+    sp.add_argument("--x", required=True, help="column on the x axis, e.g. simulation.dt")
+    sp.add_argument("--y", help="column on the y axis (a heatmap)")
+    sp.add_argument("--metric", default="sse_force", help="column shown (default sse_force)")
+    sp.add_argument("--by", help="one line (or panel) per value of this column, e.g. config")
     return p
 
 
@@ -210,6 +229,33 @@ def _cmd_configs(args) -> int:
     return 0
 
 
+def _cmd_sweep(args) -> int:
+    from .sweep import run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ImpedanceLabError(f"--workers must be at least 1, got {args.workers}")
+    result = run_sweep(
+        args.sweep,
+        args.out,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=not args.no_progress,
+        keep_runs=args.keep_runs,
+    )
+    print(
+        f"sweep: {result.total} cells ({result.ran} run now, {result.skipped} skipped as done), "
+        f"{result.diverged} not ok; written to {result.out_dir} (results.parquet, results.csv)"
+    )
+    return 0
+
+
+def _cmd_sweep_plot(args) -> int:
+    from .sweep.plot import plot_sweep
+
+    print(plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by))
+    return 0
+
+
 def _terminate(signum, frame) -> NoReturn:
     raise SystemExit(128 + signum)  # unwinds: half-written outputs are removed
 
@@ -224,6 +270,8 @@ def main(argv: list[str] | None = None) -> int:
         "view": _cmd_view,
         "list": _cmd_list,
         "configs": _cmd_configs,
+        "sweep": _cmd_sweep,
+        "sweep-plot": _cmd_sweep_plot,
     }[args.command]
     try:
         return handler(args)

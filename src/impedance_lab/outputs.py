@@ -28,6 +28,7 @@ __all__ = [
     "default_out_dir",
     "override_suffix",
     "staged_dir",
+    "write_bytes_atomic",
     "write_json",
     "write_run",
     "write_text_atomic",
@@ -116,6 +117,14 @@ def write_text_atomic(path: str | Path, text: str) -> None:
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    tmp.write_bytes(data)
     os.replace(tmp, path)
 
 

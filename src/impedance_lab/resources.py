@@ -1,6 +1,6 @@
 """The configs and URDFs shipped with the package, by name, from anywhere.
 
-A wheel carries the top-level ``configs/`` and ``urdf/`` folders as package data under
+A wheel carries the top-level ``configs/``, ``urdf/`` and ``studies/`` folders as package data under
 ``impedance_lab/_data/`` (copied at build time, see ``setup.py``); a source checkout or an
 editable install reads them in place. Shipped configs are named by their path below
 ``configs/`` without ``.yaml``: ``paper/iac_1ms``, ``ur5/dac``.
@@ -13,7 +13,15 @@ from pathlib import Path
 
 from .exceptions import ConfigError, ImpedanceLabError
 
-__all__ = ["configs_dir", "data_root", "resolve_config", "shipped_configs"]
+__all__ = [
+    "configs_dir",
+    "data_root",
+    "resolve_config",
+    "resolve_study",
+    "shipped_configs",
+    "shipped_studies",
+    "studies_dir",
+]
 
 
 def data_root() -> Path:
@@ -83,4 +91,35 @@ def resolve_config(name_or_path: str | Path) -> Path:
                 "(e.g. paper/iac_1ms; 'impedance-lab configs' lists them)",
             )
         ]
+    )
+
+
+def studies_dir() -> Path:
+    """The shipped ``studies/`` folder (sweep files)."""
+    return data_root() / "studies"
+
+
+def shipped_studies() -> list[tuple[str, Path]]:
+    """(name, path) of every shipped study, sorted."""
+    return [(p.stem, p) for p in sorted(studies_dir().glob("*.yaml"))]
+
+
+def resolve_study(name_or_path: str | Path) -> Path:
+    """A sweep file: ``name_or_path`` itself if it exists, else the shipped study of that name.
+
+    Raises:
+        ConfigError: Neither (the message lists the shipped studies).
+    """
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    if path.is_dir():
+        raise ConfigError([("", f"{path} is a folder, not a sweep file")])
+    name = str(name_or_path).removesuffix(".yaml")
+    for study, study_path in shipped_studies():
+        if study == name:
+            return study_path
+    listed = ", ".join(s for s, _ in shipped_studies())
+    raise ConfigError(
+        [("", f"sweep file {name_or_path} does not exist and is not a shipped study ({listed})")]
     )

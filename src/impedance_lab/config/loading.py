@@ -224,6 +224,31 @@ def parse_override(item: str) -> tuple[list[str], Any]:
     return [p.strip() for p in parts], value
 
 
+def _absolute_paths_in(key: str, value: Any, base: Path) -> Any:
+    """Resolve relative paths inside an override's value (itself, or a mapping holding them)
+    against ``base``: URDF files and ``./plugin.py:Class`` kinds."""
+    targets = [".".join(k) for k in _PATH_KEYS] + [f"{d}.kind" for d in REGISTRIES]
+    for target in targets:
+        if target != key and not target.startswith(key + "."):
+            continue
+        rest = target[len(key) + 1 :].split(".") if target != key else []
+        holder: Any = None
+        node: Any = value
+        for part in rest:
+            holder, node = node, node.get(part) if isinstance(node, dict) else None
+        if not isinstance(node, str):
+            continue
+        if target.endswith(".kind"):
+            fixed = _absolute_plugin_path(node, base)
+        else:
+            fixed = node if Path(node).is_absolute() else str((base / node).resolve())
+        if not rest:
+            value = fixed
+        else:
+            holder[rest[-1]] = fixed
+    return value
+
+
 def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) -> dict:
     """Apply ``KEY=VALUE`` overrides (VALUE parsed as YAML) to a raw mapping."""
     out = copy.deepcopy(raw)
@@ -241,10 +266,7 @@ def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) ->
                     [(where, f"is a value, not a section; cannot set {'.'.join(parts)}")]
                 )
             node = nxt
-        if tuple(parts) in _PATH_KEYS and isinstance(value, str):
-            value = str((base / value).resolve())
-        if parts[-1] == "kind" and ".".join(parts[:-1]) in REGISTRIES:
-            value = _absolute_plugin_path(value, base)
+        value = _absolute_paths_in(".".join(parts), value, base)
         node[parts[-1]] = value
     return out
 

@@ -38,6 +38,17 @@ class IACConfig(PluginConfig):
     lambda1: Positive = Field(description="λ₁ (eqs. 20, 21) [1/s]")
     lambda2: float = Field(ge=0, description="λ₂ (eqs. 20, 21) [m/(N·s)]")
     adapt: bool = Field(True, description="false freezes p̂ (eq. 23 off) [-]")
+    kd_space: Literal["task", "paper", "joint"] = Field(
+        "task",
+        description="where K_D acts in eq. 22: task = Jᵀ K_D J (units work), paper = K_D Jᵀ J "
+        "(as printed), joint = K_D on q̇_r − q̇ directly (K_D read as N·m·s/rad per joint) [-]",
+    )
+    integral_scale: float = Field(
+        1.0,
+        ge=0,
+        description="multiplies λ₂ on ∫Δf in eq. 20 only (0 drops the integral; eq. 21 keeps "
+        "λ₂ Δf) [-]",
+    )
 
     def model_post_init(self, __context: Any) -> None:
         if (self.p0 is None) == (self.p0_scale is None):
@@ -62,12 +73,15 @@ class PassivityAdaptiveController(Controller):
         robot: The model the controller believes (kinematics).
         dt: Control period [s].
         parameterization: Gives W and the parameter order (paper's 5-set or base parameters).
-        K_D: Diagonal of K_D [N·s/m], shape (n,).
+        K_D: Diagonal of K_D [N·s/m], shape (n,) (per joint [N·m·s/rad] for kd_space joint).
         gamma: Diagonal of Γ, shape (m,) or scalar (units: those of p² per (N·m·rad/s·s)).
         p0: Initial estimate p̂(0), shape (m,).
         lambda1: λ₁ [1/s].
         lambda2: λ₂ [m/(N·s)].
         adapt: False freezes p̂ (a non-adaptive passivity-based controller).
+        kd_space: ``task`` (Jᵀ K_D J, the default), ``paper`` (K_D Jᵀ J as printed in eq. 22) or
+            ``joint`` (K_D on q̇_r − q̇).
+        integral_scale: Multiplies λ₂ on ∫Δf in eq. 20 [-] (1 reproduces the paper).
     """
 
     name = "iac"
@@ -84,6 +98,8 @@ class PassivityAdaptiveController(Controller):
         lambda1: float,
         lambda2: float,
         adapt: bool = True,
+        kd_space: str = "task",
+        integral_scale: float = 1.0,
     ) -> None:
         super().__init__(robot, dt)
         n, m = robot.n_task, parameterization.size
@@ -102,6 +118,9 @@ class PassivityAdaptiveController(Controller):
         self.lambda1 = float(lambda1)
         self.lambda2 = float(lambda2)
         self.adapt = bool(adapt)
+        self.kd_space = kd_space
+        self.integral_scale = float(integral_scale)
+        self._lambda2_integral = self.lambda2 * self.integral_scale
         self.reset(None, None)
 
     @classmethod
@@ -125,9 +144,21 @@ class PassivityAdaptiveController(Controller):
         else:
             scale = ctx.vector("p0_scale", config.p0_scale, m, what)
             p0 = scale * param.true_parameters() if scale is not None else None
+        if config.kd_space == "joint" and ctx.robot.nv != ctx.robot.n_task:
+            ctx.problem("kd_space", "joint needs as many task axes as joints")
         ctx.check()
         return cls(
-            ctx.robot, ctx.dt, param, K_D, gamma, p0, config.lambda1, config.lambda2, config.adapt
+            ctx.robot,
+            ctx.dt,
+            param,
+            K_D,
+            gamma,
+            p0,
+            config.lambda1,
+            config.lambda2,
+            config.adapt,
+            kd_space=config.kd_space,
+            integral_scale=config.integral_scale,
         )
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
@@ -140,14 +171,22 @@ class PassivityAdaptiveController(Controller):
         dx_err = self.robot.task_difference(target.x, sample.x)  # Δx [m | rad]
         ddx_err = target.dx - sample.dx  # Δẋ [m/s]
         df = target.selection @ (target.f_d - sample.force)  # Δf [N]
-        dx_r = target.dx + self.lambda1 * dx_err + self.lambda2 * self.force_integral  # eq. 20
+        dx_r = (
+            target.dx + self.lambda1 * dx_err + self._lambda2_integral * self.force_integral
+        )  # eq. 20
         ddx_r = target.ddx + self.lambda1 * ddx_err + self.lambda2 * df  # eq. 21
         J_inv = np.linalg.inv(J)  # non-singular: the simulator checks σ_min(J)
         dq_r = J_inv @ dx_r  # [rad/s]
         ddq_r = J_inv @ (ddx_r - kin.jacobian_dot @ dq_r)  # [rad/s²]
         W = self.parameterization.regressor(sample.q, sample.dq, dq_r, ddq_r)  # (nv, m)
         s = dq_r - sample.dq  # [rad/s]
-        tau = W @ self.p_hat + J.T @ (self.K_D @ (J @ s)) + J.T @ sample.force  # eq. 22
+        if self.kd_space == "task":
+            damping = J.T @ (self.K_D @ (J @ s))  # Jᵀ K_D J (q̇_r − q̇) [N·m]
+        elif self.kd_space == "paper":
+            damping = self.K_D @ (J.T @ (J @ s))  # K_D Jᵀ J (q̇_r − q̇), as printed
+        else:
+            damping = self.K_D @ s  # K_D (q̇_r − q̇), K_D per joint
+        tau = W @ self.p_hat + damping + J.T @ sample.force  # eq. 22
         if self.adapt:
             self.p_hat = self.p_hat + self.dt * self.gamma_inv * (W.T @ s)  # eq. 23
         self.force_integral = self.force_integral + self.dt * df

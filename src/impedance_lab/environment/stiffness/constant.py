@@ -4,13 +4,12 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from ...plugins import PluginConfig
-from .profile import StiffnessProfile
+from .profile import StiffnessConfig, StiffnessProfile
 
 __all__ = ["ConstantStiffness"]
 
 
-class ConstantStiffnessConfig(PluginConfig):
+class ConstantStiffnessConfig(StiffnessConfig):
     """K_e(t) = value."""
 
     value: float = Field(ge=0, description="K_e [N/m]")

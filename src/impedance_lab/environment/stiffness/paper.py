@@ -6,13 +6,12 @@ import math
 
 from pydantic import Field
 
-from ...plugins import PluginConfig
-from .profile import StiffnessProfile
+from .profile import StiffnessConfig, StiffnessProfile
 
 __all__ = ["PaperStiffness"]
 
 
-class PaperStiffnessConfig(PluginConfig):
+class PaperStiffnessConfig(StiffnessConfig):
     """Eq. 24: a sine bump until the switch time, then an exponential decay."""
 
     base: float = Field(10000.0, ge=0, description="K₀ [N/m]")

@@ -5,11 +5,17 @@ from __future__ import annotations
 import abc
 from typing import Any, ClassVar
 
-from pydantic import BaseModel
+from pydantic import BaseModel, Field
 
 from ...plugins import BuildContext, PluginConfig
 
-__all__ = ["StiffnessProfile"]
+__all__ = ["ScaledStiffness", "StiffnessConfig", "StiffnessProfile"]
+
+
+class StiffnessConfig(PluginConfig):
+    """Keys every built-in stiffness profile has."""
+
+    scale: float = Field(1.0, gt=0, description="multiplies K_e(t), for sweeps [-]")
 
 
 class StiffnessProfile(abc.ABC):
@@ -23,9 +29,31 @@ class StiffnessProfile(abc.ABC):
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> StiffnessProfile:
-        """Build from a validated config (``kind`` excluded from the keyword arguments)."""
-        return cls(**config.model_dump(exclude={"kind"}))
+        """Build from a validated config: the keys other than ``kind`` and ``scale`` go to the
+        constructor; ``scale`` (if the config has it) multiplies the profile."""
+        profile = cls(**config.model_dump(exclude={"kind", "scale"}))
+        return profile.scaled(getattr(config, "scale", 1.0))
+
+    def scaled(self, factor: float) -> StiffnessProfile:
+        """This profile times ``factor`` [-] (itself when the factor is 1)."""
+        return self if factor == 1.0 else ScaledStiffness(self, factor)
 
     @abc.abstractmethod
     def __call__(self, t: float) -> float:
         """K_e at time ``t`` [s], in N/m."""
+
+
+class ScaledStiffness(StiffnessProfile):
+    """K_e(t) = factor · inner(t) [N/m].
+
+    Args:
+        inner: The profile scaled.
+        factor: The factor [-].
+    """
+
+    def __init__(self, inner: StiffnessProfile, factor: float) -> None:
+        self.inner = inner
+        self.factor = float(factor)
+
+    def __call__(self, t: float) -> float:
+        return self.factor * self.inner(t)

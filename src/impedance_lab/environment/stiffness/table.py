@@ -9,13 +9,12 @@ import numpy as np
 from pydantic import Field
 
 from ...exceptions import ShapeError
-from ...plugins import PluginConfig
-from .profile import StiffnessProfile
+from .profile import StiffnessConfig, StiffnessProfile
 
 __all__ = ["TabulatedStiffness"]
 
 
-class TableStiffnessConfig(PluginConfig):
+class TableStiffnessConfig(StiffnessConfig):
     """K_e(t) interpolated in a table, held constant outside it."""
 
     times: list[float] = Field(min_length=1, description="strictly increasing sample times [s]")

@@ -1,0 +1,267 @@
+"""Sweeps on Dask: the table equals single runs, a real scheduler, resume, failures as rows."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from impedance_lab.cli import main
+from impedance_lab.runner import run_config
+from impedance_lab.sweep import SweepError, expand_cells, load_sweep, run_sweep
+
+from .conftest import CONFIGS
+
+SHORT = ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"]
+#: Metrics that do not depend on timing (those must agree exactly).
+EXACT = [
+    "status", "reason", "t_end", "steps", "sse_position", "sse_velocity", "sse_force",
+    "max_abs_position_error_mm", "max_abs_force_error", "sse_orientation",
+]  # fmt: skip
+
+
+def _sweep_file(tmp_path: Path, body: str, name: str = "sweep.yaml") -> Path:
+    path = tmp_path / name
+    set_lines = "".join(f"  - {s}\n" for s in SHORT)
+    path.write_text(f"set:\n{set_lines}{body}")
+    return path
+
+
+def _exact(row: dict) -> dict:
+    return {k: row[k] for k in EXACT}
+
+
+def test_local_cluster_table_equals_single_runs(tmp_path):
+    """A 12-cell sweep (2 configs × 3 T_s × 2 stiffness scales) on a LocalCluster of 2 workers
+    gives, cell for cell, what run_config gives for the same overrides; both workers ran."""
+    sweep = _sweep_file(
+        tmp_path,
+        "configs: [paper/dac_1ms, paper/iac_1ms]\n"
+        "grid:\n  simulation.dt: [0.001, 0.002, 0.004]\n  environment.stiffness.scale: [1, 2]\n",
+    )
+    result = run_sweep(sweep, tmp_path / "out", workers=2, progress=False)
+    assert result.total == result.ran == 12 and result.skipped == 0
+    table = pq.read_table(tmp_path / "out" / "results.parquet").to_pylist()
+    assert [r["cell"] for r in table] == list(range(12))
+    for row in table:
+        overrides = [*SHORT, f"simulation.dt={row['simulation.dt']}"]
+        overrides.append(f"environment.stiffness.scale={row['environment.stiffness.scale']}")
+        single = run_config(CONFIGS / f"{row['config']}.yaml", overrides).metrics.as_dict()
+        assert _exact(row) == _exact(single), row["cell"]
+    assert len({r["worker"] for r in table}) == 2
+    assert {r["status"] for r in table} == {"ok", "diverged"}  # the DAC at 4 ms diverges
+    header = (tmp_path / "out" / "results.csv").read_text().splitlines()[0].split(",")
+    assert header[:4] == ["config", "simulation.dt", "environment.stiffness.scale", "repeat"]
+    assert {"status", "reason", "t_end", "sse_force", "wall_s", "worker"} <= set(header)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as fh:
+        return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def test_sweep_on_a_real_distributed_cluster(tmp_path):
+    """`dask scheduler` and two `dask worker` processes on 127.0.0.1; `impedance-lab sweep
+    --scheduler` runs there (both workers take cells); the processes are ended by their PIDs."""
+    bin_dir = Path(sys.executable).parent
+    dask = str(bin_dir / "dask")
+    info = tmp_path / "scheduler.json"
+    procs = [
+        subprocess.Popen(
+            [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+             "--scheduler-file", str(info)],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )
+    ]  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while not info.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        address = json.loads(info.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        for _ in range(2):
+            procs.append(
+                subprocess.Popen(
+                    [dask, "worker", address, "--nthreads", "1", "--nworkers", "1",
+                     "--host", "127.0.0.1", "--no-dashboard", "--no-nanny"],
+                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                )
+            )  # fmt: skip
+        from dask.distributed import Client
+
+        with Client(address, timeout="30s") as client:
+            client.wait_for_workers(2, timeout=60)
+        sweep = _sweep_file(
+            tmp_path,
+            "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002, 0.0025, 0.004]\n",
+        )
+        out = tmp_path / "out"
+        code = main(
+            ["sweep", str(sweep), "--out", str(out), "--scheduler", address, "--no-progress"]
+        )
+        assert code == 0
+        table = pq.read_table(out / "results.parquet").to_pylist()
+        assert len(table) == 4 and all(r["status"] == "ok" for r in table)
+        single = run_config(CONFIGS / "paper" / "iac_1ms.yaml", [*SHORT, "simulation.dt=0.004"])
+        assert _exact(table[3]) == _exact(single.metrics.as_dict())
+        pids = {int(r["worker"].rsplit(":", 1)[1]) for r in table}
+        assert pids <= {p.pid for p in procs[1:]} and len(pids) == 2
+    finally:
+        for proc in procs:
+            os.kill(proc.pid, signal.SIGTERM)
+        for proc in procs:
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.kill(proc.pid, signal.SIGKILL)
+                proc.wait()
+    assert not any(_alive(p.pid) for p in procs)
+
+
+def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
+    """SIGTERM part way through keeps every finished cell (whole files, no partial row); the
+    rerun skips exactly those, runs the rest, and the final table equals an uninterrupted
+    sweep's in every non-timing column."""
+    body = (
+        "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
+    )
+    body += "zip:\n  simulation.dt: [0.001, 0.002]\n  environment.stiffness.scale: [1, 2]\n"
+    sweep = _sweep_file(tmp_path, body.replace("task.duration=0.2", "task.duration=0.5"))
+    sweep.write_text(sweep.read_text().replace("task.duration=0.2", "task.duration=0.5"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
+    proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)
+    cells = out / "cells"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list(cells.glob("*.json"))) < 4:
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+    done = sorted(p.name for p in cells.glob("*.json"))
+    assert 4 <= len(done) < 16, len(done)
+    for p in cells.glob("*.json"):
+        json.loads(p.read_text())  # every file is a whole row
+    assert not list(cells.glob(".*tmp*"))
+    rerun = subprocess.run([*cmd, "--workers", "2"], capture_output=True, text=True, timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"{len(done)} of 16 cells already done" in rerun.stderr
+    assert f"({16 - len(done)} run now, {len(done)} skipped as done)" in rerun.stdout
+    resumed = pq.read_table(out / "results.parquet").to_pylist()
+    fresh = run_sweep(sweep, tmp_path / "fresh", workers=2, progress=False).rows
+    columns = ["config", "controller.lambda1", "simulation.dt", "repeat", "key", *EXACT]
+    assert [{c: r[c] for c in columns} for r in resumed] == [
+        {c: r[c] for c in columns} for r in fresh
+    ]
+
+
+def test_diverging_and_raising_cells_are_rows(tmp_path):
+    """A diverging cell (DAC at 4 ms) and a cell whose controller raises mid-run are rows with
+    their status and reason; the other cells still run."""
+    (tmp_path / "flaky.py").write_text(
+        "from impedance_lab.controllers import Controller\n"
+        "class Flaky(Controller):\n"
+        "    def compute(self, sample, target):\n"
+        "        if sample.t > 0.05:\n"
+        "            raise RuntimeError('actuator on fire')\n"
+        "        return self.robot.gravity_torque(sample.q)\n"
+    )
+    sweep = _sweep_file(
+        tmp_path,
+        "configs: [paper/dac_1ms]\n"
+        "zip:\n  controller: [{kind: dac, K1: [3500.0, 3500.0], Lambda: 30.0},"
+        " {kind: ./flaky.py:Flaky}, {kind: dac, K1: [3500.0, 3500.0], Lambda: 30.0}]\n"
+        "  simulation.dt: [0.001, 0.001, 0.004]\n",
+    )
+    rows = run_sweep(sweep, tmp_path / "out", workers=1, progress=False, base_dir=tmp_path).rows
+    assert [r["status"] for r in rows] == ["ok", "error", "diverged"]
+    assert "actuator on fire" in rows[1]["reason"] and "RuntimeError" in rows[1]["reason"]
+    assert "max_joint_speed" in rows[2]["reason"] or "torque" in rows[2]["reason"]
+
+
+@pytest.mark.parametrize(
+    ("body", "expected"),
+    [
+        (
+            "configs: [paper/dac_1ms]\ngrid: {simulation.dt: [0.001, -1]}\n",
+            "cell 1 (paper/dac_1ms, simulation.dt=-1): simulation.dt",
+        ),
+        (
+            "configs: [paper/dac_1ms]\ngrid: {controller.K1: [[1, 2], [1, 2, 3]]}\n",
+            "cell 1 (paper/dac_1ms, controller.K1=[1, 2, 3]): controller.K1: expected 2 numbers",
+        ),
+        ("configs: [paper/nope]\n", "'paper/nope' is neither a file"),
+        ("configs: [paper/dac_1ms]\ngird: {}\n", "gird: unknown key"),
+        (
+            "configs: [paper/dac_1ms]\nzip: {simulation.dt: [0.001], controller.Lambda: [1, 2]}\n",
+            "equal lengths",
+        ),
+        (
+            "configs: [paper/dac_1ms]\ngrid: {simulation.dt: [0.001]}\nzip: {simulation.dt: [0.002]}\n",
+            "swept by both",
+        ),
+        (
+            "configs: [paper/dac_1ms]\nrandom: {samples: 3, keys: {robot.payload.mass: {low: 0, high: 5, log: true}}}\n",
+            "0 < low",
+        ),
+        ("configs: []\n", "configs"),
+        ("configs: [paper/dac_1ms]\ngrid: {simulation.dt: []}\n", "at least one value"),
+        ("configs: [paper/dac_1ms]\nrepeats: 0\n", "repeats"),
+    ],
+)
+def test_invalid_sweep_files_are_one_line(tmp_path, capsys, body, expected):
+    """A bad sweep file or cell fails the whole sweep before anything runs: exit 2, one line
+    naming the cell's index, the key and the problem; no folder is created."""
+    sweep = tmp_path / "bad.yaml"
+    sweep.write_text(
+        "set: [task.duration=0.2, task.position.duration=3.0, task.force.duration=3.0]\n" + body
+    )
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "out"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and expected in err[0], err
+    assert not (tmp_path / "out").exists()
+
+
+def test_random_samples_are_seeded_and_within_bounds(tmp_path):
+    """Random samples are uniform (or log-uniform) within their bounds and the same for the
+    same seed; repeats offset the sensor seed."""
+    sweep = _sweep_file(
+        tmp_path,
+        "configs: [paper/iac_1ms]\nrepeats: 2\n"
+        "random: {samples: 5, seed: 7, keys: {robot.payload.mass: {low: 0.1, high: 10, log: true},"
+        " controller.lambda1: {low: 10, high: 40}}}\n",
+    )
+    spec, folder = load_sweep(sweep)
+    a, b = expand_cells(spec, folder, check=False), expand_cells(spec, folder, check=False)
+    assert [c.values for c in a] == [c.values for c in b] and len(a) == 10
+    masses = [c.values["robot.payload.mass"] for c in a]
+    assert all(0.1 <= m <= 10 for m in masses) and len(set(masses)) == 5
+    assert [c.raw["environment"]["sensor"]["seed"] for c in a[:2]] == [0, 1]
+    assert len({c.key for c in a}) == 10
+
+
+def test_sweep_plot_marks_diverged_cells(tmp_path):
+    """sweep-plot writes a new PNG (never over an earlier one) for a heatmap and for lines."""
+    sweep = _sweep_file(
+        tmp_path,
+        "configs: [paper/dac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.004]\n  environment.stiffness.scale: [1, 2]\n",
+    )
+    run_sweep(sweep, tmp_path / "out", workers=1, progress=False)
+    from impedance_lab.sweep.plot import plot_sweep
+
+    first = plot_sweep(tmp_path / "out", "simulation.dt", "environment.stiffness.scale")
+    second = plot_sweep(tmp_path / "out", "simulation.dt", "environment.stiffness.scale")
+    lines = plot_sweep(tmp_path / "out", "simulation.dt", by="environment.stiffness.scale")
+    assert first != second and first.stat().st_size > 5000 and lines.is_file()
+    with pytest.raises(SweepError, match="not a column"):
+        plot_sweep(tmp_path / "out", "nothing")
