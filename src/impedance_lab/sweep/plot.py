@@ -110,10 +110,10 @@ def plot_sweep(
             pts = [(xv, *cell_value(g, xv, None)) for xv in xs]
             label = f"{by} = {g}" if by else metric
             line = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)[0]
-            bad = [p[0] for p in pts if p[2]]
-            if bad:
+            failed = [p[0] for p in pts if p[2]]
+            if failed:
                 finite = [v for v in values if math.isfinite(v)] or [1.0]
-                ax.plot(bad, [max(finite)] * len(bad), "x", color=line.get_color(), ms=10, mew=2)
+                ax.plot(failed, [max(finite)] * len(failed), "x", color=line.get_color(), ms=10, mew=2)
         ax.plot([], [], "kx", ms=10, mew=2, label="diverged / error")
         ax.set_xlabel(x)
         ax.set_ylabel(metric)

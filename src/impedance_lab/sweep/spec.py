@@ -67,7 +67,7 @@ class SweepSpec(_Strict):
     set: list[str] = Field(default_factory=list, description="fixed KEY=VALUE overrides")
     grid: dict[str, list[Any]] = Field(default_factory=dict, description="full factorial")
     zip: dict[str, list[Any]] = Field(default_factory=dict, description="keys varied together")
-    random: RandomSpec = Field(default_factory=lambda: RandomSpec())
+    random: RandomSpec = Field(default_factory=lambda: RandomSpec.model_validate({}))
     repeats: Annotated[int, Field(ge=1, le=10_000)] = Field(1, description="replicas [-]")
 
 
