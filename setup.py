@@ -1,4 +1,4 @@
-"""Build step that pyproject.toml cannot declare: copy the top-level configs/, urdf/ and studies/ into the
+"""Build step that pyproject.toml cannot declare: copy the top-level configs/ and urdf/ into the
 wheel as package data (impedance_lab/_data/), so a plain `pip install .` runs the shipped
 configs from any folder. Everything else is in pyproject.toml."""
 
@@ -16,7 +16,7 @@ class BuildPyWithData(build_py):
             return  # an editable install reads configs/ and urdf/ in place
         here = Path(__file__).resolve().parent
         target = Path(self.build_lib) / "impedance_lab" / "_data"
-        for name in ("configs", "urdf", "studies"):
+        for name in ("configs", "urdf"):
             shutil.copytree(here / name, target / name, dirs_exist_ok=True)
 
 

@@ -265,3 +265,19 @@ def test_sweep_plot_marks_diverged_cells(tmp_path):
     assert first != second and first.stat().st_size > 5000 and lines.is_file()
     with pytest.raises(SweepError, match="not a column"):
         plot_sweep(tmp_path / "out", "nothing")
+
+
+def test_every_shipped_study_validates():
+    """Each shipped study expands to valid cells (every cell built), and the sample-rate map
+    has at least 12 sample periods from 0.5 to 6 ms for each controller and 4 stiffness scales."""
+    from impedance_lab.resources import shipped_studies
+
+    names = {name for name, _ in shipped_studies()}
+    assert {"sample_rate_stability", "payload_robustness", "reconstruction_sensitivity"} <= names
+    for name in names:
+        spec, folder = load_sweep(name)
+        assert expand_cells(spec, folder)
+    spec, _ = load_sweep("sample_rate_stability")
+    dts = spec.grid["simulation.dt"]
+    assert len(dts) >= 12 and min(dts) == 0.0005 and max(dts) == 0.006
+    assert spec.grid["environment.stiffness.scale"] == [0.5, 1, 2, 4] and len(spec.configs) == 3

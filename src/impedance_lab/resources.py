@@ -1,9 +1,10 @@
 """The configs and URDFs shipped with the package, by name, from anywhere.
 
-A wheel carries the top-level ``configs/``, ``urdf/`` and ``studies/`` folders as package data under
+A wheel carries the top-level ``configs/`` and ``urdf/`` folders as package data under
 ``impedance_lab/_data/`` (copied at build time, see ``setup.py``); a source checkout or an
 editable install reads them in place. Shipped configs are named by their path below
-``configs/`` without ``.yaml``: ``paper/iac_1ms``, ``ur5/dac``.
+``configs/`` without ``.yaml``: ``paper/iac_1ms``, ``ur5/dac``. Studies (sweep files) live in
+the package itself, ``impedance_lab/studies/``, named by file stem.
 """
 
 from __future__ import annotations
@@ -95,8 +96,8 @@ def resolve_config(name_or_path: str | Path) -> Path:
 
 
 def studies_dir() -> Path:
-    """The shipped ``studies/`` folder (sweep files)."""
-    return data_root() / "studies"
+    """The shipped studies (sweep files), ``impedance_lab/studies/``."""
+    return Path(__file__).resolve().parent / "studies"
 
 
 def shipped_studies() -> list[tuple[str, Path]]:

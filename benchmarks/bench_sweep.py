@@ -1,0 +1,103 @@
+"""Sweep throughput on this machine: cells/s with 1 and 2 workers, and a sweep's per-cell
+overhead against a bare ``run_config`` of the same cells (medians over repeats).
+
+    python benchmarks/bench_sweep.py [--repeats 3] [--cells 24]
+
+The machine is shared and noisy: compare the ratios, measured in the same run. The one-off
+costs of a sweep (starting the local cluster, validating every cell) are reported apart from
+the per-cell execution cost.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from impedance_lab.runner import run_config
+from impedance_lab.sweep import SweepSpec, expand_cells, run_sweep
+
+SET = ["task.duration=1.0", "task.position.duration=3.0", "task.force.duration=3.0"]
+
+
+def spec(cells: int) -> SweepSpec:
+    """``cells`` cells: DAC and IAC, each over K_d from 150 to 350 N/m."""
+    half = max(cells // 2, 1)
+    stiffness = [150.0 + 200.0 * i / max(half - 1, 1) for i in range(half)]
+    return SweepSpec.model_validate(
+        {
+            "configs": ["paper/dac_1ms", "paper/iac_1ms"],
+            "set": SET,
+            "grid": {"impedance.K_d": [[k, k] for k in stiffness]},
+        }
+    )
+
+
+def bare(s: SweepSpec) -> float:
+    """Seconds to run every cell with run_config, one after another, in this process."""
+    cells = expand_cells(s, Path("."), check=False)
+    start = time.perf_counter()
+    for c in cells:
+        overrides = [*SET, *(f"{k}={v}" for k, v in c.values.items())]
+        run_config(c.config, overrides)
+    return time.perf_counter() - start
+
+
+def swept(s: SweepSpec, workers: int) -> float:
+    """Seconds of a fresh sweep, everything included (cluster start, validation, tables)."""
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        run_sweep(s, Path(out) / "sweep", workers=workers, progress=False)
+        return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--cells", type=int, default=24, help="the small sweep; the large has 3x")
+    args = parser.parse_args()
+    small, large = spec(args.cells), spec(3 * args.cells)
+    n_small = len(expand_cells(small, Path("."), check=False))
+    n_large = len(expand_cells(large, Path("."), check=False))
+    extra = n_large - n_small
+    med = statistics.median
+    bare_small = med(bare(small) for _ in range(args.repeats))
+    bare_large = med(bare(large) for _ in range(args.repeats))
+    total = {
+        w: {
+            n: med(swept(sp, w) for _ in range(args.repeats))
+            for n, sp in ((n_small, small), (n_large, large))
+        }
+        for w in (1, 2)
+    }
+    bare_cell = (bare_large - bare_small) / extra
+    print(f"the paper's task, 1 s at T_s = 1 ms, DAC and IAC over K_d; medians of {args.repeats}")
+    print(f"{'':34s}{n_small:>4d} cells {n_large:>5d} cells   marginal s/cell   cells/s (marginal)")
+    print(
+        f"{'bare run_config, 1 process':34s}{bare_small:9.2f} s {bare_large:9.2f} s   {bare_cell:12.4f}   {1 / bare_cell:8.2f}"
+    )
+    marginal = {}
+    for w in (1, 2):
+        t_s, t_l = total[w][n_small], total[w][n_large]
+        marginal[w] = (t_l - t_s) / extra
+        print(
+            f"{f'sweep, {w} worker(s), all included':34s}{t_s:9.2f} s {t_l:9.2f} s   {marginal[w]:12.4f}   {1 / marginal[w]:8.2f}"
+        )
+    fixed = total[1][n_small] - n_small * marginal[1]
+    print(
+        f"one-off cost of a sweep (cluster start, worker warm-up, validation): about {fixed:.1f} s"
+    )
+    print(
+        f"speed-up, 2 workers / 1 worker: {total[1][n_large] / total[2][n_large]:.2f} x on {n_large} cells, "
+        f"{marginal[1] / marginal[2]:.2f} x per marginal cell"
+    )
+    print(
+        f"per-cell overhead of a sweep vs bare run_config (marginal, 1 worker): "
+        f"{100 * (marginal[1] - bare_cell) / bare_cell:+.1f} %"
+    )
+
+
+if __name__ == "__main__":
+    main()
