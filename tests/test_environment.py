@@ -102,9 +102,9 @@ finite = st.floats(-1.0, 1.0, allow_nan=False)
     b=st.floats(0.0, 100.0),
 )
 def test_contact_law_for_any_wall(normal, depth, slide, velocity, k, b):
-    """For any wall, point and velocity: f_e = (K δ + B δ̇)(−n) when δ > 0, else 0, and it
-    never has a tangential component (eq. 3, frictionless). Depths within 1e-9 m of the surface
-    are skipped: there the constructed point's side is decided by round-off."""
+    """For any wall, point and velocity: f_e = max(0, K δ + B δ̇)(−n) when δ > 0, else 0 (eq. 3,
+    unilateral: the wall never pulls), and it never has a tangential component (frictionless).
+    Depths within 1e-9 m of the surface are skipped: there the point's side is round-off."""
     assume(abs(depth) > 1e-9)
     n = np.array(normal) / np.linalg.norm(normal)
     point = np.array([0.1, -0.2, 0.3])
@@ -116,6 +116,6 @@ def test_contact_law_for_any_wall(normal, depth, slide, velocity, k, b):
     if depth <= 0:
         np.testing.assert_array_equal(f, 0.0)
     else:
-        expected = (k * depth + b * float(-(n @ v))) * -n
+        expected = max(0.0, k * depth + b * float(-(n @ v))) * -n
         np.testing.assert_allclose(f, expected, rtol=1e-9, atol=1e-9 * (k + b + 1))
     np.testing.assert_allclose(f - (f @ n) * n, 0.0, atol=1e-9 * (k + b + 1))

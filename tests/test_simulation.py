@@ -32,9 +32,11 @@ def test_plant_step_is_classic_rk4_to_the_last_bit(paper_robot, rng):
 
 def test_contact_energy_balance(paper_robot):
     """Free arm (τ = 0) falling onto a stiff wall: kinetic + potential + spring energy at the
-    end equals the start minus the energy the wall's damper dissipated, ∫ B_e δ̇² dt, to
-    2e-4 of the energy exchanged (RK4 at 0.1 ms, trapezoidal dissipation integral; the
-    damper force switches on discontinuously at touch-down, which bounds the accuracy)."""
+    end equals the start minus the energy the contact dissipated, to 2e-4 of the energy
+    exchanged. The dissipation rate is f_n δ̇ − K δ δ̇ (= B_e δ̇² while the unilateral law does
+    not clamp; −K δ δ̇ ≥ 0 while it does, the spring energy the wall does not give back as the
+    tool leaves faster than the wall recovers). RK4 at 0.1 ms, trapezoidal integral; the
+    force switches on discontinuously at touch-down, which bounds the accuracy."""
     Be, Ke = 20.0, 2e4
     wall = Wall([0.5, 0, 0], [-1, 0, 0], ConstantStiffness(Ke), Be)
     plant = Plant(paper_robot, wall)
@@ -52,7 +54,8 @@ def test_contact_energy_balance(paper_robot):
         c = plant.contact(0.0, y[:2], y[2:])
         if c.penetration <= 0:
             return 0.0
-        return Be * float(wall.normal @ c.velocity_tool_in_world) ** 2
+        rate = -float(wall.normal @ c.velocity_tool_in_world)  # δ̇ [m/s]
+        return c.normal_force * rate - Ke * c.penetration * rate
 
     e0, dissipated, touched, exchanged = energy(y), 0.0, False, 0.0
     p_prev = dissipation_rate(y)

@@ -36,8 +36,10 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 from .exceptions import ConfigError, PluginConflict, PluginError
 
 __all__ = [
+    "ACTUATORS",
     "CONTROLLERS",
     "FORCE_PROFILES",
+    "LIST_REGISTRIES",
     "POSITION_PROFILES",
     "REGISTRIES",
     "SENSORS",
@@ -438,6 +440,16 @@ SENSORS = Registry(
     "impedance_lab.environment.sensors.sensor:ForceSensorModel",
     default_kind="gaussian",
 )
+
+ACTUATORS = Registry(
+    "actuator model", "impedance_lab.actuators", "impedance_lab.actuators.actuator:ActuatorModel"
+)
+
+#: Registries whose config section is a list of plug-ins (applied in order).
+LIST_REGISTRIES: dict[str, Registry] = {
+    "environment.sensor_faults": SENSORS,
+    "simulation.actuator_faults": ACTUATORS,
+}
 
 #: Every registry by the dotted config key of the section it fills.
 REGISTRIES: dict[str, Registry] = {

@@ -136,6 +136,7 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
 
 def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     from ..environment import Wall
+    from ..environment.wall import SurfaceFeature
 
     ec = cfg.environment
     at = ctx.at("environment.wall")
@@ -144,10 +145,63 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     if normal is not None and np.linalg.norm(normal) == 0:
         at.problem("normal", "must be non-zero")
         normal = None
+    features = []
+    for i, f in enumerate(ec.wall.features):
+        along = at.vector(f"features[{i}].along", f.along, 3, "x, y, z")
+        if along is None or normal is None:
+            continue
+        n = np.asarray(normal, float) / np.linalg.norm(normal)
+        a = np.asarray(along, float)
+        tangent = a - float(a @ n) * n
+        if float(np.linalg.norm(tangent)) < 1e-9 * float(np.linalg.norm(a)):
+            at.problem(f"features[{i}].along", "must not be along the wall normal")
+            continue
+        features.append(SurfaceFeature(tangent / np.linalg.norm(tangent), f.start, f.end, f.depth))
     stiffness = _plugin(ctx, "environment.stiffness", ec.stiffness)
     if point is None or normal is None:
         return None
-    return Wall(point, normal, stiffness, ec.damping)
+    retreat = ec.wall.retreat
+    friction = ec.friction
+    return Wall(
+        point,
+        normal,
+        stiffness,
+        ec.damping,
+        friction=friction.mu if friction is not None else 0.0,
+        slip_speed=friction.slip_speed if friction is not None else 1e-3,
+        retreat_times=retreat.times if retreat is not None else None,
+        retreat_values=retreat.values if retreat is not None else None,
+        features=features,
+    )
+
+
+def _joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
+    from ..simulation import JointFriction
+
+    jf = cfg.robot.joint_friction
+    if jf is None:
+        return None
+    at = ctx.at("robot.joint_friction")
+    viscous = at.vector("viscous", jf.viscous, robot.nv, "one per joint in N·m·s/rad")
+    coulomb = at.vector("coulomb", jf.coulomb, robot.nv, "one per joint in N·m")
+    for key, value in (("viscous", viscous), ("coulomb", coulomb)):
+        if value is not None and np.any(value < 0):
+            at.problem(key, "must be non-negative")
+    ctx.check()
+    assert viscous is not None and coulomb is not None
+    return JointFriction(viscous, coulomb, jf.slip_speed)
+
+
+def _chain(ctx: BuildContext, section: str, configs: list, first=None):
+    """The plug-ins of a list section, built in order (each under ``section[i]``)."""
+    from ..plugins import LIST_REGISTRIES
+
+    registry = LIST_REGISTRIES[section]
+    stages = [first] if first is not None else []
+    for i, config in enumerate(configs):
+        where = f"{section}[{i}]"
+        stages.append(registry.get(config.kind, f"{where}.kind").from_config(config, ctx.at(where)))
+    return stages
 
 
 def _setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, BuildContext]:
@@ -226,9 +280,18 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = _setup(cfg, source)
     tc, sim = cfg.task, cfg.simulation
+    from ..actuators import ActuatorChain
+    from ..environment import SensorChain
+
     position_profile = _plugin(ctx, "task.position", tc.position)
     force_profile = _plugin(ctx, "task.force", tc.force)
     sensor = _plugin(ctx, "environment.sensor", cfg.environment.sensor)
+    faults = _chain(ctx, "environment.sensor_faults", cfg.environment.sensor_faults)
+    if faults:
+        sensor = SensorChain([sensor, *faults])
+    actuators = _chain(ctx, "simulation.actuator_faults", sim.actuator_faults)
+    actuator = ActuatorChain(actuators) if actuators else None
+    joint_friction = _joint_friction(cfg, ctx, plant_robot)
 
     ic = ctx.at("impedance")
     M_d = ic.per_axis("M_d", cfg.impedance.M_d)
@@ -271,7 +334,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
 
     limits = DivergenceLimits(sim.max_joint_speed, sim.max_torque, sim.min_singular_value)
     return Experiment(
-        plant=Plant(plant_robot, wall, sim.substeps),
+        plant=Plant(plant_robot, wall, sim.substeps, joint_friction),
         controller_robot=controller_robot,
         controller=controller,
         outer_loop=outer,
@@ -285,4 +348,5 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         duration=tc.duration,
         limits=limits,
         name=cfg.name,
+        actuator=actuator,
     )

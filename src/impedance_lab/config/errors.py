@@ -49,27 +49,36 @@ def _walk(model: type[BaseModel], loc: tuple) -> tuple[str, type[BaseModel] | No
     """(dotted key, section model reached) of an error location.
 
     Discriminated unions put the member's tag in the location ('controller', 'dac', ...): the
-    tag picks the member with that ``kind`` and is left out of the key.
+    tag picks the member with that ``kind`` and is left out of the key, as are the branch
+    names of a leaf's union ('float', 'list[float]').
     """
     shown: list[str] = []
     current: type[BaseModel] | None = model
-    parts = list(loc)
-    while parts:
-        part = parts.pop(0)
+    members: list[type[BaseModel]] = []
+    leaf = False
+    for part in loc:
         if isinstance(part, int):
             shown.append(f"[{part}]")
             continue
+        if members:
+            tagged = _with_kind(members, part)
+            members = []
+            if tagged:
+                current = tagged[0]
+                continue
+        if leaf:
+            continue  # a branch name of a leaf's union
         shown.append(str(part))
         field = current.model_fields.get(part) if current is not None else None
         if field is None:
-            current = None
+            current, leaf = None, True
             continue
-        members = _models_in(field.annotation)
-        if members and parts and isinstance(parts[0], str) and _with_kind(members, parts[0]):
-            members = _with_kind(members, parts.pop(0))  # a discriminator tag, not a key
-        current = members[0] if members else None
-        if current is None and parts and isinstance(parts[0], str):
-            parts.pop(0)  # a leaf's union branch name: 'float', 'list[float]', "literal[...]"
+        found = _models_in(field.annotation)
+        if not found:
+            current, leaf = None, True
+            continue
+        current = found[0]
+        members = [m for m in found if "kind" in m.model_fields]
     return ".".join(shown).replace(".[", "["), current
 
 

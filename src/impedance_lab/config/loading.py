@@ -20,7 +20,7 @@ import yaml
 from pydantic import ValidationError
 
 from ..exceptions import ConfigError
-from ..plugins import REGISTRIES
+from ..plugins import LIST_REGISTRIES, REGISTRIES
 from .errors import format_errors, short_repr
 from .schema import ExperimentConfig, experiment_model
 
@@ -165,6 +165,11 @@ def _absolutize(data: dict, base_dir: Path) -> dict:
         node = _section(data, dotted)
         if isinstance(node, dict) and "kind" in node:
             node["kind"] = _absolute_plugin_path(node["kind"], base_dir)
+    for dotted in LIST_REGISTRIES:
+        items = _section(data, dotted)
+        for item in items if isinstance(items, list) else []:
+            if isinstance(item, dict) and "kind" in item:
+                item["kind"] = _absolute_plugin_path(item["kind"], base_dir)
     return data
 
 
@@ -227,6 +232,11 @@ def parse_override(item: str) -> tuple[list[str], Any]:
 def _absolute_paths_in(key: str, value: Any, base: Path) -> Any:
     """Resolve relative paths inside an override's value (itself, or a mapping holding them)
     against ``base``: URDF files and ``./plugin.py:Class`` kinds."""
+    if key in LIST_REGISTRIES and isinstance(value, list):
+        for item in value:
+            if isinstance(item, dict) and "kind" in item:
+                item["kind"] = _absolute_plugin_path(item["kind"], base)
+        return value
     targets = [".".join(k) for k in _PATH_KEYS] + [f"{d}.kind" for d in REGISTRIES]
     for target in targets:
         if target != key and not target.startswith(key + "."):
@@ -274,8 +284,14 @@ def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) ->
 def _check_kinds(raw: dict, source: str | None) -> None:
     """Every plug-in section names a registered kind, or an import path that imports."""
     problems: list[tuple[str, str]] = []
-    for dotted, registry in REGISTRIES.items():
-        node = _section(raw, dotted)
+    sections: list[tuple[str, Any, Any]] = [
+        (dotted, registry, _section(raw, dotted)) for dotted, registry in REGISTRIES.items()
+    ]
+    for dotted, registry in LIST_REGISTRIES.items():
+        items = _section(raw, dotted)
+        for i, item in enumerate(items if isinstance(items, list) else []):
+            sections.append((f"{dotted}[{i}]", registry, item))
+    for dotted, registry, node in sections:
         if not isinstance(node, dict):
             continue  # missing or not a mapping: the schema says so
         kind = node.get("kind", registry.default_kind)

@@ -10,11 +10,13 @@ those sections a discriminated union of the registered kinds (one member per plu
 
 from __future__ import annotations
 
+import typing
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
 
 from ..plugins import (
+    ACTUATORS,
     CONTROLLERS,
     FORCE_PROFILES,
     POSITION_PROFILES,
@@ -80,6 +82,14 @@ class PayloadConfig(_Strict):
     offset: Vector = Field([0.0, 0.0, 0.0], description="offset in the tool frame [m]")
 
 
+class JointFrictionConfig(_Strict):
+    """Friction in the plant's joints (unknown to the controllers)."""
+
+    viscous: float | list[float] = Field(0.0, description="b, scalar or per joint [N·m·s/rad]")
+    coulomb: float | list[float] = Field(0.0, description="τ_c, scalar or per joint [N·m]")
+    slip_speed: PositiveFloat = Field(0.01, description="ω_s of the Coulomb regularization [rad/s]")
+
+
 class RobotConfig(_Strict):
     """The simulated robot and the one the controller believes."""
 
@@ -99,6 +109,9 @@ class RobotConfig(_Strict):
     controller_urdf: str | None = Field(
         None, description="URDF the controller believes; default: the plant's"
     )
+    joint_friction: JointFrictionConfig | None = Field(
+        None, description="viscous and Coulomb joint friction of the plant only"
+    )
 
     def model_post_init(self, __context: Any) -> None:
         if (self.urdf is None) == (self.stock is None):
@@ -106,11 +119,48 @@ class RobotConfig(_Strict):
 
 
 # --------------------------------------------------------------------------- environment
+class RetreatConfig(_Strict):
+    """How far the surface has moved back along −n over time (linear in between, held outside)."""
+
+    times: list[float] = Field(min_length=2, description="strictly increasing [s]")
+    values: list[float] = Field(min_length=2, description="retreat r(t), + away from the robot [m]")
+
+    def model_post_init(self, __context: Any) -> None:
+        if len(self.times) != len(self.values):
+            raise ValueError(
+                f"times and values need equal lengths ({len(self.times)} vs {len(self.values)})"
+            )
+        if any(b <= a for a, b in zip(self.times, self.times[1:], strict=False)):
+            raise ValueError("times must be strictly increasing")
+
+
+class FeatureConfig(_Strict):
+    """A band of the surface that is deeper (a step) or absent (a gap, depth null)."""
+
+    along: Vector = Field(description="tangent direction of the band, 3 numbers [-]")
+    start: float = Field(description="band start along it, from wall.point [m]")
+    end: float = Field(description="band end [m]")
+    depth: NonNegativeFloat | None = Field(None, description="how much deeper; null: a gap [m]")
+
+    def model_post_init(self, __context: Any) -> None:
+        if not self.end > self.start:
+            raise ValueError(f"end ({self.end}) must be greater than start ({self.start})")
+
+
 class WallConfig(_Strict):
-    """A plane wall (eq. 3)."""
+    """A plane wall (eq. 3), possibly moving and stepped."""
 
     point: Vector = Field(description="a point of the wall, 3 numbers [m]")
     normal: Vector = Field(description="outward normal (towards the robot), 3 numbers [-]")
+    retreat: RetreatConfig | None = Field(None, description="the surface moving away and back")
+    features: list[FeatureConfig] = Field(default_factory=list, description="steps and gaps")
+
+
+class FrictionConfig(_Strict):
+    """Coulomb friction on the wall, regularized near zero slip."""
+
+    mu: NonNegativeFloat = Field(description="Coulomb coefficient μ [-]")
+    slip_speed: PositiveFloat = Field(1.0e-3, description="v_s of the regularization [m/s]")
 
 
 class EnvironmentConfig(_Strict):
@@ -119,7 +169,11 @@ class EnvironmentConfig(_Strict):
     wall: WallConfig
     stiffness: Any = Field(description="a stiffness-profile plug-in: kind and its keys")
     damping: NonNegativeFloat = Field(description="B_e [N·s/m]")
+    friction: FrictionConfig | None = Field(None, description="Coulomb friction; default none")
     sensor: Any = Field(None, description="a sensor-model plug-in; default exact readings")
+    sensor_faults: Any = Field(
+        None, description="sensor-model plug-ins applied after the sensor, in order"
+    )
 
 
 # --------------------------------------------------------------------------- task
@@ -155,6 +209,9 @@ class SimulationConfig(_Strict):
     )
     max_steps: Annotated[int, Field(ge=1)] = Field(
         10_000_000, description="a run of more control periods is refused before it starts [-]"
+    )
+    actuator_faults: Any = Field(
+        None, description="actuator-model plug-ins between the controller and the plant, in order"
     )
 
 
@@ -209,6 +266,28 @@ def experiment_model() -> type[ExperimentConfig]:
                 ),
             ),
         )
+        environment = create_model(
+            "EnvironmentConfig",
+            __base__=environment,
+            sensor_faults=(
+                typing.cast(Any, list[SENSORS.union()]),  # type: ignore[misc]
+                Field(
+                    default_factory=list,
+                    description=EnvironmentConfig.model_fields["sensor_faults"].description,
+                ),
+            ),
+        )
+        simulation = create_model(
+            "SimulationConfig",
+            __base__=SimulationConfig,
+            actuator_faults=(
+                typing.cast(Any, list[ACTUATORS.union()]),  # type: ignore[misc]
+                Field(
+                    default_factory=list,
+                    description=SimulationConfig.model_fields["actuator_faults"].description,
+                ),
+            ),
+        )
         task = create_model(
             "TaskConfig",
             __base__=TaskConfig,
@@ -226,6 +305,7 @@ def experiment_model() -> type[ExperimentConfig]:
             __base__=ExperimentConfig,
             environment=(environment, ...),
             task=(task, ...),
+            simulation=(simulation, ...),
             controller=(
                 CONTROLLERS.union(),
                 Field(description=ExperimentConfig.model_fields["controller"].description),

@@ -4,14 +4,14 @@ stiffness profile K_e(t) and the force sensor that measures the contact force.
 Stiffness profiles and sensor models are plug-ins (one file each, registered by ``kind``).
 """
 
-from .sensors import ForceSensor, ForceSensorModel, GaussianSensor
+from .sensors import ForceSensor, ForceSensorModel, GaussianSensor, SensorChain
 from .stiffness import (
     ConstantStiffness,
     PaperStiffness,
     StiffnessProfile,
     TabulatedStiffness,
 )
-from .wall import Wall
+from .wall import SurfaceFeature, Wall
 
 __all__ = [
     "ConstantStiffness",
@@ -19,7 +19,9 @@ __all__ = [
     "ForceSensorModel",
     "GaussianSensor",
     "PaperStiffness",
+    "SensorChain",
     "StiffnessProfile",
+    "SurfaceFeature",
     "TabulatedStiffness",
     "Wall",
 ]

@@ -1,36 +1,86 @@
-"""A frictionless plane wall with a unilateral spring–damper contact (paper eq. 3).
+"""A plane wall with a unilateral spring–damper contact (paper eq. 3), optionally moving,
+stepped, and with Coulomb friction.
 
 For a wall through ``point`` with outward unit normal n (pointing out of the wall, towards the
-robot), the penetration of the tool origin p is δ = n·(point − p) [m]. The force the tool
-exerts on the environment is, along −n only (frictionless):
+robot), the tool origin p penetrates by
 
-    f_e = (K_e(t) δ + B_e δ̇) · (−n)   for δ > 0,      f_e = 0   for δ ≤ 0      (eq. 3)
+    δ = n·(point − p) − r(t) − h(p)   [m]
 
-with stiffness K_e(t) [N/m] from a stiffness-profile plug-in and damping B_e [N·s/m] acting on
-the normal velocity.
+where r(t) [m] is how far the surface has retreated (a tabulated profile, default 0) and h(p)
+the depth of a surface feature under p (a step ``depth`` metres deeper, or no surface at all
+in a gap). The normal force on the environment, along −n, is unilateral (eq. 3, clamped so the
+wall can only push):
+
+    f_n = max(0, K_e(t) δ + B_e δ̇)  for δ > 0,   f_n = 0 otherwise,   δ̇ = −n·ṗ − ṙ(t)
+
+Coulomb friction μ opposes the tangential slip velocity v_t = ṗ − (n·ṗ) n, regularized near
+zero slip so that the force is smooth (no sticking state to switch):
+
+    f_t = −μ f_n v_t / sqrt(|v_t|² + v_s²)     (on the robot)
+
+its magnitude is μ f_n |v_t| / sqrt(|v_t|² + v_s²): μ f_n to a relative 1e-6 once |v_t| is
+700·v_s, and a viscous μ f_n / v_s below v_s (``slip_speed``, default 1 mm/s).
 """
 
 from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..exceptions import ShapeError
 from .stiffness.profile import StiffnessProfile
 
-__all__ = ["Wall"]
+__all__ = ["SurfaceFeature", "Wall"]
+
+
+@dataclass(frozen=True)
+class SurfaceFeature:
+    """A band of the surface, between ``start`` and ``end`` along a tangent, that lies
+    ``depth`` metres deeper (a step or groove) or is absent (``depth=None``: a gap).
+
+    Attributes:
+        along: Unit tangent direction in the world, shape (3,).
+        start: Band start, coordinate of p − point along ``along`` [m].
+        end: Band end [m] (> start).
+        depth: How much deeper the surface lies there [m]; None: no surface.
+    """
+
+    along: np.ndarray
+    start: float
+    end: float
+    depth: float | None
 
 
 class Wall:
-    """A frictionless plane wall with a unilateral spring–damper contact (eq. 3).
+    """A plane wall with a unilateral spring–damper contact (eq. 3).
 
     Args:
         point: A point of the wall surface in the world [m], shape (3,).
         normal: Outward normal (towards the robot), normalised here, shape (3,).
         stiffness: Profile K_e(t) [N/m].
         damping: B_e [N·s/m] on the normal velocity.
+        friction: Coulomb coefficient μ [-] (0: frictionless, the paper's wall).
+        slip_speed: Regularization speed v_s of the friction law [m/s].
+        retreat_times: Sample times [s] of the retreat r(t) (strictly increasing), or None.
+        retreat_values: r at those times [m], linearly interpolated, held outside.
+        features: Steps and gaps of the surface.
     """
 
-    def __init__(self, point, normal, stiffness: StiffnessProfile, damping: float) -> None:
+    def __init__(
+        self,
+        point,
+        normal,
+        stiffness: StiffnessProfile,
+        damping: float,
+        *,
+        friction: float = 0.0,
+        slip_speed: float = 1e-3,
+        retreat_times: Sequence[float] | None = None,
+        retreat_values: Sequence[float] | None = None,
+        features: Sequence[SurfaceFeature] = (),
+    ) -> None:
         point = np.asarray(point, dtype=float)
         normal = np.asarray(normal, dtype=float)
         if point.shape != (3,):
@@ -44,23 +94,85 @@ class Wall:
         self.normal = normal / norm
         self.stiffness = stiffness
         self.damping = float(damping)
+        self.friction = float(friction)
+        self.slip_speed = float(slip_speed)
+        self.features = tuple(features)
+        self._times = None if retreat_times is None else np.asarray(retreat_times, float)
+        self._values = None if retreat_values is None else np.asarray(retreat_values, float)
         self._n0, self._n1, self._n2 = (float(c) for c in self.normal)
-        #: n·point [m]: the penetration of a point p is δ = offset − n·p.
+        #: n·point [m]: the penetration of a point p is δ = offset − n·p (plain wall).
         self.offset = float(self.normal @ self.point)
+        #: True for the paper's wall: fixed, flat, frictionless (the plant's fast path).
+        self.plain = self.friction == 0.0 and not self.features and self._times is None
 
-    def penetration(self, position) -> float:
-        """δ = n·(point − p) [m]; positive when the tool is inside the wall."""
-        return self.offset - float(self.normal @ np.asarray(position, float))
+    # ---------------------------------------------------------------- geometry
+    def retreat(self, t: float) -> tuple[float, float]:
+        """(r(t) [m], ṙ(t) [m/s]): how far the surface has moved back along −n, and how fast."""
+        if self._times is None or self._values is None:
+            return 0.0, 0.0
+        times, values = self._times, self._values
+        r = float(np.interp(t, times, values))
+        i = int(np.searchsorted(times, t, side="right"))
+        if i == 0 or i == len(times):
+            return r, 0.0
+        return r, float((values[i] - values[i - 1]) / (times[i] - times[i - 1]))
 
+    def feature_depth(self, position) -> float | None:
+        """Extra depth of the surface under ``position`` [m]: 0 on the plain surface, a step's
+        depth, or None in a gap (no surface)."""
+        p = np.asarray(position, float)
+        for f in self.features:
+            s = float(f.along @ (p - self.point))
+            if f.start <= s <= f.end:
+                return f.depth
+        return 0.0
+
+    def penetration(self, position, t: float = 0.0) -> float:
+        """δ [m]; positive when the tool is inside the wall, -inf over a gap."""
+        p = np.asarray(position, float)
+        delta = self.offset - float(self.normal @ p)
+        if self.plain:
+            return delta
+        depth = self.feature_depth(p)
+        if depth is None:
+            return float("-inf")
+        return delta - self.retreat(t)[0] - depth
+
+    # ---------------------------------------------------------------- forces
     def normal_force(self, t: float, position, velocity) -> float:
-        """Magnitude of f_e along −n [N] for tool position [m] and velocity [m/s] (eq. 3)."""
+        """f_n, magnitude of the force on the environment along −n [N] (eq. 3, unilateral),
+        for the tool position [m] and velocity [m/s]."""
         n0, n1, n2 = self._n0, self._n1, self._n2
-        delta = self.offset - (n0 * position[0] + n1 * position[1] + n2 * position[2])
+        if self.plain:
+            delta = self.offset - (n0 * position[0] + n1 * position[1] + n2 * position[2])
+            rate = 0.0
+        else:
+            delta = self.penetration(position, t)
+            rate = self.retreat(t)[1]
         if delta <= 0.0:
             return 0.0
-        delta_dot = -(n0 * velocity[0] + n1 * velocity[1] + n2 * velocity[2])  # [m/s]
-        return self.stiffness(t) * delta + self.damping * delta_dot
+        delta_dot = -(n0 * velocity[0] + n1 * velocity[1] + n2 * velocity[2]) - rate  # [m/s]
+        force = self.stiffness(t) * delta + self.damping * delta_dot
+        return force if force > 0.0 else 0.0
+
+    def friction_on_robot(self, normal_force: float, velocity) -> np.ndarray:
+        """f_t, the friction force the wall applies to the robot, world axes [N], shape (3,)."""
+        if self.friction == 0.0 or normal_force <= 0.0:
+            return np.zeros(3)
+        v = np.asarray(velocity, float)
+        v_t = v - float(self.normal @ v) * self.normal  # slip velocity [m/s]
+        scale = self.friction * normal_force / np.sqrt(float(v_t @ v_t) + self.slip_speed**2)
+        return -scale * v_t
+
+    def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
+        """The wall's push and friction on the robot, f_n n + f_t, world axes [N], shape (3,)."""
+        fn = self.normal_force(t, position, velocity)
+        if fn == 0.0:
+            return np.zeros(3)
+        return fn * self.normal + self.friction_on_robot(fn, velocity)
 
     def force_on_environment(self, t: float, position, velocity) -> np.ndarray:
         """f_e, the force the tool exerts on the wall, in world axes [N], shape (3,)."""
-        return -self.normal_force(t, position, velocity) * self.normal
+        if self.plain:
+            return -self.normal_force(t, position, velocity) * self.normal
+        return -self.force_on_robot(t, position, velocity)

@@ -10,7 +10,7 @@ import pinocchio as pin
 from ..environment import Wall
 from ..robot.model import RobotModel
 
-__all__ = ["Contact", "Plant"]
+__all__ = ["Contact", "JointFriction", "Plant"]
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -22,8 +22,8 @@ class Contact(NamedTuple):
         position_tool_in_world: Tool origin [m], shape (3,).
         velocity_tool_in_world: Tool linear velocity [m/s], shape (3,).
         normal_force: |f_e| along the push direction −n [N] (eq. 3).
-        force_on_environment: f_e in world axes [N], shape (3,).
-        penetration: δ = n·(point − p) [m].
+        force_on_environment: f_e in world axes [N], shape (3,) (friction included).
+        penetration: δ [m] (see :class:`~impedance_lab.environment.Wall`).
     """
 
     position_tool_in_world: np.ndarray
@@ -31,6 +31,28 @@ class Contact(NamedTuple):
     normal_force: float
     force_on_environment: np.ndarray
     penetration: float
+
+
+class JointFriction(NamedTuple):
+    """Viscous and Coulomb friction in the joints of the plant (the controllers do not know it):
+
+        τ_f = −b ∘ q̇ − τ_c ∘ q̇ / sqrt(q̇² + ω_s²)      [N·m]
+
+    the Coulomb part regularized below the slip speed ω_s, like the wall's friction.
+
+    Attributes:
+        viscous: b per joint [N·m·s/rad], shape (nv,).
+        coulomb: τ_c per joint [N·m], shape (nv,).
+        slip_speed: ω_s [rad/s].
+    """
+
+    viscous: np.ndarray
+    coulomb: np.ndarray
+    slip_speed: float
+
+    def torque(self, dq: np.ndarray) -> np.ndarray:
+        """τ_f at joint velocity q̇ [rad/s], shape (nv,)."""
+        return -self.viscous * dq - self.coulomb * dq / np.sqrt(dq * dq + self.slip_speed**2)
 
 
 class Plant:
@@ -42,12 +64,20 @@ class Plant:
         robot: The simulated (true) robot.
         wall: The environment, or None for free motion.
         substeps: RK4 steps per control period (1 reproduces the paper).
+        joint_friction: Friction in the joints (None: frictionless, the paper's arm).
     """
 
-    def __init__(self, robot: RobotModel, wall: Wall | None, substeps: int = 1) -> None:
+    def __init__(
+        self,
+        robot: RobotModel,
+        wall: Wall | None,
+        substeps: int = 1,
+        joint_friction: JointFriction | None = None,
+    ) -> None:
         self.robot = robot
         self.wall = wall
         self.substeps = int(substeps)
+        self.joint_friction = joint_friction
         self._model = robot.model
         self._data = robot.model.createData()
         self._fid = robot.tool_frame_id
@@ -63,19 +93,31 @@ class Plant:
         if self.wall is None:
             return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
         fn = self.wall.normal_force(t, p, v)
-        return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
+        if self.wall.plain:
+            return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
+        f_env = -(fn * self._normal + self.wall.friction_on_robot(fn, v))
+        return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
 
     def acceleration(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """q̈ [rad/s²] at (t, q, q̇) with the torque held by :meth:`step` (eq. 1 with eq. 3)."""
         tau = self._tau
         wall = self.wall
+        if self.joint_friction is not None:
+            tau = tau + self.joint_friction.torque(v)  # [N·m], (nv,)
         if wall is not None:
             J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
-            delta = wall.offset - float(self._normal @ self._data.oMf[self._fid].translation)
-            if delta > 0.0:  # in contact: eq. 3 with δ̇ = −nᵀ J q̇
-                Jn = self._normal @ J6[:3]  # nᵀ J_lin [m/rad], (nv,)
-                fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]
-                tau = tau + fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
+            if wall.plain:
+                delta = wall.offset - float(self._normal @ self._data.oMf[self._fid].translation)
+                if delta > 0.0:  # in contact: eq. 3 with δ̇ = −nᵀ J q̇
+                    Jn = self._normal @ J6[:3]  # nᵀ J_lin [m/rad], (nv,)
+                    fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]
+                    if fn > 0.0:  # unilateral: the wall only pushes
+                        tau = tau + fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
+            else:  # moving, stepped or with friction: the general law
+                p = self._data.oMf[self._fid].translation
+                force = wall.force_on_robot(t, p, J6[:3] @ v)  # f_n n + f_t [N], (3,)
+                if force.any():
+                    tau = tau + J6[:3].T @ force  # [N·m], (nv,)
         return pin.aba(self._model, self._data, q, v, tau)
 
     def derivative(self, t: float, y: np.ndarray) -> np.ndarray:

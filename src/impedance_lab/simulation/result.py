@@ -38,6 +38,9 @@ class Result:
         push_direction: d, unit direction of f_e in task coordinates, shape (n,).
         selection: S, force-subspace projector, shape (n, n).
         sim_wall_s: Wall time of the simulation loop alone [s].
+        meta: ``name`` and, when any, ``faults`` (one line per sensor, actuator, friction model).
+        tau_applied: Torque the actuators applied [N·m], (K+1, nv); None when ideal (= tau).
+        f_friction: Magnitude of the wall's friction force [N], (K+1,); None on a plain wall.
     """
 
     t: np.ndarray
@@ -65,6 +68,8 @@ class Result:
     selection: np.ndarray
     sim_wall_s: float = 0.0
     meta: dict = field(default_factory=dict)
+    tau_applied: np.ndarray | None = None
+    f_friction: np.ndarray | None = None
 
     @property
     def steps(self) -> int:
@@ -92,6 +97,9 @@ class Result:
             cols[f"dq{j + 1}"] = self.dq[:, j]
         for j in range(nv):
             cols[f"tau{j + 1}"] = self.tau[:, j]
+        if self.tau_applied is not None:
+            for j in range(nv):
+                cols[f"tau_applied{j + 1}"] = self.tau_applied[:, j]
         names = self.task_axes
         for label, arr in (
             ("{}", self.x),
@@ -105,6 +113,8 @@ class Result:
                 cols[label.format(a)] = arr[:, i]
         cols["f_e"] = self.f_e
         cols["f_d"] = self.f_d
+        if self.f_friction is not None:
+            cols["f_friction"] = self.f_friction
         for i, a in enumerate(names):
             cols[f"f_meas_{a}"] = self.f_measured[:, i]
         cols["K_e"] = self.stiffness

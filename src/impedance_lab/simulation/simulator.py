@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -68,6 +69,7 @@ class Experiment:
         duration: Length of the run T [s].
         limits: Divergence bounds.
         name: Label of the run.
+        actuator: Actuator model between the controller's τ and the plant (None: ideal).
     """
 
     plant: Plant
@@ -84,6 +86,7 @@ class Experiment:
     duration: float
     limits: DivergenceLimits = DivergenceLimits()
     name: str = "run"
+    actuator: Any = None
 
     @property
     def steps(self) -> int:
@@ -125,6 +128,14 @@ def simulate(
     d = np.asarray(exp.push_direction, float)
     limits = exp.limits
     exp.sensor.reset()
+    actuator = exp.actuator
+    if actuator is not None:
+        actuator.reset()
+    applied_log: list[np.ndarray] = []
+    friction_log: list[float] = []
+    wall = plant.wall
+    rough = wall is not None and not wall.plain
+    normal = wall.normal if wall is not None else np.zeros(3)
 
     # One list per signal, appended each sample (cheap) and stacked once at the end.
     keys = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured")
@@ -166,6 +177,11 @@ def simulate(
         c0 = perf()
         tau = ctrl.compute(sample, target)
         ctrl_s.append(perf() - c0)
+        tau_applied = actuator.apply(tau) if actuator is not None else tau  # [N·m], (nv,)
+        applied_log.append(tau_applied)
+        if rough:
+            f_env = contact.force_on_environment
+            friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
 
         append["q"](q), append["dq"](dq), append["tau"](tau)
         append["x"](kin.position), append["dx"](kin.velocity)
@@ -195,7 +211,7 @@ def simulate(
                     f"max_torque {limits.max_torque:g} N·m"
                 )
             break
-        y = plant.step(t, y, tau, dt)
+        y = plant.step(t, y, tau_applied, dt)
         speed = float(np.abs(y).max() if not np.isfinite(y[:nv].sum()) else np.abs(y[nv:]).max())
         if not speed <= limits.max_joint_speed:
             status, last = "diverged", k
@@ -217,6 +233,25 @@ def simulate(
 
     widths = {"q": nv, "dq": nv, "tau": nv, "f_measured": n}
     state_names = list(state_log[0]) if state_log else []
+    meta: dict = {"name": exp.name}
+    faults = []
+    if hasattr(exp.sensor, "stages"):
+        faults.append(f"sensor: {exp.sensor.describe()}")
+    if actuator is not None:
+        faults.append(f"actuator: {actuator.describe()}")
+    if plant.joint_friction is not None:
+        jf = plant.joint_friction
+        faults.append(
+            f"joint friction: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
+            f"{jf.coulomb.tolist()} N·m"
+        )
+    if rough and wall is not None:
+        faults.append(
+            f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
+            f"{'moving' if wall._times is not None else 'fixed'}"
+        )
+    if faults:
+        meta["faults"] = faults
     return Result(
         t=np.arange(K) * dt,
         **{key: stack(log[key], widths.get(key, n)) for key in keys},
@@ -233,5 +268,7 @@ def simulate(
         push_direction=d,
         selection=outer.S,
         sim_wall_s=sim_wall,
-        meta={"name": exp.name},
+        meta=meta,
+        tau_applied=stack(applied_log, nv) if actuator is not None else None,
+        f_friction=np.array(friction_log[:K], dtype=float) if rough else None,
     )

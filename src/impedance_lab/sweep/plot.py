@@ -113,7 +113,9 @@ def plot_sweep(
             failed = [p[0] for p in pts if p[2]]
             if failed:
                 finite = [v for v in values if math.isfinite(v)] or [1.0]
-                ax.plot(failed, [max(finite)] * len(failed), "x", color=line.get_color(), ms=10, mew=2)
+                ax.plot(
+                    failed, [max(finite)] * len(failed), "x", color=line.get_color(), ms=10, mew=2
+                )
         ax.plot([], [], "kx", ms=10, mew=2, label="diverged / error")
         ax.set_xlabel(x)
         ax.set_ylabel(metric)

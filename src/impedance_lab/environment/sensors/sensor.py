@@ -10,7 +10,7 @@ from pydantic import BaseModel
 
 from ...plugins import BuildContext, PluginConfig
 
-__all__ = ["ForceSensorModel"]
+__all__ = ["ForceSensorModel", "SensorChain"]
 
 
 class ForceSensorModel(abc.ABC):
@@ -33,3 +33,31 @@ class ForceSensorModel(abc.ABC):
     @abc.abstractmethod
     def measure(self, force: np.ndarray) -> np.ndarray:
         """The reading of the true force ``force`` [N] (world axes, shape (3,))."""
+
+    def describe(self) -> str:
+        """One line for the run's outputs: the kind and its settings."""
+        settings = ", ".join(f"{k}={v}" for k, v in vars(self).items() if not k.startswith("_"))
+        return f"{type(self).__name__}({settings})"
+
+
+class SensorChain(ForceSensorModel):
+    """A sensor model followed by faults, each reading the previous one's output.
+
+    Args:
+        stages: Sensor models applied in order (e.g. Gaussian noise, then delay, then dropouts).
+    """
+
+    def __init__(self, stages) -> None:
+        self.stages = list(stages)
+
+    def reset(self) -> None:
+        for stage in self.stages:
+            stage.reset()
+
+    def measure(self, force: np.ndarray) -> np.ndarray:
+        for stage in self.stages:
+            force = stage.measure(force)
+        return force
+
+    def describe(self) -> str:
+        return " -> ".join(stage.describe() for stage in self.stages)

@@ -1,0 +1,60 @@
+"""The actuator concept: turns the controller's torque command into the torque applied."""
+
+from __future__ import annotations
+
+import abc
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel
+
+from ..plugins import BuildContext, PluginConfig
+
+__all__ = ["ActuatorChain", "ActuatorModel"]
+
+
+class ActuatorModel(abc.ABC):
+    """``apply(commanded τ [N·m]) -> applied τ [N·m]``, once per control period.
+
+    A plug-in (entry-point group ``impedance_lab.actuators``, config list
+    ``simulation.actuator_faults``): set ``Config``, implement :meth:`apply` (and
+    :meth:`reset` when it has state). The controller never sees it: it models the plant.
+    """
+
+    Config: ClassVar[type[BaseModel]] = PluginConfig
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> ActuatorModel:
+        """Build from a validated config (``kind`` excluded from the keyword arguments)."""
+        return cls(**config.model_dump(exclude={"kind"}))
+
+    def reset(self) -> None:  # noqa: B027 - optional hook
+        """Restart for a new run."""
+
+    @abc.abstractmethod
+    def apply(self, tau: np.ndarray) -> np.ndarray:
+        """The torque applied for the commanded ``tau`` [N·m], shape (nv,)."""
+
+    def describe(self) -> str:
+        """One line for the run's outputs."""
+        settings = ", ".join(f"{k}={v}" for k, v in vars(self).items() if not k.startswith("_"))
+        return f"{type(self).__name__}({settings})"
+
+
+class ActuatorChain(ActuatorModel):
+    """Actuator models applied in order (e.g. delay, then rate limit, then saturation)."""
+
+    def __init__(self, stages) -> None:
+        self.stages = list(stages)
+
+    def reset(self) -> None:
+        for stage in self.stages:
+            stage.reset()
+
+    def apply(self, tau: np.ndarray) -> np.ndarray:
+        for stage in self.stages:
+            tau = stage.apply(tau)
+        return tau
+
+    def describe(self) -> str:
+        return " -> ".join(stage.describe() for stage in self.stages)

@@ -1,0 +1,55 @@
+"""A bound on how fast the drives' torque can change."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from pydantic import Field
+
+from ..plugins import BuildContext, PluginConfig
+from .actuator import ActuatorModel
+
+__all__ = ["RateLimit"]
+
+
+class RateLimitConfig(PluginConfig):
+    """|τ_k − τ_{k−1}| ≤ ρ T_s per joint."""
+
+    rate: float | list[float] = Field(description="ρ, scalar or one per joint [N·m/s]")
+
+
+class RateLimit(ActuatorModel):
+    """applied_k = applied_{k−1} + clip(τ_k − applied_{k−1}, −ρ T_s, ρ T_s); the first command
+    passes unchanged.
+
+    Args:
+        rate: ρ [N·m/s], shape (nv,).
+        dt: T_s [s].
+    """
+
+    Config = RateLimitConfig
+
+    def __init__(self, rate, dt: float) -> None:
+        self.rate = np.asarray(rate, float)
+        self.dt = float(dt)
+        self.reset()
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> RateLimit:
+        rate = ctx.vector("rate", config.rate, ctx.plant_robot.nv, "one per joint in N·m/s")
+        if rate is not None and not np.all(rate > 0):
+            ctx.problem("rate", "must be positive")
+        ctx.check()
+        return cls(rate, ctx.dt)
+
+    def reset(self) -> None:
+        self._last: np.ndarray | None = None
+
+    def apply(self, tau: np.ndarray) -> np.ndarray:
+        if self._last is None:
+            self._last = np.array(tau, float)
+        else:
+            step = self.rate * self.dt
+            self._last = self._last + np.clip(tau - self._last, -step, step)
+        return self._last.copy()

@@ -1,0 +1,48 @@
+"""Lost samples: the reading holds its last value."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ...plugins import PluginConfig
+from .sensor import ForceSensorModel
+
+__all__ = ["Dropout"]
+
+
+class DropoutConfig(PluginConfig):
+    """Each sample is lost with probability p (independently, seeded)."""
+
+    probability: float = Field(ge=0, le=1, description="p, chance that a sample is lost [-]")
+    seed: int = Field(0, description="seed of the loss sequence [-]")
+
+
+class Dropout(ForceSensorModel):
+    """With probability p a sample is lost and the previous reading is held; the first sample
+    always arrives.
+
+    Args:
+        probability: p in [0, 1] [-].
+        seed: Seed of the generator (runs are repeatable).
+    """
+
+    Config = DropoutConfig
+
+    def __init__(self, probability: float, seed: int = 0) -> None:
+        self.probability = float(probability)
+        self.seed = int(seed)
+        self.reset()
+
+    def reset(self) -> None:
+        self._rng = np.random.default_rng(self.seed)
+        self._last: np.ndarray | None = None
+        self.lost = 0
+
+    def measure(self, force: np.ndarray) -> np.ndarray:
+        lost = self._rng.uniform() < self.probability
+        if self._last is None or not lost:
+            self._last = np.array(force, float)
+        else:
+            self.lost += 1
+        return self._last.copy()

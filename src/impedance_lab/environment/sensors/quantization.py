@@ -1,0 +1,33 @@
+"""A reading rounded to the sensor's resolution."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ...plugins import PluginConfig
+from .sensor import ForceSensorModel
+
+__all__ = ["Quantization"]
+
+
+class QuantizationConfig(PluginConfig):
+    """reading = q · round(force / q)."""
+
+    step: float = Field(gt=0, description="q, the resolution [N]")
+
+
+class Quantization(ForceSensorModel):
+    """reading = q · round(force / q), per axis (round half to even).
+
+    Args:
+        step: q [N].
+    """
+
+    Config = QuantizationConfig
+
+    def __init__(self, step: float) -> None:
+        self.step = float(step)
+
+    def measure(self, force: np.ndarray) -> np.ndarray:
+        return self.step * np.round(np.asarray(force, float) / self.step)
