@@ -435,6 +435,101 @@ CASES = [
         lambda d, w, g: ["run", DAC, "--set", "robot.orientation_reference=[1,2]"],
         "orientation_reference",
     ),
+    (
+        "friction-negative",
+        lambda d, w, g: ["run", DAC, "--set", "environment.friction={mu: -0.3}"],
+        "environment.friction.mu",
+    ),
+    (
+        "sensor-delay-float",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: delay, samples: 1.5}]",
+        ],
+        "sensor_faults[0].samples",
+    ),
+    (
+        "sensor-cutoff-nyquist",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: lowpass, cutoff: 600}]",
+        ],
+        "Nyquist",
+    ),
+    (
+        "sensor-dropout-probability",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: dropout, probability: 1.5}]",
+        ],
+        "probability",
+    ),
+    (
+        "sensor-fault-unknown",
+        lambda d, w, g: ["run", DAC, "--set", "environment.sensor_faults=[{kind: drift}]"],
+        "sensor_faults[0]",
+    ),
+    (
+        "sensor-bias-length",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: bias, value: [1]}]",
+        ],
+        "expected 3 numbers",
+    ),
+    (
+        "actuator-rate-length",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "simulation.actuator_faults=[{kind: rate_limit, rate: [1, 2, 3]}]",
+        ],
+        "one per joint",
+    ),
+    (
+        "actuator-saturation-negative",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "simulation.actuator_faults=[{kind: saturation, limit: -5}]",
+        ],
+        "positive",
+    ),
+    (
+        "retreat-order",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.wall.retreat={times: [1, 0], values: [0, 0]}",
+        ],
+        "increasing",
+    ),
+    (
+        "feature-along-normal",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.wall.features=[{along: [1, 0, 0], start: 0, end: 0.1}]",
+        ],
+        "along the wall normal",
+    ),
+    (
+        "joint-friction-negative",
+        lambda d, w, g: ["run", DAC, "--set", "robot.joint_friction={viscous: -1}"],
+        "non-negative",
+    ),
     # ---- --set syntax
     ("set-no-equals", lambda d, w, g: ["run", DAC, "--set", "controller.K1"], "KEY=VALUE"),
     ("set-empty-key", lambda d, w, g: ["run", DAC, "--set", "controller..K1=1"], "dotted key"),
@@ -578,7 +673,13 @@ def test_sigterm_removes_the_half_written_run(tmp_path):
     args = [sys.executable, "-m", "impedance_lab.cli", "run", IAC, "--set", "task.duration=30"]
     args += ["--set", "task.position.duration=3", "--set", "task.force.duration=3"]
     proc = subprocess.Popen(args, cwd=tmp_path, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)  # importing and building done, simulating
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:  # wait until it has imported, built and is simulating
+        with open(f"/proc/{proc.pid}/stat") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+        if (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK") > 4.0:
+            break
+        time.sleep(0.1)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 143, err

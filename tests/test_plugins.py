@@ -222,7 +222,7 @@ def test_listing_shows_every_plugin_key_default_and_unit(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
     for dotted, registry in REGISTRIES.items():
-        assert f"{dotted}:" in out
+        assert dotted in out
         for item in registry.describe():
             assert f"  {item['kind']}:" in out
             for key in item["keys"]:

@@ -208,11 +208,12 @@ def _cmd_view(args) -> int:
 
 def _cmd_list(args) -> int:
     from .listing import format_listing
-    from .plugins import REGISTRIES
+    from .plugins import LIST_REGISTRIES, REGISTRIES
 
-    if args.section is not None and args.section not in REGISTRIES:
+    known = [*REGISTRIES, *LIST_REGISTRIES]
+    if args.section is not None and args.section not in known:
         raise ImpedanceLabError(
-            f"no config section {args.section!r} takes plug-ins; choose one of {', '.join(REGISTRIES)}"
+            f"no config section {args.section!r} takes plug-ins; choose one of {', '.join(known)}"
         )
     print(format_listing(args.section), end="")
     return 0

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .plugins import REGISTRIES
+from .plugins import LIST_REGISTRIES, REGISTRIES
 
 __all__ = ["format_listing"]
 
@@ -14,11 +14,18 @@ def format_listing(section: str | None = None) -> str:
         section: Only this dotted section (``controller``, ``task.position``, ...).
     """
     lines: list[str] = []
-    for dotted, registry in REGISTRIES.items():
-        if section is not None and dotted != section:
+    sections: dict[str, tuple] = {}
+    for dotted, registry in [*REGISTRIES.items(), *LIST_REGISTRIES.items()]:
+        names, _ = sections.get(registry.group, ([], registry))
+        names.append(dotted + ("[]" if dotted in LIST_REGISTRIES else ""))
+        sections[registry.group] = (names, registry)
+    for names, registry in sections.values():
+        if section is not None and section not in [n.rstrip("[]") for n in names]:
             continue
         default = f"; default kind {registry.default_kind}" if registry.default_kind else ""
-        lines.append(f"{dotted}: {registry.concept}s (entry points {registry.group}{default})")
+        lines.append(
+            f"{', '.join(names)}: {registry.concept}s (entry points {registry.group}{default})"
+        )
         for item in registry.describe():
             lines.append(f"  {item['kind']}: {item['summary']}")
             lines.append(f"      from {item['origin']}")

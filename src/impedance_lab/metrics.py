@@ -15,7 +15,7 @@ import numpy as np
 
 from .simulation.result import Result
 
-__all__ = ["Metrics", "compute_metrics", "tangent_errors"]
+__all__ = ["Metrics", "compute_metrics", "contact_events", "tangent_errors"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,11 @@ class Metrics:
         controller_us_mean: Mean wall time of one controller call [µs].
         sim_wall_s: Wall time of the simulation loop alone [s].
         real_time_factor: Simulated time / wall time.
+        peak_force: Largest true normal force [N] (the impact peak when approaching).
+        first_contact_t: Time of the first sample in contact (f_e > 0) [s]; NaN if never.
+        contact_losses: Times contact was lost after the first touch (bounces, gaps) [-].
+        settling_time: From the first contact to the last sample with |f_d − f_e| above
+            max(1 N, 5 % of max |f_d|) [s]; 0 when it never leaves that band.
     """
 
     status: str
@@ -57,6 +62,10 @@ class Metrics:
     controller_us_mean: float
     sim_wall_s: float
     real_time_factor: float
+    peak_force: float = float("nan")
+    first_contact_t: float = float("nan")
+    contact_losses: int = 0
+    settling_time: float = float("nan")
 
     def as_dict(self) -> dict:
         """Plain dict for JSON."""
@@ -77,6 +86,27 @@ def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return e, de, eo
 
 
+def contact_events(result: Result) -> tuple[float, float, int, float]:
+    """(peak force [N], first contact time [s], contact losses, settling time [s]).
+
+    In contact means a true normal force f_e > 0 at the sample.
+    """
+    f = result.f_e
+    if len(f) == 0:
+        return float("nan"), float("nan"), 0, float("nan")
+    touching = f > 0.0
+    peak = float(np.max(f))
+    if not touching.any():
+        return peak, float("nan"), 0, float("nan")
+    first = int(np.argmax(touching))
+    after = touching[first:]
+    losses = int(np.count_nonzero(after[:-1] & ~after[1:]))
+    band = max(1.0, 0.05 * float(np.max(np.abs(result.f_d))))
+    outside = np.nonzero(np.abs(result.f_d - f)[first:] > band)[0]
+    settle = float(result.t[first + outside[-1]] - result.t[first]) if len(outside) else 0.0
+    return peak, float(result.t[first]), losses, settle
+
+
 def compute_metrics(result: Result) -> Metrics:
     """Table 1's SSEs, the largest errors and the cost of ``result``."""
     e, de, eo = tangent_errors(result)
@@ -84,6 +114,7 @@ def compute_metrics(result: Result) -> Metrics:
     ctrl_us = result.controller_seconds * 1e6
     t_end = float(result.t[-1]) if result.steps else 0.0
     pos_norm = np.sqrt(np.sum(e**2, axis=1))
+    peak, first_contact, losses, settle = contact_events(result)
     return Metrics(
         status=result.status,
         reason=result.reason,
@@ -101,4 +132,8 @@ def compute_metrics(result: Result) -> Metrics:
         controller_us_mean=float(np.mean(ctrl_us)) if result.steps else float("nan"),
         sim_wall_s=result.sim_wall_s,
         real_time_factor=(t_end / result.sim_wall_s) if result.sim_wall_s > 0 else float("nan"),
+        peak_force=peak,
+        first_contact_t=first_contact,
+        contact_losses=losses,
+        settling_time=settle,
     )

@@ -193,6 +193,7 @@ def write_run(
         data = metrics.as_dict()
         data["name"] = result.meta.get("name", "")
         data["task_axes"] = list(result.task_axes)
+        data["faults"] = list(result.meta.get("faults", []))
         data.update(provenance)
         write_json(stage / "metrics.json", data)
         if plot and result.steps > 1:

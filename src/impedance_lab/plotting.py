@@ -41,13 +41,18 @@ def plot_run(result: Result, path: str | Path) -> None:
     axes[0].plot(t, _tangent_error_mm(result), color="C0")
     axes[0].set_ylabel("tangent error x_d − x [mm]")
     axes[1].plot(t, result.f_d, "k--", label="f_d")
-    axes[1].plot(t, result.f_e, color="C1", label="f_e")
+    axes[1].plot(t, result.f_e, color="C1", label="f_e (true)")
+    measured = result.f_measured @ result.push_direction  # [N], along the push direction
+    if not np.allclose(measured, result.f_e, rtol=1e-9, atol=1e-9):
+        axes[1].plot(t, measured, color="C2", lw=0.8, alpha=0.8, label="f_e measured")
     axes[1].set_ylabel("normal force [N]")
     axes[1].legend(loc="best")
     axes[2].plot(t, result.f_d - result.f_e, color="C3")
     axes[2].set_ylabel("force error f_d − f_e [N]")
     axes[2].set_xlabel("t [s]")
     status = "" if result.ok else f" — {result.status}: {result.reason}"
+    if result.meta.get("faults"):
+        status += "\n" + "; ".join(result.meta["faults"])[:200]
     fig.suptitle(_label(result) + status, fontsize=9)
     for ax in axes:
         ax.grid(True, alpha=0.3)

@@ -49,6 +49,18 @@ class IACConfig(PluginConfig):
         description="multiplies λ₂ on ∫Δf in eq. 20 only (0 drops the integral; eq. 21 keeps "
         "λ₂ Δf) [-]",
     )
+    integral_hold_below: float = Field(
+        0.0,
+        ge=0,
+        description="freeze ∫Δf while the measured force along S is at or below this "
+        "(conditional integration, anti-wind-up when contact is lost; 0: never) [N]",
+    )
+    integral_leak: float = Field(
+        0.0,
+        ge=0,
+        description="leak of ∫Δf, d/dt ∫ = Δf − leak·∫ (anti-wind-up when contact is lost; "
+        "0: the paper's pure integral) [1/s]",
+    )
 
     def model_post_init(self, __context: Any) -> None:
         if (self.p0 is None) == (self.p0_scale is None):
@@ -82,6 +94,12 @@ class PassivityAdaptiveController(Controller):
         kd_space: ``task`` (Jᵀ K_D J, the default), ``paper`` (K_D Jᵀ J as printed in eq. 22) or
             ``joint`` (K_D on q̇_r − q̇).
         integral_scale: Multiplies λ₂ on ∫Δf in eq. 20 [-] (1 reproduces the paper).
+        integral_leak: Leak of ∫Δf [1/s]: d/dt ∫ = Δf − leak·∫. While contact is lost
+            f_e = 0 and Δf = f_d, so the pure integral (leak 0, the paper's) winds up by f_d per
+            second and pushes the tool into the wall when it returns; a leak bounds it by
+            f_d/leak and forgets it with time constant 1/leak.
+        integral_hold_below: Conditional integration [N]: ∫Δf is held while the measured force
+            along S is at or below this, i.e. while contact is lost (0: never held).
     """
 
     name = "iac"
@@ -100,6 +118,8 @@ class PassivityAdaptiveController(Controller):
         adapt: bool = True,
         kd_space: str = "task",
         integral_scale: float = 1.0,
+        integral_leak: float = 0.0,
+        integral_hold_below: float = 0.0,
     ) -> None:
         super().__init__(robot, dt)
         n, m = robot.n_task, parameterization.size
@@ -121,6 +141,9 @@ class PassivityAdaptiveController(Controller):
         self.kd_space = kd_space
         self.integral_scale = float(integral_scale)
         self._lambda2_integral = self.lambda2 * self.integral_scale
+        self.integral_leak = float(integral_leak)
+        self._keep_integral = 1.0 - self.dt * self.integral_leak
+        self.integral_hold_below = float(integral_hold_below)
         self.reset(None, None)
 
     @classmethod
@@ -159,6 +182,8 @@ class PassivityAdaptiveController(Controller):
             config.adapt,
             kd_space=config.kd_space,
             integral_scale=config.integral_scale,
+            integral_leak=config.integral_leak,
+            integral_hold_below=config.integral_hold_below,
         )
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
@@ -189,11 +214,22 @@ class PassivityAdaptiveController(Controller):
         tau = W @ self.p_hat + damping + J.T @ sample.force  # eq. 22
         if self.adapt:
             self.p_hat = self.p_hat + self.dt * self.gamma_inv * (W.T @ s)  # eq. 23
-        self.force_integral = self.force_integral + self.dt * df
+        if (
+            self.integral_hold_below > 0.0
+            and float(np.linalg.norm(target.selection @ sample.force)) <= self.integral_hold_below
+        ):
+            pass  # no contact measured: hold ∫Δf (conditional integration)
+        elif self.integral_leak == 0.0:
+            self.force_integral = self.force_integral + self.dt * df
+        else:  # leaky: bounded by |Δf|/leak while contact is lost (f_e = 0, Δf = f_d)
+            self.force_integral = self._keep_integral * self.force_integral + self.dt * df
         return tau
 
     def state_norms(self) -> dict[str, float]:
-        out = {"norm_p_hat_error": float(np.linalg.norm(self.p_hat - self.p0))}
+        out = {
+            "norm_p_hat_error": float(np.linalg.norm(self.p_hat - self.p0)),
+            "norm_force_integral": float(np.linalg.norm(self.force_integral)),
+        }
         for i, v in enumerate(self.p_hat):
             out[f"p_hat_{i + 1}"] = float(v)
         return out

@@ -4,7 +4,18 @@ stiffness profile K_e(t) and the force sensor that measures the contact force.
 Stiffness profiles and sensor models are plug-ins (one file each, registered by ``kind``).
 """
 
-from .sensors import ForceSensor, ForceSensorModel, GaussianSensor, SensorChain
+from .sensors import (
+    Bias,
+    Delay,
+    Dropout,
+    ForceSensor,
+    ForceSensorModel,
+    GaussianSensor,
+    LowPass,
+    Quantization,
+    Saturation,
+    SensorChain,
+)
 from .stiffness import (
     ConstantStiffness,
     PaperStiffness,
@@ -14,11 +25,17 @@ from .stiffness import (
 from .wall import SurfaceFeature, Wall
 
 __all__ = [
+    "Bias",
     "ConstantStiffness",
+    "Delay",
+    "Dropout",
     "ForceSensor",
     "ForceSensorModel",
     "GaussianSensor",
+    "LowPass",
     "PaperStiffness",
+    "Quantization",
+    "Saturation",
     "SensorChain",
     "StiffnessProfile",
     "SurfaceFeature",
