@@ -530,6 +530,41 @@ CASES = [
         lambda d, w, g: ["run", DAC, "--set", "robot.joint_friction={viscous: -1}"],
         "non-negative",
     ),
+    (
+        "zoo-negative-integral",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "zoo" / "parallel.yaml"),
+            "--set",
+            "controller.KI=-0.001",
+        ],
+        "controller.KI",
+    ),
+    (
+        "zoo-zero-admittance-mass",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "zoo" / "admittance.yaml"),
+            "--set",
+            "controller.M=[0, 2.5]",
+        ],
+        "controller.M[0]",
+    ),
+    (
+        "zoo-stiffness-length",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "zoo" / "impedance.yaml"),
+            "--set",
+            "controller.K=[1, 2, 3]",
+        ],
+        "expected 2 numbers",
+    ),
+    (
+        "zoo-negative-damping",
+        lambda d, w, g: ["run", str(CONFIGS / "zoo" / "hybrid.yaml"), "--set", "controller.Kv=-40"],
+        "controller.Kv",
+    ),
     # ---- --set syntax
     ("set-no-equals", lambda d, w, g: ["run", DAC, "--set", "controller.K1"], "KEY=VALUE"),
     ("set-empty-key", lambda d, w, g: ["run", DAC, "--set", "controller..K1=1"], "dotted key"),

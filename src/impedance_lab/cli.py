@@ -126,6 +126,13 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--y", help="column on the y axis (a heatmap)")
     sp.add_argument("--metric", default="sse_force", help="column shown (default sse_force)")
     sp.add_argument("--by", help="one line (or panel) per value of this column, e.g. config")
+    sp.add_argument(
+        "--where",
+        action="append",
+        default=[],
+        metavar="COLUMN=VALUE",
+        help="keep only rows with this value (repeatable), e.g. --where description=paper",
+    )
     return p
 
 
@@ -253,7 +260,7 @@ def _cmd_sweep(args) -> int:
 def _cmd_sweep_plot(args) -> int:
     from .sweep.plot import plot_sweep
 
-    print(plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by))
+    print(plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by, args.where))
     return 0
 
 

@@ -194,6 +194,8 @@ def write_run(
         data["name"] = result.meta.get("name", "")
         data["task_axes"] = list(result.task_axes)
         data["faults"] = list(result.meta.get("faults", []))
+        if result.meta.get("controller_info"):
+            data["controller_info"] = result.meta["controller_info"]
         data.update(provenance)
         write_json(stage / "metrics.json", data)
         if plot and result.steps > 1:

@@ -57,6 +57,10 @@ class Controller(abc.ABC):
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         """Joint torque τ [N·m], shape (nv,), to hold over the next period."""
 
+    def info(self) -> dict:
+        """Facts about the built controller for the run's outputs (e.g. a loop bandwidth)."""
+        return {}
+
     def state_norms(self) -> dict[str, float]:
         """Norms of the adaptive states, for logging (empty when there are none)."""
         return {}

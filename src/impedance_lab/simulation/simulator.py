@@ -252,6 +252,9 @@ def simulate(
         )
     if faults:
         meta["faults"] = faults
+    info = ctrl.info()
+    if info:
+        meta["controller_info"] = info
     return Result(
         t=np.arange(K) * dt,
         **{key: stack(log[key], widths.get(key, n)) for key in keys},

@@ -57,12 +57,14 @@ def plot_sweep(
     y: str | None = None,
     metric: str = "sse_force",
     by: str | None = None,
+    where: list[str] | None = None,
 ) -> Path:
     """Draw ``metric`` over ``x`` (lines, one per value of ``by``) or over ``x`` and ``y``
     (a heatmap, one panel per value of ``by``); write a PNG in the sweep folder.
 
     Repeats of a cell are averaged (ok cells only); a point is marked diverged when every
-    repeat there failed.
+    repeat there failed. ``where`` keeps only rows whose column equals a value
+    (``["description=paper"]``, compared as text).
 
     Returns:
         The PNG written (a new name; an earlier plot is never overwritten).
@@ -80,9 +82,16 @@ def plot_sweep(
     if not rows:
         raise SweepError(f"{out}: the results table is empty")
     columns = list(rows[0])
-    for key, what in ((x, "--x"), (y, "--y"), (by, "--by"), (metric, "--metric")):
-        if key is not None and key not in columns:
-            raise SweepError(f"{what} {key!r} is not a column; columns: {', '.join(columns)}")
+    for item in where or []:
+        key, sep, value = item.partition("=")
+        if not sep or key not in columns:
+            raise SweepError(f"--where {item!r}: expected COLUMN=VALUE with a column of {out}")
+        rows = [r for r in rows if str(r[key]) == value]
+        if not rows:
+            raise SweepError(f"--where {item!r} leaves no rows")
+    for name_, what in ((x, "--x"), (y, "--y"), (by, "--by"), (metric, "--metric")):
+        if name_ is not None and name_ not in columns:
+            raise SweepError(f"{what} {name_!r} is not a column; columns: {', '.join(columns)}")
     groups = _ordered([r[by] for r in rows]) if by else [None]
     xs = _ordered([r[x] for r in rows])
     ys = _ordered([r[y] for r in rows]) if y else [None]
@@ -123,7 +132,7 @@ def plot_sweep(
             ax.set_xscale("log")
         if log_metric:
             ax.set_yscale("log")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7, bbox_to_anchor=(1.02, 1.0), loc="upper left")
         ax.grid(True, alpha=0.3)
     else:
         norm = LogNorm(min(values), max(values)) if log_metric and values else None
@@ -153,7 +162,8 @@ def plot_sweep(
             fig.colorbar(image, ax=ax, label=metric)
         fig.suptitle(f"{metric} (red ×: diverged or error)", fontsize=10)
     fig.tight_layout()
-    name = f"sweep-{metric}-{x}" + (f"-{y}" if y else "") + (f"-by-{by}" if by else "") + ".png"
+    name = f"sweep-{metric}-{x}" + (f"-{y}" if y else "") + (f"-by-{by}" if by else "")
+    name += "".join(f"-{w}" for w in where or []) + ".png"
     path = _free_name(out / name.replace("/", "_"))
     import io
 

@@ -1,0 +1,133 @@
+"""Admittance (position-based impedance) control, as in ros2_controllers' admittance controller."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import numpy as np
+from pydantic import Field
+
+from ..plugins import BuildContext, PluginConfig
+from ..robot.model import RobotModel
+from ..signals import Sample, Target
+from .controller import Controller
+
+__all__ = ["AdmittanceController"]
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class AdmittanceConfig(PluginConfig):
+    """An admittance shapes a reference; a stiff joint PD tracks it."""
+
+    M: list[Positive] = Field(description="admittance mass, one per task axis [kg | kg·m²]")
+    D: list[NonNegative] = Field(description="admittance damping, per axis [N·s/m | N·m·s/rad]")
+    K: list[NonNegative] = Field(
+        description="admittance stiffness, per axis, 0 along the force [N/m]"
+    )
+    inner_bandwidth: Positive = Field(
+        100.0, description="ω_i of the joint PD: K_p = M_jj ω_i², K_v = 2 M_jj ω_i at q(0) [rad/s]"
+    )
+    ik_gain: Positive = Field(50.0, description="closed-loop IK gain pulling q_r onto x_r [1/s]")
+
+
+def _zoh(M: float, D: float, K: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretization of M ẍ + D ẋ + K x = u with u held over dt: z⁺ = Φ z + Γ u."""
+    from scipy.linalg import expm
+
+    big = np.zeros((3, 3))
+    big[0, 1] = 1.0
+    big[1, 0], big[1, 1], big[1, 2] = -K / M, -D / M, 1.0 / M
+    E = expm(big * dt)
+    return E[:2, :2], E[:2, 2]
+
+
+class AdmittanceController(Controller):
+    """Admittance control: the measured force shapes a reference offset x_a,
+
+        M ẍ_a + D ẋ_a + K x_a = f_d − f_e          (the ros2 form F_ext − F_ref, with the force
+                                                     on the robot F_ext = −f_e, F_ref = −f_d)
+        x_r = x_d + x_a
+
+    integrated exactly for a force held over each period; a closed-loop IK follows it in joint
+    space, q̇_r = J(q_r)⁻¹ (ẋ_r + k_ik (x_r − x(q_r))), q_r ← q_r + T_s q̇_r; and a high-gain
+    joint PD with gravity compensation tracks q_r:
+
+        τ = K_p (q_r − q) + K_v (q̇_r − q̇) + g(q)
+
+    With K = 0 along the force direction the force error vanishes at rest on any wall. The
+    inner loop's bandwidth is ω_i (``inner_bandwidth``), reported in :meth:`info`.
+
+    Args:
+        robot: The believed model.
+        dt: Control period [s].
+        M, D, K: Admittance per task axis, shape (n,).
+        inner_bandwidth: ω_i [rad/s].
+        ik_gain: k_ik [1/s].
+        q0: Joint positions the inner gains are computed at [rad].
+    """
+
+    name = "admittance"
+    Config = AdmittanceConfig
+
+    def __init__(self, robot: RobotModel, dt: float, M, D, K, inner_bandwidth, ik_gain, q0):
+        super().__init__(robot, dt)
+        self.M, self.D, self.K = (np.asarray(v, float) for v in (M, D, K))
+        self.steps = [
+            _zoh(m, d, k, self.dt) for m, d, k in zip(self.M, self.D, self.K, strict=True)
+        ]
+        self.inner_bandwidth = float(inner_bandwidth)
+        self.ik_gain = float(ik_gain)
+        m_jj = np.diag(robot.mass_matrix(np.asarray(q0, float)))  # [kg·m²]
+        self.Kp = m_jj * self.inner_bandwidth**2  # [N·m/rad]
+        self.Kv = 2.0 * m_jj * self.inner_bandwidth  # [N·m·s/rad]
+        self.reset(None, None)
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> AdmittanceController:
+        M, D, K = (ctx.per_axis(k, getattr(config, k)) for k in ("M", "D", "K"))
+        ctx.check()
+        q0 = np.zeros(ctx.robot.nq)
+        return cls(ctx.robot, ctx.dt, M, D, K, config.inner_bandwidth, config.ik_gain, q0)
+
+    def reset(self, sample: Sample | None, target: Target | None) -> None:
+        n = self.robot.n_task
+        self.x_a = np.zeros(n)  # [m | rad]
+        self.dx_a = np.zeros(n)  # [m/s | rad/s]
+        self.q_r = None if sample is None else np.array(sample.q, float)
+        if sample is not None:
+            m_jj = np.diag(self.robot.mass_matrix(sample.q))  # gains at the run's start
+            self.Kp = m_jj * self.inner_bandwidth**2
+            self.Kv = 2.0 * m_jj * self.inner_bandwidth
+
+    def admittance_step(self, force_error: np.ndarray) -> None:
+        """Advance x_a, ẋ_a by one period with f_d − f_e [N] held."""
+        for i, (Phi, Gamma) in enumerate(self.steps):
+            z = Phi @ np.array([self.x_a[i], self.dx_a[i]]) + Gamma * force_error[i]
+            self.x_a[i], self.dx_a[i] = z
+
+    def compute(self, sample: Sample, target: Target) -> np.ndarray:
+        if self.q_r is None:
+            self.q_r = np.array(sample.q, float)
+        x_r = target.x_d + self.x_a  # [m | rad]
+        dx_r = target.dx_d + self.dx_a
+        kin_r = self.robot.kinematics(self.q_r, np.zeros(self.robot.nv))
+        correction = self.ik_gain * self.robot.task_difference(x_r, kin_r.position)
+        dq_r = np.linalg.solve(kin_r.jacobian, dx_r + correction)  # [rad/s]
+        tau = self.Kp * (self.q_r - sample.q) + self.Kv * (dq_r - sample.dq)
+        tau = tau + self.robot.gravity_torque(sample.q)
+        self.q_r = self.q_r + self.dt * dq_r
+        self.admittance_step(target.f_d - sample.force)
+        return tau
+
+    def info(self) -> dict[str, float | list[float]]:
+        return {
+            "inner_bandwidth_rad_s": self.inner_bandwidth,
+            "inner_bandwidth_hz": self.inner_bandwidth / (2 * np.pi),
+            "inner_Kp": self.Kp.tolist(),
+            "inner_Kv": self.Kv.tolist(),
+        }
+
+    def state_norms(self) -> dict[str, float]:
+        return {"norm_x_a": float(np.linalg.norm(self.x_a))}

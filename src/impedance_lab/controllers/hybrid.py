@@ -1,0 +1,84 @@
+"""Hybrid position/force control with explicit PI force control (Raibert & Craig 1981)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import numpy as np
+from pydantic import Field
+
+from ..plugins import BuildContext, PluginConfig
+from ..robot.model import RobotModel
+from ..signals import Sample, Target
+from .controller import Controller
+
+__all__ = ["HybridForcePositionController"]
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class HybridConfig(PluginConfig):
+    """Position PD in I − S, explicit force PI with damping in S (S from the wall normal)."""
+
+    Kp: Positive | list[Positive] = Field(900.0, description="position K_P [1/s²]")
+    Kd: Positive | list[Positive] = Field(60.0, description="position K_D [1/s]")
+    KF: NonNegative = Field(description="proportional force gain K_F [-]")
+    KI: NonNegative = Field(description="integral force gain K_I [1/s]")
+    Kv: Positive = Field(description="active damping along the force direction [1/s]")
+
+
+class HybridForcePositionController(Controller):
+    """Raibert & Craig's hybrid position/force control with the selection S of the wall normal,
+    in the operational-space form (Khatib 1987) on the believed model:
+
+        a_p = (I − S)(ẍ_d + K_D (ẋ_d − ẋ) + K_P (x_d − x))                      [m/s²]
+        f_c = S (f_d + K_F Δf + K_I ∫Δf dt),  Δf = f_d − f_e                     [N]
+        τ   = Jᵀ Λ (a_p − K_v S ẋ − J̇ q̇) + Jᵀ f_c + C q̇ + g,  Λ = (J M⁻¹ Jᵀ)⁻¹
+
+    so that ẍ = a_p − K_v S ẋ + Λ⁻¹(f_c − f_e): position control in I − S, an explicit PI force
+    loop with damping K_v in S, and zero steady-state force error on a constant wall.
+
+    Args:
+        robot: The believed model.
+        dt: Control period [s].
+        Kp, Kd: Position gains per task axis [1/s², 1/s].
+        KF: K_F [-].  KI: K_I [1/s].  Kv: K_v [1/s].
+    """
+
+    name = "hybrid"
+    Config = HybridConfig
+
+    def __init__(self, robot: RobotModel, dt: float, Kp, Kd, KF, KI, Kv) -> None:
+        super().__init__(robot, dt)
+        self.Kp, self.Kd = np.asarray(Kp, float), np.asarray(Kd, float)
+        self.KF, self.KI, self.Kv = float(KF), float(KI), float(Kv)
+        self.reset(None, None)
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> HybridForcePositionController:
+        Kp, Kd = ctx.per_axis("Kp", config.Kp), ctx.per_axis("Kd", config.Kd)
+        ctx.check()
+        return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI, config.Kv)
+
+    def reset(self, sample: Sample | None, target: Target | None) -> None:
+        self.force_integral = np.zeros(self.robot.n_task)  # [N·s]
+
+    def compute(self, sample: Sample, target: Target) -> np.ndarray:
+        kin = sample.kinematics
+        J, S = kin.jacobian, target.selection
+        P = np.eye(len(S)) - S
+        e = self.robot.task_difference(target.x_d, sample.x)
+        a_p = P @ (target.ddx_d + self.Kd * (target.dx_d - sample.dx) + self.Kp * e)
+        df = target.f_d - sample.force  # [N]
+        f_c = S @ (target.f_d + self.KF * df + self.KI * self.force_integral)
+        M = self.robot.mass_matrix(sample.q)
+        Lam = np.linalg.inv(J @ np.linalg.solve(M, J.T))  # Λ [kg]
+        a = a_p - self.Kv * (S @ sample.dx) - kin.jacobian_dot_times_dq
+        tau = J.T @ (Lam @ a + f_c)
+        tau = tau + self.robot.coriolis_matrix(sample.q, sample.dq) @ sample.dq
+        self.force_integral = self.force_integral + self.dt * (S @ df)
+        return tau + self.robot.gravity_torque(sample.q)
+
+    def state_norms(self) -> dict[str, float]:
+        return {"norm_force_integral": float(np.linalg.norm(self.force_integral))}
