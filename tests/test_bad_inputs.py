@@ -565,6 +565,56 @@ CASES = [
         lambda d, w, g: ["run", str(CONFIGS / "zoo" / "hybrid.yaml"), "--set", "controller.Kv=-40"],
         "controller.Kv",
     ),
+    (
+        "null-posture-length",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "planar3" / "position_only_iac.yaml"),
+            "--set",
+            "task.null_space={posture: [0, 0]}",
+        ],
+        "task.null_space.posture",
+    ),
+    (
+        "null-stiffness-zero",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "planar3" / "position_only_iac.yaml"),
+            "--set",
+            "task.null_space={stiffness: 0}",
+        ],
+        "task.null_space.stiffness",
+    ),
+    (
+        "null-damping-negative",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "planar3" / "position_only_iac.yaml"),
+            "--set",
+            "task.null_space={damping: [-1, 1, 1]}",
+        ],
+        "task.null_space.damping",
+    ),
+    (
+        "zoo-on-redundant-arm",
+        lambda d, w, g: [
+            "run",
+            str(CONFIGS / "planar3" / "position_only_iac.yaml"),
+            "--set",
+            "controller={kind: hybrid, KF: 0, KI: 5, Kv: 40}",
+        ],
+        "redundant arm",
+    ),
+    (
+        "locked-joint-unknown",
+        lambda d, w, g: ["run", DAC, "--set", "robot.locked_joints={elbow: 0.0}"],
+        "joints are",
+    ),
+    (
+        "joint-limits-word",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.joint_limits=warn"],
+        "simulation.joint_limits",
+    ),
     # ---- --set syntax
     ("set-no-equals", lambda d, w, g: ["run", DAC, "--set", "controller.K1"], "KEY=VALUE"),
     ("set-empty-key", lambda d, w, g: ["run", DAC, "--set", "controller..K1=1"], "dotted key"),

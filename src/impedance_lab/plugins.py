@@ -72,6 +72,9 @@ class BuildContext:
         duration: Task duration T [s].
         problems: ``(dotted_key, message)`` collected so far (shared by all sections).
         source: The config file, for messages.
+        null_space: The posture task of a redundant arm (None when the task is square).
+        singularity_damping: λ of damped least squares [m]; 0 unless
+            ``simulation.singularity: damped``.
     """
 
     section: str
@@ -81,6 +84,8 @@ class BuildContext:
     duration: float
     problems: list[tuple[str, str]] = field(default_factory=list)
     source: str | None = None
+    null_space: Any = None
+    singularity_damping: float = 0.0
 
     def at(self, section: str) -> BuildContext:
         """The same context for another section (problems stay shared)."""
@@ -92,7 +97,18 @@ class BuildContext:
             self.duration,
             self.problems,
             self.source,
+            self.null_space,
+            self.singularity_damping,
         )
+
+    def require_square(self, what: str) -> None:
+        """Record a problem when the task has fewer axes than the arm has joints."""
+        if self.robot.n_task != self.robot.nv:
+            self.problem(
+                "",
+                f"{what} needs as many task axes as joints ({self.robot.n_task} axes, "
+                f"{self.robot.nv} joints); for a redundant arm use dac, iac or baseline",
+            )
 
     def key(self, name: str) -> str:
         """Dotted key of ``name`` in this section."""

@@ -12,7 +12,7 @@ import numpy as np
 
 from .robot.model import TaskKinematics
 
-__all__ = ["Sample", "Target"]
+__all__ = ["NullSpaceTask", "Sample", "Target"]
 
 
 class Sample(NamedTuple):
@@ -60,3 +60,21 @@ class Target(NamedTuple):
     ddx_d: np.ndarray
     f_d: np.ndarray
     selection: np.ndarray
+
+
+class NullSpaceTask(NamedTuple):
+    """The joint posture a redundant arm holds in the null space of its task.
+
+    Attributes:
+        posture: q₀ [rad], shape (nv,).
+        stiffness: K_n per joint [N·m/rad], shape (nv,).
+        damping: D_n per joint [N·m·s/rad], shape (nv,).
+    """
+
+    posture: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+
+    def torque(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """τ₀ = K_n (q₀ − q) − D_n q̇ [N·m], shape (nv,)."""
+        return self.stiffness * (self.posture - q) - self.damping * dq

@@ -66,6 +66,14 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
 
     plant_robot = load(rc.urdf)
     controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
+    if rc.locked_joints:
+        names, values = list(rc.locked_joints), list(rc.locked_joints.values())
+        try:
+            plant_robot = plant_robot.with_locked_joints(names, values)
+            controller_robot = controller_robot.with_locked_joints(names, values)
+        except KeyError as exc:
+            ctx.problems.append(("robot.locked_joints", str(exc.args[0])))
+            ctx.check()
     if rc.payload is not None and rc.payload.mass > 0:
         offset = ctx.at("robot.payload").vector(
             "offset", rc.payload.offset, 3, "tool-frame x, y, z in m"
@@ -73,12 +81,12 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
         ctx.check()
         plant_robot = plant_robot.with_payload(rc.payload.mass, offset)
     n, nv = plant_robot.n_task, plant_robot.nv
-    if n != nv:
+    if n > nv:
         ctx.problems.append(
             (
                 "robot.task_axes",
-                f"{n} task axes {rc.task_axes} for {nv} joints: the controllers need a square "
-                f"(non-redundant) task, choose {nv} axes among x y z rx ry rz",
+                f"{n} task axes {rc.task_axes} for {nv} joints: a task may have at most as many "
+                f"axes as the arm has joints, choose at most {nv} among x y z rx ry rz",
             )
         )
         ctx.check()
@@ -204,12 +212,36 @@ def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     return stages
 
 
+def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
+    """The posture task of a redundant arm (None for a square task)."""
+    from ..signals import NullSpaceTask
+
+    if robot.n_task == robot.nv:
+        return None
+    ns = cfg.task.null_space
+    ns_posture: Any = None if ns is None else ns.posture
+    ns_k: Any = 20.0 if ns is None else ns.stiffness
+    ns_d: Any = 5.0 if ns is None else ns.damping
+    at = ctx.at("task.null_space")
+    joints = "one per joint in rad"
+    posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else q0
+    K = at.vector("stiffness", ns_k, robot.nv, "one per joint in N·m/rad")
+    D = at.vector("damping", ns_d, robot.nv, "one per joint in N·m·s/rad")
+    ctx.check()
+    assert K is not None and D is not None
+    return NullSpaceTask(np.asarray(posture, float), K, D)
+
+
 def _setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, BuildContext]:
     ctx = BuildContext("", None, None, cfg.simulation.dt, cfg.task.duration, [], source)
     plant_robot, controller_robot = _robots(cfg, ctx)
     ctx.robot, ctx.plant_robot = controller_robot, plant_robot
     q0, dq0 = _initial_state(cfg, ctx, plant_robot, controller_robot)
     wall = _wall(cfg, ctx)
+    if q0 is not None:
+        ctx.null_space = _null_space(cfg, ctx, controller_robot, q0)
+    if cfg.simulation.singularity == "damped":
+        ctx.singularity_damping = cfg.simulation.singularity_damping
     return PlantSetup(plant_robot, controller_robot, wall, q0, dq0), ctx
 
 
@@ -332,7 +364,12 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     ctx.check()
     assert q0 is not None and dq0 is not None  # else a problem was recorded and raised
 
-    limits = DivergenceLimits(sim.max_joint_speed, sim.max_torque, sim.min_singular_value)
+    limits = DivergenceLimits(
+        sim.max_joint_speed,
+        sim.max_torque,
+        sim.min_singular_value if sim.singularity == "stop" else 0.0,
+        sim.joint_limits == "stop",
+    )
     return Experiment(
         plant=Plant(plant_robot, wall, sim.substeps, joint_friction),
         controller_robot=controller_robot,

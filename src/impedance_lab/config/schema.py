@@ -112,6 +112,10 @@ class RobotConfig(_Strict):
     joint_friction: JointFrictionConfig | None = Field(
         None, description="viscous and Coulomb joint friction of the plant only"
     )
+    locked_joints: dict[str, float] = Field(
+        default_factory=dict,
+        description="joints held fixed (e.g. a gripper's fingers), name -> position [rad | m]",
+    )
 
     def model_post_init(self, __context: Any) -> None:
         if (self.urdf is None) == (self.stock is None):
@@ -177,10 +181,25 @@ class EnvironmentConfig(_Strict):
 
 
 # --------------------------------------------------------------------------- task
+class NullSpaceConfig(_Strict):
+    """The joint posture a redundant arm holds in the null space of its task."""
+
+    posture: Vector | None = Field(None, description="q₀; default the initial joints [rad]")
+    stiffness: PositiveFloat | list[PositiveFloat] = Field(
+        20.0, description="K_n, scalar or per joint [N·m/rad]"
+    )
+    damping: PositiveFloat | list[PositiveFloat] = Field(
+        5.0, description="D_n, scalar or per joint [N·m·s/rad]"
+    )
+
+
 class TaskConfig(_Strict):
     """The desired motion and force."""
 
     duration: PositiveFloat = Field(description="T [s]")
+    null_space: NullSpaceConfig | None = Field(
+        None, description="posture task when the arm has more joints than task axes"
+    )
     position: Any = Field(description="a position-profile plug-in: kind and its keys")
     force: Any = Field(description="a force-profile plug-in: kind and its keys")
 
@@ -206,6 +225,17 @@ class SimulationConfig(_Strict):
     max_torque: PositiveFloat = Field(1.0e5, description="divergence bound [N·m]")
     min_singular_value: NonNegativeFloat = Field(
         1.0e-3, description="smallest singular value of J allowed, 0 = off [m/rad]"
+    )
+    joint_limits: Literal["stop", "ignore"] = Field(
+        "stop", description="stop the run when a joint crosses its URDF limit, or ignore [-]"
+    )
+    singularity: Literal["stop", "damped"] = Field(
+        "stop",
+        description="near a singular task Jacobian: stop (min_singular_value), or use damped "
+        "least squares (redundant arms) [-]",
+    )
+    singularity_damping: PositiveFloat = Field(
+        0.01, description="λ of damped least squares, with singularity: damped [m]"
     )
     max_steps: Annotated[int, Field(ge=1)] = Field(
         10_000_000, description="a run of more control periods is refused before it starts [-]"

@@ -86,6 +86,7 @@ class AdmittanceController(Controller):
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> AdmittanceController:
+        ctx.require_square(cls.name)
         M, D, K = (ctx.per_axis(k, getattr(config, k)) for k in ("M", "D", "K"))
         ctx.check()
         q0 = np.zeros(ctx.robot.nq)

@@ -9,6 +9,7 @@ from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
+from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
 from .controller import Controller
 
@@ -35,6 +36,14 @@ class InverseDynamicsController(Controller):
     With the exact model the task error obeys ë + K_v ė + K_p e = 0, so this shows what a
     perfect model achieves; with a wrong model (payload) it shows what adaptation buys.
 
+    For a redundant arm (fewer task axes than joints) the dynamically consistent inverse
+    J⁺ᴹ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁻¹ replaces J⁻¹ and the posture task acts through N = I − J⁺ᴹ J:
+
+        q̈* = J⁺ᴹ (a − J̇ q̇) + N M⁻¹ τ₀,   τ₀ = K_n (q₀ − q) − D_n q̇
+        τ  = RNEA(q, q̇, q̈*) + Jᵀ f_e = … + Nᵀ τ₀        (since M N M⁻¹ = Nᵀ)
+
+    so the task acceleration is exactly a and the posture torque Nᵀ τ₀ adds none (Khatib).
+
     Args:
         robot: The model the controller believes (kinematics and dynamics).
         dt: Control period [s].
@@ -45,22 +54,34 @@ class InverseDynamicsController(Controller):
     name = "baseline"
     Config = BaselineConfig
 
-    def __init__(self, robot: RobotModel, dt: float, Kp, Kv) -> None:
+    def __init__(
+        self, robot: RobotModel, dt: float, Kp, Kv, null_space=None, damping: float = 0.0
+    ) -> None:
         super().__init__(robot, dt)
         n = robot.n_task
         self.Kp = np.broadcast_to(np.asarray(Kp, float), (n,)).copy()
         self.Kv = np.broadcast_to(np.asarray(Kv, float), (n,)).copy()
+        self.null_space = null_space  # NullSpaceTask, for a redundant arm
+        self.damping = float(damping)  # λ of damped least squares [m]
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> InverseDynamicsController:
         Kp = ctx.per_axis("Kp", config.Kp)
         Kv = ctx.per_axis("Kv", config.Kv)
         ctx.check()
-        return cls(ctx.robot, ctx.dt, Kp, Kv)
+        return cls(ctx.robot, ctx.dt, Kp, Kv, ctx.null_space, ctx.singularity_damping)
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics
         e = self.robot.task_difference(target.x, sample.x)  # [m | rad]
         a = target.ddx + self.Kv * (target.dx - sample.dx) + self.Kp * e
-        ddq = np.linalg.solve(kin.jacobian, a - kin.jacobian_dot_times_dq)  # [rad/s²]
+        if self.null_space is None and self.damping == 0.0:
+            ddq = np.linalg.solve(kin.jacobian, a - kin.jacobian_dot_times_dq)  # [rad/s²]
+        else:
+            M = self.robot.mass_matrix(sample.q)
+            P = dynamically_consistent(kin.jacobian, M, damping=self.damping)
+            ddq = P.inverse @ (a - kin.jacobian_dot_times_dq)
+            if self.null_space is not None:
+                tau0 = self.null_space.torque(sample.q, sample.dq)  # τ₀ [N·m]
+                ddq = ddq + P.null @ np.linalg.solve(M, tau0)
         return self.robot.rnea(sample.q, sample.dq, ddq) + kin.jacobian.T @ sample.force

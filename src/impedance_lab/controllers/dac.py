@@ -10,6 +10,7 @@ from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
+from ..robot.redundancy import moore_penrose
 from ..signals import Sample, Target
 from .controller import Controller
 
@@ -59,6 +60,12 @@ class DirectAdaptiveController(Controller):
 
     with α_i = α_i0 + α_i1 ‖ẋ‖, integrated by forward Euler at T_s after f_c is computed.
 
+    For a redundant arm, τ = Jᵀ f_c + Nᵀ τ₀ with the posture torque τ₀ = K_n (q₀ − q) − D_n q̇
+    and N = I − J⁺ J from the Moore–Penrose inverse J⁺ = Jᵀ(J Jᵀ)⁻¹: the DAC has no model, so
+    the dynamically consistent projector (which needs M) is out of reach; Nᵀ τ₀ then does no
+    work on task velocities (J N = 0), and the acceleration it leaks into the task is an
+    unmodelled disturbance that the adaptive terms absorb like any other.
+
     Args:
         robot: Model for the Jacobian (no dynamics are used).
         dt: Control period [s].
@@ -86,8 +93,12 @@ class DirectAdaptiveController(Controller):
         A0=None,
         B0=None,
         K_a0=None,
+        null_space=None,
+        damping: float = 0.0,
     ) -> None:
         super().__init__(robot, dt)
+        self.null_space = null_space  # NullSpaceTask, for a redundant arm
+        self.damping = float(damping)  # λ of damped least squares [m]
         n = robot.n_task
         self.K1 = np.diag(np.broadcast_to(np.asarray(K1, float), (n,)))
         self.Lambda = float(Lambda)
@@ -114,7 +125,17 @@ class DirectAdaptiveController(Controller):
         for key in ("alpha0", "alpha1", "beta"):
             ctx.vector(key, getattr(config, key), 4, _PER_GAIN)
         ctx.check()
-        return cls(ctx.robot, ctx.dt, K1, config.Lambda, config.alpha0, config.alpha1, config.beta)
+        return cls(
+            ctx.robot,
+            ctx.dt,
+            K1,
+            config.Lambda,
+            config.alpha0,
+            config.alpha1,
+            config.beta,
+            null_space=ctx.null_space,
+            damping=ctx.singularity_damping,
+        )
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)
@@ -129,7 +150,11 @@ class DirectAdaptiveController(Controller):
         f_c = (
             self.A @ ddx_r + self.B @ dx_r + self.f_a + sample.force + (self.K1 + self.K_a) @ sigma
         )  # eq. 10 [N], (n,)
-        tau = sample.kinematics.jacobian.T @ f_c  # [N·m], (nv,)
+        J = sample.kinematics.jacobian
+        tau = J.T @ f_c  # [N·m], (nv,)
+        if self.null_space is not None:
+            N = moore_penrose(J, self.damping).null
+            tau = tau + N.T @ self.null_space.torque(sample.q, sample.dq)
         # Adaptation, eqs. 11–14 (forward Euler at T_s): X ← (1 − T_s α) X + T_s β (…).
         if self._alpha_constant:
             keep = self._keep

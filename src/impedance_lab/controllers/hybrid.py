@@ -57,6 +57,7 @@ class HybridForcePositionController(Controller):
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> HybridForcePositionController:
+        ctx.require_square(cls.name)
         Kp, Kd = ctx.per_axis("Kp", config.Kp), ctx.per_axis("Kd", config.Kd)
         ctx.check()
         return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI, config.Kv)

@@ -11,6 +11,7 @@ from ..exceptions import ControllerError, ImpedanceLabError
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..robot.parameters import BaseParameterization, PaperParameterization, Parameterization
+from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
 from .controller import Controller
 
@@ -81,6 +82,20 @@ class PassivityAdaptiveController(Controller):
     K_D is placed between Jᵀ and J so that it is a task-space gain [N·s/m] (the printed eq. 22
     has K_D Jᵀ J, whose units do not work). ∫Δf and p̂ are integrated by forward Euler at T_s.
 
+    **Redundant arms.** With fewer task axes than joints, J⁻¹ becomes the dynamically
+    consistent J⁺ᴹ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁻¹ of the believed model, N = I − J⁺ᴹ J, and a posture
+    reference q̇_n = (K_n/D_n)(q₀ − q) acts in the null space:
+
+        q̇_r = J⁺ᴹ ẋ_r + N q̇_n
+        q̈_r = J̇⁺ᴹ ẋ_r + J⁺ᴹ ẍ_r + Ṅ q̇_n + N q̈_n,   q̈_n = −(K_n/D_n) q̇
+        τ   = W(q, q̇, q̇_r, q̈_r) p̂ + (Jᵀ K_D J + Nᵀ D_n N)(q̇_r − q̇) + Jᵀ f_e
+
+    with J̇⁺ᴹ and Ṅ exact (Ṁ = C + Cᵀ), so q̈_r is the time derivative of q̇_r. Passivity
+    holds as before: with s = q̇_r − q̇ the closed loop is M ṡ + C s + K_s s = −W p̃ with
+    K_s = Jᵀ K_D J + Nᵀ D_n N ⪰ 0, and V = ½ sᵀ M s + ½ p̃ᵀ Γ p̃ has V̇ = −sᵀ K_s s ≤ 0 by the
+    skew symmetry of Ṁ − 2C and the adaptation law (eq. 23), whatever the (smooth) reference;
+    J s = ẋ_r − ẋ gives the task error dynamics of the square case, N s the posture's.
+
     Args:
         robot: The model the controller believes (kinematics).
         dt: Control period [s].
@@ -120,6 +135,8 @@ class PassivityAdaptiveController(Controller):
         integral_scale: float = 1.0,
         integral_leak: float = 0.0,
         integral_hold_below: float = 0.0,
+        null_space=None,
+        damping: float = 0.0,
     ) -> None:
         super().__init__(robot, dt)
         n, m = robot.n_task, parameterization.size
@@ -144,6 +161,8 @@ class PassivityAdaptiveController(Controller):
         self.integral_leak = float(integral_leak)
         self._keep_integral = 1.0 - self.dt * self.integral_leak
         self.integral_hold_below = float(integral_hold_below)
+        self.null_space = null_space  # NullSpaceTask, for a redundant arm
+        self.damping = float(damping)  # λ of damped least squares [m]
         self.reset(None, None)
 
     @classmethod
@@ -184,6 +203,8 @@ class PassivityAdaptiveController(Controller):
             integral_scale=config.integral_scale,
             integral_leak=config.integral_leak,
             integral_hold_below=config.integral_hold_below,
+            null_space=ctx.null_space,
+            damping=ctx.singularity_damping,
         )
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
@@ -200,9 +221,25 @@ class PassivityAdaptiveController(Controller):
             target.dx + self.lambda1 * dx_err + self._lambda2_integral * self.force_integral
         )  # eq. 20
         ddx_r = target.ddx + self.lambda1 * ddx_err + self.lambda2 * df  # eq. 21
-        J_inv = np.linalg.inv(J)  # non-singular: the simulator checks σ_min(J)
-        dq_r = J_inv @ dx_r  # [rad/s]
-        ddq_r = J_inv @ (ddx_r - kin.jacobian_dot @ dq_r)  # [rad/s²]
+        null_damping = None
+        if self.null_space is None and self.damping == 0.0:
+            J_inv = np.linalg.inv(J)  # non-singular: the simulator checks σ_min(J)
+            dq_r = J_inv @ dx_r  # [rad/s]
+            ddq_r = J_inv @ (ddx_r - kin.jacobian_dot @ dq_r)  # [rad/s²]
+        else:
+            q, dq = sample.q, sample.dq
+            M = self.robot.mass_matrix(q)
+            C = self.robot.coriolis_matrix(q, dq)
+            P = dynamically_consistent(J, M, kin.jacobian_dot, C + C.T, self.damping)
+            dq_r = P.inverse @ dx_r
+            ddq_r = P.inverse_dot @ dx_r + P.inverse @ ddx_r
+            if self.null_space is not None:
+                ns = self.null_space
+                rate = ns.stiffness / ns.damping  # K_n / D_n [1/s]
+                dq_n, ddq_n = rate * (ns.posture - q), -rate * dq  # [rad/s], [rad/s²]
+                dq_r = dq_r + P.null @ dq_n
+                ddq_r = ddq_r + P.null_dot @ dq_n + P.null @ ddq_n
+                null_damping = P.null.T @ (ns.damping * (P.null @ (dq_r - dq)))
         W = self.parameterization.regressor(sample.q, sample.dq, dq_r, ddq_r)  # (nv, m)
         s = dq_r - sample.dq  # [rad/s]
         if self.kd_space == "task":
@@ -211,6 +248,8 @@ class PassivityAdaptiveController(Controller):
             damping = self.K_D @ (J.T @ (J @ s))  # K_D Jᵀ J (q̇_r − q̇), as printed
         else:
             damping = self.K_D @ s  # K_D (q̇_r − q̇), K_D per joint
+        if null_damping is not None:
+            damping = damping + null_damping  # Nᵀ D_n N (q̇_r − q̇) [N·m]
         tau = W @ self.p_hat + damping + J.T @ sample.force  # eq. 22
         if self.adapt:
             self.p_hat = self.p_hat + self.dt * self.gamma_inv * (W.T @ s)  # eq. 23

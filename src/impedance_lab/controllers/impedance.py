@@ -57,6 +57,7 @@ class ImpedanceController(Controller):
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> ImpedanceController:
+        ctx.require_square(cls.name)
         K, D = ctx.per_axis("K", config.K), ctx.per_axis("D", config.D)
         ctx.check()
         return cls(ctx.robot, ctx.dt, K, D, config.coriolis, config.force_feedforward)

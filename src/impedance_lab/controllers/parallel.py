@@ -63,6 +63,7 @@ class ParallelForcePositionController(Controller):
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> ParallelForcePositionController:
+        ctx.require_square(cls.name)
         Kp, Kd = ctx.per_axis("Kp", config.Kp), ctx.per_axis("Kd", config.Kd)
         ctx.check()
         return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI)

@@ -60,6 +60,7 @@ class AdaptiveForceTrackingImpedance(Controller):
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> AdaptiveForceTrackingImpedance:
+        ctx.require_square(cls.name)
         K, D = ctx.per_axis("K", config.K), ctx.per_axis("D", config.D)
         ctx.check()
         return cls(ctx.robot, ctx.dt, K, D, config.kp, config.ki)

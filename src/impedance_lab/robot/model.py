@@ -534,6 +534,36 @@ class RobotModel:
         return self.inertial_regressor(q, dq, dq_r, ddq_r) + self.gravity_regressor(q)
 
     # ------------------------------------------------------------------ misc
+    def with_locked_joints(
+        self, names: Sequence[str], positions: Sequence[float] | None = None
+    ) -> RobotModel:
+        """A model with the named joints locked (Pinocchio's ``buildReducedModel``), e.g. a
+        gripper's fingers, at ``positions`` [rad | m] (default the neutral configuration).
+
+        Raises:
+            ConfigError-like :class:`~impedance_lab.exceptions.TaskSpaceError`: never; an
+            unknown joint name raises ``KeyError`` listing the joints (caught by the config).
+        """
+        unknown = [n for n in names if not self.model.existJointName(n)]
+        if unknown:
+            raise KeyError(f"no joint {unknown[0]!r}; joints are: {', '.join(self.joint_names)}")
+        ids = [self.model.getJointId(n) for n in names]
+        q_ref = pin.neutral(self.model)
+        for n, value in zip(names, positions or [], strict=False):
+            q_ref[self.model.joints[self.model.getJointId(n)].idx_q] = float(value)
+        reduced = pin.buildReducedModel(self.model, ids, q_ref)
+        other = RobotModel(
+            reduced,
+            self.tool_frame,
+            self.task_axes,
+            self.gravity,
+            source=f"{self.source} with {', '.join(names)} locked",
+            package_dirs=self.package_dirs,
+            urdf_xml=self.urdf_xml,
+        )
+        other.rotation_reference = self.rotation_reference.copy()
+        return other
+
     def with_payload(self, mass: float, offset_in_tool=(0.0, 0.0, 0.0)) -> RobotModel:
         """A copy with a point mass [kg] rigidly attached at ``offset_in_tool`` [m] of the tool."""
         other = self.copy()

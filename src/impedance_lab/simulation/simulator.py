@@ -43,11 +43,13 @@ class DivergenceLimits:
         max_joint_speed: Largest |q̇_i| allowed [rad/s].
         max_torque: Largest |τ_i| allowed [N·m].
         min_singular_value: Smallest singular value of J allowed [m/rad]; 0 disables the check.
+        joint_limits: Stop (status ``stopped``) when a joint leaves its URDF range.
     """
 
     max_joint_speed: float = 50.0
     max_torque: float = 1.0e5
     min_singular_value: float = 1.0e-3
+    joint_limits: bool = True
 
 
 @dataclass
@@ -136,6 +138,10 @@ def simulate(
     wall = plant.wall
     rough = wall is not None and not wall.plain
     normal = wall.normal if wall is not None else np.zeros(3)
+    lower, upper = plant.robot.position_limits
+    limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
+    check_limits = limits.joint_limits and bool(limited.any())
+    names = plant.robot.joint_names
 
     # One list per signal, appended each sample (cheap) and stacked once at the end.
     keys = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured")
@@ -224,6 +230,21 @@ def simulate(
                     f"beyond max_joint_speed {limits.max_joint_speed:g} rad/s"
                 )
             break
+        if check_limits:
+            q_next = y[:nv]
+            out = limited & ((q_next < lower - 1e-9) | (q_next > upper + 1e-9))
+            if out.any():
+                j = int(np.argmax(out))
+                side = "lower" if q_next[j] < lower[j] else "upper"
+                bound = lower[j] if side == "lower" else upper[j]
+                qs = ", ".join(f"{v:+.4f}" for v in q_next)
+                status, last = "stopped", k
+                reason = (
+                    f"joint {names[j]} crossed its {side} limit {bound:+.4f} at t = {t + dt:.4f} s "
+                    f"(q_{j + 1} = {q_next[j]:+.4f}; q = [{qs}]); simulation.joint_limits: ignore "
+                    "lets it pass"
+                )
+                break
     sim_wall = perf() - wall_start
 
     K = max(last, -1) + 1  # samples 0 … last are kept
