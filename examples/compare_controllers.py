@@ -1,6 +1,6 @@
-"""Compare DAC, IAC and the exact-model baseline on one plot.
+"""Compare the paper's DAC and IAC, the exact-model baseline and two classics on one plot.
 
-python examples/compare_controllers.py   # writes compare.png
+python examples/compare_controllers.py   # writes compare.png (refuses to overwrite it)
 """
 
 from pathlib import Path
@@ -8,13 +8,20 @@ from pathlib import Path
 from impedance_lab.plotting import plot_comparison
 from impedance_lab.runner import run_config
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs" / "paper"
+out = Path("compare.png")
+if out.exists():
+    raise SystemExit(f"{out} exists: move it away first (outputs are never overwritten)")
 results = {}
-for name in ("dac_1ms", "iac_1ms", "baseline_1ms"):
-    run = run_config(CONFIGS / f"{name}.yaml")
+for name in (
+    "paper/dac_1ms",
+    "paper/iac_1ms",
+    "paper/baseline_1ms",
+    "zoo/hybrid",
+    "zoo/admittance",
+):
+    run = run_config(name)  # shipped configs by name, from any folder
     results[name] = run.result
-    print(
-        f"{name:13s} SSE(y) = {run.metrics.sse_position:.3e} m²  SSE(f_e) = {run.metrics.sse_force:.2f} N²"
-    )
-plot_comparison(results, "compare.png")
-print("wrote compare.png")
+    m = run.metrics
+    print(f"{name:20s} SSE(y) = {m.sse_position:.3e} m²  SSE(f_e) = {m.sse_force:.2f} N²")
+plot_comparison(results, out)
+print(f"wrote {out}")

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 from pydantic import Field
 
+from ..delay_line import DelayLine
 from ..plugins import PluginConfig
 from .actuator import ActuatorModel
 
@@ -30,13 +29,10 @@ class CommandDelay(ActuatorModel):
 
     def __init__(self, samples: int) -> None:
         self.samples = int(samples)
-        self.reset()
+        self._delay = DelayLine(self.samples)
 
     def reset(self) -> None:
-        self._line: deque[np.ndarray] = deque()
+        self._delay.reset()
 
     def apply(self, tau: np.ndarray) -> np.ndarray:
-        if not self._line:
-            self._line.extend(np.array(tau, float) for _ in range(self.samples))
-        self._line.append(np.array(tau, float))
-        return self._line.popleft()
+        return self._delay.push(tau)

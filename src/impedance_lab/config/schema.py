@@ -273,6 +273,14 @@ class ExperimentConfig(_Strict):
 _cache: dict[int, type[ExperimentConfig]] = {}
 
 
+def _with_list(base: type[BaseModel], static: type[BaseModel], name: str, registry) -> Any:
+    """``base`` with field ``name`` a list of ``registry``'s plug-ins (default empty)."""
+    annotation = typing.cast(Any, list[registry.union()])  # type: ignore[misc]
+    described: Any = Field(default_factory=list, description=static.model_fields[name].description)
+    fields: dict[str, Any] = {name: (annotation, described)}
+    return create_model(static.__name__, __base__=base, **fields)
+
+
 def experiment_model() -> type[ExperimentConfig]:
     """The validation model for the plug-ins registered now (cached until a registry changes)."""
     version = schema_version()
@@ -296,28 +304,8 @@ def experiment_model() -> type[ExperimentConfig]:
                 ),
             ),
         )
-        environment = create_model(
-            "EnvironmentConfig",
-            __base__=environment,
-            sensor_faults=(
-                typing.cast(Any, list[SENSORS.union()]),  # type: ignore[misc]
-                Field(
-                    default_factory=list,
-                    description=EnvironmentConfig.model_fields["sensor_faults"].description,
-                ),
-            ),
-        )
-        simulation = create_model(
-            "SimulationConfig",
-            __base__=SimulationConfig,
-            actuator_faults=(
-                typing.cast(Any, list[ACTUATORS.union()]),  # type: ignore[misc]
-                Field(
-                    default_factory=list,
-                    description=SimulationConfig.model_fields["actuator_faults"].description,
-                ),
-            ),
-        )
+        environment = _with_list(environment, EnvironmentConfig, "sensor_faults", SENSORS)
+        simulation = _with_list(SimulationConfig, SimulationConfig, "actuator_faults", ACTUATORS)
         task = create_model(
             "TaskConfig",
             __base__=TaskConfig,

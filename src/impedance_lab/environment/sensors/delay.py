@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 from pydantic import Field
 
+from ...delay_line import DelayLine
 from ...plugins import PluginConfig
 from .sensor import ForceSensorModel
 
@@ -30,13 +29,10 @@ class Delay(ForceSensorModel):
 
     def __init__(self, samples: int) -> None:
         self.samples = int(samples)
-        self.reset()
+        self._delay = DelayLine(self.samples)
 
     def reset(self) -> None:
-        self._line: deque[np.ndarray] = deque()
+        self._delay.reset()
 
     def measure(self, force: np.ndarray) -> np.ndarray:
-        if not self._line:
-            self._line.extend(np.array(force, float) for _ in range(self.samples))
-        self._line.append(np.array(force, float))
-        return self._line.popleft()
+        return self._delay.push(force)
