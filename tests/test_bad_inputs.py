@@ -90,6 +90,24 @@ def good_run(tmp_path_factory) -> Path:
     return out
 
 
+def _run_with_broken_mesh(d: Path) -> str:
+    """A run folder whose robot has a visual mesh file that is not a mesh."""
+    from impedance_lab.runner import run_config
+
+    mesh = d / "robot" / "meshes" / "broken.obj"
+    mesh.parent.mkdir(parents=True)
+    mesh.write_bytes(b"garbage\x00\x01 not a mesh")
+    config = _urdf(d, _mesh(str(mesh)))
+    out = d / "run"
+    run_config(
+        config,
+        ["task.duration=0.05", "task.position.duration=3.0", "task.force.duration=3.0"],
+        out_dir=out,
+        plot=False,
+    )
+    return str(out)
+
+
 def _damaged(d: Path, good: Path, csv: bytes | None = None, config: str | None = None) -> str:
     run = d / "run"
     shutil.copytree(good, run)

@@ -119,3 +119,53 @@ def test_user_errors_are_one_line_without_traceback(tmp_path):
         assert proc.returncode == 2, proc.stderr
         assert "Traceback" not in proc.stderr
         assert proc.stderr.startswith("impedance-lab: error:")
+
+
+def test_runs_started_in_the_same_second_never_collide(tmp_path, monkeypatch):
+    """Two runs without --out started together (same second, same name) get two folders, both
+    complete; the first is untouched by the second."""
+    monkeypatch.chdir(tmp_path)
+    args = [
+        sys.executable,
+        "-m",
+        "impedance_lab.cli",
+        "run",
+        str(PAPER / "iac_4ms.yaml"),
+        "--no-plot",
+    ]
+    args += ["--set", "task.duration=0.2", "--set", "task.position.duration=3.0"]
+    args += ["--set", "task.force.duration=3.0"]
+    procs = [
+        subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(2)
+    ]
+    assert all(p.wait(timeout=120) == 0 for p in procs)
+    folders = sorted((tmp_path / "runs").iterdir())
+    assert len(folders) == 2 and all((f / "metrics.json").is_file() for f in folders)
+
+
+def test_no_plot_overrides_recorded_and_suffix(tmp_path, monkeypatch, capsys):
+    """--no-plot writes no plot.png; --set overrides are recorded in metrics.json and at the top
+    of config.yaml, and tag the default folder name (set-<hash>)."""
+    monkeypatch.chdir(tmp_path)
+    sets = ["simulation.dt=0.002", "task.duration=0.2", "task.position.duration=3.0"]
+    argv = ["run", str(PAPER / "dac_1ms.yaml"), "--no-plot"]
+    for s in sets:
+        argv += ["--set", s]
+    assert main(argv) == 0
+    (folder,) = (tmp_path / "runs").iterdir()
+    assert folder.name.startswith("dac_1ms-set-") and not (folder / "plot.png").exists()
+    m = json.loads((folder / "metrics.json").read_text())
+    assert m["overrides"] == sets and m["dt"] == 0.002
+    head = (folder / "config.yaml").read_text().splitlines()[: 1 + len(sets)]
+    assert head[1:] == [f"# --set {s}" for s in sets]
+
+
+def test_stopped_run_shows_dashes_not_partial_sses(tmp_path, capsys):
+    """A diverged run's summary line shows '—' for its SSEs (they cover only the truncated
+    log), and says when it stopped."""
+    assert (
+        main(["run", str(PAPER / "dac_4ms.yaml"), "--out", str(tmp_path / "d"), "--no-plot"]) == 3
+    )
+    out, err = capsys.readouterr()
+    assert "SSE(position)=— m²" in out and "SSE(force)=— N²" in out
+    assert "run stopped at t = " in err

@@ -281,3 +281,33 @@ def test_every_shipped_study_validates():
     dts = spec.grid["simulation.dt"]
     assert len(dts) >= 12 and min(dts) == 0.0005 and max(dts) == 0.006
     assert spec.grid["environment.stiffness.scale"] == [0.5, 1, 2, 4] and len(spec.configs) == 3
+
+
+def test_keep_runs_writes_each_cells_run_folder(tmp_path):
+    """--keep-runs writes every cell's usual run folder (config, trajectory, metrics) under
+    DIR/runs, with the cell's metrics."""
+    sweep = _sweep_file(
+        tmp_path, "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002]\n"
+    )
+    rows = run_sweep(sweep, tmp_path / "out", workers=1, progress=False, keep_runs=True).rows
+    folders = sorted((tmp_path / "out" / "runs").iterdir())
+    assert len(folders) == 2
+    for folder, row in zip(folders, rows, strict=True):
+        m = json.loads((folder / "metrics.json").read_text())
+        assert m["sse_force"] == row["sse_force"] and (folder / "trajectory.csv").is_file()
+
+
+def test_local_cluster_binds_loopback_and_is_ended_by_pid():
+    """The embedded LocalCluster listens on 127.0.0.1 only (scheduler and both workers), and
+    no worker process outlives the sweep."""
+    from impedance_lab.sweep.engine import _client
+
+    from ._proc import _listening
+
+    with _client(2, None) as client:
+        pids = sorted({os.getpid(), *client.run(os.getpid).values()})
+        assert len(pids) == 3
+        addresses = {a for pid in pids for a in _listening(pid)}
+        assert addresses == {"127.0.0.1"}, addresses
+    time.sleep(0.5)
+    assert not any(_alive(pid) for pid in pids[1:] if pid != os.getpid())

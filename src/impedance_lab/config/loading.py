@@ -12,7 +12,6 @@ more than :data:`MAX_YAML_VALUES` values (a "billion laughs" document is refused
 from __future__ import annotations
 
 import copy
-import re
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +22,7 @@ from ..exceptions import ConfigError
 from ..plugins import LIST_REGISTRIES, REGISTRIES
 from .errors import format_errors, short_repr
 from .schema import ExperimentConfig, experiment_model
+from .yaml_io import MAX_YAML_VALUES, read_yaml_text
 
 __all__ = [
     "MAX_YAML_VALUES",
@@ -35,77 +35,7 @@ __all__ = [
     "validate_config",
 ]
 
-#: Largest number of values a YAML document may expand to (aliases counted each time used).
-MAX_YAML_VALUES = 200_000
 _PATH_KEYS = (("robot", "urdf"), ("robot", "controller_urdf"))
-
-
-class _SafeLoader(yaml.SafeLoader):
-    """``safe_load``'s loader, with YAML 1.2's floats: ``1e-9`` is a number, not a string."""
-
-
-_SafeLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-        |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""",
-        re.X,
-    ),
-    list("-+0123456789."),
-)
-
-
-def _expanded_size(node: Any, memo: dict[int, int], depth: int = 0) -> int:
-    """Values in ``node`` with shared (aliased) parts counted once per use; memoized by id."""
-    if depth > 200:
-        raise ConfigError([("", "YAML nests deeper than 200 levels")])
-    key = id(node)
-    if key in memo:
-        return memo[key]
-    if isinstance(node, dict):
-        size = 1 + sum(_expanded_size(v, memo, depth + 1) for v in node.values()) + len(node)
-    elif isinstance(node, list):
-        size = 1 + sum(_expanded_size(v, memo, depth + 1) for v in node)
-    else:
-        size = 1
-    memo[key] = size
-    return size
-
-
-def read_yaml_text(data: bytes, source: str) -> Any:
-    """Parse YAML bytes safely: UTF-8, ``safe_load``, bounded expansion; errors name ``source``."""
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            [("", f"not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})")], source
-        ) from None
-    if "\x00" in text:
-        raise ConfigError([("", "contains a NUL byte: not a YAML text file")], source)
-    try:
-        loaded = yaml.load(text, Loader=_SafeLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ConfigError([("", f"YAML syntax error{where}: {problem}")], source) from None
-    except RecursionError:
-        raise ConfigError([("", "YAML nests too deeply")], source) from None
-    if _expanded_size(loaded, {}) > MAX_YAML_VALUES:
-        raise ConfigError(
-            [
-                (
-                    "",
-                    f"YAML expands through aliases to more than {MAX_YAML_VALUES} values "
-                    "(a 'billion laughs' document?); refused",
-                )
-            ],
-            source,
-        )
-    return loaded
 
 
 def _read_yaml(path: Path) -> dict:

@@ -200,6 +200,7 @@ def _client(workers: int | None, scheduler: str | None):
         processes=True,
         host="127.0.0.1",
         dashboard_address=None,
+        worker_dashboard_address=None,
         silence_logs=logging.ERROR,
     )
     client = Client(cluster)

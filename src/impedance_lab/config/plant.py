@@ -1,0 +1,294 @@
+"""The physical side of an experiment from a validated config: the robots (payload, locked
+joints), the initial state and its checks, the wall, joint friction and the null-space task.
+
+Shapes that depend on the robot are checked here, each problem under its dotted key, before
+anything runs. Plug-in sections are built by their own ``from_config``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import ImpedanceLabError
+from ..plugins import REGISTRIES, BuildContext
+from .schema import ExperimentConfig
+
+__all__ = ["PlantSetup", "build_plant", "check_start", "joint_friction", "plugin", "setup"]
+
+
+def plugin(ctx: BuildContext, section: str, config: Any) -> Any:
+    """Build the plug-in configured at ``section`` by its own ``from_config``."""
+    return (
+        REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
+    )
+
+
+class PlantSetup(NamedTuple):
+    """The physical side of an experiment, built from the robot, initial-state and
+    environment sections (what a viewer needs, without controller or task).
+
+    Attributes:
+        plant_robot: The simulated robot (payload included).
+        controller_robot: The model the controller believes.
+        wall: The environment (None only while problems are pending).
+        q0: Initial joint positions [rad], shape (nq,).
+        dq0: Initial joint velocities [rad/s], shape (nv,).
+    """
+
+    plant_robot: Any
+    controller_robot: Any
+    wall: Any
+    q0: np.ndarray | None
+    dq0: np.ndarray | None
+
+
+def _plugin(ctx: BuildContext, section: str, config: Any) -> Any:
+    """Build the plug-in configured at ``section`` by its own ``from_config``."""
+    return (
+        REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
+    )
+
+
+def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
+    from ..robot import RobotModel
+
+    rc = cfg.robot
+    if len(set(rc.task_axes)) != len(rc.task_axes):
+        ctx.problems.append(("robot.task_axes", f"duplicate axes in {rc.task_axes}"))
+    gravity_or_none = ctx.at("robot").vector("gravity", rc.gravity, 3, "x, y, z in m/s²")
+    ctx.check()
+    gravity = [float(g) for g in np.asarray(gravity_or_none)]  # [m/s²], (3,)
+
+    def load(urdf: str | None):
+        if urdf is None:
+            assert rc.stock is not None  # the schema requires exactly one of urdf, stock
+            return RobotModel.from_example_robot_data(
+                rc.stock, rc.tool_frame, rc.task_axes, gravity
+            )
+        return RobotModel.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
+
+    plant_robot = load(rc.urdf)
+    controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
+    if rc.locked_joints:
+        names, values = list(rc.locked_joints), list(rc.locked_joints.values())
+        try:
+            plant_robot = plant_robot.with_locked_joints(names, values)
+            controller_robot = controller_robot.with_locked_joints(names, values)
+        except KeyError as exc:
+            ctx.problems.append(("robot.locked_joints", str(exc.args[0])))
+            ctx.check()
+    if rc.payload is not None and rc.payload.mass > 0:
+        offset = ctx.at("robot.payload").vector(
+            "offset", rc.payload.offset, 3, "tool-frame x, y, z in m"
+        )
+        ctx.check()
+        plant_robot = plant_robot.with_payload(rc.payload.mass, offset)
+    n, nv = plant_robot.n_task, plant_robot.nv
+    if n > nv:
+        ctx.problems.append(
+            (
+                "robot.task_axes",
+                f"{n} task axes {rc.task_axes} for {nv} joints: a task may have at most as many "
+                f"axes as the arm has joints, choose at most {nv} among x y z rx ry rz",
+            )
+        )
+        ctx.check()
+    return plant_robot, controller_robot
+
+
+def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot):
+    from ..robot import planar_2link_ik, solve_ik
+    from ..robot.ik import UnreachableTarget
+
+    ist, rc = cfg.initial_state, cfg.robot
+    n, nv = plant_robot.n_task, plant_robot.nv
+    at = ctx.at("initial_state")
+    if (ist.q is None) == (ist.ik is None):
+        at.problem("", "give exactly one of initial_state.q or initial_state.ik")
+        ctx.check()
+    # Rotational task coordinates are measured from a reference orientation.
+    ref = rc.orientation_reference
+    seed = None
+    if ist.ik is not None:
+        seed_value = ist.ik.seed if ist.ik.seed is not None else np.zeros(nv)
+        seed = at.vector("ik.seed", seed_value, nv, "joint positions in rad")
+    if ref == "identity":
+        R_ref = np.eye(3)
+    elif ref == "initial":
+        q_ref = ist.q if ist.q is not None else seed
+        R_ref = None
+        if q_ref is not None and len(q_ref) == plant_robot.nq:
+            R_ref = plant_robot.tool_pose(q_ref).rotation_tool_in_world
+    else:
+        rpy = ctx.at("robot").vector("orientation_reference", ref, 3, "roll, pitch, yaw in rad")
+        R_ref = pin.rpy.rpyToMatrix(*rpy) if rpy is not None else None
+    if R_ref is not None:
+        plant_robot.set_rotation_reference(R_ref)
+        controller_robot.set_rotation_reference(R_ref)
+
+    q0 = None
+    if ist.q is not None:
+        q0 = at.vector("q", ist.q, plant_robot.nq, "joint positions in rad")
+    elif ist.ik is not None:
+        axes = ", ".join(plant_robot.task_axes)
+        target = at.vector("ik.position", ist.ik.position, n, f"one per task axis {axes}")
+        if target is not None and seed is not None:
+            try:
+                if nv == 2 and plant_robot.task_axes == ("x", "y") and ist.ik.seed is None:
+                    q0 = planar_2link_ik(plant_robot, target, ist.ik.elbow).q
+                else:
+                    q0 = solve_ik(plant_robot, target, seed).q
+            except (UnreachableTarget, ImpedanceLabError) as exc:
+                at.problem("ik.position", str(exc))
+    dq_value = ist.dq if ist.dq is not None else np.zeros(nv)
+    dq0 = at.vector("dq", dq_value, nv, "joint velocities in rad/s")
+    return q0, dq0
+
+
+def _wall(cfg: ExperimentConfig, ctx: BuildContext):
+    from ..environment import Wall
+    from ..environment.wall import SurfaceFeature
+
+    ec = cfg.environment
+    at = ctx.at("environment.wall")
+    point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
+    normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")
+    if normal is not None and np.linalg.norm(normal) == 0:
+        at.problem("normal", "must be non-zero")
+        normal = None
+    features = []
+    for i, f in enumerate(ec.wall.features):
+        along = at.vector(f"features[{i}].along", f.along, 3, "x, y, z")
+        if along is None or normal is None:
+            continue
+        n = np.asarray(normal, float) / np.linalg.norm(normal)
+        a = np.asarray(along, float)
+        tangent = a - float(a @ n) * n
+        if float(np.linalg.norm(tangent)) < 1e-9 * float(np.linalg.norm(a)):
+            at.problem(f"features[{i}].along", "must not be along the wall normal")
+            continue
+        features.append(SurfaceFeature(tangent / np.linalg.norm(tangent), f.start, f.end, f.depth))
+    stiffness = plugin(ctx, "environment.stiffness", ec.stiffness)
+    if point is None or normal is None:
+        return None
+    retreat = ec.wall.retreat
+    friction = ec.friction
+    return Wall(
+        point,
+        normal,
+        stiffness,
+        ec.damping,
+        friction=friction.mu if friction is not None else 0.0,
+        slip_speed=friction.slip_speed if friction is not None else 1e-3,
+        retreat_times=retreat.times if retreat is not None else None,
+        retreat_values=retreat.values if retreat is not None else None,
+        features=features,
+    )
+
+
+def joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
+    from ..simulation import JointFriction
+
+    jf = cfg.robot.joint_friction
+    if jf is None:
+        return None
+    at = ctx.at("robot.joint_friction")
+    viscous = at.vector("viscous", jf.viscous, robot.nv, "one per joint in N·m·s/rad")
+    coulomb = at.vector("coulomb", jf.coulomb, robot.nv, "one per joint in N·m")
+    for key, value in (("viscous", viscous), ("coulomb", coulomb)):
+        if value is not None and np.any(value < 0):
+            at.problem(key, "must be non-negative")
+    ctx.check()
+    assert viscous is not None and coulomb is not None
+    return JointFriction(viscous, coulomb, jf.slip_speed)
+
+
+def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
+    """The posture task of a redundant arm (None for a square task)."""
+    from ..signals import NullSpaceTask
+
+    if robot.n_task == robot.nv:
+        return None
+    ns = cfg.task.null_space
+    ns_posture: Any = None if ns is None else ns.posture
+    ns_k: Any = 20.0 if ns is None else ns.stiffness
+    ns_d: Any = 5.0 if ns is None else ns.damping
+    at = ctx.at("task.null_space")
+    joints = "one per joint in rad"
+    posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else q0
+    K = at.vector("stiffness", ns_k, robot.nv, "one per joint in N·m/rad")
+    D = at.vector("damping", ns_d, robot.nv, "one per joint in N·m·s/rad")
+    ctx.check()
+    assert K is not None and D is not None
+    return NullSpaceTask(np.asarray(posture, float), K, D)
+
+
+def setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, BuildContext]:
+    ctx = BuildContext("", None, None, cfg.simulation.dt, cfg.task.duration, [], source)
+    plant_robot, controller_robot = _robots(cfg, ctx)
+    ctx.robot, ctx.plant_robot = controller_robot, plant_robot
+    q0, dq0 = _initial_state(cfg, ctx, plant_robot, controller_robot)
+    wall = _wall(cfg, ctx)
+    if q0 is not None:
+        ctx.null_space = _null_space(cfg, ctx, controller_robot, q0)
+    if cfg.simulation.singularity == "damped":
+        ctx.singularity_damping = cfg.simulation.singularity_damping
+    return PlantSetup(plant_robot, controller_robot, wall, q0, dq0), ctx
+
+
+def _fmt(v: np.ndarray) -> str:
+    return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
+
+
+def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> None:
+    """The initial tool is at task.position's start and on the wall (not inside it), within
+    ``initial_state.tolerance``: a moved wall or start must not silently begin deep in it."""
+    tol = cfg.initial_state.tolerance
+    x0 = robot.kinematics(q0, np.zeros(robot.nv)).position  # [m | rad], (n,)
+    x_d0 = np.asarray(position_profile(0.0).position, float)
+    gap = np.abs(robot.task_difference(x_d0, x0)) if x_d0.shape == x0.shape else None
+    if gap is not None and gap.max() > tol:
+        nl = len(robot.translational_rows)
+        where = [f"{gap[:nl].max() * 1e3:.3g} mm"] if nl and gap[:nl].max() > tol else []
+        if gap[nl:].size and gap[nl:].max() > tol:
+            where.append(f"{gap[nl:].max() * 1e3:.3g} mrad")
+        ctx.problems.append(
+            (
+                "initial_state",
+                f"the initial tool {_fmt(x0)} is {' and '.join(where)} from task.position's "
+                f"start {_fmt(x_d0)} [m | rad] (tolerance {tol:g}): move one of them",
+            )
+        )
+    if wall is not None:
+        p0 = robot.tool_pose(q0).position_tool_in_world
+        depth = wall.penetration(p0)  # [m], > 0 inside
+        if depth > tol:
+            force = wall.stiffness(0.0) * depth
+            ctx.problems.append(
+                (
+                    "initial_state",
+                    f"the initial tool {_fmt(p0)} m starts {depth * 1e3:.3g} mm inside the wall "
+                    f"(about {force:.3g} N at t = 0; tolerance {tol * 1e3:g} mm)",
+                )
+            )
+        elif cfg.initial_state.on_wall and depth < -tol:
+            ctx.problems.append(
+                (
+                    "initial_state",
+                    f"the initial tool {_fmt(p0)} m is {-depth * 1e3:.3g} mm off the wall "
+                    f"through {_fmt(wall.point)} m (tolerance {tol * 1e3:g} mm); set "
+                    "initial_state.on_wall: false for a start in free space",
+                )
+            )
+    ctx.check()
+
+
+def build_plant(cfg: ExperimentConfig, source: str | None = None) -> PlantSetup:
+    """Only the physical side of a config (robots, initial state, wall): no controller is
+    built, no base parameters identified. Raises :class:`ConfigError` on any problem."""
+    setup_, ctx = setup(cfg, source)
+    ctx.check()
+    return setup_
