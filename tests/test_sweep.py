@@ -129,6 +129,67 @@ def test_sweep_on_a_real_distributed_cluster(tmp_path):
     assert not any(_alive(p.pid) for p in procs)
 
 
+def test_a_worker_killed_mid_sweep_has_its_cells_retried(tmp_path):
+    """On a real cluster of two workers, SIGKILL one of them while the sweep runs: Dask moves
+    its tasks to the survivor, and every cell still ends as an ok row."""
+    bin_dir = Path(sys.executable).parent
+    dask = str(bin_dir / "dask")
+    info = tmp_path / "scheduler.json"
+    common = ["--no-dashboard"]
+    procs = [
+        subprocess.Popen(
+            [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", *common,
+             "--scheduler-file", str(info)],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )
+    ]  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while not info.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        address = json.loads(info.read_text())["address"]
+        for _ in range(2):
+            procs.append(
+                subprocess.Popen(
+                    [dask, "worker", address, "--nthreads", "1", "--nworkers", "1",
+                     "--host", "127.0.0.1", "--no-nanny", *common],
+                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                )
+            )  # fmt: skip
+        from dask.distributed import Client
+
+        with Client(address, timeout="30s") as client:
+            client.wait_for_workers(2, timeout=60)
+        body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
+        sweep = _sweep_file(tmp_path, body)
+        sweep.write_text(sweep.read_text().replace("task.duration=0.2", "task.duration=0.5"))
+        out = tmp_path / "out"
+        cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
+        runner = subprocess.Popen(
+            [*cmd, "--scheduler", address, "--no-progress"], stderr=subprocess.PIPE
+        )
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not list((out / "cells").glob("*.json")):
+            time.sleep(0.05)
+        os.kill(procs[1].pid, signal.SIGKILL)  # one worker dies mid-sweep
+        procs[1].wait(timeout=20)
+        _, err = runner.communicate(timeout=300)
+        assert runner.returncode == 0, err
+        table = pq.read_table(out / "results.parquet").to_pylist()
+        assert len(table) == 8 and all(r["status"] == "ok" for r in table)
+        assert {int(r["worker"].rsplit(":", 1)[1]) for r in table[-2:]} == {procs[2].pid}
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                os.kill(proc.pid, signal.SIGTERM)
+        for proc in procs:
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.kill(proc.pid, signal.SIGKILL)
+                proc.wait()
+
+
 def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
     """SIGTERM part way through keeps every finished cell (whole files, no partial row); the
     rerun skips exactly those, runs the rest, and the final table equals an uninterrupted
