@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -71,17 +72,17 @@ def _alive(pid: int) -> bool:
         return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
 
 
-def test_sweep_on_a_real_distributed_cluster(tmp_path):
-    """`dask scheduler` and two `dask worker` processes on 127.0.0.1; `impedance-lab sweep
-    --scheduler` runs there (both workers take cells); the processes are ended by their PIDs."""
-    bin_dir = Path(sys.executable).parent
-    dask = str(bin_dir / "dask")
+@contextlib.contextmanager
+def _real_cluster(tmp_path: Path, workers: int = 2):
+    """`dask scheduler` and ``workers`` `dask worker` processes on 127.0.0.1, ended by their
+    PIDs afterwards; yields (address, [scheduler, worker, …] processes)."""
+    dask = str(Path(sys.executable).parent / "dask")
     info = tmp_path / "scheduler.json"
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     procs = [
         subprocess.Popen(
             [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-             "--scheduler-file", str(info)],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+             "--scheduler-file", str(info)], **quiet,
         )
     ]  # fmt: skip
     try:
@@ -90,18 +91,35 @@ def test_sweep_on_a_real_distributed_cluster(tmp_path):
             time.sleep(0.2)
         address = json.loads(info.read_text())["address"]
         assert address.startswith("tcp://127.0.0.1:")
-        for _ in range(2):
+        for _ in range(workers):
             procs.append(
                 subprocess.Popen(
                     [dask, "worker", address, "--nthreads", "1", "--nworkers", "1",
-                     "--host", "127.0.0.1", "--no-dashboard", "--no-nanny"],
-                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                     "--host", "127.0.0.1", "--no-dashboard", "--no-nanny"], **quiet,
                 )
             )  # fmt: skip
         from dask.distributed import Client
 
         with Client(address, timeout="30s") as client:
-            client.wait_for_workers(2, timeout=60)
+            client.wait_for_workers(workers, timeout=60)
+        yield address, procs
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                os.kill(proc.pid, signal.SIGTERM)
+        for proc in procs:
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.kill(proc.pid, signal.SIGKILL)
+                proc.wait()
+    assert not any(_alive(p.pid) for p in procs)
+
+
+def test_sweep_on_a_real_distributed_cluster(tmp_path):
+    """`dask scheduler` and two `dask worker` processes on 127.0.0.1; `impedance-lab sweep
+    --scheduler` runs there (both workers take cells); the processes are ended by their PIDs."""
+    with _real_cluster(tmp_path) as (address, procs):
         sweep = _sweep_file(
             tmp_path,
             "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002, 0.0025, 0.004]\n",
@@ -117,49 +135,12 @@ def test_sweep_on_a_real_distributed_cluster(tmp_path):
         assert _exact(table[3]) == _exact(single.metrics.as_dict())
         pids = {int(r["worker"].rsplit(":", 1)[1]) for r in table}
         assert pids <= {p.pid for p in procs[1:]} and len(pids) == 2
-    finally:
-        for proc in procs:
-            os.kill(proc.pid, signal.SIGTERM)
-        for proc in procs:
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.kill(proc.pid, signal.SIGKILL)
-                proc.wait()
-    assert not any(_alive(p.pid) for p in procs)
 
 
 def test_a_worker_killed_mid_sweep_has_its_cells_retried(tmp_path):
     """On a real cluster of two workers, SIGKILL one of them while the sweep runs: Dask moves
     its tasks to the survivor, and every cell still ends as an ok row."""
-    bin_dir = Path(sys.executable).parent
-    dask = str(bin_dir / "dask")
-    info = tmp_path / "scheduler.json"
-    common = ["--no-dashboard"]
-    procs = [
-        subprocess.Popen(
-            [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", *common,
-             "--scheduler-file", str(info)],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        )
-    ]  # fmt: skip
-    try:
-        deadline = time.monotonic() + 60
-        while not info.exists() and time.monotonic() < deadline:
-            time.sleep(0.2)
-        address = json.loads(info.read_text())["address"]
-        for _ in range(2):
-            procs.append(
-                subprocess.Popen(
-                    [dask, "worker", address, "--nthreads", "1", "--nworkers", "1",
-                     "--host", "127.0.0.1", "--no-nanny", *common],
-                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                )
-            )  # fmt: skip
-        from dask.distributed import Client
-
-        with Client(address, timeout="30s") as client:
-            client.wait_for_workers(2, timeout=60)
+    with _real_cluster(tmp_path) as (address, procs):
         body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
         sweep = _sweep_file(tmp_path, body)
         sweep.write_text(sweep.read_text().replace("task.duration=0.2", "task.duration=0.5"))
@@ -178,16 +159,6 @@ def test_a_worker_killed_mid_sweep_has_its_cells_retried(tmp_path):
         table = pq.read_table(out / "results.parquet").to_pylist()
         assert len(table) == 8 and all(r["status"] == "ok" for r in table)
         assert {int(r["worker"].rsplit(":", 1)[1]) for r in table[-2:]} == {procs[2].pid}
-    finally:
-        for proc in procs:
-            if proc.poll() is None:
-                os.kill(proc.pid, signal.SIGTERM)
-        for proc in procs:
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.kill(proc.pid, signal.SIGKILL)
-                proc.wait()
 
 
 def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
