@@ -212,7 +212,7 @@ class Registry:
                     raise PluginError(
                         f"{self.concept} plug-in {name!r} = {value!r} ({dist}) {problem}"
                     )
-                self._add(name, cls, f"{value} ({dist})", "")
+                self._store(name, cls, f"{value} ({dist})")
         return self._plugins
 
     def reload(self) -> None:
@@ -224,10 +224,15 @@ class Registry:
         _version += 1
 
     def _add(self, kind: str, cls: Any, origin: str, key: str) -> None:
-        global _version
+        """Check ``cls`` is a plug-in of this concept, then store it (``key`` names the config
+        key in the error)."""
         problem = self._problem_with(cls)
         if problem:
             raise ConfigError([(key, f"{origin}: {problem}")])
+        self._store(kind, cls, origin)
+
+    def _store(self, kind: str, cls: Any, origin: str) -> None:
+        global _version
         plugins = self._plugins if self._plugins is not None else self._load()
         if kind in plugins and plugins[kind] is not cls:
             raise PluginConflict(self.concept, kind, [self._origin[kind], origin])

@@ -159,34 +159,17 @@ def parse_override(item: str) -> tuple[list[str], Any]:
     return [p.strip() for p in parts], value
 
 
-def _absolute_paths_in(key: str, value: Any, base: Path) -> Any:
-    """Resolve relative paths inside an override's value (itself, or a mapping holding them)
-    against ``base``: URDF files and ``./plugin.py:Class`` kinds."""
-    if key in LIST_REGISTRIES and isinstance(value, list):
-        for item in value:
-            if isinstance(item, dict) and "kind" in item:
-                item["kind"] = _absolute_plugin_path(item["kind"], base)
-        return value
-    targets = [".".join(k) for k in _PATH_KEYS] + [f"{d}.kind" for d in REGISTRIES]
-    for target in targets:
-        if target != key and not target.startswith(key + "."):
-            continue
-        rest = target[len(key) + 1 :].split(".") if target != key else []
-        holder: Any = None
-        node: Any = value
-        for part in rest:
-            holder, node = node, node.get(part) if isinstance(node, dict) else None
-        if not isinstance(node, str):
-            continue
-        if target.endswith(".kind"):
-            fixed = _absolute_plugin_path(node, base)
-        else:
-            fixed = node if Path(node).is_absolute() else str((base / node).resolve())
-        if not rest:
-            value = fixed
-        else:
-            holder[rest[-1]] = fixed
-    return value
+def _absolute_paths_in(parts: list[str], value: Any, base: Path) -> Any:
+    """``value`` set at ``parts`` with its relative paths resolved against ``base``, by the same
+    rules as a file's (:func:`_absolutize`): the value is nested under its key, resolved, and
+    taken back out."""
+    nested: Any = value
+    for part in reversed(parts):
+        nested = {part: nested}
+    node: Any = _absolutize(nested, base)
+    for part in parts:
+        node = node[part]
+    return node
 
 
 def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) -> dict:
@@ -206,7 +189,7 @@ def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) ->
                     [(where, f"is a value, not a section; cannot set {'.'.join(parts)}")]
                 )
             node = nxt
-        value = _absolute_paths_in(".".join(parts), value, base)
+        value = _absolute_paths_in(parts, value, base)
         node[parts[-1]] = value
     return out
 

@@ -541,8 +541,7 @@ class RobotModel:
         gripper's fingers, at ``positions`` [rad | m] (default the neutral configuration).
 
         Raises:
-            ConfigError-like :class:`~impedance_lab.exceptions.TaskSpaceError`: never; an
-            unknown joint name raises ``KeyError`` listing the joints (caught by the config).
+            KeyError: A name that is not a joint of the model (the message lists the joints).
         """
         unknown = [n for n in names if not self.model.existJointName(n)]
         if unknown:
