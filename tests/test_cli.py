@@ -169,3 +169,22 @@ def test_stopped_run_shows_dashes_not_partial_sses(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert "SSE(position)=— m²" in out and "SSE(force)=— N²" in out
     assert "run stopped at t = " in err
+
+
+def test_reader_that_stops_early_gets_no_error_line():
+    """`impedance-lab configs | head -1`: the closed pipe ends the listing quietly (exit
+    128 + SIGPIPE, as Unix tools do), with nothing on stderr."""
+    import signal
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "impedance_lab.cli", "configs"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # the reader is gone before the listing is written
+    err = proc.stderr.read()
+    code = proc.wait(timeout=60)
+    assert err == ""
+    assert code == 128 + signal.SIGPIPE

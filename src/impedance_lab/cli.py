@@ -282,10 +282,18 @@ def main(argv: list[str] | None = None) -> int:
         "sweep-plot": _cmd_sweep_plot,
     }[args.command]
     try:
-        return handler(args)
+        code = handler(args)
+        sys.stdout.flush()  # inside the try: a reader that left early is handled below
+        return code
     except ImpedanceLabError as exc:
         print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_USER_ERROR
+    except BrokenPipeError:
+        # The reader stopped early (`impedance-lab configs | head`): stop quietly, as Unix
+        # tools do, and keep Python from complaining again when it flushes stdout at exit.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
     except OSError as exc:  # e.g. an output folder that cannot be written
         where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
         print(f"{PROG}: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
