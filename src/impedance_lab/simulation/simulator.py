@@ -35,6 +35,42 @@ from .result import Result
 __all__ = ["DivergenceLimits", "Experiment", "simulate"]
 
 
+# Why a run stopped: one sentence each, shared by both engines (compiled.py formats the
+# compiled loop's stop records with these, so the two engines give the same reason text).
+def torque_reason(t: float, j: int | None, value: float, limits: DivergenceLimits) -> str:
+    """Joint ``j``'s torque ``value`` [N·m] at t [s] beyond the bound (j None: non-finite)."""
+    if j is None:
+        return f"non-finite torque at t = {t:.4f} s"
+    return (
+        f"torque of joint {j + 1} reached {value:.4g} N·m at t = {t:.4f} s, beyond "
+        f"max_torque {limits.max_torque:g} N·m"
+    )
+
+
+def speed_reason(t: float, dt: float, j: int | None, value: float, limits: DivergenceLimits) -> str:
+    """Joint ``j``'s speed ``value`` [rad/s] at t + T_s beyond the bound (j None: non-finite)."""
+    if j is None:
+        return f"state became non-finite between t = {t:.4f} s and {t + dt:.4f} s"
+    return (
+        f"speed of joint {j + 1} reached {value:.4g} rad/s at t = {t + dt:.4f} s, "
+        f"beyond max_joint_speed {limits.max_joint_speed:g} rad/s"
+    )
+
+
+def limit_reason(
+    t: float, dt: float, j: int, q_next: np.ndarray, lower: np.ndarray, upper: np.ndarray, names
+) -> str:
+    """Joint ``j`` left its URDF range [rad] in the period from t [s]: which side, where."""
+    side = "lower" if q_next[j] < lower[j] else "upper"
+    bound = lower[j] if side == "lower" else upper[j]
+    qs = ", ".join(f"{v:+.4f}" for v in q_next)
+    return (
+        f"joint {names[j]} crossed its {side} limit {bound:+.4f} at t = {t + dt:.4f} s "
+        f"(q_{j + 1} = {q_next[j]:+.4f}; q = [{qs}]); simulation.joint_limits: ignore "
+        "lets it pass"
+    )
+
+
 @dataclass(frozen=True)
 class DivergenceLimits:
     """Bounds beyond which a run is declared diverged.
@@ -111,6 +147,35 @@ def _may_be_singular(J: np.ndarray, limits: DivergenceLimits) -> bool:
         det = abs(float(np.linalg.det(J)))
     fro = float(np.sqrt((J * J).sum()))
     return det < limits.min_singular_value * fro ** (n - 1)
+
+
+def run_meta(exp: Experiment) -> dict:
+    """The Result's ``meta`` of a run of ``exp``: its name, the faults and friction models in
+    it (one line each) and the controller's facts; the same whichever engine runs it."""
+    plant, wall = exp.plant, exp.plant.wall
+    meta: dict = {"name": exp.name}
+    faults = []
+    if hasattr(exp.sensor, "stages"):
+        faults.append(f"sensor: {exp.sensor.describe()}")
+    if exp.actuator is not None:
+        faults.append(f"actuator: {exp.actuator.describe()}")
+    if plant.joint_friction is not None:
+        jf = plant.joint_friction
+        faults.append(
+            f"joint friction: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
+            f"{jf.coulomb.tolist()} N·m"
+        )
+    if wall is not None and not wall.plain:
+        faults.append(
+            f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
+            f"{'moving' if wall._times is not None else 'fixed'}"
+        )
+    if faults:
+        meta["faults"] = faults
+    info = exp.controller.info()
+    if info:
+        meta["controller_info"] = info
+    return meta
 
 
 def simulate(
@@ -209,41 +274,28 @@ def simulate(
         if not peak <= limits.max_torque:
             status, last = "diverged", k
             if not np.all(np.isfinite(tau)):
-                reason = f"non-finite torque at t = {t:.4f} s"
+                reason = torque_reason(t, None, float("nan"), limits)
             else:
                 j = int(np.argmax(np.abs(tau)))
-                reason = (
-                    f"torque of joint {j + 1} reached {tau[j]:.4g} N·m at t = {t:.4f} s, beyond "
-                    f"max_torque {limits.max_torque:g} N·m"
-                )
+                reason = torque_reason(t, j, float(tau[j]), limits)
             break
         y = plant.step(t, y, tau_applied, dt)
         speed = float(np.abs(y).max() if not np.isfinite(y[:nv].sum()) else np.abs(y[nv:]).max())
         if not speed <= limits.max_joint_speed:
             status, last = "diverged", k
             if not np.all(np.isfinite(y)):
-                reason = f"state became non-finite between t = {t:.4f} s and {t + dt:.4f} s"
+                reason = speed_reason(t, dt, None, float("nan"), limits)
             else:
                 j = int(np.argmax(np.abs(y[nv:])))
-                reason = (
-                    f"speed of joint {j + 1} reached {y[nv + j]:.4g} rad/s at t = {t + dt:.4f} s, "
-                    f"beyond max_joint_speed {limits.max_joint_speed:g} rad/s"
-                )
+                reason = speed_reason(t, dt, j, float(y[nv + j]), limits)
             break
         if check_limits:
             q_next = y[:nv]
             out = limited & ((q_next < lower - 1e-9) | (q_next > upper + 1e-9))
             if out.any():
                 j = int(np.argmax(out))
-                side = "lower" if q_next[j] < lower[j] else "upper"
-                bound = lower[j] if side == "lower" else upper[j]
-                qs = ", ".join(f"{v:+.4f}" for v in q_next)
                 status, last = "stopped", k
-                reason = (
-                    f"joint {names[j]} crossed its {side} limit {bound:+.4f} at t = {t + dt:.4f} s "
-                    f"(q_{j + 1} = {q_next[j]:+.4f}; q = [{qs}]); simulation.joint_limits: ignore "
-                    "lets it pass"
-                )
+                reason = limit_reason(t, dt, j, q_next, lower, upper, names)
                 break
     sim_wall = perf() - wall_start
 
@@ -254,28 +306,7 @@ def simulate(
 
     widths = {"q": nv, "dq": nv, "tau": nv, "f_measured": n}
     state_names = list(state_log[0]) if state_log else []
-    meta: dict = {"name": exp.name}
-    faults = []
-    if hasattr(exp.sensor, "stages"):
-        faults.append(f"sensor: {exp.sensor.describe()}")
-    if actuator is not None:
-        faults.append(f"actuator: {actuator.describe()}")
-    if plant.joint_friction is not None:
-        jf = plant.joint_friction
-        faults.append(
-            f"joint friction: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
-            f"{jf.coulomb.tolist()} N·m"
-        )
-    if rough and wall is not None:
-        faults.append(
-            f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
-            f"{'moving' if wall._times is not None else 'fixed'}"
-        )
-    if faults:
-        meta["faults"] = faults
-    info = ctrl.info()
-    if info:
-        meta["controller_info"] = info
+    meta = run_meta(exp)
     return Result(
         t=np.arange(K) * dt,
         **{key: stack(log[key], widths.get(key, n)) for key in keys},

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from pydantic import Field
 
 from ..plugins import PluginConfig
@@ -30,3 +31,6 @@ class ConstantForce(ForceProfile):
 
     def __call__(self, t: float) -> float:
         return self.value
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        return np.full(len(times), float(self.value))

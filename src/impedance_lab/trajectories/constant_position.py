@@ -40,3 +40,8 @@ class ConstantPosition(PositionProfile):
 
     def __call__(self, t: float) -> DesiredMotion:
         return DesiredMotion(self.position, self._zero, self._zero)
+
+    def sample(self, times: np.ndarray) -> DesiredMotion:
+        shape = (len(times), len(self.position))
+        zero = np.zeros(shape)
+        return DesiredMotion(np.broadcast_to(self.position, shape).copy(), zero, zero.copy())

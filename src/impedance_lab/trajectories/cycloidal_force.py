@@ -7,7 +7,9 @@ from typing import Any
 from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
-from .profile import ForceProfile, cycloid
+import numpy as np
+
+from .profile import ForceProfile, cycloid, cycloid_array
 
 __all__ = ["CycloidalForce"]
 
@@ -42,3 +44,7 @@ class CycloidalForce(ForceProfile):
 
     def __call__(self, t: float) -> float:
         return self.magnitude * cycloid(t - self.start_time, self.duration)[0]
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        s = cycloid_array(np.asarray(times, float) - self.start_time, self.duration)[0]
+        return self.magnitude * s

@@ -8,7 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
-from .profile import DesiredMotion, PositionProfile, cycloid
+from .profile import DesiredMotion, PositionProfile, cycloid, cycloid_array
 
 __all__ = ["CycloidalPosition"]
 
@@ -54,3 +54,8 @@ class CycloidalPosition(PositionProfile):
         s, ds, dds = cycloid(t - self.start_time, self.duration)
         d = self._delta
         return DesiredMotion(self.start + s * d, ds * d, dds * d)
+
+    def sample(self, times: np.ndarray) -> DesiredMotion:
+        s, ds, dds = cycloid_array(np.asarray(times, float) - self.start_time, self.duration)
+        d = self._delta
+        return DesiredMotion(self.start + s[:, None] * d, ds[:, None] * d, dds[:, None] * d)

@@ -17,7 +17,7 @@ from pydantic import BaseModel
 
 from ..plugins import BuildContext, PluginConfig
 
-__all__ = ["DesiredMotion", "ForceProfile", "PositionProfile", "cycloid"]
+__all__ = ["DesiredMotion", "ForceProfile", "PositionProfile", "cycloid", "cycloid_array"]
 
 
 def cycloid(t: float, duration: float) -> tuple[float, float, float]:
@@ -32,6 +32,18 @@ def cycloid(t: float, duration: float) -> tuple[float, float, float]:
         (1.0 - math.cos(w * t)) / duration,
         w * math.sin(w * t) / duration,
     )
+
+
+def cycloid_array(t: np.ndarray, duration: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`cycloid` at many times ``t`` [s] at once (numpy), each result shaped like ``t``."""
+    t = np.asarray(t, dtype=float)
+    w = 2.0 * math.pi / duration
+    inside = (t > 0.0) & (t < duration)
+    sin, cos = np.sin(w * t), np.cos(w * t)
+    s = np.where(inside, t / duration - sin / (2.0 * math.pi), np.where(t <= 0.0, 0.0, 1.0))
+    ds = np.where(inside, (1.0 - cos) / duration, 0.0)
+    dds = np.where(inside, w * sin / duration, 0.0)
+    return s, ds, dds
 
 
 class DesiredMotion(NamedTuple):
@@ -62,6 +74,19 @@ class PositionProfile(abc.ABC):
     def __call__(self, t: float) -> DesiredMotion:
         """Desired position, velocity and acceleration at ``t`` [s]."""
 
+    def sample(self, times: np.ndarray) -> DesiredMotion:
+        """The profile at many times [s] at once: each field of shape (len(times), n).
+
+        The compiled engine tabulates x_d(t) with it. This default calls the profile once per
+        time; a profile may override it with array arithmetic (same values to round-off).
+        """
+        rows = [self(t) for t in np.asarray(times, float).tolist()]
+        return DesiredMotion(
+            np.array([r.position for r in rows], dtype=float),
+            np.array([r.velocity for r in rows], dtype=float),
+            np.array([r.acceleration for r in rows], dtype=float),
+        )
+
 
 class ForceProfile(abc.ABC):
     """f_d(t): desired normal contact force [N]; a plug-in sets ``Config`` and ``from_config``."""
@@ -76,3 +101,7 @@ class ForceProfile(abc.ABC):
     @abc.abstractmethod
     def __call__(self, t: float) -> float:
         """Desired force at ``t`` [s], in N."""
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        """f_d at many times [s] at once [N], shape (len(times),) (default: one call each)."""
+        return np.array([float(self(t)) for t in np.asarray(times, float).tolist()])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from pydantic import Field
 
 from .profile import StiffnessConfig, StiffnessProfile
@@ -29,3 +30,6 @@ class ConstantStiffness(StiffnessProfile):
 
     def __call__(self, t: float) -> float:
         return self.value
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        return np.full(np.shape(times), float(self.value))

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from pydantic import Field
 
 from .profile import StiffnessConfig, StiffnessProfile
@@ -47,3 +49,9 @@ class PaperStiffness(StiffnessProfile):
         if t < self.switch_time:
             return self.base + self.amplitude * math.sin(math.pi * t / 2.0)
         return self.base * math.exp(-self.decay_rate * (t - self.switch_time))
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        t = np.asarray(times, float)
+        rise = self.base + self.amplitude * np.sin(np.pi * t / 2.0)
+        decay = self.base * np.exp(-self.decay_rate * (t - self.switch_time))
+        return np.where(t < self.switch_time, rise, decay)

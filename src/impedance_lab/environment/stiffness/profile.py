@@ -5,6 +5,7 @@ from __future__ import annotations
 import abc
 from typing import Any, ClassVar
 
+import numpy as np
 from pydantic import BaseModel, Field
 
 from ...plugins import BuildContext, PluginConfig
@@ -42,6 +43,16 @@ class StiffnessProfile(abc.ABC):
     def __call__(self, t: float) -> float:
         """K_e at time ``t`` [s], in N/m."""
 
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        """K_e at many times [s] at once [N/m], shaped like ``times``.
+
+        The compiled engine tabulates K_e(t) with it (at the samples and the RK4 stage times).
+        This default calls the profile once per time; a profile may override it with array
+        arithmetic (the same values to round-off).
+        """
+        t = np.asarray(times, float)
+        return np.array([float(self(v)) for v in t.ravel().tolist()]).reshape(t.shape)
+
 
 class ScaledStiffness(StiffnessProfile):
     """K_e(t) = factor · inner(t) [N/m].
@@ -57,3 +68,6 @@ class ScaledStiffness(StiffnessProfile):
 
     def __call__(self, t: float) -> float:
         return self.factor * self.inner(t)
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        return self.factor * self.inner.sample(times)

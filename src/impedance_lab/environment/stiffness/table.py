@@ -51,3 +51,6 @@ class TabulatedStiffness(StiffnessProfile):
 
     def __call__(self, t: float) -> float:
         return float(np.interp(t, self.times, self.values))
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(times, float), self.times, self.values)

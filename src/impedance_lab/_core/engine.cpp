@@ -1,0 +1,476 @@
+// The compiled closed loop: see engine.hpp. Each block below names the Python it mirrors; the
+// Python engine is the specification, and tests/test_compiled.py holds the two together to 1e-9.
+#include "engine.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/spatial.hpp>
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+
+namespace impedance_lab {
+namespace {
+
+namespace pin = pinocchio;
+using Mat3 = Eigen::Matrix3d;
+using Vec3 = Eigen::Vector3d;
+constexpr auto kLWA = pin::LOCAL_WORLD_ALIGNED;
+
+// ------------------------------------------------------------------------------ the model
+pin::Model build_model(const RobotSpec& spec, bool with_gravity) {
+  pin::Model model;
+  const int nj = static_cast<int>(spec.parents.size());
+  for (int j = 0; j < nj; ++j) {
+    const pin::SE3 placement(Mat3(spec.rotations.block<3, 3>(3 * j, 0)),
+                             Vec3(spec.translations.row(j).transpose()));
+    const Vec3 axis = spec.axes.row(j).transpose();
+    const auto parent = static_cast<pin::JointIndex>(spec.parents[j]);
+    const std::string name = "joint" + std::to_string(j + 1);
+    switch (spec.kinds[j]) {
+      case kRX: model.addJoint(parent, pin::JointModelRX(), placement, name); break;
+      case kRY: model.addJoint(parent, pin::JointModelRY(), placement, name); break;
+      case kRZ: model.addJoint(parent, pin::JointModelRZ(), placement, name); break;
+      case kPX: model.addJoint(parent, pin::JointModelPX(), placement, name); break;
+      case kPY: model.addJoint(parent, pin::JointModelPY(), placement, name); break;
+      case kPZ: model.addJoint(parent, pin::JointModelPZ(), placement, name); break;
+      case kRevoluteUnaligned:
+        model.addJoint(parent, pin::JointModelRevoluteUnaligned(axis), placement, name);
+        break;
+      default:
+        model.addJoint(parent, pin::JointModelPrismaticUnaligned(axis), placement, name);
+        break;
+    }
+  }
+  const pin::SE3 tool(Mat3(spec.tool_rotation), Vec3(spec.tool_translation));
+  model.addFrame(pin::Frame("tool", static_cast<pin::JointIndex>(spec.tool_joint), 0, tool,
+                            pin::OP_FRAME),
+                 false);
+  // The inertias are set last, exactly as Python holds them (no sum with a zero inertia).
+  for (int j = 0; j < nj; ++j) {
+    model.inertias[j + 1] =
+        pin::Inertia(spec.masses[j], Vec3(spec.levers.row(j).transpose()),
+                     pin::Symmetric3(Mat3(spec.inertias.block<3, 3>(3 * j, 0))));
+  }
+  model.armature = spec.armature;
+  model.gravity = pin::Motion(with_gravity ? Vec3(spec.gravity) : Vec3::Zero(), Vec3::Zero());
+  return model;
+}
+
+Mat3 jl_inv(const Vec3& phi) {  // robot/model.py _jl_inv: Jlog3(exp3(φ))ᵀ
+  Mat3 J;
+  pin::Jlog3(pin::exp3(phi), J);
+  return J.transpose();
+}
+
+// A robot as the controller sees it: model.py RobotModel.kinematics and task_difference.
+struct Robot {
+  const RobotSpec& spec;
+  pin::Model model, model0;  // with gravity, and its gravity-free twin (inertial regressor)
+  pin::Data data, data0;
+  pin::FrameIndex fid;
+  int nv, nl, na, n;
+  pin::Data::Matrix6x J6, dJ6;
+  Mat3 R_ref_T;
+
+  explicit Robot(const RobotSpec& s)
+      : spec(s), model(build_model(s, true)), model0(build_model(s, false)), data(model),
+        data0(model0), fid(model.getFrameId("tool")), nv(model.nv),
+        nl(static_cast<int>(s.lin_rows.size())), na(static_cast<int>(s.ang_rows.size())),
+        n(nl + na), J6(pin::Data::Matrix6x::Zero(6, model.nv)),
+        dJ6(pin::Data::Matrix6x::Zero(6, model.nv)), R_ref_T(s.rotation_reference.transpose()) {}
+
+  // Task x, J, J̇ at (q, q̇) in one Pinocchio pass (RobotModel.kinematics).
+  void kinematics(const Vec& q, const Vec& dq, Vec& x, Mat& J, Mat& dJ) {
+    pin::computeJointJacobiansTimeVariation(model, data, q, dq);
+    pin::updateFramePlacement(model, data, fid);
+    J6.setZero();
+    dJ6.setZero();
+    pin::getFrameJacobian(model, data, fid, kLWA, J6);
+    pin::getFrameJacobianTimeVariation(model, data, fid, kLWA, dJ6);
+    const pin::SE3& oMf = data.oMf[fid];
+    for (int i = 0; i < nl; ++i) {
+      const int r = spec.lin_rows[i];
+      x[i] = oMf.translation()[r];
+      J.row(i) = J6.row(r);
+      dJ.row(i) = dJ6.row(r);
+    }
+    if (na == 0) return;
+    const Mat3 R_rel = oMf.rotation() * R_ref_T;
+    const Vec3 phi = pin::log3(R_rel);
+    Mat3 jlog;
+    pin::Jlog3(R_rel, jlog);
+    const Mat3 jli = jlog.transpose();
+    const Mat Jw = J6.bottomRows(3);
+    const Vec3 dphi = jli * (Jw * dq);
+    const double h = 1e-6;
+    const Mat3 djli = (jl_inv(phi + h * dphi) - jl_inv(phi - h * dphi)) / (2 * h);
+    const Mat Jphi = jli * Jw;
+    const Mat dJphi = djli * Jw + jli * dJ6.bottomRows(3);
+    for (int i = 0; i < na; ++i) {
+      const int r = spec.ang_rows[i];
+      x[nl + i] = phi[r];
+      J.row(nl + i) = Jphi.row(r);
+      dJ.row(nl + i) = dJphi.row(r);
+    }
+  }
+
+  // a ⊖ b: geodesic on the rotational rows when all three are tasks (RobotModel.task_difference).
+  Vec difference(const Vec& a, const Vec& b) const {
+    Vec d = a - b;
+    if (na == 3) {
+      const Vec3 pa = a.tail<3>(), pb = b.tail<3>();
+      const Mat3 Ra = pin::exp3(pa), Rb = pin::exp3(pb);
+      d.tail<3>() = jl_inv(pb) * pin::log3(Mat3(Ra * Rb.transpose()));
+    }
+    return d;
+  }
+
+  // Y₀(q, v+w, 2a) − Y₀(q, v−w, −2a) = 4 (M a + C(q, v) w), gravity off (inertial_regressor).
+  Mat inertial_regressor(const Vec& q, const Vec& v, const Vec& w, const Vec& a) {
+    Mat Yp = pin::computeJointTorqueRegressor(model0, data0, q, Vec(v + w), Vec(2.0 * a));
+    const Mat& Ym = pin::computeJointTorqueRegressor(model0, data0, q, Vec(v - w), Vec(-2.0 * a));
+    Yp -= Ym;
+    Yp *= 0.25;
+    return Yp;
+  }
+
+  Mat gravity_regressor(const Vec& q) {
+    const Vec z = Vec::Zero(nv);
+    return pin::computeJointTorqueRegressor(model, data, q, z, z);
+  }
+};
+
+// ------------------------------------------------------------------------------ the plant
+// simulation/plant.py Plant: the arm of eq. 1 on the plain wall of eq. 3, RK4 with τ held.
+struct Plant {
+  const Settings& s;
+  pin::Model model;
+  pin::Data data;
+  pin::FrameIndex fid;
+  int nv;
+  pin::Data::Matrix6x J6;
+  Vec3 normal;
+
+  Plant(const RobotSpec& spec, const Settings& settings)
+      : s(settings), model(build_model(spec, true)), data(model), fid(model.getFrameId("tool")),
+        nv(model.nv), J6(pin::Data::Matrix6x::Zero(6, model.nv)),
+        normal(settings.has_wall ? Vec3(settings.normal) : Vec3::Zero()) {}
+
+  // Plant.acceleration at stiffness K [N/m].
+  Vec acceleration(double K, const Vec& q, const Vec& v, const Vec& tau_held) {
+    Vec tau = tau_held;
+    if (s.has_joint_friction) {
+      const Vec slip = (v.array() * v.array() + s.friction_slip_speed * s.friction_slip_speed)
+                           .sqrt()
+                           .matrix();
+      tau = tau + ((-s.friction_viscous.array()) * v.array() -
+                   s.friction_coulomb.array() * v.array() / slip.array())
+                      .matrix();
+    }
+    if (s.has_wall) {
+      pin::computeFrameJacobian(model, data, q, fid, kLWA, J6);
+      const double delta = s.offset - normal.dot(data.oMf[fid].translation());
+      if (delta > 0.0) {  // in contact: eq. 3 with δ̇ = −nᵀ J q̇
+        const Vec Jn = J6.topRows(3).transpose() * normal;  // nᵀ J_lin [m/rad], (nv,)
+        const double fn = K * delta - s.wall_damping * Jn.dot(v);  // [N]
+        if (fn > 0.0) tau = tau + fn * Jn;                          // Jᵀ(f_n n) [N·m]
+      }
+    }
+    return pin::aba(model, data, q, v, tau);
+  }
+
+  // Plant.step: `substeps` classic RK4 steps over T_s, stiffness from the stage table.
+  void step(int k, Vec& q, Vec& v, const Vec& tau) {
+    const double h = s.dt / s.substeps;
+    for (int i = 0; i < s.substeps; ++i) {
+      const auto K = s.stiffness_stage.row(static_cast<Eigen::Index>(k) * s.substeps + i);
+      const Vec a1 = acceleration(K[0], q, v, tau);
+      const Vec q2 = q + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+      const Vec a2 = acceleration(K[1], q2, v2, tau);
+      const Vec q3 = q + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+      const Vec a3 = acceleration(K[1], q3, v3, tau);
+      const Vec q4 = q + h * v3, v4 = v + h * a3;
+      const Vec a4 = acceleration(K[2], q4, v4, tau);
+      q = q + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4);
+      v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    }
+  }
+
+  // Plant.contact + Wall.normal_force (plain): |f_e| [N] and f_e in world axes.
+  double contact(double K, const Vec& q, const Vec& dq, Vec3& f_env) {
+    f_env.setZero();
+    if (!s.has_wall) return 0.0;
+    pin::computeFrameJacobian(model, data, q, fid, kLWA, J6);
+    const Vec3 p = data.oMf[fid].translation();
+    const Vec3 vel = J6.topRows(3) * dq;
+    const double delta = s.offset - (normal[0] * p[0] + normal[1] * p[1] + normal[2] * p[2]);
+    if (delta <= 0.0) return 0.0;
+    const double delta_dot = -(normal[0] * vel[0] + normal[1] * vel[1] + normal[2] * vel[2]);
+    double fn = K * delta + s.wall_damping * delta_dot;
+    fn = fn > 0.0 ? fn : 0.0;
+    f_env = -fn * normal;
+    return fn;
+  }
+};
+
+// simulator.py _may_be_singular: the cheap bound σ_min ≥ |det J| / ‖J‖_F^(n−1).
+bool may_be_singular(const Mat& J, double bound) {
+  const auto n = J.rows();
+  if (n != J.cols()) return true;
+  const double det = n == 2 ? std::abs(J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0))
+                            : std::abs(J.determinant());
+  const double fro = std::sqrt(J.cwiseProduct(J).sum());
+  return det < bound * std::pow(fro, static_cast<double>(n - 1));
+}
+
+double frobenius(const Mat& A) { return std::sqrt(A.cwiseProduct(A).sum()); }
+
+}  // namespace
+
+// ------------------------------------------------------------------------------ the loop
+Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Settings& s) {
+  using clock = std::chrono::steady_clock;
+  const auto loop_start = clock::now();
+  Plant plant(plant_spec, s);
+  Robot robot(model_spec);
+  const int N = s.steps, nv = robot.nv, n = robot.n, nl = robot.nl;
+  const double dt = s.dt;
+
+  // Controller state and constants (controllers/dac.py, iac.py, baseline.py).
+  const bool dac = s.controller == 0, iac = s.controller == 1;
+  Vec f_a = Vec::Zero(n);
+  Mat A = Mat::Zero(n, n), B = Mat::Zero(n, n), K_a = Mat::Zero(n, n);
+  const Mat K1 = s.K1.asDiagonal();
+  const bool alpha_constant = dac && (s.alpha1.array() == 0.0).all();
+  double keep_const[4] = {0, 0, 0, 0}, dt_beta[4] = {0, 0, 0, 0};
+  if (dac) {
+    for (int i = 0; i < 4; ++i) {
+      keep_const[i] = 1.0 - dt * s.alpha0[i];
+      dt_beta[i] = dt * s.beta[i];
+    }
+  }
+  const int m = iac ? static_cast<int>(s.p0.size()) : 0;
+  Vec p_hat = s.p0, force_integral = Vec::Zero(n);
+  const Mat K_D = iac ? Mat(s.K_D.asDiagonal()) : Mat();
+  const double lambda2_integral = s.lambda2 * s.integral_scale;
+  const double keep_integral = 1.0 - dt * s.integral_leak;
+  const int n_states = dac ? 4 : iac ? 2 + m : 0;
+
+  Log log;
+  log.q.resize(N + 1, nv);
+  log.dq.resize(N + 1, nv);
+  log.tau.resize(N + 1, nv);
+  for (RowMat* a : {&log.x, &log.dx, &log.x_t, &log.dx_t, &log.f_measured}) a->resize(N + 1, n);
+  log.f_e.resize(N + 1);
+  log.states.resize(N + 1, n_states);
+  log.controller_seconds.resize(N + 1);
+  log.last = N;
+
+  // Outer loop (outer_loop.py HybridImpedance).
+  const Vec M_inv = s.M_d.cwiseInverse();
+  const Mat S = s.selection;
+  const Mat I_minus_S = Mat::Identity(n, n) - S;
+  Vec x_t(n), dx_t(n);
+
+  Vec q = s.q0, dq = s.dq0;
+  Vec x(n), dx(n), f_task(n), tau(nv);
+  Mat J(n, nv), dJ(n, nv);
+  Vec3 f_env;
+  for (int k = 0; k <= N; ++k) {
+    // 1. sample: the true contact force (eq. 3), the sensor, the task kinematics.
+    const double fn = plant.contact(s.stiffness_sample[k], q, dq, f_env);
+    Vec3 f_meas = f_env;
+    if (s.has_noise) f_meas = f_env + s.noise.row(k).transpose();
+    f_task.setZero();
+    for (int i = 0; i < nl; ++i) f_task[i] = f_meas[model_spec.lin_rows[i]];
+    robot.kinematics(q, dq, x, J, dJ);
+    if (s.min_singular_value > 0.0 && may_be_singular(J, s.min_singular_value)) {
+      const double sigma_min = Eigen::JacobiSVD<Mat>(J).singularValues().minCoeff();
+      if (sigma_min < s.min_singular_value) {
+        log.code = kSingular;
+        log.last = k - 1;
+        log.step = k;
+        log.value = sigma_min;
+        log.q_stop = q;
+        break;
+      }
+    }
+    dx = J * dq;
+    // 2. outer loop, eqs. 4–7 (HybridImpedance.step).
+    if (k == 0) {
+      x_t = x;
+      dx_t = dx;
+    }
+    const Vec x_d = s.x_d.row(k).transpose(), dx_d = s.dx_d.row(k).transpose();
+    const Vec ddx_d = s.ddx_d.row(k).transpose();
+    const Vec f_d = s.f_d[k] * s.push_direction;  // [N], (n,)
+    const Vec ddx_tf = M_inv.cwiseProduct(Vec((-s.B_d).cwiseProduct(dx) + f_d - f_task));  // eq. 5
+    const Vec ddx_ti =
+        ddx_d + M_inv.cwiseProduct(Vec(s.B_d.cwiseProduct(dx_d - dx) +
+                                       s.K_d.cwiseProduct(robot.difference(x_d, x)) - f_task));  // eq. 7
+    const Vec ddx_t = S * ddx_tf + I_minus_S * ddx_ti;
+    log.x_t.row(k) = x_t.transpose();
+    log.dx_t.row(k) = dx_t.transpose();
+    const Vec tx = x_t, tdx = dx_t;  // the target of this period
+    dx_t = dx_t + dt * ddx_t;
+    x_t = x_t + dt * dx_t;
+
+    // 3. inner controller.
+    const auto c0 = clock::now();
+    if (dac) {  // eqs. 8–14
+      const double lam = s.Lambda;
+      const Vec e = robot.difference(tx, x);
+      const Vec de = tdx - dx;
+      const Vec sigma = de + lam * e;      // eq. 8 [m/s]
+      const Vec dx_r = tdx + lam * e;      // eq. 9 [m/s]
+      const Vec ddx_r = ddx_t + lam * de;  // [m/s²]
+      const Vec f_c = A * ddx_r + B * dx_r + f_a + f_task + (K1 + K_a) * sigma;  // eq. 10 [N]
+      tau = J.transpose() * f_c;  // [N·m]
+      double keep[4];
+      if (alpha_constant) {
+        for (int i = 0; i < 4; ++i) keep[i] = keep_const[i];
+      } else {
+        const double speed = std::sqrt(dx.dot(dx));  // ‖ẋ‖ [m/s]
+        for (int i = 0; i < 4; ++i) keep[i] = 1.0 - dt * (s.alpha0[i] + s.alpha1[i] * speed);
+      }
+      f_a = keep[0] * f_a + dt_beta[0] * sigma;  // eq. 11
+      A = keep[1] * A + dt_beta[1] * (sigma * ddx_r.transpose());  // eq. 12
+      B = keep[2] * B + dt_beta[2] * (sigma * dx_r.transpose());  // eq. 13
+      K_a = keep[3] * K_a + dt_beta[3] * (sigma * sigma.transpose());  // eq. 14
+    } else if (iac) {  // eqs. 15–23
+      const Vec dx_err = robot.difference(tx, x);
+      const Vec ddx_err = tdx - dx;
+      const Vec df = S * (f_d - f_task);  // Δf [N]
+      const Vec dx_r = tdx + s.lambda1 * dx_err + lambda2_integral * force_integral;  // eq. 20
+      const Vec ddx_r = ddx_t + s.lambda1 * ddx_err + s.lambda2 * df;                 // eq. 21
+      const Mat J_inv = J.inverse();
+      const Vec dq_r = J_inv * dx_r;                     // [rad/s]
+      const Vec ddq_r = J_inv * (ddx_r - dJ * dq_r);     // [rad/s²]
+      Mat W(nv, m);
+      if (s.regressor == 0) {  // the paper's 5-parameter set
+        const auto mi = s.map_inertial.cols();
+        W.leftCols(mi) = robot.inertial_regressor(q, dq, dq_r, ddq_r) * s.map_inertial;
+        W.rightCols(s.map_gravity.cols()) = robot.gravity_regressor(q) * s.map_gravity;
+      } else {  // base parameters
+        Mat Y = robot.inertial_regressor(q, dq, dq_r, ddq_r);
+        Y += robot.gravity_regressor(q);
+        for (int c = 0; c < m; ++c) W.col(c) = Y.col(s.columns[c]);
+      }
+      const Vec sv = dq_r - dq;  // q̇_r − q̇ [rad/s]
+      Vec damping;
+      if (s.kd_space == 0) damping = J.transpose() * (K_D * (J * sv));       // Jᵀ K_D J
+      else if (s.kd_space == 1) damping = K_D * (J.transpose() * (J * sv));  // as printed
+      else damping = K_D * sv;                                                // per joint
+      tau = W * p_hat + damping + J.transpose() * f_task;  // eq. 22
+      if (s.adapt) p_hat = p_hat + dt * s.gamma_inv.cwiseProduct(W.transpose() * sv);  // eq. 23
+      if (s.integral_hold_below > 0.0 && (S * f_task).norm() <= s.integral_hold_below) {
+        // no contact measured: hold ∫Δf
+      } else if (s.integral_leak == 0.0) {
+        force_integral = force_integral + dt * df;
+      } else {
+        force_integral = keep_integral * force_integral + dt * df;
+      }
+    } else {  // baseline: resolved-acceleration inverse dynamics
+      const Vec e = robot.difference(tx, x);
+      const Vec a = ddx_t + s.Kv.cwiseProduct(tdx - dx) + s.Kp.cwiseProduct(e);
+      const Vec ddq = J.partialPivLu().solve(Vec(a - dJ * dq));
+      tau = pin::rnea(robot.model, robot.data, q, dq, ddq) + J.transpose() * f_task;
+    }
+    log.controller_seconds[k] = std::chrono::duration<double>(clock::now() - c0).count();
+
+    log.q.row(k) = q.transpose();
+    log.dq.row(k) = dq.transpose();
+    log.tau.row(k) = tau.transpose();
+    log.x.row(k) = x.transpose();
+    log.dx.row(k) = dx.transpose();
+    log.f_measured.row(k) = f_task.transpose();
+    log.f_e[k] = fn;
+    if (dac) {
+      log.states(k, 0) = f_a.norm();
+      log.states(k, 1) = frobenius(A);
+      log.states(k, 2) = frobenius(B);
+      log.states(k, 3) = frobenius(K_a);
+    } else if (iac) {
+      log.states(k, 0) = (p_hat - s.p0).norm();
+      log.states(k, 1) = force_integral.norm();
+      for (int i = 0; i < m; ++i) log.states(k, 2 + i) = p_hat[i];
+    }
+
+    if (k == N) break;
+    // Divergence checks, in the Python engine's order ("not (x <= bound)" catches NaN too).
+    if (!tau.allFinite() || !(tau.cwiseAbs().maxCoeff() <= s.max_torque)) {
+      log.step = k;
+      log.last = k;
+      if (!tau.allFinite()) {
+        log.code = kTorqueNonFinite;
+      } else {
+        Eigen::Index j;
+        tau.cwiseAbs().maxCoeff(&j);
+        log.code = kTorqueBound;
+        log.joint = static_cast<int>(j);
+        log.value = tau[j];
+      }
+      break;
+    }
+    // 4. plant: RK4 over T_s with τ held (zero-order hold).
+    plant.step(k, q, dq, tau);
+    const bool finite = q.allFinite() && dq.allFinite();
+    if (!finite || !(dq.cwiseAbs().maxCoeff() <= s.max_joint_speed)) {
+      log.step = k;
+      log.last = k;
+      if (!finite) {
+        log.code = kStateNonFinite;
+      } else {
+        Eigen::Index j;
+        dq.cwiseAbs().maxCoeff(&j);
+        log.code = kSpeedBound;
+        log.joint = static_cast<int>(j);
+        log.value = dq[j];
+      }
+      break;
+    }
+    if (s.check_limits) {
+      int out = -1;
+      for (int j = 0; j < nv && out < 0; ++j) {
+        if (s.limited[j] && (q[j] < s.lower[j] - 1e-9 || q[j] > s.upper[j] + 1e-9)) out = j;
+      }
+      if (out >= 0) {
+        log.code = kJointLimit;
+        log.step = k;
+        log.last = k;
+        log.joint = out;
+        log.value = q[out];
+        log.q_stop = q;
+        break;
+      }
+    }
+  }
+  log.loop_seconds = std::chrono::duration<double>(clock::now() - loop_start).count();
+  return log;
+}
+
+Probe probe(const RobotSpec& spec, const Vec& q, const Vec& dq, const Vec& tau) {
+  Robot robot(spec);
+  Probe out;
+  out.aba = pin::aba(robot.model, robot.data, q, dq, tau);
+  out.rnea = pin::rnea(robot.model, robot.data, q, dq, tau);
+  Vec x(robot.n);
+  Mat J(robot.n, robot.nv), dJ(robot.n, robot.nv);
+  robot.kinematics(q, dq, x, J, dJ);
+  out.position = x;
+  out.jacobian = J;
+  out.jacobian_dot = dJ;
+  out.regressor = robot.inertial_regressor(q, dq, dq, tau) + robot.gravity_regressor(q);
+  return out;
+}
+
+}  // namespace impedance_lab

@@ -1,0 +1,355 @@
+"""The compiled engine: the loop of :mod:`.simulator` run in C++ over Pinocchio.
+
+:func:`~impedance_lab.simulation.simulator.simulate` (the Python engine) is the readable,
+executable specification; ``impedance_lab._engine`` (sources in ``impedance_lab/_core``, bound
+with nanobind) runs the same closed loop, step for step, for the built-in parts:
+
+* the plant: RK4 with zero-order hold and ``substeps``, the plain wall of eq. 3 in every
+  stage, joint friction;
+* sampling: task kinematics (J, J̇, rotational rows included), contact force, Gaussian sensor;
+* the hybrid impedance outer loop (eqs. 4–7);
+* DAC (eqs. 8–14), IAC (eqs. 15–23, paper and base parameterizations), the baseline;
+* the singularity, torque, speed and joint-limit checks; logging into preallocated arrays.
+
+What only depends on time is tabulated here first and handed over: x_d(t), f_d(t), K_e(t) (at
+the samples and at the RK4 stage times) and the sensor's noise (drawn from the same seeded
+generator, in the same order). So any profile plug-in, a user's included, runs compiled. A
+config with any other part (a custom or zoo controller, a redundant arm's null-space task, a
+fault model, a rough or moving wall, a live observer) runs on the Python engine;
+:func:`unsupported_reason` says why. Both engines return the same :class:`Result`.
+
+Everything is validated here, in Python, before it reaches C++ (shapes, finiteness, kinds):
+the C++ side never sees input it could crash on.
+"""
+
+from __future__ import annotations
+
+import time
+from functools import cache
+from types import ModuleType
+
+import numpy as np
+
+from ..exceptions import SingularConfiguration
+from ..robot.model import RobotModel
+from .result import Result
+from .simulator import Experiment, limit_reason, run_meta, speed_reason, torque_reason
+
+__all__ = ["engine_module", "robot_spec", "simulate_compiled", "unsupported_reason"]
+
+# Pinocchio joint models the compiled engine rebuilds, by their short names.
+_JOINT_KINDS = {
+    "JointModelRX": 0,
+    "JointModelRY": 1,
+    "JointModelRZ": 2,
+    "JointModelPX": 3,
+    "JointModelPY": 4,
+    "JointModelPZ": 5,
+    "JointModelRevoluteUnaligned": 6,
+    "JointModelPrismaticUnaligned": 7,
+}
+_CONTROLLERS = {"dac": 0, "iac": 1, "baseline": 2}
+_KD_SPACE = {"task": 0, "paper": 1, "joint": 2}
+
+# StopCode of engine.hpp.
+_OK, _SINGULAR, _TORQUE_NAN, _TORQUE, _STATE_NAN, _SPEED, _LIMIT = range(7)
+
+
+@cache
+def _load() -> tuple[ModuleType | None, str]:
+    import pinocchio
+
+    try:
+        from .. import _engine  # type: ignore[attr-defined]
+    except ImportError as exc:
+        return None, f"the compiled engine is not built or does not load ({exc})"
+    if _engine.PINOCCHIO_VERSION != pinocchio.__version__:
+        return None, (
+            f"the compiled engine was built against pin {_engine.PINOCCHIO_VERSION}, this "
+            f"environment has pin {pinocchio.__version__}; reinstall impedance_lab"
+        )
+    return _engine, ""
+
+
+def engine_module() -> ModuleType | None:
+    """The extension module ``impedance_lab._engine``, or None when it is not usable here."""
+    return _load()[0]
+
+
+def _robot_problem(robot: RobotModel) -> str | None:
+    model = robot.model
+    for j in range(1, model.njoints):
+        kind = model.joints[j].shortname()
+        if kind not in _JOINT_KINDS:
+            return f"joint {model.names[j]} is a {kind}, which the compiled engine does not build"
+    return None
+
+
+def unsupported_reason(exp: Experiment, observer=None) -> str | None:
+    """Why ``exp`` cannot run on the compiled engine, in one phrase (None: it can)."""
+    from ..controllers.baseline import InverseDynamicsController
+    from ..controllers.dac import DirectAdaptiveController
+    from ..controllers.iac import PassivityAdaptiveController
+    from ..environment.sensors.gaussian import GaussianSensor
+    from ..robot.parameters import BaseParameterization, PaperParameterization
+
+    module, why = _load()
+    if module is None:
+        return why
+    if observer is not None:
+        return "a live observer is called from the Python loop"
+    ctrl = exp.controller
+    builtin = (DirectAdaptiveController, PassivityAdaptiveController, InverseDynamicsController)
+    if type(ctrl) not in builtin:
+        return f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in (dac, iac, baseline)"
+    if getattr(ctrl, "null_space", None) is not None or getattr(ctrl, "damping", 0.0) != 0.0:
+        return "the null-space task of a redundant arm (and damped least squares) is Python-only"
+    if ctrl.robot is not exp.controller_robot:
+        return "the controller's model is not the experiment's controller_robot"
+    robot = exp.controller_robot
+    if robot.nv != robot.n_task:
+        return "a task with fewer axes than joints (redundant arm) is Python-only"
+    if isinstance(ctrl, PassivityAdaptiveController):
+        if type(ctrl.parameterization) not in (PaperParameterization, BaseParameterization):
+            return f"parameterization {type(ctrl.parameterization).__name__} is not built in"
+        if ctrl.parameterization.robot is not robot:
+            return "the parameterization belongs to another robot model"
+    if isinstance(ctrl, DirectAdaptiveController) and any(np.any(v) for v in ctrl._initial):
+        return "non-zero initial DAC gains are Python-only"
+    if type(exp.sensor) is not GaussianSensor:
+        return f"sensor {type(exp.sensor).__name__} is not the built-in Gaussian sensor"
+    if exp.actuator is not None:
+        return "actuator models are Python-only"
+    wall = exp.plant.wall
+    if wall is not None and not wall.plain:
+        return "a moving, stepped or rough wall is Python-only"
+    for r in (exp.plant.robot, robot):
+        problem = _robot_problem(r)
+        if problem:
+            return problem
+    return None
+
+
+def _finite(values, shape: tuple, what: str) -> np.ndarray:
+    """``values`` as a float array of ``shape``, all finite (else a ValueError naming ``what``)."""
+    out = np.asarray(values, dtype=float)
+    if out.shape != shape:
+        raise ValueError(f"{what} tabulated to shape {out.shape}, expected {shape}")
+    if not np.all(np.isfinite(out)):
+        k = int(np.argmax(~np.isfinite(out).reshape(len(out), -1).all(axis=1)))
+        raise ValueError(f"{what} is not finite at tabulated row {k}")
+    return np.ascontiguousarray(out)
+
+
+def robot_spec(robot: RobotModel):
+    """The :class:`impedance_lab._engine.RobotSpec` of ``robot``: its Pinocchio model joint by
+    joint (placements, inertias [kg, m, kg·m²], armature, gravity [m/s²]) and its task rows."""
+    module = engine_module()
+    assert module is not None
+    model = robot.model
+    nj = model.njoints - 1
+    spec = module.RobotSpec()
+    spec.parents = np.array([model.parents[j] for j in range(1, nj + 1)], dtype=np.int32)
+    spec.kinds = np.array(
+        [_JOINT_KINDS[model.joints[j].shortname()] for j in range(1, nj + 1)], dtype=np.int32
+    )
+    axes = np.zeros((nj, 3))
+    for j in range(1, nj + 1):
+        joint = model.joints[j]
+        if hasattr(joint, "axis"):
+            axes[j - 1] = np.asarray(joint.axis, float)
+    spec.axes = axes
+    spec.rotations = np.vstack([model.jointPlacements[j].rotation for j in range(1, nj + 1)])
+    spec.translations = np.array([model.jointPlacements[j].translation for j in range(1, nj + 1)])
+    spec.masses = np.array([model.inertias[j].mass for j in range(1, nj + 1)])
+    spec.levers = np.array([model.inertias[j].lever for j in range(1, nj + 1)])
+    spec.inertias = np.vstack([model.inertias[j].inertia for j in range(1, nj + 1)])
+    spec.armature = np.asarray(model.armature, float)
+    spec.gravity = np.asarray(robot.gravity, float)
+    frame = model.frames[robot.tool_frame_id]
+    spec.tool_joint = int(frame.parentJoint)
+    spec.tool_rotation = np.asarray(frame.placement.rotation, float)
+    spec.tool_translation = np.asarray(frame.placement.translation, float)
+    spec.lin_rows = np.asarray(robot.translational_rows, dtype=np.int32)
+    spec.ang_rows = np.asarray(robot.rotational_rows, dtype=np.int32)
+    spec.rotation_reference = np.asarray(robot.rotation_reference, float)
+    return spec
+
+
+def _settings(exp: Experiment):
+    """The :class:`impedance_lab._engine.Settings` of ``exp``: tables, gains and bounds."""
+    from ..controllers.dac import DirectAdaptiveController
+    from ..controllers.iac import PassivityAdaptiveController
+    from ..robot.parameters import PaperParameterization
+
+    module = engine_module()
+    assert module is not None
+    robot, plant, ctrl, outer = exp.controller_robot, exp.plant, exp.controller, exp.outer_loop
+    N, dt, n, nv = exp.steps, float(exp.dt), robot.n_task, robot.nv
+    s = module.Settings()
+    s.steps, s.dt, s.substeps = N, dt, plant.substeps
+    s.q0 = np.asarray(exp.q0, float)
+    s.dq0 = np.asarray(exp.dq0, float)
+
+    # Times exactly as the Python loop computes them: t_k = k·T_s, t_i = t_k + i·h.
+    t = np.arange(N + 1) * dt
+    wall = plant.wall
+    s.has_wall = wall is not None
+    if wall is not None:
+        s.normal, s.offset, s.wall_damping = wall.normal, wall.offset, wall.damping
+        K = wall.stiffness
+        s.stiffness_sample = _finite(K.sample(t), (N + 1,), "environment.stiffness")
+        h = dt / plant.substeps
+        t_i = (t[:N, None] + np.arange(plant.substeps) * h).ravel()  # t_k + i·h, (N·substeps,)
+        stage_times = np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)  # (N·substeps, 3)
+        s.stiffness_stage = _finite(K.sample(stage_times), stage_times.shape, "environment.stiffness")
+    else:
+        s.normal, s.stiffness_sample, s.stiffness_stage = np.zeros(3), np.zeros(N + 1), np.zeros((N, 3))
+    jf = plant.joint_friction
+    s.has_joint_friction = jf is not None
+    if jf is not None:
+        s.friction_viscous = np.asarray(jf.viscous, float)
+        s.friction_coulomb = np.asarray(jf.coulomb, float)
+        s.friction_slip_speed = float(jf.slip_speed)
+
+    sensor = exp.sensor
+    s.has_noise = sensor.noise_std != 0.0
+    sensor.reset()
+    # The Python engine draws 3 normals per sample from this generator; one draw of N + 1 rows
+    # is the same sequence.
+    s.noise = sensor._rng.normal(0.0, sensor.noise_std, size=(N + 1, 3)) if s.has_noise else np.zeros((N + 1, 3))
+
+    desired = exp.position_profile.sample(t)
+    s.x_d = _finite(desired.position, (N + 1, n), "task.position")
+    s.dx_d = _finite(desired.velocity, (N + 1, n), "task.position")
+    s.ddx_d = _finite(desired.acceleration, (N + 1, n), "task.position")
+    s.f_d = _finite(exp.force_profile.sample(t), (N + 1,), "task.force")
+    s.push_direction = np.asarray(exp.push_direction, float)
+    s.M_d, s.B_d, s.K_d = outer.M_d, outer.B_d, outer.K_d
+    s.selection = outer.S
+
+    s.controller = _CONTROLLERS[ctrl.name]
+    if isinstance(ctrl, DirectAdaptiveController):
+        s.K1 = np.diag(ctrl.K1).copy()
+        s.Lambda = ctrl.Lambda
+        s.alpha0, s.alpha1, s.beta = ctrl.alpha0, ctrl.alpha1, ctrl.beta
+    elif isinstance(ctrl, PassivityAdaptiveController):
+        param = ctrl.parameterization
+        if isinstance(param, PaperParameterization):
+            s.regressor = 0
+            s.map_inertial, s.map_gravity = param._R_i, param._R_g
+        else:
+            s.regressor = 1
+            s.columns = np.asarray(param.independent, dtype=np.int32)
+        s.K_D = np.diag(ctrl.K_D).copy()
+        s.gamma_inv, s.p0 = ctrl.gamma_inv, ctrl.p0
+        s.lambda1, s.lambda2, s.adapt = ctrl.lambda1, ctrl.lambda2, ctrl.adapt
+        s.kd_space = _KD_SPACE[ctrl.kd_space]
+        s.integral_scale = ctrl.integral_scale
+        s.integral_leak = ctrl.integral_leak
+        s.integral_hold_below = ctrl.integral_hold_below
+    else:
+        s.Kp, s.Kv = ctrl.Kp, ctrl.Kv
+
+    limits = exp.limits
+    s.max_joint_speed, s.max_torque = limits.max_joint_speed, limits.max_torque
+    s.min_singular_value = limits.min_singular_value
+    lower, upper = plant.robot.position_limits
+    limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
+    s.check_limits = bool(limits.joint_limits and limited.any())
+    s.lower, s.upper = lower, upper
+    s.limited = limited.astype(np.int32)
+    _check_finite(s, nv)
+    return s
+
+
+def _check_finite(s, nv: int) -> None:
+    """Refuse non-finite inputs before they reach C++ (the config layer already did; this is
+    the engine's own guard for experiments built in Python)."""
+    for name in (
+        "q0", "dq0", "stiffness_sample", "stiffness_stage", "noise", "x_d", "dx_d", "ddx_d", "f_d",
+        "M_d", "B_d", "K_d", "selection", "push_direction",
+    ):
+        value = np.asarray(getattr(s, name))
+        if not np.all(np.isfinite(value)):
+            raise ValueError(f"the compiled engine was given a non-finite {name}")
+    if np.asarray(s.q0).shape != (nv,) or np.asarray(s.dq0).shape != (nv,):
+        raise ValueError(f"q0 and dq0 must have shape ({nv},)")
+    if not (np.asarray(s.M_d) > 0).all():
+        raise ValueError("M_d must be positive")
+
+
+def simulate_compiled(exp: Experiment) -> Result:
+    """Run ``exp`` on the compiled engine; the same :class:`Result` as the Python engine.
+
+    Raises:
+        RuntimeError: ``exp`` has a part the compiled engine does not run (see
+            :func:`unsupported_reason`, which callers check first).
+    """
+    reason = unsupported_reason(exp)
+    if reason is not None:
+        raise RuntimeError(f"the compiled engine cannot run this experiment: {reason}")
+    module = engine_module()
+    assert module is not None
+    start = time.perf_counter()
+    robot, ctrl, N, dt = exp.controller_robot, exp.controller, exp.steps, float(exp.dt)
+    settings = _settings(exp)
+    log = module.simulate(robot_spec(exp.plant.robot), robot_spec(robot), settings)
+    sim_wall = time.perf_counter() - start
+
+    K = log.last + 1  # samples 0 … last are kept
+    limits = exp.limits
+    status, reason = "ok", ""
+    t_stop = log.step * dt
+    if log.code == _SINGULAR:
+        status = "diverged"
+        reason = str(SingularConfiguration(t_stop, np.array(log.q_stop), log.value, limits.min_singular_value))
+    elif log.code in (_TORQUE_NAN, _TORQUE):
+        status = "diverged"
+        j = None if log.code == _TORQUE_NAN else log.joint
+        reason = torque_reason(t_stop, j, log.value, limits)
+    elif log.code in (_STATE_NAN, _SPEED):
+        status = "diverged"
+        j = None if log.code == _STATE_NAN else log.joint
+        reason = speed_reason(t_stop, dt, j, log.value, limits)
+    elif log.code == _LIMIT:
+        status = "stopped"
+        lower, upper = exp.plant.robot.position_limits
+        reason = limit_reason(
+            t_stop, dt, log.joint, np.array(log.q_stop), lower, upper, exp.plant.robot.joint_names
+        )
+
+    state_names = list(ctrl.state_norms()) if K > 0 else []
+    states_arr = np.array(log.states[:K])
+    meta = run_meta(exp)
+    meta["engine"] = "compiled"
+    wall = exp.plant.wall
+    return Result(
+        t=np.arange(K) * dt,
+        q=np.array(log.q[:K]),
+        dq=np.array(log.dq[:K]),
+        tau=np.array(log.tau[:K]),
+        x=np.array(log.x[:K]),
+        dx=np.array(log.dx[:K]),
+        x_d=np.array(settings.x_d[:K]),
+        dx_d=np.array(settings.dx_d[:K]),
+        x_t=np.array(log.x_t[:K]),
+        dx_t=np.array(log.dx_t[:K]),
+        f_measured=np.array(log.f_measured[:K]),
+        f_e=np.array(log.f_e[:K]),
+        f_d=np.array(settings.f_d[:K]),
+        stiffness=np.array(settings.stiffness_sample[:K]) if wall is not None else np.full(K, np.nan),
+        states={name: states_arr[:, i].copy() for i, name in enumerate(state_names)},
+        controller_seconds=np.array(log.controller_seconds[:K]),
+        status=status,
+        reason=reason,
+        dt=dt,
+        controller=ctrl.name,
+        task_axes=robot.task_axes,
+        push_direction=np.asarray(exp.push_direction, float),
+        selection=exp.outer_loop.S,
+        sim_wall_s=sim_wall,
+        meta=meta,
+        tau_applied=None,
+        f_friction=None,
+    )
