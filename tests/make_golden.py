@@ -33,7 +33,7 @@ def shipped_configs(root: Path) -> list[Path]:
 def golden(root: Path) -> dict:
     out = {}
     for path in shipped_configs(root):
-        m = run_config(path).metrics.as_dict()
+        m = run_config(path, ["simulation.engine=python"]).metrics.as_dict()
         out[f"{path.parent.name}/{path.stem}"] = {k: m[k] for k in FIELDS}
     return out
 

@@ -771,9 +771,16 @@ def test_malformed_input_is_one_line_exit_2_and_leaves_nothing(
     assert _snapshot(inputs) == before and _snapshot(good_run) == good_before
 
 
-def test_sigterm_removes_the_half_written_run(tmp_path):
-    """SIGTERM during a run ends it with exit 143 and leaves no run or staging folder."""
-    args = [sys.executable, "-m", "impedance_lab.cli", "run", IAC, "--set", "task.duration=30"]
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_sigterm_removes_the_half_written_run(tmp_path, engine):
+    """SIGTERM during a run, in the Python loop or inside the compiled one, ends it with exit
+    143 and leaves no run or staging folder."""
+    if engine == "python":
+        args = [sys.executable, "-m", "impedance_lab.cli", "run", IAC, "--set", "task.duration=30"]
+        args += ["--set", "simulation.engine=python"]
+    else:  # long enough in C++ (200 RK4 substeps per period) to be caught inside the loop
+        args = [sys.executable, "-m", "impedance_lab.cli", "run", IAC.replace("iac", "dac")]
+        args += ["--set", "task.duration=60", "--set", "simulation.substeps=200"]
     args += ["--set", "task.position.duration=3", "--set", "task.force.duration=3"]
     proc = subprocess.Popen(args, cwd=tmp_path, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60

@@ -25,12 +25,14 @@ def test_golden_table_covers_every_shipped_config():
 
 @pytest.mark.parametrize("name", sorted(GOLDEN["configs"]))
 def test_shipped_config_reproduces_its_golden_metrics(name):
-    """Status, reason, steps and every SSE and max error equal the recorded ones bit for bit
+    """Status, reason, steps and every SSE and max error of the Python engine equal the recorded
+    ones bit for bit
     (with the recorded numpy and pin; other library versions may move the last bits, so there
     they must agree to 1e-12 relative)."""
     from impedance_lab.runner import run_config
 
-    m = run_config(CONFIGS / f"{name}.yaml").metrics.as_dict()
+    # The Python engine is the specification; the compiled one is held to it in test_compiled.
+    m = run_config(CONFIGS / f"{name}.yaml", ["simulation.engine=python"]).metrics.as_dict()
     want = GOLDEN["configs"][name]
     for key in FIELDS:
         got, expected = m[key], want[key]

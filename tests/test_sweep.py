@@ -169,8 +169,13 @@ def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
         "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
     )
     body += "zip:\n  simulation.dt: [0.001, 0.002]\n  environment.stiffness.scale: [1, 2]\n"
-    sweep = _sweep_file(tmp_path, body.replace("task.duration=0.2", "task.duration=0.5"))
-    sweep.write_text(sweep.read_text().replace("task.duration=0.2", "task.duration=0.5"))
+    sweep = _sweep_file(tmp_path, body)
+    # Cells long enough to be caught part way: the Python engine, half a second of task each.
+    sweep.write_text(
+        sweep.read_text().replace(
+            "task.duration=0.2", "task.duration=0.5\n  - simulation.engine=python"
+        )
+    )
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
     proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)

@@ -123,7 +123,8 @@ def test_live_view_during_a_run(tmp_path):
         run = run_config(cfg, overrides, observer=viewer.observe)
     finally:
         viewer.close()
-    plain = run_config(cfg, overrides)
+    # A live observer runs the Python loop; it must not change that loop's numbers.
+    plain = run_config(cfg, [*overrides, "simulation.engine=python"])
     assert run.metrics.sse_force == plain.metrics.sse_force
     assert not _alive(pid)
 

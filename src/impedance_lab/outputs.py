@@ -196,6 +196,7 @@ def write_run(
         data["faults"] = list(result.meta.get("faults", []))
         if result.meta.get("controller_info"):
             data["controller_info"] = result.meta["controller_info"]
+        data["engine"] = result.meta.get("engine", "python")
         data.update(provenance)
         write_json(stage / "metrics.json", data)
         if plot and result.steps > 1:

@@ -56,9 +56,24 @@ NB_MODULE(_engine, m) {
       RO(Probe, aba) RO(Probe, rnea) RO(Probe, jacobian) RO(Probe, jacobian_dot)
       RO(Probe, position) RO(Probe, regressor);
 
-  m.def("simulate", &simulate, nb::arg("plant"), nb::arg("model"), nb::arg("settings"),
-        nb::call_guard<nb::gil_scoped_release>(),
-        "Run the closed loop; the inputs must come validated from compiled.py.");
+  m.def(
+      "simulate",
+      [](const RobotSpec& plant, const RobotSpec& model, const Settings& settings) {
+        Log log;
+        {
+          nb::gil_scoped_release release;  // other Python threads (Dask workers) run meanwhile
+          log = simulate(plant, model, settings, [] {
+            nb::gil_scoped_acquire acquire;  // run Python's signal handlers (Ctrl-C, SIGTERM)
+            return PyErr_CheckSignals() != 0;
+          });
+        }
+        if (log.code == kInterrupted) throw nb::python_error();  // re-raise the handler's
+        return log;
+      },
+      nb::arg("plant"), nb::arg("model"), nb::arg("settings"),
+      "Run the closed loop; the inputs must come validated from compiled.py. A signal handler "
+      "that raises (KeyboardInterrupt, SystemExit) stops the loop within 1000 periods.");
+  m.attr("INTERRUPTED") = static_cast<int>(kInterrupted);
   m.def("probe", &probe, nb::arg("robot"), nb::arg("q"), nb::arg("dq"), nb::arg("tau"),
         "ABA, RNEA, task kinematics and the regressor of the compiled robot at one state.");
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -234,10 +235,118 @@ bool may_be_singular(const Mat& J, double bound) {
 
 double frobenius(const Mat& A) { return std::sqrt(A.cwiseProduct(A).sum()); }
 
+// ------------------------------------------------------------------------------ checks
+// compiled.py validates everything first; this second guard turns a wrong size that slipped
+// through (or a direct call of the private module) into a ValueError, never a crash.
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("impedance_lab._engine: " + what);
+}
+
+void require_shape(const RowMat& a, Eigen::Index rows, Eigen::Index cols, const std::string& what) {
+  require(a.rows() == rows && a.cols() == cols,
+          what + " has shape (" + std::to_string(a.rows()) + ", " + std::to_string(a.cols()) +
+              "), expected (" + std::to_string(rows) + ", " + std::to_string(cols) + ")");
+}
+
+void require_size(Eigen::Index size, Eigen::Index expected, const std::string& what) {
+  require(size == expected, what + " has " + std::to_string(size) + " entries, expected " +
+                                std::to_string(expected));
+}
+
+int validate(const RobotSpec& r, const std::string& who) {
+  const auto nj = r.parents.size();
+  require(nj >= 1, who + ": no joints");
+  require_size(r.kinds.size(), nj, who + ".kinds");
+  require_shape(r.axes, nj, 3, who + ".axes");
+  require_shape(r.rotations, 3 * nj, 3, who + ".rotations");
+  require_shape(r.translations, nj, 3, who + ".translations");
+  require_size(r.masses.size(), nj, who + ".masses");
+  require_shape(r.levers, nj, 3, who + ".levers");
+  require_shape(r.inertias, 3 * nj, 3, who + ".inertias");
+  require_size(r.armature.size(), nj, who + ".armature");
+  require_size(r.gravity.size(), 3, who + ".gravity");
+  require_shape(r.tool_rotation, 3, 3, who + ".tool_rotation");
+  require_size(r.tool_translation.size(), 3, who + ".tool_translation");
+  require_shape(r.rotation_reference, 3, 3, who + ".rotation_reference");
+  require(r.tool_joint >= 0 && r.tool_joint <= nj, who + ".tool_joint out of range");
+  for (Eigen::Index j = 0; j < nj; ++j) {
+    require(r.parents[j] >= 0 && r.parents[j] <= j, who + ".parents must precede their child");
+    require(r.kinds[j] >= kRX && r.kinds[j] <= kPrismaticUnaligned, who + ".kinds out of range");
+    require(r.masses[j] > 0.0, who + ": every body needs a positive mass");
+  }
+  require(r.lin_rows.size() + r.ang_rows.size() >= 1, who + ": an empty task");
+  for (const IVec* rows : {&r.lin_rows, &r.ang_rows}) {
+    for (Eigen::Index i = 0; i < rows->size(); ++i) {
+      require((*rows)[i] >= 0 && (*rows)[i] <= 2, who + ": task rows must be 0, 1 or 2");
+    }
+  }
+  return static_cast<int>(nj);
+}
+
+void validate(const RobotSpec& plant, const RobotSpec& model, const Settings& s) {
+  const int nv = validate(plant, "plant");
+  require(validate(model, "model") == nv, "plant and model have different joint counts");
+  const Eigen::Index n = model.lin_rows.size() + model.ang_rows.size();
+  const Eigen::Index N = s.steps;
+  require(N >= 0 && s.dt > 0.0 && s.substeps >= 1, "steps, dt or substeps out of range");
+  require_size(s.q0.size(), nv, "q0");
+  require_size(s.dq0.size(), nv, "dq0");
+  require_size(s.stiffness_sample.size(), N + 1, "stiffness_sample");
+  require_shape(s.stiffness_stage, N * s.substeps, 3, "stiffness_stage");
+  if (s.has_wall) require_size(s.normal.size(), 3, "normal");
+  if (s.has_noise) require_shape(s.noise, N + 1, 3, "noise");
+  if (s.has_joint_friction) {
+    require_size(s.friction_viscous.size(), nv, "friction_viscous");
+    require_size(s.friction_coulomb.size(), nv, "friction_coulomb");
+  }
+  require_shape(s.x_d, N + 1, n, "x_d");
+  require_shape(s.dx_d, N + 1, n, "dx_d");
+  require_shape(s.ddx_d, N + 1, n, "ddx_d");
+  require_size(s.f_d.size(), N + 1, "f_d");
+  require_size(s.push_direction.size(), n, "push_direction");
+  require_size(s.M_d.size(), n, "M_d");
+  require_size(s.B_d.size(), n, "B_d");
+  require_size(s.K_d.size(), n, "K_d");
+  require_shape(s.selection, n, n, "selection");
+  require(s.controller >= 0 && s.controller <= 2, "controller must be 0, 1 or 2");
+  if (s.controller != 0) require(n == nv, "iac and baseline need a square task Jacobian");
+  if (s.controller == 0) {
+    require_size(s.K1.size(), n, "K1");
+    require_size(s.alpha0.size(), 4, "alpha0");
+    require_size(s.alpha1.size(), 4, "alpha1");
+    require_size(s.beta.size(), 4, "beta");
+  } else if (s.controller == 1) {
+    const auto m = s.p0.size();
+    require_size(s.gamma_inv.size(), m, "gamma_inv");
+    require_size(s.K_D.size(), n, "K_D");
+    require(s.kd_space >= 0 && s.kd_space <= 2, "kd_space must be 0, 1 or 2");
+    if (s.regressor == 0) {
+      require(s.map_inertial.rows() == 10 * nv && s.map_gravity.rows() == 10 * nv &&
+                  s.map_inertial.cols() + s.map_gravity.cols() == m,
+              "map_inertial and map_gravity must be (10 nb, m_i) and (10 nb, m_g), m_i + m_g = m");
+    } else {
+      require_size(s.columns.size(), m, "columns");
+      for (Eigen::Index c = 0; c < m; ++c) {
+        require(s.columns[c] >= 0 && s.columns[c] < 10 * nv, "columns out of range");
+      }
+    }
+  } else {
+    require_size(s.Kp.size(), n, "Kp");
+    require_size(s.Kv.size(), n, "Kv");
+  }
+  if (s.check_limits) {
+    require_size(s.lower.size(), nv, "lower");
+    require_size(s.upper.size(), nv, "upper");
+    require_size(s.limited.size(), nv, "limited");
+  }
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------ the loop
-Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Settings& s) {
+Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Settings& s,
+             const std::function<bool()>& interrupted) {
+  validate(plant_spec, model_spec, s);
   using clock = std::chrono::steady_clock;
   const auto loop_start = clock::now();
   Plant plant(plant_spec, s);
@@ -286,6 +395,12 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
   Mat J(n, nv), dJ(n, nv);
   Vec3 f_env;
   for (int k = 0; k <= N; ++k) {
+    if (k % 1000 == 999 && interrupted && interrupted()) {
+      log.code = kInterrupted;
+      log.last = k - 1;
+      log.step = k;
+      break;
+    }
     // 1. sample: the true contact force (eq. 3), the sensor, the task kinematics.
     const double fn = plant.contact(s.stiffness_sample[k], q, dq, f_env);
     Vec3 f_meas = f_env;
@@ -459,6 +574,10 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
 }
 
 Probe probe(const RobotSpec& spec, const Vec& q, const Vec& dq, const Vec& tau) {
+  const int nv = validate(spec, "robot");
+  require_size(q.size(), nv, "q");
+  require_size(dq.size(), nv, "dq");
+  require_size(tau.size(), nv, "tau");
   Robot robot(spec);
   Probe out;
   out.aba = pin::aba(robot.model, robot.data, q, dq, tau);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -104,7 +105,7 @@ struct Settings {
 // Why a run ended.
 enum StopCode : int {
   kOk = 0, kSingular = 1, kTorqueNonFinite = 2, kTorqueBound = 3,
-  kStateNonFinite = 4, kSpeedBound = 5, kJointLimit = 6
+  kStateNonFinite = 4, kSpeedBound = 5, kJointLimit = 6, kInterrupted = 7
 };
 
 // The log of one run, one row per sample k = 0 … last (the arrays are N + 1 long; rows after
@@ -125,7 +126,10 @@ struct Log {
 };
 
 // Runs the experiment. `plant` is the simulated arm, `model` the one the controller believes.
-Log simulate(const RobotSpec& plant, const RobotSpec& model, const Settings& s);
+// `interrupted` is asked every 1000 periods whether to stop (a signal such as Ctrl-C arrived);
+// the run then ends with code kInterrupted.
+Log simulate(const RobotSpec& plant, const RobotSpec& model, const Settings& s,
+             const std::function<bool()>& interrupted);
 
 // Single-call probes of the compiled robot, for the tests (model transfer and kinematics).
 struct Probe {

@@ -97,7 +97,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         sim.min_singular_value if sim.singularity == "stop" else 0.0,
         sim.joint_limits == "stop",
     )
-    return Experiment(
+    exp = Experiment(
         plant=Plant(plant_robot, wall, sim.substeps, friction),
         controller_robot=controller_robot,
         controller=controller,
@@ -113,4 +113,6 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         limits=limits,
         name=cfg.name,
         actuator=actuator,
+        engine=sim.engine,
     )
+    return exp

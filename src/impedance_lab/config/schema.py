@@ -237,6 +237,12 @@ class SimulationConfig(_Strict):
     singularity_damping: PositiveFloat = Field(
         0.01, description="λ of damped least squares, with singularity: damped [m]"
     )
+    engine: Literal["compiled", "python"] = Field(
+        "compiled",
+        description="compiled: the C++ loop, wherever the config uses only the parts it builds "
+        "in (else the Python loop runs, and metrics.json says why); python: the readable "
+        "reference loop; both give the same results to 1e-9 [-]",
+    )
     max_steps: Annotated[int, Field(ge=1)] = Field(
         10_000_000, description="a run of more control periods is refused before it starts [-]"
     )

@@ -76,7 +76,10 @@ class InverseDynamicsController(Controller):
         e = self.robot.task_difference(target.x, sample.x)  # [m | rad]
         a = target.ddx + self.Kv * (target.dx - sample.dx) + self.Kp * e
         if self.null_space is None and self.damping == 0.0:
-            ddq = np.linalg.solve(kin.jacobian, a - kin.jacobian_dot_times_dq)  # [rad/s²]
+            try:
+                ddq = np.linalg.solve(kin.jacobian, a - kin.jacobian_dot_times_dq)  # [rad/s²]
+            except np.linalg.LinAlgError:  # exactly singular with the σ_min check off: the
+                ddq = np.full(self.robot.nv, np.nan)  # run stops on the non-finite torque
         else:
             M = self.robot.mass_matrix(sample.q)
             P = dynamically_consistent(kin.jacobian, M, damping=self.damping)

@@ -223,7 +223,10 @@ class PassivityAdaptiveController(Controller):
         ddx_r = target.ddx + self.lambda1 * ddx_err + self.lambda2 * df  # eq. 21
         null_damping = None
         if self.null_space is None and self.damping == 0.0:
-            J_inv = np.linalg.inv(J)  # non-singular: the simulator checks σ_min(J)
+            try:
+                J_inv = np.linalg.inv(J)  # non-singular: the simulator checks σ_min(J)
+            except np.linalg.LinAlgError:  # exactly singular with the check off: τ is NaN and
+                J_inv = np.full_like(J, np.nan)  # the run stops there ("non-finite torque")
             dq_r = J_inv @ dx_r  # [rad/s]
             ddq_r = J_inv @ (ddx_r - kin.jacobian_dot @ dq_r)  # [rad/s²]
         else:

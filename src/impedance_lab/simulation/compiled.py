@@ -60,7 +60,7 @@ def _load() -> tuple[ModuleType | None, str]:
     import pinocchio
 
     try:
-        from .. import _engine  # type: ignore[attr-defined]
+        from .. import _engine
     except ImportError as exc:
         return None, f"the compiled engine is not built or does not load ({exc})"
     if _engine.PINOCCHIO_VERSION != pinocchio.__version__:
@@ -101,7 +101,9 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
     ctrl = exp.controller
     builtin = (DirectAdaptiveController, PassivityAdaptiveController, InverseDynamicsController)
     if type(ctrl) not in builtin:
-        return f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in (dac, iac, baseline)"
+        return (
+            f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in (dac, iac, baseline)"
+        )
     if getattr(ctrl, "null_space", None) is not None or getattr(ctrl, "damping", 0.0) != 0.0:
         return "the null-space task of a redundant arm (and damped least squares) is Python-only"
     if ctrl.robot is not exp.controller_robot:
@@ -112,7 +114,7 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
     if isinstance(ctrl, PassivityAdaptiveController):
         if type(ctrl.parameterization) not in (PaperParameterization, BaseParameterization):
             return f"parameterization {type(ctrl.parameterization).__name__} is not built in"
-        if ctrl.parameterization.robot is not robot:
+        if getattr(ctrl.parameterization, "robot", None) is not robot:
             return "the parameterization belongs to another robot model"
     if isinstance(ctrl, DirectAdaptiveController) and any(np.any(v) for v in ctrl._initial):
         return "non-zero initial DAC gains are Python-only"
@@ -178,9 +180,11 @@ def robot_spec(robot: RobotModel):
 
 def _settings(exp: Experiment):
     """The :class:`impedance_lab._engine.Settings` of ``exp``: tables, gains and bounds."""
+    from ..controllers.baseline import InverseDynamicsController
     from ..controllers.dac import DirectAdaptiveController
     from ..controllers.iac import PassivityAdaptiveController
-    from ..robot.parameters import PaperParameterization
+    from ..environment.sensors.gaussian import GaussianSensor
+    from ..robot.parameters import BaseParameterization, PaperParameterization
 
     module = engine_module()
     assert module is not None
@@ -202,9 +206,15 @@ def _settings(exp: Experiment):
         h = dt / plant.substeps
         t_i = (t[:N, None] + np.arange(plant.substeps) * h).ravel()  # t_k + i·h, (N·substeps,)
         stage_times = np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)  # (N·substeps, 3)
-        s.stiffness_stage = _finite(K.sample(stage_times), stage_times.shape, "environment.stiffness")
+        s.stiffness_stage = _finite(
+            K.sample(stage_times), stage_times.shape, "environment.stiffness"
+        )
     else:
-        s.normal, s.stiffness_sample, s.stiffness_stage = np.zeros(3), np.zeros(N + 1), np.zeros((N, 3))
+        s.normal, s.stiffness_sample, s.stiffness_stage = (
+            np.zeros(3),
+            np.zeros(N + 1),
+            np.zeros((N, 3)),
+        )
     jf = plant.joint_friction
     s.has_joint_friction = jf is not None
     if jf is not None:
@@ -213,11 +223,9 @@ def _settings(exp: Experiment):
         s.friction_slip_speed = float(jf.slip_speed)
 
     sensor = exp.sensor
+    assert isinstance(sensor, GaussianSensor)  # unsupported_reason() checked it
     s.has_noise = sensor.noise_std != 0.0
-    sensor.reset()
-    # The Python engine draws 3 normals per sample from this generator; one draw of N + 1 rows
-    # is the same sequence.
-    s.noise = sensor._rng.normal(0.0, sensor.noise_std, size=(N + 1, 3)) if s.has_noise else np.zeros((N + 1, 3))
+    s.noise = sensor.noise_table(N + 1)
 
     desired = exp.position_profile.sample(t)
     s.x_d = _finite(desired.position, (N + 1, n), "task.position")
@@ -239,6 +247,7 @@ def _settings(exp: Experiment):
             s.regressor = 0
             s.map_inertial, s.map_gravity = param._R_i, param._R_g
         else:
+            assert isinstance(param, BaseParameterization)
             s.regressor = 1
             s.columns = np.asarray(param.independent, dtype=np.int32)
         s.K_D = np.diag(ctrl.K_D).copy()
@@ -249,6 +258,7 @@ def _settings(exp: Experiment):
         s.integral_leak = ctrl.integral_leak
         s.integral_hold_below = ctrl.integral_hold_below
     else:
+        assert isinstance(ctrl, InverseDynamicsController)
         s.Kp, s.Kv = ctrl.Kp, ctrl.Kv
 
     limits = exp.limits
@@ -267,8 +277,20 @@ def _check_finite(s, nv: int) -> None:
     """Refuse non-finite inputs before they reach C++ (the config layer already did; this is
     the engine's own guard for experiments built in Python)."""
     for name in (
-        "q0", "dq0", "stiffness_sample", "stiffness_stage", "noise", "x_d", "dx_d", "ddx_d", "f_d",
-        "M_d", "B_d", "K_d", "selection", "push_direction",
+        "q0",
+        "dq0",
+        "stiffness_sample",
+        "stiffness_stage",
+        "noise",
+        "x_d",
+        "dx_d",
+        "ddx_d",
+        "f_d",
+        "M_d",
+        "B_d",
+        "K_d",
+        "selection",
+        "push_direction",
     ):
         value = np.asarray(getattr(s, name))
         if not np.all(np.isfinite(value)):
@@ -292,7 +314,7 @@ def simulate_compiled(exp: Experiment) -> Result:
     module = engine_module()
     assert module is not None
     start = time.perf_counter()
-    robot, ctrl, N, dt = exp.controller_robot, exp.controller, exp.steps, float(exp.dt)
+    robot, ctrl, dt = exp.controller_robot, exp.controller, float(exp.dt)
     settings = _settings(exp)
     log = module.simulate(robot_spec(exp.plant.robot), robot_spec(robot), settings)
     sim_wall = time.perf_counter() - start
@@ -303,7 +325,12 @@ def simulate_compiled(exp: Experiment) -> Result:
     t_stop = log.step * dt
     if log.code == _SINGULAR:
         status = "diverged"
-        reason = str(SingularConfiguration(t_stop, np.array(log.q_stop), log.value, limits.min_singular_value))
+        # σ_min as the Python engine computes it (LAPACK's SVD of the same J): near a
+        # singularity it is round-off, which two SVD codes round differently.
+        q_stop = np.array(log.q_stop)
+        jac = robot.task_jacobian(q_stop)
+        sigma = float(np.linalg.svd(jac, compute_uv=False)[-1])
+        reason = str(SingularConfiguration(t_stop, q_stop, sigma, limits.min_singular_value))
     elif log.code in (_TORQUE_NAN, _TORQUE):
         status = "diverged"
         j = None if log.code == _TORQUE_NAN else log.joint
@@ -338,7 +365,9 @@ def simulate_compiled(exp: Experiment) -> Result:
         f_measured=np.array(log.f_measured[:K]),
         f_e=np.array(log.f_e[:K]),
         f_d=np.array(settings.f_d[:K]),
-        stiffness=np.array(settings.stiffness_sample[:K]) if wall is not None else np.full(K, np.nan),
+        stiffness=np.array(settings.stiffness_sample[:K])
+        if wall is not None
+        else np.full(K, np.nan),
         states={name: states_arr[:, i].copy() for i, name in enumerate(state_names)},
         controller_seconds=np.array(log.controller_seconds[:K]),
         status=status,

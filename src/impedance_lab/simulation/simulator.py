@@ -108,6 +108,8 @@ class Experiment:
         limits: Divergence bounds.
         name: Label of the run.
         actuator: Actuator model between the controller's τ and the plant (None: ideal).
+        engine: ``compiled`` (the C++ loop of :mod:`.compiled` when every part is built in,
+            else this module's loop) or ``python`` (always this module's loop).
     """
 
     plant: Plant
@@ -125,6 +127,7 @@ class Experiment:
     limits: DivergenceLimits = DivergenceLimits()
     name: str = "run"
     actuator: Any = None
+    engine: str = "compiled"
 
     @property
     def steps(self) -> int:
@@ -132,8 +135,24 @@ class Experiment:
         return round(self.duration / self.dt)
 
     def run(self, observer: Callable[[float, np.ndarray, float], None] | None = None) -> Result:
-        """Simulate; see :func:`simulate`."""
-        return simulate(self, observer)
+        """Simulate on the chosen engine; see :func:`simulate` (the specification) and
+        :func:`~impedance_lab.simulation.compiled.simulate_compiled`.
+
+        ``result.meta["engine"]`` records which loop ran, and why Python when compiled was
+        asked for but a part of the experiment is not built in.
+        """
+        if self.engine == "compiled":
+            from .compiled import simulate_compiled, unsupported_reason
+
+            why = unsupported_reason(self, observer)
+            if why is None:
+                return simulate_compiled(self)
+            result = simulate(self, observer)
+            result.meta["engine"] = f"python ({why})"
+            return result
+        result = simulate(self, observer)
+        result.meta["engine"] = "python"
+        return result
 
 
 def _may_be_singular(J: np.ndarray, limits: DivergenceLimits) -> bool:

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
-import numpy as np
-
 from .profile import ForceProfile, cycloid, cycloid_array
 
 __all__ = ["CycloidalForce"]

@@ -37,6 +37,16 @@ class GaussianSensor(ForceSensorModel):
         """Restart the noise sequence."""
         self._rng = np.random.default_rng(self.seed)
 
+    def noise_table(self, samples: int) -> np.ndarray:
+        """The noise that ``samples`` readings after :meth:`reset` add [N], shape (samples, 3).
+
+        One draw of (samples, 3) from a fresh generator is the sequence that ``samples`` calls
+        of :meth:`measure` on 3-vectors draw (the compiled engine is handed this table).
+        """
+        if self.noise_std == 0.0:
+            return np.zeros((samples, 3))
+        return np.random.default_rng(self.seed).normal(0.0, self.noise_std, size=(samples, 3))
+
     def measure(self, force: np.ndarray) -> np.ndarray:
         """A reading of ``force`` [N]."""
         if self.noise_std == 0.0:

@@ -1,0 +1,220 @@
+"""The compiled engine against the Python engine (its specification) and the closed forms.
+
+Every shipped config runs on both engines: trajectories, adaptive states and SSEs agree to
+1e-9 relative, with the same status, stopping step and reason. The configs that use a part the
+compiled engine does not build in are listed here with the reason, so that neither a
+regression (a config silently falling back to Python) nor new support goes unnoticed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from impedance_lab.config import build_experiment, load_config
+from impedance_lab.simulation.compiled import (
+    engine_module,
+    robot_spec,
+    simulate_compiled,
+    unsupported_reason,
+)
+from impedance_lab.simulation.simulator import simulate
+
+from .conftest import CONFIGS
+from .make_golden import shipped_configs
+
+ENGINE = engine_module()
+pytestmark = pytest.mark.skipif(ENGINE is None, reason="the compiled engine is not built")
+
+#: Shipped configs that run on the Python engine, and the phrase that says why.
+PYTHON_ONLY = {
+    "contact/contact_loss_dac": "moving, stepped or rough wall",
+    "contact/contact_loss_iac": "moving, stepped or rough wall",
+    "contact/contact_loss_iac_antiwindup": "moving, stepped or rough wall",
+    "contact/friction_dac": "moving, stepped or rough wall",
+    "contact/friction_iac": "moving, stepped or rough wall",
+    "panda/baseline": "null-space task",
+    "panda/dac": "null-space task",
+    "panda/iac": "null-space task",
+    "planar3/position_only_iac": "null-space task",
+    "zoo/admittance": "not built in",
+    "zoo/hybrid": "not built in",
+    "zoo/impedance": "not built in",
+    "zoo/parallel": "not built in",
+    "zoo/seraji_colbert": "not built in",
+}
+NAMES = [f"{p.parent.name}/{p.stem}" for p in shipped_configs(CONFIGS)]
+SIGNALS = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured", "f_e", "f_d")
+SSES = ("sse_position", "sse_velocity", "sse_force", "sse_orientation")
+
+
+def _experiment(name: str, overrides: list[str] | None = None):
+    path = CONFIGS / f"{name}.yaml"
+    return build_experiment(load_config(path, overrides), str(path))
+
+
+def _close(a: np.ndarray, b: np.ndarray, rel: float = 1e-9) -> float:
+    """max |a − b| relative to max |a| (the signal's own scale); asserts equal shapes."""
+    assert a.shape == b.shape
+    scale = float(np.max(np.abs(a))) if a.size else 0.0
+    return (
+        float(np.max(np.abs(a - b))) / scale if scale > 0 else float(np.max(np.abs(b), initial=0))
+    )
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_both_engines_agree_on_every_shipped_config(name):
+    """Status, stopping step and reason are equal; every logged signal and adaptive state and
+    every SSE agree to 1e-9 relative (a config outside the compiled engine's parts runs the
+    Python loop, says why, and then agrees exactly)."""
+    from impedance_lab.metrics import compute_metrics
+
+    reference = simulate(_experiment(name))
+    exp = _experiment(name)
+    why = unsupported_reason(exp)
+    if name in PYTHON_ONLY:
+        assert why is not None and PYTHON_ONLY[name] in why, why
+    else:
+        assert why is None, f"{name} fell back to Python: {why}"
+    result = exp.run()
+    assert result.meta["engine"] == ("compiled" if why is None else f"python ({why})")
+    assert (result.status, result.reason, result.steps) == (
+        reference.status,
+        reference.reason,
+        reference.steps,
+    )
+    for key in SIGNALS:
+        assert _close(getattr(reference, key), getattr(result, key)) <= 1e-9, key
+    assert reference.states.keys() == result.states.keys()
+    for key, values in reference.states.items():
+        assert _close(values, result.states[key]) <= 1e-9, key
+    m_ref, m = compute_metrics(reference).as_dict(), compute_metrics(result).as_dict()
+    for key in SSES:
+        if m_ref[key] is None:
+            assert m[key] is None, key
+        else:
+            assert math.isclose(m[key], m_ref[key], rel_tol=1e-9, abs_tol=1e-300), key
+
+
+def test_the_paper_and_ur5_configs_run_compiled():
+    """The configs the issue names (the paper's runs, its payload variants, the 6-D UR5) are
+    all on the compiled engine by default."""
+    for name in NAMES:
+        if name.startswith(("paper/", "ur5/")):
+            assert unsupported_reason(_experiment(name)) is None, name
+    assert {n for n in NAMES if n.startswith("paper/payload")}
+
+
+@pytest.mark.parametrize(
+    ("name", "joints"),
+    [("paper/iac_1ms", 2), ("planar3/iac", 3), ("ur5/iac", 6), ("double_pendulum/iac", 2)],
+)
+def test_the_compiled_robot_is_the_python_robot(name, joints, rng):
+    """Rebuilt joint by joint in C++, each robot gives Pinocchio's own ABA, RNEA, task
+    position, J, J̇ and Slotine–Li regressor to 1e-12 at seeded random states."""
+    robot = _experiment(name).controller_robot
+    assert robot.nv == joints
+    spec = robot_spec(robot)
+    for _ in range(10):
+        q, dq, tau = rng.uniform(-2, 2, joints), rng.normal(0, 2, joints), rng.normal(0, 5, joints)
+        out = ENGINE.probe(spec, q, dq, tau)
+        kin = robot.kinematics(q, dq)
+        np.testing.assert_allclose(
+            out.aba, robot.forward_dynamics(q, dq, tau), rtol=1e-12, atol=1e-9
+        )
+        np.testing.assert_allclose(out.rnea, robot.rnea(q, dq, tau), rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(out.position, kin.position, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.jacobian, kin.jacobian, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.jacobian_dot, kin.jacobian_dot, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(
+            out.regressor, robot.slotine_li_regressor(q, dq, dq, tau), rtol=1e-12, atol=1e-9
+        )
+
+
+def test_compiled_paper_arm_matches_the_closed_form(paper_robot, two_link, rng):
+    """The compiled paper arm's M q̈ + C q̇ + g (ABA inverted) and J equal Spong's closed-form
+    2-link formulas to 1e-9."""
+    spec = robot_spec(paper_robot)
+    for _ in range(10):
+        q, dq, tau = rng.uniform(-np.pi, np.pi, 2), rng.normal(0, 2, 2), rng.normal(0, 5, 2)
+        out = ENGINE.probe(spec, q, dq, tau)
+        lhs = two_link.mass(q) @ out.aba + two_link.coriolis(q, dq) @ dq + two_link.gravity(q)
+        np.testing.assert_allclose(lhs, tau, atol=1e-9)
+        np.testing.assert_allclose(out.jacobian, two_link.jacobian(q), atol=1e-12)
+        np.testing.assert_allclose(out.position, two_link.fk(q), atol=1e-12)
+        W = two_link.regressor(q, dq, dq, tau) @ two_link.params()
+        np.testing.assert_allclose(out.regressor @ paper_robot.standard_parameters(), W, atol=1e-9)
+
+
+def test_non_finite_and_misshapen_inputs_are_refused_before_cpp():
+    """NaN in the initial state, a profile of the wrong shape, and a direct call of the
+    private module with wrong sizes each give a ValueError naming the input, never a crash."""
+    exp = _experiment("paper/dac_1ms")
+    exp.q0 = np.array([np.nan, 0.5])
+    with pytest.raises(ValueError, match="q0"):
+        simulate_compiled(exp)
+
+    exp = _experiment("paper/iac_1ms")
+    inner = exp.force_profile
+    exp.force_profile.sample = lambda times: inner(0.0) * np.ones((len(times), 2))  # type: ignore[method-assign]
+    with pytest.raises(ValueError, match=r"task\.force"):
+        simulate_compiled(exp)
+
+    spec = robot_spec(_experiment("paper/iac_1ms").controller_robot)
+    with pytest.raises(ValueError, match="q has 3 entries, expected 2"):
+        ENGINE.probe(spec, np.zeros(3), np.zeros(2), np.zeros(2))
+    spec.masses = np.array([1.0])
+    with pytest.raises(ValueError, match="masses"):
+        ENGINE.probe(spec, np.zeros(2), np.zeros(2), np.zeros(2))
+    settings = ENGINE.Settings()
+    good = robot_spec(_experiment("paper/iac_1ms").controller_robot)
+    with pytest.raises(ValueError, match="dt"):
+        ENGINE.simulate(good, good, settings)
+
+
+@pytest.mark.parametrize("controller", ["iac", "dac", "baseline"])
+@pytest.mark.parametrize("check", ["on", "off"])
+def test_a_singular_arm_stops_cleanly_on_both_engines(controller, check):
+    """The arm started stretched out (q₂ = 0, J exactly singular; built in Python, since the
+    config layer refuses such a start): with the σ_min check both engines stop at the first
+    sample with the same singularity message; with it off, both stop with the same
+    divergence message at the same step (J⁻¹ blows up). No crash, no exception."""
+    import dataclasses
+
+    name = "paper/baseline_1ms" if controller == "baseline" else f"paper/{controller}_1ms"
+    runs = []
+    for engine in (simulate, simulate_compiled):
+        exp = _experiment(name)
+        exp.q0, exp.dq0 = np.array([0.3, 0.0]), np.zeros(2)
+        exp.limits = dataclasses.replace(
+            exp.limits, min_singular_value=1e-3 if check == "on" else 0.0
+        )
+        runs.append(engine(exp))
+    reference, result = runs
+    assert result.status == reference.status == "diverged"
+    assert (result.reason, result.steps) == (reference.reason, reference.steps)
+    if check == "on":
+        assert "near-singular" in result.reason and result.steps == 0
+
+
+def test_a_run_on_the_compiled_engine_writes_the_same_outputs(tmp_path):
+    """metrics.json of a compiled run records engine: compiled and the same SSEs as the
+    Python run to 1e-9; trajectory.csv has the same columns."""
+    import json
+
+    from impedance_lab.runner import run_config
+
+    path = CONFIGS / "paper" / "iac_2ms.yaml"
+    a = run_config(path, ["simulation.engine=python"], out_dir=tmp_path / "py", plot=False)
+    b = run_config(path, out_dir=tmp_path / "c", plot=False)
+    ma = json.loads((tmp_path / "py" / "metrics.json").read_text())
+    mb = json.loads((tmp_path / "c" / "metrics.json").read_text())
+    assert (ma["engine"], mb["engine"]) == ("python", "compiled")
+    for key in SSES:
+        if ma[key] is not None:
+            assert math.isclose(ma[key], mb[key], rel_tol=1e-9), key
+    head = lambda p: (p / "trajectory.csv").read_text().splitlines()[0]  # noqa: E731
+    assert head(tmp_path / "py") == head(tmp_path / "c")
+    assert a.result.steps == b.result.steps
