@@ -1,19 +1,28 @@
-"""Speed of the paper's experiment: medians over repeats, in µs per control step.
+"""Speed of the paper's experiment on both engines, side by side, medians over repeats.
 
-Prints, for T_s = 1 ms (3000 steps):
-- plant: one RK4 step over T_s with the contact law (4 ABA evaluations);
-- sampling: task kinematics (x, ẋ, J, J̇) + contact force of one sample;
-- outer loop: hybrid impedance target (eqs. 5, 7) and its integration;
-- each controller's compute() (DAC, IAC, baseline);
-- a whole paper run per controller: µs per step and real-time factor.
+Prints, measured in the same process (the machine is shared and noisy: read the ratios):
 
-Run:  python benchmarks/bench_paper.py [--repeats 7]
+1. whole runs, µs per control step, Python engine against compiled engine, and the ratio
+   (paper DAC, IAC and baseline at T_s = 1 ms, 3000 steps; the UR5's 6-D IAC on 36 base
+   parameters); for the compiled engine also the C++ loop alone (without tabulating the
+   profiles in Python and building the Result);
+2. ``impedance-lab reproduce`` end to end in a fresh process (imports, six runs, table and
+   figure), seconds;
+3. what a user would compare with: a MuJoCo loop on the same 2-link arm (RK4 at 1 ms, the wall
+   force and a joint PD stand-in controller computed in Python every step), µs per step. Needs
+   ``pip install 'impedance_lab[bench]'``; skipped without mujoco;
+4. the Python engine's stages (plant RK4 step, sampling, outer loop, each controller).
+
+Run:  python benchmarks/bench_paper.py [--repeats 5] [--no-reproduce]
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -21,9 +30,11 @@ import numpy as np
 
 from impedance_lab.config import build_experiment, load_config
 from impedance_lab.signals import Sample
+from impedance_lab.simulation.compiled import engine_module, robot_spec, unsupported_reason
 
 ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT / "configs" / "paper"
+CONFIGS = ROOT / "configs"
+RUNS = ("paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms", "ur5/iac")
 
 
 def per_call_us(fn, calls: int, repeats: int) -> float:
@@ -37,24 +48,124 @@ def per_call_us(fn, calls: int, repeats: int) -> float:
     return statistics.median(times)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--repeats", type=int, default=7)
-    args = ap.parse_args()
-    reps = args.repeats
+def experiment(name: str, engine: str):
+    path = CONFIGS / f"{name}.yaml"
+    return build_experiment(load_config(path, [f"simulation.engine={engine}"]), str(path))
 
-    exp = build_experiment(load_config(PAPER / "iac_1ms.yaml"))
+
+def engines(reps: int) -> None:
+    print("1. whole runs, median µs per control step (same process, interleaved repeats)")
+    if engine_module() is None:
+        print(
+            "   compiled engine not available:", unsupported_reason(experiment(RUNS[0], "compiled"))
+        )
+        return
+    header = f"   {'run':<20} {'python':>9} {'compiled':>9} {'C++ loop':>9} {'speed-up':>9} {'real time':>10}"
+    print(header)
+    for name in RUNS:
+        py, comp, loop = [], [], []
+        e_py, e_c = experiment(name, "python"), experiment(name, "compiled")
+        steps = e_py.steps + 1
+        module = engine_module()
+        assert module is not None
+        from impedance_lab.simulation.compiled import _settings
+
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            e_py.run()
+            py.append((time.perf_counter() - t0) / steps * 1e6)
+            t0 = time.perf_counter()
+            result = e_c.run()
+            comp.append((time.perf_counter() - t0) / steps * 1e6)
+            assert result.meta["engine"] == "compiled"
+            log = module.simulate(
+                robot_spec(e_c.plant.robot), robot_spec(e_c.controller_robot), _settings(e_c)
+            )
+            loop.append(log.loop_seconds / steps * 1e6)
+        p, c, lo = statistics.median(py), statistics.median(comp), statistics.median(loop)
+        rtf = e_c.dt * 1e6 / c
+        print(f"   {name:<20} {p:9.1f} {c:9.2f} {lo:9.2f} {p / c:8.1f}x {rtf:9.0f}x")
+
+
+def reproduce(reps: int) -> None:
+    print("2. `impedance-lab reproduce` end to end in a fresh process (median s)")
+    times = []
+    for _ in range(reps):
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "impedance_lab.cli", "reproduce", "--out", f"{tmp}/r"],
+                check=True,
+                capture_output=True,
+            )
+            times.append(time.perf_counter() - t0)
+    print(
+        f"   reproduce: {statistics.median(times):.2f} s (of {', '.join(f'{t:.2f}' for t in times)})"
+    )
+
+
+MJCF = """
+<mujoco model="puma560_planar">
+  <option timestep="0.001" integrator="RK4" gravity="0 -9.81 0"/>
+  <worldbody>
+    <body name="link1">
+      <joint name="q1" type="hinge" axis="0 0 1"/>
+      <inertial pos="0.216 0 0" mass="15.91" diaginertia="1e-9 0.24743232 0.24743232"/>
+      <body name="link2" pos="0.432 0 0">
+        <joint name="q2" type="hinge" axis="0 0 1"/>
+        <inertial pos="0.216 0 0" mass="11.36" diaginertia="1e-9 0.17667072 0.17667072"/>
+        <site name="tool" pos="0.432 0 0"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def mujoco_loop(reps: int) -> None:
+    print("3. MuJoCo on the same 2-link arm: RK4 at 1 ms, wall force + PD stand-in from Python")
+    try:
+        import mujoco
+    except ImportError:
+        print("   skipped: pip install 'impedance_lab[bench]' (mujoco)")
+        return
+    model = mujoco.MjModel.from_xml_string(MJCF)
+    data = mujoco.MjData(model)
+    site = model.site("tool").id
+    normal, offset, K, B = np.array([1.0, 0.0, 0.0]), 0.8, 1.0e4, 5.0  # wall x ≤ 0.8 m
+    q_ref, Kp, Kd = np.array([-0.6, 1.6]), 400.0, 40.0
+    jacp = np.zeros((3, model.nv))
+
+    def step() -> None:
+        mujoco.mj_jacSite(model, data, jacp, None, site)
+        p = data.site_xpos[site]
+        v = jacp @ data.qvel
+        delta = offset - float(normal @ p)
+        f = 0.0
+        if delta > 0.0:
+            f = max(0.0, K * delta - B * float(normal @ v))  # eq. 3 [N]
+        tau = Kp * (q_ref - data.qpos) - Kd * data.qvel  # stand-in controller [N·m]
+        data.qfrc_applied[:] = tau + jacp.T @ (f * normal)
+        mujoco.mj_step(model, data)
+
+    data.qpos[:] = [-0.5, 1.5]
+    us = per_call_us(step, 3000, reps)
+    print(f"   mujoco {mujoco.__version__}: {us:.2f} µs per step ({1000.0 / us:.0f}x real time)")
+
+
+def python_stages(reps: int) -> None:
+    print("4. the Python engine's stages, median µs per call")
+    exp = experiment("paper/iac_1ms", "python")
     plant, robot = exp.plant, exp.controller_robot
     # The paper's start, touching the wall and moving into it, so the contact branch is timed.
     y = np.concatenate([exp.q0, [0.0, 0.01]])
     tau = np.array([10.0, 5.0])
-    rows = []
-    rows.append(
+    rows = [
         (
             "plant RK4 step (4 ABA + contact)",
             per_call_us(lambda: plant.step(0.1, y, tau, 1e-3), 2000, reps),
         )
-    )
+    ]
 
     def sampling():
         c = plant.contact(0.1, y[:2], y[2:])
@@ -73,10 +184,8 @@ def main() -> None:
         )
     )
     target = exp.outer_loop.step(sample, desired, fd)
-
-    runs = []
-    for name in ("dac_1ms", "iac_1ms", "baseline_1ms"):
-        e = build_experiment(load_config(PAPER / f"{name}.yaml"))
+    for name in ("paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms"):
+        e = experiment(name, "python")
         e.controller.reset(sample, target)
         rows.append(
             (
@@ -84,20 +193,22 @@ def main() -> None:
                 per_call_us(lambda e=e: e.controller.compute(sample, target), 2000, reps),
             )
         )
-        walls = []
-        for _ in range(reps):
-            res = e.run()
-            walls.append(res.sim_wall_s)
-        wall = statistics.median(walls)
-        runs.append((name, wall / e.steps * 1e6, e.duration / wall))
-
     width = max(len(r[0]) for r in rows)
-    print(f"impedance_lab benchmark, medians of {reps} repeats (µs per call)")
     for label, us in rows:
-        print(f"  {label:<{width}}  {us:8.2f} µs")
-    print("whole paper runs at T_s = 1 ms (3000 steps):")
-    for name, us, rtf in runs:
-        print(f"  {name:<14} {us:8.2f} µs/step   real-time factor {rtf:6.2f}x")
+        print(f"   {label:<{width}}  {us:8.2f} µs")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--no-reproduce", action="store_true", help="skip the fresh-process timing")
+    args = ap.parse_args()
+    print(f"impedance_lab benchmark, medians of {args.repeats} repeats")
+    engines(args.repeats)
+    if not args.no_reproduce:
+        reproduce(max(3, args.repeats // 2))
+    mujoco_loop(args.repeats)
+    python_stages(args.repeats)
 
 
 if __name__ == "__main__":

@@ -56,7 +56,10 @@ def plot_run(result: Result, path: str | Path) -> None:
     fig.suptitle(_label(result) + status, fontsize=9)
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
+    # Fixed margins, not tight_layout(): a third of the figure's cost, and the same layout for
+    # every run (the title takes one or two lines).
+    top = 0.93 if "\n" in status else 0.95
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.06, top=top, hspace=0.08)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -74,7 +77,7 @@ def plot_figure4(dac: Result, iac: Result, path: str | Path) -> None:
         for ax in axes[:, col]:
             ax.grid(True, alpha=0.3)
     fig.suptitle("Position and contact force errors (cf. paper Figure 4)", fontsize=11)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.09, top=0.9, hspace=0.12, wspace=0.22)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

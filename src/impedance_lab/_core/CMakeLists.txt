@@ -41,7 +41,8 @@ execute_process(
 find_package(nanobind CONFIG REQUIRED)
 
 # No -march=native: Eigen's alignment must match the pin library's (boost::bad_get otherwise).
-nanobind_add_module(_engine NB_STATIC NOMINSIZE engine.cpp bindings.cpp)
+# One translation unit per part (Pinocchio's templates are costly to compile): both cores work.
+nanobind_add_module(_engine NB_STATIC NOMINSIZE engine.cpp robot.cpp regressor.cpp plant.cpp bindings.cpp)
 target_link_libraries(_engine PRIVATE pinocchio::pinocchio_default)
 target_compile_options(_engine PRIVATE -O2)
 # Find libpinocchio_default.so in the runtime environment's pin wheel, next to this package.

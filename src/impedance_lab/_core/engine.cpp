@@ -4,224 +4,17 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-#include <pinocchio/multibody.hpp>
-#include <pinocchio/spatial.hpp>
-#include <pinocchio/algorithm/aba.hpp>
-#include <pinocchio/algorithm/frames.hpp>
-#include <pinocchio/algorithm/jacobian.hpp>
-#include <pinocchio/algorithm/regressor.hpp>
-#include <pinocchio/algorithm/rnea.hpp>
+#include "model.hpp"
 
 namespace impedance_lab {
 namespace {
 
-namespace pin = pinocchio;
-using Mat3 = Eigen::Matrix3d;
-using Vec3 = Eigen::Vector3d;
-constexpr auto kLWA = pin::LOCAL_WORLD_ALIGNED;
-
-// ------------------------------------------------------------------------------ the model
-pin::Model build_model(const RobotSpec& spec, bool with_gravity) {
-  pin::Model model;
-  const int nj = static_cast<int>(spec.parents.size());
-  for (int j = 0; j < nj; ++j) {
-    const pin::SE3 placement(Mat3(spec.rotations.block<3, 3>(3 * j, 0)),
-                             Vec3(spec.translations.row(j).transpose()));
-    const Vec3 axis = spec.axes.row(j).transpose();
-    const auto parent = static_cast<pin::JointIndex>(spec.parents[j]);
-    const std::string name = "joint" + std::to_string(j + 1);
-    switch (spec.kinds[j]) {
-      case kRX: model.addJoint(parent, pin::JointModelRX(), placement, name); break;
-      case kRY: model.addJoint(parent, pin::JointModelRY(), placement, name); break;
-      case kRZ: model.addJoint(parent, pin::JointModelRZ(), placement, name); break;
-      case kPX: model.addJoint(parent, pin::JointModelPX(), placement, name); break;
-      case kPY: model.addJoint(parent, pin::JointModelPY(), placement, name); break;
-      case kPZ: model.addJoint(parent, pin::JointModelPZ(), placement, name); break;
-      case kRevoluteUnaligned:
-        model.addJoint(parent, pin::JointModelRevoluteUnaligned(axis), placement, name);
-        break;
-      default:
-        model.addJoint(parent, pin::JointModelPrismaticUnaligned(axis), placement, name);
-        break;
-    }
-  }
-  const pin::SE3 tool(Mat3(spec.tool_rotation), Vec3(spec.tool_translation));
-  model.addFrame(pin::Frame("tool", static_cast<pin::JointIndex>(spec.tool_joint), 0, tool,
-                            pin::OP_FRAME),
-                 false);
-  // The inertias are set last, exactly as Python holds them (no sum with a zero inertia).
-  for (int j = 0; j < nj; ++j) {
-    model.inertias[j + 1] =
-        pin::Inertia(spec.masses[j], Vec3(spec.levers.row(j).transpose()),
-                     pin::Symmetric3(Mat3(spec.inertias.block<3, 3>(3 * j, 0))));
-  }
-  model.armature = spec.armature;
-  model.gravity = pin::Motion(with_gravity ? Vec3(spec.gravity) : Vec3::Zero(), Vec3::Zero());
-  return model;
-}
-
-Mat3 jl_inv(const Vec3& phi) {  // robot/model.py _jl_inv: Jlog3(exp3(φ))ᵀ
-  Mat3 J;
-  pin::Jlog3(pin::exp3(phi), J);
-  return J.transpose();
-}
-
-// A robot as the controller sees it: model.py RobotModel.kinematics and task_difference.
-struct Robot {
-  const RobotSpec& spec;
-  pin::Model model, model0;  // with gravity, and its gravity-free twin (inertial regressor)
-  pin::Data data, data0;
-  pin::FrameIndex fid;
-  int nv, nl, na, n;
-  pin::Data::Matrix6x J6, dJ6;
-  Mat3 R_ref_T;
-
-  explicit Robot(const RobotSpec& s)
-      : spec(s), model(build_model(s, true)), model0(build_model(s, false)), data(model),
-        data0(model0), fid(model.getFrameId("tool")), nv(model.nv),
-        nl(static_cast<int>(s.lin_rows.size())), na(static_cast<int>(s.ang_rows.size())),
-        n(nl + na), J6(pin::Data::Matrix6x::Zero(6, model.nv)),
-        dJ6(pin::Data::Matrix6x::Zero(6, model.nv)), R_ref_T(s.rotation_reference.transpose()) {}
-
-  // Task x, J, J̇ at (q, q̇) in one Pinocchio pass (RobotModel.kinematics).
-  void kinematics(const Vec& q, const Vec& dq, Vec& x, Mat& J, Mat& dJ) {
-    pin::computeJointJacobiansTimeVariation(model, data, q, dq);
-    pin::updateFramePlacement(model, data, fid);
-    J6.setZero();
-    dJ6.setZero();
-    pin::getFrameJacobian(model, data, fid, kLWA, J6);
-    pin::getFrameJacobianTimeVariation(model, data, fid, kLWA, dJ6);
-    const pin::SE3& oMf = data.oMf[fid];
-    for (int i = 0; i < nl; ++i) {
-      const int r = spec.lin_rows[i];
-      x[i] = oMf.translation()[r];
-      J.row(i) = J6.row(r);
-      dJ.row(i) = dJ6.row(r);
-    }
-    if (na == 0) return;
-    const Mat3 R_rel = oMf.rotation() * R_ref_T;
-    const Vec3 phi = pin::log3(R_rel);
-    Mat3 jlog;
-    pin::Jlog3(R_rel, jlog);
-    const Mat3 jli = jlog.transpose();
-    const Mat Jw = J6.bottomRows(3);
-    const Vec3 dphi = jli * (Jw * dq);
-    const double h = 1e-6;
-    const Mat3 djli = (jl_inv(phi + h * dphi) - jl_inv(phi - h * dphi)) / (2 * h);
-    const Mat Jphi = jli * Jw;
-    const Mat dJphi = djli * Jw + jli * dJ6.bottomRows(3);
-    for (int i = 0; i < na; ++i) {
-      const int r = spec.ang_rows[i];
-      x[nl + i] = phi[r];
-      J.row(nl + i) = Jphi.row(r);
-      dJ.row(nl + i) = dJphi.row(r);
-    }
-  }
-
-  // a ⊖ b: geodesic on the rotational rows when all three are tasks (RobotModel.task_difference).
-  Vec difference(const Vec& a, const Vec& b) const {
-    Vec d = a - b;
-    if (na == 3) {
-      const Vec3 pa = a.tail<3>(), pb = b.tail<3>();
-      const Mat3 Ra = pin::exp3(pa), Rb = pin::exp3(pb);
-      d.tail<3>() = jl_inv(pb) * pin::log3(Mat3(Ra * Rb.transpose()));
-    }
-    return d;
-  }
-
-  // Y₀(q, v+w, 2a) − Y₀(q, v−w, −2a) = 4 (M a + C(q, v) w), gravity off (inertial_regressor).
-  Mat inertial_regressor(const Vec& q, const Vec& v, const Vec& w, const Vec& a) {
-    Mat Yp = pin::computeJointTorqueRegressor(model0, data0, q, Vec(v + w), Vec(2.0 * a));
-    const Mat& Ym = pin::computeJointTorqueRegressor(model0, data0, q, Vec(v - w), Vec(-2.0 * a));
-    Yp -= Ym;
-    Yp *= 0.25;
-    return Yp;
-  }
-
-  Mat gravity_regressor(const Vec& q) {
-    const Vec z = Vec::Zero(nv);
-    return pin::computeJointTorqueRegressor(model, data, q, z, z);
-  }
-};
-
-// ------------------------------------------------------------------------------ the plant
-// simulation/plant.py Plant: the arm of eq. 1 on the plain wall of eq. 3, RK4 with τ held.
-struct Plant {
-  const Settings& s;
-  pin::Model model;
-  pin::Data data;
-  pin::FrameIndex fid;
-  int nv;
-  pin::Data::Matrix6x J6;
-  Vec3 normal;
-
-  Plant(const RobotSpec& spec, const Settings& settings)
-      : s(settings), model(build_model(spec, true)), data(model), fid(model.getFrameId("tool")),
-        nv(model.nv), J6(pin::Data::Matrix6x::Zero(6, model.nv)),
-        normal(settings.has_wall ? Vec3(settings.normal) : Vec3::Zero()) {}
-
-  // Plant.acceleration at stiffness K [N/m].
-  Vec acceleration(double K, const Vec& q, const Vec& v, const Vec& tau_held) {
-    Vec tau = tau_held;
-    if (s.has_joint_friction) {
-      const Vec slip = (v.array() * v.array() + s.friction_slip_speed * s.friction_slip_speed)
-                           .sqrt()
-                           .matrix();
-      tau = tau + ((-s.friction_viscous.array()) * v.array() -
-                   s.friction_coulomb.array() * v.array() / slip.array())
-                      .matrix();
-    }
-    if (s.has_wall) {
-      pin::computeFrameJacobian(model, data, q, fid, kLWA, J6);
-      const double delta = s.offset - normal.dot(data.oMf[fid].translation());
-      if (delta > 0.0) {  // in contact: eq. 3 with δ̇ = −nᵀ J q̇
-        const Vec Jn = J6.topRows(3).transpose() * normal;  // nᵀ J_lin [m/rad], (nv,)
-        const double fn = K * delta - s.wall_damping * Jn.dot(v);  // [N]
-        if (fn > 0.0) tau = tau + fn * Jn;                          // Jᵀ(f_n n) [N·m]
-      }
-    }
-    return pin::aba(model, data, q, v, tau);
-  }
-
-  // Plant.step: `substeps` classic RK4 steps over T_s, stiffness from the stage table.
-  void step(int k, Vec& q, Vec& v, const Vec& tau) {
-    const double h = s.dt / s.substeps;
-    for (int i = 0; i < s.substeps; ++i) {
-      const auto K = s.stiffness_stage.row(static_cast<Eigen::Index>(k) * s.substeps + i);
-      const Vec a1 = acceleration(K[0], q, v, tau);
-      const Vec q2 = q + 0.5 * h * v, v2 = v + 0.5 * h * a1;
-      const Vec a2 = acceleration(K[1], q2, v2, tau);
-      const Vec q3 = q + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
-      const Vec a3 = acceleration(K[1], q3, v3, tau);
-      const Vec q4 = q + h * v3, v4 = v + h * a3;
-      const Vec a4 = acceleration(K[2], q4, v4, tau);
-      q = q + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4);
-      v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-    }
-  }
-
-  // Plant.contact + Wall.normal_force (plain): |f_e| [N] and f_e in world axes.
-  double contact(double K, const Vec& q, const Vec& dq, Vec3& f_env) {
-    f_env.setZero();
-    if (!s.has_wall) return 0.0;
-    pin::computeFrameJacobian(model, data, q, fid, kLWA, J6);
-    const Vec3 p = data.oMf[fid].translation();
-    const Vec3 vel = J6.topRows(3) * dq;
-    const double delta = s.offset - (normal[0] * p[0] + normal[1] * p[1] + normal[2] * p[2]);
-    if (delta <= 0.0) return 0.0;
-    const double delta_dot = -(normal[0] * vel[0] + normal[1] * vel[1] + normal[2] * vel[2]);
-    double fn = K * delta + s.wall_damping * delta_dot;
-    fn = fn > 0.0 ? fn : 0.0;
-    f_env = -fn * normal;
-    return fn;
-  }
-};
+using namespace detail;
 
 // simulator.py _may_be_singular: the cheap bound σ_min ≥ |det J| / ‖J‖_F^(n−1).
 bool may_be_singular(const Mat& J, double bound) {
@@ -498,7 +291,7 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       const Vec e = robot.difference(tx, x);
       const Vec a = ddx_t + s.Kv.cwiseProduct(tdx - dx) + s.Kp.cwiseProduct(e);
       const Vec ddq = J.partialPivLu().solve(Vec(a - dJ * dq));
-      tau = pin::rnea(robot.model, robot.data, q, dq, ddq) + J.transpose() * f_task;
+      tau = robot.rnea(q, dq, ddq) + J.transpose() * f_task;
     }
     log.controller_seconds[k] = std::chrono::duration<double>(clock::now() - c0).count();
 
@@ -580,8 +373,10 @@ Probe probe(const RobotSpec& spec, const Vec& q, const Vec& dq, const Vec& tau) 
   require_size(tau.size(), nv, "tau");
   Robot robot(spec);
   Probe out;
-  out.aba = pin::aba(robot.model, robot.data, q, dq, tau);
-  out.rnea = pin::rnea(robot.model, robot.data, q, dq, tau);
+  const Settings none;  // no wall: the plant is the bare arm
+  Plant plant(spec, none);
+  out.aba = plant.aba(q, dq, tau);
+  out.rnea = robot.rnea(q, dq, tau);
   Vec x(robot.n);
   Mat J(robot.n, robot.nv), dJ(robot.n, robot.nv);
   robot.kinematics(q, dq, x, J, dJ);

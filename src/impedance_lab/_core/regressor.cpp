@@ -1,0 +1,31 @@
+// The regressors and RNEA of the controller's robot (see model.hpp), in their own translation
+// unit: Pinocchio's regressor is the most expensive template to compile.
+#include <pinocchio/algorithm/regressor.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+
+#include "model.hpp"
+
+namespace impedance_lab {
+namespace detail {
+
+Mat Robot::inertial_regressor(const Vec& q, const Vec& v, const Vec& w, const Vec& a) {
+  Mat Yp = pin::computeJointTorqueRegressor(model0, data0, q, Vec(v + w), Vec(2.0 * a));
+  const Mat& Ym = pin::computeJointTorqueRegressor(model0, data0, q, Vec(v - w), Vec(-2.0 * a));
+  Yp -= Ym;
+  Yp *= 0.25;
+  return Yp;
+}
+
+
+Mat Robot::gravity_regressor(const Vec& q) {
+  const Vec z = Vec::Zero(nv);
+  return pin::computeJointTorqueRegressor(model, data, q, z, z);
+}
+
+Vec Robot::rnea(const Vec& q, const Vec& dq, const Vec& ddq) {
+  using CRef = Eigen::Ref<const Vec>;  // the argument type the pin library instantiates
+  return pin::rnea(model, data, CRef(q), CRef(dq), CRef(ddq));
+}
+
+}  // namespace detail
+}  // namespace impedance_lab
