@@ -30,15 +30,6 @@ pytestmark = pytest.mark.skipif(ENGINE is None, reason="the compiled engine is n
 
 #: Shipped configs that run on the Python engine, and the phrase that says why.
 PYTHON_ONLY = {
-    "contact/contact_loss_dac": "moving, stepped or rough wall",
-    "contact/contact_loss_iac": "moving, stepped or rough wall",
-    "contact/contact_loss_iac_antiwindup": "moving, stepped or rough wall",
-    "contact/friction_dac": "moving, stepped or rough wall",
-    "contact/friction_iac": "moving, stepped or rough wall",
-    "panda/baseline": "null-space task",
-    "panda/dac": "null-space task",
-    "panda/iac": "null-space task",
-    "planar3/position_only_iac": "null-space task",
     "zoo/admittance": "not built in",
     "zoo/hybrid": "not built in",
     "zoo/impedance": "not built in",
@@ -87,6 +78,9 @@ def test_both_engines_agree_on_every_shipped_config(name):
     )
     for key in SIGNALS:
         assert _close(getattr(reference, key), getattr(result, key)) <= 1e-9, key
+    assert (reference.f_friction is None) == (result.f_friction is None)
+    if reference.f_friction is not None:
+        assert _close(reference.f_friction, result.f_friction) <= 1e-9, "f_friction"
     assert reference.states.keys() == result.states.keys()
     for key, values in reference.states.items():
         assert _close(values, result.states[key]) <= 1e-9, key
@@ -95,14 +89,17 @@ def test_both_engines_agree_on_every_shipped_config(name):
         if m_ref[key] is None:
             assert m[key] is None, key
         else:
-            assert math.isclose(m[key], m_ref[key], rel_tol=1e-9, abs_tol=1e-300), key
+            # 1e-9 relative; the 1e-15 floor only matters for an SSE at round-off level (the
+            # Panda baseline holds its orientation to 2e-7 rad RMS: SSE 1e-10 rad², where
+            # the engines' 1e-16 round-off on rotations of order 1 is 2e-9 of it).
+            assert math.isclose(m[key], m_ref[key], rel_tol=1e-9, abs_tol=1e-15), key
 
 
-def test_the_paper_and_ur5_configs_run_compiled():
-    """The configs the issue names (the paper's runs, its payload variants, the 6-D UR5) are
-    all on the compiled engine by default."""
+def test_the_paper_ur5_contact_and_redundant_configs_run_compiled():
+    """The paper's runs and payload variants, the 6-D UR5, the moving/stepped/rough walls and
+    the redundant arms (Panda, null-space task) are all on the compiled engine by default."""
     for name in NAMES:
-        if name.startswith(("paper/", "ur5/")):
+        if name.startswith(("paper/", "ur5/", "contact/", "panda/", "planar3/")):
             assert unsupported_reason(_experiment(name)) is None, name
     assert {n for n in NAMES if n.startswith("paper/payload")}
 

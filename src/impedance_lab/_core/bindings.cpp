@@ -44,11 +44,16 @@ NB_MODULE(_engine, m) {
       RW(Settings, integral_scale) RW(Settings, integral_leak)
       RW(Settings, integral_hold_below) RW(Settings, Kp) RW(Settings, Kv)
       RW(Settings, max_joint_speed) RW(Settings, max_torque) RW(Settings, min_singular_value)
-      RW(Settings, check_limits) RW(Settings, lower) RW(Settings, upper) RW(Settings, limited);
+      RW(Settings, check_limits) RW(Settings, lower) RW(Settings, upper) RW(Settings, limited)
+      RW(Settings, wall_plain) RW(Settings, point) RW(Settings, friction) RW(Settings, slip_speed)
+      RW(Settings, retreat_sample) RW(Settings, retreat_stage) RW(Settings, feature_along)
+      RW(Settings, feature_start) RW(Settings, feature_end) RW(Settings, feature_depth)
+      RW(Settings, has_null_space) RW(Settings, posture) RW(Settings, null_stiffness)
+      RW(Settings, null_damping) RW(Settings, singularity_damping);
 
   nb::class_<Log>(m, "Log", "The log of one run and how it ended.")
       RO(Log, q) RO(Log, dq) RO(Log, tau) RO(Log, x) RO(Log, dx) RO(Log, x_t) RO(Log, dx_t)
-      RO(Log, f_measured) RO(Log, f_e) RO(Log, states) RO(Log, controller_seconds)
+      RO(Log, f_measured) RO(Log, f_e) RO(Log, f_friction) RO(Log, states) RO(Log, controller_seconds)
       RO(Log, code) RO(Log, last) RO(Log, step) RO(Log, joint) RO(Log, value) RO(Log, q_stop)
       RO(Log, loop_seconds);
 

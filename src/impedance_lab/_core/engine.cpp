@@ -28,6 +28,42 @@ bool may_be_singular(const Mat& J, double bound) {
 
 double frobenius(const Mat& A) { return std::sqrt(A.cwiseProduct(A).sum()); }
 
+// robot/redundancy.py Projection: a generalized inverse of J, its null-space projector, and
+// their time derivatives.
+struct Projection {
+  Mat inverse, null, inverse_dot, null_dot;
+};
+
+// redundancy.py dynamically_consistent: J⁺ᴹ = M⁻¹Jᵀ(J M⁻¹ Jᵀ + λ² I)⁻¹, N = I − J⁺ᴹ J, and with
+// J̇ and Ṁ = C + Cᵀ their derivatives (d(M⁻¹)/dt = −M⁻¹ Ṁ M⁻¹, Λ̇ = −Λ Ȧ Λ).
+Projection dynamically_consistent(const Mat& J, const Mat& M, const Mat* J_dot, const Mat* M_dot,
+                                  double damping) {
+  const auto n = J.rows(), nv = J.cols();
+  const Mat Minv = M.inverse();
+  const Mat A = J * Minv * J.transpose() + damping * damping * Mat::Identity(n, n);
+  const Mat Lam = A.inverse();  // Λ
+  Projection P;
+  P.inverse = Minv * J.transpose() * Lam;
+  P.null = Mat::Identity(nv, nv) - P.inverse * J;
+  if (J_dot == nullptr || M_dot == nullptr) return P;
+  const Mat dMinv = -Minv * *M_dot * Minv;
+  const Mat dA = *J_dot * Minv * J.transpose() + J * dMinv * J.transpose() +
+                 J * Minv * J_dot->transpose();
+  const Mat dLam = -Lam * dA * Lam;
+  P.inverse_dot = dMinv * J.transpose() * Lam + Minv * J_dot->transpose() * Lam +
+                  Minv * J.transpose() * dLam;
+  P.null_dot = -(P.inverse_dot * J + P.inverse * *J_dot);
+  return P;
+}
+
+// redundancy.py moore_penrose: N = I − J⁺ J with J⁺ = Jᵀ(J Jᵀ + λ² I)⁻¹.
+Mat moore_penrose_null(const Mat& J, double damping) {
+  const auto n = J.rows(), nv = J.cols();
+  const Mat Jp = J.transpose() *
+                 Mat(J * J.transpose() + damping * damping * Mat::Identity(n, n)).inverse();
+  return Mat::Identity(nv, nv) - Jp * J;
+}
+
 // ------------------------------------------------------------------------------ checks
 // compiled.py validates everything first; this second guard turns a wrong size that slipped
 // through (or a direct call of the private module) into a ValueError, never a crash.
@@ -102,7 +138,27 @@ void validate(const RobotSpec& plant, const RobotSpec& model, const Settings& s)
   require_size(s.K_d.size(), n, "K_d");
   require_shape(s.selection, n, n, "selection");
   require(s.controller >= 0 && s.controller <= 2, "controller must be 0, 1 or 2");
-  if (s.controller != 0) require(n == nv, "iac and baseline need a square task Jacobian");
+  const bool general = s.has_null_space || s.singularity_damping != 0.0;
+  if (s.controller != 0 && !general) {
+    require(n == nv, "iac and baseline need a square task Jacobian without a null-space task");
+  }
+  if (s.has_null_space) {
+    require_size(s.posture.size(), nv, "posture");
+    require_size(s.null_stiffness.size(), nv, "null_stiffness");
+    require_size(s.null_damping.size(), nv, "null_damping");
+    require((s.null_damping.array() > 0.0).all(), "null_damping must be positive");
+  }
+  if (s.has_wall && !s.wall_plain) {
+    require_size(s.point.size(), 3, "point");
+    const auto F = s.feature_start.size();
+    require_shape(s.feature_along, F, 3, "feature_along");
+    require_size(s.feature_end.size(), F, "feature_end");
+    require_size(s.feature_depth.size(), F, "feature_depth");
+    if (s.retreat_sample.rows() > 0 || s.retreat_stage.rows() > 0) {
+      require_shape(s.retreat_sample, N + 1, 2, "retreat_sample");
+      require_shape(s.retreat_stage, N * s.substeps, 6, "retreat_stage");
+    }
+  }
   if (s.controller == 0) {
     require_size(s.K1.size(), n, "K1");
     require_size(s.alpha0.size(), 4, "alpha0");
@@ -173,6 +229,10 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
   log.tau.resize(N + 1, nv);
   for (RowMat* a : {&log.x, &log.dx, &log.x_t, &log.dx_t, &log.f_measured}) a->resize(N + 1, n);
   log.f_e.resize(N + 1);
+  log.f_friction.resize(s.has_wall && !s.wall_plain ? N + 1 : 0);
+  // Redundant arms (simulation/... null_space, singularity: damped).
+  const bool general = s.has_null_space || s.singularity_damping != 0.0;
+  const double lam_ds = s.singularity_damping;
   log.states.resize(N + 1, n_states);
   log.controller_seconds.resize(N + 1);
   log.last = N;
@@ -195,7 +255,8 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       break;
     }
     // 1. sample: the true contact force (eq. 3), the sensor, the task kinematics.
-    const double fn = plant.contact(s.stiffness_sample[k], q, dq, f_env);
+    const double fn = plant.contact(plant.at_sample(k), q, dq, f_env);
+    if (log.f_friction.size() > 0) log.f_friction[k] = (f_env + fn * plant.normal).norm();
     Vec3 f_meas = f_env;
     if (s.has_noise) f_meas = f_env + s.noise.row(k).transpose();
     f_task.setZero();
@@ -243,6 +304,11 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       const Vec ddx_r = ddx_t + lam * de;  // [m/s²]
       const Vec f_c = A * ddx_r + B * dx_r + f_a + f_task + (K1 + K_a) * sigma;  // eq. 10 [N]
       tau = J.transpose() * f_c;  // [N·m]
+      if (s.has_null_space) {  // τ += Nᵀ τ₀, N from the Moore–Penrose inverse (no model)
+        const Vec tau0 = s.null_stiffness.cwiseProduct(s.posture - q) -
+                         s.null_damping.cwiseProduct(dq);  // τ₀ [N·m]
+        tau = tau + moore_penrose_null(J, lam_ds).transpose() * tau0;
+      }
       double keep[4];
       if (alpha_constant) {
         for (int i = 0; i < 4; ++i) keep[i] = keep_const[i];
@@ -260,9 +326,27 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       const Vec df = S * (f_d - f_task);  // Δf [N]
       const Vec dx_r = tdx + s.lambda1 * dx_err + lambda2_integral * force_integral;  // eq. 20
       const Vec ddx_r = ddx_t + s.lambda1 * ddx_err + s.lambda2 * df;                 // eq. 21
-      const Mat J_inv = J.inverse();
-      const Vec dq_r = J_inv * dx_r;                     // [rad/s]
-      const Vec ddq_r = J_inv * (ddx_r - dJ * dq_r);     // [rad/s²]
+      Vec dq_r, ddq_r, null_damping;
+      if (!general) {
+        const Mat J_inv = J.inverse();
+        dq_r = J_inv * dx_r;                  // [rad/s]
+        ddq_r = J_inv * (ddx_r - dJ * dq_r);  // [rad/s²]
+      } else {  // J⁺ᴹ of the believed model, exact q̈_r (iac.py, "Redundant arms")
+        const Mat M = robot.mass_matrix(q);
+        const Mat C = robot.coriolis_matrix(q, dq);
+        const Mat M_dot = C + C.transpose();
+        const Projection P = dynamically_consistent(J, M, &dJ, &M_dot, lam_ds);
+        dq_r = P.inverse * dx_r;
+        ddq_r = P.inverse_dot * dx_r + P.inverse * ddx_r;
+        if (s.has_null_space) {
+          const Vec rate = s.null_stiffness.cwiseQuotient(s.null_damping);  // K_n / D_n [1/s]
+          const Vec dq_n = rate.cwiseProduct(s.posture - q);                 // [rad/s]
+          const Vec ddq_n = -rate.cwiseProduct(dq);                          // [rad/s²]
+          dq_r = dq_r + P.null * dq_n;
+          ddq_r = ddq_r + P.null_dot * dq_n + P.null * ddq_n;
+          null_damping = P.null.transpose() * s.null_damping.cwiseProduct(P.null * (dq_r - dq));
+        }
+      }
       Mat W(nv, m);
       if (s.regressor == 0) {  // the paper's 5-parameter set
         const auto mi = s.map_inertial.cols();
@@ -278,6 +362,7 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       if (s.kd_space == 0) damping = J.transpose() * (K_D * (J * sv));       // Jᵀ K_D J
       else if (s.kd_space == 1) damping = K_D * (J.transpose() * (J * sv));  // as printed
       else damping = K_D * sv;                                                // per joint
+      if (null_damping.size() > 0) damping = damping + null_damping;  // Nᵀ D_n N (q̇_r − q̇)
       tau = W * p_hat + damping + J.transpose() * f_task;  // eq. 22
       if (s.adapt) p_hat = p_hat + dt * s.gamma_inv.cwiseProduct(W.transpose() * sv);  // eq. 23
       if (s.integral_hold_below > 0.0 && (S * f_task).norm() <= s.integral_hold_below) {
@@ -290,7 +375,19 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
     } else {  // baseline: resolved-acceleration inverse dynamics
       const Vec e = robot.difference(tx, x);
       const Vec a = ddx_t + s.Kv.cwiseProduct(tdx - dx) + s.Kp.cwiseProduct(e);
-      const Vec ddq = J.partialPivLu().solve(Vec(a - dJ * dq));
+      Vec ddq;
+      if (!general) {
+        ddq = J.partialPivLu().solve(Vec(a - dJ * dq));
+      } else {  // J⁺ᴹ and the posture torque through N M⁻¹ (baseline.py, Khatib)
+        const Mat M = robot.mass_matrix(q);
+        const Projection P = dynamically_consistent(J, M, nullptr, nullptr, lam_ds);
+        ddq = P.inverse * (a - dJ * dq);
+        if (s.has_null_space) {
+          const Vec tau0 = s.null_stiffness.cwiseProduct(s.posture - q) -
+                           s.null_damping.cwiseProduct(dq);  // τ₀ [N·m]
+          ddq = ddq + P.null * M.partialPivLu().solve(tau0);
+        }
+      }
       tau = robot.rnea(q, dq, ddq) + J.transpose() * f_task;
     }
     log.controller_seconds[k] = std::chrono::duration<double>(clock::now() - c0).count();

@@ -61,6 +61,16 @@ struct Settings {
   double wall_damping = 0.0;  // B_e [N·s/m]
   Vec stiffness_sample;   // K_e(k T_s) [N/m], (N + 1,)
   RowMat stiffness_stage; // K_e at the RK4 stage times t_i, t_i + h/2, t_i + h [N/m], (N·substeps, 3)
+  // the general wall (environment/wall.py): moving, stepped, with friction
+  bool wall_plain = true;  // fixed, flat, frictionless: the fast path
+  Vec point;               // a point of the surface [m], (3,)
+  double friction = 0.0;   // Coulomb μ [-]
+  double slip_speed = 1e-3;  // v_s of the regularized friction law [m/s]
+  RowMat retreat_sample;   // (r, ṙ) at the samples [m, m/s], (N + 1, 2)
+  RowMat retreat_stage;    // (r, ṙ) at the three stage times [m, m/s], (N·substeps, 6)
+  RowMat feature_along;    // surface features: unit tangent, (F, 3)
+  Vec feature_start, feature_end;  // band along the tangent [m], (F,)
+  Vec feature_depth;       // extra depth [m]; NaN: a gap (no surface), (F,)
   // joint friction of the plant: τ_f = −b q̇ − τ_c q̇ / sqrt(q̇² + ω_s²)
   bool has_joint_friction = false;
   Vec friction_viscous, friction_coulomb;  // [N·m·s/rad], [N·m], (nv,)
@@ -95,6 +105,10 @@ struct Settings {
   double integral_scale = 1.0, integral_leak = 0.0, integral_hold_below = 0.0;
   // baseline
   Vec Kp, Kv;               // (n,)
+  // redundant arms: the null-space posture task and damped least squares
+  bool has_null_space = false;
+  Vec posture, null_stiffness, null_damping;  // q₀ [rad], K_n [N·m/rad], D_n [N·m·s/rad], (nv,)
+  double singularity_damping = 0.0;           // λ of damped least squares [m] (0: exact)
   // divergence bounds
   double max_joint_speed = 50.0, max_torque = 1e5, min_singular_value = 1e-3;
   bool check_limits = false;
@@ -114,6 +128,7 @@ struct Log {
   RowMat q, dq, tau;                  // (N + 1, nv)
   RowMat x, dx, x_t, dx_t, f_measured;  // (N + 1, n)
   Vec f_e;                            // true normal force [N], (N + 1,)
+  Vec f_friction;                     // |friction force| of a rough wall [N], (N + 1,)
   RowMat states;                      // controller state norms, (N + 1, n_states)
   Vec controller_seconds;             // wall time of each controller call [s], (N + 1,)
   int code = kOk;                     // StopCode

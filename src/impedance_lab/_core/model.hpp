@@ -40,6 +40,14 @@ struct Robot {
   Mat gravity_regressor(const Vec& q);
   // RNEA of the believed model (regressor.cpp).
   Vec rnea(const Vec& q, const Vec& dq, const Vec& ddq);
+  // M(q), symmetric (CRBA), and C(q, q̇) (Pinocchio's Coriolis matrix) (regressor.cpp).
+  Mat mass_matrix(const Vec& q);
+  Mat coriolis_matrix(const Vec& q, const Vec& dq);
+};
+
+// The time-tabulated state of the environment at one instant: K_e(t) [N/m], r(t) [m], ṙ(t) [m/s].
+struct Instant {
+  double K, r, rdot;
 };
 
 // simulation/plant.py Plant: the arm of eq. 1 on the plain wall of eq. 3, RK4 with τ held
@@ -54,12 +62,18 @@ struct Plant {
   Vec3 normal;
 
   Plant(const RobotSpec& spec, const Settings& settings);
-  // Plant.acceleration at stiffness K [N/m].
-  Vec acceleration(double K, const Vec& q, const Vec& v, const Vec& tau_held);
+  // Plant.acceleration at the environment's instant `e`.
+  Vec acceleration(const Instant& e, const Vec& q, const Vec& v, const Vec& tau_held);
   // Plant.step: `substeps` classic RK4 steps over T_s, stiffness from the stage table.
   void step(int k, Vec& q, Vec& v, const Vec& tau);
-  // Plant.contact + Wall.normal_force (plain): |f_e| [N] and f_e in world axes.
-  double contact(double K, const Vec& q, const Vec& dq, Vec3& f_env);
+  // Plant.contact: |f_e| along −n [N] (eq. 3) and f_e in world axes, friction included.
+  double contact(const Instant& e, const Vec& q, const Vec& dq, Vec3& f_env);
+  // Wall.normal_force and Wall.friction_on_robot of the general wall.
+  double normal_force(const Instant& e, const Vec3& p, const Vec3& vel) const;
+  Vec3 friction_on_robot(double fn, const Vec3& vel) const;
+  // The instants of sample k and of stage j (0: t_i, 1: t_i + h/2, 2: t_i + h) of substep row.
+  Instant at_sample(int k) const;
+  Instant at_stage(Eigen::Index row, int j) const;
   // ABA of the plant (for the probe).
   Vec aba(const Vec& q, const Vec& v, const Vec& tau);
 };

@@ -1,5 +1,6 @@
 // The regressors and RNEA of the controller's robot (see model.hpp), in their own translation
 // unit: Pinocchio's regressor is the most expensive template to compile.
+#include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/regressor.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
@@ -25,6 +26,18 @@ Mat Robot::gravity_regressor(const Vec& q) {
 Vec Robot::rnea(const Vec& q, const Vec& dq, const Vec& ddq) {
   using CRef = Eigen::Ref<const Vec>;  // the argument type the pin library instantiates
   return pin::rnea(model, data, CRef(q), CRef(dq), CRef(ddq));
+}
+
+Mat Robot::mass_matrix(const Vec& q) {  // model.py mass_matrix: CRBA, upper triangle mirrored
+  using CRef = Eigen::Ref<const Vec>;
+  Mat M = pin::crba(model, data, CRef(q), pin::Convention::LOCAL);
+  M.triangularView<Eigen::StrictlyLower>() = M.transpose().triangularView<Eigen::StrictlyLower>();
+  return M;
+}
+
+Mat Robot::coriolis_matrix(const Vec& q, const Vec& dq) {
+  using CRef = Eigen::Ref<const Vec>;
+  return pin::computeCoriolisMatrix(model, data, CRef(q), CRef(dq));
 }
 
 }  // namespace detail

@@ -117,6 +117,19 @@ class Wall:
             return r, 0.0
         return r, float((values[i] - values[i - 1]) / (times[i] - times[i - 1]))
 
+    def retreat_sample(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`retreat` at many times [s] at once: (r [m], ṙ [m/s]), each shaped like times."""
+        t = np.asarray(times, float)
+        if self._times is None or self._values is None:
+            return np.zeros(t.shape), np.zeros(t.shape)
+        T, V = self._times, self._values
+        r = np.interp(t, T, V)
+        i = np.searchsorted(T, t, side="right")
+        inside = (i > 0) & (i < len(T))
+        j = np.clip(i, 1, len(T) - 1)
+        rate = np.where(inside, (V[j] - V[j - 1]) / (T[j] - T[j - 1]), 0.0)
+        return r, rate
+
     def feature_depth(self, position) -> float | None:
         """Extra depth of the surface under ``position`` [m]: 0 on the plain surface, a step's
         depth, or None in a gap (no surface)."""

@@ -104,13 +104,9 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
         return (
             f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in (dac, iac, baseline)"
         )
-    if getattr(ctrl, "null_space", None) is not None or getattr(ctrl, "damping", 0.0) != 0.0:
-        return "the null-space task of a redundant arm (and damped least squares) is Python-only"
     if ctrl.robot is not exp.controller_robot:
         return "the controller's model is not the experiment's controller_robot"
     robot = exp.controller_robot
-    if robot.nv != robot.n_task:
-        return "a task with fewer axes than joints (redundant arm) is Python-only"
     if isinstance(ctrl, PassivityAdaptiveController):
         if type(ctrl.parameterization) not in (PaperParameterization, BaseParameterization):
             return f"parameterization {type(ctrl.parameterization).__name__} is not built in"
@@ -122,9 +118,6 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
         return f"sensor {type(exp.sensor).__name__} is not the built-in Gaussian sensor"
     if exp.actuator is not None:
         return "actuator models are Python-only"
-    wall = exp.plant.wall
-    if wall is not None and not wall.plain:
-        return "a moving, stepped or rough wall is Python-only"
     for r in (exp.plant.robot, robot):
         problem = _robot_problem(r)
         if problem:
@@ -209,6 +202,22 @@ def _settings(exp: Experiment):
         s.stiffness_stage = _finite(
             K.sample(stage_times), stage_times.shape, "environment.stiffness"
         )
+        s.wall_plain = wall.plain
+        if not wall.plain:  # moving, stepped or with friction: the general law
+            s.point, s.friction, s.slip_speed = wall.point, wall.friction, wall.slip_speed
+            features = wall.features
+            s.feature_along = np.array([f.along for f in features], float).reshape(-1, 3)
+            s.feature_start = np.array([f.start for f in features], float)
+            s.feature_end = np.array([f.end for f in features], float)
+            # A gap (no surface) is NaN here: the only non-finite value the engine accepts.
+            s.feature_depth = np.array(
+                [np.nan if f.depth is None else f.depth for f in features], float
+            )
+            if wall._times is not None:
+                r, rate = wall.retreat_sample(t)
+                s.retreat_sample = np.stack([r, rate], axis=1)
+                r, rate = wall.retreat_sample(stage_times)
+                s.retreat_stage = np.stack([r, rate], axis=2).reshape(len(stage_times), 6)
     else:
         s.normal, s.stiffness_sample, s.stiffness_stage = (
             np.zeros(3),
@@ -260,6 +269,13 @@ def _settings(exp: Experiment):
     else:
         assert isinstance(ctrl, InverseDynamicsController)
         s.Kp, s.Kv = ctrl.Kp, ctrl.Kv
+    ns = getattr(ctrl, "null_space", None)  # the posture task of a redundant arm
+    s.has_null_space = ns is not None
+    if ns is not None:
+        s.posture = np.broadcast_to(np.asarray(ns.posture, float), (nv,)).copy()
+        s.null_stiffness = np.broadcast_to(np.asarray(ns.stiffness, float), (nv,)).copy()
+        s.null_damping = np.broadcast_to(np.asarray(ns.damping, float), (nv,)).copy()
+    s.singularity_damping = float(getattr(ctrl, "damping", 0.0))
 
     limits = exp.limits
     s.max_joint_speed, s.max_torque = limits.max_joint_speed, limits.max_torque
@@ -380,5 +396,5 @@ def simulate_compiled(exp: Experiment) -> Result:
         sim_wall_s=sim_wall,
         meta=meta,
         tau_applied=None,
-        f_friction=None,
+        f_friction=np.array(log.f_friction[:K]) if wall is not None and not wall.plain else None,
     )
