@@ -215,3 +215,22 @@ def test_a_run_on_the_compiled_engine_writes_the_same_outputs(tmp_path):
     head = lambda p: (p / "trajectory.csv").read_text().splitlines()[0]  # noqa: E731
     assert head(tmp_path / "py") == head(tmp_path / "c")
     assert a.result.steps == b.result.steps
+
+
+def test_a_joint_limit_stops_both_engines_alike(tmp_path):
+    """A URDF limit the motion crosses stops both engines with status stopped, at the same
+    step, with the same reason (joint, time, q)."""
+    from .conftest import ROOT
+
+    text = (ROOT / "urdf" / "planar3.urdf").read_text()
+    tight = text.replace(
+        '<limit lower="-3.14159265" upper="3.14159265"', '<limit lower="-1.6" upper="-1.45"', 1
+    )
+    urdf = tmp_path / "planar3_tight.urdf"
+    urdf.write_text(tight)
+    overrides = [f"robot.urdf={urdf}"]
+    reference = simulate(_experiment("planar3/position_only_iac", overrides))
+    result = simulate_compiled(_experiment("planar3/position_only_iac", overrides))
+    assert reference.status == result.status == "stopped"
+    assert (result.reason, result.steps) == (reference.reason, reference.steps)
+    assert _close(reference.q, result.q) <= 1e-9
