@@ -234,3 +234,47 @@ def test_a_joint_limit_stops_both_engines_alike(tmp_path):
     assert reference.status == result.status == "stopped"
     assert (result.reason, result.steps) == (reference.reason, reference.steps)
     assert _close(reference.q, result.q) <= 1e-9
+
+
+FAULTS = {
+    "bias": "environment.sensor_faults=[{kind: bias, value: [0.5, -0.3, 0.0]}]",
+    "lowpass": "environment.sensor_faults=[{kind: lowpass, cutoff: 40.0}]",
+    "delay": "environment.sensor_faults=[{kind: delay, samples: 3}]",
+    "dropout": "environment.sensor_faults=[{kind: dropout, probability: 0.3, seed: 7}]",
+    "quantization": "environment.sensor_faults=[{kind: quantization, step: 0.25}]",
+    "saturation": "environment.sensor_faults=[{kind: saturation, limit: 30.0}]",
+    "chain": "environment.sensor_faults=[{kind: delay, samples: 1}, {kind: dropout, "
+    "probability: 0.1}, {kind: lowpass, cutoff: 80.0}, {kind: quantization, step: 0.05}]",
+    "torque_saturation": "simulation.actuator_faults=[{kind: saturation, limit: [60.0, 25.0]}]",
+    "rate_limit": "simulation.actuator_faults=[{kind: rate_limit, rate: [400.0, 400.0]}]",
+    "command_delay": "simulation.actuator_faults=[{kind: delay, samples: 2}]",
+}
+
+
+@pytest.mark.parametrize("controller", ["dac", "iac"])
+@pytest.mark.parametrize("fault", sorted(FAULTS))
+def test_fault_models_run_compiled_and_agree(fault, controller):
+    """Each sensor fault (and a chain of four, with Gaussian noise before it) and each actuator
+    fault runs on the compiled engine and agrees with the Python engine to 1e-9: status,
+    reason, steps, every signal, the applied torque."""
+    overrides = [FAULTS[fault], "environment.sensor.noise_std=0.2", "task.duration=1.0"]
+    overrides += ["task.position.duration=3.0", "task.force.duration=3.0"]
+    name = f"paper/{controller}_1ms"
+    reference = simulate(_experiment(name, overrides))
+    exp = _experiment(name, overrides)
+    assert unsupported_reason(exp) is None
+    result = simulate_compiled(exp)
+    assert (result.status, result.reason, result.steps) == (
+        reference.status,
+        reference.reason,
+        reference.steps,
+    )
+    for key in SIGNALS:
+        assert _close(getattr(reference, key), getattr(result, key)) <= 1e-9, key
+    assert (reference.tau_applied is None) == (result.tau_applied is None)
+    if reference.tau_applied is not None:
+        assert _close(reference.tau_applied, result.tau_applied) <= 1e-9
+        assert not np.array_equal(result.tau_applied, result.tau)  # the fault acted
+    else:
+        assert not np.allclose(result.f_measured @ result.push_direction, result.f_e, atol=1e-3)
+    assert result.meta["faults"] == reference.meta["faults"]

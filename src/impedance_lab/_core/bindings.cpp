@@ -33,8 +33,9 @@ NB_MODULE(_engine, m) {
       RW(Settings, dq0) RW(Settings, has_wall) RW(Settings, normal) RW(Settings, offset)
       RW(Settings, wall_damping) RW(Settings, stiffness_sample) RW(Settings, stiffness_stage)
       RW(Settings, has_joint_friction) RW(Settings, friction_viscous)
-      RW(Settings, friction_coulomb) RW(Settings, friction_slip_speed) RW(Settings, has_noise)
-      RW(Settings, noise) RW(Settings, x_d) RW(Settings, dx_d) RW(Settings, ddx_d)
+      RW(Settings, friction_coulomb) RW(Settings, friction_slip_speed) RW(Settings, sensor_kinds)
+      RW(Settings, sensor_params) RW(Settings, sensor_noise) RW(Settings, sensor_uniform)
+      RW(Settings, actuator_kinds) RW(Settings, actuator_params) RW(Settings, x_d) RW(Settings, dx_d) RW(Settings, ddx_d)
       RW(Settings, f_d) RW(Settings, push_direction) RW(Settings, M_d) RW(Settings, B_d)
       RW(Settings, K_d) RW(Settings, selection) RW(Settings, controller) RW(Settings, K1)
       RW(Settings, Lambda) RW(Settings, alpha0) RW(Settings, alpha1) RW(Settings, beta)
@@ -52,7 +53,7 @@ NB_MODULE(_engine, m) {
       RW(Settings, null_damping) RW(Settings, singularity_damping);
 
   nb::class_<Log>(m, "Log", "The log of one run and how it ended.")
-      RO(Log, q) RO(Log, dq) RO(Log, tau) RO(Log, x) RO(Log, dx) RO(Log, x_t) RO(Log, dx_t)
+      RO(Log, q) RO(Log, dq) RO(Log, tau) RO(Log, tau_applied) RO(Log, x) RO(Log, dx) RO(Log, x_t) RO(Log, dx_t)
       RO(Log, f_measured) RO(Log, f_e) RO(Log, f_friction) RO(Log, states) RO(Log, controller_seconds)
       RO(Log, code) RO(Log, last) RO(Log, step) RO(Log, joint) RO(Log, value) RO(Log, q_stop)
       RO(Log, loop_seconds);

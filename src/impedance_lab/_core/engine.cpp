@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -27,6 +29,137 @@ bool may_be_singular(const Mat& J, double bound) {
 }
 
 double frobenius(const Mat& A) { return std::sqrt(A.cwiseProduct(A).sum()); }
+
+// environment/delay_line.py DelayLine: d samples of delay, primed with the first value.
+struct DelayLine {
+  int samples = 0;
+  std::deque<Vec> line;
+  Vec push(const Vec& value) {
+    if (line.empty()) line.assign(static_cast<size_t>(samples), value);
+    line.push_back(value);
+    Vec out = line.front();
+    line.pop_front();
+    return out;
+  }
+};
+
+// environment/sensors: the stages of the sensor chain, each with its state (SensorChain).
+struct SensorChain {
+  const Settings& s;
+  std::vector<int> row;  // the stage's table: its Gaussian or dropout index
+  std::vector<Vec> y, u, last;
+  std::vector<bool> started;
+  std::vector<DelayLine> delays;
+
+  explicit SensorChain(const Settings& settings) : s(settings) {
+    const auto S = s.sensor_kinds.size();
+    int gaussian = 0, dropout = 0;
+    for (Eigen::Index i = 0; i < S; ++i) {
+      const int kind = s.sensor_kinds[i];
+      row.push_back(kind == kGaussian ? gaussian++ : kind == kDropout ? dropout++ : -1);
+      DelayLine line;
+      line.samples = kind == kDelay ? static_cast<int>(s.sensor_params(i, 0)) : 0;
+      delays.push_back(line);
+    }
+    y.assign(S, Vec());
+    u.assign(S, Vec());
+    last.assign(S, Vec());
+    started.assign(S, false);
+  }
+
+  Vec measure(int k, Vec f) {  // the reading at sample k of the true force f [N], (3,)
+    const Eigen::Index samples = s.steps + 1;
+    for (size_t i = 0; i < row.size(); ++i) {
+      const auto p = s.sensor_params.row(static_cast<Eigen::Index>(i));
+      switch (s.sensor_kinds[static_cast<Eigen::Index>(i)]) {
+        case kGaussian:  // gaussian.py: f + N(0, σ²), σ = 0 reads exactly
+          if (p[0] != 0.0) f = f + s.sensor_noise.row(row[i] * samples + k).transpose();
+          break;
+        case kBias:  // bias.py
+          f = f + p.transpose();
+          break;
+        case kLowPass:  // lowpass.py: y ← a y + (1 − a) u, settled on the first input
+          if (!started[i]) {
+            y[i] = f;
+            u[i] = f;
+            started[i] = true;
+          } else {
+            y[i] = p[0] * y[i] + (1.0 - p[0]) * u[i];
+            u[i] = f;
+          }
+          f = y[i];
+          break;
+        case kDelay:  // delay.py
+          f = delays[i].push(f);
+          break;
+        case kDropout: {  // dropout.py: a lost reading repeats the last one
+          const bool lost = s.sensor_uniform(row[i], k) < p[0];
+          if (!started[i] || !lost) {
+            last[i] = f;
+            started[i] = true;
+          }
+          f = last[i];
+          break;
+        }
+        case kQuantization:  // quantization.py: q round(f / q), half to even like numpy
+          for (Eigen::Index j = 0; j < f.size(); ++j) f[j] = p[0] * std::nearbyint(f[j] / p[0]);
+          break;
+        default:  // saturation.py
+          f = f.cwiseMax(-p[0]).cwiseMin(p[0]);
+          break;
+      }
+    }
+    return f;
+  }
+};
+
+// actuators/: the stages between the controller's τ and the plant (ActuatorChain).
+struct ActuatorChain {
+  const Settings& s;
+  std::vector<Vec> last;
+  std::vector<bool> started;
+  std::vector<DelayLine> delays;
+
+  explicit ActuatorChain(const Settings& settings) : s(settings) {
+    const auto A = s.actuator_kinds.size();
+    for (Eigen::Index i = 0; i < A; ++i) {
+      DelayLine line;
+      line.samples =
+          s.actuator_kinds[i] == kCommandDelay ? static_cast<int>(s.actuator_params(i, 0)) : 0;
+      delays.push_back(line);
+    }
+    last.assign(A, Vec());
+    started.assign(A, false);
+  }
+
+  bool empty() const { return s.actuator_kinds.size() == 0; }
+
+  Vec apply(Vec tau) {  // the torque applied for the commanded τ [N·m], (nv,)
+    for (size_t i = 0; i < delays.size(); ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      const Vec p = s.actuator_params.row(ii).transpose();
+      switch (s.actuator_kinds[ii]) {
+        case kTorqueSaturation:  // saturation.py
+          tau = tau.cwiseMax(-p).cwiseMin(p);
+          break;
+        case kRateLimit:  // rate_limit.py: |Δτ| ≤ ρ T_s per period
+          if (!started[i]) {
+            last[i] = tau;
+            started[i] = true;
+          } else {
+            const Vec step = p * s.dt;
+            last[i] = last[i] + (tau - last[i]).cwiseMax(-step).cwiseMin(step);
+          }
+          tau = last[i];
+          break;
+        default:  // delay.py
+          tau = delays[i].push(tau);
+          break;
+      }
+    }
+    return tau;
+  }
+};
 
 // robot/redundancy.py Projection: a generalized inverse of J, its null-space projector, and
 // their time derivatives.
@@ -123,7 +256,26 @@ void validate(const RobotSpec& plant, const RobotSpec& model, const Settings& s)
   require_size(s.stiffness_sample.size(), N + 1, "stiffness_sample");
   require_shape(s.stiffness_stage, N * s.substeps, 3, "stiffness_stage");
   if (s.has_wall) require_size(s.normal.size(), 3, "normal");
-  if (s.has_noise) require_shape(s.noise, N + 1, 3, "noise");
+  const auto S = s.sensor_kinds.size();
+  require_shape(s.sensor_params, S, 3, "sensor_params");
+  Eigen::Index gaussian = 0, dropout = 0;
+  for (Eigen::Index i = 0; i < S; ++i) {
+    const int kind = s.sensor_kinds[i];
+    require(kind >= kGaussian && kind <= kSaturation, "sensor_kinds out of range");
+    gaussian += kind == kGaussian;
+    dropout += kind == kDropout;
+    if (kind == kDelay) require(s.sensor_params(i, 0) >= 0.0, "a sensor delay must be >= 0");
+    if (kind == kQuantization) require(s.sensor_params(i, 0) > 0.0, "quantization step <= 0");
+  }
+  require_shape(s.sensor_noise, gaussian * (N + 1), 3, "sensor_noise");
+  require_shape(s.sensor_uniform, dropout, N + 1, "sensor_uniform");
+  const auto A = s.actuator_kinds.size();
+  require_shape(s.actuator_params, A, nv, "actuator_params");
+  for (Eigen::Index i = 0; i < A; ++i) {
+    const int kind = s.actuator_kinds[i];
+    require(kind >= kTorqueSaturation && kind <= kCommandDelay, "actuator_kinds out of range");
+    if (kind == kCommandDelay) require(s.actuator_params(i, 0) >= 0.0, "a delay must be >= 0");
+  }
   if (s.has_joint_friction) {
     require_size(s.friction_viscous.size(), nv, "friction_viscous");
     require_size(s.friction_coulomb.size(), nv, "friction_coulomb");
@@ -230,6 +382,9 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
   for (RowMat* a : {&log.x, &log.dx, &log.x_t, &log.dx_t, &log.f_measured}) a->resize(N + 1, n);
   log.f_e.resize(N + 1);
   log.f_friction.resize(s.has_wall && !s.wall_plain ? N + 1 : 0);
+  SensorChain sensor(s);
+  ActuatorChain actuator(s);
+  log.tau_applied.resize(actuator.empty() ? 0 : N + 1, nv);
   // Redundant arms (simulation/... null_space, singularity: damped).
   const bool general = s.has_null_space || s.singularity_damping != 0.0;
   const double lam_ds = s.singularity_damping;
@@ -257,8 +412,7 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
     // 1. sample: the true contact force (eq. 3), the sensor, the task kinematics.
     const double fn = plant.contact(plant.at_sample(k), q, dq, f_env);
     if (log.f_friction.size() > 0) log.f_friction[k] = (f_env + fn * plant.normal).norm();
-    Vec3 f_meas = f_env;
-    if (s.has_noise) f_meas = f_env + s.noise.row(k).transpose();
+    const Vec3 f_meas = sensor.measure(k, f_env);
     f_task.setZero();
     for (int i = 0; i < nl; ++i) f_task[i] = f_meas[model_spec.lin_rows[i]];
     robot.kinematics(q, dq, x, J, dJ);
@@ -391,6 +545,11 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       tau = robot.rnea(q, dq, ddq) + J.transpose() * f_task;
     }
     log.controller_seconds[k] = std::chrono::duration<double>(clock::now() - c0).count();
+    Vec tau_applied = tau;  // [N·m], (nv,)
+    if (!actuator.empty()) {
+      tau_applied = actuator.apply(tau);
+      log.tau_applied.row(k) = tau_applied.transpose();
+    }
 
     log.q.row(k) = q.transpose();
     log.dq.row(k) = dq.transpose();
@@ -427,7 +586,7 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       break;
     }
     // 4. plant: RK4 over T_s with τ held (zero-order hold).
-    plant.step(k, q, dq, tau);
+    plant.step(k, q, dq, tau_applied);
     const bool finite = q.allFinite() && dq.allFinite();
     if (!finite || !(dq.cwiseAbs().maxCoeff() <= s.max_joint_speed)) {
       log.step = k;

@@ -75,9 +75,17 @@ struct Settings {
   bool has_joint_friction = false;
   Vec friction_viscous, friction_coulomb;  // [N·m·s/rad], [N·m], (nv,)
   double friction_slip_speed = 0.0;        // [rad/s]
-  // sensor: the true force plus pre-drawn noise
-  bool has_noise = false;
-  RowMat noise;           // [N], (N + 1, 3)
+  // sensor (environment/sensors): stages applied in order to the true force f_e, (3,)
+  IVec sensor_kinds;      // SensorKind of each stage, (S,)
+  RowMat sensor_params;   // per stage, (S, 3): gaussian (σ ≠ 0, 0, 0); bias b [N]; lowpass
+                          // (a, 0, 0); delay (d, 0, 0); dropout (p, 0, 0); quantization
+                          // (q [N], 0, 0); saturation (limit [N], 0, 0)
+  RowMat sensor_noise;    // the Gaussian stages' noise, stacked in stage order [N], (G (N + 1), 3)
+  RowMat sensor_uniform;  // the dropout stages' uniform draws, in stage order, (D, N + 1)
+  // actuators (actuators/): stages applied in order to the commanded τ, (nv,)
+  IVec actuator_kinds;    // ActuatorKind of each stage, (A,)
+  RowMat actuator_params; // per stage, (A, nv): saturation τ_max [N·m]; rate_limit ρ [N·m/s];
+                          // delay (d, …)
   // task tables
   RowMat x_d, dx_d, ddx_d;  // desired motion [m | rad] and its rates, (N + 1, n)
   Vec f_d;                  // desired normal force [N], (N + 1,)
@@ -116,6 +124,12 @@ struct Settings {
   IVec limited;             // 1 where a joint has a usable range, (nv,)
 };
 
+enum SensorKind : int {
+  kGaussian = 0, kBias = 1, kLowPass = 2, kDelay = 3, kDropout = 4, kQuantization = 5,
+  kSaturation = 6
+};
+enum ActuatorKind : int { kTorqueSaturation = 0, kRateLimit = 1, kCommandDelay = 2 };
+
 // Why a run ended.
 enum StopCode : int {
   kOk = 0, kSingular = 1, kTorqueNonFinite = 2, kTorqueBound = 3,
@@ -126,6 +140,7 @@ enum StopCode : int {
 // `last` are unused), and how it ended.
 struct Log {
   RowMat q, dq, tau;                  // (N + 1, nv)
+  RowMat tau_applied;                 // what the actuators applied, (N + 1, nv) (0 rows: ideal)
   RowMat x, dx, x_t, dx_t, f_measured;  // (N + 1, n)
   Vec f_e;                            // true normal force [N], (N + 1,)
   Vec f_friction;                     // |friction force| of a rough wall [N], (N + 1,)

@@ -4,18 +4,21 @@
 executable specification; ``impedance_lab._engine`` (sources in ``impedance_lab/_core``, bound
 with nanobind) runs the same closed loop, step for step, for the built-in parts:
 
-* the plant: RK4 with zero-order hold and ``substeps``, the plain wall of eq. 3 in every
-  stage, joint friction;
-* sampling: task kinematics (J, J̇, rotational rows included), contact force, Gaussian sensor;
+* the plant: RK4 with zero-order hold and ``substeps``, the wall of eq. 3 in every stage
+  (plain, moving, stepped, with friction), joint friction;
+* sampling: task kinematics (J, J̇, rotational rows included), contact force, the sensor and
+  its fault stages (Gaussian noise, bias, low-pass, delay, dropout, quantization, saturation);
 * the hybrid impedance outer loop (eqs. 4–7);
 * DAC (eqs. 8–14), IAC (eqs. 15–23, paper and base parameterizations), the baseline;
+* the redundant-arm paths (J⁺ᴹ with exact derivatives, null-space posture, damped least
+  squares) and the actuator stages (saturation, rate limit, delay);
 * the singularity, torque, speed and joint-limit checks; logging into preallocated arrays.
 
 What only depends on time is tabulated here first and handed over: x_d(t), f_d(t), K_e(t) (at
 the samples and at the RK4 stage times) and the sensor's noise (drawn from the same seeded
 generator, in the same order). So any profile plug-in, a user's included, runs compiled. A
-config with any other part (a custom or zoo controller, a redundant arm's null-space task, a
-fault model, a rough or moving wall, a live observer) runs on the Python engine;
+config with any other part (a custom or zoo controller, a custom sensor or actuator model, a
+live observer) runs on the Python engine;
 :func:`unsupported_reason` says why. Both engines return the same :class:`Result`.
 
 Everything is validated here, in Python, before it reaches C++ (shapes, finiteness, kinds):
@@ -90,7 +93,6 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
     from ..controllers.baseline import InverseDynamicsController
     from ..controllers.dac import DirectAdaptiveController
     from ..controllers.iac import PassivityAdaptiveController
-    from ..environment.sensors.gaussian import GaussianSensor
     from ..robot.parameters import BaseParameterization, PaperParameterization
 
     module, why = _load()
@@ -114,15 +116,107 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
             return "the parameterization belongs to another robot model"
     if isinstance(ctrl, DirectAdaptiveController) and any(np.any(v) for v in ctrl._initial):
         return "non-zero initial DAC gains are Python-only"
-    if type(exp.sensor) is not GaussianSensor:
-        return f"sensor {type(exp.sensor).__name__} is not the built-in Gaussian sensor"
-    if exp.actuator is not None:
-        return "actuator models are Python-only"
+    for stage in _stages(exp.sensor):
+        if type(stage) not in _SENSOR_KINDS:
+            return f"sensor stage {type(stage).__name__} is not built in"
+    for stage in _stages(exp.actuator):
+        if type(stage) not in _ACTUATOR_KINDS:
+            return f"actuator stage {type(stage).__name__} is not built in"
+        if getattr(stage, "dt", exp.dt) != exp.dt:
+            return "an actuator stage with its own period"
     for r in (exp.plant.robot, robot):
         problem = _robot_problem(r)
         if problem:
             return problem
     return None
+
+
+def _sensor_kinds() -> dict[type, int]:
+    from ..environment.sensors.bias import Bias
+    from ..environment.sensors.delay import Delay
+    from ..environment.sensors.dropout import Dropout
+    from ..environment.sensors.gaussian import GaussianSensor
+    from ..environment.sensors.lowpass import LowPass
+    from ..environment.sensors.quantization import Quantization
+    from ..environment.sensors.saturation import Saturation
+
+    kinds = (GaussianSensor, Bias, LowPass, Delay, Dropout, Quantization, Saturation)
+    return {kind: i for i, kind in enumerate(kinds)}  # SensorKind of engine.hpp
+
+
+def _actuator_kinds() -> dict[type, int]:
+    from ..actuators.delay import CommandDelay
+    from ..actuators.rate_limit import RateLimit
+    from ..actuators.saturation import TorqueSaturation
+
+    return {TorqueSaturation: 0, RateLimit: 1, CommandDelay: 2}  # ActuatorKind of engine.hpp
+
+
+class _Kinds:
+    """Lazy views of the built-in sensor and actuator stages (imports on first use)."""
+
+    def __init__(self, build) -> None:
+        self._build = build
+
+    def __contains__(self, kind) -> bool:
+        return kind in self._build()
+
+    def __getitem__(self, kind) -> int:
+        return self._build()[kind]
+
+
+_SENSOR_KINDS = _Kinds(cache(_sensor_kinds))
+_ACTUATOR_KINDS = _Kinds(cache(_actuator_kinds))
+
+
+def _stages(model) -> list:
+    """The stages of a sensor or actuator model: a chain's, itself alone, or none for None."""
+    if model is None:
+        return []
+    return list(getattr(model, "stages", [model]))
+
+
+def _chains(s, exp: Experiment, samples: int, nv: int) -> None:
+    """The sensor and actuator stages into ``s``: kinds, parameters and their random draws
+    (each stage's own seeded generator, the draws the Python engine makes, in its order)."""
+    kinds, params, noise, uniform = [], [], [], []
+    for stage in _stages(exp.sensor):
+        kind = _SENSOR_KINDS[type(stage)]
+        kinds.append(kind)
+        row = np.zeros(3)
+        if kind == 0:  # Gaussian: σ ≠ 0 adds its noise
+            row[0] = float(stage.noise_std != 0.0)
+            noise.append(stage.noise_table(samples))
+        elif kind == 1:
+            row[:] = stage.value
+        elif kind == 2:
+            row[0] = stage.a
+        elif kind == 3:
+            row[0] = stage.samples
+        elif kind == 4:
+            row[0] = stage.probability
+            uniform.append(stage.uniform_table(samples))
+        elif kind == 5:
+            row[0] = stage.step
+        else:
+            row[0] = stage.limit
+        params.append(row)
+    s.sensor_kinds = np.array(kinds, dtype=np.int32)
+    s.sensor_params = np.array(params, float).reshape(-1, 3)
+    s.sensor_noise = np.concatenate(noise) if noise else np.zeros((0, 3))
+    s.sensor_uniform = np.array(uniform, float).reshape(-1, samples)
+    kinds, params = [], []
+    for stage in _stages(exp.actuator):
+        kind = _ACTUATOR_KINDS[type(stage)]
+        kinds.append(kind)
+        if kind == 0:
+            params.append(np.broadcast_to(np.asarray(stage.limit, float), (nv,)))
+        elif kind == 1:
+            params.append(np.broadcast_to(np.asarray(stage.rate, float), (nv,)))
+        else:
+            params.append(np.full(nv, float(stage.samples)))
+    s.actuator_kinds = np.array(kinds, dtype=np.int32)
+    s.actuator_params = np.array(params, float).reshape(-1, nv)
 
 
 def _finite(values, shape: tuple, what: str) -> np.ndarray:
@@ -176,7 +270,6 @@ def _settings(exp: Experiment):
     from ..controllers.baseline import InverseDynamicsController
     from ..controllers.dac import DirectAdaptiveController
     from ..controllers.iac import PassivityAdaptiveController
-    from ..environment.sensors.gaussian import GaussianSensor
     from ..robot.parameters import BaseParameterization, PaperParameterization
 
     module = engine_module()
@@ -231,10 +324,7 @@ def _settings(exp: Experiment):
         s.friction_coulomb = np.asarray(jf.coulomb, float)
         s.friction_slip_speed = float(jf.slip_speed)
 
-    sensor = exp.sensor
-    assert isinstance(sensor, GaussianSensor)  # unsupported_reason() checked it
-    s.has_noise = sensor.noise_std != 0.0
-    s.noise = sensor.noise_table(N + 1)
+    _chains(s, exp, N + 1, nv)
 
     desired = exp.position_profile.sample(t)
     s.x_d = _finite(desired.position, (N + 1, n), "task.position")
@@ -297,7 +387,9 @@ def _check_finite(s, nv: int) -> None:
         "dq0",
         "stiffness_sample",
         "stiffness_stage",
-        "noise",
+        "sensor_noise",
+        "sensor_params",
+        "actuator_params",
         "x_d",
         "dx_d",
         "ddx_d",
@@ -362,6 +454,12 @@ def simulate_compiled(exp: Experiment) -> Result:
             t_stop, dt, log.joint, np.array(log.q_stop), lower, upper, exp.plant.robot.joint_names
         )
 
+    # What a stage reports of its run (Dropout.lost): the Python engine's count of the readings
+    # lost after the first, over the samples measured (one more than kept after a singular stop).
+    measured = K + (1 if log.code == _SINGULAR else 0)
+    dropouts = [st for st in _stages(exp.sensor) if _SENSOR_KINDS[type(st)] == 4]
+    for i, stage in enumerate(dropouts):
+        stage.lost = int(np.sum(settings.sensor_uniform[i, 1:measured] < stage.probability))
     state_names = list(ctrl.state_norms()) if K > 0 else []
     states_arr = np.array(log.states[:K])
     meta = run_meta(exp)
@@ -395,6 +493,6 @@ def simulate_compiled(exp: Experiment) -> Result:
         selection=exp.outer_loop.S,
         sim_wall_s=sim_wall,
         meta=meta,
-        tau_applied=None,
+        tau_applied=np.array(log.tau_applied[:K]) if exp.actuator is not None else None,
         f_friction=np.array(log.f_friction[:K]) if wall is not None and not wall.plain else None,
     )

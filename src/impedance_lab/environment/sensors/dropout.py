@@ -39,6 +39,12 @@ class Dropout(ForceSensorModel):
         self._last: np.ndarray | None = None
         self.lost = 0
 
+    def uniform_table(self, samples: int) -> np.ndarray:
+        """The uniform draws that ``samples`` readings after :meth:`reset` make, shape
+        (samples,): a reading is lost where its draw is below the probability (the compiled
+        engine is handed this table; one draw of ``samples`` is the same sequence)."""
+        return np.random.default_rng(self.seed).uniform(size=samples)
+
     def measure(self, force: np.ndarray) -> np.ndarray:
         lost = self._rng.uniform() < self.probability
         if self._last is None or not lost:
