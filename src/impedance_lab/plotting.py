@@ -1,15 +1,16 @@
-"""Figures (matplotlib, Agg backend): one run's errors, and the paper's Figure 4."""
+"""Figures (matplotlib, Agg backend): one run's errors, and the paper's Figure 4.
+
+Figures are built with matplotlib's object API (``Figure``, saved by the Agg canvas), not
+pyplot: no global figure state, safe in sweep workers, and a faster start.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from .metrics import tangent_errors
 from .simulation.result import Result
@@ -36,7 +37,8 @@ def _label(result: Result) -> str:
 
 def plot_run(result: Result, path: str | Path) -> None:
     """Tangent position error [mm], contact force vs desired [N] and force error [N] vs t [s]."""
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    fig = Figure(figsize=(7, 8))
+    axes = fig.subplots(3, 1, sharex=True)
     t = result.t
     axes[0].plot(t, _tangent_error_mm(result), color="C0")
     axes[0].set_ylabel("tangent error x_d − x [mm]")
@@ -61,12 +63,12 @@ def plot_run(result: Result, path: str | Path) -> None:
     top = 0.93 if "\n" in status else 0.95
     fig.subplots_adjust(left=0.12, right=0.97, bottom=0.06, top=top, hspace=0.08)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def plot_figure4(dac: Result, iac: Result, path: str | Path) -> None:
     """The paper's Figure 4: a) DAC and b) IAC position and contact-force errors vs time."""
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    fig = Figure(figsize=(10, 6))
+    axes = fig.subplots(2, 2, sharex=True)
     for col, (res, tag) in enumerate(((dac, "a) DAC"), (iac, "b) IAC"))):
         axes[0, col].plot(res.t, _tangent_error_mm(res), color="C0")
         axes[0, col].set_title(f"{tag}, T_s = {res.dt * 1e3:g} ms", fontsize=10)
@@ -79,12 +81,12 @@ def plot_figure4(dac: Result, iac: Result, path: str | Path) -> None:
     fig.suptitle("Position and contact force errors (cf. paper Figure 4)", fontsize=11)
     fig.subplots_adjust(left=0.08, right=0.98, bottom=0.09, top=0.9, hspace=0.12, wspace=0.22)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def plot_comparison(results: Mapping[str, Result], path: str | Path) -> None:
     """Several runs on one figure: tangent error [mm] and force error [N] against t [s]."""
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig = Figure(figsize=(8, 6))
+    axes = fig.subplots(2, 1, sharex=True)
     for label, res in results.items():
         axes[0].plot(res.t, _tangent_error_mm(res), label=label)
         axes[1].plot(res.t, res.f_d - res.f_e, label=label)
@@ -96,4 +98,3 @@ def plot_comparison(results: Mapping[str, Result], path: str | Path) -> None:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
