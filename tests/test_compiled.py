@@ -278,3 +278,40 @@ def test_fault_models_run_compiled_and_agree(fault, controller):
     else:
         assert not np.allclose(result.f_measured @ result.push_direction, result.f_e, atol=1e-3)
     assert result.meta["faults"] == reference.meta["faults"]
+
+
+def test_a_profile_plugin_returning_nan_is_one_line_from_the_cli(tmp_path):
+    """A user's force profile that returns NaN: the compiled run refuses it before C++, and the
+    CLI says so in one line naming task.force (exit 2, no traceback)."""
+    import subprocess
+    import sys
+
+    (tmp_path / "bad_force.py").write_text(
+        "import math\n"
+        "from impedance_lab.plugins import PluginConfig\n"
+        "from impedance_lab.trajectories import ForceProfile\n"
+        "class NaNConfig(PluginConfig):\n"
+        "    magnitude: float = 10.0\n"
+        "class NaNForce(ForceProfile):\n"
+        "    Config = NaNConfig\n"
+        "    def __init__(self, magnitude):\n"
+        "        self.magnitude = magnitude\n"
+        "    def __call__(self, t):\n"
+        "        return math.nan if t > 0.5 else self.magnitude * min(t, 1.0)\n"
+    )
+    cfg = tmp_path / "run.yaml"
+    cfg.write_text(
+        f"extends: {CONFIGS / 'paper' / 'dac_1ms.yaml'}\n"
+        "task:\n  force: {kind: './bad_force.py:NaNForce'}\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-m", "impedance_lab.cli", "run", str(cfg), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.startswith("impedance-lab: error:") and "task.force" in proc.stderr
+    assert "not finite" in proc.stderr and not (tmp_path / "o").exists()

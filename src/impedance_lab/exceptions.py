@@ -12,6 +12,7 @@ from collections.abc import Sequence
 __all__ = [
     "ConfigError",
     "ControllerError",
+    "EngineInputError",
     "FrameNotFound",
     "ImpedanceLabError",
     "OutputError",
@@ -161,6 +162,11 @@ class PluginError(ImpedanceLabError):
 
 class ControllerError(ImpedanceLabError):
     """A controller that cannot be built from the given robot and gains."""
+
+
+class EngineInputError(ImpedanceLabError, ValueError):
+    """An input the compiled engine refuses before it reaches C++: a profile, state or gain
+    that is not finite or has the wrong shape (a user's plug-in returning NaN, say), named."""
 
 
 class SingularConfiguration(ImpedanceLabError):

@@ -33,7 +33,7 @@ from types import ModuleType
 
 import numpy as np
 
-from ..exceptions import SingularConfiguration
+from ..exceptions import EngineInputError, SingularConfiguration
 from ..robot.model import RobotModel
 from .result import Result
 from .simulator import Experiment, limit_reason, run_meta, speed_reason, torque_reason
@@ -220,13 +220,13 @@ def _chains(s, exp: Experiment, samples: int, nv: int) -> None:
 
 
 def _finite(values, shape: tuple, what: str) -> np.ndarray:
-    """``values`` as a float array of ``shape``, all finite (else a ValueError naming ``what``)."""
+    """``values`` as a float array of ``shape``, all finite (else an EngineInputError naming ``what``)."""
     out = np.asarray(values, dtype=float)
     if out.shape != shape:
-        raise ValueError(f"{what} tabulated to shape {out.shape}, expected {shape}")
+        raise EngineInputError(f"{what} tabulated to shape {out.shape}, expected {shape}")
     if not np.all(np.isfinite(out)):
         k = int(np.argmax(~np.isfinite(out).reshape(len(out), -1).all(axis=1)))
-        raise ValueError(f"{what} is not finite at tabulated row {k}")
+        raise EngineInputError(f"{what} is not finite at tabulated row {k}")
     return np.ascontiguousarray(out)
 
 
@@ -402,11 +402,11 @@ def _check_finite(s, nv: int) -> None:
     ):
         value = np.asarray(getattr(s, name))
         if not np.all(np.isfinite(value)):
-            raise ValueError(f"the compiled engine was given a non-finite {name}")
+            raise EngineInputError(f"the compiled engine was given a non-finite {name}")
     if np.asarray(s.q0).shape != (nv,) or np.asarray(s.dq0).shape != (nv,):
-        raise ValueError(f"q0 and dq0 must have shape ({nv},)")
+        raise EngineInputError(f"q0 and dq0 must have shape ({nv},)")
     if not (np.asarray(s.M_d) > 0).all():
-        raise ValueError("M_d must be positive")
+        raise EngineInputError("M_d must be positive")
 
 
 def simulate_compiled(exp: Experiment) -> Result:
@@ -415,6 +415,8 @@ def simulate_compiled(exp: Experiment) -> Result:
     Raises:
         RuntimeError: ``exp`` has a part the compiled engine does not run (see
             :func:`unsupported_reason`, which callers check first).
+        EngineInputError: A tabulated profile, the initial state or a gain is not finite or
+            has the wrong shape (the message names it).
     """
     reason = unsupported_reason(exp)
     if reason is not None:
