@@ -28,14 +28,9 @@ from .make_golden import shipped_configs
 ENGINE = engine_module()
 pytestmark = pytest.mark.skipif(ENGINE is None, reason="the compiled engine is not built")
 
-#: Shipped configs that run on the Python engine, and the phrase that says why.
-PYTHON_ONLY = {
-    "zoo/admittance": "not built in",
-    "zoo/hybrid": "not built in",
-    "zoo/impedance": "not built in",
-    "zoo/parallel": "not built in",
-    "zoo/seraji_colbert": "not built in",
-}
+#: Shipped configs that run on the Python engine, and the phrase that says why (none today:
+#: a config listed here must fall back, any other must not).
+PYTHON_ONLY: dict[str, str] = {}
 NAMES = [f"{p.parent.name}/{p.stem}" for p in shipped_configs(CONFIGS)]
 SIGNALS = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured", "f_e", "f_d")
 SSES = ("sse_position", "sse_velocity", "sse_force", "sse_orientation")
@@ -95,13 +90,27 @@ def test_both_engines_agree_on_every_shipped_config(name):
             assert math.isclose(m[key], m_ref[key], rel_tol=1e-9, abs_tol=1e-15), key
 
 
-def test_the_paper_ur5_contact_and_redundant_configs_run_compiled():
-    """The paper's runs and payload variants, the 6-D UR5, the moving/stepped/rough walls and
-    the redundant arms (Panda, null-space task) are all on the compiled engine by default."""
+def test_every_shipped_config_runs_compiled():
+    """The paper's runs and payload variants, the 6-D UR5, the moving/stepped/rough walls, the
+    redundant arms (Panda, null-space task) and the five classic controllers are all on the
+    compiled engine by default."""
     for name in NAMES:
-        if name.startswith(("paper/", "ur5/", "contact/", "panda/", "planar3/")):
-            assert unsupported_reason(_experiment(name)) is None, name
+        assert unsupported_reason(_experiment(name)) is None, name
     assert {n for n in NAMES if n.startswith("paper/payload")}
+    assert {n for n in NAMES if n.startswith("ur5/")}
+
+
+def test_a_custom_controller_runs_on_the_python_engine_and_says_why():
+    """The example plug-in controller (examples/custom_controller.py) is not built in: its run
+    takes the Python loop, and meta and metrics.json's engine name the reason."""
+    from .conftest import ROOT
+
+    path = ROOT / "examples" / "custom_controller.yaml"
+    exp = build_experiment(load_config(path), str(path))
+    why = unsupported_reason(exp)
+    assert why is not None and "is not built in" in why
+    result = exp.run()
+    assert result.meta["engine"] == f"python ({why})"
 
 
 @pytest.mark.parametrize(

@@ -50,7 +50,10 @@ NB_MODULE(_engine, m) {
       RW(Settings, retreat_sample) RW(Settings, retreat_stage) RW(Settings, feature_along)
       RW(Settings, feature_start) RW(Settings, feature_end) RW(Settings, feature_depth)
       RW(Settings, has_null_space) RW(Settings, posture) RW(Settings, null_stiffness)
-      RW(Settings, null_damping) RW(Settings, singularity_damping);
+      RW(Settings, null_damping) RW(Settings, singularity_damping) RW(Settings, K_task)
+      RW(Settings, D_task) RW(Settings, coriolis) RW(Settings, force_feedforward) RW(Settings, Kd)
+      RW(Settings, KF) RW(Settings, KI) RW(Settings, Kv_force) RW(Settings, Kp_joint)
+      RW(Settings, Kv_joint) RW(Settings, admittance_zoh) RW(Settings, ik_gain);
 
   nb::class_<Log>(m, "Log", "The log of one run and how it ended.")
       RO(Log, q) RO(Log, dq) RO(Log, tau) RO(Log, tau_applied) RO(Log, x) RO(Log, dx) RO(Log, x_t) RO(Log, dx_t)

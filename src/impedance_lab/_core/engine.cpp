@@ -289,7 +289,7 @@ void validate(const RobotSpec& plant, const RobotSpec& model, const Settings& s)
   require_size(s.B_d.size(), n, "B_d");
   require_size(s.K_d.size(), n, "K_d");
   require_shape(s.selection, n, n, "selection");
-  require(s.controller >= 0 && s.controller <= 2, "controller must be 0, 1 or 2");
+  require(s.controller >= 0 && s.controller <= 7, "controller must be 0 … 7");
   const bool general = s.has_null_space || s.singularity_damping != 0.0;
   if (s.controller != 0 && !general) {
     require(n == nv, "iac and baseline need a square task Jacobian without a null-space task");
@@ -331,9 +331,22 @@ void validate(const RobotSpec& plant, const RobotSpec& model, const Settings& s)
         require(s.columns[c] >= 0 && s.columns[c] < 10 * nv, "columns out of range");
       }
     }
-  } else {
+  } else if (s.controller == 2) {
     require_size(s.Kp.size(), n, "Kp");
     require_size(s.Kv.size(), n, "Kv");
+  } else {
+    require(n == nv, "the classic controllers need a square task Jacobian");
+    if (s.controller == 3 || s.controller == 7) {
+      require_size(s.K_task.size(), n, "K_task");
+      require_size(s.D_task.size(), n, "D_task");
+    } else if (s.controller == 4) {
+      require_size(s.Kp_joint.size(), nv, "Kp_joint");
+      require_size(s.Kv_joint.size(), nv, "Kv_joint");
+      require_shape(s.admittance_zoh, n, 6, "admittance_zoh");
+    } else {
+      require_size(s.Kp.size(), n, "Kp");
+      require_size(s.Kd.size(), n, "Kd");
+    }
   }
   if (s.check_limits) {
     require_size(s.lower.size(), nv, "lower");
@@ -357,6 +370,9 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
 
   // Controller state and constants (controllers/dac.py, iac.py, baseline.py).
   const bool dac = s.controller == 0, iac = s.controller == 1;
+  Vec zoo_integral = Vec::Zero(n);          // ∫Δf of parallel, hybrid, seraji_colbert [N·s]
+  Vec x_a = Vec::Zero(n), dx_a = Vec::Zero(n);  // admittance offset [m | rad], [m/s | rad/s]
+  Vec q_r = s.q0;                           // admittance joint reference [rad]
   Vec f_a = Vec::Zero(n);
   Mat A = Mat::Zero(n, n), B = Mat::Zero(n, n), K_a = Mat::Zero(n, n);
   const Mat K1 = s.K1.asDiagonal();
@@ -373,7 +389,7 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
   const Mat K_D = iac ? Mat(s.K_D.asDiagonal()) : Mat();
   const double lambda2_integral = s.lambda2 * s.integral_scale;
   const double keep_integral = 1.0 - dt * s.integral_leak;
-  const int n_states = dac ? 4 : iac ? 2 + m : 0;
+  const int n_states = dac ? 4 : iac ? 2 + m : (s.controller >= 4 ? 1 : 0);
 
   Log log;
   log.q.resize(N + 1, nv);
@@ -526,6 +542,59 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       } else {
         force_integral = keep_integral * force_integral + dt * df;
       }
+    } else if (s.controller == 3) {  // impedance.py: τ = g + Jᵀ(K e + D ė [+ f_d]) [+ C q̇]
+      const Vec e = robot.difference(x_d, x);
+      Vec f = s.K_task.cwiseProduct(e) + s.D_task.cwiseProduct(dx_d - dx);  // [N | N·m]
+      if (s.force_feedforward) f = f + f_d;
+      tau = robot.gravity_torque(q) + J.transpose() * f;
+      if (s.coriolis) tau = tau + robot.coriolis_matrix(q, dq) * dq;
+    } else if (s.controller == 4) {  // admittance.py: x_r = x_d + x_a, IK, joint PD + g
+      const Vec x_r = x_d + x_a, dx_r = dx_d + dx_a;
+      Vec x_qr(n);
+      Mat J_r(n, nv), dJ_r(n, nv);
+      robot.kinematics(q_r, Vec::Zero(nv), x_qr, J_r, dJ_r);
+      const Vec correction = s.ik_gain * robot.difference(x_r, x_qr);
+      const Vec dq_r = J_r.partialPivLu().solve(Vec(dx_r + correction));  // [rad/s]
+      tau = s.Kp_joint.cwiseProduct(q_r - q) + s.Kv_joint.cwiseProduct(dq_r - dq);
+      tau = tau + robot.gravity_torque(q);
+      q_r = q_r + dt * dq_r;
+      const Vec force_error = f_d - f_task;  // held over the period
+      for (int i = 0; i < n; ++i) {  // z⁺ = Φ z + Γ u, exact for u held
+        const auto z = s.admittance_zoh.row(i);
+        const double xa = z[0] * x_a[i] + z[1] * dx_a[i] + z[4] * force_error[i];
+        const double dxa = z[2] * x_a[i] + z[3] * dx_a[i] + z[5] * force_error[i];
+        x_a[i] = xa;
+        dx_a[i] = dxa;
+      }
+    } else if (s.controller == 5) {  // parallel.py: x_F = K_F Δf + K_I ∫Δf, inverse dynamics
+      const Vec df = f_d - f_task;
+      const Vec x_F = s.KF * df + s.KI * zoo_integral;  // [m]
+      const Vec e = robot.difference(x_d, x) + x_F;
+      const Vec a = ddx_d + s.Kd.cwiseProduct(dx_d - dx) + s.Kp.cwiseProduct(e);
+      const Vec ddq = J.partialPivLu().solve(Vec(a - dJ * dq));
+      zoo_integral = zoo_integral + dt * df;
+      tau = robot.rnea(q, dq, ddq) + J.transpose() * f_task;
+    } else if (s.controller == 6) {  // hybrid.py: Raibert–Craig with Λ of the believed model
+      const Mat P = Mat::Identity(n, n) - S;
+      const Vec e = robot.difference(x_d, x);
+      const Vec a_p = P * (ddx_d + s.Kd.cwiseProduct(dx_d - dx) + s.Kp.cwiseProduct(e));
+      const Vec df = f_d - f_task;
+      const Vec f_c = S * (f_d + s.KF * df + s.KI * zoo_integral);
+      const Mat M = robot.mass_matrix(q);
+      const Mat Lam = Mat(J * M.partialPivLu().solve(Mat(J.transpose()))).inverse();  // Λ [kg]
+      const Vec a = a_p - s.Kv_force * (S * dx) - dJ * dq;
+      tau = J.transpose() * (Lam * a + f_c);
+      tau = tau + robot.coriolis_matrix(q, dq) * dq;
+      zoo_integral = zoo_integral + dt * (S * df);
+      tau = tau + robot.gravity_torque(q);
+    } else if (s.controller == 7) {  // seraji_colbert.py: the reference shifts by k_p Δf + k_i ∫Δf
+      const Vec df = S * (f_d - f_task);
+      const Vec shift = s.KF * df + s.KI * zoo_integral;  // r − x_d [m]
+      const Vec e = robot.difference(x_d, x) + shift;
+      const Vec f = s.K_task.cwiseProduct(e) + s.D_task.cwiseProduct(dx_d - dx);  // [N]
+      tau = robot.gravity_torque(q) + J.transpose() * f;
+      tau = tau + robot.coriolis_matrix(q, dq) * dq;
+      zoo_integral = zoo_integral + dt * df;
     } else {  // baseline: resolved-acceleration inverse dynamics
       const Vec e = robot.difference(tx, x);
       const Vec a = ddx_t + s.Kv.cwiseProduct(tdx - dx) + s.Kp.cwiseProduct(e);
@@ -567,6 +636,12 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
       log.states(k, 0) = (p_hat - s.p0).norm();
       log.states(k, 1) = force_integral.norm();
       for (int i = 0; i < m; ++i) log.states(k, 2 + i) = p_hat[i];
+    } else if (s.controller == 4) {
+      log.states(k, 0) = x_a.norm();
+    } else if (s.controller == 5 || s.controller == 6) {
+      log.states(k, 0) = zoo_integral.norm();
+    } else if (s.controller == 7) {
+      log.states(k, 0) = (s.KI * zoo_integral).norm();
     }
 
     if (k == N) break;

@@ -94,7 +94,8 @@ struct Settings {
   Vec M_d, B_d, K_d;        // (n,)
   RowMat selection;         // S, (n, n)
   // inner controller
-  int controller = 0;       // 0 dac, 1 iac, 2 baseline
+  int controller = 0;       // 0 dac, 1 iac, 2 baseline, 3 impedance, 4 admittance, 5 parallel,
+                            // 6 hybrid, 7 seraji_colbert (controllers/*.py)
   // DAC (eqs. 8–14)
   Vec K1;                   // diag K₁ [N·s/m], (n,)
   double Lambda = 0.0;      // Λ [1/s]
@@ -113,6 +114,15 @@ struct Settings {
   double integral_scale = 1.0, integral_leak = 0.0, integral_hold_below = 0.0;
   // baseline
   Vec Kp, Kv;               // (n,)
+  // the classic controllers (controllers/impedance.py … seraji_colbert.py)
+  Vec K_task, D_task;       // impedance, seraji_colbert: K [N/m | N·m/rad], D [N·s/m | N·m·s/rad], (n,)
+  bool coriolis = true, force_feedforward = true;  // impedance
+  Vec Kd;                   // parallel, hybrid: K_d [1/s], (n,) (their K_p is Kp)
+  double KF = 0.0, KI = 0.0;  // parallel, hybrid: K_F, K_I; seraji_colbert: k_p, k_i
+  double Kv_force = 0.0;    // hybrid: K_v on the force axes [1/s]
+  Vec Kp_joint, Kv_joint;   // admittance: inner joint PD [N·m/rad], [N·m·s/rad], (nv,)
+  RowMat admittance_zoh;    // admittance: per axis (Φ₀₀, Φ₀₁, Φ₁₀, Φ₁₁, Γ₀, Γ₁), (n, 6)
+  double ik_gain = 0.0;     // admittance: k_ik [1/s]
   // redundant arms: the null-space posture task and damped least squares
   bool has_null_space = false;
   Vec posture, null_stiffness, null_damping;  // q₀ [rad], K_n [N·m/rad], D_n [N·m·s/rad], (nv,)

@@ -40,6 +40,8 @@ struct Robot {
   Mat gravity_regressor(const Vec& q);
   // RNEA of the believed model (regressor.cpp).
   Vec rnea(const Vec& q, const Vec& dq, const Vec& ddq);
+  // g(q), the gravity torque [N·m] (regressor.cpp).
+  Vec gravity_torque(const Vec& q);
   // M(q), symmetric (CRBA), and C(q, q̇) (Pinocchio's Coriolis matrix) (regressor.cpp).
   Mat mass_matrix(const Vec& q);
   Mat coriolis_matrix(const Vec& q, const Vec& dq);

@@ -35,6 +35,11 @@ Mat Robot::mass_matrix(const Vec& q) {  // model.py mass_matrix: CRBA, upper tri
   return M;
 }
 
+Vec Robot::gravity_torque(const Vec& q) {
+  using CRef = Eigen::Ref<const Vec>;
+  return pin::computeGeneralizedGravity(model, data, CRef(q));
+}
+
 Mat Robot::coriolis_matrix(const Vec& q, const Vec& dq) {
   using CRef = Eigen::Ref<const Vec>;
   return pin::computeCoriolisMatrix(model, data, CRef(q), CRef(dq));

@@ -9,7 +9,8 @@ with nanobind) runs the same closed loop, step for step, for the built-in parts:
 * sampling: task kinematics (J, J̇, rotational rows included), contact force, the sensor and
   its fault stages (Gaussian noise, bias, low-pass, delay, dropout, quantization, saturation);
 * the hybrid impedance outer loop (eqs. 4–7);
-* DAC (eqs. 8–14), IAC (eqs. 15–23, paper and base parameterizations), the baseline;
+* DAC (eqs. 8–14), IAC (eqs. 15–23, paper and base parameterizations), the baseline, and
+  the classic controllers (impedance, admittance, parallel, hybrid, Seraji–Colbert);
 * the redundant-arm paths (J⁺ᴹ with exact derivatives, null-space posture, damped least
   squares) and the actuator stages (saturation, rate limit, delay);
 * the singularity, torque, speed and joint-limit checks; logging into preallocated arrays.
@@ -17,8 +18,8 @@ with nanobind) runs the same closed loop, step for step, for the built-in parts:
 What only depends on time is tabulated here first and handed over: x_d(t), f_d(t), K_e(t) (at
 the samples and at the RK4 stage times) and the sensor's noise (drawn from the same seeded
 generator, in the same order). So any profile plug-in, a user's included, runs compiled. A
-config with any other part (a custom or zoo controller, a custom sensor or actuator model, a
-live observer) runs on the Python engine;
+config with any other part (a custom controller, sensor or actuator model, a live observer)
+runs on the Python engine;
 :func:`unsupported_reason` says why. Both engines return the same :class:`Result`.
 
 Everything is validated here, in Python, before it reaches C++ (shapes, finiteness, kinds):
@@ -51,7 +52,16 @@ _JOINT_KINDS = {
     "JointModelRevoluteUnaligned": 6,
     "JointModelPrismaticUnaligned": 7,
 }
-_CONTROLLERS = {"dac": 0, "iac": 1, "baseline": 2}
+_CONTROLLERS = {
+    "dac": 0,
+    "iac": 1,
+    "baseline": 2,
+    "impedance": 3,
+    "admittance": 4,
+    "parallel": 5,
+    "hybrid": 6,
+    "seraji_colbert": 7,
+}
 _KD_SPACE = {"task": 0, "paper": 1, "joint": 2}
 
 # StopCode of engine.hpp.
@@ -101,10 +111,16 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
     if observer is not None:
         return "a live observer is called from the Python loop"
     ctrl = exp.controller
-    builtin = (DirectAdaptiveController, PassivityAdaptiveController, InverseDynamicsController)
+    builtin = (
+        DirectAdaptiveController,
+        PassivityAdaptiveController,
+        InverseDynamicsController,
+        *_classic_controllers(),
+    )
     if type(ctrl) not in builtin:
         return (
-            f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in (dac, iac, baseline)"
+            f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in "
+            f"({', '.join(_CONTROLLERS)})"
         )
     if ctrl.robot is not exp.controller_robot:
         return "the controller's model is not the experiment's controller_robot"
@@ -129,6 +145,48 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
         if problem:
             return problem
     return None
+
+
+def _classic_controllers() -> tuple[type, ...]:
+    from ..controllers.admittance import AdmittanceController
+    from ..controllers.hybrid import HybridForcePositionController
+    from ..controllers.impedance import ImpedanceController
+    from ..controllers.parallel import ParallelForcePositionController
+    from ..controllers.seraji_colbert import AdaptiveForceTrackingImpedance
+
+    return (
+        ImpedanceController,
+        AdmittanceController,
+        ParallelForcePositionController,
+        HybridForcePositionController,
+        AdaptiveForceTrackingImpedance,
+    )
+
+
+def _classic_settings(s, ctrl, exp: Experiment) -> None:
+    """The gains of a classic controller (impedance … seraji_colbert) into ``s``."""
+    name, n = ctrl.name, exp.controller_robot.n_task
+    if name in ("impedance", "seraji_colbert"):
+        s.K_task = np.broadcast_to(np.asarray(ctrl.K, float), (n,)).copy()
+        s.D_task = np.broadcast_to(np.asarray(ctrl.D, float), (n,)).copy()
+    if name == "impedance":
+        s.coriolis, s.force_feedforward = ctrl.coriolis, ctrl.force_feedforward
+    elif name == "seraji_colbert":
+        s.KF, s.KI = ctrl.kp, ctrl.ki
+    elif name in ("parallel", "hybrid"):
+        s.Kp = np.broadcast_to(np.asarray(ctrl.Kp, float), (n,)).copy()
+        s.Kd = np.broadcast_to(np.asarray(ctrl.Kd, float), (n,)).copy()
+        s.KF, s.KI = ctrl.KF, ctrl.KI
+        if name == "hybrid":
+            s.Kv_force = ctrl.Kv
+    else:  # admittance: the inner gains as its reset() sets them, at the run's start
+        m_jj = np.diag(exp.controller_robot.mass_matrix(np.asarray(exp.q0, float)))
+        s.Kp_joint = m_jj * ctrl.inner_bandwidth**2  # [N·m/rad]
+        s.Kv_joint = 2.0 * m_jj * ctrl.inner_bandwidth  # [N·m·s/rad]
+        s.admittance_zoh = np.array(
+            [np.concatenate([Phi.ravel(), Gamma]) for Phi, Gamma in ctrl.steps], float
+        ).reshape(n, 6)
+        s.ik_gain = ctrl.ik_gain
 
 
 def _sensor_kinds() -> dict[type, int]:
@@ -356,9 +414,10 @@ def _settings(exp: Experiment):
         s.integral_scale = ctrl.integral_scale
         s.integral_leak = ctrl.integral_leak
         s.integral_hold_below = ctrl.integral_hold_below
-    else:
-        assert isinstance(ctrl, InverseDynamicsController)
+    elif isinstance(ctrl, InverseDynamicsController):
         s.Kp, s.Kv = ctrl.Kp, ctrl.Kv
+    else:
+        _classic_settings(s, ctrl, exp)
     ns = getattr(ctrl, "null_space", None)  # the posture task of a redundant arm
     s.has_null_space = ns is not None
     if ns is not None:
