@@ -50,6 +50,17 @@ def _close(a: np.ndarray, b: np.ndarray, rel: float = 1e-9) -> float:
     )
 
 
+def _assert_same_run(reference, result) -> None:
+    """Same status, reason and steps; every logged signal within 1e-9 of its scale."""
+    assert (result.status, result.reason, result.steps) == (
+        reference.status,
+        reference.reason,
+        reference.steps,
+    )
+    for key in SIGNALS:
+        assert _close(getattr(reference, key), getattr(result, key)) <= 1e-9, key
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_both_engines_agree_on_every_shipped_config(name):
     """Status, stopping step and reason are equal; every logged signal and adaptive state and
@@ -66,13 +77,7 @@ def test_both_engines_agree_on_every_shipped_config(name):
         assert why is None, f"{name} fell back to Python: {why}"
     result = exp.run()
     assert result.meta["engine"] == ("compiled" if why is None else f"python ({why})")
-    assert (result.status, result.reason, result.steps) == (
-        reference.status,
-        reference.reason,
-        reference.steps,
-    )
-    for key in SIGNALS:
-        assert _close(getattr(reference, key), getattr(result, key)) <= 1e-9, key
+    _assert_same_run(reference, result)
     assert (reference.f_friction is None) == (result.f_friction is None)
     if reference.f_friction is not None:
         assert _close(reference.f_friction, result.f_friction) <= 1e-9, "f_friction"
@@ -273,13 +278,7 @@ def test_fault_models_run_compiled_and_agree(fault, controller):
     exp = _experiment(name, overrides)
     assert unsupported_reason(exp) is None
     result = simulate_compiled(exp)
-    assert (result.status, result.reason, result.steps) == (
-        reference.status,
-        reference.reason,
-        reference.steps,
-    )
-    for key in SIGNALS:
-        assert _close(getattr(reference, key), getattr(result, key)) <= 1e-9, key
+    _assert_same_run(reference, result)
     assert (reference.tau_applied is None) == (result.tau_applied is None)
     if reference.tau_applied is not None:
         assert _close(reference.tau_applied, result.tau_applied) <= 1e-9

@@ -645,38 +645,28 @@ Log simulate(const RobotSpec& plant_spec, const RobotSpec& model_spec, const Set
     }
 
     if (k == N) break;
-    // Divergence checks, in the Python engine's order ("not (x <= bound)" catches NaN too).
-    if (!tau.allFinite() || !(tau.cwiseAbs().maxCoeff() <= s.max_torque)) {
+    // Divergence checks, in the Python engine's order ("not (x <= bound)" catches NaN too):
+    // stop at period k when `values` are not finite or one exceeds `bound` (the largest one).
+    const auto exceeds = [&](bool finite, const Vec& values, double bound, int nan_code,
+                             int bound_code) {
+      if (finite && values.cwiseAbs().maxCoeff() <= bound) return false;
       log.step = k;
       log.last = k;
-      if (!tau.allFinite()) {
-        log.code = kTorqueNonFinite;
-      } else {
+      log.code = nan_code;
+      if (finite) {
         Eigen::Index j;
-        tau.cwiseAbs().maxCoeff(&j);
-        log.code = kTorqueBound;
+        values.cwiseAbs().maxCoeff(&j);
+        log.code = bound_code;
         log.joint = static_cast<int>(j);
-        log.value = tau[j];
+        log.value = values[j];
       }
-      break;
-    }
+      return true;
+    };
+    if (exceeds(tau.allFinite(), tau, s.max_torque, kTorqueNonFinite, kTorqueBound)) break;
     // 4. plant: RK4 over T_s with τ held (zero-order hold).
     plant.step(k, q, dq, tau_applied);
     const bool finite = q.allFinite() && dq.allFinite();
-    if (!finite || !(dq.cwiseAbs().maxCoeff() <= s.max_joint_speed)) {
-      log.step = k;
-      log.last = k;
-      if (!finite) {
-        log.code = kStateNonFinite;
-      } else {
-        Eigen::Index j;
-        dq.cwiseAbs().maxCoeff(&j);
-        log.code = kSpeedBound;
-        log.joint = static_cast<int>(j);
-        log.value = dq[j];
-      }
-      break;
-    }
+    if (exceeds(finite, dq, s.max_joint_speed, kStateNonFinite, kSpeedBound)) break;
     if (s.check_limits) {
       int out = -1;
       for (int j = 0; j < nv && out < 0; ++j) {
