@@ -64,6 +64,9 @@ _CONTROLLERS = {
 }
 _KD_SPACE = {"task": 0, "paper": 1, "joint": 2}
 
+# The signals the compiled loop logs, by their Result names.
+_LOGGED = ("q", "dq", "tau", "x", "dx", "x_t", "dx_t", "f_measured", "f_e")
+
 # StopCode of engine.hpp.
 _OK, _SINGULAR, _TORQUE_NAN, _TORQUE, _STATE_NAN, _SPEED, _LIMIT = range(7)
 
@@ -528,18 +531,8 @@ def simulate_compiled(exp: Experiment) -> Result:
     wall = exp.plant.wall
     return Result(
         t=np.arange(K) * dt,
-        q=np.array(log.q[:K]),
-        dq=np.array(log.dq[:K]),
-        tau=np.array(log.tau[:K]),
-        x=np.array(log.x[:K]),
-        dx=np.array(log.dx[:K]),
-        x_d=np.array(settings.x_d[:K]),
-        dx_d=np.array(settings.dx_d[:K]),
-        x_t=np.array(log.x_t[:K]),
-        dx_t=np.array(log.dx_t[:K]),
-        f_measured=np.array(log.f_measured[:K]),
-        f_e=np.array(log.f_e[:K]),
-        f_d=np.array(settings.f_d[:K]),
+        **{key: np.array(getattr(log, key)[:K]) for key in _LOGGED},
+        **{key: np.array(getattr(settings, key)[:K]) for key in ("x_d", "dx_d", "f_d")},
         stiffness=np.array(settings.stiffness_sample[:K])
         if wall is not None
         else np.full(K, np.nan),
