@@ -143,7 +143,12 @@ def test_a_worker_killed_mid_sweep_has_its_cells_retried(tmp_path):
     with _real_cluster(tmp_path) as (address, procs):
         body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
         sweep = _sweep_file(tmp_path, body)
-        sweep.write_text(sweep.read_text().replace("task.duration=0.2", "task.duration=0.5"))
+        # Cells long enough to kill a worker in the middle: the Python engine, 0.5 s each.
+        sweep.write_text(
+            sweep.read_text().replace(
+                "task.duration=0.2", "task.duration=0.5\n  - simulation.engine=python"
+            )
+        )
         out = tmp_path / "out"
         cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
         runner = subprocess.Popen(
