@@ -633,6 +633,16 @@ CASES = [
         lambda d, w, g: ["run", DAC, "--set", "simulation.joint_limits=warn"],
         "simulation.joint_limits",
     ),
+    (
+        "engine-unknown",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.engine=fast"],
+        "simulation.engine: Input should be 'compiled' or 'python'",
+    ),
+    (
+        "engine-not-a-word",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.engine=[compiled]"],
+        "simulation.engine",
+    ),
     # ---- --set syntax
     ("set-no-equals", lambda d, w, g: ["run", DAC, "--set", "controller.K1"], "KEY=VALUE"),
     ("set-empty-key", lambda d, w, g: ["run", DAC, "--set", "controller..K1=1"], "dotted key"),

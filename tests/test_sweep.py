@@ -35,6 +35,19 @@ def _sweep_file(tmp_path: Path, body: str, name: str = "sweep.yaml") -> Path:
     return path
 
 
+def _slow_sweep_file(tmp_path: Path, body: str) -> Path:
+    """A sweep whose cells last long enough to be interrupted part way (SIGTERM, a killed
+    worker): half a second of task each, on the Python engine (compiled cells end first)."""
+    path = _sweep_file(tmp_path, body)
+    long = ["task.duration=0.5", *SHORT[1:], "simulation.engine=python"]
+    path.write_text(
+        path.read_text().replace(
+            "".join(f"  - {s}\n" for s in SHORT), "".join(f"  - {s}\n" for s in long)
+        )
+    )
+    return path
+
+
 def _exact(row: dict) -> dict:
     return {k: row[k] for k in EXACT}
 
@@ -142,13 +155,7 @@ def test_a_worker_killed_mid_sweep_has_its_cells_retried(tmp_path):
     its tasks to the survivor, and every cell still ends as an ok row."""
     with _real_cluster(tmp_path) as (address, procs):
         body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
-        sweep = _sweep_file(tmp_path, body)
-        # Cells long enough to kill a worker in the middle: the Python engine, 0.5 s each.
-        sweep.write_text(
-            sweep.read_text().replace(
-                "task.duration=0.2", "task.duration=0.5\n  - simulation.engine=python"
-            )
-        )
+        sweep = _slow_sweep_file(tmp_path, body)
         out = tmp_path / "out"
         cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
         runner = subprocess.Popen(
@@ -174,13 +181,7 @@ def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
         "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
     )
     body += "zip:\n  simulation.dt: [0.001, 0.002]\n  environment.stiffness.scale: [1, 2]\n"
-    sweep = _sweep_file(tmp_path, body)
-    # Cells long enough to be caught part way: the Python engine, half a second of task each.
-    sweep.write_text(
-        sweep.read_text().replace(
-            "task.duration=0.2", "task.duration=0.5\n  - simulation.engine=python"
-        )
-    )
+    sweep = _slow_sweep_file(tmp_path, body)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
     proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)

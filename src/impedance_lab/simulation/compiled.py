@@ -136,10 +136,10 @@ def unsupported_reason(exp: Experiment, observer=None) -> str | None:
     if isinstance(ctrl, DirectAdaptiveController) and any(np.any(v) for v in ctrl._initial):
         return "non-zero initial DAC gains are Python-only"
     for stage in _stages(exp.sensor):
-        if type(stage) not in _SENSOR_KINDS:
+        if type(stage) not in _sensor_kinds():
             return f"sensor stage {type(stage).__name__} is not built in"
     for stage in _stages(exp.actuator):
-        if type(stage) not in _ACTUATOR_KINDS:
+        if type(stage) not in _actuator_kinds():
             return f"actuator stage {type(stage).__name__} is not built in"
         if getattr(stage, "dt", exp.dt) != exp.dt:
             return "an actuator stage with its own period"
@@ -192,6 +192,7 @@ def _classic_settings(s, ctrl, exp: Experiment) -> None:
         s.ik_gain = ctrl.ik_gain
 
 
+@cache
 def _sensor_kinds() -> dict[type, int]:
     from ..environment.sensors.bias import Bias
     from ..environment.sensors.delay import Delay
@@ -205,29 +206,13 @@ def _sensor_kinds() -> dict[type, int]:
     return {kind: i for i, kind in enumerate(kinds)}  # SensorKind of engine.hpp
 
 
+@cache
 def _actuator_kinds() -> dict[type, int]:
     from ..actuators.delay import CommandDelay
     from ..actuators.rate_limit import RateLimit
     from ..actuators.saturation import TorqueSaturation
 
     return {TorqueSaturation: 0, RateLimit: 1, CommandDelay: 2}  # ActuatorKind of engine.hpp
-
-
-class _Kinds:
-    """Lazy views of the built-in sensor and actuator stages (imports on first use)."""
-
-    def __init__(self, build) -> None:
-        self._build = build
-
-    def __contains__(self, kind) -> bool:
-        return kind in self._build()
-
-    def __getitem__(self, kind) -> int:
-        return self._build()[kind]
-
-
-_SENSOR_KINDS = _Kinds(cache(_sensor_kinds))
-_ACTUATOR_KINDS = _Kinds(cache(_actuator_kinds))
 
 
 def _stages(model) -> list:
@@ -242,7 +227,7 @@ def _chains(s, exp: Experiment, samples: int, nv: int) -> None:
     (each stage's own seeded generator, the draws the Python engine makes, in its order)."""
     kinds, params, noise, uniform = [], [], [], []
     for stage in _stages(exp.sensor):
-        kind = _SENSOR_KINDS[type(stage)]
+        kind = _sensor_kinds()[type(stage)]
         kinds.append(kind)
         row = np.zeros(3)
         if kind == 0:  # Gaussian: σ ≠ 0 adds its noise
@@ -268,7 +253,7 @@ def _chains(s, exp: Experiment, samples: int, nv: int) -> None:
     s.sensor_uniform = np.array(uniform, float).reshape(-1, samples)
     kinds, params = [], []
     for stage in _stages(exp.actuator):
-        kind = _ACTUATOR_KINDS[type(stage)]
+        kind = _actuator_kinds()[type(stage)]
         kinds.append(kind)
         if kind == 0:
             params.append(np.broadcast_to(np.asarray(stage.limit, float), (nv,)))
@@ -444,18 +429,13 @@ def _settings(exp: Experiment):
 def _check_finite(s, nv: int) -> None:
     """Refuse non-finite inputs before they reach C++ (the config layer already did; this is
     the engine's own guard for experiments built in Python)."""
+    # The tabulated profiles were checked by _finite() as they were made.
     for name in (
         "q0",
         "dq0",
-        "stiffness_sample",
-        "stiffness_stage",
         "sensor_noise",
         "sensor_params",
         "actuator_params",
-        "x_d",
-        "dx_d",
-        "ddx_d",
-        "f_d",
         "M_d",
         "B_d",
         "K_d",
@@ -521,7 +501,7 @@ def simulate_compiled(exp: Experiment) -> Result:
     # What a stage reports of its run (Dropout.lost): the Python engine's count of the readings
     # lost after the first, over the samples measured (one more than kept after a singular stop).
     measured = K + (1 if log.code == _SINGULAR else 0)
-    dropouts = [st for st in _stages(exp.sensor) if _SENSOR_KINDS[type(st)] == 4]
+    dropouts = [st for st in _stages(exp.sensor) if _sensor_kinds()[type(st)] == 4]
     for i, stage in enumerate(dropouts):
         stage.lost = int(np.sum(settings.sensor_uniform[i, 1:measured] < stage.probability))
     state_names = list(ctrl.state_norms()) if K > 0 else []
