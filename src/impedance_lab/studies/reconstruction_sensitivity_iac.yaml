@@ -1,20 +1,71 @@
-# The IAC's own reconstructed terms, one at a time, T_s = 1 ms: lambda2 and how eq. 20 weighs
-# the force integral, Gamma, and where K_D acts in eq. 22 (task space J^T K_D J, our choice;
-# K_D J^T J as printed; K_D on the joint velocity error). Compare with the DAC default of
-# reconstruction_sensitivity. Variants: default; lambda2 = 0.05; lambda2 = 0.5; no integral in eq. 20; integral x2; Gamma x0.1; Gamma x10; K_D in joint space; K_D as printed (K_D J^T J)
-description: IAC reconstructed terms vs its force SSE
+
+# The IAC's own reconstructed terms, one at a time, at T_s = 1 and 2 ms (zip row 0 is the
+# paper's values; every other row changes one key). Pair each cell with the DAC's default cell
+# of `reconstruction_sensitivity` at the same T_s for the IAC/DAC ratio
+# (`python -m impedance_lab.studies.reconstruction`).
+#   controller.lambda2: 0.15 x 10^(k/4), k = -12..8 (1.5e-4 .. 15 m/(N s), 21 values, 5 decades)
+#   controller.lambda1: 30 x 10^(k/4), k = -8..6 (0.3 .. 949 1/s, 15 values, 3.5 decades)
+#   controller.gamma: the paper's diag x 10^(k/2), k = -4..4 (x0.01 .. x100)
+#   controller.integral_scale: weight of the integral of the force error in eq. 20: 0 .. 30
+#   controller.kd_space: where K_D acts in eq. 22: task (J^T K_D J), paper (K_D J^T J), joint
+description: IAC reconstructed terms (lambda2, lambda1, Gamma, integral weight, K_D placement) at 1 and 2 ms
 configs: [paper/iac_1ms]
+grid:
+  simulation.dt: [0.001, 0.002]
 zip:
-  controller.lambda2: [0.15, 0.05, 0.5, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15]
-  controller.integral_scale: [1.0, 1.0, 1.0, 0.0, 2.0, 1.0, 1.0, 1.0, 1.0]
+  controller.lambda2: [0.15, 0.00015, 0.0002667, 0.0004743, 0.0008435, 0.0015, 0.002667, 0.004743, 0.008435, 0.015, 0.02667, 0.04743, 0.08435, 0.2667, 0.4743, 0.8435, 1.5, 2.667, 4.743, 8.435, 15.0, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15]
+  controller.lambda1: [30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 0.3, 0.5335, 0.9487, 1.687, 3.0, 5.335, 9.487, 16.87, 53.35, 94.87, 168.7, 300.0, 533.5, 948.7, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 30.0]
   controller.gamma:
   - [0.02, 0.02, 0.02, 0.002, 0.002]
   - [0.02, 0.02, 0.02, 0.002, 0.002]
   - [0.02, 0.02, 0.02, 0.002, 0.002]
   - [0.02, 0.02, 0.02, 0.002, 0.002]
   - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.0002, 0.0002, 0.0002, 2e-05, 2e-05]
+  - [0.0006324, 0.0006324, 0.0006324, 6.324e-05, 6.324e-05]
   - [0.002, 0.002, 0.002, 0.0002, 0.0002]
+  - [0.006324, 0.006324, 0.006324, 0.0006324, 0.0006324]
+  - [0.06324, 0.06324, 0.06324, 0.006324, 0.006324]
   - [0.2, 0.2, 0.2, 0.02, 0.02]
+  - [0.6324, 0.6324, 0.6324, 0.06324, 0.06324]
+  - [2.0, 2.0, 2.0, 0.2, 0.2]
   - [0.02, 0.02, 0.02, 0.002, 0.002]
   - [0.02, 0.02, 0.02, 0.002, 0.002]
-  controller.kd_space: [task, task, task, task, task, task, task, joint, paper]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  - [0.02, 0.02, 0.02, 0.002, 0.002]
+  controller.integral_scale: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.1, 0.3, 3.0, 10.0, 30.0, 1.0, 1.0]
+  controller.kd_space: ["task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "task", "paper", "joint"]
