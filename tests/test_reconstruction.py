@@ -38,7 +38,8 @@ def test_criterion_band_position_and_scaling():
     named."""
     p1, p2 = rec.paper_ratio(0.001), rec.paper_ratio(0.002)
     assert p1 == pytest.approx(45.61 / 56.11) and p2 == pytest.approx(22.71 / 27.65)
-    assert not _explanation(p1 + 0.049, p2 - 0.049).failures(DEFAULTS)
+    assert not _explanation(p1 + 0.049, p2 + 0.049).failures(DEFAULTS)
+    assert not _explanation(p1 - 0.049, p2 - 0.049).failures(DEFAULTS)
     assert len(_explanation(p1 + 0.051, p2).failures(DEFAULTS)) == 1
     assert len(_explanation(p1, p2 - 0.051).failures(DEFAULTS)) == 1
     worse_y = _explanation(p1, p2, y1=(1.31e-6, 1e-6))

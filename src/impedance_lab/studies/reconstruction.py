@@ -252,9 +252,7 @@ def _index(rows_by_study: dict[str, list[dict]]) -> _Index:
         keys = _swept(name)
         for row in rows:
             values = {k: _parse(row.get(k)) for k in keys}
-            changed = [
-                (k, v) for k, v in values.items() if k not in defaults or v != defaults[k]
-            ]
+            changed = [(k, v) for k, v in values.items() if k not in defaults or v != defaults[k]]
             if len(changed) > 1:
                 raise ValueError(f"{name}: a cell varies {len(changed)} keys; one at a time")
             if not changed and name != DEFAULT_STUDY:
@@ -461,9 +459,7 @@ def conclusion(explanations: Sequence[Explanation]) -> list[Explanation]:
     for j, dt in enumerate(RATES):  # values that reproduce one column only
         for parameter in best:
             alone = [
-                e
-                for e in explanations[1:]
-                if e.parameter == parameter and e.passes_at(j, defaults)
+                e for e in explanations[1:] if e.parameter == parameter and e.passes_at(j, defaults)
             ]
             if alone:
                 pick = min(alone, key=lambda e: abs(e.rates[j].ratio - paper_ratio(dt)))
@@ -507,12 +503,9 @@ def markdown_table(rows: Iterable[Explanation], defaults: Explanation) -> str:
         label = "ours (defaults)" if e.parameter == "default" else f"`{e.parameter}`"
         fails = e.failures(defaults)
         if all(p.ok for p in e.rates):
-            a, b = e.rates
             sse = [f"{p.sse_force[0]:.2f} / {p.sse_force[1]:.2f}" for p in e.rates]
             pos = "; ".join(
-                " / ".join(
-                    f"{p.sse_position[i] / r.sse_position[i]:.2f}" for i in range(2)
-                )
+                " / ".join(f"{p.sse_position[i] / r.sse_position[i]:.2f}" for i in range(2))
                 for p, r in zip(e.rates, defaults.rates, strict=True)
             )
             scale = f"{e.scaling(0):.2f} / {e.scaling(1):.2f}"
@@ -563,9 +556,7 @@ def parse_table(markdown: str) -> list[TableRow]:
             continue
         cols = [c.strip() for c in line.strip().strip("|").split("|")]
         parameter = "default" if cols[0].startswith("ours") else cols[0].strip("`")
-        rows.append(
-            TableRow(parameter, cols[1], (_read_ratio(cols[2]), _read_ratio(cols[3])))
-        )
+        rows.append(TableRow(parameter, cols[1], (_read_ratio(cols[2]), _read_ratio(cols[3]))))
     return rows
 
 
@@ -631,8 +622,8 @@ def plot(explanations: Sequence[Explanation], path: str | Path) -> Path:
     nrows = math.ceil(len(params) / cols)
     fig = Figure(figsize=(4.2 * cols, 3.0 * nrows), layout="constrained")
     colours = {RATES[0]: "tab:blue", RATES[1]: "tab:orange"}
-    for k, param in enumerate(params):
-        ax = fig.add_subplot(nrows, cols, k + 1)
+    for panel, param in enumerate(params):
+        ax = fig.add_subplot(nrows, cols, panel + 1)
         items = list(by_param[param])
         categorical = any(isinstance(e.x, str) for e in items)
         if param in ours:  # ours, at its own value
@@ -641,12 +632,12 @@ def plot(explanations: Sequence[Explanation], path: str | Path) -> Path:
         xs: list[Any] = [e.x for e in items]
         if categorical:
             labels = list(dict.fromkeys(str(x) for x in xs))
-            pos = [labels.index(str(x)) for x in xs]
+            pos: list[float] = [float(labels.index(str(x))) for x in xs]
             ax.set_xticks(range(len(labels)), labels, fontsize=7)
         else:
             order = sorted(range(len(items)), key=lambda i: float(xs[i]))
             items = [items[i] for i in order]
-            pos = [float(items[i].x) for i in range(len(items))]  # type: ignore[arg-type]
+            pos = [float(e.x) for e in items]
             positive = [p for p in pos if p > 0 and math.isfinite(p)]
             if positive and max(positive) / min(positive) >= 10:
                 if min(pos) > 0:
@@ -662,7 +653,7 @@ def plot(explanations: Sequence[Explanation], path: str | Path) -> Path:
             ok = [(p, e.rates[j]) for p, e in zip(pos, items, strict=True) if e.rates[j].ok]
             bad = [p for p, e in zip(pos, items, strict=True) if not e.rates[j].ok]
             label = f"T_s = {dt * 1e3:g} ms"
-            style = {"marker": "os"[j], "ms": 3.5 - j, "ls": ("-", "--")[j]}
+            style: dict[str, Any] = {"marker": "os"[j], "ms": 3.5 - j, "ls": ("-", "--")[j]}
             if any(r.seeds > 1 for _, r in ok):
                 ax.errorbar(
                     [p for p, _ in ok], [r.ratio for _, r in ok], yerr=[r.ci for _, r in ok],
@@ -681,9 +672,9 @@ def plot(explanations: Sequence[Explanation], path: str | Path) -> Path:
         ax.set_xlabel(f"[{unit}]" if unit != "-" else "", fontsize=8)
         ax.set_ylim(0.0, 1.25)
         ax.tick_params(labelsize=7)
-        if k % cols == 0:
+        if panel % cols == 0:
             ax.set_ylabel("IAC/DAC SSE(f_e)", fontsize=8)
-        if k == 0:
+        if panel == 0:
             ax.legend(fontsize=7, loc="lower left")
     fig.suptitle(
         "IAC/DAC SSE(f_e), one parameter at a time; bands: Table 1's 0.813 (1 ms) and 0.821 "
@@ -722,9 +713,7 @@ def main(argv: list[str] | None = None) -> int:
     from ..outputs import write_text_atomic
 
     write_text_atomic(Path(args.out) / "conclusion.md", table)
-    write_text_atomic(
-        Path(args.out) / "all.md", markdown_table(explanations, defaults)
-    )
+    write_text_atomic(Path(args.out) / "all.md", markdown_table(explanations, defaults))
     print(table, end="")
     figure = plot(explanations, args.figure or Path(args.out) / "reconstruction.png")
     print(f"figure: {figure}", file=sys.stderr)
