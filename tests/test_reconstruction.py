@@ -123,3 +123,16 @@ def test_readme_conclusion_table_is_reproduced():
                 assert abs(pair.ratio - ratio) <= ci and pair.ci == pytest.approx(ci, abs=1e-6)
             else:
                 assert pair.ratio == pytest.approx(ratio, abs=1e-6), row
+
+
+def test_command_refuses_a_foreign_folder(tmp_path, capsys):
+    """`python -m impedance_lab.studies.reconstruction --out DIR` on a folder that is not its
+    sweeps' exits 2 with one line naming the folder, and writes nothing there."""
+    foreign = tmp_path / "out" / rec.STUDIES[0]
+    foreign.mkdir(parents=True)
+    (foreign / "notes.txt").write_text("mine")
+    assert rec.main(["--out", str(tmp_path / "out"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(foreign) in err[0] and "choose another --out" in err[0]
+    assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [rec.STUDIES[0]]

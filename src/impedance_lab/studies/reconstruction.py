@@ -21,7 +21,11 @@ Run everything (resumable, the compiled engine, Dask), print the conclusion tabl
 figure::
 
     python -m impedance_lab.studies.reconstruction --out runs/recon [--workers 2] \\
-        [--figure src/impedance_lab/studies/figures/reconstruction_sensitivity.png]
+        [--figure src/impedance_lab/studies/figures/reconstruction_sensitivity.png --force]
+
+The tables ``OUT/conclusion.md`` and ``OUT/all.md`` are rewritten from the results (as a
+resumed sweep rewrites its results table); the figure is never overwritten without ``--force``
+(a free name beside it is used instead).
 """
 
 from __future__ import annotations
@@ -697,6 +701,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", required=True, help="folder of the studies (resumed if present)")
     ap.add_argument("--workers", type=int, default=None, help="Dask workers (default: cores)")
     ap.add_argument("--figure", default=None, help="PNG path (default OUT/reconstruction.png)")
+    ap.add_argument(
+        "--force", action="store_true", help="overwrite the figure (else a free name beside it)"
+    )
     ap.add_argument("--all", action="store_true", help="tabulate every explanation")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
@@ -715,7 +722,12 @@ def main(argv: list[str] | None = None) -> int:
     write_text_atomic(Path(args.out) / "conclusion.md", table)
     write_text_atomic(Path(args.out) / "all.md", markdown_table(explanations, defaults))
     print(table, end="")
-    figure = plot(explanations, args.figure or Path(args.out) / "reconstruction.png")
+    figure = Path(args.figure or Path(args.out) / "reconstruction.png")
+    if not args.force:
+        from ..sweep.plot import _free_name
+
+        figure = _free_name(figure)
+    figure = plot(explanations, figure)
     print(f"figure: {figure}", file=sys.stderr)
     return 0
 
