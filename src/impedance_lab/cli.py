@@ -110,7 +110,11 @@ def _parser() -> argparse.ArgumentParser:
 
     sw = sub.add_parser("sweep", help="run a sweep file (or a shipped study) on Dask")
     sw.add_argument("sweep", help="sweep YAML, or a shipped study (sample_rate_stability)")
-    sw.add_argument("--out", type=Path, required=True, help="the sweep's folder (reused to resume)")
+    sw.add_argument(
+        "--out",
+        type=Path,
+        help="the sweep's folder, reused to resume (default a new runs/<sweep>-<time>)",
+    )
     sw.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
     sw.add_argument(
         "--scheduler",
@@ -119,6 +123,19 @@ def _parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
     sw.add_argument("--keep-runs", action="store_true", help="also write each cell's run folder")
+    sw.add_argument(
+        "--max-cells",
+        type=int,
+        default=1_000_000,
+        help="refuse a sweep of more cells, before building any (default 1000000)",
+    )
+    sw.add_argument(
+        "--connect-timeout",
+        type=_number,
+        default=20.0,
+        metavar="SECONDS",
+        help="how long the scheduler may take to answer (default 20)",
+    )
 
     sp = sub.add_parser("sweep-plot", help="heatmap or lines of a sweep's results")
     sp.add_argument("sweep_dir", type=Path, help="a folder written by 'sweep'")
@@ -131,7 +148,14 @@ def _parser() -> argparse.ArgumentParser:
         action="append",
         default=[],
         metavar="COLUMN=VALUE",
-        help="keep only rows with this value (repeatable), e.g. --where description=paper",
+        help="keep only rows with this value (repeatable; numbers compare as numbers), "
+        "e.g. --where simulation.dt=0.001",
+    )
+    sp.add_argument(
+        "--agg",
+        choices=["mean", "max", "min"],
+        help="how cells that differ only in swept keys not plotted are combined (line mode "
+        "refuses to combine them silently: pin those keys with --where, or choose --agg)",
     )
     return p
 
@@ -242,6 +266,12 @@ def _cmd_sweep(args) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise ImpedanceLabError(f"--workers must be at least 1, got {args.workers}")
+    if args.max_cells < 1:
+        raise ImpedanceLabError(f"--max-cells must be at least 1, got {args.max_cells}")
+    if not 0 < args.connect_timeout <= 3600:
+        raise ImpedanceLabError(
+            f"--connect-timeout must be in (0, 3600] s, got {args.connect_timeout:g}"
+        )
     result = run_sweep(
         args.sweep,
         args.out,
@@ -249,18 +279,58 @@ def _cmd_sweep(args) -> int:
         scheduler=args.scheduler,
         progress=not args.no_progress,
         keep_runs=args.keep_runs,
+        max_cells=args.max_cells,
+        connect_timeout=args.connect_timeout,
     )
     print(
         f"sweep: {result.total} cells ({result.ran} run now, {result.skipped} skipped as done), "
         f"{result.diverged} not ok; written to {result.out_dir} (results.parquet, results.csv)"
     )
+    for line in _not_ok_lines(result.rows, result.total):
+        print(line)
     return 0
+
+
+def _not_ok_lines(rows: list[dict], total: int, first: int = 10) -> list[str]:
+    """The cells that did not finish ok (index, overrides, status, reason): the first
+    ``first`` of them and how many there are in all."""
+    from .config.errors import short_repr
+
+    fixed = {"config", "repeat", "status", "reason", "cell", "key"}
+    bad = [r for r in rows if r.get("status") != "ok"]
+    missing = total - len(rows)
+    lines = []
+    if bad:
+        shown = "first 10 of " if len(bad) > first else ""
+        lines.append(f"cells not ok ({shown}{len(bad)}):")
+    for r in bad[:first]:
+        keys = [k for k in r if k not in fixed and k in _swept_columns(rows)]
+        overrides = ", ".join(f"{k}={short_repr(r[k], 30)}" for k in keys)
+        rep = f", repeat {r['repeat']}" if r.get("repeat") else ""
+        reason = " ".join(str(r.get("reason") or "").split())
+        reason = reason if len(reason) <= 160 else reason[:157] + "..."
+        lines.append(
+            f"  cell {r['cell']} ({r['config']}{', ' + overrides if overrides else ''}{rep}): "
+            f"{r.get('status')}: {reason}"
+        )
+    if missing > 0:
+        lines.append(f"{missing} cells have no row yet (interrupted); rerun to finish them")
+    return lines
+
+
+def _swept_columns(rows: list[dict]) -> list[str]:
+    if not rows:
+        return []
+    columns = list(rows[0])
+    return columns[1 : columns.index("repeat")] if "repeat" in columns else []
 
 
 def _cmd_sweep_plot(args) -> int:
     from .sweep.plot import plot_sweep
 
-    print(plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by, args.where))
+    print(
+        plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by, args.where, args.agg)
+    )
     return 0
 
 

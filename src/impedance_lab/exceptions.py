@@ -24,6 +24,11 @@ __all__ = [
     "ShapeError",
     "SimulationDiverged",
     "SingularConfiguration",
+    "SchedulerError",
+    "SweepBusy",
+    "SweepError",
+    "SweepFolderDamaged",
+    "SweepTooLarge",
     "TaskSpaceError",
     "URDFError",
     "ViewerError",
@@ -249,3 +254,81 @@ class VizUnavailable(ImpedanceLabError):
 
 class ViewerError(ImpedanceLabError):
     """The 3-D viewer cannot draw (a mesh that cannot be read, a server that did not start)."""
+
+
+class SweepError(ImpedanceLabError):
+    """A sweep file, one of its cells, or its folder, that cannot run."""
+
+
+class SweepTooLarge(SweepError):
+    """A sweep of more cells than ``--max-cells`` allows (refused before any cell is built).
+
+    Attributes:
+        cells: How many cells the sweep has (counted from its lists' lengths).
+        limit: The ``--max-cells`` in force.
+        estimate_s: Estimated seconds of work on one core [s].
+    """
+
+    def __init__(self, cells: int, limit: int, estimate_s: float) -> None:
+        self.cells, self.limit, self.estimate_s = cells, limit, estimate_s
+        super().__init__(
+            f"the sweep has {cells:,} cells, more than --max-cells {limit:,} "
+            f"(about {_duration(estimate_s)} of work on one core); shrink its lists, or raise "
+            "--max-cells to run it anyway"
+        )
+
+
+class SweepFolderDamaged(SweepError):
+    """A sweep folder whose ``sweep.yaml`` cannot be read: the sweep cannot be resumed there.
+
+    Attributes:
+        path: The damaged file.
+        reason: What is wrong with it.
+    """
+
+    def __init__(self, path: str, reason: str) -> None:
+        self.path, self.reason = path, reason
+        super().__init__(
+            f"{path} is damaged ({reason}); delete it to resume the sweep there (its cells/ are "
+            "kept), or choose another --out"
+        )
+
+
+class SweepBusy(SweepError):
+    """Another sweep is running into the same folder (it holds the folder's lock file).
+
+    Attributes:
+        path: The sweep folder.
+        pid: The process holding the lock, when known.
+    """
+
+    def __init__(self, path: str, pid: int | None) -> None:
+        self.path, self.pid = path, pid
+        who = f" (process {pid})" if pid else ""
+        super().__init__(
+            f"{path} is in use by another sweep{who}; wait for it to end, or choose another --out"
+        )
+
+
+class SchedulerError(SweepError):
+    """A Dask scheduler address that is malformed, or that does not answer as a scheduler.
+
+    Attributes:
+        address: The address given.
+        source: Where it came from (``--scheduler`` or ``DASK_SCHEDULER_ADDRESS``).
+        reason: What went wrong.
+    """
+
+    def __init__(self, address: str, source: str, reason: str) -> None:
+        self.address, self.source, self.reason = address, source, reason
+        super().__init__(f"{source} {address!r}: {reason}")
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 2 * 3600:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 2 * 86400:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:,.0f} days"

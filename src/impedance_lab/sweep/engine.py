@@ -12,6 +12,15 @@
   no finished cell and leaves no partial row. Rerunning the same sweep into ``DIR`` runs only
   the cells whose file is missing. The tables ``results.parquet`` and ``results.csv`` are
   rebuilt from those files at the end (and on interruption).
+  A damaged cell file (truncated, empty, not a row) is named in a warning and its cell runs
+  again; a damaged ``sweep.yaml`` is refused naming the file. With ``--keep-runs`` a cell's run
+  folder is written before its row: a folder left without a row (an interruption between the
+  two) is replaced when the cell runs again, so every resumed cell ends as one row and one
+  folder.
+* **Before anything is written.** The sweep's size is counted from its lists' lengths (more
+  than ``max_cells`` is refused with the count and an estimated time), its cells are validated,
+  the scheduler address is checked and the cluster must answer; only then is the folder
+  created and locked (``DIR/.lock``: a second sweep into the same folder at once is refused).
 * **Failures.** A cell that diverges or raises is a row with its status and reason; a worker
   that dies has its tasks rescheduled by Dask on another worker.
 """
@@ -23,9 +32,12 @@ import json
 import logging
 import math
 import os
+import re
+import shutil
 import signal
 import socket
 import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -34,16 +46,33 @@ from typing import Any
 
 import yaml
 
+from ..exceptions import SchedulerError, SweepBusy, SweepFolderDamaged, SweepTooLarge
 from ..outputs import write_text_atomic
-from .spec import Cell, SweepError, SweepSpec, expand_cells, load_sweep
-from .table import read_rows, write_tables
+from .spec import (
+    STEP_SECONDS,
+    Cell,
+    SweepError,
+    SweepSpec,
+    count_cells,
+    deduplicate,
+    estimate_cell_seconds,
+    expand_cells,
+    load_sweep,
+    unseeded,
+)
+from .table import read_rows, read_stored, write_tables
 
-__all__ = ["SweepResult", "run_cells", "run_sweep"]
+__all__ = ["MAX_CELLS", "SweepResult", "check_address", "run_cells", "run_sweep"]
 
 #: Target estimated seconds of work per Dask task.
 TASK_SECONDS = 0.5
-#: Estimated cost of one control period on the Python engine [s] (for batching only).
-STEP_SECONDS = 1.6e-4
+#: Default largest sweep accepted (``--max-cells``) [cells].
+MAX_CELLS = 1_000_000
+#: Default seconds to wait for a scheduler to answer [s].
+CONNECT_TIMEOUT = 20.0
+#: Schemes a scheduler address may have.
+SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+_ = STEP_SECONDS  # re-exported for callers that batch by it
 
 
 @dataclass
@@ -109,6 +138,7 @@ def run_cells(cells: list[dict], data_root: str, keep_dir: str | None = None) ->
             row.update(metrics.as_dict())
             if keep_dir is not None:
                 dest = Path(keep_dir) / f"{cell['index']:05d}-{cell['key'][:8]}"
+                _clear_stale(dest)
                 write_run(dest, result, metrics, config_to_yaml(cfg), plot=False)
         except ImpedanceLabError as exc:
             row.update(status="error", reason=" ".join(str(exc).split()))
@@ -120,11 +150,20 @@ def run_cells(cells: list[dict], data_root: str, keep_dir: str | None = None) ->
     return rows
 
 
+def _clear_stale(dest: Path) -> None:
+    """Remove a run folder left without its row by an interrupted sweep (the cell runs again,
+    so its folder is written again): moved aside by one rename, then deleted."""
+    if not dest.exists():
+        return
+    aside = dest.with_name(f".{dest.name}.stale-{os.getpid()}-{time.monotonic_ns()}")
+    with contextlib.suppress(FileNotFoundError):
+        os.rename(dest, aside)
+    shutil.rmtree(aside, ignore_errors=True)
+
+
 # --------------------------------------------------------------------------- on the driver
 def _estimate_seconds(cell: Cell) -> float:
-    sim = cell.raw.get("simulation", {})
-    steps = cell.raw.get("task", {}).get("duration", 1.0) / sim.get("dt", 1e-3)
-    return steps * sim.get("substeps", 1) * STEP_SECONDS
+    return estimate_cell_seconds(cell.raw)
 
 
 def _batches(cells: list[Cell], workers: int) -> list[list[Cell]]:
@@ -177,32 +216,132 @@ class _Progress:
             self.bar.close()
 
 
+_ADDRESS = re.compile(
+    r"^(?:(?P<scheme>[A-Za-z][A-Za-z0-9+.-]*)://)?"
+    r"(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9]([A-Za-z0-9._-]*[A-Za-z0-9])?):(?P<port>[0-9]{1,5})/?$"
+)
+
+
+def check_address(address: str, source: str = "--scheduler") -> tuple[str, str, int]:
+    """Check a scheduler address (``tcp://host:8786``, or ``host:8786`` meaning tcp).
+
+    Returns:
+        (scheme, host, port).
+
+    Raises:
+        SchedulerError: The address is malformed, with what is expected.
+    """
+    m = _ADDRESS.match(address.strip())
+    expected = f"expected SCHEME://HOST:PORT with a scheme of {', '.join(SCHEMES)}, e.g. tcp://127.0.0.1:8786"
+    if not m:
+        raise SchedulerError(address, source, f"not a scheduler address; {expected}")
+    scheme = (m["scheme"] or "tcp").lower()
+    if scheme not in SCHEMES:
+        raise SchedulerError(address, source, f"unknown scheme {scheme!r}; {expected}")
+    port = int(m["port"])
+    if not 1 <= port <= 65535:
+        raise SchedulerError(address, source, f"port {port} is not in 1..65535; {expected}")
+    return scheme, m["host"].strip("[]"), port
+
+
+def _scheduler_address(scheduler: str | None) -> tuple[str, str] | None:
+    """The scheduler address in force and where it came from, or None (a local cluster)."""
+    if scheduler is not None:
+        return scheduler, "--scheduler"
+    env = os.environ.get("DASK_SCHEDULER_ADDRESS")
+    if env is not None and env.strip():
+        return env, "DASK_SCHEDULER_ADDRESS"
+    return None
+
+
+def _probe(address: str, source: str, host: str, port: int, timeout: float) -> None:
+    """Connect by TCP and wait, at most ``timeout`` seconds in all, for the greeting every Dask
+    server sends first; anything else (silence, another protocol, a closed port) is refused."""
+    deadline = time.monotonic() + timeout
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout)
+    except OSError as exc:
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        raise SchedulerError(address, source, f"cannot connect: {reason}") from None
+    data = b""
+    with sock:
+        while b"compression" not in data and len(data) < 65536:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
+            sock.settimeout(left)
+            try:
+                chunk = sock.recv(4096)
+            except (TimeoutError, socket.timeout):
+                break
+            except OSError:
+                chunk = b""
+            if not chunk:
+                break
+            data += chunk
+    if b"compression" not in data:
+        what = "did not answer" if not data else "answered, but not as a Dask scheduler"
+        raise SchedulerError(
+            address, source, f"{what} within {timeout:g} s (is it a Dask scheduler's address?)"
+        )
+
+
 @contextlib.contextmanager
-def _client(workers: int | None, scheduler: str | None):
-    """A Dask client: on ``scheduler`` if given, else on a LocalCluster it ends afterwards."""
+def _sigint_ignored():
+    """SIGINT ignored while worker processes start, so that they inherit it: a Ctrl-C then
+    reaches this process only (one line, exit 130), not every worker (a traceback each)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@contextlib.contextmanager
+def _client(workers: int | None, scheduler: str | None, timeout: float = CONNECT_TIMEOUT):
+    """A Dask client: on ``scheduler`` if given (else ``DASK_SCHEDULER_ADDRESS``), else on a
+    LocalCluster it ends afterwards.
+
+    Raises:
+        SchedulerError: A malformed address, or one that does not answer as a Dask scheduler
+            within ``timeout`` seconds.
+    """
     from dask.distributed import Client, LocalCluster
 
-    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
-    if address:
+    given = _scheduler_address(scheduler)
+    if given:
+        address, source = given
+        scheme, host, port = check_address(address, source)
+        if scheme == "tcp":
+            _probe(address, source, host, port, timeout)
         try:
-            client = Client(address, timeout="20s")
-        except (OSError, TimeoutError) as exc:
-            raise SweepError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+            client = Client(address.strip(), timeout=f"{timeout}s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise SchedulerError(
+                address, source, f"cannot reach the Dask scheduler: {' '.join(str(exc).split())}"
+            ) from None
         try:
             yield client
         finally:
             client.close()
         return
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(
-        n_workers=n,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-        worker_dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
+    with _sigint_ignored():
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            worker_dashboard_address=None,
+            # The scheduler serves HTTP (health, metrics) even without a dashboard, on 8787 by
+            # default: a free port on loopback instead, so a second sweep never collides.
+            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+            silence_logs=logging.ERROR,
+        )
     client = Client(cluster)
     pids: list[int] = []
     try:
@@ -226,121 +365,266 @@ def _write_cell(cells_dir: Path, row: dict) -> None:
 
 
 def _check_folder(out: Path, spec_text: str) -> None:
+    """Refuse a folder holding another sweep, a damaged sweep.yaml, or no sweep at all (reads
+    only)."""
     existing = out / "sweep.yaml"
     if existing.is_file():
-        old = yaml.safe_load(existing.read_text(encoding="utf-8")) or {}
+        try:
+            old = yaml.safe_load(existing.read_text(encoding="utf-8"))
+        except (yaml.YAMLError, UnicodeDecodeError, OSError) as exc:
+            reason = " ".join(str(exc).split())[:160] or type(exc).__name__
+            raise SweepFolderDamaged(str(existing), f"not readable YAML: {reason}") from None
+        if not isinstance(old, dict) or not isinstance(old.get("sweep"), dict):
+            got = "empty" if old is None else f"a {type(old).__name__}"
+            raise SweepFolderDamaged(str(existing), f"expected a mapping with 'sweep:', got {got}")
         new = yaml.safe_load(spec_text)
         if old.get("sweep") != new.get("sweep"):
             raise SweepError(
                 f"{out} holds another sweep (its sweep.yaml differs); choose another --out"
             )
-    elif out.exists() and any(p.name != "cells" for p in out.iterdir()):
+    elif out.is_file():
+        raise SweepError(f"{out} is a file, not a sweep folder; choose another --out")
+    elif out.exists() and any(p.name not in ("cells", ".lock") for p in out.iterdir()):
         raise SweepError(f"{out} exists and is not a sweep folder; choose another --out")
+
+
+def _holder(lock: Path) -> int | None:
+    """The process holding ``lock`` (a sweep running into its folder), or None."""
+    import fcntl
+
+    try:
+        fd = os.open(lock, os.O_RDONLY)
+    except OSError:
+        return None
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            text = os.read(fd, 32).decode("ascii", "replace").strip()
+            return int(text) if text.isdigit() else -1
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return None
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def _locked(out: Path):
+    """Hold ``out/.lock`` (an advisory lock the system releases when this process ends, even
+    killed): a second sweep into ``out`` at once is refused."""
+    import fcntl
+
+    out.mkdir(parents=True, exist_ok=True)
+    fd = os.open(out / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            text = os.read(fd, 32).decode("ascii", "replace").strip()
+            raise SweepBusy(str(out), int(text) if text.isdigit() else None) from None
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode("ascii"))
+        yield
+    finally:
+        os.close(fd)
+
+
+def _finished(cells_dir: Path, cells: list[Cell], warn: Callable[[str], None]) -> set[str]:
+    """Keys of the cells whose row is stored whole; a damaged row file is named in a warning
+    and its cell counts as not done (it runs again and its file is replaced)."""
+    if not cells_dir.is_dir():
+        return set()
+    present = {e.name[:-5] for e in os.scandir(cells_dir) if e.name.endswith(".json")}
+    done = set()
+    for cell in cells:
+        if cell.key not in present:
+            continue
+        path = cells_dir / f"{cell.key}.json"
+        _, problem = read_stored(path)
+        if problem:
+            warn(f"sweep: warning: {path} is damaged ({problem}); cell {cell.index} runs again")
+            continue
+        done.add(cell.key)
+    return done
+
+
+def _stem(sweep: str | Path | SweepSpec) -> str:
+    if isinstance(sweep, SweepSpec):
+        return "sweep"
+    name = Path(str(sweep)).name
+    return name.rsplit(".", 1)[0] if name.endswith((".yaml", ".yml")) else name
 
 
 def run_sweep(
     sweep: str | Path | SweepSpec,
-    out: str | Path,
+    out: str | Path | None = None,
     workers: int | None = None,
     scheduler: str | None = None,
     progress: bool = True,
     keep_runs: bool = False,
     base_dir: str | Path | None = None,
     announce: Callable[[str], None] | None = None,
+    max_cells: int = MAX_CELLS,
+    connect_timeout: float = CONNECT_TIMEOUT,
 ) -> SweepResult:
     """Run every cell of a sweep not already in ``out``; write the tables.
 
+    Nothing is written before the sweep is counted (at most ``max_cells``), every cell is
+    validated and the cluster answers.
+
     Args:
         sweep: A sweep file, a shipped study's name, or a :class:`SweepSpec`.
-        out: The sweep's folder (created; reused to resume the same sweep).
+        out: The sweep's folder (created; reused to resume the same sweep). Default: a new
+            ``runs/<sweep>-<time>``.
         workers: Worker processes of the local cluster (default: one per core).
         scheduler: Address of an existing Dask scheduler (default ``DASK_SCHEDULER_ADDRESS``,
             else a local cluster).
         progress: Show progress on stderr.
         keep_runs: Also write each cell's run folder under ``out/runs/``.
         base_dir: Folder relative config paths are resolved against (for a SweepSpec).
-        announce: Called with one-line messages (default print to stderr when ``progress``).
+        announce: Called with one-line messages and warnings (default: stderr; progress lines
+            only when ``progress``).
+        max_cells: Largest sweep accepted [cells].
+        connect_timeout: Seconds to wait for the scheduler to answer [s].
 
     Raises:
-        SweepError: An invalid sweep file or cell (nothing has run), or an unusable folder.
+        SweepError: An invalid sweep file or cell (nothing has run), a sweep larger than
+            ``max_cells``, an unusable or busy folder, or a scheduler that does not answer.
     """
+    from ..outputs import default_out_dir
     from ..resources import data_root
 
-    say = announce or (
-        (lambda m: print(m, file=sys.stderr, flush=True)) if progress else (lambda m: None)
-    )
+    def _stderr(m: str) -> None:
+        print(m, file=sys.stderr, flush=True)
+
+    warn = announce or _stderr
+    say = announce or (_stderr if progress else (lambda m: None))
     if isinstance(sweep, SweepSpec):
         spec, folder = sweep, Path(base_dir or ".")
     else:
         spec, folder = load_sweep(sweep)
-    cells = expand_cells(spec, folder)
-    out = Path(out)
+    spec, notes = deduplicate(spec)
+    for note in notes:
+        warn(f"sweep: warning: {note}")
+    total = count_cells(spec)
+    if total > max_cells:
+        raise SweepTooLarge(total, max_cells, total * _first_cell_seconds(spec, folder))
+    for config in unseeded(spec, folder):
+        warn(
+            f"sweep: warning: repeats: {spec.repeats}, but {config} has no seeded stage (no "
+            "sensor, sensor fault or actuator fault with a seed): its replicas are identical"
+        )
+    cells = expand_cells(spec, folder, progress=_validation_progress(say), warn=warn)
     resolved = {
         "sweep": spec.model_dump(mode="json"),
         "cells": len(cells),
         "axes": ["config", *_swept_keys(spec), "repeat"],
     }
     spec_text = yaml.safe_dump(resolved, sort_keys=False)
-    _check_folder(out, spec_text)
-    cells_dir = out / "cells"
-    cells_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(out / "sweep.yaml", spec_text)
-
-    done = {p.stem for p in cells_dir.glob("*.json")}
-    pending = [c for c in cells if c.key not in done]
-    skipped = len(cells) - len(pending)
-    if skipped:
-        say(f"sweep: {skipped} of {len(cells)} cells already done in {out}; running {len(pending)}")
-    previous = read_rows(cells_dir, [c for c in cells if c.key in done])
-    bar = _Progress(
-        len(cells), skipped, sum(1 for r in previous if r.get("status") != "ok"), progress
-    )
-    ran = 0
-    try:
-        if pending:
-            ran = _run_pending(
-                pending, cells_dir, workers, scheduler, keep_runs, out, bar, str(data_root())
+    if out is not None:
+        out = Path(out)
+        _check_folder(out, spec_text)
+        pid = _holder(out / ".lock")
+        if pid is not None:
+            raise SweepBusy(str(out), pid if pid > 0 else None)
+        early = _finished(out / "cells", cells, lambda m: None)
+    else:
+        early = set()
+    needs_cluster = len(early) < len(cells)
+    cluster = _client(workers, scheduler, connect_timeout) if needs_cluster else None
+    with cluster or contextlib.nullcontext() as client:
+        if out is None:
+            out = default_out_dir(_stem(sweep))
+        with _locked(out):
+            cells_dir = out / "cells"
+            cells_dir.mkdir(parents=True, exist_ok=True)
+            write_text_atomic(out / "sweep.yaml", spec_text)
+            done = _finished(cells_dir, cells, warn)
+            pending = [c for c in cells if c.key not in done]
+            skipped = len(cells) - len(pending)
+            if skipped:
+                say(
+                    f"sweep: {skipped} of {len(cells)} cells already done in {out}; "
+                    f"running {len(pending)}"
+                )
+            previous = read_rows(cells_dir, [c for c in cells if c.key in done])
+            bar = _Progress(
+                len(cells), skipped, sum(1 for r in previous if r.get("status") != "ok"), progress
             )
-    finally:
-        bar.close()
-        rows = write_tables(out, cells, spec)
+            ran = 0
+            try:
+                if pending:
+                    ran = _run_pending(
+                        pending, cells_dir, workers, client, keep_runs, out, bar, str(data_root())
+                    )
+            finally:
+                bar.close()
+                rows = write_tables(out, cells, spec)
     diverged = sum(1 for r in rows if r.get("status") != "ok")
     return SweepResult(out, len(cells), ran, skipped, diverged, rows)
+
+
+def _first_cell_seconds(spec: SweepSpec, folder: Path) -> float:
+    """Estimated seconds of the first base config's cell (for the size check) [s]."""
+    from ..config.loading import apply_overrides, load_raw
+    from ..exceptions import ImpedanceLabError
+    from .spec import _config_path
+
+    try:
+        raw = apply_overrides(load_raw(_config_path(spec.configs[0], folder)), spec.set,
+                              cwd=folder.resolve())
+    except ImpedanceLabError:
+        raw = {}
+    return estimate_cell_seconds(raw)
+
+
+def _validation_progress(say: Callable[[str], None]) -> Callable[[int, int], None]:
+    """A line every 10 % while more than 1000 cells are validated."""
+    state = {"next": 1, "t0": time.monotonic()}
+
+    def report(done: int, total: int) -> None:
+        if total <= 1000 or done * 10 < state["next"] * total:
+            return
+        rate = done / max(time.monotonic() - state["t0"], 1e-9)
+        say(
+            f"sweep: validated {done}/{total} cells ({100 * done // total} %), "
+            f"{rate:.0f} cells/s"
+        )
+        state["next"] = 10 * done // total + 1
+
+    return report
 
 
 def _swept_keys(spec: SweepSpec) -> list[str]:
     return [*spec.grid, *spec.zip, *spec.random.keys]
 
 
-def _run_pending(pending, cells_dir, workers, scheduler, keep_runs, out, bar, root) -> int:
+def _run_pending(pending, cells_dir, workers, client, keep_runs, out, bar, root) -> int:
     from dask.distributed import as_completed
 
     keep_dir = str((out / "runs").resolve()) if keep_runs else None
     ran = 0
-    with _client(workers, scheduler) as client:
-        n_workers = max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1)
-        futures = {}
-        for batch in _batches(pending, workers or n_workers):
-            payload = [
-                {"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in batch
-            ]
-            future = client.submit(run_cells, payload, root, keep_dir, pure=False, retries=2)
-            futures[future] = batch
-        try:
-            for future in as_completed(futures):
-                try:
-                    rows = future.result()
-                except Exception as exc:  # the task failed even after retries (workers died)
-                    reason = f"task failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
-                    rows = [
-                        {"cell": c.index, "key": c.key, "status": "error", "reason": reason}
-                        for c in futures[future]
-                    ]
-                for row in rows:
-                    _write_cell(cells_dir, row)
-                ran += len(rows)
-                bar.update(rows)
-        finally:
-            for future in futures:
-                future.cancel()
+    n_workers = max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1)
+    futures = {}
+    for batch in _batches(pending, workers or n_workers):
+        payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in batch]
+        future = client.submit(run_cells, payload, root, keep_dir, pure=False, retries=2)
+        futures[future] = batch
+    try:
+        for future in as_completed(futures):
+            try:
+                rows = future.result()
+            except Exception as exc:  # the task failed even after retries (workers died)
+                reason = f"task failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
+                rows = [
+                    {"cell": c.index, "key": c.key, "status": "error", "reason": reason}
+                    for c in futures[future]
+                ]
+            for row in rows:
+                _write_cell(cells_dir, row)
+            ran += len(rows)
+            bar.update(rows)
+    finally:
+        for future in futures:
+            future.cancel()
     return ran

@@ -1,8 +1,12 @@
 """Plots of a sweep's results table: a heatmap over two keys, or lines over one key.
 
-Cells that did not finish ``ok`` are drawn as a black × (never left blank); an axis whose
-values are all positive and span more than a decade is logarithmic, and so is the colour
-scale of a metric that does.
+Nothing is combined silently: when cells differ in a swept key that is not plotted (nor
+pinned by ``--where``), the plot is refused unless ``agg`` (mean, max or min) is chosen, and
+the title then says over what. Repeats of a cell are averaged (said in the title). Every cell
+that did not finish ``ok`` is drawn as a ×, even where other cells at that point did; a
+heatmap of at most 100 cells writes each value in its cell. Axis labels carry the key's unit.
+An axis whose values are all positive and span more than a decade is logarithmic, and so is
+the colour scale of a metric that does.
 """
 
 from __future__ import annotations
@@ -16,6 +20,13 @@ import numpy as np
 from .spec import SweepError
 
 __all__ = ["plot_sweep"]
+
+
+def json_key(value: Any) -> str:
+    """A hashable identity of a table value."""
+    import json
+
+    return json.dumps(value, sort_keys=True, default=str)
 
 
 def _load(out: Path) -> list[dict]:
@@ -43,6 +54,92 @@ def _ordered(values: list[Any]) -> list[Any]:
         return unique
 
 
+_AGG = {"mean": np.mean, "max": np.max, "min": np.min}
+_FIXED_UNITS = {"t_end": "s", "wall_s": "s", "repeat": "-", "cell": "-"}
+
+
+def unit_of(column: str) -> str | None:
+    """The unit of a results column (a metric, or a swept dotted config key), from the
+    docstrings and field descriptions ("[s]"), or None when it has none."""
+    import re
+
+    from ..metrics import Metrics
+
+    if column in _FIXED_UNITS:
+        return _FIXED_UNITS[column]
+    doc = Metrics.__doc__ or ""
+    m = re.search(rf"^\s*{re.escape(column)}:(.*?)(?=^\s*\w+:|\Z)", doc, re.S | re.M)
+    if m:
+        found = re.findall(r"\[([^\]]+)\]", m.group(1))
+        return found[-1] if found else "-"
+    return _config_unit(column)
+
+
+def _config_unit(dotted: str) -> str | None:
+    import re
+
+    from pydantic import BaseModel
+
+    from ..config.schema import experiment_model
+    from ..plugins import LIST_REGISTRIES, REGISTRIES
+
+    parts = dotted.split(".")
+    for i in range(len(parts), 0, -1):  # a plug-in section: the key in any of its kinds
+        section = ".".join(parts[:i])
+        registry = REGISTRIES.get(section) or LIST_REGISTRIES.get(section)
+        if registry is not None and i < len(parts):
+            for item in registry.describe():
+                for k in item["keys"]:
+                    if k["key"] == parts[i]:
+                        found = re.findall(r"\[([^\]]+)\]", k["description"])
+                        if found:
+                            return found[-1]
+            return None
+    model: Any = experiment_model()
+    description = None
+    for part in parts:
+        fields = getattr(model, "model_fields", None)
+        if not fields or part not in fields:
+            return None
+        field = fields[part]
+        description = field.description or ""
+        nxt = field.annotation
+        for arg in getattr(nxt, "__args__", ()) or ():
+            if isinstance(arg, type) and issubclass(arg, BaseModel):
+                nxt = arg
+        model = nxt if isinstance(nxt, type) and issubclass(nxt, BaseModel) else None
+    found = re.findall(r"\[([^\]]+)\]", description or "")
+    return found[-1] if found else None
+
+
+def _label(column: str) -> str:
+    unit = unit_of(column)
+    return f"{column} [{unit}]" if unit else column
+
+
+def _number(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value)
+
+
+def _matches(cell: Any, wanted: str) -> bool:
+    """``--where`` equality: numbers as numbers (1 finds 1.0), anything else as text."""
+    number = _number(cell)
+    if number is not None:
+        try:
+            target = float(wanted)
+        except ValueError:
+            return False
+        return math.isclose(number, target, rel_tol=1e-12, abs_tol=0.0) or number == target
+    return str(cell) == wanted
+
+
+def _swept(columns: list[str]) -> list[str]:
+    """``config`` and the swept keys: the columns before ``repeat``."""
+    return columns[: columns.index("repeat")] if "repeat" in columns else ["config"]
+
+
 def _free_name(path: Path) -> Path:
     candidate, i = path, 2
     while candidate.exists():
@@ -58,13 +155,20 @@ def plot_sweep(
     metric: str = "sse_force",
     by: str | None = None,
     where: list[str] | None = None,
+    agg: str | None = None,
 ) -> Path:
     """Draw ``metric`` over ``x`` (lines, one per value of ``by``) or over ``x`` and ``y``
     (a heatmap, one panel per value of ``by``); write a PNG in the sweep folder.
 
-    Repeats of a cell are averaged (ok cells only); a point is marked diverged when every
-    repeat there failed. ``where`` keeps only rows whose column equals a value
-    (``["description=paper"]``, compared as text).
+    Repeats of a cell are averaged (ok cells only). Cells differing in a swept key that is
+    neither plotted nor pinned by ``where`` are combined only with ``agg`` (``mean``, ``max``
+    or ``min``, said in the title); every cell that did not finish ok is drawn as a ×.
+    ``where`` keeps only rows whose column equals a value (``["simulation.dt=0.001"]``;
+    numbers compare as numbers).
+
+    Raises:
+        SweepError: A column that is not in the table, ``x`` equal to ``y``, a text column as
+            the metric, or cells that would be combined without ``agg``.
 
     Returns:
         The PNG written (a new name; an earlier plot is never overwritten).
@@ -82,28 +186,75 @@ def plot_sweep(
     if not rows:
         raise SweepError(f"{out}: the results table is empty")
     columns = list(rows[0])
+    for name_, what in ((x, "--x"), (y, "--y"), (by, "--by"), (metric, "--metric")):
+        if name_ is not None and name_ not in columns:
+            raise SweepError(f"{what} {name_!r} is not a column; columns: {', '.join(columns)}")
+    named = [(n, w) for n, w in ((x, "--x"), (y, "--y"), (by, "--by")) if n is not None]
+    for i, (n, w) in enumerate(named):
+        for n2, w2 in named[:i]:
+            if n == n2:
+                raise SweepError(f"{w2} and {w} are both {n!r}: choose two different columns")
+    if agg is not None and agg not in _AGG:
+        raise SweepError(f"--agg {agg!r}: choose one of {', '.join(_AGG)}")
+    numeric = [
+        c
+        for c in columns
+        if any(_number(r[c]) is not None for r in rows)
+        and not any(isinstance(r[c], str) for r in rows)
+    ]
+    if metric not in numeric:
+        raise SweepError(
+            f"--metric {metric!r} is not a numeric column; numeric columns: "
+            + ", ".join(c for c in numeric if c not in _swept(columns) and c != "cell")
+        )
     for item in where or []:
         key, sep, value = item.partition("=")
         if not sep or key not in columns:
             raise SweepError(f"--where {item!r}: expected COLUMN=VALUE with a column of {out}")
-        rows = [r for r in rows if str(r[key]) == value]
+        rows = [r for r in rows if _matches(r[key], value)]
         if not rows:
             raise SweepError(f"--where {item!r} leaves no rows")
-    for name_, what in ((x, "--x"), (y, "--y"), (by, "--by"), (metric, "--metric")):
-        if name_ is not None and name_ not in columns:
-            raise SweepError(f"{what} {name_!r} is not a column; columns: {', '.join(columns)}")
+    shown = {x, y, by}
+    over = [
+        k
+        for k in _swept(columns)
+        if k not in shown and len({json_key(r[k]) for r in rows}) > 1
+    ]
+    if over and agg is None:
+        counts = ", ".join(f"{k} ({len({json_key(r[k]) for r in rows})} values)" for k in over)
+        raise SweepError(
+            f"the plot would combine cells over {counts}: pin each with --where KEY=VALUE, "
+            "or combine them with --agg mean|max|min"
+        )
+    repeats = len({r.get("repeat") for r in rows})
+    combine = _AGG[agg or "mean"]
+    notes = []
+    if over:
+        notes.append(f"{agg} over {', '.join(over)}")
+    if repeats > 1:
+        notes.append(f"mean of {repeats} repeats" if not over else f"{repeats} repeats")
+    note = f" ({'; '.join(notes)})" if notes else ""
     groups = _ordered([r[by] for r in rows]) if by else [None]
     xs = _ordered([r[x] for r in rows])
     ys = _ordered([r[y] for r in rows]) if y else [None]
 
-    def cell_value(g, xv, yv) -> tuple[float, bool]:
+    def cell_value(g, xv, yv) -> tuple[float, int]:
+        """The combined metric of the ok cells at a point, and how many cells there failed."""
         here = [
             r
             for r in rows
             if r[x] == xv and (y is None or r[y] == yv) and (by is None or r[by] == g)
         ]
-        ok = [r[metric] for r in here if r["status"] == "ok" and r[metric] is not None]
-        return (float(np.mean(ok)) if ok else math.nan), bool(here) and not ok
+        ok = [r for r in here if r["status"] == "ok" and _number(r[metric]) is not None]
+        failed = len(here) - len([r for r in here if r["status"] == "ok"])
+        if not ok:
+            return math.nan, failed
+        if over:  # repeats first averaged per combination, then combined over the keys
+            per: dict[str, list[float]] = {}
+            for r in ok:
+                per.setdefault(json_key([r[k] for k in over]), []).append(float(r[metric]))
+            return float(combine([float(np.mean(v)) for v in per.values()])), failed
+        return float(np.mean([float(r[metric]) for r in ok])), failed
 
     fig, axes = plt.subplots(
         1,
@@ -111,7 +262,9 @@ def plot_sweep(
         figsize=(5.2 * (len(groups) if y else 1) + 1, 4.2),
         squeeze=False,
     )
-    values = [r[metric] for r in rows if r["status"] == "ok" and r[metric] is not None]
+    values = [
+        float(r[metric]) for r in rows if r["status"] == "ok" and _number(r[metric]) is not None
+    ]
     log_metric = _spans_decades(values)
     if y is None:
         ax = axes[0][0]
@@ -119,15 +272,20 @@ def plot_sweep(
             pts = [(xv, *cell_value(g, xv, None)) for xv in xs]
             label = f"{by} = {g}" if by else metric
             line = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)[0]
-            failed = [p[0] for p in pts if p[2]]
-            if failed:
-                finite = [v for v in values if math.isfinite(v)] or [1.0]
-                ax.plot(
-                    failed, [max(finite)] * len(failed), "x", color=line.get_color(), ms=10, mew=2
-                )
-        ax.plot([], [], "kx", ms=10, mew=2, label="diverged / error")
-        ax.set_xlabel(x)
-        ax.set_ylabel(metric)
+            finite = [v for v in values if math.isfinite(v)] or [1.0]
+            for xv, _, failed in pts:
+                if not failed:
+                    continue
+                ax.plot([xv], [max(finite)], "x", color=line.get_color(), ms=10, mew=2)
+                if failed > 1:
+                    ax.annotate(
+                        f"{failed}×", (xv, max(finite)), textcoords="offset points",
+                        xytext=(6, 4), fontsize=7, color=line.get_color(),
+                    )  # fmt: skip
+        ax.plot([], [], "kx", ms=10, mew=2, label="diverged / error (n× = n cells)")
+        ax.set_xlabel(_label(x))
+        ax.set_ylabel(_label(metric))
+        ax.set_title(f"{metric}{note}", fontsize=9)
         if _spans_decades(xs):
             ax.set_xscale("log")
         if log_metric:
@@ -138,13 +296,21 @@ def plot_sweep(
         norm = LogNorm(min(values), max(values)) if log_metric and values else None
         for ax, g in zip(axes[0], groups, strict=True):
             heat = np.full((len(ys), len(xs)), np.nan)
-            bad = np.zeros(heat.shape, dtype=bool)
+            bad = np.zeros(heat.shape, dtype=int)
             for i, yv in enumerate(ys):
                 for j, xv in enumerate(xs):
                     heat[i, j], bad[i, j] = cell_value(g, xv, yv)
             image = ax.imshow(heat, origin="lower", aspect="auto", norm=norm, cmap="viridis")
             for i, j in zip(*np.nonzero(bad), strict=True):
                 ax.plot(j, i, "x", color="red", ms=12, mew=2.5)
+                if bad[i, j] > 1:
+                    ax.annotate(f"{bad[i, j]}×", (j, i), xytext=(6, 6),
+                                textcoords="offset points", fontsize=6, color="red")
+            if heat.size <= 100:
+                for i, j in zip(*np.nonzero(np.isfinite(heat)), strict=True):
+                    ax.text(j, i - 0.28 if bad[i, j] else i, f"{heat[i, j]:.3g}", ha="center",
+                            va="center", fontsize=6, color="white",
+                            bbox={"facecolor": "black", "alpha": 0.35, "pad": 0.5, "lw": 0})
             ax.set_xticks(
                 range(len(xs)),
                 [f"{v:g}" if isinstance(v, float) else str(v) for v in xs],
@@ -156,14 +322,14 @@ def plot_sweep(
                 [f"{v:g}" if isinstance(v, float) else str(v) for v in ys],
                 fontsize=7,
             )
-            ax.set_xlabel(x)
-            ax.set_ylabel(y)
+            ax.set_xlabel(_label(x))
+            ax.set_ylabel(_label(y))
             ax.set_title(f"{by} = {g}" if by else metric, fontsize=9)
-            fig.colorbar(image, ax=ax, label=metric)
-        fig.suptitle(f"{metric} (red ×: diverged or error)", fontsize=10)
+            fig.colorbar(image, ax=ax, label=_label(metric))
+        fig.suptitle(f"{metric}{note} (red ×: diverged or error)", fontsize=10)
     fig.tight_layout()
     name = f"sweep-{metric}-{x}" + (f"-{y}" if y else "") + (f"-by-{by}" if by else "")
-    name += "".join(f"-{w}" for w in where or []) + ".png"
+    name += "".join(f"-{w}" for w in where or []) + (f"-{agg}" if over else "") + ".png"
     path = _free_name(out / name.replace("/", "_"))
     import io
 

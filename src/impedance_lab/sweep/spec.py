@@ -19,6 +19,7 @@ import hashlib
 import itertools
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
@@ -29,14 +30,19 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from ..config.build import build_experiment
 from ..config.errors import format_errors, short_repr
 from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
-from ..exceptions import ConfigError, ImpedanceLabError
+from ..exceptions import ConfigError, ImpedanceLabError, SweepError
 from ..resources import resolve_config
 
-__all__ = ["Cell", "SweepError", "SweepSpec", "expand_cells", "load_sweep"]
-
-
-class SweepError(ImpedanceLabError):
-    """A sweep file, or one of its cells, that cannot run."""
+__all__ = [
+    "Cell",
+    "SweepError",
+    "SweepSpec",
+    "count_cells",
+    "deduplicate",
+    "estimate_cell_seconds",
+    "expand_cells",
+    "load_sweep",
+]
 
 
 class _Strict(BaseModel):
@@ -165,8 +171,191 @@ def _hash(raw: dict) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:20]
 
 
-def expand_cells(spec: SweepSpec, base_dir: Path, check: bool = True) -> list[Cell]:
-    """Every cell of ``spec``, validated (and built, when ``check``) before anything runs.
+def _ident(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, default=str)
+
+
+def deduplicate(spec: SweepSpec) -> tuple[SweepSpec, list[str]]:
+    """``spec`` without a config, a grid value or a zip row listed twice.
+
+    Returns:
+        The spec (the same object when nothing repeats) and one warning line per duplicate.
+    """
+    warnings: list[str] = []
+    configs = list(dict.fromkeys(spec.configs))
+    if len(configs) < len(spec.configs):
+        twice = sorted({c for c in spec.configs if spec.configs.count(c) > 1})
+        warnings.append(f"configs: {', '.join(twice)} listed more than once; run once")
+    grid = {}
+    for key, values in spec.grid.items():
+        idents = [_ident(v) for v in values]
+        kept = [v for i, v in enumerate(values) if idents[i] not in idents[:i]]
+        if len(kept) < len(values):
+            twice = [t for i, t in enumerate(idents) if t in idents[:i]]
+            shown = ", ".join(dict.fromkeys(twice))
+            warnings.append(f"grid.{key}: {shown} listed more than once; run once")
+        grid[key] = kept
+    zipped = spec.zip
+    if spec.zip:
+        n = len(next(iter(spec.zip.values())))
+        rows = [_ident([v[i] for v in spec.zip.values()]) for i in range(n)]
+        keep = [i for i in range(n) if rows[i] not in rows[:i]]
+        if len(keep) < n:
+            dropped = sorted(set(range(n)) - set(keep))
+            warnings.append(
+                f"zip: rows {', '.join(map(str, dropped))} repeat earlier rows; run once"
+            )
+            zipped = {k: [v[i] for i in keep] for k, v in spec.zip.items()}
+    if not warnings:
+        return spec, []
+    return spec.model_copy(update={"configs": configs, "grid": grid, "zip": zipped}), warnings
+
+
+def count_cells(spec: SweepSpec) -> int:
+    """How many cells ``spec`` expands to, from its lists' lengths (nothing is built)."""
+    grid = math.prod(len(v) for v in spec.grid.values())
+    zipped = len(next(iter(spec.zip.values()))) if spec.zip else 1
+    samples = spec.random.samples or 1
+    return len(spec.configs) * grid * zipped * samples * spec.repeats
+
+
+def estimate_cell_seconds(raw: dict) -> float:
+    """Estimated seconds one cell of this raw config takes on one core (for batching and for
+    the size check; the compiled engine is about ten times faster than the Python one) [s]."""
+    sim = raw.get("simulation") or {}
+    task = raw.get("task") or {}
+    try:
+        steps = float(task.get("duration", 1.0)) / float(sim.get("dt", 1e-3))
+        steps *= float(sim.get("substeps", 1))
+    except (TypeError, ValueError, ZeroDivisionError):
+        steps = 1000.0
+    per_step = STEP_SECONDS if sim.get("engine") == "python" else STEP_SECONDS / 10
+    return CELL_SECONDS + max(steps, 0.0) * per_step
+
+
+#: Estimated cost of one control period on the Python engine [s].
+STEP_SECONDS = 1.6e-4
+#: Estimated fixed cost of a cell (loading, validating and building its experiment) [s].
+CELL_SECONDS = 3e-3
+
+
+def _diff(base: Any, new: Any, path: tuple = ()) -> list[tuple[tuple, Any]]:
+    """The leaves (paths into nested mappings) where ``new`` differs from ``base``; a mapping
+    whose keys differ, a list or a scalar is one leaf."""
+    if isinstance(base, dict) and isinstance(new, dict) and base.keys() == new.keys():
+        out: list[tuple[tuple, Any]] = []
+        for k in new:
+            out.extend(_diff(base[k], new[k], (*path, k)))
+        return out
+    return [] if base == new else [(path, new)]
+
+
+def _overlap(a: tuple, b: tuple) -> bool:
+    n = min(len(a), len(b))
+    return a[:n] == b[:n]
+
+
+def _put(tree: dict, path: tuple, value: Any) -> dict:
+    """``tree`` with ``value`` at ``path``: the mappings along the path are copied, the rest is
+    shared (so a cell costs a few dict copies, not a deep copy)."""
+    if not path:
+        return value
+    out = dict(tree)
+    out[path[0]] = _put(tree[path[0]], path[1:], value) if len(path) > 1 else value
+    return out
+
+
+def _reseed(tree: Any, offset: int) -> tuple[Any, int]:
+    """``tree`` with every integer ``seed`` (of every seeded stage: sensor, sensor faults,
+    actuator faults, plug-ins) offset by ``offset``; and how many seeds there were."""
+    if isinstance(tree, dict):
+        out, n = {}, 0
+        for k, v in tree.items():
+            if k == "seed" and isinstance(v, int) and not isinstance(v, bool):
+                out[k], n = v + offset, n + 1
+            else:
+                out[k], m = _reseed(v, offset)
+                n += m
+        return out, n
+    if isinstance(tree, list):
+        items = [_reseed(v, offset) for v in tree]
+        return [v for v, _ in items], sum(m for _, m in items)
+    return tree, 0
+
+
+class _Base:
+    """One base config of a sweep, validated (and built) once; each swept key's value is then
+    validated once against it, and a cell is the base with those values' differences."""
+
+    def __init__(self, config: str, base: dict, path: Path, cwd: Path, check: bool) -> None:
+        self.config, self.base, self.path, self.cwd, self.check = config, base, path, cwd, check
+        self.dump = self._resolve(base)
+        self.diffs: dict[tuple[str, str], list[tuple[tuple, Any]]] = {}
+        self.verbatim: set[str] = set()
+
+    def bounds(self, key: str, low: float, high: float) -> None:
+        """Validate a random key at its two bounds; when both are stored as given (a plain
+        number field, whose constraints are an interval), the samples between them are used
+        without validating each one."""
+        path = tuple(key.split("."))
+        for value in (low, high):
+            node: Any = self.cell({key: value})
+            for part in path:
+                node = node.get(part) if isinstance(node, dict) else None
+            others = [p for p, _ in self.diffs[(key, _ident(value))] if p != path]
+            if isinstance(node, bool) or not isinstance(node, (int, float)) or node != value:
+                return
+            if others:
+                return
+        self.verbatim.add(key)
+
+    def _resolve(self, raw: dict) -> dict:
+        cfg = validate_config(raw, str(self.path))
+        if self.check:
+            build_experiment(cfg, str(self.path))
+        return cfg.model_dump(mode="json")
+
+    def full(self, values: dict[str, Any]) -> dict:
+        """Validate (and build) the whole cell: the slow path, for keys that interact."""
+        items = [f"{k}={json.dumps(v)}" for k, v in values.items()]
+        return self._resolve(apply_overrides(self.base, items, cwd=self.cwd))
+
+    def cell(self, values: dict[str, Any]) -> dict:
+        """The resolved config of the base with ``values``."""
+        changes: list[tuple[tuple, Any]] = []
+        for key, value in values.items():
+            if key in self.verbatim:
+                diff = [(tuple(key.split(".")), value)]
+            elif (diff := self.diffs.get((key, _ident(value)))) is None:
+                ident = (key, _ident(value))
+                diff = self.diffs[ident] = _diff(self.dump, self.full({key: value}))
+            for p, _ in diff:
+                if any(_overlap(p, q) for q, _ in changes):
+                    return self.full(values)  # two keys change one part: validate together
+            changes.extend(diff)
+        tree = self.dump
+        for p, v in changes:
+            tree = _put(tree, p, v)
+        return tree
+
+
+def expand_cells(
+    spec: SweepSpec,
+    base_dir: Path,
+    check: bool = True,
+    progress: Callable[[int, int], None] | None = None,
+    warn: Callable[[str], None] | None = None,
+) -> list[Cell]:
+    """Every cell of ``spec``, validated before anything runs.
+
+    Each base config is validated (and, when ``check``, built) once, and each swept key's value
+    once against it; a cell is then the base's resolved config with those values (a cell whose
+    keys change a common part of the config is validated whole). A cell listed twice (the
+    same resolved config) is kept once.
+
+    Args:
+        progress: Called with (cells done, cells in all) as the cells are expanded.
+        warn: Called with a one-line warning when cells are dropped as duplicates.
 
     Raises:
         SweepError: One line naming the first bad cell's index, its key and the problem.
@@ -180,34 +369,72 @@ def expand_cells(spec: SweepSpec, base_dir: Path, check: bool = True) -> list[Ce
         [{k: v[i] for k, v in spec.zip.items()} for i in range(zip_len)] if spec.zip else [{}]
     )
     random_rows = _random_rows(spec)
+    total = count_cells(spec)
     cells: list[Cell] = []
+    keys: set[str] = set()
+    seen = twins = 0
+    cwd = base_dir.resolve()
     for config in spec.configs:
         path = _config_path(config, base_dir)
         try:
-            base = apply_overrides(load_raw(path), spec.set, cwd=base_dir.resolve())
-        except ConfigError as exc:
+            raw = apply_overrides(load_raw(path), spec.set, cwd=cwd)
+            base = _Base(config, raw, path, cwd, check)
+        except ImpedanceLabError as exc:
             raise SweepError(f"config {config}: {_first(exc)}") from None
-        base_seed = ((base.get("environment") or {}).get("sensor") or {}).get("seed", 0)
+        for key, b in spec.random.keys.items() if spec.random.samples else ():
+            try:
+                base.bounds(key, b.low, b.high)
+            except ImpedanceLabError as exc:
+                raise SweepError(
+                    f"random.keys.{key} ({config}, low={b.low:g}, high={b.high:g}): "
+                    f"{_first(exc)}"
+                ) from None
         for g, z, r in itertools.product(grid_rows, zip_rows, random_rows):
             values = {**g, **z, **r}
+            try:
+                resolved = base.cell(values)
+            except ImpedanceLabError as exc:
+                shown = ", ".join(f"{k}={short_repr(v, 40)}" for k, v in values.items())
+                raise SweepError(
+                    f"cell {len(cells)} ({config}{', ' + shown if shown else ''}): {_first(exc)}"
+                ) from None
             for repeat in range(spec.repeats):
-                index = len(cells)
-                items = [f"{k}={json.dumps(v)}" for k, v in values.items()]
-                if spec.repeats > 1:
-                    items.append(f"environment.sensor.seed={int(base_seed) + repeat}")
-                try:
-                    raw = apply_overrides(base, items, cwd=base_dir.resolve())
-                    cfg = validate_config(raw, str(path))
-                    if check:
-                        build_experiment(cfg, str(path))
-                except ImpedanceLabError as exc:
-                    shown = ", ".join(f"{k}={short_repr(v, 40)}" for k, v in values.items())
-                    raise SweepError(
-                        f"cell {index} ({config}{', ' + shown if shown else ''}): {_first(exc)}"
-                    ) from None
-                resolved = cfg.model_dump(mode="json")
-                cells.append(Cell(index, config, values, repeat, resolved, _hash(resolved)))
+                seen += 1
+                tree = resolved
+                if repeat:
+                    tree, _ = _reseed(resolved, repeat)
+                key = _hash(tree)
+                if key not in keys:
+                    keys.add(key)
+                    cells.append(Cell(len(cells), config, values, repeat, tree, key))
+                else:
+                    twins += 1
+                if progress is not None:
+                    progress(seen, total)
+    if twins and warn is not None:
+        warn(
+            f"sweep: {twins} cell(s) resolve to the same config as an earlier cell (a value "
+            "written twice, e.g. 1 and 1.0, or a repeat of a config with no seeded stage); "
+            "each distinct config runs once"
+        )
     return cells
+
+
+def unseeded(spec: SweepSpec, base_dir: Path) -> list[str]:
+    """The base configs of ``spec`` with no seeded stage (their repeats would be identical)."""
+    if spec.repeats < 2:
+        return []
+    out = []
+    for config in spec.configs:
+        try:
+            raw = apply_overrides(load_raw(_config_path(config, base_dir)), spec.set,
+                                  cwd=base_dir.resolve())
+            dump = validate_config(raw).model_dump(mode="json")
+        except ImpedanceLabError:
+            continue
+        if _reseed(dump, 1)[1] == 0:
+            out.append(config)
+    return out
 
 
 def _first(exc: ImpedanceLabError) -> str:

@@ -19,7 +19,7 @@ from typing import Any
 from ..metrics import Metrics
 from ..outputs import write_text_atomic
 
-__all__ = ["COLUMNS_AFTER_KEYS", "read_rows", "write_tables"]
+__all__ = ["COLUMNS_AFTER_KEYS", "read_rows", "read_stored", "write_tables"]
 
 _METRICS = [f.name for f in fields(Metrics) if f.name not in ("status", "reason", "t_end")]
 #: Columns after ``config`` and the swept keys, in order.
@@ -42,14 +42,36 @@ def _scalar(value: Any) -> Any:
     return json.dumps(value)
 
 
+def read_stored(path: Path) -> tuple[dict | None, str]:
+    """One cell's stored row, or None and what is wrong with its file ("" when whole)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None, "missing"
+    except (OSError, UnicodeDecodeError) as exc:
+        return None, f"unreadable: {type(exc).__name__}"
+    if not text.strip():
+        return None, "empty"
+    try:
+        stored = json.loads(text)
+    except ValueError as exc:
+        return None, f"not JSON: {exc}"
+    if not isinstance(stored, dict):
+        return None, f"not a mapping but a {type(stored).__name__}"
+    if stored.get("key") != path.stem or not isinstance(stored.get("status"), str):
+        return None, "not this cell's row (no matching key and status)"
+    return stored, ""
+
+
 def read_rows(cells_dir: Path, cells: list) -> list[dict]:
-    """The stored rows of ``cells`` (those finished), in cell order, with the cell's columns."""
+    """The stored rows of ``cells`` (those finished whole), in cell order, with the cell's
+    columns; a damaged row file is skipped (its cell is not done)."""
     rows = []
     for cell in cells:
         path = cells_dir / f"{cell.key}.json"
-        if not path.is_file():
+        stored, problem = read_stored(path)
+        if stored is None:
             continue
-        stored = json.loads(path.read_text(encoding="utf-8"))
         row = {"config": cell.config, **{k: _scalar(v) for k, v in cell.values.items()}}
         row["repeat"] = cell.repeat
         for name in COLUMNS_AFTER_KEYS:
