@@ -354,3 +354,275 @@ def test_local_cluster_binds_loopback_and_is_ended_by_pid():
         assert addresses == {"127.0.0.1"}, addresses
     time.sleep(0.5)
     assert not any(_alive(pid) for pid in pids[1:] if pid != os.getpid())
+
+
+# --------------------------------------------------------------------------- issue 21: scale
+def _sweep_cmd(sweep: Path, out: Path, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out),
+            *extra]  # fmt: skip
+
+
+def _wait_for(predicate, seconds: float = 120.0) -> None:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline and not predicate():
+        time.sleep(0.05)
+
+
+@pytest.mark.parametrize("interruption", ["sigterm", "kill-worker", "kill-client"])
+def test_keep_runs_survives_interruptions_one_ok_row_and_folder_per_cell(tmp_path, interruption):
+    """With --keep-runs on a real scheduler with two workers: SIGTERM of the sweep, SIGKILL of
+    a worker, or SIGKILL of the sweep (the client) part way, then a resume, ends with every
+    cell an ok row, no key twice, and exactly one run folder per cell holding that row's
+    metrics (a folder written before its row is redone, never an error row)."""
+    with _real_cluster(tmp_path) as (address, procs):
+        body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35]\n"
+        sweep = _slow_sweep_file(tmp_path, body)
+        out = tmp_path / "out"
+        cmd = _sweep_cmd(sweep, out, "--scheduler", address, "--keep-runs", "--no-progress")
+        first = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL)
+        _wait_for(lambda: (out / "runs").is_dir() and any((out / "runs").iterdir()))
+        if interruption == "sigterm":
+            first.send_signal(signal.SIGTERM)
+        elif interruption == "kill-client":
+            first.kill()
+        else:
+            os.kill(procs[1].pid, signal.SIGKILL)
+            procs[1].wait(timeout=20)
+        first.communicate(timeout=300)
+        if interruption == "kill-worker":
+            assert first.returncode == 0
+        resumed = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        assert resumed.returncode == 0, resumed.stderr
+        table = pq.read_table(out / "results.parquet").to_pylist()
+        assert [r["status"] for r in table] == ["ok"] * 6, [r["reason"] for r in table]
+        assert len({r["key"] for r in table}) == 6
+        folders = sorted(p for p in (out / "runs").iterdir() if not p.name.startswith("."))
+        assert len(folders) == 6
+        for folder, row in zip(folders, table, strict=True):
+            assert folder.name.endswith(row["key"][:8])
+            assert json.loads((folder / "metrics.json").read_text())["sse_force"] == row["sse_force"]
+
+
+def test_ctrl_c_is_one_line_and_exit_130_and_keeps_finished_cells(tmp_path):
+    """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) of a sweep on a
+    local cluster of two workers: exit 130, exactly one stderr line, no worker traceback;
+    every finished cell file is a whole row."""
+    body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
+    sweep = _slow_sweep_file(tmp_path, body)
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        _sweep_cmd(sweep, out, "--workers", "2", "--no-progress"),
+        stderr=subprocess.PIPE, text=True, start_new_session=True,
+    )  # fmt: skip
+    _wait_for(lambda: (out / "cells").is_dir() and any((out / "cells").iterdir()))
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines() == ["impedance-lab: interrupted"], err
+    for p in (out / "cells").glob("*.json"):
+        assert json.loads(p.read_text())["status"] == "ok"
+
+
+def test_damaged_cell_files_are_named_and_rerun(tmp_path):
+    """Truncated, empty and non-mapping cells/*.json are each named in a warning, counted as
+    not done and run again; the table ends with every row ok and equal to the first run's."""
+    sweep = _sweep_file(
+        tmp_path, "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002, 0.0025, 0.004]\n"
+    )
+    out = tmp_path / "out"
+    first = run_sweep(sweep, out, workers=1, progress=False).rows
+    files = [out / "cells" / f"{r['key']}.json" for r in first]
+    files[0].write_text(files[0].read_text()[:25])
+    files[1].write_text("")
+    files[2].write_text("[1, 2]\n")
+    said: list[str] = []
+    result = run_sweep(sweep, out, workers=1, progress=False, announce=said.append)
+    damaged = [m for m in said if "is damaged" in m]
+    assert len(damaged) == 3 and all(str(f) in " ".join(damaged) for f in files[:3])
+    assert result.ran == 3 and result.skipped == 1
+    assert [_exact(r) for r in result.rows] == [_exact(r) for r in first]
+
+
+def test_fast_validation_resolves_every_cell_as_validating_it_whole(tmp_path):
+    """Validating the base once and each swept value once gives, cell for cell, the resolved
+    config (and so the key) that validating the whole cell gives, for every shipped study."""
+    from impedance_lab.config.loading import apply_overrides, load_raw, validate_config
+    from impedance_lab.resources import shipped_studies
+    from impedance_lab.sweep.spec import _config_path, _reseed, deduplicate
+
+    for name, _ in shipped_studies():
+        spec, folder = load_sweep(name)
+        spec, _ = deduplicate(spec)
+        for cell in expand_cells(spec, folder, check=False):
+            raw = apply_overrides(load_raw(_config_path(cell.config, folder)), spec.set,
+                                  cwd=folder.resolve())  # fmt: skip
+            items = [f"{k}={json.dumps(v)}" for k, v in cell.values.items()]
+            whole = validate_config(apply_overrides(raw, items, cwd=folder.resolve()))
+            assert cell.raw == _reseed(whole.model_dump(mode="json"), cell.repeat)[0], (name, cell.index)
+
+
+def test_sweep_size_is_counted_from_lengths_and_refused_past_max_cells(tmp_path):
+    """A 10⁹-cell grid is counted from its lists' lengths (no cell built) and refused past
+    --max-cells with the count; count_cells equals the number of cells expanded."""
+    from impedance_lab.exceptions import SweepTooLarge
+    from impedance_lab.sweep.spec import count_cells
+
+    keys = {f"controller.lambda{i}": list(range(1, 11)) for i in range(1, 3)}
+    keys.update({f"robot.payload.x{i}": list(range(10)) for i in range(7)})
+    huge = _sweep_file(tmp_path, "configs: [paper/iac_1ms]\ngrid: " + json.dumps(keys) + "\n")
+    spec, _ = load_sweep(huge)
+    assert count_cells(spec) == 10**9
+    with pytest.raises(SweepTooLarge) as info:
+        run_sweep(huge, tmp_path / "out", progress=False)
+    assert info.value.cells == 10**9 and "1,000,000,000 cells" in str(info.value)
+    assert not (tmp_path / "out").exists()
+    small = _sweep_file(
+        tmp_path,
+        "configs: [paper/iac_1ms, paper/dac_1ms]\nrepeats: 2\ngrid: {simulation.dt: [0.001, 0.002]}\n"
+        "zip: {simulation.substeps: [1, 2, 3], task.duration: [0.2, 0.3, 0.4]}\n",
+        name="small.yaml",
+    )
+    spec, folder = load_sweep(small)
+    assert count_cells(spec) == len(expand_cells(spec, folder, check=False)) == 2 * 2 * 3 * 2
+
+
+def test_repeats_reseed_every_seeded_stage(tmp_path):
+    """Each repeat offsets the seed of every seeded stage (the sensor and each sensor fault)
+    by its replica number, so replicas of a dropout-only sweep are distinct cells."""
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(
+        "configs: [paper/iac_1ms]\nrepeats: 3\nset:\n"
+        + "".join(f"  - {s}\n" for s in SHORT)
+        + "  - 'environment.sensor_faults=[{kind: dropout, probability: 0.2, seed: 5}]'\n"
+    )
+    spec, folder = load_sweep(sweep)
+    cells = expand_cells(spec, folder, check=False)
+    assert len({c.key for c in cells}) == 3
+    assert [c.raw["environment"]["sensor_faults"][0]["seed"] for c in cells] == [5, 6, 7]
+    base = cells[0].raw["environment"]["sensor"].get("seed")
+    if base is not None:
+        assert [c.raw["environment"]["sensor"]["seed"] for c in cells] == [base, base + 1, base + 2]
+
+
+def test_listed_twice_runs_once_with_a_warning(tmp_path):
+    """A config or grid value listed twice (also 0.001 and 1.0e-3) is one cell, with a
+    warning naming it."""
+    sweep = _sweep_file(
+        tmp_path,
+        "configs: [paper/iac_1ms, paper/iac_1ms]\ngrid: {simulation.dt: [0.001, 0.002, 1.0e-3]}\n",
+    )
+    from impedance_lab.sweep.spec import deduplicate
+
+    spec, notes = deduplicate(load_sweep(sweep)[0])
+    assert spec.configs == ["paper/iac_1ms"] and spec.grid["simulation.dt"] == [0.001, 0.002]
+    assert len(notes) == 2 and "paper/iac_1ms" in notes[0] and "0.001" in notes[1]
+
+
+def _ports(pid: int) -> set[int]:
+    """Local TCP ports process ``pid`` listens on (from /proc)."""
+    inodes = set()
+    for fd in os.listdir(f"/proc/{pid}/fd"):
+        with contextlib.suppress(OSError):
+            target = os.readlink(f"/proc/{pid}/fd/{fd}")
+            if target.startswith("socket:["):
+                inodes.add(target[8:-1])
+    ports = set()
+    for table in ("tcp", "tcp6"):
+        with open(f"/proc/{pid}/net/{table}") as fh:
+            for line in fh.readlines()[1:]:
+                cols = line.split()
+                if cols[3] == "0A" and cols[9] in inodes:
+                    ports.add(int(cols[1].split(":")[1], 16))
+    return ports
+
+
+def test_local_cluster_does_not_listen_on_8787():
+    """No dashboard means no socket on port 8787 in this process or any worker (a second
+    sweep at once then has no port to collide on)."""
+    from impedance_lab.sweep.engine import _client
+
+    with _client(1, None) as client:
+        pids = {os.getpid(), *client.run(os.getpid).values()}
+        assert not any(8787 in _ports(pid) for pid in pids)
+
+
+def test_a_second_sweep_into_the_same_folder_is_refused(tmp_path):
+    """While a sweep holds DIR/.lock, a second sweep into DIR is refused with one line naming
+    the folder and the holder's pid, and writes nothing."""
+    import fcntl
+
+    from impedance_lab.exceptions import SweepBusy
+
+    sweep = _sweep_file(tmp_path, "configs: [paper/iac_1ms]\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / ".lock", "w") as fh:
+        fh.write("4242\n")
+        fh.flush()
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        with pytest.raises(SweepBusy, match="in use by another sweep .process 4242"):
+            run_sweep(sweep, out, workers=1, progress=False)
+    assert sorted(p.name for p in out.iterdir()) == [".lock"]
+
+
+@pytest.mark.parametrize("answer", [b"HTTP/1.0 200 OK\r\n\r\nhello\n", None])
+def test_a_non_dask_server_is_refused_within_the_timeout(tmp_path, capsys, answer):
+    """A live TCP server on 127.0.0.1 that is not a Dask scheduler (one speaking HTTP, one
+    silent) is refused within --connect-timeout: exit 2, one line, nothing under --out."""
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    server.settimeout(10)
+    port = server.getsockname()[1]
+    conns = []
+
+    def serve() -> None:
+        with contextlib.suppress(OSError):
+            conn, _ = server.accept()
+            conns.append(conn)
+            if answer:
+                conn.sendall(answer)
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    sweep = _sweep_file(tmp_path, "configs: [paper/iac_1ms]\n")
+    start = time.monotonic()
+    try:
+        code = main(["sweep", str(sweep), "--out", str(tmp_path / "out"), "--scheduler",
+                     f"tcp://127.0.0.1:{port}", "--connect-timeout", "2", "--no-progress"])  # fmt: skip
+    finally:
+        thread.join(timeout=10)
+        for c in conns:
+            c.close()
+        server.close()
+    elapsed = time.monotonic() - start
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "Dask scheduler" in err[0], err
+    assert elapsed < 30 and not (tmp_path / "out").exists()
+
+
+def test_sweep_plot_refuses_silent_averaging_and_compares_numbers(tmp_path):
+    """Line mode over one of two swept keys is refused unless the other is pinned by --where
+    (numbers compare as numbers: 1 finds 1.0) or combined by --agg, said in the title; the
+    same x and y, or a text --metric, are refused; labels carry units."""
+    from impedance_lab.sweep.plot import plot_sweep, unit_of
+
+    sweep = _sweep_file(
+        tmp_path,
+        "configs: [paper/dac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.004]\n  environment.stiffness.scale: [1.0, 2.0]\n",
+    )
+    out = tmp_path / "out"
+    run_sweep(sweep, out, workers=1, progress=False)
+    with pytest.raises(SweepError, match=r"combine cells over environment.stiffness.scale \(2 values\)"):
+        plot_sweep(out, "simulation.dt")
+    assert plot_sweep(out, "simulation.dt", where=["environment.stiffness.scale=1"]).is_file()
+    assert "-max" in plot_sweep(out, "simulation.dt", agg="max").name
+    with pytest.raises(SweepError, match="both 'simulation.dt'"):
+        plot_sweep(out, "simulation.dt", "simulation.dt")
+    with pytest.raises(SweepError, match="not a numeric column"):
+        plot_sweep(out, "simulation.dt", "environment.stiffness.scale", metric="reason")
+    assert unit_of("simulation.dt") == "s" and unit_of("sse_force") == "N²"
+    assert unit_of("max_abs_position_error_mm") == "mm"

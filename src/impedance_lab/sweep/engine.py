@@ -120,7 +120,7 @@ def run_cells(cells: list[dict], data_root: str, keep_dir: str | None = None) ->
         keep_dir: Write each cell's usual run folder under this folder.
     """
     from ..config import build_experiment, config_to_yaml, validate_config
-    from ..exceptions import ImpedanceLabError
+    from ..exceptions import ImpedanceLabError, OutputExistsError
     from ..metrics import compute_metrics
     from ..outputs import write_run
     from ..resources import data_root as local_root
@@ -138,8 +138,14 @@ def run_cells(cells: list[dict], data_root: str, keep_dir: str | None = None) ->
             row.update(metrics.as_dict())
             if keep_dir is not None:
                 dest = Path(keep_dir) / f"{cell['index']:05d}-{cell['key'][:8]}"
-                _clear_stale(dest)
-                write_run(dest, result, metrics, config_to_yaml(cfg), plot=False)
+                for attempt in range(3):  # an earlier, interrupted run of this cell may race
+                    _clear_stale(dest)
+                    try:
+                        write_run(dest, result, metrics, config_to_yaml(cfg), plot=False)
+                        break
+                    except OutputExistsError:
+                        if attempt == 2:
+                            raise
         except ImpedanceLabError as exc:
             row.update(status="error", reason=" ".join(str(exc).split()))
         except Exception as exc:  # a bug or a plug-in's own failure: the sweep goes on
