@@ -290,7 +290,7 @@ class _Base:
     def __init__(self, config: str, base: dict, path: Path, cwd: Path, check: bool) -> None:
         self.config, self.base, self.path, self.cwd, self.check = config, base, path, cwd, check
         self.dump = self._resolve(base)
-        self.diffs: dict[tuple[str, str], list[tuple[tuple, Any]]] = {}
+        self.diffs: dict[str, list[tuple[tuple, Any]] | None] = {}
         self.verbatim: set[str] = set()
 
     def bounds(self, key: str, low: float, high: float) -> None:
@@ -302,7 +302,7 @@ class _Base:
             node: Any = self.cell({key: value})
             for part in path:
                 node = node.get(part) if isinstance(node, dict) else None
-            others = [p for p, _ in self.diffs[(key, _ident(value))] if p != path]
+            others = [p for p, _ in self.diffs[_ident({key: value})] or [] if p != path]
             if isinstance(node, bool) or not isinstance(node, (int, float)) or node != value:
                 return
             if others:
@@ -320,15 +320,26 @@ class _Base:
         items = [f"{k}={json.dumps(v)}" for k, v in values.items()]
         return self._resolve(apply_overrides(self.base, items, cwd=self.cwd))
 
-    def cell(self, values: dict[str, Any]) -> dict:
-        """The resolved config of the base with ``values``."""
+    def cell(self, values: dict[str, Any], units: list[dict[str, Any]] | None = None) -> dict:
+        """The resolved config of the base with ``values``, composed from ``units`` (groups of
+        keys validated together: each grid key alone, a zip row as a whole; default one key
+        each). A unit that fails alone, or units that change a common part, fall back to
+        validating the whole cell."""
         changes: list[tuple[tuple, Any]] = []
-        for key, value in values.items():
-            if key in self.verbatim:
-                diff = [(tuple(key.split(".")), value)]
-            elif (diff := self.diffs.get((key, _ident(value)))) is None:
-                ident = (key, _ident(value))
-                diff = self.diffs[ident] = _diff(self.dump, self.full({key: value}))
+        for unit in units if units is not None else [{k: v} for k, v in values.items()]:
+            if len(unit) == 1 and next(iter(unit)) in self.verbatim:
+                key, value = next(iter(unit.items()))
+                diff: list[tuple[tuple, Any]] | None = [(tuple(key.split(".")), value)]
+            else:
+                ident = _ident(unit)
+                if ident not in self.diffs:
+                    try:
+                        self.diffs[ident] = _diff(self.dump, self.full(unit))
+                    except ImpedanceLabError:
+                        self.diffs[ident] = None  # maybe valid with the other keys' values
+                diff = self.diffs[ident]
+            if diff is None:
+                return self.full(values)
             for p, _ in diff:
                 if any(_overlap(p, q) for q, _ in changes):
                     return self.full(values)  # two keys change one part: validate together
@@ -391,8 +402,11 @@ def expand_cells(
                 ) from None
         for g, z, r in itertools.product(grid_rows, zip_rows, random_rows):
             values = {**g, **z, **r}
+            units = [{k: v} for k, v in g.items()] + ([z] if z else []) + [
+                {k: v} for k, v in r.items()
+            ]
             try:
-                resolved = base.cell(values)
+                resolved = base.cell(values, units)
             except ImpedanceLabError as exc:
                 shown = ", ".join(f"{k}={short_repr(v, 40)}" for k, v in values.items())
                 raise SweepError(
