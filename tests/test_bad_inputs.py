@@ -820,3 +820,170 @@ def test_yaml_stays_safe_load(tmp_path):
         timeout=60,
     )
     assert proc.returncode == 2 and not marker.exists()
+
+
+# =========================================================================== sweeps (issue 21)
+# Sweep and sweep-plot mistakes: the same rule (exit 2, one line, nothing written, < 10 s).
+_HELD: list = []  # lock files held open by a case while it runs
+
+
+def _sweep(d: Path, body: str, name: str = "sweep.yaml") -> str:
+    sets = "set: [task.duration=0.2, task.position.duration=3.0, task.force.duration=3.0]\n"
+    return _file(d, name, sets + body)
+
+
+def _huge_sweep(d: Path) -> str:
+    keys = ", ".join(f"controller.lambda{i}: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]" for i in (1, 2))
+    keys += ", " + ", ".join(f"robot.payload.x{i}: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]" for i in range(7))
+    return _sweep(d, f"configs: [{IAC}]\ngrid: {{{keys}}}\n")
+
+
+def _sweep_folder(d: Path, sweep_yaml: str) -> str:
+    _file(d, "old/cells/.keep", "")
+    return str(Path(_file(d, "old/sweep.yaml", sweep_yaml)).parent)
+
+
+def _busy_folder(d: Path) -> str:
+    import fcntl
+
+    lock = Path(_file(d, "busy/.lock", "4242\n"))
+    fh = open(lock)  # noqa: SIM115 - held until the case ends
+    fcntl.flock(fh, fcntl.LOCK_EX)
+    _HELD.append(fh)
+    return str(lock.parent)
+
+
+def _closed_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _results(d: Path) -> str:
+    """A small sweep folder's results.parquet: config × simulation.dt × stiffness scale."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    rows = [
+        {"config": "paper/dac_1ms", "simulation.dt": dt, "environment.stiffness.scale": k,
+         "repeat": 0, "status": "ok", "reason": "", "sse_force": dt * k, "cell": i, "key": f"k{i}"}
+        for i, (dt, k) in enumerate([(0.001, 1.0), (0.001, 2.0), (0.002, 1.0), (0.002, 2.0)])
+    ]  # fmt: skip
+    folder = d / "sw"
+    folder.mkdir()
+    pq.write_table(pa.Table.from_pylist(rows), folder / "results.parquet")
+    return str(folder)
+
+
+_OK_SWEEP = f"configs: [{DAC}]\ngrid: {{simulation.dt: [0.001, 0.002]}}\n"
+
+SWEEP_CASES = [
+    ("sweep-too-many-cells", lambda d, w: ["sweep", _huge_sweep(d), "--out", str(w / "o")],
+     "1,000,000,000 cells, more than --max-cells 1,000,000", {}),
+    ("sweep-past-max-cells-option",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--max-cells", "1"],
+     "more than --max-cells 1", {}),
+    ("sweep-max-cells-zero",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--max-cells", "0"], "--max-cells", {}),
+    ("sweep-workers-zero",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--workers", "0"], "--workers", {}),
+    ("sweep-connect-timeout-zero",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--connect-timeout", "0"], "--connect-timeout",
+     {}),
+    ("sweep-yaml-damaged",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", _sweep_folder(d, "sweep: [\n")],
+     "sweep.yaml is damaged", {}),
+    ("sweep-yaml-empty",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", _sweep_folder(d, "")],
+     "sweep.yaml is damaged", {}),
+    ("sweep-yaml-not-mapping",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", _sweep_folder(d, "- 1\n- 2\n")],
+     "sweep.yaml is damaged", {}),
+    ("sweep-out-busy",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", _busy_folder(d)],
+     "in use by another sweep (process 4242)", {}),
+    ("sweep-scheduler-garbage",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--scheduler", "garbage"],
+     "--scheduler 'garbage': not a scheduler address", {}),
+    ("sweep-scheduler-scheme",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--scheduler",
+                   "foo://127.0.0.1:8786"],
+     "unknown scheme 'foo'", {}),
+    ("sweep-scheduler-colons",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--scheduler", "::::"],
+     "not a scheduler address", {}),
+    ("sweep-scheduler-port",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--scheduler",
+                   "tcp://127.0.0.1:99999"],
+     "port 99999", {}),
+    ("sweep-scheduler-closed",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--scheduler",
+                   f"tcp://127.0.0.1:{_closed_port()}", "--connect-timeout", "3"],
+     "cannot connect", {}),
+    ("sweep-env-scheduler-garbage",
+     lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o")],
+     "DASK_SCHEDULER_ADDRESS 'not an address'", {"DASK_SCHEDULER_ADDRESS": "not an address"}),
+    ("sweep-plot-x-is-y",
+     lambda d, w: ["sweep-plot", _results(d), "--x", "simulation.dt", "--y", "simulation.dt"],
+     "both 'simulation.dt'", {}),
+    ("sweep-plot-text-metric",
+     lambda d, w: ["sweep-plot", _results(d), "--x", "simulation.dt", "--y",
+                   "environment.stiffness.scale", "--metric", "reason"],
+     "not a numeric column", {}),
+    ("sweep-plot-silent-average",
+     lambda d, w: ["sweep-plot", _results(d), "--x", "simulation.dt"],
+     "combine cells over environment.stiffness.scale", {}),
+    ("sweep-plot-agg-unknown",
+     lambda d, w: ["sweep-plot", _results(d), "--x", "simulation.dt", "--agg", "median"],
+     "invalid choice", {}),
+    ("sweep-plot-where-no-rows",
+     lambda d, w: ["sweep-plot", _results(d), "--x", "simulation.dt", "--where",
+                   "environment.stiffness.scale=3"],
+     "leaves no rows", {}),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("case", "make", "expected", "env"), SWEEP_CASES, ids=[c[0] for c in SWEEP_CASES]
+)
+def test_sweep_mistake_is_one_line_exit_2_and_leaves_nothing(
+    case, make, expected, env, tmp_path, monkeypatch, capsys
+):
+    """Exit code 2; exactly one stderr line naming the mistake; no traceback; nothing written
+    (working folder empty, inputs untouched); within 10 s."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    monkeypatch.delenv("DASK_SCHEDULER_ADDRESS", raising=False)
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    try:
+        argv = make(inputs, work)
+        before = _snapshot(inputs)
+        monkeypatch.chdir(work)
+        previous = signal.signal(signal.SIGALRM, _alarm)
+        signal.alarm(10)
+        start = time.monotonic()
+        try:
+            try:
+                code = main(argv)
+            except SystemExit as exc:  # argparse usage errors
+                code = exc.code
+        finally:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, previous)
+        elapsed = time.monotonic() - start
+    finally:
+        while _HELD:
+            _HELD.pop().close()
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert code == 2, err
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("impedance-lab: error:") and "Traceback" not in err
+    assert expected in lines[0], lines[0]
+    assert elapsed < 10
+    assert _snapshot(work) == {}, "something was written"
+    assert _snapshot(inputs) == before

@@ -150,29 +150,6 @@ def test_sweep_on_a_real_distributed_cluster(tmp_path):
         assert pids <= {p.pid for p in procs[1:]} and len(pids) == 2
 
 
-def test_a_worker_killed_mid_sweep_has_its_cells_retried(tmp_path):
-    """On a real cluster of two workers, SIGKILL one of them while the sweep runs: Dask moves
-    its tasks to the survivor, and every cell still ends as an ok row."""
-    with _real_cluster(tmp_path) as (address, procs):
-        body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
-        sweep = _slow_sweep_file(tmp_path, body)
-        out = tmp_path / "out"
-        cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
-        runner = subprocess.Popen(
-            [*cmd, "--scheduler", address, "--no-progress"], stderr=subprocess.PIPE
-        )
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and not list((out / "cells").glob("*.json")):
-            time.sleep(0.05)
-        os.kill(procs[1].pid, signal.SIGKILL)  # one worker dies mid-sweep
-        procs[1].wait(timeout=20)
-        _, err = runner.communicate(timeout=300)
-        assert runner.returncode == 0, err
-        table = pq.read_table(out / "results.parquet").to_pylist()
-        assert len(table) == 8 and all(r["status"] == "ok" for r in table)
-        assert {int(r["worker"].rsplit(":", 1)[1]) for r in table[-2:]} == {procs[2].pid}
-
-
 def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
     """SIGTERM part way through keeps every finished cell (whole files, no partial row); the
     rerun skips exactly those, runs the rest, and the final table equals an uninterrupted
@@ -373,7 +350,8 @@ def test_keep_runs_survives_interruptions_one_ok_row_and_folder_per_cell(tmp_pat
     """With --keep-runs on a real scheduler with two workers: SIGTERM of the sweep, SIGKILL of
     a worker, or SIGKILL of the sweep (the client) part way, then a resume, ends with every
     cell an ok row, no key twice, and exactly one run folder per cell holding that row's
-    metrics (a folder written before its row is redone, never an error row)."""
+    metrics (a folder written before its row is redone, never an error row). A killed worker's
+    tasks are moved to the survivor."""
     with _real_cluster(tmp_path) as (address, procs):
         body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35]\n"
         sweep = _slow_sweep_file(tmp_path, body)
@@ -389,8 +367,10 @@ def test_keep_runs_survives_interruptions_one_ok_row_and_folder_per_cell(tmp_pat
             os.kill(procs[1].pid, signal.SIGKILL)
             procs[1].wait(timeout=20)
         first.communicate(timeout=300)
-        if interruption == "kill-worker":
+        if interruption == "kill-worker":  # Dask moved the dead worker's tasks to the survivor
             assert first.returncode == 0
+            last = pq.read_table(out / "results.parquet").to_pylist()[-2:]
+            assert {int(r["worker"].rsplit(":", 1)[1]) for r in last} == {procs[2].pid}
         resumed = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
         assert resumed.returncode == 0, resumed.stderr
         table = pq.read_table(out / "results.parquet").to_pylist()
