@@ -1,7 +1,10 @@
 """Sweep throughput on this machine: cells/s with 1 and 2 workers, and a sweep's per-cell
-overhead against a bare ``run_config`` of the same cells (medians over repeats).
+overhead against a bare ``run_config`` of the same cells (medians over repeats); and the cost of
+validating a sweep's cells before anything runs (validating the base once and each swept
+value once, against validating and building every cell whole).
 
     python benchmarks/bench_sweep.py [--repeats 3] [--cells 24]
+    python benchmarks/bench_sweep.py --validation-only [--grid 40x50]
 
 The machine is shared and noisy: compare the ratios, measured in the same run. The one-off
 costs of a sweep (starting the local cluster, validating every cell) are reported apart from
@@ -53,11 +56,60 @@ def swept(s: SweepSpec, workers: int) -> float:
         return time.perf_counter() - start
 
 
+def validation(repeats: int, grid: tuple[int, int], whole_sample: int = 40) -> None:
+    """Print the median ms per cell of expanding (validating and building) a grid sweep, and
+    of validating and building one of its cells whole (the way every cell was checked
+    before), measured in this run on the same cells."""
+    import json
+
+    from impedance_lab.config import build_experiment
+    from impedance_lab.config.loading import apply_overrides, load_raw, validate_config
+    from impedance_lab.resources import resolve_config
+
+    n1, n2 = grid
+    s = SweepSpec.model_validate(
+        {
+            "configs": ["paper/iac_1ms"],
+            "set": SET,
+            "grid": {
+                "controller.lambda1": [10.0 + 0.5 * i for i in range(n1)],
+                "environment.stiffness.scale": [0.5 + 0.05 * i for i in range(n2)],
+            },
+        }
+    )
+    fast = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        cells = expand_cells(s, Path("."))
+        fast.append((time.perf_counter() - start) / len(cells))
+    base = apply_overrides(load_raw(resolve_config("paper/iac_1ms")), SET)
+    step = max(len(cells) // whole_sample, 1)
+    whole = []
+    for _ in range(repeats):
+        sample = cells[::step][:whole_sample]
+        start = time.perf_counter()
+        for c in sample:
+            raw = apply_overrides(base, [f"{k}={json.dumps(v)}" for k, v in c.values.items()])
+            build_experiment(validate_config(raw))
+        whole.append((time.perf_counter() - start) / len(sample))
+    med = statistics.median
+    print(f"validating a {n1}x{n2} = {len(cells)}-cell grid before it runs; medians of {repeats}")
+    print(f"  base once + each swept value once: {1e3 * med(fast):8.3f} ms/cell")
+    print(f"  every cell validated and built:    {1e3 * med(whole):8.3f} ms/cell")
+    print(f"  speed-up: {med(whole) / med(fast):.1f} x")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--cells", type=int, default=24, help="the small sweep; the large has 3x")
+    parser.add_argument("--grid", default="40x50", help="the validation benchmark's grid")
+    parser.add_argument("--validation-only", action="store_true")
     args = parser.parse_args()
+    n1, n2 = (int(v) for v in args.grid.split("x"))
+    validation(args.repeats, (n1, n2))
+    if args.validation_only:
+        return
     small, large = spec(args.cells), spec(3 * args.cells)
     n_small = len(expand_cells(small, Path("."), check=False))
     n_large = len(expand_cells(large, Path("."), check=False))
