@@ -833,8 +833,12 @@ def _sweep(d: Path, body: str, name: str = "sweep.yaml") -> str:
 
 
 def _huge_sweep(d: Path) -> str:
-    keys = ", ".join(f"controller.lambda{i}: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]" for i in (1, 2))
-    keys += ", " + ", ".join(f"robot.payload.x{i}: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]" for i in range(7))
+    keys = ", ".join(
+        f"controller.lambda{i}: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]" for i in (1, 2)
+    )
+    keys += ", " + ", ".join(
+        f"robot.payload.x{i}: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]" for i in range(7)
+    )
     return _sweep(d, f"configs: [{IAC}]\ngrid: {{{keys}}}\n")
 
 
@@ -847,7 +851,7 @@ def _busy_folder(d: Path) -> str:
     import fcntl
 
     lock = Path(_file(d, "busy/.lock", "4242\n"))
-    fh = open(lock)  # noqa: SIM115 - held until the case ends
+    fh = open(lock)
     fcntl.flock(fh, fcntl.LOCK_EX)
     _HELD.append(fh)
     return str(lock.parent)

@@ -380,14 +380,18 @@ def test_keep_runs_survives_interruptions_one_ok_row_and_folder_per_cell(tmp_pat
         assert len(folders) == 6
         for folder, row in zip(folders, table, strict=True):
             assert folder.name.endswith(row["key"][:8])
-            assert json.loads((folder / "metrics.json").read_text())["sse_force"] == row["sse_force"]
+            assert (
+                json.loads((folder / "metrics.json").read_text())["sse_force"] == row["sse_force"]
+            )
 
 
 def test_ctrl_c_is_one_line_and_exit_130_and_keeps_finished_cells(tmp_path):
     """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) of a sweep on a
     local cluster of two workers: exit 130, exactly one stderr line, no worker traceback;
     every finished cell file is a whole row."""
-    body = "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
+    body = (
+        "configs: [paper/iac_1ms]\ngrid:\n  controller.lambda1: [10, 15, 20, 25, 30, 35, 40, 45]\n"
+    )
     sweep = _slow_sweep_file(tmp_path, body)
     out = tmp_path / "out"
     proc = subprocess.Popen(
@@ -407,7 +411,8 @@ def test_damaged_cell_files_are_named_and_rerun(tmp_path):
     """Truncated, empty and non-mapping cells/*.json are each named in a warning, counted as
     not done and run again; the table ends with every row ok and equal to the first run's."""
     sweep = _sweep_file(
-        tmp_path, "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002, 0.0025, 0.004]\n"
+        tmp_path,
+        "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002, 0.0025, 0.004]\n",
     )
     out = tmp_path / "out"
     first = run_sweep(sweep, out, workers=1, progress=False).rows
@@ -438,7 +443,10 @@ def test_fast_validation_resolves_every_cell_as_validating_it_whole(tmp_path):
                                   cwd=folder.resolve())  # fmt: skip
             items = [f"{k}={json.dumps(v)}" for k, v in cell.values.items()]
             whole = validate_config(apply_overrides(raw, items, cwd=folder.resolve()))
-            assert cell.raw == _reseed(whole.model_dump(mode="json"), cell.repeat)[0], (name, cell.index)
+            assert cell.raw == _reseed(whole.model_dump(mode="json"), cell.repeat)[0], (
+                name,
+                cell.index,
+            )
 
 
 def test_sweep_size_is_counted_from_lengths_and_refused_past_max_cells(tmp_path):
@@ -540,7 +548,7 @@ def test_a_second_sweep_into_the_same_folder_is_refused(tmp_path):
         fh.write("4242\n")
         fh.flush()
         fcntl.flock(fh, fcntl.LOCK_EX)
-        with pytest.raises(SweepBusy, match="in use by another sweep .process 4242"):
+        with pytest.raises(SweepBusy, match=r"in use by another sweep \(process 4242\)"):
             run_sweep(sweep, out, workers=1, progress=False)
     assert sorted(p.name for p in out.iterdir()) == [".lock"]
 
@@ -596,13 +604,36 @@ def test_sweep_plot_refuses_silent_averaging_and_compares_numbers(tmp_path):
     )
     out = tmp_path / "out"
     run_sweep(sweep, out, workers=1, progress=False)
-    with pytest.raises(SweepError, match=r"combine cells over environment.stiffness.scale \(2 values\)"):
+    with pytest.raises(
+        SweepError, match=r"combine cells over environment.stiffness.scale \(2 values\)"
+    ):
         plot_sweep(out, "simulation.dt")
     assert plot_sweep(out, "simulation.dt", where=["environment.stiffness.scale=1"]).is_file()
     assert "-max" in plot_sweep(out, "simulation.dt", agg="max").name
-    with pytest.raises(SweepError, match="both 'simulation.dt'"):
+    with pytest.raises(SweepError, match=r"both 'simulation\.dt'"):
         plot_sweep(out, "simulation.dt", "simulation.dt")
     with pytest.raises(SweepError, match="not a numeric column"):
         plot_sweep(out, "simulation.dt", "environment.stiffness.scale", metric="reason")
     assert unit_of("simulation.dt") == "s" and unit_of("sse_force") == "N²"
     assert unit_of("max_abs_position_error_mm") == "mm"
+
+
+def test_validation_progress_past_1000_cells(tmp_path):
+    """Validating more than 1000 cells reports a line every 10 % (ten in all, the last at
+    1200/1200); 1000 cells or fewer report none."""
+    from impedance_lab.sweep.engine import _validation_progress
+
+    grid = {"controller.lambda1": list(range(10, 50)), "simulation.substeps": list(range(1, 31))}
+    sweep = _sweep_file(tmp_path, "configs: [paper/iac_1ms]\ngrid: " + json.dumps(grid) + "\n")
+    spec, folder = load_sweep(sweep)
+    lines: list[str] = []
+    assert (
+        len(expand_cells(spec, folder, check=False, progress=_validation_progress(lines.append)))
+        == 1200
+    )
+    assert len(lines) == 10 and "validated 1200/1200 cells (100 %)" in lines[-1]
+    small: list[str] = []
+    report = _validation_progress(small.append)
+    for i in range(1, 1001):
+        report(i, 1000)
+    assert small == []

@@ -328,9 +328,7 @@ def _swept_columns(rows: list[dict]) -> list[str]:
 def _cmd_sweep_plot(args) -> int:
     from .sweep.plot import plot_sweep
 
-    print(
-        plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by, args.where, args.agg)
-    )
+    print(plot_sweep(args.sweep_dir, args.x, args.y, args.metric, args.by, args.where, args.agg))
     return 0
 
 

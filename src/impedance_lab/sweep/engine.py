@@ -278,7 +278,7 @@ def _probe(address: str, source: str, host: str, port: int, timeout: float) -> N
             sock.settimeout(left)
             try:
                 chunk = sock.recv(4096)
-            except (TimeoutError, socket.timeout):
+            except TimeoutError:
                 break
             except OSError:
                 chunk = b""
@@ -577,8 +577,9 @@ def _first_cell_seconds(spec: SweepSpec, folder: Path) -> float:
     from .spec import _config_path
 
     try:
-        raw = apply_overrides(load_raw(_config_path(spec.configs[0], folder)), spec.set,
-                              cwd=folder.resolve())
+        raw = apply_overrides(
+            load_raw(_config_path(spec.configs[0], folder)), spec.set, cwd=folder.resolve()
+        )
     except ImpedanceLabError:
         raw = {}
     return estimate_cell_seconds(raw)
@@ -592,10 +593,7 @@ def _validation_progress(say: Callable[[str], None]) -> Callable[[int, int], Non
         if total <= 1000 or done * 10 < state["next"] * total:
             return
         rate = done / max(time.monotonic() - state["t0"], 1e-9)
-        say(
-            f"sweep: validated {done}/{total} cells ({100 * done // total} %), "
-            f"{rate:.0f} cells/s"
-        )
+        say(f"sweep: validated {done}/{total} cells ({100 * done // total} %), {rate:.0f} cells/s")
         state["next"] = 10 * done // total + 1
 
     return report

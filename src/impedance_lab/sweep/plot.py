@@ -12,6 +12,7 @@ the colour scale of a metric that does.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -54,7 +55,7 @@ def _ordered(values: list[Any]) -> list[Any]:
         return unique
 
 
-_AGG = {"mean": np.mean, "max": np.max, "min": np.min}
+_AGG: dict[str, Callable[[list[float]], Any]] = {"mean": np.mean, "max": np.max, "min": np.min}
 _FIXED_UNITS = {"t_end": "s", "wall_s": "s", "repeat": "-", "cell": "-"}
 
 
@@ -216,9 +217,7 @@ def plot_sweep(
             raise SweepError(f"--where {item!r} leaves no rows")
     shown = {x, y, by}
     over = [
-        k
-        for k in _swept(columns)
-        if k not in shown and len({json_key(r[k]) for r in rows}) > 1
+        k for k in _swept(columns) if k not in shown and len({json_key(r[k]) for r in rows}) > 1
     ]
     if over and agg is None:
         counts = ", ".join(f"{k} ({len({json_key(r[k]) for r in rows})} values)" for k in over)
@@ -304,13 +303,26 @@ def plot_sweep(
             for i, j in zip(*np.nonzero(bad), strict=True):
                 ax.plot(j, i, "x", color="red", ms=12, mew=2.5)
                 if bad[i, j] > 1:
-                    ax.annotate(f"{bad[i, j]}×", (j, i), xytext=(6, 6),
-                                textcoords="offset points", fontsize=6, color="red")
+                    ax.annotate(
+                        f"{bad[i, j]}×",
+                        (j, i),
+                        xytext=(6, 6),
+                        textcoords="offset points",
+                        fontsize=6,
+                        color="red",
+                    )
             if heat.size <= 100:
                 for i, j in zip(*np.nonzero(np.isfinite(heat)), strict=True):
-                    ax.text(j, i - 0.28 if bad[i, j] else i, f"{heat[i, j]:.3g}", ha="center",
-                            va="center", fontsize=6, color="white",
-                            bbox={"facecolor": "black", "alpha": 0.35, "pad": 0.5, "lw": 0})
+                    ax.text(
+                        j,
+                        i - 0.28 if bad[i, j] else i,
+                        f"{heat[i, j]:.3g}",
+                        ha="center",
+                        va="center",
+                        fontsize=6,
+                        color="white",
+                        bbox={"facecolor": "black", "alpha": 0.35, "pad": 0.5, "lw": 0},
+                    )
             ax.set_xticks(
                 range(len(xs)),
                 [f"{v:g}" if isinstance(v, float) else str(v) for v in xs],

@@ -397,14 +397,13 @@ def expand_cells(
                 base.bounds(key, b.low, b.high)
             except ImpedanceLabError as exc:
                 raise SweepError(
-                    f"random.keys.{key} ({config}, low={b.low:g}, high={b.high:g}): "
-                    f"{_first(exc)}"
+                    f"random.keys.{key} ({config}, low={b.low:g}, high={b.high:g}): {_first(exc)}"
                 ) from None
         for g, z, r in itertools.product(grid_rows, zip_rows, random_rows):
             values = {**g, **z, **r}
-            units = [{k: v} for k, v in g.items()] + ([z] if z else []) + [
-                {k: v} for k, v in r.items()
-            ]
+            units = (
+                [{k: v} for k, v in g.items()] + ([z] if z else []) + [{k: v} for k, v in r.items()]
+            )
             try:
                 resolved = base.cell(values, units)
             except ImpedanceLabError as exc:
@@ -441,8 +440,9 @@ def unseeded(spec: SweepSpec, base_dir: Path) -> list[str]:
     out = []
     for config in spec.configs:
         try:
-            raw = apply_overrides(load_raw(_config_path(config, base_dir)), spec.set,
-                                  cwd=base_dir.resolve())
+            raw = apply_overrides(
+                load_raw(_config_path(config, base_dir)), spec.set, cwd=base_dir.resolve()
+            )
             dump = validate_config(raw).model_dump(mode="json")
         except ImpedanceLabError:
             continue

@@ -69,7 +69,7 @@ def read_rows(cells_dir: Path, cells: list) -> list[dict]:
     rows = []
     for cell in cells:
         path = cells_dir / f"{cell.key}.json"
-        stored, problem = read_stored(path)
+        stored, _ = read_stored(path)
         if stored is None:
             continue
         row = {"config": cell.config, **{k: _scalar(v) for k, v in cell.values.items()}}
