@@ -120,9 +120,10 @@ def _real_cluster(tmp_path: Path, workers: int = 2):
         for proc in procs:
             if proc.poll() is None:
                 os.kill(proc.pid, signal.SIGTERM)
+        deadline = time.monotonic() + 5  # a graceful close, else ended by SIGKILL
         for proc in procs:
             try:
-                proc.wait(timeout=20)
+                proc.wait(timeout=max(deadline - time.monotonic(), 0.1))
             except subprocess.TimeoutExpired:
                 os.kill(proc.pid, signal.SIGKILL)
                 proc.wait()
