@@ -188,3 +188,21 @@ def test_reader_that_stops_early_gets_no_error_line():
     code = proc.wait(timeout=60)
     assert err == ""
     assert code == 128 + signal.SIGPIPE
+
+
+def test_sweep_ends_with_the_cells_not_ok_first_ten_and_the_count():
+    """The sweep's closing list names each cell that is not ok by index, swept values,
+    status and reason: the first 10 of 12 and the count, and the cells without a row."""
+    from impedance_lab.cli import _not_ok_lines
+
+    rows = [
+        {"config": "paper/dac_1ms", "simulation.dt": 0.001 * (i + 1), "repeat": 0,
+         "status": "ok" if i % 2 else "diverged", "reason": "" if i % 2 else f"why {i}",
+         "cell": i, "key": f"k{i}"}
+        for i in range(24)
+    ]  # fmt: skip
+    lines = _not_ok_lines(rows, total=26)
+    assert lines[0] == "cells not ok (first 10 of 12):" and len(lines) == 12
+    assert lines[1] == "  cell 0 (paper/dac_1ms, simulation.dt=0.001): diverged: why 0"
+    assert lines[10].startswith("  cell 18 ") and lines[-1].startswith("2 cells have no row")
+    assert _not_ok_lines([r for r in rows if r["status"] == "ok"], total=12) == []

@@ -154,8 +154,8 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument(
         "--agg",
         choices=["mean", "max", "min"],
-        help="how cells that differ only in swept keys not plotted are combined (line mode "
-        "refuses to combine them silently: pin those keys with --where, or choose --agg)",
+        help="how cells that differ in swept keys not plotted are combined (never silently: "
+        "pin those keys with --where, or choose --agg; the title says which)",
     )
     return p
 

@@ -5,12 +5,17 @@
     grid: {simulation.dt: [0.001, 0.002]}       # full factorial over dotted keys
     zip: {}                                     # keys varying together (equal-length lists)
     random: {samples: 0, seed: 0, keys: {robot.payload.mass: {low: 0, high: 5}}}
-    repeats: 1                                  # replicas with distinct sensor seeds
+    repeats: 1                                  # replicas: every seeded stage's seed + replica
 
 Relative paths in ``set`` and swept values (URDFs, ``./plugin.py:Class`` kinds) are resolved
-against the sweep file's folder. A cell is one base config with one value per swept key (``config`` × grid × zip rows × random
-samples × repeats, in that order). Every cell is validated and built before anything runs; a
-bad one fails the whole sweep with one line naming its index, the key and the problem.
+against the sweep file's folder. A cell is one base config with one value per swept key
+(``config`` × grid × zip rows × random samples × repeats, in that order). The number of cells
+is known from the lists' lengths (:func:`count_cells`) before any is built. Each base config is
+validated and built once, then each grid value, zip row and random bound once against it; a
+cell is the base's resolved config with those values' differences (a cell whose values change
+a common part of the config, or hold a value invalid alone, is validated whole). A bad cell
+fails the whole sweep with one line naming its index, the key and the problem, before anything
+runs; a combination that only fails when it runs is a row with status ``error``.
 """
 
 from __future__ import annotations
