@@ -1,27 +1,38 @@
-"""Compare the paper's DAC and IAC, the exact-model baseline and two classics on one plot.
+"""
+Compare controllers on one plot
+===============================
 
-python examples/compare_controllers.py   # writes compare.png (refuses to overwrite it)
+The paper's DAC and IAC, the exact-model baseline and two classics on the paper's task,
+their errors on one figure.
+
+``python examples/compare_controllers.py [--out DIR]`` writes ``DIR/compare.png`` (default
+``DIR``: a new ``runs/compare-<time>`` folder, so a rerun never refuses).
 """
 
-from pathlib import Path
+import argparse
 
+from impedance_lab.outputs import default_out_dir
 from impedance_lab.plotting import plot_comparison
 from impedance_lab.runner import run_config
 
-out = Path("compare.png")
-if out.exists():
-    raise SystemExit(f"{out} exists: move it away first (outputs are never overwritten)")
+parser = argparse.ArgumentParser(description="DAC, IAC, baseline, hybrid, admittance")
+parser.add_argument("--out", help="folder to create for compare.png (default runs/compare-<time>)")
+args = parser.parse_args()
+
 results = {}
-for name in (
-    "paper/dac_1ms",
-    "paper/iac_1ms",
-    "paper/baseline_1ms",
-    "zoo/hybrid",
-    "zoo/admittance",
-):
-    run = run_config(name)  # shipped configs by name, from any folder
+for name in ("paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms", "zoo/hybrid", "zoo/admittance"):
+    run = run_config(name, ["task.duration=1.5"])  # shipped configs by name, from any folder
     results[name] = run.result
     m = run.metrics
     print(f"{name:20s} SSE(y) = {m.sse_position:.3e} m²  SSE(f_e) = {m.sse_force:.2f} N²")
-plot_comparison(results, out)
-print(f"wrote {out}")
+
+# %%
+# One figure, written into a new folder (or the one given), never over an earlier one.
+from pathlib import Path  # noqa: E402
+
+out = default_out_dir("compare") if args.out is None else Path(args.out)
+out.mkdir(parents=True, exist_ok=True)
+if (out / "compare.png").exists():
+    raise SystemExit(f"{out / 'compare.png'} exists: give another --out (outputs are never overwritten)")
+fig = plot_comparison(results, out / "compare.png")
+print(f"wrote {out / 'compare.png'}")

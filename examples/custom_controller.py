@@ -1,16 +1,22 @@
-"""A new inner controller in one file, chosen from YAML: ``custom_controller.yaml`` beside it.
+"""
+A new controller in one file
+============================
 
-A task-space PD with gravity compensation and force feedforward:
+A new inner controller in one file, chosen from YAML: ``custom_controller.yaml`` beside it
+says ``kind: ./custom_controller.py:TaskPD``. A task-space PD with gravity compensation and
+force feedforward:
+
     τ = Jᵀ [K_p (x_t − x) + K_v (ẋ_t − ẋ) + f_e] + g(q)
 
 It follows the force target only through position, so K_p must be far stiffer than the wall
 (K_e ≈ 10⁴ N/m): with K_p = 2.5·10⁵ N/m it matches the adaptive controllers' SSE(f_e); at
-4·10⁴ N/m the contact chatters (try it with --set controller.Kp=4e4).
+4·10⁴ N/m the contact chatters (try it with ``--set controller.Kp=4e4``).
 
-    impedance-lab run examples/custom_controller.yaml      # kind: ./custom_controller.py:TaskPD
-    python examples/custom_controller.py                   # the same from Python
+``impedance-lab run examples/custom_controller.yaml`` or ``python examples/custom_controller.py``
+(the same from Python). A custom controller runs on the Python engine.
 """
 
+import tempfile
 from pathlib import Path
 
 from pydantic import Field
@@ -42,10 +48,12 @@ class TaskPD(Controller):
 
 
 if __name__ == "__main__":
+    from impedance_lab.plotting import plot_run
     from impedance_lab.runner import run_config
 
-    m = run_config(Path(__file__).with_name("custom_controller.yaml")).metrics
-    print(
-        f"{m.controller}: {m.status}, SSE(y) = {m.sse_position:.3e} m², "
-        f"SSE(f_e) = {m.sse_force:.2f} N², max |y error| = {m.max_abs_position_error_mm:.3f} mm"
-    )
+    here = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
+    run = run_config(here / "custom_controller.yaml")
+    print(run)
+    print(f"engine: {run.result.meta.get('engine', '?')}")
+    with tempfile.TemporaryDirectory() as tmp:
+        fig = plot_run(run.result, Path(tmp) / "task_pd.png")

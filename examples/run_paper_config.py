@@ -1,18 +1,25 @@
-"""Run one paper config from Python, change a gain, and print the Table 1 numbers.
+"""
+Run a paper config and change a gain
+====================================
 
-python examples/run_paper_config.py
+Run the paper's IAC at T_s = 1 ms from Python, once with the paper's gains and once with a
+stiffer K_D (a scalar: every task axis), print Table 1's numbers, and plot the runs' errors.
+
+``python examples/run_paper_config.py``
 """
 
-from pathlib import Path
-
+from impedance_lab.plotting import plot_comparison
 from impedance_lab.runner import run_config
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs" / "paper"
+runs = {}
+for overrides in ([], ["controller.K_D=3000"]):
+    run = run_config("paper/iac_1ms", overrides)  # a shipped config by name
+    print(run)  # one line: name, controller, status, steps, key metrics
+    runs[" ".join(overrides) or "paper gains"] = run.result
 
-for overrides in ([], ["controller.K_D=[3000, 3000]"]):
-    run = run_config(CONFIGS / "iac_1ms.yaml", overrides)
-    m = run.metrics
-    print(
-        f"IAC {overrides or '(paper gains)'}: SSE(y) = {m.sse_position:.3e} m², "
-        f"SSE(f_e) = {m.sse_force:.2f} N², max |y error| = {m.max_abs_position_error_mm:.3f} mm"
-    )
+# %%
+# Both runs on one figure: the tangent position error [mm] and the force error [N].
+import tempfile  # noqa: E402
+
+with tempfile.TemporaryDirectory() as tmp:
+    fig = plot_comparison(runs, f"{tmp}/iac_gains.png")

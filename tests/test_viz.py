@@ -8,6 +8,7 @@ import re
 import shutil
 import subprocess
 import sys
+import threading
 
 import numpy as np
 import pytest
@@ -97,18 +98,87 @@ def test_cli_view_html_and_no_leftover_server(run_dir, tmp_path):
     assert _meshcat_pids() <= before
 
 
-def test_replay_plays_at_the_requested_speed_and_stops_its_server(run_dir):
-    """A replay at 15× real time of a 1.5 s run lasts ≈ 0.1 s, prints the URL, and ends its server."""
+def _open_page(url: str, stop: threading.Event) -> None:
+    """Act as a browser page: open meshcat's websocket at ``url`` and keep it until ``stop``."""
+    import asyncio
+
+    from tornado.websocket import websocket_connect
+
+    ws_url = url.replace("http://", "ws://").split("/static")[0] + "/"
+
+    async def hold() -> None:
+        conn = await websocket_connect(ws_url)
+        while not stop.is_set():
+            await asyncio.sleep(0.05)
+        conn.close()
+
+    asyncio.run(hold())
+
+
+def test_replay_waits_for_a_browser_then_plays_once_at_speed_and_stops_its_server(run_dir):
+    """Without --loop a replay starts only when a page connects, plays the 1.5 s run once at
+    15× real time (≈ 0.1 s), says so, and ends its server."""
     import time
 
-    lines = []
+    lines: list[str] = []
+    before = _meshcat_pids()
+    stop = threading.Event()
+
+    def announce(line: str) -> None:
+        lines.append(line)
+        if "http://127.0.0.1" in line and len(lines) == 1:
+            url = line.split()[1]
+            threading.Thread(target=_open_page, args=(url, stop), daemon=True).start()
+
+    t0 = time.perf_counter()
+    try:
+        replay(run_dir, speed=15.0, announce=announce, exit_after=60.0)
+    finally:
+        stop.set()
+    elapsed = time.perf_counter() - t0
+    assert "open it in a browser" in lines[0] and "ends after playing once" in lines[0]
+    assert lines[-1] == "replayed once: done"
+    assert 0.1 < elapsed < 60.0
+    assert _meshcat_pids() <= before
+
+
+def test_replay_without_a_browser_keeps_serving_until_exit_after(run_dir):
+    """With nobody watching, a replay keeps serving (it does not end after one silent play)
+    until --exit-after, then says why it ended and leaves no server."""
+    import time
+
+    lines: list[str] = []
     before = _meshcat_pids()
     t0 = time.perf_counter()
-    replay(run_dir, speed=15.0, announce=lines.append)
+    replay(run_dir, speed=100.0, announce=lines.append, exit_after=1.0)
     elapsed = time.perf_counter() - t0
-    assert lines and "http://127.0.0.1" in lines[0]
-    assert elapsed > 0.1
+    assert elapsed >= 1.0  # a 1.5 s run at 100× would have played in 15 ms
+    assert lines[-1].startswith("no browser opened") and "1 s" in lines[-1]
     assert _meshcat_pids() <= before
+
+
+def test_cli_view_exit_after_ends_a_looping_replay(run_dir):
+    """`view RUN --loop --exit-after 1` ends by itself with exit code 0 (tests never hang)."""
+    import time
+
+    t0 = time.perf_counter()
+    assert main(["view", str(run_dir), "--loop", "--speed", "100", "--exit-after", "1"]) == 0
+    assert 1.0 <= time.perf_counter() - t0 < 30.0
+
+
+def test_view_of_a_folder_of_runs_lists_them(run_dir, tmp_path, capsys):
+    """`view` of a folder holding run folders (a reproduction's) names the runs inside."""
+    import shutil as _sh
+
+    parent = tmp_path / "reproduce-x"
+    parent.mkdir()
+    for name in ("dac_1ms", "iac_1ms"):
+        _sh.copytree(run_dir, parent / name)
+    assert main(["view", str(parent)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "holds 2 run folders" in err
+    assert str(parent / "dac_1ms") in err and str(parent / "iac_1ms") in err
 
 
 def test_live_view_during_a_run(tmp_path):

@@ -1,3 +1,4 @@
+# The IAC (eqs. 15-23) on the double pendulum's 6 base parameters, pressing on its wall.
 extends: _base.yaml
 name: double_pendulum_iac
 controller:

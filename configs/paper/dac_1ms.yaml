@@ -1,3 +1,4 @@
+# The paper's DAC (eqs. 8-14, gains of Section 5) at T_s = 1 ms.
 extends: _dac.yaml
 name: dac_1ms
 simulation:

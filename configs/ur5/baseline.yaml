@@ -1,3 +1,4 @@
+# Exact-model inverse dynamics on the UR5 pressing on a table (6-D task, T_s = 1 ms).
 extends: _base.yaml
 name: ur5_table_baseline
 controller: {kind: baseline, Kp: 900.0, Kv: 60.0}

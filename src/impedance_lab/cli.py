@@ -54,6 +54,16 @@ def _add_host(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_exit_after(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--exit-after",
+        type=_number,
+        metavar="SECONDS",
+        help="stop serving the viewer after this many seconds, whatever happened (for tests "
+        "and scripts)",
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
@@ -75,7 +85,13 @@ def _parser() -> argparse.ArgumentParser:
         metavar="KEY=VALUE",
         help="override a config value, VALUE in YAML, e.g. --set controller.K1=[4000,4000]",
     )
-    run.add_argument("--view", action="store_true", help="watch in meshcat while it simulates")
+    run.add_argument(
+        "--view",
+        action="store_true",
+        help="watch in meshcat: it simulates once a browser opens the URL, then keeps serving "
+        "until Ctrl-C",
+    )
+    _add_exit_after(run)
     run.add_argument("--no-plot", action="store_true", help="skip plot.png")
     _add_host(run)
 
@@ -89,7 +105,12 @@ def _parser() -> argparse.ArgumentParser:
     view.add_argument("run_dir", type=Path, help="a folder written by 'run' or 'reproduce'")
     view.add_argument("--html", type=Path, help="write a self-contained HTML animation and exit")
     view.add_argument("--speed", type=_number, default=1.0, help="playback speed, 0.01 to 100")
-    view.add_argument("--loop", action="store_true", help="replay until interrupted")
+    view.add_argument(
+        "--loop",
+        action="store_true",
+        help="replay until Ctrl-C (default: play once, when a browser has opened the URL)",
+    )
+    _add_exit_after(view)
     view.add_argument("--fps", type=_number, default=30.0, help="frames per second, up to 240")
     view.add_argument("--at", type=_number, help="with --html: the instant [s] shown first")
     view.add_argument(
@@ -104,9 +125,14 @@ def _parser() -> argparse.ArgumentParser:
         "section",
         nargs="?",
         help="only this config section: controller, task.position, task.force, "
-        "environment.stiffness, environment.sensor",
+        "environment.stiffness, environment.sensor, environment.sensor_faults, "
+        "simulation.actuator_faults",
     )
-    sub.add_parser("configs", help="the shipped configs, runnable by name from any folder")
+    sub.add_parser(
+        "configs",
+        help="the shipped configs (runnable by name from any folder), their _ fragments, "
+        "studies and tune files",
+    )
 
     sw = sub.add_parser("sweep", help="run a sweep file (or a shipped study) on Dask")
     sw.add_argument("sweep", help="sweep YAML, or a shipped study (sample_rate_stability)")
@@ -147,11 +173,25 @@ def _cmd_run(args) -> int:
     config = resolve_config(args.config)
     observer = None
     viewer = None
+    deadline = None
     if args.view:
-        from .viz import LiveViewer
+        import time
 
+        from .viz import LiveViewer
+        from .viz.replay import check_exit_after
+
+        check_exit_after(args.exit_after)
+        if args.exit_after is not None:
+            deadline = time.monotonic() + args.exit_after
         viewer = LiveViewer.for_config(config, args.overrides, host=args.host)
-        print(f"meshcat: {viewer.url}", flush=True)
+        print(
+            f"meshcat: {viewer.url} - open it in a browser: the run starts when a page "
+            "connects, and the viewer keeps serving after it until Ctrl-C"
+            + (f" (or {args.exit_after:g} s)" if args.exit_after is not None else ""),
+            flush=True,
+        )
+        if not viewer.wait_for_browser(deadline):
+            print("no browser connected: simulating anyway", flush=True)
         observer = viewer.observe
     try:
         run = run_config(
@@ -162,9 +202,18 @@ def _cmd_run(args) -> int:
             observer=observer,
             plot=not args.no_plot,
         )
+        if viewer is not None:
+            _report_run(run)
+            print(f"meshcat: still serving {viewer.url}; Ctrl-C ends it", flush=True)
+            viewer.hold(deadline)
+            return EXIT_DIVERGED if run.metrics.status != "ok" else 0
     finally:
         if viewer is not None:
             viewer.close()
+    return _report_run(run)
+
+
+def _report_run(run) -> int:
     m = run.metrics
     ok = m.status == "ok"
     print(
@@ -209,7 +258,14 @@ def _cmd_view(args) -> int:
         )
         print(f"wrote {path}")
         return 0
-    replay(args.run_dir, speed=args.speed, loop=args.loop, fps=args.fps, host=args.host)
+    replay(
+        args.run_dir,
+        speed=args.speed,
+        loop=args.loop,
+        fps=args.fps,
+        host=args.host,
+        exit_after=args.exit_after,
+    )
     return 0
 
 
@@ -227,13 +283,36 @@ def _cmd_list(args) -> int:
 
 
 def _cmd_configs(args) -> int:
-    from .resources import configs_dir, shipped_configs
+    from .resources import (
+        configs_dir,
+        shipped_configs,
+        shipped_studies,
+        shipped_tunes,
+        studies_dir,
+        study_description,
+        tunes_dir,
+    )
 
-    items = shipped_configs()
-    width = max(len(name) for name, _, _ in items)
-    for name, _, about in items:
-        print(f"{name:<{width}}  {about}")
-    print(f"\n{len(items)} configs in {configs_dir()}; run one with '{PROG} run NAME'")
+    runs = shipped_configs()
+    fragments = shipped_configs(fragments=True)
+    studies = [(name, path, study_description(path)) for name, path in shipped_studies()]
+    tunes = shipped_tunes()
+    width = max(len(name) for name, _, _ in [*runs, *fragments, *studies, *tunes])
+
+    def section(title: str, items: list, hint: str) -> None:
+        print(f"{title} ({len(items)}; {hint})")
+        for name, _, about in items:
+            print(f"  {name:<{width}}  {about}")
+        if not items:
+            print("  (none shipped)")
+        print()
+
+    section("configs", runs, f"'{PROG} run NAME'; in {configs_dir()}")
+    section("fragments", fragments, "not runs: other configs say 'extends: NAME'")
+    section("studies", studies, f"'{PROG} sweep NAME'; in {studies_dir()}")
+    section("tune files", tunes, f"in {tunes_dir()}")
+    print(f"{len(runs)} configs, {len(fragments)} fragments, {len(studies)} studies, "
+          f"{len(tunes)} tune files")
     return 0
 
 

@@ -71,6 +71,18 @@ class Metrics:
         """Plain dict for JSON."""
         return asdict(self)
 
+    def __repr__(self) -> str:
+        """One line: status, controller, T_s and Table 1's numbers (``as_dict()`` has all)."""
+        head = f"Metrics({self.controller}, {self.status}, dt={self.dt:g} s, steps={self.steps}"
+        if self.status != "ok":
+            return f"{head}, t_end={self.t_end:g} s, reason={self.reason!r})"
+        return (
+            f"{head}, sse_position={self.sse_position:.4g} m², "
+            f"sse_force={self.sse_force:.4g} N², "
+            f"max_abs_position_error_mm={self.max_abs_position_error_mm:.4g}, "
+            f"max_abs_force_error={self.max_abs_force_error:.4g} N)"
+        )
+
 
 def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(I − S)(x_d − x) and (I − S)(ẋ_d − ẋ) on translational rows, each (K+1, n) [m, m/s],

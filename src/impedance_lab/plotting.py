@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from .metrics import tangent_errors
 from .simulation.result import Result
 
-__all__ = ["plot_comparison", "plot_figure4", "plot_run"]
+__all__ = ["plot_comparison", "plot_figure4", "plot_joints", "plot_run"]
 
 
 def _tangent_error_mm(result: Result) -> np.ndarray:
@@ -35,8 +35,12 @@ def _label(result: Result) -> str:
     return f"{result.meta.get('name') or result.controller} (T_s = {result.dt * 1e3:g} ms)"
 
 
-def plot_run(result: Result, path: str | Path) -> None:
-    """Tangent position error [mm], contact force vs desired [N] and force error [N] vs t [s]."""
+def plot_run(result: Result, path: str | Path) -> Figure:
+    """Tangent position error [mm], contact force vs desired [N] and force error [N] vs t [s].
+
+    Returns:
+        The figure, already saved to ``path``.
+    """
     fig = Figure(figsize=(7, 8))
     axes = fig.subplots(3, 1, sharex=True)
     t = result.t
@@ -63,10 +67,15 @@ def plot_run(result: Result, path: str | Path) -> None:
     top = 0.93 if "\n" in status else 0.95
     fig.subplots_adjust(left=0.12, right=0.97, bottom=0.06, top=top, hspace=0.08)
     fig.savefig(path, dpi=110)
+    return fig
 
 
-def plot_figure4(dac: Result, iac: Result, path: str | Path) -> None:
-    """The paper's Figure 4: a) DAC and b) IAC position and contact-force errors vs time."""
+def plot_figure4(dac: Result, iac: Result, path: str | Path) -> Figure:
+    """The paper's Figure 4: a) DAC and b) IAC position and contact-force errors vs time.
+
+    Returns:
+        The figure, already saved to ``path``.
+    """
     fig = Figure(figsize=(10, 6))
     axes = fig.subplots(2, 2, sharex=True)
     for col, (res, tag) in enumerate(((dac, "a) DAC"), (iac, "b) IAC"))):
@@ -81,10 +90,15 @@ def plot_figure4(dac: Result, iac: Result, path: str | Path) -> None:
     fig.suptitle("Position and contact force errors (cf. paper Figure 4)", fontsize=11)
     fig.subplots_adjust(left=0.08, right=0.98, bottom=0.09, top=0.9, hspace=0.12, wspace=0.22)
     fig.savefig(path, dpi=110)
+    return fig
 
 
-def plot_comparison(results: Mapping[str, Result], path: str | Path) -> None:
-    """Several runs on one figure: tangent error [mm] and force error [N] against t [s]."""
+def plot_comparison(results: Mapping[str, Result], path: str | Path) -> Figure:
+    """Several runs on one figure: tangent error [mm] and force error [N] against t [s].
+
+    Returns:
+        The figure, already saved to ``path``.
+    """
     fig = Figure(figsize=(8, 6))
     axes = fig.subplots(2, 1, sharex=True)
     for label, res in results.items():
@@ -98,3 +112,39 @@ def plot_comparison(results: Mapping[str, Result], path: str | Path) -> None:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    return fig
+
+
+def plot_joints(result: Result, path: str | Path | None = None) -> Figure:
+    """Joint positions [rad], velocities [rad/s] and torques [N·m] against t [s], one line per
+    joint (the commanded torque τ, and the applied one dashed where actuator faults alter it).
+
+    Args:
+        result: A run's log.
+        path: Where to save the PNG; None saves nothing.
+
+    Returns:
+        The figure.
+    """
+    fig = Figure(figsize=(8, 7))
+    axes = fig.subplots(3, 1, sharex=True)
+    t = result.t
+    for j in range(result.q.shape[1]):
+        colour = f"C{j % 10}"
+        axes[0].plot(t, result.q[:, j], color=colour, label=f"q{j + 1}")
+        axes[1].plot(t, result.dq[:, j], color=colour, label=f"dq{j + 1}")
+        axes[2].plot(t, result.tau[:, j], color=colour, label=f"τ{j + 1}")
+        if result.tau_applied is not None:
+            axes[2].plot(t, result.tau_applied[:, j], color=colour, ls="--", lw=0.8)
+    axes[0].set_ylabel("q [rad]")
+    axes[1].set_ylabel("q̇ [rad/s]")
+    axes[2].set_ylabel("τ [N·m]")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=7, ncol=min(result.q.shape[1], 4))
+    fig.suptitle(_label(result) + ("" if result.ok else f" — {result.status}"), fontsize=9)
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.95, hspace=0.1)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig

@@ -371,16 +371,21 @@ class Registry:
                         "description": f.description or "",
                     }
                 )
-            doc = (cls.__doc__ or "").strip().splitlines()
             out.append(
                 {
                     "kind": kind,
                     "origin": self._origin.get(kind, ""),
-                    "summary": doc[0] if doc else "",
+                    "summary": _summary(cls.__doc__),
                     "keys": keys,
                 }
             )
         return out
+
+
+def _summary(doc: str | None) -> str:
+    """A docstring's first paragraph on one line (its whole first sentence, never cut)."""
+    paragraph = (doc or "").strip().split("\n\n", 1)[0]
+    return " ".join(paragraph.split())
 
 
 def _type_name(annotation: Any) -> str:

@@ -4,12 +4,14 @@ A wheel carries the top-level ``configs/`` and ``urdf/`` folders as package data
 ``impedance_lab/_data/`` (copied at build time, see ``setup.py``); a source checkout or an
 editable install reads them in place. Shipped configs are named by their path below
 ``configs/`` without ``.yaml``: ``paper/iac_1ms``, ``ur5/dac``. Studies (sweep files) live in
-the package itself, ``impedance_lab/studies/``, named by file stem.
+the package itself, ``impedance_lab/studies/``, and tune files in ``impedance_lab/tunes/``,
+both named by file stem.
 """
 
 from __future__ import annotations
 
 import importlib.resources
+import re
 from pathlib import Path
 
 from .exceptions import ConfigError, ImpedanceLabError
@@ -17,11 +19,15 @@ from .exceptions import ConfigError, ImpedanceLabError
 __all__ = [
     "configs_dir",
     "data_root",
+    "describe_file",
     "resolve_config",
     "resolve_study",
     "shipped_configs",
     "shipped_studies",
+    "shipped_tunes",
     "studies_dir",
+    "study_description",
+    "tunes_dir",
 ]
 
 
@@ -47,23 +53,41 @@ def configs_dir() -> Path:
     return data_root() / "configs"
 
 
-def shipped_configs() -> list[tuple[str, Path, str]]:
-    """(name, path, first comment line) of every runnable shipped config, sorted by name.
+_SENTENCE_END = re.compile(r"(?<=[.?!])\s+(?=[A-Z(`'\"])")
 
-    Files starting with ``_`` are fragments that others extend, not listed.
+
+def describe_file(path: Path) -> str:
+    """The first sentence of a YAML file's leading comment block (the whole sentence, however
+    many comment lines it takes), or "" when the file starts with no comment."""
+    block: list[str] = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        stripped = line.strip()
+        if not stripped.startswith("#"):
+            break
+        block.append(stripped.lstrip("#").strip())
+    text = " ".join(b for b in block if b)
+    if not text:
+        return ""
+    first = _SENTENCE_END.split(text, maxsplit=1)[0].strip()
+    return first[:-1] + "." if first.endswith(":") else first
+
+
+def shipped_configs(fragments: bool = False) -> list[tuple[str, Path, str]]:
+    """(name, path, description) of the shipped configs, sorted by name.
+
+    The description is the first sentence of the file's leading comment. Files starting with
+    ``_`` are fragments that others extend (``extends: paper/_base``), not runs: listed only
+    with ``fragments=True``, and then alone.
+
+    Args:
+        fragments: List the ``_`` fragments instead of the runnable configs.
     """
     root = configs_dir()
-    out = []
-    for path in sorted(root.glob("*/*.yaml")):
-        if path.name.startswith("_"):
-            continue
-        first = ""
-        for line in path.read_text(encoding="utf-8").splitlines():
-            if line.startswith("#"):
-                first = line.lstrip("# ").strip()
-                break
-        out.append((f"{path.parent.name}/{path.stem}", path, first))
-    return out
+    return [
+        (f"{path.parent.name}/{path.stem}", path, describe_file(path))
+        for path in sorted(root.glob("*/*.yaml"))
+        if path.name.startswith("_") == fragments
+    ]
 
 
 def resolve_config(name_or_path: str | Path) -> Path:
@@ -103,6 +127,31 @@ def studies_dir() -> Path:
 def shipped_studies() -> list[tuple[str, Path]]:
     """(name, path) of every shipped study, sorted."""
     return [(p.stem, p) for p in sorted(studies_dir().glob("*.yaml"))]
+
+
+def study_description(path: Path) -> str:
+    """A sweep file's ``description:`` (its first sentence of comment when it has none)."""
+    from .config.yaml_io import read_yaml_text
+
+    try:
+        data = read_yaml_text(path.read_bytes(), str(path))
+    except ImpedanceLabError:
+        data = None
+    text = data.get("description") if isinstance(data, dict) else None
+    return text.strip() if isinstance(text, str) and text.strip() else describe_file(path)
+
+
+def tunes_dir() -> Path:
+    """The shipped tune files, ``impedance_lab/tunes/`` (may be absent: then none are shipped)."""
+    return Path(__file__).resolve().parent / "tunes"
+
+
+def shipped_tunes() -> list[tuple[str, Path, str]]:
+    """(name, path, description) of every shipped tune file (``tunes/*.yaml``), sorted."""
+    folder = tunes_dir()
+    if not folder.is_dir():
+        return []
+    return [(p.stem, p, study_description(p)) for p in sorted(folder.glob("*.yaml"))]
 
 
 def resolve_study(name_or_path: str | Path) -> Path:

@@ -45,6 +45,22 @@ class Run:
     metrics: Metrics
     out_dir: Path | None = None
 
+    def __repr__(self) -> str:
+        """One line: name, status, steps, the key metrics and the folder (not the config)."""
+        m = self.metrics
+        where = f", out_dir={str(self.out_dir)!r}" if self.out_dir is not None else ""
+        if m.status != "ok":
+            numbers = f"t_end={m.t_end:g} s, reason={m.reason!r}"
+        else:
+            numbers = (
+                f"sse_position={m.sse_position:.4g} m², sse_force={m.sse_force:.4g} N², "
+                f"max_abs_position_error_mm={m.max_abs_position_error_mm:.4g}"
+            )
+        return (
+            f"Run({self.config.name!r}, {m.controller}, {m.status}, steps={m.steps}, "
+            f"{numbers}{where})"
+        )
+
 
 def run_config(
     path: str | Path,

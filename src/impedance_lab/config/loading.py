@@ -133,11 +133,40 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
                 pass
         if not parent_path.is_file():
             raise ConfigError(
-                [("extends", f"{parent_path} does not exist (nor a shipped config {parent!r})")],
+                [
+                    (
+                        "extends",
+                        f"{parent_path} does not exist (nor a shipped config {parent!r})"
+                        + _suggest_shipped(parent),
+                    )
+                ],
                 str(path),
             )
         merged = _deep_merge(merged, load_raw(parent_path, (*_seen, path)))
     return _deep_merge(merged, data)
+
+
+def _suggest_shipped(parent: str) -> str:
+    """``; did you mean 'extends: paper/_base'?`` for a path whose tail names a shipped config
+    (or fragment), else the closest shipped names, else ""."""
+    import difflib
+
+    from ..exceptions import ImpedanceLabError
+    from ..resources import configs_dir
+
+    try:
+        root = configs_dir()
+        names = sorted(f"{p.parent.name}/{p.stem}" for p in root.glob("*/*.yaml"))
+    except (ImpedanceLabError, OSError):
+        return ""
+    parts = Path(parent.removesuffix(".yaml")).parts
+    tail = "/".join(parts[-2:])
+    if tail in names:
+        return f"; did you mean 'extends: {tail}'?"
+    close = difflib.get_close_matches(tail, names, n=3, cutoff=0.6)
+    if close:
+        return "; did you mean " + " or ".join(f"'extends: {c}'" for c in close) + "?"
+    return ""
 
 
 def parse_override(item: str) -> tuple[list[str], Any]:

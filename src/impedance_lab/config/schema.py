@@ -205,11 +205,12 @@ class TaskConfig(_Strict):
 
 
 class ImpedanceConfig(_Strict):
-    """Target impedance of eqs. 4–7 (diagonal), one value per task axis."""
+    """Target impedance of eqs. 4–7 (diagonal): one value per task axis, or one number for
+    every axis."""
 
-    M_d: list[PositiveFloat] = Field(description="[kg | kg·m²]")
-    K_d: list[NonNegativeFloat] = Field(description="[N/m | N·m/rad]")
-    B_d: Literal["critical"] | list[NonNegativeFloat] = Field(
+    M_d: PositiveFloat | list[PositiveFloat] = Field(description="[kg | kg·m²]")
+    K_d: NonNegativeFloat | list[NonNegativeFloat] = Field(description="[N/m | N·m/rad]")
+    B_d: Literal["critical"] | NonNegativeFloat | list[NonNegativeFloat] = Field(
         "critical", description="[N·s/m] or 'critical' = 2 sqrt(M_d K_d)"
     )
 

@@ -21,10 +21,10 @@ NonNegative = Annotated[float, Field(ge=0)]
 class AdmittanceConfig(PluginConfig):
     """An admittance shapes a reference; a stiff joint PD tracks it."""
 
-    M: list[Positive] = Field(description="admittance mass, one per task axis [kg | kg·m²]")
-    D: list[NonNegative] = Field(description="admittance damping, per axis [N·s/m | N·m·s/rad]")
-    K: list[NonNegative] = Field(
-        description="admittance stiffness, per axis, 0 along the force [N/m]"
+    M: Positive | list[Positive] = Field(description="admittance mass, scalar (every axis) or one per task axis [kg | kg·m²]")
+    D: NonNegative | list[NonNegative] = Field(description="admittance damping, scalar or one per task axis [N·s/m | N·m·s/rad]")
+    K: NonNegative | list[NonNegative] = Field(
+        description="admittance stiffness, scalar or one per task axis, 0 along the force [N/m]"
     )
     inner_bandwidth: Positive = Field(
         100.0, description="ω_i of the joint PD: K_p = M_jj ω_i², K_v = 2 M_jj ω_i at q(0) [rad/s]"

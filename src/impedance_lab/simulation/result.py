@@ -71,6 +71,15 @@ class Result:
     tau_applied: np.ndarray | None = None
     f_friction: np.ndarray | None = None
 
+    def __repr__(self) -> str:
+        """One line: controller, status, samples, duration and size (not the arrays)."""
+        stop = "" if self.ok else f", reason={self.reason!r}"
+        return (
+            f"Result({self.controller}, {self.status}, steps={self.steps}, "
+            f"t_end={float(self.t[-1]) if len(self.t) else 0.0:g} s, dt={self.dt:g} s, "
+            f"nq={self.q.shape[1] if self.q.ndim == 2 else 0}, task_axes={list(self.task_axes)}{stop})"
+        )
+
     @property
     def steps(self) -> int:
         """Number of samples logged (K + 1)."""

@@ -19,7 +19,15 @@ from ..outputs import write_text_atomic
 from ..robot.model import RobotModel
 from .scene import MeshcatScene
 
-__all__ = ["LiveViewer", "RunData", "export_html", "load_run", "replay"]
+__all__ = [
+    "LiveViewer",
+    "RunData",
+    "check_exit_after",
+    "export_html",
+    "load_run",
+    "replay",
+    "run_folders_in",
+]
 
 
 @dataclass
@@ -102,17 +110,35 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
+def run_folders_in(folder: Path) -> list[Path]:
+    """The run folders (holding config.yaml and trajectory.csv) directly inside ``folder``."""
+    try:
+        children = sorted(p for p in folder.iterdir() if p.is_dir())
+    except OSError:
+        return []
+    return [
+        p for p in children if (p / "config.yaml").is_file() and (p / "trajectory.csv").is_file()
+    ]
+
+
 def load_run(run_dir: str | Path) -> RunData:
     """Read ``config.yaml`` and ``trajectory.csv`` of a run folder.
 
     Raises:
-        ImpedanceLabError: The folder is not a run folder (missing files are named) or one of
-            its files is damaged.
+        ImpedanceLabError: The folder is not a run folder (missing files are named; a folder of
+            run folders, such as a reproduction's, lists them) or one of its files is damaged.
     """
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise ImpedanceLabError(f"{run_dir} is not a folder (give a folder written by 'run')")
     missing = [n for n in ("config.yaml", "trajectory.csv") if not (run_dir / n).is_file()]
+    inside = run_folders_in(run_dir) if missing else []
+    if inside:
+        shown = ", ".join(str(p) for p in inside[:20])
+        more = f" and {len(inside) - 20} more" if len(inside) > 20 else ""
+        raise ImpedanceLabError(
+            f"{run_dir} holds {len(inside)} run folders, not a run: view one of {shown}{more}"
+        )
     if missing:
         raise ImpedanceLabError(
             f"{run_dir} is not a run folder: missing {', '.join(missing)} "
@@ -196,6 +222,32 @@ def export_html(
     return html_path
 
 
+def check_exit_after(exit_after: float | None) -> None:
+    """Refuse an ``--exit-after`` that is not a finite number of seconds ≥ 0.
+
+    Raises:
+        ImpedanceLabError: Naming ``--exit-after``.
+    """
+    if exit_after is not None and not (math.isfinite(exit_after) and exit_after >= 0):
+        raise ImpedanceLabError(
+            f"--exit-after must be a finite number of seconds >= 0, got {exit_after}"
+        )
+
+
+def _left(deadline: float | None) -> float | None:
+    return None if deadline is None else max(0.0, deadline - time.monotonic())
+
+
+def _wait_for_browser(scene: MeshcatScene, deadline: float | None) -> bool:
+    """Wait (Ctrl-C-able, in short slices) until a page connected; False at the deadline."""
+    while True:
+        left = _left(deadline)
+        if scene.wait_for_client(0.25 if left is None else min(0.25, left)):
+            return True
+        if left is not None and left <= 0:
+            return False
+
+
 def replay(
     run_dir: str | Path,
     speed: float = 1.0,
@@ -203,18 +255,45 @@ def replay(
     fps: float = 30.0,
     announce: Callable[[str], None] = print,
     host: str = "127.0.0.1",
+    exit_after: float | None = None,
 ) -> None:
     """Play a run in a meshcat server bound to ``host`` (loopback by default) at ``speed`` ×
-    real time.
+    real time, and keep serving while someone can watch.
 
-    Prints the viewer URL; works without a display. Ends the server on return or Ctrl-C.
+    Without ``loop`` it waits for a browser page to open the printed URL, plays the run once
+    and returns; with ``loop`` it replays until Ctrl-C. Works without a display. Ends the
+    server on return or Ctrl-C.
+
+    Args:
+        run_dir: A run folder.
+        speed: Playback speed, 0.01 to 100 [-].
+        loop: Replay until interrupted.
+        fps: Frames per second of run time, up to 240 [1/s].
+        announce: Where the URL and what happens next are printed.
+        host: Address the viewer binds.
+        exit_after: End after this many seconds [s] whatever happened (for tests and scripts);
+            None waits as described above.
     """
     check_playback(fps=fps, speed=speed)
+    check_exit_after(exit_after)
     data = load_run(run_dir)
+    deadline = None if exit_after is None else time.monotonic() + exit_after
     with _scene_for(data, host) as scene:
-        announce(
-            f"meshcat: {scene.url}  ({data.name}, {data.t[-1]:.2f} s at {speed:g}x; Ctrl-C to stop)"
+        plan = (
+            "replaying until Ctrl-C"
+            if loop
+            else "the replay starts when a browser opens it and ends after playing once; "
+            "Ctrl-C stops"
         )
+        if exit_after is not None:
+            plan += f"; ends after {exit_after:g} s at most"
+        announce(
+            f"meshcat: {scene.url}  ({data.name}, {data.t[-1]:.2f} s at {speed:g}x) "
+            f"- open it in a browser: {plan}"
+        )
+        if not loop and not _wait_for_browser(scene, deadline):
+            announce(f"no browser opened {scene.url} within {exit_after:g} s: done")
+            return
         while True:
             start = time.perf_counter()
             frame_times = np.arange(data.t[0], data.t[-1] + 1e-12, 1.0 / fps)
@@ -222,9 +301,16 @@ def replay(
                 qk = np.array([np.interp(tk, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
                 scene.show(qk, float(np.interp(tk, data.t, data.force)))
                 delay = start + (tk - data.t[0]) / speed - time.perf_counter()
+                left = _left(deadline)
+                if left is not None and left <= max(delay, 0.0):
+                    if left > 0:
+                        time.sleep(left)
+                    announce(f"--exit-after {exit_after:g} s reached: done")
+                    return
                 if delay > 0:
                     time.sleep(delay)
             if not loop:
+                announce("replayed once: done")
                 break
 
 
@@ -285,6 +371,23 @@ class LiveViewer:
         delay = self._start + t / self.speed - time.perf_counter()
         if delay > 0:
             time.sleep(delay)
+
+    def wait_for_browser(self, deadline: float | None = None) -> bool:
+        """Block until a browser page opened :attr:`url` (True) or ``deadline`` (a
+        ``time.monotonic()`` value) passed (False)."""
+        return _wait_for_browser(self.scene, deadline)
+
+    def hold(self, deadline: float | None = None) -> None:
+        """Keep serving the last pose until Ctrl-C or ``deadline`` (``time.monotonic()``);
+        Ctrl-C here is the normal way to stop watching and returns quietly."""
+        try:
+            while True:
+                left = _left(deadline)
+                if left is not None and left <= 0:
+                    return
+                time.sleep(0.25 if left is None else min(0.25, left))
+        except KeyboardInterrupt:
+            return
 
     def close(self) -> None:
         """End the meshcat server."""

@@ -21,6 +21,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 
@@ -159,6 +160,9 @@ class MeshcatScene:
         self._server_proc: subprocess.Popen | None = None
         proc, zmq_url, _ = start_server(host)
         self._server_proc = proc
+        self.clients = 0  # browser pages connected now
+        self.ever_connected = threading.Event()
+        threading.Thread(target=self._read_clients, args=(proc,), daemon=True).start()
         atexit.register(self.close)
         try:
             with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
@@ -167,6 +171,23 @@ class MeshcatScene:
         except BaseException:
             self.close()
             raise
+
+    def _read_clients(self, proc: subprocess.Popen) -> None:
+        """Follow the server's ``clients=N`` lines (a daemon thread; ends with the server)."""
+        stream = proc.stdout
+        if stream is None:
+            return
+        with contextlib.suppress(ValueError, OSError):
+            for raw in iter(stream.readline, b""):
+                key, _, value = raw.decode("utf-8", "replace").strip().partition("=")
+                if key == "clients" and value.isdigit():
+                    self.clients = int(value)
+                    if self.clients:
+                        self.ever_connected.set()
+
+    def wait_for_client(self, timeout: float | None = None) -> bool:
+        """Block until a browser page has connected (True), or ``timeout`` seconds passed."""
+        return self.ever_connected.wait(timeout)
 
     def _build(self, robot: RobotModel, MeshcatVisualizer) -> None:
         self.root = self.vis[ROOT]

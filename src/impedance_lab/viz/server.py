@@ -15,7 +15,8 @@ import functools
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Start the bridge; print ``zmq_url=…`` and ``web_url=…`` as meshcat's server does."""
+    """Start the bridge; print ``zmq_url=…`` and ``web_url=…`` as meshcat's server does, then
+    ``clients=N`` whenever the number of connected browser pages changes."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
     args = parser.parse_args(argv)
@@ -31,6 +32,18 @@ def main(argv: list[str] | None = None) -> None:
     bridge = BoundBridge(host=args.host)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
+
+    from tornado.ioloop import PeriodicCallback
+
+    connected = [0]
+
+    def report_clients() -> None:  # "clients=N" whenever the number of open pages changes
+        n = len(bridge.websocket_pool)
+        if n != connected[0]:
+            connected[0] = n
+            print(f"clients={n}", flush=True)
+
+    PeriodicCallback(report_clients, 100).start()
     try:
         bridge.run()
     except KeyboardInterrupt:
