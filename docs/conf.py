@@ -7,6 +7,7 @@ Build (warnings are errors; no network is needed: intersphinx is off):
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -52,8 +53,9 @@ html_show_sourcelink = False
 sphinx_gallery_conf = {
     "examples_dirs": "../examples",
     "gallery_dirs": "auto_examples",
-    # Every script runs at build time (small runs: the build is part of CI).
-    "filename_pattern": r".*\.py$",
+    # Every script runs at build time (small runs: the build is part of CI). The docs test
+    # narrows it with IMPEDANCE_LAB_DOCS_EXAMPLES (a regex of file paths) to stay bounded.
+    "filename_pattern": os.environ.get("IMPEDANCE_LAB_DOCS_EXAMPLES", r".*\.py$"),
     "ignore_pattern": r"__init__\.py",
     # The project's figures come from matplotlib's object API (no pyplot): collect them
     # from each example's variables (docs/_ext/figure_scraper.py).

@@ -188,3 +188,74 @@ def test_reader_that_stops_early_gets_no_error_line():
     code = proc.wait(timeout=60)
     assert err == ""
     assert code == 128 + signal.SIGPIPE
+
+
+def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(capsys):
+    """`configs` has the sections configs, fragments, studies and tune files; every shipped
+    config, _ fragment and study is listed once under its own section, each with a
+    description that is a whole sentence (never blank, never cut)."""
+    from impedance_lab.resources import configs_dir, shipped_studies
+
+    assert main(["configs"]) == 0
+    out = capsys.readouterr().out
+    titles = [line.split(" (")[0] for line in out.splitlines() if line and not line[0].isspace()]
+    assert titles[:4] == ["configs", "fragments", "studies", "tune files"]
+    rows = [line.split(None, 1) for line in out.splitlines() if line.startswith("  ")]
+    rows = [r for r in rows if not r[0].startswith("(")]  # "(none shipped)"
+    described = {name: about for name, about in (r for r in rows if len(r) == 2)}
+    files = sorted(configs_dir().glob("*/*.yaml"))
+    names = [f"{p.parent.name}/{p.stem}" for p in files] + [s for s, _ in shipped_studies()]
+    assert sorted(described) == sorted(names)
+    for name, about in described.items():
+        assert about.strip(), name
+        if "/" in name:  # configs and fragments: a whole first sentence of their comment
+            assert about.rstrip().endswith((".", "?", ")")), (name, about)
+    fragments = out.split("fragments (", 1)[1].split("studies (", 1)[0]
+    assert "paper/_base" in fragments and "paper/dac_1ms" not in fragments
+
+
+def test_list_help_names_all_seven_sections_it_accepts(capsys):
+    """`list --help` names every section that `list SECTION` accepts (the 5 single plug-in
+    sections and the 2 list sections)."""
+    from impedance_lab.plugins import LIST_REGISTRIES, REGISTRIES
+
+    with pytest.raises(SystemExit):
+        main(["list", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    sections = [*REGISTRIES, *LIST_REGISTRIES]
+    assert len(sections) == 7
+    for section in sections:
+        assert section in text, section
+        assert main(["list", section]) == 0
+
+
+def test_list_summaries_are_whole_first_paragraphs(capsys):
+    """Each kind's summary in `list` is its class docstring's whole first paragraph."""
+    from impedance_lab.plugins import LIST_REGISTRIES, REGISTRIES
+
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    for registry in {id(r): r for r in [*REGISTRIES.values(), *LIST_REGISTRIES.values()]}.values():
+        for kind in registry.kinds():
+            doc = (registry.get(kind).__doc__ or "").strip().split("\n\n")[0]
+            assert f"  {kind}: {' '.join(doc.split())}\n" in out, kind
+
+
+@pytest.mark.parametrize(
+    "config, key, vector",
+    [
+        ("paper/dac_1ms", "controller.K1", "[3000, 3000]"),
+        ("paper/iac_1ms", "controller.K_D", "[3000, 3000]"),
+        ("paper/iac_1ms", "impedance.K_d", "[300, 300]"),
+        ("zoo/impedance", "controller.D", "[300, 300]"),
+    ],
+)
+def test_a_scalar_per_axis_gain_means_every_axis(config, key, vector):
+    """`--set KEY=3000` on a per-axis gain gives exactly the run of `KEY=[3000, 3000]`."""
+    from impedance_lab.runner import run_config
+
+    value = vector.strip("[]").split(",")[0].strip()
+    short = ["task.duration=0.3"]
+    scalar = run_config(config, [*short, f"{key}={value}"]).metrics
+    listed = run_config(config, [*short, f"{key}={vector}"]).metrics
+    assert scalar.sse_force == listed.sse_force and scalar.sse_position == listed.sse_position

@@ -121,3 +121,21 @@ def test_set_without_equals_is_explained():
     """--set needs KEY=VALUE."""
     with pytest.raises(ConfigError, match="KEY=VALUE"):
         load_config(DAC, ["controller.K1"])
+
+
+def test_a_missing_extends_target_suggests_the_shipped_name(tmp_path):
+    """`extends: ../configs/paper/_base.yaml` from a folder where it does not resolve names
+    the shipped fragment to use instead: 'extends: paper/_base'."""
+    path = tmp_path / "mine.yaml"
+    path.write_text("extends: ../configs/paper/_base.yaml\nname: mine\n")
+    with pytest.raises(ConfigError, match=r"did you mean 'extends: paper/_base'\?"):
+        load_config(path)
+
+
+def test_the_readme_snippet_config_extends_a_shipped_name_and_names_its_run(tmp_path):
+    """A config beside nothing but itself runs `extends: paper/_base` by name, and its
+    `name:` names the run."""
+    path = tmp_path / "mine.yaml"
+    path.write_text("extends: paper/_base\nname: task_pd\ncontroller: {kind: baseline}\n")
+    cfg = load_config(path)
+    assert cfg.name == "task_pd" and cfg.controller.kind == "baseline"

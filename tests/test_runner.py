@@ -24,3 +24,17 @@ def test_reproduction_lands_within_a_factor_two_of_table1(tmp_path):
     assert by_name["iac_4ms"]["status"] == "ok"
     assert by_name["iac_4ms"]["max_abs_position_error_mm"] < 0.3
     assert "| dac_1ms | ok |" in (dest / "table1.md").read_text()
+
+
+def test_run_result_and_metrics_print_as_one_short_line():
+    """repr of Run, Result and Metrics is one line of under 400 characters naming the run,
+    its status and step count (not the config or the arrays)."""
+    from impedance_lab.runner import run_config
+
+    run = run_config("paper/iac_4ms", ["task.duration=0.2"])
+    for obj in (run, run.result, run.metrics):
+        text = repr(obj)
+        assert "\n" not in text and len(text) < 400, text
+        assert "ok" in text and f"steps={run.metrics.steps}" in text
+    assert repr(run).startswith("Run('iac_4ms', iac, ok")
+    assert "array(" not in repr(run.result)

@@ -354,3 +354,33 @@ def test_local_cluster_binds_loopback_and_is_ended_by_pid():
         assert addresses == {"127.0.0.1"}, addresses
     time.sleep(0.5)
     assert not any(_alive(pid) for pid in pids[1:] if pid != os.getpid())
+
+
+def test_load_results_reads_back_the_sweeps_table(tmp_path):
+    """load_results(DIR) is results.parquet as a pyarrow Table, row for row, and its
+    to_pandas() (where pandas is installed) has one row per cell."""
+    from impedance_lab.sweep import load_results
+
+    sweep = _sweep_file(
+        tmp_path, "configs: [paper/iac_1ms]\ngrid:\n  simulation.dt: [0.001, 0.002]\n"
+    )
+    run_sweep(sweep, tmp_path / "out", workers=1, progress=False)
+    table = load_results(tmp_path / "out")
+    assert table.equals(pq.read_table(tmp_path / "out" / "results.parquet"))
+    assert table.num_rows == 2
+    assert sorted(table.column("simulation.dt").to_pylist()) == [0.001, 0.002]
+    pandas = pytest.importorskip("pandas")
+    frame = table.to_pandas()
+    assert isinstance(frame, pandas.DataFrame) and len(frame) == 2
+
+
+def test_load_results_of_a_folder_without_results_is_one_line(tmp_path):
+    """A folder that holds no results.parquet (or no folder) is an ImpedanceLabError naming
+    the folder and how to make one."""
+    from impedance_lab.exceptions import ImpedanceLabError
+    from impedance_lab.sweep import load_results
+
+    with pytest.raises(ImpedanceLabError, match="missing results.parquet"):
+        load_results(tmp_path)
+    with pytest.raises(ImpedanceLabError, match="is not a folder"):
+        load_results(tmp_path / "nothing")

@@ -1,0 +1,204 @@
+"""The documentation: the generated config reference, the Sphinx build, and its pages in a
+real browser (headless Chromium: no broken image, no console error)."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from impedance_lab.reference import config_keys, config_reference_markdown, plugin_sections
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+
+
+def _all_schema_keys() -> set[str]:
+    """Every dotted key of the static schema, walked independently of the generator."""
+    from pydantic import BaseModel
+
+    from impedance_lab.config.schema import ExperimentConfig
+
+    keys: set[str] = set()
+
+    def walk(model: type[BaseModel], prefix: str) -> None:
+        for name, field in model.model_fields.items():
+            keys.add(prefix + name)
+            for sub in _models(field.annotation):
+                walk(sub, f"{prefix}{name}.")
+
+    def _models(annotation) -> list:
+        import typing
+
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            return [annotation]
+        return [m for a in typing.get_args(annotation) for m in _models(a)]
+
+    walk(ExperimentConfig, "")
+    return keys
+
+
+def test_reference_lists_every_schema_key_once_with_its_default():
+    """Every key of the schema appears exactly once in the reference, and a key with a
+    default shows that default (simulation.max_steps: 10000000)."""
+    documented = [k.key for k in config_keys()]
+    assert len(documented) == len(set(documented))
+    plugin_sections_keys = {s.removesuffix("[]") for s, _ in plugin_sections()}
+    expected = {k for k in _all_schema_keys() if not any(k.startswith(p + ".") for p in plugin_sections_keys)}
+    assert set(documented) == expected
+    by_key = {k.key: k for k in config_keys()}
+    assert by_key["simulation.max_steps"].default == "10000000"
+    assert by_key["simulation.dt"].default == "required"
+    assert by_key["simulation.dt"].unit == "s" and "> 0" in by_key["simulation.dt"].type
+
+
+def test_reference_lists_every_registered_kind_with_all_its_keys():
+    """Each plug-in section names every registered kind, and each kind's table holds each
+    of its config keys (so a new plug-in or key shows up without editing the docs)."""
+    text = config_reference_markdown()
+    for dotted, registry in plugin_sections():
+        section = dotted.removesuffix("[]")
+        for kind in registry.kinds():
+            heading = f"#### `{section}` kind `{kind}`"
+            assert heading in text, heading
+            block = text.split(heading, 1)[1].split("\n#### ", 1)[0]
+            for key in registry.get(kind).Config.model_fields:
+                assert f"| `{key}` |" in block, (section, kind, key)
+
+
+def test_reference_units_come_from_the_descriptions():
+    """A unit is the trailing [...] of a field's description, removed from the meaning."""
+    by_key = {k.key: k for k in config_keys()}
+    assert by_key["environment.damping"].unit == "N·s/m"
+    assert "[" not in by_key["environment.damping"].description
+
+
+# --------------------------------------------------------------------------- the build
+def _sphinx_available() -> bool:
+    try:
+        import furo  # noqa: F401
+        import myst_parser  # noqa: F401
+        import sphinx  # noqa: F401
+        import sphinx_gallery  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+@pytest.fixture(scope="module")
+def built_docs(tmp_path_factory) -> Path:
+    """A built HTML tree: $IMPEDANCE_LAB_DOCS_HTML if set (CI builds the docs once, whole),
+    else a build of its own, warnings as errors, running one small example of the gallery."""
+    given = os.environ.get("IMPEDANCE_LAB_DOCS_HTML")
+    if given:
+        html = Path(given)
+        assert (html / "index.html").is_file(), f"{html} holds no built docs"
+        return html
+    if not _sphinx_available():
+        # README's test command installs viz and test only; .ci/run then installs the docs
+        # extra, builds the docs and reruns this file on that tree.
+        pytest.skip("the docs extra is not installed (pip install '.[docs]')")
+    work = tmp_path_factory.mktemp("docs")
+    src = work / "docs"
+    shutil.copytree(DOCS, src, ignore=shutil.ignore_patterns("_build", "auto_examples", "_generated"))
+    # sphinx-gallery reads ../examples relative to the copied source folder.
+    shutil.copytree(ROOT / "examples", work / "examples")
+    (work / "src").symlink_to(ROOT / "src")  # the README figures the pages show
+    html = work / "html"
+    env = {**os.environ, "IMPEDANCE_LAB_DOCS_EXAMPLES": r"run_paper_config\.py$"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", str(src), str(html)],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        env=env,
+        cwd=work,
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return html
+
+
+def test_build_writes_every_page_and_the_generated_reference(built_docs):
+    """The build (warnings are errors) writes each page of the index, the generated config
+    reference with a row for simulation.dt, and a gallery page per example."""
+    for page in (
+        "getting-started", "reproduction", "configs", "robots", "contact", "controllers",
+        "plugins", "engines", "studies", "tuning", "viewer", "performance", "architecture",
+        "api", "changelog",
+    ):
+        assert (built_docs / f"{page}.html").is_file(), page
+    reference = (built_docs / "_generated" / "config.html").read_text(encoding="utf-8")
+    assert "simulation.dt" in reference and "seraji_colbert" in reference
+    for script in (ROOT / "examples").glob("*.py"):
+        assert (built_docs / "auto_examples" / f"{script.stem}.html").is_file(), script.name
+
+
+def _chromium() -> str | None:
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+# Injected at the top of a copy of the page: records console errors, uncaught errors and
+# failed resource loads (capture phase), then, after load, every image that did not decode.
+_PROBE = """<script>
+window.__problems = [];
+const __err = console.error.bind(console);
+console.error = (...a) => { window.__problems.push('console.error: ' + a.join(' ')); __err(...a); };
+window.addEventListener('error', (e) => {
+  const t = e.target;
+  window.__problems.push(t && t !== window ? 'failed to load ' + (t.src || t.href) : 'error: ' + e.message);
+}, true);
+window.addEventListener('unhandledrejection', (e) => window.__problems.push('rejection: ' + e.reason));
+window.addEventListener('load', () => setTimeout(() => {
+  const imgs = Array.from(document.images);
+  for (const i of imgs) if (!(i.complete && i.naturalWidth > 0)) window.__problems.push('broken image ' + i.src);
+  const out = document.createElement('pre');
+  out.id = '__probe';
+  out.textContent = 'IMAGES=' + imgs.length + '\\n' + window.__problems.join('\\n');
+  document.body.appendChild(out);
+}, 300));
+</script>"""
+
+
+def _probe(browser: str, page: Path, profile: Path) -> tuple[int, list[str]]:
+    """(number of images, problems) of ``page`` rendered in headless Chromium."""
+    html = page.read_text(encoding="utf-8")
+    probe_page = page.with_name(f".probe-{page.name}")
+    probe_page.write_text(re.sub(r"<head>", "<head>" + _PROBE, html, count=1), encoding="utf-8")
+    try:
+        proc = subprocess.run(
+            [
+                browser, "--headless", "--no-sandbox", "--disable-gpu",
+                "--disable-background-networking", "--disable-component-update",
+                "--disable-sync", "--no-first-run", f"--user-data-dir={profile}",
+                "--virtual-time-budget=5000", "--dump-dom", probe_page.as_uri(),
+            ],
+            capture_output=True, text=True, timeout=120, check=False,
+        )
+    finally:
+        probe_page.unlink()
+    match = re.search(r'<pre id="__probe">IMAGES=(\d+)\n?(.*?)</pre>', proc.stdout, re.S)
+    assert match, f"the probe did not run in {page.name}: {proc.stderr[-500:]}"
+    problems = [p for p in match.group(2).split("\n") if p.strip()]
+    return int(match.group(1)), problems
+
+
+@pytest.mark.browser
+def test_index_and_a_gallery_page_load_every_figure_without_console_errors(built_docs, tmp_path):
+    """In headless Chromium the index and the run_paper_config gallery page (its figure
+    rendered at build time) load with no broken image, failed resource or console error."""
+    browser = _chromium()
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("CI must run the browser test: .ci/run installs Debian's chromium")
+        pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
+    n_index, problems = _probe(browser, built_docs / "index.html", tmp_path / "p1")
+    assert problems == []
+    gallery = built_docs / "auto_examples" / "run_paper_config.html"
+    n_gallery, problems = _probe(browser, gallery, tmp_path / "p2")
+    assert problems == []
+    assert n_gallery >= 1  # the example's figure is on its page, and it decoded
