@@ -44,6 +44,20 @@ autodoc_mock_imports = ["meshcat"]
 napoleon_google_docstring = True
 napoleon_numpy_docstring = False
 napoleon_use_rtype = False
+# "Attributes:" as :ivar: fields, so a NamedTuple's fields are not described twice.
+napoleon_use_ivar = True
+
+
+def _absolute_values(app, what, name, obj, options, lines) -> None:
+    """The docstrings write |x| for an absolute value or norm, never a reST substitution:
+    escape the bars (tables, lines starting with | or +, are left alone)."""
+    for i, line in enumerate(lines):
+        if "|" in line and not line.lstrip().startswith(("|", "+")):
+            lines[i] = line.replace("|", "\\|")
+
+
+def setup(app) -> None:
+    app.connect("autodoc-process-docstring", _absolute_values)
 
 html_theme = "furo"
 html_title = f"impedance_lab {release}"

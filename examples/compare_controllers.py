@@ -19,9 +19,11 @@ parser = argparse.ArgumentParser(description="DAC, IAC, baseline, hybrid, admitt
 parser.add_argument("--out", help="folder to create for compare.png (default runs/compare-<time>)")
 args = parser.parse_args()
 
+# The first 1.5 s of the paper's 3 s task (the profiles keep their 3 s duration).
+FIRST_HALF = ["task.duration=1.5", "task.position.duration=3.0", "task.force.duration=3.0"]
 results = {}
 for name in ("paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms", "zoo/hybrid", "zoo/admittance"):
-    run = run_config(name, ["task.duration=1.5"])  # shipped configs by name, from any folder
+    run = run_config(name, FIRST_HALF)  # shipped configs by name, from any folder
     results[name] = run.result
     m = run.metrics
     print(f"{name:20s} SSE(y) = {m.sse_position:.3e} m²  SSE(f_e) = {m.sse_force:.2f} N²")

@@ -5,10 +5,11 @@ A custom robot from your own URDF
 A new robot needs a URDF and a YAML file, no code. This example writes a URDF of its own (a
 planar 2-link arm, 0.5 m + 0.4 m, 6 kg + 3 kg, uniform rods) and a config that reuses the
 paper's experiment by name (``extends: paper/_dac``), places the wall at x = 0.4 m, starts the
-tool on it by inverse kinematics, and runs the DAC and the exact-model baseline.
+tool on it by inverse kinematics, and runs the DAC (at T_s = 0.5 ms) and the exact-model
+baseline.
 
-``python examples/custom_robot.py [--out DIR]`` writes the URDF, the two YAML files and the
-two run folders into ``DIR`` (default: a new ``runs/custom-robot-<time>``).
+``python examples/custom_robot.py [--out DIR]`` writes the URDF, the YAML files and the two
+run folders into ``DIR`` (default: a new ``runs/custom-robot-<time>``).
 """
 
 import argparse
@@ -63,16 +64,16 @@ urdf = f"""<?xml version="1.0"?>
   </joint>
 </robot>
 """
-(out / "my_arm.urdf").write_text(urdf)
+_ = (out / "my_arm.urdf").write_text(urdf)
 
 # %%
 # The config: everything of the paper's experiment, with this robot, wall and path. The tool
 # starts on the wall (x = 0.4 m, y = −0.5 m: link 1 down, link 2 level) and slides up 0.8 m
 # while pressing with the paper's cycloidal force.
-config = """\
-# The paper's DAC on my own 2-link arm (my_arm.urdf beside this file).
-extends: paper/_dac
-name: my_arm_dac
+shared = """\
+# My own 2-link arm (my_arm.urdf beside this file) on the paper's task, without a controller.
+extends: paper/_base
+description: my own 2-link arm (0.5 m + 0.4 m) pressing on a wall
 robot: {urdf: my_arm.urdf}
 initial_state:
   q: null
@@ -83,9 +84,18 @@ task:
   position: {kind: cycloidal, start: [0.4, -0.5], goal: [0.4, 0.3]}
 simulation: {dt: 0.001}
 """
-(out / "my_arm_dac.yaml").write_text(config)
-baseline = "# The exact-model baseline on my own arm.\nextends: my_arm_dac.yaml\nname: my_arm_baseline\ncontroller: {kind: baseline}\n"
-(out / "my_arm_baseline.yaml").write_text(baseline)
+_ = (out / "_my_arm.yaml").write_text(shared)
+# Each run: a shipped controller fragment, then the arm over it (later files win).
+# The DAC has no model: with the paper's gains it diverges at T_s = 1 ms on this lighter
+# arm (joint 2 exceeds 50 rad/s within 10 ms) and tracks at 0.5 ms.
+(out / "my_arm_dac.yaml").write_text(
+    "# The paper's DAC on my own arm, at T_s = 0.5 ms.\n"
+    "extends: [paper/_dac, _my_arm.yaml]\nname: my_arm_dac\nsimulation: {dt: 0.0005}\n"
+)
+(out / "my_arm_baseline.yaml").write_text(
+    "# The exact-model baseline on my own arm.\n"
+    "extends: [paper/baseline_1ms, _my_arm.yaml]\nname: my_arm_baseline\n"
+)
 
 results = {}
 for name in ("my_arm_dac", "my_arm_baseline"):

@@ -4,7 +4,7 @@ Joint states and torques
 
 Plot the joint positions, velocities and torques of a run with
 :func:`impedance_lab.plotting.plot_joints`: here the UR5 pressing on a table while it slides
-(6 joints, a 6-D task), shortened to 1 s.
+(6 joints, a 6-D task), its first second.
 
 ``python examples/joint_states.py``
 """
@@ -12,7 +12,8 @@ Plot the joint positions, velocities and torques of a run with
 from impedance_lab.plotting import plot_joints, plot_run
 from impedance_lab.runner import run_config
 
-run = run_config("ur5/iac", ["task.duration=1.0"])
+first_second = ["task.duration=1.0", "task.position.duration=3.0", "task.force.duration=3.0"]
+run = run_config("ur5/iac", first_second)  # the first second of the 3 s task
 print(run)
 print(run.result)  # one line too: controller, status, samples, duration, sizes
 

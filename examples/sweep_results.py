@@ -26,11 +26,11 @@ out.mkdir(parents=True, exist_ok=True)
 
 # %%
 # The sweep file: two shipped configs × three sample periods, each run shortened to 1 s.
-(out / "sweep.in.yaml").write_text(
+_ = (out / "sweep.in.yaml").write_text(
     "configs: [paper/dac_1ms, paper/iac_1ms]\n"
     "set: [task.duration=1.0]\n"
     "grid:\n"
-    "  simulation.dt: [0.001, 0.002, 0.003]\n"
+    "  simulation.dt: [0.001, 0.002, 0.004]\n"
 )
 result = run_sweep(out / "sweep.in.yaml", out / "results", workers=1, progress=False)
 print(f"{result.total} cells, {result.diverged} not ok")

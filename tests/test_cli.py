@@ -237,8 +237,9 @@ def test_list_summaries_are_whole_first_paragraphs(capsys):
     out = capsys.readouterr().out
     for registry in {id(r): r for r in [*REGISTRIES.values(), *LIST_REGISTRIES.values()]}.values():
         for kind in registry.kinds():
-            doc = (registry.get(kind).__doc__ or "").strip().split("\n\n")[0]
-            assert f"  {kind}: {' '.join(doc.split())}\n" in out, kind
+            doc = " ".join((registry.get(kind).__doc__ or "").strip().split("\n\n")[0].split())
+            doc = doc.removesuffix(":") if doc.endswith("::") else doc
+            assert f"  {kind}: {doc}\n" in out, kind
 
 
 @pytest.mark.parametrize(
@@ -255,7 +256,7 @@ def test_a_scalar_per_axis_gain_means_every_axis(config, key, vector):
     from impedance_lab.runner import run_config
 
     value = vector.strip("[]").split(",")[0].strip()
-    short = ["task.duration=0.3"]
+    short = ["task.duration=0.3", "task.position.duration=3.0", "task.force.duration=3.0"]
     scalar = run_config(config, [*short, f"{key}={value}"]).metrics
     listed = run_config(config, [*short, f"{key}={vector}"]).metrics
     assert scalar.sse_force == listed.sse_force and scalar.sse_position == listed.sse_position

@@ -385,7 +385,8 @@ class Registry:
 def _summary(doc: str | None) -> str:
     """A docstring's first paragraph on one line (its whole first sentence, never cut)."""
     paragraph = (doc or "").strip().split("\n\n", 1)[0]
-    return " ".join(paragraph.split())
+    text = " ".join(paragraph.split())
+    return text[:-1] if text.endswith("::") else text  # a reST literal-block marker
 
 
 def _type_name(annotation: Any) -> str:

@@ -42,7 +42,7 @@ class KeyDoc(NamedTuple):
 
 def _split_unit(description: str) -> tuple[str, str]:
     match = _UNIT.search(description)
-    if match is None:
+    if match is None or description.count("[") > 1:  # several units: they stay in the text
         return description.strip(), ""
     return description[: match.start()].strip(), match.group(1).strip()
 
@@ -66,7 +66,7 @@ def _field_type(f: FieldInfo) -> str:
     models = _models_in(f.annotation)
     if models:
         name = _type_name(annotation)
-        return name.replace(models[0].__name__, "section")
+        return name.replace(models[0].__name__, "mapping")
     return _type_name(annotation)
 
 

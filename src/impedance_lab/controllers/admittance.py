@@ -44,7 +44,7 @@ def _zoh(M: float, D: float, K: float, dt: float) -> tuple[np.ndarray, np.ndarra
 
 
 class AdmittanceController(Controller):
-    """Admittance control: the measured force shapes a reference offset x_a,
+    """Admittance control: the measured force shapes a reference offset x_a::
 
         M ẍ_a + D ẋ_a + K x_a = f_d − f_e          (the ros2 form F_ext − F_ref, with the force
                                                      on the robot F_ext = −f_e, F_ref = −f_d)
@@ -52,7 +52,7 @@ class AdmittanceController(Controller):
 
     integrated exactly for a force held over each period; a closed-loop IK follows it in joint
     space, q̇_r = J(q_r)⁻¹ (ẋ_r + k_ik (x_r − x(q_r))), q_r ← q_r + T_s q̇_r; and a high-gain
-    joint PD with gravity compensation tracks q_r:
+    joint PD with gravity compensation tracks q_r::
 
         τ = K_p (q_r − q) + K_v (q̇_r − q̇) + g(q)
 
