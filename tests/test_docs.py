@@ -153,14 +153,14 @@ window.addEventListener('error', (e) => {
   window.__problems.push(t && t !== window ? 'failed to load ' + (t.src || t.href) : 'error: ' + e.message);
 }, true);
 window.addEventListener('unhandledrejection', (e) => window.__problems.push('rejection: ' + e.reason));
-window.addEventListener('load', () => setTimeout(() => {
+window.addEventListener('load', () => {
   const imgs = Array.from(document.images);
   for (const i of imgs) if (!(i.complete && i.naturalWidth > 0)) window.__problems.push('broken image ' + i.src);
   const out = document.createElement('pre');
   out.id = '__probe';
   out.textContent = 'IMAGES=' + imgs.length + '\\n' + window.__problems.join('\\n');
   document.body.appendChild(out);
-}, 300));
+});
 </script>"""
 
 
@@ -168,7 +168,7 @@ def _probe(browser: str, page: Path, profile: Path) -> tuple[int, list[str]]:
     """(number of images, problems) of ``page`` rendered in headless Chromium."""
     html = page.read_text(encoding="utf-8")
     probe_page = page.with_name(f".probe-{page.name}")
-    probe_page.write_text(re.sub(r"<head>", "<head>" + _PROBE, html, count=1), encoding="utf-8")
+    probe_page.write_text(html.replace("<head>", "<head>" + _PROBE, 1), encoding="utf-8")
     try:
         proc = subprocess.run(
             [
