@@ -59,6 +59,7 @@ def _absolute_values(app, what, name, obj, options, lines) -> None:
 def setup(app) -> None:
     app.connect("autodoc-process-docstring", _absolute_values)
 
+
 html_theme = "furo"
 html_title = f"impedance_lab {release}"
 html_static_path: list[str] = []

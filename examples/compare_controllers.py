@@ -22,7 +22,13 @@ args = parser.parse_args()
 # The first 1.5 s of the paper's 3 s task (the profiles keep their 3 s duration).
 FIRST_HALF = ["task.duration=1.5", "task.position.duration=3.0", "task.force.duration=3.0"]
 results = {}
-for name in ("paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms", "zoo/hybrid", "zoo/admittance"):
+for name in (
+    "paper/dac_1ms",
+    "paper/iac_1ms",
+    "paper/baseline_1ms",
+    "zoo/hybrid",
+    "zoo/admittance",
+):
     run = run_config(name, FIRST_HALF)  # shipped configs by name, from any folder
     results[name] = run.result
     m = run.metrics
@@ -35,6 +41,8 @@ from pathlib import Path  # noqa: E402
 out = default_out_dir("compare") if args.out is None else Path(args.out)
 out.mkdir(parents=True, exist_ok=True)
 if (out / "compare.png").exists():
-    raise SystemExit(f"{out / 'compare.png'} exists: give another --out (outputs are never overwritten)")
+    raise SystemExit(
+        f"{out / 'compare.png'} exists: give another --out (outputs are never overwritten)"
+    )
 fig = plot_comparison(results, out / "compare.png")
 print(f"wrote {out / 'compare.png'}")

@@ -54,7 +54,12 @@ rows = table.to_pylist()
 for config in sorted({r["config"] for r in rows}):
     mine = sorted((r for r in rows if r["config"] == config), key=lambda r: r["simulation.dt"])
     ok = [r for r in mine if r["status"] == "ok"]
-    ax.plot([r["simulation.dt"] * 1e3 for r in ok], [r["max_abs_force_error"] for r in ok], "o-", label=config)
+    ax.plot(
+        [r["simulation.dt"] * 1e3 for r in ok],
+        [r["max_abs_force_error"] for r in ok],
+        "o-",
+        label=config,
+    )
     bad = [r for r in mine if r["status"] != "ok"]
     ax.plot([r["simulation.dt"] * 1e3 for r in bad], [0.0] * len(bad), "rx", ms=10)
 ax.set_xlabel("T_s [ms]")

@@ -699,8 +699,16 @@ CASES = [
     ("view-speed-negative", lambda d, w, g: ["view", str(g), "--speed", "-1"], "--speed"),
     ("view-speed-nan", lambda d, w, g: ["view", str(g), "--speed", "nan"], "--speed"),
     ("view-speed-word", lambda d, w, g: ["view", str(g), "--speed", "fast"], "--speed"),
-    ("view-exit-after-negative", lambda d, w, g: ["view", str(g), "--exit-after", "-1"], "--exit-after"),
-    ("view-exit-after-nan", lambda d, w, g: ["view", str(g), "--exit-after", "nan"], "--exit-after"),
+    (
+        "view-exit-after-negative",
+        lambda d, w, g: ["view", str(g), "--exit-after", "-1"],
+        "--exit-after",
+    ),
+    (
+        "view-exit-after-nan",
+        lambda d, w, g: ["view", str(g), "--exit-after", "nan"],
+        "--exit-after",
+    ),
     (
         "view-at-outside",
         lambda d, w, g: ["view", str(g), "--html", str(w / "x.html"), "--at", "99"],

@@ -49,7 +49,11 @@ def test_reference_lists_every_schema_key_once_with_its_default():
     documented = [k.key for k in config_keys()]
     assert len(documented) == len(set(documented))
     plugin_sections_keys = {s.removesuffix("[]") for s, _ in plugin_sections()}
-    expected = {k for k in _all_schema_keys() if not any(k.startswith(p + ".") for p in plugin_sections_keys)}
+    expected = {
+        k
+        for k in _all_schema_keys()
+        if not any(k.startswith(p + ".") for p in plugin_sections_keys)
+    }
     assert set(documented) == expected
     by_key = {k.key: k for k in config_keys()}
     assert by_key["simulation.max_steps"].default == "10000000"
@@ -105,7 +109,9 @@ def built_docs(tmp_path_factory) -> Path:
         pytest.skip("the docs extra is not installed (pip install '.[docs]')")
     work = tmp_path_factory.mktemp("docs")
     src = work / "docs"
-    shutil.copytree(DOCS, src, ignore=shutil.ignore_patterns("_build", "auto_examples", "_generated"))
+    shutil.copytree(
+        DOCS, src, ignore=shutil.ignore_patterns("_build", "auto_examples", "_generated")
+    )
     # sphinx-gallery reads ../examples relative to the copied source folder.
     shutil.copytree(ROOT / "examples", work / "examples")
     (work / "src").symlink_to(ROOT / "src")  # the README figures the pages show
@@ -127,9 +133,21 @@ def test_build_writes_every_page_and_the_generated_reference(built_docs):
     """The build (warnings are errors) writes each page of the index, the generated config
     reference with a row for simulation.dt, and a gallery page per example."""
     for page in (
-        "getting-started", "reproduction", "configs", "robots", "contact", "controllers",
-        "plugins", "engines", "studies", "tuning", "viewer", "performance", "architecture",
-        "api", "changelog",
+        "getting-started",
+        "reproduction",
+        "configs",
+        "robots",
+        "contact",
+        "controllers",
+        "plugins",
+        "engines",
+        "studies",
+        "tuning",
+        "viewer",
+        "performance",
+        "architecture",
+        "api",
+        "changelog",
     ):
         assert (built_docs / f"{page}.html").is_file(), page
     reference = (built_docs / "_generated" / "config.html").read_text(encoding="utf-8")
@@ -172,12 +190,23 @@ def _probe(browser: str, page: Path, profile: Path) -> tuple[int, list[str]]:
     try:
         proc = subprocess.run(
             [
-                browser, "--headless", "--no-sandbox", "--disable-gpu",
-                "--disable-background-networking", "--disable-component-update",
-                "--disable-sync", "--no-first-run", f"--user-data-dir={profile}",
-                "--virtual-time-budget=5000", "--dump-dom", probe_page.as_uri(),
+                browser,
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--no-first-run",
+                f"--user-data-dir={profile}",
+                "--virtual-time-budget=5000",
+                "--dump-dom",
+                probe_page.as_uri(),
             ],
-            capture_output=True, text=True, timeout=120, check=False,
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
         )
     finally:
         probe_page.unlink()
@@ -196,7 +225,7 @@ def test_index_and_a_gallery_page_load_every_figure_without_console_errors(built
         if os.environ.get("CI"):
             pytest.fail("CI must run the browser test: .ci/run installs Debian's chromium")
         pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
-    n_index, problems = _probe(browser, built_docs / "index.html", tmp_path / "p1")
+    _, problems = _probe(browser, built_docs / "index.html", tmp_path / "p1")
     assert problems == []
     gallery = built_docs / "auto_examples" / "run_paper_config.html"
     n_gallery, problems = _probe(browser, gallery, tmp_path / "p2")

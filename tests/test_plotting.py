@@ -11,7 +11,10 @@ from impedance_lab.runner import run_config
 def test_plot_joints_draws_each_joints_position_velocity_and_torque(tmp_path):
     """plot_joints has three axes whose k-th line is exactly q_k, q̇_k and τ_k against t,
     and saves a PNG when given a path."""
-    result = run_config("paper/iac_4ms", ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"]).result
+    result = run_config(
+        "paper/iac_4ms",
+        ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"],
+    ).result
     fig = plot_joints(result, tmp_path / "joints.png")
     assert (tmp_path / "joints.png").stat().st_size > 1000
     axes = fig.axes
@@ -26,6 +29,9 @@ def test_plot_joints_draws_each_joints_position_velocity_and_torque(tmp_path):
 
 def test_plot_run_returns_its_figure_with_the_force_error(tmp_path):
     """plot_run returns the saved figure; its third axis draws f_d − f_e exactly."""
-    result = run_config("paper/dac_4ms", ["task.duration=0.02", "task.position.duration=3.0", "task.force.duration=3.0"]).result
+    result = run_config(
+        "paper/dac_4ms",
+        ["task.duration=0.02", "task.position.duration=3.0", "task.force.duration=3.0"],
+    ).result
     fig = plot_run(result, tmp_path / "plot.png")
     np.testing.assert_array_equal(fig.axes[2].get_lines()[0].get_ydata(), result.f_d - result.f_e)

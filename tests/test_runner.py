@@ -31,7 +31,10 @@ def test_run_result_and_metrics_print_as_one_short_line():
     its status and step count (not the config or the arrays)."""
     from impedance_lab.runner import run_config
 
-    run = run_config("paper/iac_4ms", ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"])
+    run = run_config(
+        "paper/iac_4ms",
+        ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"],
+    )
     for obj in (run, run.result, run.metrics):
         text = repr(obj)
         assert "\n" not in text and len(text) < 400, text

@@ -380,7 +380,7 @@ def test_load_results_of_a_folder_without_results_is_one_line(tmp_path):
     from impedance_lab.exceptions import ImpedanceLabError
     from impedance_lab.sweep import load_results
 
-    with pytest.raises(ImpedanceLabError, match="missing results.parquet"):
+    with pytest.raises(ImpedanceLabError, match=r"missing results\.parquet"):
         load_results(tmp_path)
     with pytest.raises(ImpedanceLabError, match="is not a folder"):
         load_results(tmp_path / "nothing")

@@ -311,8 +311,10 @@ def _cmd_configs(args) -> int:
     section("fragments", fragments, "not runs: other configs say 'extends: NAME'")
     section("studies", studies, f"'{PROG} sweep NAME'; in {studies_dir()}")
     section("tune files", tunes, f"in {tunes_dir()}")
-    print(f"{len(runs)} configs, {len(fragments)} fragments, {len(studies)} studies, "
-          f"{len(tunes)} tune files")
+    print(
+        f"{len(runs)} configs, {len(fragments)} fragments, {len(studies)} studies, "
+        f"{len(tunes)} tune files"
+    )
     return 0
 
 

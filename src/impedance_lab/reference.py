@@ -166,8 +166,10 @@ def config_reference_markdown() -> str:
             if not item["keys"]:
                 lines += ["No keys besides `kind`.", ""]
                 continue
-            lines += ["| key | type and constraints | default | unit | meaning |",
-                      "|---|---|---|---|---|"]
+            lines += [
+                "| key | type and constraints | default | unit | meaning |",
+                "|---|---|---|---|---|",
+            ]
             for key in item["keys"]:
                 description, unit = _split_unit(key["description"])
                 lines.append(

@@ -21,8 +21,12 @@ NonNegative = Annotated[float, Field(ge=0)]
 class AdmittanceConfig(PluginConfig):
     """An admittance shapes a reference; a stiff joint PD tracks it."""
 
-    M: Positive | list[Positive] = Field(description="admittance mass, scalar (every axis) or one per task axis [kg | kg·m²]")
-    D: NonNegative | list[NonNegative] = Field(description="admittance damping, scalar or one per task axis [N·s/m | N·m·s/rad]")
+    M: Positive | list[Positive] = Field(
+        description="admittance mass, scalar (every axis) or one per task axis [kg | kg·m²]"
+    )
+    D: NonNegative | list[NonNegative] = Field(
+        description="admittance damping, scalar or one per task axis [N·s/m | N·m·s/rad]"
+    )
     K: NonNegative | list[NonNegative] = Field(
         description="admittance stiffness, scalar or one per task axis, 0 along the force [N/m]"
     )

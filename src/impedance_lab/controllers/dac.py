@@ -32,7 +32,9 @@ _PER_GAIN = "one value, or one per gain f_a, A, B, K_a"
 class DACConfig(PluginConfig):
     """Direct adaptive controller (eqs. 8–14), gains of the paper's Section 5."""
 
-    K1: Positive | list[Positive] = Field(description="diag K₁, scalar (every axis) or one per task axis [N·s/m]")
+    K1: Positive | list[Positive] = Field(
+        description="diag K₁, scalar (every axis) or one per task axis [N·s/m]"
+    )
     Lambda: Positive = Field(description="Λ (eqs. 8, 9) [1/s]")
     alpha0: NonNegative | list[NonNegative] = Field(
         0.001, description="α_i0 of eqs. 11–14, scalar or 4 (f_a, A, B, K_a) [1/s]"

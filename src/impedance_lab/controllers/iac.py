@@ -24,7 +24,9 @@ Positive = Annotated[float, Field(gt=0)]
 class IACConfig(PluginConfig):
     """Passivity-based adaptive controller (eqs. 15–23), gains of the paper's Section 5."""
 
-    K_D: Positive | list[Positive] = Field(description="diag K_D (eq. 22), scalar (every axis) or one per task axis [N·s/m]")
+    K_D: Positive | list[Positive] = Field(
+        description="diag K_D (eq. 22), scalar (every axis) or one per task axis [N·s/m]"
+    )
     gamma: Positive | list[Positive] = Field(
         description="diag Γ (eq. 23), scalar or one per parameter [p² per N·m·rad]"
     )

@@ -20,8 +20,12 @@ NonNegative = Annotated[float, Field(ge=0)]
 class ImpedanceConfig(PluginConfig):
     """τ = g(q) [+ C q̇] + Jᵀ(K e + D ė) + Jᵀ f_d, no inertia shaping."""
 
-    K: NonNegative | list[NonNegative] = Field(description="diag K, scalar (every axis) or one per task axis [N/m | N·m/rad]")
-    D: NonNegative | list[NonNegative] = Field(description="diag D, scalar (every axis) or one per task axis [N·s/m | N·m·s/rad]")
+    K: NonNegative | list[NonNegative] = Field(
+        description="diag K, scalar (every axis) or one per task axis [N/m | N·m/rad]"
+    )
+    D: NonNegative | list[NonNegative] = Field(
+        description="diag D, scalar (every axis) or one per task axis [N·s/m | N·m·s/rad]"
+    )
     coriolis: bool = Field(True, description="add the believed C(q, q̇) q̇ [-]")
     force_feedforward: bool = Field(True, description="add Jᵀ f_d [-]")
 

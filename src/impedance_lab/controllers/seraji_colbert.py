@@ -22,8 +22,12 @@ NonNegative = Annotated[float, Field(ge=0)]
 class SerajiColbertConfig(PluginConfig):
     """Impedance control whose reference adapts on line so that f_e tracks f_d."""
 
-    K: NonNegative | list[NonNegative] = Field(description="impedance stiffness, scalar or one per task axis [N/m]")
-    D: NonNegative | list[NonNegative] = Field(description="impedance damping, scalar or one per task axis [N·s/m]")
+    K: NonNegative | list[NonNegative] = Field(
+        description="impedance stiffness, scalar or one per task axis [N/m]"
+    )
+    D: NonNegative | list[NonNegative] = Field(
+        description="impedance damping, scalar or one per task axis [N·s/m]"
+    )
     kp: NonNegative = Field(0.0, description="proportional reference gain k_p [m/N]")
     ki: Positive = Field(description="adaptation rate of the reference k_i [m/(N·s)]")
 
