@@ -343,3 +343,19 @@ def test_view_server_listens_on_loopback_only(run_dir, host):
     assert proc.returncode == 128 + signal.SIGTERM
     time.sleep(0.2)
     assert not any(_alive(pid) for pid in servers)
+
+
+def test_cli_run_view_exit_after_simulates_writes_and_ends(tmp_path, capsys):
+    """`run CONFIG --view --exit-after 1` with no browser says what it waits for, simulates
+    after the second, writes the run folder and ends its viewer (nothing hangs)."""
+    before = _meshcat_pids()
+    out = tmp_path / "viewed"
+    args = ["run", str(CONFIGS / "paper" / "iac_4ms.yaml"), "--view", "--exit-after", "1"]
+    args += ["--out", str(out), "--no-plot", "--set", "task.duration=0.2"]
+    args += ["--set", "task.position.duration=3.0", "--set", "task.force.duration=3.0"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "the run starts when a page connects" in text
+    assert "no browser connected: simulating anyway" in text
+    assert (out / "metrics.json").is_file()
+    assert _meshcat_pids() <= before
