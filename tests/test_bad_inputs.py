@@ -639,6 +639,22 @@ CASES = [
         "simulation.engine: Input should be 'compiled' or 'python'",
     ),
     (
+        "k1-scalar-negative",
+        lambda d, w, g: ["run", DAC, "--set", "controller.K1=-1"],
+        "controller.K1",
+    ),
+    (
+        "k1-scalar-word",
+        lambda d, w, g: ["run", DAC, "--set", "controller.K1=stiff"],
+        "controller.K1",
+    ),
+    ("kd-scalar-zero", lambda d, w, g: ["run", IAC, "--set", "controller.K_D=0"], "controller.K_D"),
+    (
+        "md-scalar-negative",
+        lambda d, w, g: ["run", DAC, "--set", "impedance.M_d=-2"],
+        "impedance.M_d",
+    ),
+    (
         "engine-not-a-word",
         lambda d, w, g: ["run", DAC, "--set", "simulation.engine=[compiled]"],
         "simulation.engine",
