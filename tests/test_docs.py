@@ -231,3 +231,17 @@ def test_index_and_a_gallery_page_load_every_figure_without_console_errors(built
     n_gallery, problems = _probe(browser, gallery, tmp_path / "p2")
     assert problems == []
     assert n_gallery >= 1  # the example's figure is on its page, and it decoded
+
+
+def test_every_internal_link_and_image_of_the_built_pages_resolves(built_docs):
+    """Offline link check: every relative href/src of every built page names a file of the
+    tree (anchors and external addresses aside), so no page links into nothing."""
+    broken = []
+    for page in built_docs.rglob("*.html"):
+        text = page.read_text(encoding="utf-8", errors="replace")
+        for target in re.findall(r'(?:href|src)="([^"#?]+)', text):
+            if re.match(r"^[a-z][a-z0-9+.-]*:", target) or target.startswith("//"):
+                continue  # http:, https:, mailto:, data: ... are not files of the tree
+            if not (page.parent / target).exists():
+                broken.append(f"{page.relative_to(built_docs)} -> {target}")
+    assert broken == []
