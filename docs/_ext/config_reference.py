@@ -1,4 +1,5 @@
-"""Writes ``_generated/config.md`` from the schema and the plug-in registries at each build.
+"""Writes ``_generated/config.md`` (and the controllers' key tables, ``controller_keys.inc``)
+from the schema and the plug-in registries at each build.
 
 The page is never edited by hand and never committed (it is regenerated before Sphinx reads
 the sources), so the configuration reference cannot drift from the code.
@@ -9,14 +10,19 @@ from __future__ import annotations
 from pathlib import Path
 
 
-def _write(app) -> None:
-    from impedance_lab.reference import config_reference_markdown
-
-    out = Path(app.srcdir) / "_generated" / "config.md"
+def _put(out: Path, text: str) -> None:
     out.parent.mkdir(exist_ok=True)
-    text = config_reference_markdown()
     if not out.is_file() or out.read_text(encoding="utf-8") != text:
         out.write_text(text, encoding="utf-8")  # unchanged text keeps Sphinx's cache valid
+
+
+def _write(app) -> None:
+    from impedance_lab.reference import config_reference_markdown, plugin_kinds_markdown
+
+    generated = Path(app.srcdir) / "_generated"
+    _put(generated / "config.md", config_reference_markdown())
+    # Included by controllers.md (not a page of its own: .inc is not a source suffix).
+    _put(generated / "controller_keys.inc", plugin_kinds_markdown("controller", level=3))
 
 
 def setup(app):

@@ -17,7 +17,13 @@ from pydantic.fields import FieldInfo
 
 from .plugins import LIST_REGISTRIES, REGISTRIES, Registry, _type_name
 
-__all__ = ["KeyDoc", "config_keys", "config_reference_markdown", "plugin_sections"]
+__all__ = [
+    "KeyDoc",
+    "config_keys",
+    "config_reference_markdown",
+    "plugin_kinds_markdown",
+    "plugin_sections",
+]
 
 _UNIT = re.compile(r"\s*\[([^\[\]]*)\]\s*$")
 
@@ -120,6 +126,42 @@ def _code(text: str) -> str:
     return f"`{text}`" if text else "—"
 
 
+def plugin_kinds_markdown(section: str, level: int = 4) -> str:
+    """Markdown for each registered kind of one plug-in section: a heading per kind (at
+    ``level``), its summary and origin, and a table of its keys.
+
+    Args:
+        section: A dotted plug-in section, e.g. ``controller`` (``environment.sensor_faults[]``
+            for a list section).
+        level: Heading level of each kind.
+    """
+    registry = dict(plugin_sections())[section]
+    hashes = "#" * level
+    lines: list[str] = []
+    for item in registry.describe():
+        lines += [
+            f"{hashes} `{section.removesuffix('[]')}` kind `{item['kind']}`",
+            "",
+            f"{item['summary'] or '(no summary)'} — from `{item['origin']}`.",
+            "",
+        ]
+        if not item["keys"]:
+            lines += ["No keys besides `kind`.", ""]
+            continue
+        lines += [
+            "| key | type and constraints | default | unit | meaning |",
+            "|---|---|---|---|---|",
+        ]
+        for key in item["keys"]:
+            description, unit = _split_unit(key["description"])
+            lines.append(
+                f"| `{key['key']}` | {_code(_cell(key['type']))} | "
+                f"{_code(_cell(key['default']))} | {_cell(unit)} | {_cell(description)} |"
+            )
+        lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
+
+
 def config_reference_markdown() -> str:
     """The whole reference as Markdown (MyST): the sections' keys, then each plug-in kind's."""
     lines = [
@@ -156,25 +198,5 @@ def config_reference_markdown() -> str:
             + f" Entry-point group `{registry.group}`.",
             "",
         ]
-        for item in registry.describe():
-            lines += [
-                f"#### `{dotted.removesuffix('[]')}` kind `{item['kind']}`",
-                "",
-                f"{item['summary'] or '(no summary)'} — from `{item['origin']}`.",
-                "",
-            ]
-            if not item["keys"]:
-                lines += ["No keys besides `kind`.", ""]
-                continue
-            lines += [
-                "| key | type and constraints | default | unit | meaning |",
-                "|---|---|---|---|---|",
-            ]
-            for key in item["keys"]:
-                description, unit = _split_unit(key["description"])
-                lines.append(
-                    f"| `{key['key']}` | {_code(_cell(key['type']))} | "
-                    f"{_code(_cell(key['default']))} | {_cell(unit)} | {_cell(description)} |"
-                )
-            lines.append("")
+        lines += plugin_kinds_markdown(dotted, level=4).splitlines() + [""]
     return "\n".join(lines).rstrip() + "\n"
