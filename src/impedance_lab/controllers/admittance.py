@@ -21,10 +21,14 @@ NonNegative = Annotated[float, Field(ge=0)]
 class AdmittanceConfig(PluginConfig):
     """An admittance shapes a reference; a stiff joint PD tracks it."""
 
-    M: list[Positive] = Field(description="admittance mass, one per task axis [kg | kg·m²]")
-    D: list[NonNegative] = Field(description="admittance damping, per axis [N·s/m | N·m·s/rad]")
-    K: list[NonNegative] = Field(
-        description="admittance stiffness, per axis, 0 along the force [N/m]"
+    M: Positive | list[Positive] = Field(
+        description="admittance mass, scalar (every axis) or one per task axis [kg | kg·m²]"
+    )
+    D: NonNegative | list[NonNegative] = Field(
+        description="admittance damping, scalar or one per task axis [N·s/m | N·m·s/rad]"
+    )
+    K: NonNegative | list[NonNegative] = Field(
+        description="admittance stiffness, scalar or one per task axis, 0 along the force [N/m]"
     )
     inner_bandwidth: Positive = Field(
         100.0, description="ω_i of the joint PD: K_p = M_jj ω_i², K_v = 2 M_jj ω_i at q(0) [rad/s]"
@@ -44,7 +48,7 @@ def _zoh(M: float, D: float, K: float, dt: float) -> tuple[np.ndarray, np.ndarra
 
 
 class AdmittanceController(Controller):
-    """Admittance control: the measured force shapes a reference offset x_a,
+    """Admittance control: the measured force shapes a reference offset x_a::
 
         M ẍ_a + D ẋ_a + K x_a = f_d − f_e          (the ros2 form F_ext − F_ref, with the force
                                                      on the robot F_ext = −f_e, F_ref = −f_d)
@@ -52,7 +56,7 @@ class AdmittanceController(Controller):
 
     integrated exactly for a force held over each period; a closed-loop IK follows it in joint
     space, q̇_r = J(q_r)⁻¹ (ẋ_r + k_ik (x_r − x(q_r))), q_r ← q_r + T_s q̇_r; and a high-gain
-    joint PD with gravity compensation tracks q_r:
+    joint PD with gravity compensation tracks q_r::
 
         τ = K_p (q_r − q) + K_v (q̇_r − q̇) + g(q)
 
