@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .spec import SweepError
+from ..exceptions import SweepError
 
 __all__ = ["plot_sweep"]
 

@@ -40,7 +40,6 @@ from ..resources import resolve_config
 
 __all__ = [
     "Cell",
-    "SweepError",
     "SweepSpec",
     "count_cells",
     "deduplicate",
