@@ -820,3 +820,548 @@ def test_yaml_stays_safe_load(tmp_path):
         timeout=60,
     )
     assert proc.returncode == 2 and not marker.exists()
+
+
+# =========================================================================== issue 21: single
+# runs — user plug-ins failing (exit 4), nonsense refused, negative seeds, the trust model
+# (--safe). Same rules as above: one line (a plug-in failure: one line, then only the user's
+# own frames), the documented exit code, nothing written.
+
+
+def _edit_joint(name: str, old: str, new: str):
+    """An edit of the paper's URDF: ``old`` replaced by ``new`` inside joint ``name``."""
+
+    def edit(text: str) -> str:
+        start = text.index(f'<joint name="{name}"')
+        end = text.index("</joint>", start)
+        block = text[start:end]
+        assert old in block
+        return text[:start] + block.replace(old, new) + text[end:]
+
+    return edit
+
+
+def _csv_edit(good: Path, column: str, row: int, value: str) -> bytes:
+    """The good run's trajectory.csv with one value replaced (``row`` counts samples from 0)."""
+    lines = (good / "trajectory.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    cells = lines[row + 1].split(",")
+    cells[header.index(column)] = value
+    lines[row + 1] = ",".join(cells)
+    return ("\n".join(lines) + "\n").encode()
+
+
+def _plugin_config(d: Path, section: str, kind: str, source: str, extra: str = "") -> str:
+    """A file plug-in ``plug.py`` beside a short paper config that uses it at ``section``."""
+    import textwrap
+
+    _file(d, "plug.py", textwrap.dedent(source))
+    short = "task: {duration: 0.05, position: {duration: 3.0}, force: {duration: 3.0}}\n"
+    body = {
+        "controller": f"controller: {{kind: './plug.py:{kind}'{extra}}}\n",
+        "sensor": f"environment: {{sensor: {{kind: './plug.py:{kind}'{extra}}}}}\n",
+        "sensor_faults": f"environment: {{sensor_faults: [{{kind: './plug.py:{kind}'{extra}}}]}}\n",
+        "actuator": f"simulation: {{actuator_faults: [{{kind: './plug.py:{kind}'{extra}}}]}}\n",
+        "stiffness": f"environment: {{stiffness: {{kind: './plug.py:{kind}'{extra}}}}}\n",
+        "position": (
+            "task: {duration: 0.05, position: {kind: './plug.py:"
+            f"{kind}', start: [0.432, -0.432], goal: [0.432, 0.432], duration: 3.0{extra}}}, "
+            "force: {duration: 3.0}}\n"
+        ),
+        "force": (
+            "task: {duration: 0.05, position: {duration: 3.0}, force: {kind: './plug.py:"
+            f"{kind}', magnitude: 50.0, duration: 3.0{extra}}}}}\n"
+        ),
+    }[section]
+    text = short + body if section not in ("position", "force") else body
+    base = CONFIGS / "paper" / "_base.yaml" if section == "controller" else DAC
+    return _file(d, "exp.yaml", f"extends: {base}\n{text}")
+
+
+_SYS_EXIT_AT_IMPORT = """
+import sys
+sys.exit(0)
+"""
+
+CASES_21B = [
+    # ---- 6a: negative seeds, every seeded stage
+    (
+        "seed-sensor-negative",
+        lambda d, w, g: ["run", DAC, "--set", "environment.sensor.seed=-1"],
+        "environment.sensor.seed",
+    ),
+    (
+        "seed-dropout-negative",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: dropout, probability: 0.1, seed: -3}]",
+        ],
+        "environment.sensor_faults[0].seed",
+    ),
+    (
+        "seed-fault-gaussian-negative",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: gaussian, noise_std: 0.1, seed: -7}]",
+        ],
+        "environment.sensor_faults[0].seed",
+    ),
+    # ---- 8: nonsense in the URDF
+    (
+        "urdf-mimic-joint",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint2", "<axis", '<mimic joint="joint1"/><axis')),
+        ],
+        "'joint2' is a <mimic> joint",
+    ),
+    (
+        "urdf-axis-zero",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint1", '<axis xyz="0 0 1"/>', '<axis xyz="0 0 0"/>')),
+        ],
+        "'joint1' has axis (0, 0, 0)",
+    ),
+    (
+        "urdf-axis-nan",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint2", '<axis xyz="0 0 1"/>', '<axis xyz="0 nan 1"/>')),
+        ],
+        "joint 'joint2': axis",
+    ),
+    (
+        "urdf-joint-origin-nan",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint2", 'xyz="0.432 0 0"', 'xyz="0.432 nan 0"')),
+        ],
+        "joint 'joint2': origin xyz='0.432 nan 0' is not finite",
+    ),
+    (
+        "urdf-joint-rpy-inf",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint1", 'rpy="0 0 0"', 'rpy="0 inf 0"')),
+        ],
+        "origin rpy='0 inf 0' is not finite",
+    ),
+    # ---- 8: nonsense in the config
+    (
+        "locked-joint-beyond-limit",
+        lambda d, w, g: ["run", DAC, "--set", "robot.locked_joints={joint2: 4.0}"],
+        "robot.locked_joints.joint2: 4 is outside the joint's URDF limits",
+    ),
+    (
+        "null-space-on-square-arm",
+        lambda d, w, g: ["run", DAC, "--set", "task.null_space={stiffness: 10.0}"],
+        "task.null_space: the arm has no spare joint",
+    ),
+    (
+        "sensor-delay-longer-than-run",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.sensor_faults=[{kind: delay, samples: 5000}]",
+        ],
+        "environment.sensor_faults[0].samples: a delay of 5000 periods",
+    ),
+    (
+        "sensor-delay-as-long-as-run",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "task.duration=0.05",
+            "--set",
+            "environment.sensor_faults=[{kind: lowpass, cutoff: 50}, {kind: delay, samples: 50}]",
+        ],
+        "environment.sensor_faults[1].samples",
+    ),
+    (
+        "actuator-delay-longer-than-run",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "simulation.actuator_faults=[{kind: delay, samples: 3001}]",
+        ],
+        "simulation.actuator_faults[0].samples",
+    ),
+    (
+        "feature-along-zero",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.wall.features=[{along: [0, 0, 0], start: 0, end: 0.1}]",
+        ],
+        "environment.wall.features[0].along: must be a unit vector (its length is 0)",
+    ),
+    (
+        "feature-along-not-unit",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--set",
+            "environment.wall.features=[{along: [0, 2, 0], start: 0, end: 0.1}]",
+        ],
+        "its length is 2",
+    ),
+    (
+        "payload-beyond-reach",
+        lambda d, w, g: ["run", DAC, "--set", "robot.payload={mass: 1.0, offset: [3.0, 0, 0]}"],
+        "beyond the arm's reach 0.864 m",
+    ),
+    # ---- 8: view of a damaged trajectory.csv
+    (
+        "view-csv-nan-joint",
+        lambda d, w, g: [
+            "view",
+            _damaged(d, g, csv=_csv_edit(g, "q1", 20, "nan")),
+            "--html",
+            str(w / "x.html"),
+        ],
+        "column q1 is nan at line 22",
+    ),
+    (
+        "view-csv-inf-force",
+        lambda d, w, g: [
+            "view",
+            _damaged(d, g, csv=_csv_edit(g, "f_e", 3, "inf")),
+            "--html",
+            str(w / "x.html"),
+        ],
+        "column f_e is inf",
+    ),
+    (
+        "view-csv-time-backwards",
+        lambda d, w, g: [
+            "view",
+            _damaged(d, g, csv=_csv_edit(g, "t", 10, "0.001")),
+            "--html",
+            str(w / "x.html"),
+        ],
+        "time goes backwards",
+    ),
+    (
+        "view-csv-time-repeated",
+        lambda d, w, g: [
+            "view",
+            _damaged(d, g, csv=_csv_edit(g, "t", 1, "0")),
+            "--html",
+            str(w / "x.html"),
+        ],
+        "stands still at line 3",
+    ),
+    # ---- 5: a plug-in file that calls sys.exit while it is imported
+    (
+        "plugin-sys-exit-at-import",
+        lambda d, w, g: [
+            "run",
+            _plugin_config(d, "controller", "Anything", _SYS_EXIT_AT_IMPORT),
+        ],
+        "it called sys.exit(0) while being imported",
+    ),
+    (
+        "plugin-sys-exit-at-import-sensor",
+        lambda d, w, g: [
+            "run",
+            _plugin_config(d, "sensor_faults", "Anything", "import sys\nsys.exit('bye')\n"),
+        ],
+        "environment.sensor_faults[0].kind: cannot import sensor model",
+    ),
+    # ---- 10: --safe refuses file and import-path plug-ins
+    (
+        "safe-refuses-file-plugin",
+        lambda d, w, g: [
+            "run",
+            "--safe",
+            _plugin_config(d, "controller", "Anything", _SYS_EXIT_AT_IMPORT),
+        ],
+        "safe mode",
+    ),
+    (
+        "safe-refuses-import-path",
+        lambda d, w, g: ["run", DAC, "--safe", "--set", "controller.kind=pathlib:Path"],
+        "controller.kind: 'pathlib:Path' names code by file or import path",
+    ),
+    (
+        "safe-refuses-import-path-in-a-list",
+        lambda d, w, g: [
+            "run",
+            DAC,
+            "--safe",
+            "--set",
+            "simulation.actuator_faults=[{kind: 'os:system'}]",
+        ],
+        "simulation.actuator_faults[0].kind",
+    ),
+]
+
+
+def test_issue21_corpus_block_is_large():
+    """At least 25 new exit-2 inputs, with ids distinct from each other and from the corpus."""
+    ids = [c[0] for c in CASES_21B]
+    assert len(ids) >= 25 and len(set(ids)) == len(ids)
+    assert not set(ids) & {c[0] for c in CASES}
+
+
+@pytest.mark.parametrize(("case", "make", "expected"), CASES_21B, ids=[c[0] for c in CASES_21B])
+def test_issue21_nonsense_is_one_line_exit_2_and_leaves_nothing(
+    case, make, expected, tmp_path, good_run, monkeypatch, capsys
+):
+    """The same property as the corpus above: exit 2, one stderr line saying what was wrong,
+    no traceback, nothing written, inputs untouched."""
+    test_malformed_input_is_one_line_exit_2_and_leaves_nothing(
+        case, make, expected, tmp_path, good_run, monkeypatch, capsys
+    )
+
+
+# ---- 5: a user's plug-in failing, in every family: exit 4, one line, then the user's frames
+_CONTROLLER = """
+import sys
+import numpy as np
+from impedance_lab.controllers import Controller
+
+
+class Bad(Controller):
+    name = "bad"
+
+    def compute(self, sample, target):
+        tau = self.robot.gravity_torque(sample.q)
+        if sample.t > 0.0025:
+            return {result}
+        return tau
+"""
+
+_CONTROLLER_RAISES = """
+from impedance_lab.controllers import Controller
+
+
+def helper(t):
+    return 1.0 / (t - t)
+
+
+class Bad(Controller):
+    name = "bad"
+
+    def compute(self, sample, target):
+        if sample.t > 0.0025:
+            return helper(sample.t)
+        return self.robot.gravity_torque(sample.q)
+"""
+
+_CONTROLLER_INIT = """
+from pydantic import Field
+from impedance_lab.controllers import Controller
+from impedance_lab.plugins import PluginConfig
+
+
+class BadConfig(PluginConfig):
+    gain: float = Field(1.0, description="[-]")
+
+
+class Bad(Controller):
+    name = "bad"
+    Config = BadConfig
+
+    def __init__(self, robot, dt):
+        super().__init__(robot, dt)
+
+    def compute(self, sample, target):
+        return self.robot.gravity_torque(sample.q)
+"""
+
+_CONTROLLER_RESET = """
+from impedance_lab.controllers import Controller
+
+
+class Bad(Controller):
+    name = "bad"
+
+    def reset(self, sample, target):
+        self.state = [][0]
+
+    def compute(self, sample, target):
+        return self.robot.gravity_torque(sample.q)
+"""
+
+_SENSOR = """
+import numpy as np
+from pydantic import Field
+from impedance_lab.environment.sensors.sensor import ForceSensorModel
+from impedance_lab.plugins import PluginConfig
+
+
+class BadConfig(PluginConfig):
+    noise_std: float = Field(0.0, description="unused [N]")
+
+
+class Bad(ForceSensorModel):
+    Config = BadConfig
+
+    def __init__(self, noise_std=0.0):
+        self.k = 0
+
+    def measure(self, force):
+        self.k += 1
+        if self.k > 4:
+            return {result}
+        return force
+"""
+
+_ACTUATOR = """
+import sys
+import numpy as np
+from impedance_lab.actuators.actuator import ActuatorModel
+
+
+class Bad(ActuatorModel):
+    def __init__(self):
+        self.k = 0
+
+    def apply(self, tau):
+        self.k += 1
+        if self.k > 2:
+            return {result}
+        return tau
+"""
+
+_STIFFNESS = """
+import math
+from impedance_lab.environment.stiffness.profile import StiffnessProfile
+
+
+class Bad(StiffnessProfile):
+    def __call__(self, t):
+        if t > 0.0104:
+            return {result}
+        return 1.0e4
+"""
+
+_POSITION = """
+import numpy as np
+from impedance_lab.trajectories.cycloidal_position import CycloidalPosition
+
+
+class Bad(CycloidalPosition):
+    def __call__(self, t):
+        m = super().__call__(t)
+        if t > 0.01:
+            return {result}
+        return m
+"""
+
+_FORCE = """
+import numpy as np
+from impedance_lab.trajectories.cycloidal_force import CycloidalForce
+
+
+class Bad(CycloidalForce):
+    def __call__(self, t):
+        if t > 0.02:
+            return {result}
+        return super().__call__(t)
+"""
+
+# (id, section, source, YAML keys of the plug-in, engine, texts expected in the first line,
+#  whether the user's own frame (a line of plug.py) must follow)
+PLUGIN_CASES = [
+    ("controller-raises", "controller", _CONTROLLER_RAISES, "", "python",
+     ["controller plug-in plug.py:Bad (controller) failed at step 3 (t = 0.0030 s) in compute()",
+      "ZeroDivisionError", "expected τ [N·m]: a numpy float array of shape (2,), finite"], True),
+    ("controller-wrong-shape", "controller", _CONTROLLER.format(result="np.zeros(3)"), "",
+     "python", ["at step 3", "got an array of shape (3,)", "shape (2,)"], True),
+    ("controller-none", "controller", _CONTROLLER.format(result="None"), "", "python",
+     ["compute()", "got None"], True),
+    ("controller-list", "controller", _CONTROLLER.format(result="[1.0, 2.0]"), "", "python",
+     ["got a list [1.0, 2.0]"], True),
+    ("controller-nan", "controller", _CONTROLLER.format(result="tau * np.nan"), "", "python",
+     ["got a non-finite value nan at index 0"], True),
+    ("controller-sys-exit", "controller", _CONTROLLER.format(result="sys.exit(0)"), "",
+     "python", ["it called sys.exit(0)"], True),
+    ("controller-init-key", "controller", _CONTROLLER_INIT, ", gain: 2.0", "python",
+     ["failed while being built in from_config()", "unexpected keyword argument 'gain'",
+      "__init__ to take every key of its Config (gain)"], True),
+    ("controller-reset-raises", "controller", _CONTROLLER_RESET, "", "python",
+     ["at step 0 (t = 0.0000 s) in reset()", "IndexError"], True),
+    ("sensor-wrong-shape", "sensor", _SENSOR.format(result="force[:2]"), "", "python",
+     ["sensor model plug-in plug.py:Bad (environment.sensor)", "at step 4", "shape (3,)"], True),
+    ("sensor-nan", "sensor_faults", _SENSOR.format(result="force * np.nan"), "", "python",
+     ["(environment.sensor_faults[0])", "non-finite"], True),
+    ("sensor-raises", "sensor", _SENSOR.format(result="force.reshape(7)"), "", "python",
+     ["in measure()", "ValueError"], True),
+    ("actuator-none", "actuator", _ACTUATOR.format(result="None"), "", "python",
+     ["actuator model plug-in plug.py:Bad (simulation.actuator_faults[0])", "at step 2",
+      "in apply()", "got None"], True),
+    ("actuator-list", "actuator", _ACTUATOR.format(result="list(tau)"), "", "python",
+     ["got a list"], True),
+    ("stiffness-nan-python", "stiffness", _STIFFNESS.format(result="math.nan"), "", "python",
+     ["stiffness profile plug-in plug.py:Bad (environment.stiffness)", "(t = 0.01",
+      "in __call__()", "got nan"], True),
+    ("stiffness-raises-compiled", "stiffness", _STIFFNESS.format(result="1 / 0"), "",
+     "compiled", ["failed at t = 0.01", "in __call__()", "ZeroDivisionError"], True),
+    ("stiffness-string", "stiffness", _STIFFNESS.format(result="'stiff'"), "", "compiled",
+     ["got a str 'stiff'", "one finite real number"], True),
+    ("position-wrong-shape", "position", _POSITION.format(
+        result="m._replace(position=m.position[:1])"), "", "python",
+     ["position profile plug-in plug.py:Bad (task.position)", "position: got an array of "
+      "shape (1,)"], True),
+    ("position-tuple", "position", _POSITION.format(result="tuple(m)[:2]"), "", "compiled",
+     ["got a tuple"], True),
+    ("force-none-compiled", "force", _FORCE.format(result="None"), "", "compiled",
+     ["force profile plug-in plug.py:Bad (task.force)", "got None", "f_d [N]"], True),
+    ("force-array-python", "force", _FORCE.format(result="np.ones(2)"), "", "python",
+     ["got an array of shape (2,)"], True),
+]
+
+
+def test_plugin_cases_cover_every_family():
+    """The plug-in failures cover controllers, sensors, actuators and the three profiles."""
+    assert {c[1] for c in PLUGIN_CASES} >= {
+        "controller", "sensor", "actuator", "stiffness", "position", "force"
+    }
+    assert len(PLUGIN_CASES) >= 18
+
+
+@pytest.mark.parametrize(
+    ("case", "section", "source", "extra", "engine", "expected", "frame"),
+    PLUGIN_CASES,
+    ids=[c[0] for c in PLUGIN_CASES],
+)
+def test_user_plugin_failure_is_its_own_error_exit_4(
+    case, section, source, extra, engine, expected, frame, tmp_path, monkeypatch, capsys
+):
+    """Exit 4; the first stderr line names the plug-in (file:Class), its section, the step or
+    time and what was expected; every further line is a frame of the user's own file (never
+    this package's, Pinocchio's C++ signature or the standard library's); nothing written."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    config = _plugin_config(inputs, section, "Bad", source, extra)
+    before = _snapshot(inputs)
+    monkeypatch.chdir(inputs)  # the plug-in is named relative to the working folder
+    monkeypatch.setattr(sys, "dont_write_bytecode", True)  # no __pycache__ beside plug.py
+    code = main(["run", config, "--out", str(work / "run"), "--set", f"simulation.engine={engine}"])
+    err = capsys.readouterr().err
+    lines = err.rstrip("\n").splitlines()
+    assert code == 4, err
+    assert lines[0].startswith("impedance-lab: error: ") and len(lines[0]) < 2100
+    for text in expected:
+        assert text in lines[0], (text, lines[0])
+    assert "C++ signature" not in err and "Traceback" not in err
+    frames = lines[1:]  # '  File "…/plug.py", line N, in f', then its source line(s)
+    assert (len(frames) >= 2) == frame, frames
+    user_file = f'  File "{(inputs / "plug.py").resolve()}", line '
+    for line in frames:
+        assert line.startswith(user_file) or line.startswith("    "), line
+    if frame:
+        assert frames[0].startswith(user_file) and frames[1].strip(), frames
+    assert _snapshot(work) == {} and _snapshot(inputs) == before

@@ -231,3 +231,200 @@ def test_listing_shows_every_plugin_key_default_and_unit(capsys):
                 )
                 assert re.search(r"\[[^\]]+\]", key["description"]), (item["kind"], key)
                 assert f"default {key['default']}" in out
+
+
+# --------------------------------------------------------------------------- issue 21: the
+# guard around a user's plug-in, and the trust model (--safe)
+MARKER_PLUGIN = '''
+from pathlib import Path
+Path(__file__).with_name("imported.marker").write_text("ran")
+
+from impedance_lab.controllers import Controller
+
+
+class Hold(Controller):
+    name = "hold"
+
+    def compute(self, sample, target):
+        return self.robot.gravity_torque(sample.q)
+'''
+
+
+def _marker_config(tmp_path, extra=""):
+    (tmp_path / "marked.py").write_text(MARKER_PLUGIN)
+    cfg = tmp_path / "exp.yaml"
+    cfg.write_text(f"extends: {BASE}\ncontroller: {{kind: './marked.py:Hold'}}\n{extra}")
+    return cfg
+
+
+def test_a_named_file_runs_even_when_the_config_is_then_refused(tmp_path, capsys):
+    """The trust model as README states it: a config naming ./file.py:Class runs that file's
+    code while it is validated, even though another key makes the config refused (exit 2)."""
+    cfg = _marker_config(tmp_path, "simulation: {dt: -1}\n")
+    assert main(["run", str(cfg), "--out", str(tmp_path / "out")]) == 2
+    assert (tmp_path / "imported.marker").read_text() == "ran"
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("how", ["--safe", "IMPEDANCE_LAB_SAFE=1"])
+def test_safe_mode_refuses_a_file_plugin_before_importing_it(tmp_path, monkeypatch, capsys, how):
+    """--safe (or IMPEDANCE_LAB_SAFE=1) refuses a file plug-in with exit 2 and one line, and
+    its code never runs (the file's import side effect does not happen)."""
+    cfg = _marker_config(tmp_path)
+    argv = ["run", str(cfg), "--out", str(tmp_path / "out")]
+    if how == "--safe":
+        argv.insert(1, "--safe")
+    else:
+        monkeypatch.setenv("IMPEDANCE_LAB_SAFE", "1")
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "safe mode" in err[0] and "controller.kind" in err[0]
+    assert not (tmp_path / "imported.marker").exists() and not (tmp_path / "out").exists()
+
+
+def test_safe_mode_allows_registered_entry_points_and_ends_with_the_command(tmp_path):
+    """In safe mode a config of registered kinds only validates and builds (the same config as
+    without it); after ``main(["run", "--safe", …])`` returns, safe mode is off again and the
+    environment is as it was."""
+    from impedance_lab.config import build_experiment
+    from impedance_lab.plugins import safe_mode, set_safe_mode
+
+    set_safe_mode(True)
+    try:
+        cfg = load_config(CONFIGS / "paper" / "dac_1ms.yaml")
+        exp = build_experiment(cfg)
+        assert type(exp.controller).__name__ == "DirectAdaptiveController"
+    finally:
+        set_safe_mode(False)
+    assert "IMPEDANCE_LAB_SAFE" not in os.environ
+    out = tmp_path / "out"
+    short = ["--set", "task.duration=0.01", "--set", "task.position.duration=3"]
+    short += ["--set", "task.force.duration=3", "--no-plot"]
+    assert main(["run", "--safe", str(CONFIGS / "paper" / "dac_1ms.yaml"), "--out", str(out), *short]) == 0
+    assert (out / "metrics.json").is_file()
+    assert not safe_mode() and "IMPEDANCE_LAB_SAFE" not in os.environ
+
+
+def test_safe_mode_refuses_an_import_path_already_imported_in_this_process(tmp_path):
+    """A kind imported earlier (by a run without --safe) is still refused in safe mode: the
+    refusal is by how the kind is named, not by whether it was imported."""
+    (tmp_path / "hold_ctrl2.py").write_text(HOLD_CONTROLLER)
+    cfg = _write_config(tmp_path, "./hold_ctrl2.py:Hold")
+    load_config(cfg)  # imports it
+    from impedance_lab.plugins import set_safe_mode
+
+    set_safe_mode(True)
+    try:
+        with pytest.raises(ConfigError, match="safe mode"):
+            load_config(cfg)
+    finally:
+        set_safe_mode(False)
+
+
+def test_builtins_are_never_wrapped_and_a_users_plugin_keeps_its_identity(tmp_path):
+    """Every registered built-in is a package class (built unwrapped: its type is exactly the
+    registered class); a user's controller is guarded yet keeps its class name, ``isinstance``
+    and attributes."""
+    from impedance_lab.config import build_experiment
+    from impedance_lab.controllers import Controller
+    from impedance_lab.plugin_guard import is_user_class
+
+    for registry in [*REGISTRIES.values()]:
+        for kind in registry.builtin_kinds():
+            assert not is_user_class(registry.get(kind)), (registry.concept, kind)
+    exp = build_experiment(load_config(CONFIGS / "paper" / "dac_1ms.yaml"))
+    assert type(exp.controller) is CONTROLLERS.get("dac")
+    (tmp_path / "hold_ctrl3.py").write_text(HOLD_CONTROLLER)
+    cfg = _write_config(tmp_path, "./hold_ctrl3.py:Hold", extra="  gain: 2.0\n")
+    ctrl = build_experiment(load_config(cfg)).controller
+    registered = CONTROLLERS.get(f"{tmp_path / 'hold_ctrl3.py'}:Hold")
+    assert type(ctrl) is not registered and isinstance(ctrl, registered)
+    assert isinstance(ctrl, Controller) and type(ctrl).__name__ == "Hold" and ctrl.gain == 2.0
+
+
+def test_plugin_failure_keeps_only_the_users_frames_and_pickles():
+    """user_frames drops this package's, numpy's and the standard library's frames and keeps a
+    frame of a file outside them; a PluginFailure survives pickling (a sweep's worker sends
+    it) with its message, plug-in, hook and frames."""
+    import pickle
+    import tempfile
+    import traceback
+
+    from impedance_lab.exceptions import PluginFailure
+    from impedance_lab.plugin_guard import user_frames
+
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "user_code.py")
+        with open(path, "w") as fh:
+            fh.write("import numpy as np\ndef f():\n    np.linalg.inv(np.zeros((2, 2)))\n")
+        namespace: dict = {}
+        exec(compile(open(path).read(), path, "exec"), namespace)
+        try:
+            namespace["f"]()  # raises inside numpy's Python code
+        except np.linalg.LinAlgError as exc:
+            frames = user_frames(exc.__traceback__)
+            everything = traceback.extract_tb(exc.__traceback__)
+        assert any("numpy" in f.filename for f in everything)
+        names = [(os.path.basename(f.filename), f.name) for f in frames]
+        assert names == [
+            ("test_plugins.py", "test_plugin_failure_keeps_only_the_users_frames_and_pickles"),
+            ("user_code.py", "f"),
+        ]
+        failure = PluginFailure("msg", "user_code.py:X", "compute", frames)
+        back = pickle.loads(pickle.dumps(failure))
+        assert (str(back), back.plugin, back.hook) == ("msg", "user_code.py:X", "compute")
+        assert back.format_frames() == "".join(traceback.format_list(frames))
+
+
+FORCE_SUBCLASS = '''
+from impedance_lab.trajectories.cycloidal_force import CycloidalForce
+
+
+class Doubled(CycloidalForce):
+    """f_d(t) twice the cycloidal one: overrides __call__ only (not the array sample)."""
+
+    def __call__(self, t):
+        return 2.0 * super().__call__(t)
+'''
+
+
+def test_a_profile_subclass_overriding_call_only_is_the_same_on_both_engines(tmp_path):
+    """A user's subclass of a built-in profile that overrides only ``__call__`` is what both
+    engines use: the compiled engine's tabulated f_d equals the Python engine's, and both are
+    twice the built-in profile's (not the inherited array ``sample`` of the parent)."""
+    from impedance_lab.config import build_experiment
+
+    (tmp_path / "doubled.py").write_text(FORCE_SUBCLASS)
+    cfg = tmp_path / "exp.yaml"
+    cfg.write_text(
+        f"extends: {CONFIGS / 'paper' / 'dac_1ms.yaml'}\n"
+        "task: {duration: 0.2, force: {kind: './doubled.py:Doubled', magnitude: 50.0, "
+        "duration: 3.0}, position: {duration: 3.0}}\n"
+    )
+    runs = {}
+    for engine in ("python", "compiled"):
+        exp = build_experiment(load_config(cfg, [f"simulation.engine={engine}"]))
+        runs[engine] = exp.run()
+    assert runs["compiled"].meta["engine"] == "compiled"
+    base = build_experiment(
+        load_config(cfg, ["task.force.kind=cycloidal", "simulation.engine=python"])
+    ).force_profile
+    t = runs["python"].t
+    expected = 2.0 * np.array([base(v) for v in t])
+    np.testing.assert_allclose(runs["python"].f_d, expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(runs["compiled"].f_d, runs["python"].f_d, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(runs["compiled"].q, runs["python"].q, rtol=0, atol=1e-9)
+
+
+def test_workers_beyond_the_cores_is_a_warning(capsys, monkeypatch):
+    """--workers more than the cores this process may use prints one warning line on stderr
+    naming both numbers; at most the core count prints nothing."""
+    from impedance_lab import cli
+
+    monkeypatch.setattr(cli, "_cpu_count", lambda: 2)
+    cli._warn_workers(2)
+    cli._warn_workers(None)
+    assert capsys.readouterr().err == ""
+    cli._warn_workers(64)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "warning: --workers 64" in err[0] and "2 CPU cores" in err[0]

@@ -2,9 +2,14 @@
 
 Exit codes: 0 ok; 2 a user mistake (bad YAML, key, value, file, option, taken output folder),
 always one line on stderr and never a traceback; 3 a run that diverged (its folder is still
-written, with the log up to then); 1 an internal error (one line, a bug to report; set
+written, with the log up to then); 4 a user's plug-in that raised or returned something wrong
+(one line naming it, the step and time and what was expected, then only the user's own
+traceback frames; nothing written); 1 an internal error (one line, a bug to report; set
 ``IMPEDANCE_LAB_DEBUG=1`` for the traceback); 130 / 143 interrupted by Ctrl-C / SIGTERM, after
 removing any half-written output.
+
+``--safe`` (or ``IMPEDANCE_LAB_SAFE=1``) refuses plug-ins named by file or import path: only
+registered entry points run.
 """
 
 from __future__ import annotations
@@ -17,13 +22,14 @@ import sys
 from pathlib import Path
 from typing import NoReturn
 
-from .exceptions import ImpedanceLabError
+from .exceptions import ImpedanceLabError, PluginFailure
 
 __all__ = ["main"]
 
 EXIT_INTERNAL = 1
 EXIT_USER_ERROR = 2
 EXIT_DIVERGED = 3
+EXIT_PLUGIN = 4  # the same as plugin_guard.EXIT_PLUGIN (not imported: keeps startup light)
 PROG = "impedance-lab"
 
 
@@ -54,6 +60,15 @@ def _add_host(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_safe(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--safe",
+        action="store_true",
+        help="run only registered plug-ins (entry points): refuse a config that names code by "
+        "file (./x.py:Class) or import path; also IMPEDANCE_LAB_SAFE=1",
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
@@ -78,6 +93,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--view", action="store_true", help="watch in meshcat while it simulates")
     run.add_argument("--no-plot", action="store_true", help="skip plot.png")
     _add_host(run)
+    _add_safe(run)
 
     rep = sub.add_parser("reproduce", help="run the paper's six configs: Table 1 and Figure 4")
     rep.add_argument("--out", type=Path, help="output folder (default runs/reproduce-<time>)")
@@ -96,6 +112,7 @@ def _parser() -> argparse.ArgumentParser:
         "--no-autoplay", action="store_true", help="with --html: wait for the Play control"
     )
     _add_host(view)
+    _add_safe(view)
 
     lst = sub.add_parser(
         "list", help="every registered controller, profile and sensor model, with keys and units"
@@ -119,6 +136,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
     sw.add_argument("--keep-runs", action="store_true", help="also write each cell's run folder")
+    _add_safe(sw)
 
     sp = sub.add_parser("sweep-plot", help="heatmap or lines of a sweep's results")
     sp.add_argument("sweep_dir", type=Path, help="a folder written by 'sweep'")
@@ -242,6 +260,7 @@ def _cmd_sweep(args) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise ImpedanceLabError(f"--workers must be at least 1, got {args.workers}")
+    _warn_workers(args.workers)
     result = run_sweep(
         args.sweep,
         args.out,
@@ -255,6 +274,26 @@ def _cmd_sweep(args) -> int:
         f"{result.diverged} not ok; written to {result.out_dir} (results.parquet, results.csv)"
     )
     return 0
+
+
+def _cpu_count() -> int:
+    """CPU cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _warn_workers(workers: int | None) -> None:
+    """A warning on stderr when ``--workers`` asks for more processes than there are cores."""
+    cores = _cpu_count()
+    if workers is not None and workers > cores:
+        print(
+            f"{PROG}: warning: --workers {workers} is more than the {cores} CPU core"
+            f"{'s' if cores != 1 else ''} this machine gives this process; the workers will "
+            "share them (no faster, more memory)",
+            file=sys.stderr,
+        )
 
 
 def _cmd_sweep_plot(args) -> int:
@@ -281,10 +320,22 @@ def main(argv: list[str] | None = None) -> int:
         "sweep": _cmd_sweep,
         "sweep-plot": _cmd_sweep_plot,
     }[args.command]
+    safe_env = os.environ.get("IMPEDANCE_LAB_SAFE")
+    if getattr(args, "safe", False):
+        from .plugins import set_safe_mode
+
+        set_safe_mode(True)
+        os.environ["IMPEDANCE_LAB_SAFE"] = "1"  # for the worker processes of a sweep
     try:
         code = handler(args)
         sys.stdout.flush()  # inside the try: a reader that left early is handled below
         return code
+    except PluginFailure as exc:  # the user's plug-in: one line, then the user's frames only
+        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
+        frames = exc.format_frames()
+        if frames:
+            print(frames, end="", file=sys.stderr)
+        return EXIT_PLUGIN
     except ImpedanceLabError as exc:
         print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_USER_ERROR
@@ -316,6 +367,14 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERNAL
     finally:
         signal.signal(signal.SIGTERM, previous)
+        if getattr(args, "safe", False):
+            from .plugins import set_safe_mode
+
+            set_safe_mode(False)
+            if safe_env is None:
+                os.environ.pop("IMPEDANCE_LAB_SAFE", None)
+            else:
+                os.environ["IMPEDANCE_LAB_SAFE"] = safe_env
 
 
 def _one_line(exc: BaseException) -> str:

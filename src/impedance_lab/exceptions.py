@@ -20,6 +20,7 @@ __all__ = [
     "ParameterizationError",
     "PluginConflict",
     "PluginError",
+    "PluginFailure",
     "RobotNotFound",
     "ShapeError",
     "SimulationDiverged",
@@ -158,6 +159,32 @@ class PluginConflict(ImpedanceLabError):
 
 class PluginError(ImpedanceLabError):
     """An installed plug-in (entry point) that does not import or is not a plug-in class."""
+
+
+class PluginFailure(ImpedanceLabError):
+    """A user's plug-in that raised, or returned something it must not, while a run was built
+    or simulated: the user's error, not this package's.
+
+    Attributes:
+        plugin: The plug-in as the config names it (``file.py:Class``, ``module:Class``).
+        hook: The method that failed (``compute``, ``measure``, ``from_config``, ...).
+        frames: The user's own traceback frames (``traceback.FrameSummary``), innermost last.
+    """
+
+    def __init__(self, message: str, plugin: str, hook: str, frames=()) -> None:
+        self.plugin = plugin
+        self.hook = hook
+        self.frames = list(frames)
+        super().__init__(message)
+
+    def __reduce__(self):  # picklable (a sweep's worker sends it to the client)
+        return (type(self), (str(self), self.plugin, self.hook, self.frames))
+
+    def format_frames(self) -> str:
+        """The user's frames as Python prints them (``File "…", line N, in f`` and the line)."""
+        import traceback
+
+        return "".join(traceback.format_list(self.frames))
 
 
 class ControllerError(ImpedanceLabError):

@@ -17,6 +17,12 @@ A config may also name a class by import path, ``kind: "my_pkg.my_module:MyContr
 Python file beside the config, ``kind: "./my_controller.py:MyController"``. The schema's unions
 (one member per kind, ``kind`` added by the registry), the "unknown kind … expected one of …"
 message and ``impedance-lab list`` are all generated from the registries below.
+
+Trust: naming a file or an import path in a config runs that code (it is imported while the
+config is validated, before any other key is checked, so even a config that is then refused
+has run it). Safe mode (:func:`set_safe_mode`, ``impedance-lab --safe``, or the environment
+variable ``IMPEDANCE_LAB_SAFE=1``) refuses such kinds before importing anything: only
+registered entry points (installed distributions) run.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from __future__ import annotations
 import importlib
 import importlib.metadata as metadata
 import importlib.util
+import os
 import re
 import sys
 from dataclasses import dataclass, field
@@ -47,10 +54,26 @@ __all__ = [
     "BuildContext",
     "PluginConfig",
     "Registry",
+    "safe_mode",
+    "set_safe_mode",
 ]
 
 _KIND = re.compile(r"^[a-z][a-z0-9_]*$")
 _version = 0  # bumped on every registration: invalidates generated schemas
+_safe = False
+SAFE_ENV = "IMPEDANCE_LAB_SAFE"
+
+
+def set_safe_mode(on: bool) -> None:
+    """Refuse (True) or allow (False) plug-ins named by file or import path in this process;
+    ``IMPEDANCE_LAB_SAFE=1`` in the environment turns it on as well."""
+    global _safe
+    _safe = bool(on)
+
+
+def safe_mode() -> bool:
+    """True when only registered entry points may run (``--safe`` or ``IMPEDANCE_LAB_SAFE``)."""
+    return _safe or os.environ.get(SAFE_ENV, "").strip().lower() not in ("", "0", "false", "no")
 
 
 class PluginConfig(BaseModel):
@@ -200,7 +223,7 @@ class Registry:
                 module, _, attr = value.partition(":")
                 try:
                     cls = getattr(importlib.import_module(module), attr)
-                except Exception as exc:
+                except (Exception, SystemExit) as exc:
                     self._plugins = None
                     raise PluginError(
                         f"{self.concept} plug-in {name!r} = {value!r} ({dist}) does not import: "
@@ -279,6 +302,21 @@ class Registry:
             ConfigError: Unknown kind (listing the valid ones), or an import path that does not
                 import or does not name a plug-in of this concept; ``key`` is the dotted key.
         """
+        if ":" in kind and safe_mode():
+            listed = ", ".join(repr(k) for k in self.builtin_kinds())
+            raise ConfigError(
+                [
+                    (
+                        key,
+                        f"{_short(kind)} names code by file or import path, which safe mode "
+                        f"(--safe, {SAFE_ENV}=1) does not run; registered {self.concept} kinds: "
+                        f"{listed}",
+                    )
+                ]
+            )
+        return self._get(kind, key)
+
+    def _get(self, kind: str, key: str = "kind") -> Any:
         plugins = self._load()
         if kind in plugins:
             return plugins[kind]
@@ -296,6 +334,7 @@ class Registry:
 
     def _import(self, path: str, key: str) -> Any:
         module_name, _, attr = path.rpartition(":")
+        mod_name = ""
         try:
             if module_name.endswith(".py"):
                 file = Path(module_name)
@@ -310,7 +349,20 @@ class Registry:
             else:
                 module = importlib.import_module(module_name)
             cls = getattr(module, attr)
+        except SystemExit as exc:  # would end the program with its code: refused instead
+            sys.modules.pop(mod_name, None)
+            raise ConfigError(
+                [
+                    (
+                        key,
+                        f"cannot import {self.concept} {path!r}: it called sys.exit"
+                        f"({exc.code!r}) while being imported (a plug-in module may only "
+                        "define things)",
+                    )
+                ]
+            ) from None
         except Exception as exc:
+            sys.modules.pop(mod_name, None)
             raise ConfigError(
                 [(key, f"cannot import {self.concept} {path!r}: {_one_line(exc)}")]
             ) from None
@@ -321,7 +373,7 @@ class Registry:
     def entry_model(self, kind: str) -> type[BaseModel]:
         """The plug-in's Config with ``kind: Literal[kind]`` added (one member of the union)."""
         if kind not in self._entries:
-            config = self.get(kind).Config
+            config = self._get(kind).Config
             namespace = {
                 "__annotations__": {"kind": Literal[kind]},
                 "kind": Field(description=f"{self.concept} kind"),
@@ -351,7 +403,7 @@ class Registry:
         """For listings: kind, origin, summary and each key's type, default and description."""
         out = []
         for kind in self.kinds():
-            cls = self.get(kind)
+            cls = self._get(kind)
             keys = []
             for name, f in cls.Config.model_fields.items():
                 constraints = [m for m in f.metadata]

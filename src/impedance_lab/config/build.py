@@ -8,6 +8,7 @@ sections are built by their own ``from_config``; nothing here depends on which k
 from __future__ import annotations
 
 from ..exceptions import ConfigError
+from ..plugin_guard import build_plugin
 from ..plugins import BuildContext
 from .plant import PlantSetup, build_plant, check_start, joint_friction, plugin, setup
 from .schema import ExperimentConfig
@@ -19,11 +20,25 @@ def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     """The plug-ins of a list section, built in order (each under ``section[i]``)."""
     from ..plugins import LIST_REGISTRIES
 
+    from ..actuators.delay import CommandDelay
+    from ..environment.sensors.delay import Delay
+
     registry = LIST_REGISTRIES[section]
     stages = [first] if first is not None else []
+    steps = round(ctx.duration / ctx.dt)
     for i, config in enumerate(configs):
         where = f"{section}[{i}]"
-        stages.append(registry.get(config.kind, f"{where}.kind").from_config(config, ctx.at(where)))
+        stage = build_plugin(registry, config, where, ctx.at(where))
+        if isinstance(stage, (Delay, CommandDelay)) and steps > 0 and stage.samples >= steps:
+            ctx.problems.append(
+                (
+                    f"{where}.samples",
+                    f"a delay of {stage.samples} periods ({stage.samples * ctx.dt:g} s) is not "
+                    f"shorter than the run (task.duration {ctx.duration:g} s = {steps} periods): "
+                    "every value would be the first one",
+                )
+            )
+        stages.append(stage)
     return stages
 
 

@@ -13,6 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import ImpedanceLabError
+from ..plugin_guard import build_plugin
 from ..plugins import REGISTRIES, BuildContext
 from .schema import ExperimentConfig
 
@@ -20,10 +21,9 @@ __all__ = ["PlantSetup", "build_plant", "check_start", "joint_friction", "plugin
 
 
 def plugin(ctx: BuildContext, section: str, config: Any) -> Any:
-    """Build the plug-in configured at ``section`` by its own ``from_config``."""
-    return (
-        REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
-    )
+    """Build the plug-in configured at ``section`` by its own ``from_config`` (a user's
+    plug-in inside the guard of :mod:`impedance_lab.plugin_guard`)."""
+    return build_plugin(REGISTRIES[section], config, section, ctx.at(section))
 
 
 class PlantSetup(NamedTuple):
@@ -43,13 +43,6 @@ class PlantSetup(NamedTuple):
     wall: Any
     q0: np.ndarray | None
     dq0: np.ndarray | None
-
-
-def _plugin(ctx: BuildContext, section: str, config: Any) -> Any:
-    """Build the plug-in configured at ``section`` by its own ``from_config``."""
-    return (
-        REGISTRIES[section].get(config.kind, f"{section}.kind").from_config(config, ctx.at(section))
-    )
 
 
 def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
@@ -72,6 +65,7 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
 
     plant_robot = load(rc.urdf)
     controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
+    _check_mimic_and_locks(cfg, ctx, plant_robot, controller_robot)
     if rc.locked_joints:
         names, values = list(rc.locked_joints), list(rc.locked_joints.values())
         try:
@@ -85,6 +79,18 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
             "offset", rc.payload.offset, 3, "tool-frame x, y, z in m"
         )
         ctx.check()
+        reach = arm_reach(plant_robot)
+        distance = float(np.linalg.norm(offset))
+        if distance > reach:
+            ctx.problems.append(
+                (
+                    "robot.payload.offset",
+                    f"{distance:.4g} m from the tool is beyond the arm's reach {reach:.4g} m "
+                    "(the sum of its joint-to-joint and joint-to-tool distances): a payload is "
+                    "held within that bound",
+                )
+            )
+            ctx.check()
         plant_robot = plant_robot.with_payload(rc.payload.mass, offset)
     n, nv = plant_robot.n_task, plant_robot.nv
     if n > nv:
@@ -97,6 +103,55 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
         )
         ctx.check()
     return plant_robot, controller_robot
+
+
+def arm_reach(robot) -> float:
+    """An upper bound of how far any point of the arm gets from its base [m]: the sum of the
+    distances between consecutive joints and from the tool's joint to the tool frame."""
+    model = robot.model
+    reach = sum(float(np.linalg.norm(model.jointPlacements[j].translation)) for j in range(1, model.njoints))
+    return reach + float(np.linalg.norm(model.frames[robot.tool_frame_id].placement.translation))
+
+
+def _check_mimic_and_locks(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot) -> None:
+    """Refuse a ``<mimic>`` joint that is not locked (it would move freely: neither engine
+    couples it) and a locked joint held outside its URDF limits."""
+    from ..robot.inspection import mimic_joints
+
+    rc = cfg.robot
+    robots = [("robot.urdf" if rc.urdf else "robot.stock", plant_robot)]
+    if rc.controller_urdf:
+        robots.append(("robot.controller_urdf", controller_robot))
+    for key, robot in robots:
+        for name, leader in mimic_joints(robot.urdf_xml or "<robot/>").items():
+            if name in rc.locked_joints or not robot.model.existJointName(name):
+                continue
+            ctx.problems.append(
+                (
+                    key,
+                    f"joint {name!r} is a <mimic> joint (it follows {leader!r}), which is not "
+                    "simulated: it would move on its own; lock it (robot.locked_joints: "
+                    f"{{{name}: VALUE}}) or remove its <mimic> element",
+                )
+            )
+            break
+    lower, upper = plant_robot.position_limits
+    model = plant_robot.model
+    for name, value in rc.locked_joints.items():
+        if not model.existJointName(name):
+            continue  # with_locked_joints names the joints there are
+        j = model.joints[model.getJointId(name)]
+        if j.nq != 1:
+            continue
+        lo, hi = float(lower[j.idx_q]), float(upper[j.idx_q])
+        if np.isfinite(lo) and np.isfinite(hi) and hi > lo and not lo - 1e-12 <= value <= hi + 1e-12:
+            ctx.problems.append(
+                (
+                    f"robot.locked_joints.{name}",
+                    f"{value:g} is outside the joint's URDF limits [{lo:g}, {hi:g}]",
+                )
+            )
+    ctx.check()
 
 
 def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot):
@@ -166,6 +221,14 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
             continue
         n = np.asarray(normal, float) / np.linalg.norm(normal)
         a = np.asarray(along, float)
+        length = float(np.linalg.norm(a))
+        if abs(length - 1.0) > 1e-6:
+            at.problem(
+                f"features[{i}].along",
+                f"must be a unit vector (its length is {length:.6g})"
+                + (": a band needs a direction" if length == 0 else ""),
+            )
+            continue
         tangent = a - float(a @ n) * n
         if float(np.linalg.norm(tangent)) < 1e-9 * float(np.linalg.norm(a)):
             at.problem(f"features[{i}].along", "must not be along the wall normal")
@@ -210,9 +273,18 @@ def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     """The posture task of a redundant arm (None for a square task)."""
     from ..signals import NullSpaceTask
 
-    if robot.n_task == robot.nv:
-        return None
     ns = cfg.task.null_space
+    if robot.n_task == robot.nv:
+        if ns is not None:
+            ctx.problems.append(
+                (
+                    "task.null_space",
+                    f"the arm has no spare joint ({robot.n_task} task axes for {robot.nv} "
+                    "joints): there is no null space to hold a posture in; remove "
+                    "task.null_space",
+                )
+            )
+        return None
     ns_posture: Any = None if ns is None else ns.posture
     ns_k: Any = 20.0 if ns is None else ns.stiffness
     ns_d: Any = 5.0 if ns is None else ns.damping

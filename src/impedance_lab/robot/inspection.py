@@ -1,5 +1,6 @@
-"""Checks of a URDF before it is simulated or drawn: inertias that can exist, mesh files that
-stay inside the robot's package folders.
+"""Checks of a URDF before it is simulated or drawn: inertias that can exist, joints that
+can move (a non-zero axis, finite origins), mesh files that stay inside the robot's package
+folders.
 
 The links are read with yourdfpy (no meshes loaded). A link's inertia can belong to a real
 rigid body when its mass m ≥ 0 and its rotational inertia about the centre of mass is symmetric
@@ -20,7 +21,15 @@ import numpy as np
 
 from ..exceptions import URDFError
 
-__all__ = ["LinkInertia", "check_inertias", "check_mesh_paths", "link_inertias", "mesh_uris"]
+__all__ = [
+    "LinkInertia",
+    "check_inertias",
+    "check_joints",
+    "check_mesh_paths",
+    "link_inertias",
+    "mesh_uris",
+    "mimic_joints",
+]
 
 _TOL = 1e-9
 
@@ -134,6 +143,70 @@ def check_inertias(xml: str, source: str) -> None:
                 f"{where}: principal moments {', '.join(f'{v:.4g}' for v in lam)} kg·m² break "
                 "the triangle inequality I1 + I2 >= I3: no rigid body has them",
             )
+
+
+_MOVING = ("revolute", "continuous", "prismatic")
+
+
+def _numbers(text: str | None, default: str) -> list[float] | None:
+    """The numbers of an ``xyz``/``rpy`` attribute (None when they are not numbers)."""
+    try:
+        return [float(v) for v in (text if text is not None else default).split()]
+    except ValueError:
+        return None
+
+
+def check_joints(xml: str, source: str) -> None:
+    """Refuse a joint that cannot be simulated as written, naming it: a moving joint whose
+    ``<axis>`` is (0, 0, 0) or not finite, or an ``<origin>`` (of a joint, or a link's
+    inertial, visual or collision element) whose numbers are not finite.
+
+    Raises:
+        URDFError: The first such joint or link.
+    """
+    root = ET.fromstring(xml)
+    for joint in root.iter("joint"):
+        name = joint.get("name", "?")
+        axis = joint.find("axis")
+        if joint.get("type") in _MOVING and axis is not None:
+            xyz = _numbers(axis.get("xyz"), "1 0 0")
+            if xyz is None or len(xyz) != 3 or not np.all(np.isfinite(xyz)):
+                raise URDFError(source, f"joint {name!r}: axis {axis.get('xyz')!r} is not 3 finite numbers")
+            if not any(xyz):
+                raise URDFError(
+                    source, f"joint {name!r} has axis (0, 0, 0): a moving joint needs a direction"
+                )
+    for parent in root.iter():
+        origin = parent.find("origin")
+        if origin is None or parent.tag not in ("joint", "inertial", "visual", "collision"):
+            continue
+        for attr in ("xyz", "rpy"):
+            values = _numbers(origin.get(attr), "0 0 0")
+            if values is not None and not np.all(np.isfinite(values)):
+                owner = parent if parent.tag == "joint" else _owner(root, parent)
+                what = f"{owner.tag} {owner.get('name', '?')!r}"
+                where = "" if parent.tag == "joint" else f" {parent.tag}"
+                raise URDFError(
+                    source,
+                    f"{what}:{where} origin {attr}={origin.get(attr)!r} is not finite",
+                )
+
+
+def _owner(root: ET.Element, element: ET.Element) -> ET.Element:
+    for link in root.iter("link"):
+        if any(child is element for child in link):
+            return link
+    return element
+
+
+def mimic_joints(xml: str) -> dict[str, str]:
+    """Joints with a ``<mimic>`` element: name -> the joint it follows."""
+    out = {}
+    for joint in ET.fromstring(xml).iter("joint"):
+        mimic = joint.find("mimic")
+        if mimic is not None and joint.get("type") in _MOVING:
+            out[joint.get("name", "?")] = mimic.get("joint", "?")
+    return out
 
 
 def mesh_uris(xml: str) -> list[str]:

@@ -7,19 +7,50 @@ folder; :func:`stock_robot_urdf` finds them and :func:`package_dirs_for` gives t
 
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
+import tempfile
+from collections.abc import Iterator
 from functools import lru_cache
 from pathlib import Path
 
 from ..exceptions import RobotNotFound, URDFError
 
 __all__ = [
+    "captured_stderr",
     "example_robot_data_root",
     "package_dirs_for",
     "resolve_package_uri",
     "stock_robot_names",
     "stock_robot_urdf",
 ]
+
+
+@contextlib.contextmanager
+def captured_stderr() -> Iterator[list[str]]:
+    """Catch what native code (Pinocchio's C++ URDF parser) writes to file descriptor 2.
+
+    Yields a list that holds the captured lines once the block ends; nothing reaches the
+    terminal, so a refused URDF is still one line. Python's own ``sys.stderr`` is flushed
+    first and keeps working (it writes to the same descriptor, so it is captured too).
+    """
+    lines: list[str] = []
+    try:
+        fd = sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):  # no real stderr (e.g. captured by a test)
+        fd = 2
+    sys.stderr.flush()
+    saved = os.dup(fd)
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), fd)
+        try:
+            yield lines
+        finally:
+            os.dup2(saved, fd)
+            os.close(saved)
+            sink.seek(0)
+            lines.extend(sink.read().decode("utf-8", "replace").splitlines())
 
 
 @lru_cache(maxsize=1)

@@ -215,7 +215,8 @@ class RobotModel:
     ) -> RobotModel:
         import xml.etree.ElementTree as ET
 
-        from .inspection import check_inertias, check_mesh_paths
+        from .inspection import check_inertias, check_joints, check_mesh_paths
+        from .loading import captured_stderr
 
         try:
             root = ET.fromstring(xml)
@@ -223,12 +224,16 @@ class RobotModel:
             raise URDFError(source, f"malformed XML: {exc}") from None
         if root.tag != "robot":
             raise URDFError(source, f"root element is <{root.tag}>, expected <robot>")
+        check_joints(xml, source)  # first: the inertia reader would compute with a NaN origin
         check_inertias(xml, source)
         check_mesh_paths(xml, source, list(package_dirs), urdf_dir)
         try:
-            model = pin.buildModelFromXML(xml)
+            with captured_stderr() as parser_output:  # the C++ parser's own lines: kept quiet
+                model = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as exc:
-            raise URDFError(source, str(exc).strip().splitlines()[0]) from None
+            said = [line.strip() for line in parser_output if line.strip()]
+            detail = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+            raise URDFError(source, detail + (f" (parser: {said[0]})" if said else "")) from None
         if model.nv == 0:
             raise URDFError(source, "the robot has no movable joint")
         if model.nq != model.nv:

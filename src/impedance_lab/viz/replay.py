@@ -102,6 +102,24 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
+def _check_samples(path: Path, t: np.ndarray, columns: dict[str, np.ndarray]) -> None:
+    """Times strictly increasing, and every value drawn finite (a run writes no NaN: even a
+    diverged run keeps only its good samples), else a one-line error naming the line."""
+    if len(t) > 1 and not np.all(np.diff(t) > 0):
+        k = int(np.argmax(~(np.diff(t) > 0))) + 1
+        raise ImpedanceLabError(
+            f"{path} is damaged: time goes backwards or stands still at line {k + 2} "
+            f"(t = {t[k]:g} s after {t[k - 1]:g} s)"
+        )
+    for name, values in columns.items():
+        bad = ~np.isfinite(values)
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise ImpedanceLabError(
+                f"{path} is damaged: column {name} is {values[k]} at line {k + 2} (t = {t[k]:g} s)"
+            )
+
+
 def load_run(run_dir: str | Path) -> RunData:
     """Read ``config.yaml`` and ``trajectory.csv`` of a run folder.
 
@@ -131,12 +149,7 @@ def load_run(run_dir: str | Path) -> RunData:
         force = cols["f_e"]
     except KeyError as exc:
         raise ImpedanceLabError(f"{run_dir / 'trajectory.csv'} has no column {exc}") from None
-    if not np.all(np.isfinite(q)):
-        finite = np.all(np.isfinite(q), axis=1)
-        keep = int(np.argmin(finite)) if not finite.all() else len(t)
-        t, q, force = t[:keep], q[:keep], force[:keep]  # a diverged run: draw up to the end
-        if keep == 0:
-            raise ImpedanceLabError(f"{run_dir / 'trajectory.csv'} has no finite joint positions")
+    _check_samples(run_dir / "trajectory.csv", t, {**{f"q{j + 1}": q[:, j] for j in range(nq)}, "f_e": force})
     tool = np.array([robot.tool_pose(qk).position_tool_in_world for qk in q])
     desired = tool.copy()
     for axis_i, axis in enumerate("xyz"):

@@ -15,7 +15,7 @@ class DropoutConfig(PluginConfig):
     """Each sample is lost with probability p (independently, seeded)."""
 
     probability: float = Field(ge=0, le=1, description="p, chance that a sample is lost [-]")
-    seed: int = Field(0, description="seed of the loss sequence [-]")
+    seed: int = Field(0, ge=0, description="seed of the loss sequence, ≥ 0 [-]")
 
 
 class Dropout(ForceSensorModel):

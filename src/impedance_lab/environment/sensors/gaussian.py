@@ -15,7 +15,7 @@ class GaussianSensorConfig(PluginConfig):
     """Measured = true + N(0, σ²) per axis, seeded (σ = 0: exact readings)."""
 
     noise_std: float = Field(0.0, ge=0, description="σ per axis [N]")
-    seed: int = Field(0, description="seed of the noise generator [-]")
+    seed: int = Field(0, ge=0, description="seed of the noise generator, ≥ 0 [-]")
 
 
 class GaussianSensor(ForceSensorModel):

@@ -1,0 +1,370 @@
+"""A user's plug-in failing is the user's error: named, with the user's own frames.
+
+Every plug-in a config names is built through :func:`build_plugin`. A plug-in that ships with
+impedance_lab is built and returned untouched (no cost at all). A user's plug-in (a class
+whose module is not part of this package: a ``./file.py:Class``, an import path or a
+third-party entry point) is built inside a guard, and the object it returns gets a guarded
+subclass of its own class (same name, same attributes, ``isinstance`` unchanged; only
+``__class__`` is swapped) whose hooks
+
+* turn anything the user's code raises (``sys.exit`` included) into :class:`PluginFailure`,
+* check what the hook returned: a controller's or an actuator's τ a float array of shape
+  (nv,), a sensor's reading one of shape (3,), a position profile's ``DesiredMotion`` three of
+  shape (n,), a force or stiffness profile's value one real number, all finite.
+
+:class:`PluginFailure` names the plug-in (``file:Class``), the hook, the control step and time
+(read from the simulation loop's frame, so the loop itself needs no bookkeeping), what was
+expected, and carries the user's own traceback frames (frames of this package, the standard
+library and installed packages are left out). The CLI prints its one-line message, then
+those frames, and exits with :data:`EXIT_PLUGIN`.
+
+The guard costs a plain Python call and a shape check per hook call of a user's plug-in; the
+built-ins are never wrapped.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import numbers
+import sys
+import sysconfig
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .exceptions import ImpedanceLabError, PluginFailure
+
+__all__ = ["EXIT_PLUGIN", "GuardInfo", "build_plugin", "is_user_class", "user_frames"]
+
+#: Exit code of the CLI when a user's plug-in fails (documented in README's exit-code table).
+EXIT_PLUGIN = 4
+
+_PACKAGE = Path(__file__).resolve().parent
+_LIBRARY_ROOTS = tuple(
+    {_PACKAGE}
+    | {
+        Path(p).resolve()
+        for key in ("stdlib", "platstdlib", "purelib", "platlib")
+        if (p := sysconfig.get_paths().get(key))
+    }
+)
+
+
+def is_user_class(cls: type) -> bool:
+    """True for a class that does not ship with impedance_lab (a user's plug-in)."""
+    return (getattr(cls, "__module__", "") or "").split(".")[0] != "impedance_lab"
+
+
+def _is_user_file(filename: str) -> bool:
+    if not filename or filename.startswith("<"):
+        return False
+    try:
+        path = Path(filename).resolve()
+    except (OSError, ValueError):
+        return False
+    return not any(path == root or path.is_relative_to(root) for root in _LIBRARY_ROOTS)
+
+
+def user_frames(tb: Any) -> list[traceback.FrameSummary]:
+    """The frames of a traceback that are the user's own code (not this package, the
+    standard library or an installed package)."""
+    return [f for f in traceback.extract_tb(tb) if _is_user_file(f.filename)]
+
+
+@dataclass(frozen=True)
+class GuardInfo:
+    """What a guarded plug-in's messages say about it.
+
+    Attributes:
+        label: The plug-in as the config names it, ``file.py:Class`` or ``module:Class``.
+        concept: "controller", "sensor model", ...
+        section: Its dotted config key, e.g. ``environment.sensor_faults[0]``.
+        dt: Control period T_s [s] (turns a time into a step number).
+        size: Length of the vectors it must return (nv, n or 3).
+    """
+
+    label: str
+    concept: str
+    section: str
+    dt: float
+    size: int
+
+
+# --------------------------------------------------------------------------- output checks
+def _got(value: Any) -> str:
+    if value is None:
+        return "None"
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape} and dtype {value.dtype}"
+    text = repr(value)
+    text = text if len(text) <= 60 else text[:57] + "..."
+    return f"a {type(value).__name__} {text}"
+
+
+def _vector_problem(value: Any, shape: tuple[int, ...]) -> str:
+    """'' when ``value`` is a finite float array of ``shape``, else what it is instead."""
+    if not isinstance(value, np.ndarray) or value.dtype.kind != "f" or value.shape != shape:
+        return f"got {_got(value)}"
+    flat = value.reshape(-1)
+    if not math.isfinite(float(flat @ flat)) and not np.isfinite(flat).all():
+        bad = np.flatnonzero(~np.isfinite(flat))
+        return f"got a non-finite value {flat[bad[0]]} at index {int(bad[0])}"
+    return ""
+
+
+def _number_problem(value: Any) -> str:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        return f"got {_got(value)}"
+    if not math.isfinite(value):
+        return f"got {value}"
+    return ""
+
+
+def _motion_problem(value: Any, shape: tuple[int, ...]) -> str:
+    parts = []
+    for name in ("position", "velocity", "acceleration"):
+        if not hasattr(value, name):
+            return f"got {_got(value)}"
+        problem = _vector_problem(getattr(value, name), shape)
+        if problem:
+            parts.append(f"{name}: {problem}")
+    return "; ".join(parts)
+
+
+def _times(args: tuple) -> tuple[int, ...]:
+    return np.shape(args[0]) if args else ()
+
+
+# hook -> (what it must return, check(info, value, args) -> problem or "")
+Check = Callable[[GuardInfo, Any, tuple], str]
+_VECTOR = "a numpy float array of shape ({size},), finite"
+_HOOKS: dict[str, dict[str, tuple[str, Check | None]]] = {
+    "controller": {
+        "compute": (f"τ [N·m]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (i.size,))),
+        "reset": ("", None),
+        "info": ("", None),
+        "state_norms": ("", None),
+    },
+    "actuator model": {
+        "apply": (f"applied τ [N·m]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (i.size,))),
+        "reset": ("", None),
+        "describe": ("", None),
+    },
+    "sensor model": {
+        "measure": (f"a force reading [N]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (3,))),
+        "reset": ("", None),
+        "describe": ("", None),
+    },
+    "position profile": {
+        "__call__": (
+            "a DesiredMotion(position, velocity, acceleration) [m | rad, /s, /s²], each "
+            + _VECTOR,
+            lambda i, v, a: _motion_problem(v, (i.size,)),
+        ),
+        "sample": (
+            "a DesiredMotion of arrays of shape (len(times), {size}), finite",
+            lambda i, v, a: _motion_problem(v, (*_times(a), i.size)),
+        ),
+    },
+    "force profile": {
+        "__call__": ("f_d [N]: one finite real number", lambda i, v, a: _number_problem(v)),
+        "sample": (
+            "f_d [N]: a float array shaped like times, finite",
+            lambda i, v, a: _vector_problem(v, _times(a)),
+        ),
+    },
+    "stiffness profile": {
+        "__call__": ("K_e [N/m]: one finite real number", lambda i, v, a: _number_problem(v)),
+        "sample": (
+            "K_e [N/m]: a float array shaped like times, finite",
+            lambda i, v, a: _vector_problem(v, _times(a)),
+        ),
+    },
+}
+
+
+# --------------------------------------------------------------------------- where it failed
+def _when(info: GuardInfo, hook: str, args: tuple) -> str:
+    """'at step k (t = … s)', read from the simulation loop's frame when there is one."""
+    frame = sys._getframe(2)
+    while frame is not None:
+        if frame.f_code.co_name == "simulate" and "k" in frame.f_locals:
+            k, t = frame.f_locals["k"], frame.f_locals.get("t")
+            if isinstance(k, int) and isinstance(t, float):
+                return f"at step {k} (t = {t:.4f} s)"
+        frame = frame.f_back
+    t = None
+    if hook == "compute" and args and hasattr(args[0], "t"):
+        t = args[0].t
+    elif hook == "__call__" and args and isinstance(args[0], numbers.Real):
+        t = float(args[0])
+    if t is not None and math.isfinite(t) and info.dt > 0:
+        return f"at t = {t:.4f} s (step {int(math.floor(t / info.dt + 1e-9))})"
+    if hook == "sample" and args:
+        times = np.asarray(args[0], float).reshape(-1)
+        if times.size:
+            return f"tabulating t = {times[0]:.4f} … {times[-1]:.4f} s"
+    return "before or after the control loop"
+
+
+def _definition(cls: type, name: str) -> list[traceback.FrameSummary]:
+    """Where the user defined ``name`` (or the class): a frame to show when the user's code
+    returned something wrong (no traceback of its own)."""
+    for klass in cls.__mro__:
+        if name in vars(klass) and is_user_class(klass):
+            target: Any = vars(klass)[name]
+            target = getattr(target, "__func__", target)
+            break
+    else:
+        target = next((k for k in cls.__mro__ if is_user_class(k)), cls)
+    try:
+        file = inspect.getsourcefile(target) or ""
+        _, line = inspect.getsourcelines(target)
+    except (OSError, TypeError):
+        return []
+    return [traceback.FrameSummary(file, line, getattr(target, "__name__", name))]
+
+
+def _failure(
+    info: GuardInfo, hook: str, when: str, detail: str, expected: str, frames: list
+) -> PluginFailure:
+    head = f"{info.concept} plug-in {info.label} ({info.section}) failed {when} in {hook}()"
+    text = f"{head}: {detail}"
+    if expected:
+        text += f"; expected {expected.format(size=info.size)}"
+    text = " ".join(text.split())
+    text = text if len(text) <= 2000 else text[:1997] + "..."
+    return PluginFailure(text, info.label, hook, frames)
+
+
+def _exception_text(exc: BaseException) -> str:
+    from .plugins import _one_line
+
+    if isinstance(exc, SystemExit):
+        return f"it called sys.exit({exc.code!r})"
+    return _one_line(exc)
+
+
+# --------------------------------------------------------------------------- wrapping
+def _wrap(
+    cls: type, hook: str, expected: str, check: Check | None, info: GuardInfo, original=None
+):
+    original = original if original is not None else getattr(cls, hook)
+
+    def guarded(self, *args, **kwargs):
+        try:
+            out = original(self, *args, **kwargs)
+        except PluginFailure:
+            raise  # a guarded hook called by another (sample() calling __call__): named once
+        except (Exception, SystemExit) as exc:
+            frames = user_frames(exc.__traceback__) or _definition(cls, hook)
+            when = _when(info, hook, args)
+            raise _failure(info, hook, when, _exception_text(exc), expected, frames) from None
+        if check is not None:
+            problem = check(info, out, args)
+            if problem:
+                when = _when(info, hook, args)
+                raise _failure(info, hook, when, problem, expected, _definition(cls, hook)) from None
+        return out
+
+    guarded.__name__ = hook
+    guarded.__qualname__ = f"{cls.__qualname__}.{hook}"
+    guarded.__doc__ = original.__doc__
+    return guarded
+
+
+def _owner(cls: type, name: str) -> type | None:
+    return next((k for k in cls.__mro__ if name in vars(k)), None)
+
+
+def _generic_sample(cls: type, base: type) -> Any:
+    """The base's one-call-per-time ``sample`` when a user's class overrides ``__call__`` of a
+    built-in profile but inherits that profile's array ``sample``: the compiled engine, which
+    tabulates with ``sample``, then sees the user's profile too (else it would run the
+    built-in one). None when ``sample`` is the user's own or already the generic one."""
+    call_owner, sample_owner = _owner(cls, "__call__"), _owner(cls, "sample")
+    if call_owner is None or sample_owner is None or sample_owner is base:
+        return None
+    mro = cls.__mro__
+    if is_user_class(call_owner) and mro.index(call_owner) < mro.index(sample_owner):
+        return vars(base).get("sample")
+    return None
+
+
+def _guard_object(obj: Any, info: GuardInfo, base: type | None = None) -> Any:
+    """``obj`` with its class swapped for a guarded subclass (``obj`` itself when its class
+    cannot be subclassed that way)."""
+    cls = type(obj)
+    namespace: dict[str, Any] = {
+        "__slots__": (),
+        "__module__": cls.__module__,
+        "__qualname__": cls.__qualname__,
+        "__doc__": cls.__doc__,
+    }
+    for hook, (expected, check) in _HOOKS[info.concept].items():
+        if callable(getattr(cls, hook, None)):
+            original = _generic_sample(cls, base) if hook == "sample" and base else None
+            namespace[hook] = _wrap(cls, hook, expected, check, info, original)
+    try:
+        guarded = type(cls)(cls.__name__, (cls,), namespace)
+        obj.__class__ = guarded
+    except TypeError:  # an exotic class (a C extension, a custom metaclass): left as it is
+        pass
+    return obj
+
+
+def _label(kind: str, registry: Any) -> str:
+    if ":" not in kind:
+        return f"{kind!r} ({registry.origin(kind)})"
+    module, _, attr = kind.rpartition(":")
+    if module.endswith(".py"):
+        try:
+            module = str(Path(module).resolve().relative_to(Path.cwd()))
+        except ValueError:
+            pass
+    return f"{module}:{attr}"
+
+
+def _size(concept: str, ctx: Any) -> int:
+    if concept == "controller":
+        return int(ctx.robot.nv)
+    if concept == "actuator model":
+        return int(ctx.plant_robot.nv)
+    if concept == "position profile":
+        return int(ctx.robot.n_task)
+    return 3
+
+
+def build_plugin(registry: Any, config: Any, key: str, ctx: Any) -> Any:
+    """Build the plug-in ``config`` names (its ``kind``) with its ``from_config``, under
+    ``ctx``; a user's plug-in is built inside the guard and returned guarded.
+
+    Raises:
+        ConfigError: Unknown kind, or the plug-in's own ``from_config`` refusing its config.
+        PluginFailure: A user's plug-in whose builder (``__init__`` included) failed.
+    """
+    cls = registry.get(config.kind, f"{key}.kind")
+    if not is_user_class(cls):
+        return cls.from_config(config, ctx)
+    info = GuardInfo(
+        _label(config.kind, registry), registry.concept, key, float(ctx.dt), _size(registry.concept, ctx)
+    )
+    try:
+        obj = cls.from_config(config, ctx)
+    except ImpedanceLabError:
+        raise  # the plug-in refusing its config (ctx.check()): a config error, exit 2
+    except (Exception, SystemExit) as exc:
+        keys = [k for k in type(config).model_fields if k != "kind"]
+        expected = (
+            f"from_config to build it, and __init__ to take every key of its Config "
+            f"({', '.join(keys) or 'none'})"
+        )
+        frames = user_frames(exc.__traceback__) or _definition(cls, "__init__")
+        detail = _exception_text(exc)
+        raise _failure(info, "from_config", "while being built", detail, expected, frames) from None
+    return _guard_object(obj, info, registry.base)
