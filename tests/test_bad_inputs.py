@@ -1365,3 +1365,34 @@ def test_user_plugin_failure_is_its_own_error_exit_4(
     if frame:
         assert frames[0].startswith(user_file) and frames[1].strip(), frames
     assert _snapshot(work) == {} and _snapshot(inputs) == before
+
+
+@pytest.mark.parametrize(
+    ("edit", "expected"),
+    [
+        (("<parent link=\"link1\"/>", "<parent link=\"nolink\"/>"), "parent link [nolink]"),
+        (('xyz="0.432 0 0" rpy="0 0 0"/>\n    <axis', 'xyz="0.432 abc 0" rpy="0 0 0"/>\n    <axis'),
+         "Unable to parse component [abc]"),
+        (('<limit lower="-3.14159265" upper="3.14159265" effort="200" velocity="5"/>', ""),
+         "does not specify limits"),
+    ],
+    ids=["missing-parent", "origin-not-a-number", "revolute-without-limits"],
+)
+def test_urdf_parser_output_is_captured_into_the_one_line(tmp_path, edit, expected):
+    """A URDF that Pinocchio's C++ parser rejects (it prints its own lines on file descriptor
+    2) still gives exactly one stderr line, exit 2, which carries the parser's reason; nothing
+    written. Run in a child process: only a real descriptor shows the C++ output."""
+    text = PAPER_URDF.read_text()
+    assert edit[0] in text
+    urdf = _file(tmp_path, "robot/urdf/robot.urdf", text.replace(edit[0], edit[1], 1))
+    cfg = _config(tmp_path, f"robot: {{urdf: {urdf}}}\n")
+    work = tmp_path / "work"
+    work.mkdir()
+    proc = subprocess.run(
+        [sys.executable, "-m", "impedance_lab.cli", "run", cfg],
+        capture_output=True, text=True, cwd=work, timeout=120,
+    )
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    assert lines[0].startswith("impedance-lab: error: cannot load URDF") and expected in lines[0]
+    assert list(work.iterdir()) == []

@@ -231,9 +231,15 @@ class RobotModel:
             with captured_stderr() as parser_output:  # the C++ parser's own lines: kept quiet
                 model = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as exc:
-            said = [line.strip() for line in parser_output if line.strip()]
-            detail = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
-            raise URDFError(source, detail + (f" (parser: {said[0]})" if said else "")) from None
+            said = [
+                line.strip().removeprefix("Error:").strip()
+                for line in parser_output
+                if line.strip().startswith("Error:")
+            ]
+            detail = str(exc).strip().splitlines()[0] if str(exc).strip() else "not valid URDF"
+            raise URDFError(
+                source, detail + (f" (parser: {'; '.join(said[:2])})" if said else "")
+            ) from None
         if model.nv == 0:
             raise URDFError(source, "the robot has no movable joint")
         if model.nq != model.nv:
