@@ -108,13 +108,18 @@ def _got(value: Any) -> str:
 
 def _vector_problem(value: Any, shape: tuple[int, ...]) -> str:
     """'' when ``value`` is a finite float array of ``shape``, else what it is instead."""
-    if not isinstance(value, np.ndarray) or value.dtype.kind != "f" or value.shape != shape:
+    if not isinstance(value, np.ndarray) or value.shape != shape or value.dtype.kind != "f":
         return f"got {_got(value)}"
+    # A short vector (every step): one Python sum is finite iff every entry is (a sum that
+    # overflowed is looked at again below). A long one (a tabulated profile): numpy.
+    if value.ndim == 1 and value.size <= 64 and math.isfinite(sum(value.tolist())):
+        return ""
     flat = value.reshape(-1)
-    if not math.isfinite(float(flat @ flat)) and not np.isfinite(flat).all():
-        bad = np.flatnonzero(~np.isfinite(flat))
-        return f"got a non-finite value {flat[bad[0]]} at index {int(bad[0])}"
-    return ""
+    finite = np.isfinite(flat)
+    if finite.all():
+        return ""
+    bad = int(np.argmin(finite))
+    return f"got a non-finite value {flat[bad]} at index {bad}"
 
 
 def _number_problem(value: Any) -> str:
