@@ -64,9 +64,11 @@ def main() -> None:
     tau = user_cls.compute(ctrl, sample, target)
     check = per_call_us(lambda: _vector_problem(tau, tau.shape), 20_000, args.repeats)
     print(f"1. {user_cls.__name__}.compute(), median µs per call ({reps} x {calls} calls)")
-    print(f"   guarded {us['guarded']:.2f}, unguarded {us['unguarded']:.2f}, "
-          f"guard {us['guarded'] - us['unguarded']:+.2f} µs per call; the output check "
-          f"alone {check:.2f} µs")
+    print(
+        f"   guarded {us['guarded']:.2f}, unguarded {us['unguarded']:.2f}, "
+        f"guard {us['guarded'] - us['unguarded']:+.2f} µs per call; the output check "
+        f"alone {check:.2f} µs"
+    )
 
     # 2. whole runs, interleaved (order alternating each repeat)
     times: dict[str, list[float]] = {"guarded": [], "unguarded": []}
@@ -79,8 +81,10 @@ def main() -> None:
             times[label].append((time.perf_counter() - t0) / exp.steps * 1e6)
     g, u = (statistics.median(times[k]) for k in ("guarded", "unguarded"))
     print(f"2. whole runs on the Python engine, {exp.steps} steps, median µs per control step")
-    print(f"   guarded {g:.1f}, unguarded {u:.1f} (difference {g - u:+.1f}: within the noise "
-          "of a shared machine unless it is near section 1's figure)")
+    print(
+        f"   guarded {g:.1f}, unguarded {u:.1f} (difference {g - u:+.1f}: within the noise "
+        "of a shared machine unless it is near section 1's figure)"
+    )
 
 
 if __name__ == "__main__":

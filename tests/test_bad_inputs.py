@@ -1217,6 +1217,23 @@ class Bad(ForceSensorModel):
         return force
 """
 
+_SENSOR_INIT = """
+from pydantic import Field
+from impedance_lab.environment.sensors.sensor import ForceSensorModel
+from impedance_lab.plugins import PluginConfig
+
+
+class BadConfig(PluginConfig):
+    gain: float = Field(1.0, description="[-]")
+
+
+class Bad(ForceSensorModel):
+    Config = BadConfig
+
+    def measure(self, force):
+        return force
+"""
+
 _ACTUATOR = """
 import sys
 import numpy as np
@@ -1274,59 +1291,241 @@ class Bad(CycloidalForce):
 # (id, section, source, YAML keys of the plug-in, engine, texts expected in the first line,
 #  whether the user's own frame (a line of plug.py) must follow)
 PLUGIN_CASES = [
-    ("controller-raises", "controller", _CONTROLLER_RAISES, "", "python",
-     ["controller plug-in plug.py:Bad (controller) failed at step 3 (t = 0.0030 s) in compute()",
-      "ZeroDivisionError", "expected τ [N·m]: a numpy float array of shape (2,), finite"], True),
-    ("controller-wrong-shape", "controller", _CONTROLLER.format(result="np.zeros(3)"), "",
-     "python", ["at step 3", "got an array of shape (3,)", "shape (2,)"], True),
-    ("controller-none", "controller", _CONTROLLER.format(result="None"), "", "python",
-     ["compute()", "got None"], True),
-    ("controller-list", "controller", _CONTROLLER.format(result="[1.0, 2.0]"), "", "python",
-     ["got a list [1.0, 2.0]"], True),
-    ("controller-nan", "controller", _CONTROLLER.format(result="tau * np.nan"), "", "python",
-     ["got a non-finite value nan at index 0"], True),
-    ("controller-sys-exit", "controller", _CONTROLLER.format(result="sys.exit(0)"), "",
-     "python", ["it called sys.exit(0)"], True),
-    ("controller-init-key", "controller", _CONTROLLER_INIT, ", gain: 2.0", "python",
-     ["failed while being built in from_config()", "unexpected keyword argument 'gain'",
-      "__init__ to take every key of its Config (gain)"], True),
-    ("controller-reset-raises", "controller", _CONTROLLER_RESET, "", "python",
-     ["at step 0 (t = 0.0000 s) in reset()", "IndexError"], True),
-    ("sensor-wrong-shape", "sensor", _SENSOR.format(result="force[:2]"), "", "python",
-     ["sensor model plug-in plug.py:Bad (environment.sensor)", "at step 4", "shape (3,)"], True),
-    ("sensor-nan", "sensor_faults", _SENSOR.format(result="force * np.nan"), "", "python",
-     ["(environment.sensor_faults[0])", "non-finite"], True),
-    ("sensor-raises", "sensor", _SENSOR.format(result="force.reshape(7)"), "", "python",
-     ["in measure()", "ValueError"], True),
-    ("actuator-none", "actuator", _ACTUATOR.format(result="None"), "", "python",
-     ["actuator model plug-in plug.py:Bad (simulation.actuator_faults[0])", "at step 2",
-      "in apply()", "got None"], True),
-    ("actuator-list", "actuator", _ACTUATOR.format(result="list(tau)"), "", "python",
-     ["got a list"], True),
-    ("stiffness-nan-python", "stiffness", _STIFFNESS.format(result="math.nan"), "", "python",
-     ["stiffness profile plug-in plug.py:Bad (environment.stiffness)", "(t = 0.01",
-      "in __call__()", "got nan"], True),
-    ("stiffness-raises-compiled", "stiffness", _STIFFNESS.format(result="1 / 0"), "",
-     "compiled", ["failed at t = 0.01", "in __call__()", "ZeroDivisionError"], True),
-    ("stiffness-string", "stiffness", _STIFFNESS.format(result="'stiff'"), "", "compiled",
-     ["got a str 'stiff'", "one finite real number"], True),
-    ("position-wrong-shape", "position", _POSITION.format(
-        result="m._replace(position=m.position[:1])"), "", "python",
-     ["position profile plug-in plug.py:Bad (task.position)", "position: got an array of "
-      "shape (1,)"], True),
-    ("position-tuple", "position", _POSITION.format(result="tuple(m)[:2]"), "", "compiled",
-     ["got a tuple"], True),
-    ("force-none-compiled", "force", _FORCE.format(result="None"), "", "compiled",
-     ["force profile plug-in plug.py:Bad (task.force)", "got None", "f_d [N]"], True),
-    ("force-array-python", "force", _FORCE.format(result="np.ones(2)"), "", "python",
-     ["got an array of shape (2,)"], True),
+    (
+        "controller-raises",
+        "controller",
+        _CONTROLLER_RAISES,
+        "",
+        "python",
+        [
+            "controller plug-in plug.py:Bad (controller) failed at step 3 (t = 0.0030 s) in compute()",
+            "ZeroDivisionError",
+            "expected τ [N·m]: a numpy float array of shape (2,), finite",
+        ],
+        True,
+    ),
+    (
+        "controller-wrong-shape",
+        "controller",
+        _CONTROLLER.format(result="np.zeros(3)"),
+        "",
+        "python",
+        ["at step 3", "got an array of shape (3,)", "shape (2,)"],
+        True,
+    ),
+    (
+        "controller-none",
+        "controller",
+        _CONTROLLER.format(result="None"),
+        "",
+        "python",
+        ["compute()", "got None"],
+        True,
+    ),
+    (
+        "controller-list",
+        "controller",
+        _CONTROLLER.format(result="[1.0, 2.0]"),
+        "",
+        "python",
+        ["got a list [1.0, 2.0]"],
+        True,
+    ),
+    (
+        "controller-nan",
+        "controller",
+        _CONTROLLER.format(result="tau * np.nan"),
+        "",
+        "python",
+        ["got a non-finite value nan at index 0"],
+        True,
+    ),
+    (
+        "controller-sys-exit",
+        "controller",
+        _CONTROLLER.format(result="sys.exit(0)"),
+        "",
+        "python",
+        ["it called sys.exit(0)"],
+        True,
+    ),
+    (
+        "controller-init-key",
+        "controller",
+        _CONTROLLER_INIT,
+        ", gain: 2.0",
+        "python",
+        [
+            "failed while being built in from_config()",
+            "unexpected keyword argument 'gain'",
+            "__init__ to take every key of its Config (gain)",
+        ],
+        True,
+    ),
+    (
+        "controller-reset-raises",
+        "controller",
+        _CONTROLLER_RESET,
+        "",
+        "python",
+        ["at step 0 (t = 0.0000 s) in reset()", "IndexError"],
+        True,
+    ),
+    (
+        "sensor-wrong-shape",
+        "sensor",
+        _SENSOR.format(result="force[:2]"),
+        "",
+        "python",
+        ["sensor model plug-in plug.py:Bad (environment.sensor)", "at step 4", "shape (3,)"],
+        True,
+    ),
+    (
+        "sensor-nan",
+        "sensor_faults",
+        _SENSOR.format(result="force * np.nan"),
+        "",
+        "python",
+        ["(environment.sensor_faults[0])", "non-finite"],
+        True,
+    ),
+    (
+        "sensor-raises",
+        "sensor",
+        _SENSOR.format(result="force.reshape(7)"),
+        "",
+        "python",
+        ["in measure()", "ValueError"],
+        True,
+    ),
+    (
+        "actuator-none",
+        "actuator",
+        _ACTUATOR.format(result="None"),
+        "",
+        "python",
+        [
+            "actuator model plug-in plug.py:Bad (simulation.actuator_faults[0])",
+            "at step 2",
+            "in apply()",
+            "got None",
+        ],
+        True,
+    ),
+    (
+        "actuator-list",
+        "actuator",
+        _ACTUATOR.format(result="list(tau)"),
+        "",
+        "python",
+        ["got a list"],
+        True,
+    ),
+    (
+        "stiffness-nan-python",
+        "stiffness",
+        _STIFFNESS.format(result="math.nan"),
+        "",
+        "python",
+        [
+            "stiffness profile plug-in plug.py:Bad (environment.stiffness)",
+            "(t = 0.01",
+            "in __call__()",
+            "got nan",
+        ],
+        True,
+    ),
+    (
+        "stiffness-raises-compiled",
+        "stiffness",
+        _STIFFNESS.format(result="1 / 0"),
+        "",
+        "compiled",
+        ["failed at t = 0.01", "in __call__()", "ZeroDivisionError"],
+        True,
+    ),
+    (
+        "stiffness-string",
+        "stiffness",
+        _STIFFNESS.format(result="'stiff'"),
+        "",
+        "compiled",
+        ["got a str 'stiff'", "one finite real number"],
+        True,
+    ),
+    (
+        "position-wrong-shape",
+        "position",
+        _POSITION.format(result="m._replace(position=m.position[:1])"),
+        "",
+        "python",
+        [
+            "position profile plug-in plug.py:Bad (task.position)",
+            "position: got an array of shape (1,)",
+        ],
+        True,
+    ),
+    (
+        "position-tuple",
+        "position",
+        _POSITION.format(result="tuple(m)[:2]"),
+        "",
+        "compiled",
+        ["got a tuple"],
+        True,
+    ),
+    (
+        "force-none-compiled",
+        "force",
+        _FORCE.format(result="None"),
+        "",
+        "compiled",
+        ["force profile plug-in plug.py:Bad (task.force)", "got None", "f_d [N]"],
+        True,
+    ),
+    (
+        "force-array-python",
+        "force",
+        _FORCE.format(result="np.ones(2)"),
+        "",
+        "python",
+        ["got an array of shape (2,)"],
+        True,
+    ),
+    (
+        "sensor-init-key",
+        "sensor_faults",
+        _SENSOR_INIT,
+        ", gain: 2.0",
+        "python",
+        [
+            "sensor model plug-in plug.py:Bad (environment.sensor_faults[0]) failed while "
+            "being built in from_config()",
+            "__init__ to take every key of its Config (gain)",
+        ],
+        True,
+    ),
+    (
+        "actuator-raises",
+        "actuator",
+        _ACTUATOR.format(result="{}['missing']"),
+        "",
+        "python",
+        ["at step 2 (t = 0.0020 s) in apply()", "KeyError: 'missing'", "applied τ [N·m]"],
+        True,
+    ),
 ]
 
 
 def test_plugin_cases_cover_every_family():
     """The plug-in failures cover controllers, sensors, actuators and the three profiles."""
     assert {c[1] for c in PLUGIN_CASES} >= {
-        "controller", "sensor", "actuator", "stiffness", "position", "force"
+        "controller",
+        "sensor",
+        "actuator",
+        "stiffness",
+        "position",
+        "force",
     }
     assert len(PLUGIN_CASES) >= 18
 
@@ -1370,11 +1569,18 @@ def test_user_plugin_failure_is_its_own_error_exit_4(
 @pytest.mark.parametrize(
     ("edit", "expected"),
     [
-        (("<parent link=\"link1\"/>", "<parent link=\"nolink\"/>"), "parent link [nolink]"),
-        (('xyz="0.432 0 0" rpy="0 0 0"/>\n    <axis', 'xyz="0.432 abc 0" rpy="0 0 0"/>\n    <axis'),
-         "Unable to parse component [abc]"),
-        (('<limit lower="-3.14159265" upper="3.14159265" effort="200" velocity="5"/>', ""),
-         "does not specify limits"),
+        (('<parent link="link1"/>', '<parent link="nolink"/>'), "parent link [nolink]"),
+        (
+            (
+                'xyz="0.432 0 0" rpy="0 0 0"/>\n    <axis',
+                'xyz="0.432 abc 0" rpy="0 0 0"/>\n    <axis',
+            ),
+            "Unable to parse component [abc]",
+        ),
+        (
+            ('<limit lower="-3.14159265" upper="3.14159265" effort="200" velocity="5"/>', ""),
+            "does not specify limits",
+        ),
     ],
     ids=["missing-parent", "origin-not-a-number", "revolute-without-limits"],
 )
@@ -1390,7 +1596,10 @@ def test_urdf_parser_output_is_captured_into_the_one_line(tmp_path, edit, expect
     work.mkdir()
     proc = subprocess.run(
         [sys.executable, "-m", "impedance_lab.cli", "run", cfg],
-        capture_output=True, text=True, cwd=work, timeout=120,
+        capture_output=True,
+        text=True,
+        cwd=work,
+        timeout=120,
     )
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == 2 and len(lines) == 1, proc.stderr

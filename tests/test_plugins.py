@@ -235,7 +235,7 @@ def test_listing_shows_every_plugin_key_default_and_unit(capsys):
 
 # --------------------------------------------------------------------------- issue 21: the
 # guard around a user's plug-in, and the trust model (--safe)
-MARKER_PLUGIN = '''
+MARKER_PLUGIN = """
 from pathlib import Path
 Path(__file__).with_name("imported.marker").write_text("ran")
 
@@ -247,7 +247,7 @@ class Hold(Controller):
 
     def compute(self, sample, target):
         return self.robot.gravity_torque(sample.q)
-'''
+"""
 
 
 def _marker_config(tmp_path, extra=""):
@@ -300,7 +300,10 @@ def test_safe_mode_allows_registered_entry_points_and_ends_with_the_command(tmp_
     out = tmp_path / "out"
     short = ["--set", "task.duration=0.01", "--set", "task.position.duration=3"]
     short += ["--set", "task.force.duration=3", "--no-plot"]
-    assert main(["run", "--safe", str(CONFIGS / "paper" / "dac_1ms.yaml"), "--out", str(out), *short]) == 0
+    assert (
+        main(["run", "--safe", str(CONFIGS / "paper" / "dac_1ms.yaml"), "--out", str(out), *short])
+        == 0
+    )
     assert (out / "metrics.json").is_file()
     assert not safe_mode() and "IMPEDANCE_LAB_SAFE" not in os.environ
 

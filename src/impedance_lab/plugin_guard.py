@@ -167,8 +167,7 @@ _HOOKS: dict[str, dict[str, tuple[str, Check | None]]] = {
     },
     "position profile": {
         "__call__": (
-            "a DesiredMotion(position, velocity, acceleration) [m | rad, /s, /s²], each "
-            + _VECTOR,
+            "a DesiredMotion(position, velocity, acceleration) [m | rad, /s, /s²], each " + _VECTOR,
             lambda i, v, a: _motion_problem(v, (i.size,)),
         ),
         "sample": (
@@ -196,7 +195,7 @@ _HOOKS: dict[str, dict[str, tuple[str, Check | None]]] = {
 # --------------------------------------------------------------------------- where it failed
 def _when(info: GuardInfo, hook: str, args: tuple) -> str:
     """'at step k (t = … s)', read from the simulation loop's frame when there is one."""
-    frame = sys._getframe(2)
+    frame: Any = sys._getframe(2)
     while frame is not None:
         if frame.f_code.co_name == "simulate" and "k" in frame.f_locals:
             k, t = frame.f_locals["k"], frame.f_locals.get("t")
@@ -209,7 +208,7 @@ def _when(info: GuardInfo, hook: str, args: tuple) -> str:
     elif hook == "__call__" and args and isinstance(args[0], numbers.Real):
         t = float(args[0])
     if t is not None and math.isfinite(t) and info.dt > 0:
-        return f"at t = {t:.4f} s (step {int(math.floor(t / info.dt + 1e-9))})"
+        return f"at t = {t:.4f} s (step {math.floor(t / info.dt + 1e-9)})"
     if hook == "sample" and args:
         times = np.asarray(args[0], float).reshape(-1)
         if times.size:
@@ -217,16 +216,22 @@ def _when(info: GuardInfo, hook: str, args: tuple) -> str:
     return "before or after the control loop"
 
 
+def _users(klass: type) -> bool:
+    """True for a class defined in a file of the user's (see :func:`user_frames`)."""
+    module = sys.modules.get(klass.__module__)
+    return _is_user_file(getattr(module, "__file__", None) or "")
+
+
 def _definition(cls: type, name: str) -> list[traceback.FrameSummary]:
-    """Where the user defined ``name`` (or the class): a frame to show when the user's code
-    returned something wrong (no traceback of its own)."""
-    for klass in cls.__mro__:
-        if name in vars(klass) and is_user_class(klass):
-            target: Any = vars(klass)[name]
-            target = getattr(target, "__func__", target)
-            break
-    else:
-        target = next((k for k in cls.__mro__ if is_user_class(k)), cls)
+    """Where the user defined ``name`` (or else the class): the frame to show when there is
+    no traceback into the user's code (a wrong return value, a call that did not fit)."""
+    owner = next((k for k in cls.__mro__ if name in vars(k) and _users(k)), None)
+    target: Any = vars(owner)[name] if owner is not None else None
+    target = getattr(target, "__func__", target)
+    if target is None:
+        target = next((k for k in cls.__mro__ if _users(k)), None)
+    if target is None:
+        return []
     try:
         file = inspect.getsourcefile(target) or ""
         _, line = inspect.getsourcelines(target)
@@ -256,9 +261,7 @@ def _exception_text(exc: BaseException) -> str:
 
 
 # --------------------------------------------------------------------------- wrapping
-def _wrap(
-    cls: type, hook: str, expected: str, check: Check | None, info: GuardInfo, original=None
-):
+def _wrap(cls: type, hook: str, expected: str, check: Check | None, info: GuardInfo, original=None):
     original = original if original is not None else getattr(cls, hook)
 
     def guarded(self, *args, **kwargs):
@@ -274,7 +277,9 @@ def _wrap(
             problem = check(info, out, args)
             if problem:
                 when = _when(info, hook, args)
-                raise _failure(info, hook, when, problem, expected, _definition(cls, hook)) from None
+                raise _failure(
+                    info, hook, when, problem, expected, _definition(cls, hook)
+                ) from None
         return out
 
     guarded.__name__ = hook
@@ -316,7 +321,8 @@ def _guard_object(obj: Any, info: GuardInfo, base: type | None = None) -> Any:
             original = _generic_sample(cls, base) if hook == "sample" and base else None
             namespace[hook] = _wrap(cls, hook, expected, check, info, original)
     try:
-        guarded = type(cls)(cls.__name__, (cls,), namespace)
+        meta: Any = type(cls)
+        guarded = meta(cls.__name__, (cls,), namespace)
         obj.__class__ = guarded
     except TypeError:  # an exotic class (a C extension, a custom metaclass): left as it is
         pass
@@ -357,7 +363,11 @@ def build_plugin(registry: Any, config: Any, key: str, ctx: Any) -> Any:
     if not is_user_class(cls):
         return cls.from_config(config, ctx)
     info = GuardInfo(
-        _label(config.kind, registry), registry.concept, key, float(ctx.dt), _size(registry.concept, ctx)
+        _label(config.kind, registry),
+        registry.concept,
+        key,
+        float(ctx.dt),
+        _size(registry.concept, ctx),
     )
     try:
         obj = cls.from_config(config, ctx)

@@ -18,10 +18,9 @@ __all__ = ["PlantSetup", "build_experiment", "build_plant"]
 
 def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     """The plug-ins of a list section, built in order (each under ``section[i]``)."""
-    from ..plugins import LIST_REGISTRIES
-
     from ..actuators.delay import CommandDelay
     from ..environment.sensors.delay import Delay
+    from ..plugins import LIST_REGISTRIES
 
     registry = LIST_REGISTRIES[section]
     stages = [first] if first is not None else []

@@ -79,6 +79,7 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
             "offset", rc.payload.offset, 3, "tool-frame x, y, z in m"
         )
         ctx.check()
+        assert offset is not None  # else a problem was recorded and raised
         reach = arm_reach(plant_robot)
         distance = float(np.linalg.norm(offset))
         if distance > reach:
@@ -109,11 +110,15 @@ def arm_reach(robot) -> float:
     """An upper bound of how far any point of the arm gets from its base [m]: the sum of the
     distances between consecutive joints and from the tool's joint to the tool frame."""
     model = robot.model
-    reach = sum(float(np.linalg.norm(model.jointPlacements[j].translation)) for j in range(1, model.njoints))
+    reach = sum(
+        float(np.linalg.norm(model.jointPlacements[j].translation)) for j in range(1, model.njoints)
+    )
     return reach + float(np.linalg.norm(model.frames[robot.tool_frame_id].placement.translation))
 
 
-def _check_mimic_and_locks(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot) -> None:
+def _check_mimic_and_locks(
+    cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot
+) -> None:
     """Refuse a ``<mimic>`` joint that is not locked (it would move freely: neither engine
     couples it) and a locked joint held outside its URDF limits."""
     from ..robot.inspection import mimic_joints
@@ -144,7 +149,12 @@ def _check_mimic_and_locks(cfg: ExperimentConfig, ctx: BuildContext, plant_robot
         if j.nq != 1:
             continue
         lo, hi = float(lower[j.idx_q]), float(upper[j.idx_q])
-        if np.isfinite(lo) and np.isfinite(hi) and hi > lo and not lo - 1e-12 <= value <= hi + 1e-12:
+        if (
+            np.isfinite(lo)
+            and np.isfinite(hi)
+            and hi > lo
+            and not lo - 1e-12 <= value <= hi + 1e-12
+        ):
             ctx.problems.append(
                 (
                     f"robot.locked_joints.{name}",

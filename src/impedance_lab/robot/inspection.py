@@ -171,7 +171,9 @@ def check_joints(xml: str, source: str) -> None:
         if joint.get("type") in _MOVING and axis is not None:
             xyz = _numbers(axis.get("xyz"), "1 0 0")
             if xyz is None or len(xyz) != 3 or not np.all(np.isfinite(xyz)):
-                raise URDFError(source, f"joint {name!r}: axis {axis.get('xyz')!r} is not 3 finite numbers")
+                raise URDFError(
+                    source, f"joint {name!r}: axis {axis.get('xyz')!r} is not 3 finite numbers"
+                )
             if not any(xyz):
                 raise URDFError(
                     source, f"joint {name!r} has axis (0, 0, 0): a moving joint needs a direction"

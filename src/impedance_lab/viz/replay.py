@@ -149,7 +149,9 @@ def load_run(run_dir: str | Path) -> RunData:
         force = cols["f_e"]
     except KeyError as exc:
         raise ImpedanceLabError(f"{run_dir / 'trajectory.csv'} has no column {exc}") from None
-    _check_samples(run_dir / "trajectory.csv", t, {**{f"q{j + 1}": q[:, j] for j in range(nq)}, "f_e": force})
+    _check_samples(
+        run_dir / "trajectory.csv", t, {**{f"q{j + 1}": q[:, j] for j in range(nq)}, "f_e": force}
+    )
     tool = np.array([robot.tool_pose(qk).position_tool_in_world for qk in q])
     desired = tool.copy()
     for axis_i, axis in enumerate("xyz"):
