@@ -1493,6 +1493,18 @@ PLUGIN_CASES = [
         True,
     ),
     (
+        "controller-calls-pinocchio-wrongly",
+        "controller",
+        _CONTROLLER.format(
+            result="__import__('pinocchio').computeGeneralizedGravity("
+            "self.robot.model, self.robot.model.createData(), [1, 2])"
+        ),
+        "",
+        "python",
+        ["ArgumentError", "computeGeneralizedGravity(Model, Data, list): wrong argument types"],
+        True,
+    ),
+    (
         "sensor-init-key",
         "sensor_faults",
         _SENSOR_INIT,

@@ -257,6 +257,10 @@ def _exception_text(exc: BaseException) -> str:
 
     if isinstance(exc, SystemExit):
         return f"it called sys.exit({exc.code!r})"
+    text = str(exc)
+    if "did not match C++ signature" in text:  # Boost.Python: keep the call, not the signature
+        call = " ".join(text.split("did not match C++ signature")[0].split())
+        return f"{type(exc).__name__}: {call}: wrong argument types for this C++ function"[:300]
     return _one_line(exc)
 
 
