@@ -290,7 +290,8 @@ def test_fault_models_run_compiled_and_agree(fault, controller):
 
 def test_a_profile_plugin_returning_nan_is_one_line_from_the_cli(tmp_path):
     """A user's force profile that returns NaN: the compiled run refuses it before C++, and the
-    CLI says so in one line naming task.force (exit 2, no traceback)."""
+    CLI says so in one line naming task.force and the time, then the user's frame (a user's
+    plug-in failing: exit 4, no traceback)."""
     import subprocess
     import sys
 
@@ -319,7 +320,8 @@ def test_a_profile_plugin_returning_nan_is_one_line_from_the_cli(tmp_path):
         cwd=tmp_path,
         timeout=120,
     )
-    assert proc.returncode == 2, proc.stderr
+    assert proc.returncode == 4, proc.stderr
     assert "Traceback" not in proc.stderr
-    assert proc.stderr.startswith("impedance-lab: error:") and "task.force" in proc.stderr
-    assert "not finite" in proc.stderr and not (tmp_path / "o").exists()
+    first = proc.stderr.splitlines()[0]
+    assert first.startswith("impedance-lab: error:") and "(task.force)" in first
+    assert "got nan" in first and "t = 0.5010 s" in first and not (tmp_path / "o").exists()
