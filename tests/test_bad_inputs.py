@@ -1617,3 +1617,17 @@ def test_urdf_parser_output_is_captured_into_the_one_line(tmp_path, edit, expect
     assert proc.returncode == 2 and len(lines) == 1, proc.stderr
     assert lines[0].startswith("impedance-lab: error: cannot load URDF") and expected in lines[0]
     assert list(work.iterdir()) == []
+
+
+def test_captured_stderr_takes_what_native_code_writes_to_descriptor_2(capfd):
+    """Bytes written straight to file descriptor 2 (as Pinocchio's C++ parser does) inside
+    ``captured_stderr`` come back as its lines and never reach the real stderr; the
+    descriptor works as before afterwards."""
+    from impedance_lab.robot.loading import captured_stderr
+
+    with captured_stderr() as lines:
+        os.write(2, b"Error:   parent link [x] not found\n         at line 262\n")
+    assert lines == ["Error:   parent link [x] not found", "         at line 262"]
+    assert capfd.readouterr().err == ""
+    os.write(2, b"after\n")
+    assert capfd.readouterr().err == "after\n"

@@ -33,13 +33,10 @@ def captured_stderr() -> Iterator[list[str]]:
 
     Yields a list that holds the captured lines once the block ends; nothing reaches the
     terminal, so a refused URDF is still one line. Python's own ``sys.stderr`` is flushed
-    first and keeps working (it writes to the same descriptor, so it is captured too).
+    first (while the block runs, what it writes to descriptor 2 is captured too).
     """
     lines: list[str] = []
-    try:
-        fd = sys.stderr.fileno()
-    except (AttributeError, OSError, ValueError):  # no real stderr (e.g. captured by a test)
-        fd = 2
+    fd = 2  # C++'s std::cerr: descriptor 2, whatever Python's sys.stderr is now
     try:
         sys.stderr.flush()
         saved = os.dup(fd)
