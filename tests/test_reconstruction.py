@@ -1,5 +1,5 @@
 """The reconstruction study (studies/reconstruction.py): its criterion, its sweeps, and the
-conclusion table README prints."""
+conclusion table the docs print (docs/studies.md)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 from impedance_lab.studies import reconstruction as rec
 from impedance_lab.sweep.spec import load_sweep
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+README = Path(__file__).resolve().parents[1] / "docs" / "studies.md"  # the conclusion table
 
 
 def _pair(dt, ratio, dac_f=40.0, y=(1e-6, 1e-6), seeds=1):
@@ -105,8 +105,8 @@ def _readme_rows():
 
 
 @pytest.mark.slow
-def test_readme_conclusion_table_is_reproduced():
-    """Re-running the cells behind every row of README's conclusion table (compiled engine)
+def test_docs_conclusion_table_is_reproduced():
+    """Re-running the cells behind every row of README's conclusion table in docs/studies.md (compiled engine)
     gives its IAC/DAC ratios to 1e-6 (noise-free rows) or its mean inside the printed 95 %
     interval, with the same interval to 1e-6 (noisy rows, same seeds)."""
     rows = _readme_rows()
