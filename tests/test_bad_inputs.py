@@ -722,6 +722,85 @@ CASES = [
 ]
 
 
+
+# --------------------------------------------------------------------------- tune files
+def _tune(d: Path, params: str = "", scenarios: str = "[{}]", objective: str = "", extra: str = "") -> str:
+    """A tune file of the DAC (a valid one when every argument is left out)."""
+    params = params or "  controller.Lambda: {low: 10, high: 60}\n"
+    objective = objective or "{metric: max_abs_force_error}"
+    return _file(
+        d,
+        "tune.yaml",
+        f"config: {DAC}\nset: [task.duration=0.2]\ntrials: 2\nparams:\n{params}"
+        f"scenarios: {scenarios}\nobjective: {objective}\n{extra}",
+    )
+
+
+def _taken_by_another_tune(d: Path, w: Path) -> list[str]:
+    """A tune folder whose tune.yaml records another sampler seed."""
+    out = d / "taken"
+    out.mkdir()
+    (out / "tune.yaml").write_text(
+        "tune:\n  description: ''\n  config: x\n  sampler: {kind: tpe, seed: 99}\n"
+    )
+    return ["tune", _tune(d), "--out", str(out)]
+
+
+CASES += [
+    ("tune-missing", lambda d, w, g: ["tune", str(d / "none.yaml"), "--out", str(w / "t")],
+     "does not exist"),
+    ("tune-unknown-top-key", lambda d, w, g: ["tune", _tune(d, extra="budget: 3\n"), "--out",
+     str(w / "t")], "budget: unknown key"),
+    ("tune-low-not-below-high", lambda d, w, g: ["tune", _tune(
+        d, "  controller.Lambda: {low: 60, high: 10}\n"), "--out", str(w / "t")],
+     "params.controller.Lambda: needs low < high"),
+    ("tune-log-nonpositive-low", lambda d, w, g: ["tune", _tune(
+        d, "  controller.Lambda: {low: 0, high: 10, log: true}\n"), "--out", str(w / "t")],
+     "params.controller.Lambda: log: true needs 0 < low"),
+    ("tune-unknown-param-key", lambda d, w, g: ["tune", _tune(
+        d, "  controller.Lamda: {low: 1, high: 10}\n"), "--out", str(w / "t")],
+     "params.controller.Lamda: controller.Lamda is not a key"),
+    ("tune-param-unknown-bound-key", lambda d, w, g: ["tune", _tune(
+        d, "  controller.Lambda: {low: 1, hi: 10}\n"), "--out", str(w / "t")],
+     "params.controller.Lambda.hi: unknown key"),
+    ("tune-vector-without-axes", lambda d, w, g: ["tune", _tune(
+        d, "  controller.K1: {low: 1000, high: 9000}\n"), "--out", str(w / "t")],
+     "params.controller.K1.axes"),
+    ("tune-param-refused-at-bound", lambda d, w, g: ["tune", _tune(
+        d, "  controller.beta: {low: -1, high: 2}\n"), "--out", str(w / "t")],
+     "params.controller.beta: the config refuses it at its low bound"),
+    ("tune-empty-scenarios", lambda d, w, g: ["tune", _tune(d, scenarios="[]"), "--out",
+     str(w / "t")], "scenarios"),
+    ("tune-scenario-refused", lambda d, w, g: ["tune", _tune(
+        d, scenarios="[{}, {simulation.dt: -1}]"), "--out", str(w / "t")], "scenarios[1]"),
+    ("tune-unknown-metric", lambda d, w, g: ["tune", _tune(
+        d, objective="{metric: max_force}"), "--out", str(w / "t")],
+     "objective.metric: unknown metric 'max_force'"),
+    ("tune-timing-metric", lambda d, w, g: ["tune", _tune(
+        d, objective="{metric: sim_wall_s}"), "--out", str(w / "t")], "unknown metric"),
+    ("tune-bad-aggregate", lambda d, w, g: ["tune", _tune(
+        d, objective="{metric: sse_force, aggregate: median}"), "--out", str(w / "t")],
+     "objective"),
+    ("tune-three-objectives", lambda d, w, g: ["tune", _tune(
+        d, objective="[{metric: sse_force}, {metric: sse_position}, {metric: steps}]"),
+     "--out", str(w / "t")], "objective"),
+    ("tune-unknown-sampler", lambda d, w, g: ["tune", _tune(
+        d, extra="sampler: {kind: grid}\n"), "--out", str(w / "t")], "sampler.kind"),
+    ("tune-constraint-unknown-metric", lambda d, w, g: ["tune", _tune(
+        d, extra="constraints: {max: {bounces: 0}}\n"), "--out", str(w / "t")],
+     "constraints.max.bounces"),
+    ("tune-trials-zero", lambda d, w, g: ["tune", _tune(d), "--out", str(w / "t"), "--trials",
+     "0"], "--trials: must be at least 1"),
+    ("tune-file-trials-zero", lambda d, w, g: ["tune", _file(d, "t0.yaml", Path(_tune(
+        d)).read_text().replace("trials: 2", "trials: 0")), "--out", str(w / "t")], "trials"),
+    ("tune-workers-zero", lambda d, w, g: ["tune", _tune(d), "--out", str(w / "t"),
+     "--workers", "0"], "--workers: must be at least 1"),
+    ("tune-folder-of-another-tune", lambda d, w, g: _taken_by_another_tune(d, w),
+     "holds another tune (its tune.yaml differs at config)"),
+    ("tune-folder-not-a-tune", lambda d, w, g: ["tune", _tune(d), "--out", str(g)],
+     "is not a tune folder"),
+]  # fmt: skip
+
 def _snapshot(folder: Path) -> dict[str, str]:
     out = {}
     for path in sorted(folder.rglob("*")):

@@ -1,4 +1,4 @@
-"""The ``impedance-lab`` command: run, reproduce, view, list, configs, sweep, sweep-plot.
+"""The ``impedance-lab`` command: run, reproduce, view, list, configs, sweep, sweep-plot, tune.
 
 Exit codes: 0 ok; 2 a user mistake (bad YAML, key, value, file, option, taken output folder),
 always one line on stderr and never a traceback; 3 a run that diverged (its folder is still
@@ -133,6 +133,9 @@ def _parser() -> argparse.ArgumentParser:
         metavar="COLUMN=VALUE",
         help="keep only rows with this value (repeatable), e.g. --where description=paper",
     )
+    from .tune.cli import add_parser as _add_tune
+
+    _add_tune(sub)
     return p
 
 
@@ -264,6 +267,12 @@ def _cmd_sweep_plot(args) -> int:
     return 0
 
 
+def _cmd_tune(args) -> int:
+    from .tune.cli import command
+
+    return command(args)
+
+
 def _terminate(signum, frame) -> NoReturn:
     raise SystemExit(128 + signum)  # unwinds: half-written outputs are removed
 
@@ -280,6 +289,7 @@ def main(argv: list[str] | None = None) -> int:
         "configs": _cmd_configs,
         "sweep": _cmd_sweep,
         "sweep-plot": _cmd_sweep_plot,
+        "tune": _cmd_tune,
     }[args.command]
     try:
         code = handler(args)

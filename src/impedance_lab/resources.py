@@ -19,8 +19,10 @@ __all__ = [
     "data_root",
     "resolve_config",
     "resolve_study",
+    "resolve_tune",
     "shipped_configs",
     "shipped_studies",
+    "shipped_tunes",
     "studies_dir",
 ]
 
@@ -123,4 +125,32 @@ def resolve_study(name_or_path: str | Path) -> Path:
     listed = ", ".join(s for s, _ in shipped_studies())
     raise ConfigError(
         [("", f"sweep file {name_or_path} does not exist and is not a shipped study ({listed})")]
+    )
+
+
+def shipped_tunes() -> list[tuple[str, Path]]:
+    """(name, path) of every shipped tune file (``studies/<study>/<name>.yaml``), sorted."""
+    root = studies_dir()
+    return [(f"{p.parent.name}/{p.stem}", p) for p in sorted(root.glob("*/*.yaml"))]
+
+
+def resolve_tune(name_or_path: str | Path) -> Path:
+    """A tune file: ``name_or_path`` itself if it exists, else the shipped tune of that name
+    (``tuned_comparison/dac``).
+
+    Raises:
+        ConfigError: Neither (the message lists the shipped tune files).
+    """
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    if path.is_dir():
+        raise ConfigError([("", f"{path} is a folder, not a tune file")])
+    name = str(name_or_path).removesuffix(".yaml")
+    for tune, tune_path in shipped_tunes():
+        if tune == name:
+            return tune_path
+    listed = ", ".join(t for t, _ in shipped_tunes())
+    raise ConfigError(
+        [("", f"tune file {name_or_path} does not exist and is not a shipped tune file ({listed})")]
     )

@@ -1,0 +1,50 @@
+"""The ``impedance-lab tune`` subcommand (its options and its handler)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+__all__ = ["add_parser", "command"]
+
+
+def add_parser(sub) -> None:
+    """Add ``tune`` to the ``impedance-lab`` subcommands."""
+    tu = sub.add_parser("tune", help="tune a config's gains with Optuna, trials on Dask")
+    tu.add_argument("tune", help="tune YAML, or a shipped tune file (tuned_comparison/dac)")
+    tu.add_argument("--out", type=Path, required=True, help="the tune's folder (reused to resume)")
+    tu.add_argument("--trials", type=int, help="total trials (default: the file's trials)")
+    tu.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
+    tu.add_argument(
+        "--scheduler",
+        help="address of an existing Dask scheduler, e.g. tcp://host:8786 "
+        "(default $DASK_SCHEDULER_ADDRESS, else a local cluster)",
+    )
+    tu.add_argument("--seed", type=int, help="the sampler's seed (default: the file's)")
+    tu.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
+
+
+def command(args: argparse.Namespace) -> int:
+    """Run ``impedance-lab tune``; prints the best trial and the files written."""
+    from .engine import run_tune
+
+    result = run_tune(
+        args.tune,
+        args.out,
+        trials=args.trials,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        seed=args.seed,
+        progress=not args.no_progress,
+    )
+    print(
+        f"tune: {result.total} trials ({result.ran} run now), {result.infeasible} infeasible; "
+        f"written to {result.out_dir}"
+    )
+    if result.best_number is None:
+        print("tune: no feasible trial yet (trials.csv has each one's reason)")
+    else:
+        values = ", ".join(f"{v:.6g}" for v in result.best_values or ())
+        params = ", ".join(f"{k}={v:.6g}" for k, v in result.best_params.items())
+        print(f"best: trial {result.best_number}, objective {values}: {params}")
+    return 0

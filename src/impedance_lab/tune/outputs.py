@@ -1,0 +1,167 @@
+"""A tune's results beside its database: ``best.yaml`` and the figures.
+
+* ``best.yaml``: the best trial's nominal scenario (the first) as a complete, runnable config;
+  ``impedance-lab run DIR/best.yaml`` gives that trial's nominal metrics exactly. For a Pareto
+  study it is the front's trial with the smallest first objective.
+* ``history.png``: every feasible trial's value and the best so far against the trial number
+  (infeasible trials as red ticks on the top edge), one panel per objective.
+* ``pareto.png``: for two objectives, every feasible trial and the Pareto front.
+* ``importance.png``: parameter importances by Optuna's default evaluator
+  (:func:`optuna.importance.get_param_importances`), for one objective, once at least two
+  trials are feasible and there are at least two parameters.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import NamedTuple
+
+from ..outputs import write_bytes_atomic, write_text_atomic
+from .spec import TuneSetup
+
+__all__ = ["Best", "best_trial", "write_best", "write_plots"]
+
+
+class Best(NamedTuple):
+    """The best trial.
+
+    Attributes:
+        number: Optuna's trial number.
+        values: Its objective values.
+        params: Its parameters (Optuna names -> values).
+        path: Where best.yaml was written.
+    """
+
+    number: int
+    values: tuple[float, ...]
+    params: dict[str, float]
+    path: Path
+
+
+def best_trial(study):
+    """The best feasible trial (None when there is none)."""
+    from optuna.trial import TrialState
+
+    done = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+    if not done:
+        return None
+    if len(study.directions) == 1:
+        return min(done, key=lambda t: (t.values[0], t.number))
+    return min(study.best_trials, key=lambda t: (t.values[0], t.number))
+
+
+def best_config_yaml(setup: TuneSetup, params: dict[str, float], header: str = "") -> str:
+    """The nominal scenario's config of ``params`` as YAML (what best.yaml holds)."""
+    from ..config import config_to_yaml, validate_config
+
+    raw = setup.trial_raw(params, 0)
+    raw["name"] = f"{raw.get('name', 'run')}_tuned"[:100]
+    cfg = validate_config(raw, str(setup.config_path))
+    return header + config_to_yaml(cfg)
+
+
+def write_best(out: Path, study, setup: TuneSetup) -> Best | None:
+    """Write ``best.yaml`` (atomically) for the best trial so far."""
+    t = best_trial(study)
+    if t is None:
+        return None
+    values = tuple(float(v) for v in t.values)
+    shown = ", ".join(f"{k} = {v:.6g}" for k, v in t.params.items())
+    header = (
+        f"# Best trial {t.number} of a tune of {setup.spec.config}: objective "
+        f"{', '.join(f'{v:.6g}' for v in values)}; {shown}.\n"
+        "# Its nominal scenario (the tune file's first), complete: run it with "
+        "'impedance-lab run best.yaml'.\n"
+    )
+    path = out / "best.yaml"
+    write_text_atomic(path, best_config_yaml(setup, dict(t.params), header))
+    return Best(t.number, values, dict(t.params), path)
+
+
+def _save(fig, path: Path) -> Path:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=120)
+    write_bytes_atomic(path, buffer.getvalue())
+    return path
+
+
+def _label(setup: TuneSetup, i: int) -> str:
+    obj = setup.spec.objectives()[i]
+    terms = " + ".join(
+        (f"{w:g}·{m}" if w != 1 else m) for m, w in obj.weights().items()
+    )
+    return f"{obj.aggregate} over scenarios of {terms}"
+
+
+def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
+    """Write history.png, pareto.png (two objectives) and importance.png; returns the paths."""
+    from matplotlib.figure import Figure
+    from optuna.trial import TrialState
+
+    trials = sorted(study.get_trials(deepcopy=False), key=lambda t: t.number)
+    done = [t for t in trials if t.state == TrialState.COMPLETE]
+    failed = [t for t in trials if t.state == TrialState.FAIL and "reason" in t.user_attrs]
+    n_obj = len(study.directions)
+    written = []
+
+    fig = Figure(figsize=(6.4 * n_obj, 4.2))
+    for i in range(n_obj):
+        ax = fig.add_subplot(1, n_obj, i + 1)
+        xs = [t.number for t in done]
+        ys = [t.values[i] for t in done]
+        ax.plot(xs, ys, ".", color="0.6", label="feasible trial")
+        best, line = float("inf"), []
+        for y in ys:
+            best = min(best, y)
+            line.append(best)
+        ax.step(xs, line, where="post", color="C0", lw=2, label="best so far")
+        if failed:
+            ax.plot(
+                [t.number for t in failed],
+                [1.0] * len(failed),
+                "|",
+                color="red",
+                ms=10,
+                transform=ax.get_xaxis_transform(),
+                label=f"infeasible ({len(failed)})",
+            )
+        if ys and min(ys) > 0 and max(ys) / min(ys) > 10:
+            ax.set_yscale("log")
+        ax.set_xlabel("trial")
+        ax.set_ylabel(_label(setup, i), fontsize=8)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"tune of {setup.spec.config}: {len(done)} feasible of {len(done) + len(failed)}")
+    fig.tight_layout()
+    written.append(_save(fig, out / "history.png"))
+
+    if n_obj == 2 and done:
+        front = {t.number for t in study.best_trials}
+        fig = Figure(figsize=(6.4, 4.8))
+        ax = fig.add_subplot(1, 1, 1)
+        others = [t for t in done if t.number not in front]
+        ax.plot([t.values[0] for t in others], [t.values[1] for t in others], ".", color="0.6",
+                label="trial")
+        pts = sorted((t.values[0], t.values[1]) for t in done if t.number in front)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color="C3", label="Pareto front")
+        ax.set_xlabel(_label(setup, 0), fontsize=8)
+        ax.set_ylabel(_label(setup, 1), fontsize=8)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        written.append(_save(fig, out / "pareto.png"))
+
+    if n_obj == 1 and len(done) >= 2 and len(setup.dimensions) >= 2:
+        import optuna
+
+        importances = optuna.importance.get_param_importances(study)
+        names = list(importances)[::-1]
+        fig = Figure(figsize=(6.4, 0.5 * len(names) + 1.5))
+        ax = fig.add_subplot(1, 1, 1)
+        ax.barh(names, [importances[n] for n in names], color="C0")
+        ax.set_xlabel("importance (Optuna's default evaluator) [-]")
+        ax.grid(True, axis="x", alpha=0.3)
+        fig.tight_layout()
+        written.append(_save(fig, out / "importance.png"))
+    return written

@@ -1,0 +1,371 @@
+"""A tune file: the config, the gains searched, the scenarios, the objective and the sampler.
+
+    config: paper/dac_1ms                 # a shipped name or a file (relative to the tune file)
+    set: [task.duration=1.0]              # optional: fixed overrides of every trial
+    trials: 200                           # --trials overrides it
+    params:                               # dotted key -> bounds
+      controller.K1:     {low: 1000, high: 20000, log: true, axes: tied}
+      controller.Lambda: {low: 5, high: 100, log: true}
+    scenarios:                            # override sets; every trial is judged on all of them
+      - {}
+      - {environment.stiffness.scale: 4.0}
+    objective: {metric: {max_abs_force_error: 1.0, max_abs_position_error_mm: 1.0}, aggregate: max}
+    constraints: {ok: true, max: {contact_losses: 0}}
+    sampler: {kind: tpe, seed: 0}
+
+A trial's config is the base config, then ``set``, then the trial's parameter values, then the
+scenario's overrides. Everything is checked before anything runs (:func:`load_tune`): every
+scenario validates and builds, and so does every parameter at each of its bounds.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from ..config.build import build_experiment
+from ..config.errors import format_errors, short_repr
+from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
+from ..exceptions import ConfigError, ImpedanceLabError
+from ..metrics import Metrics
+
+__all__ = [
+    "OBJECTIVE_METRICS",
+    "Dimension",
+    "ObjectiveSpec",
+    "ParamSpec",
+    "TuneError",
+    "TuneSpec",
+    "TuneSetup",
+    "load_tune",
+    "prepare",
+]
+
+#: Metrics that are not numbers of the motion (text, or wall-clock costs that vary run to run).
+_NOT_OBJECTIVES = {
+    "status",
+    "reason",
+    "controller",
+    "controller_us_per_step",
+    "controller_us_mean",
+    "sim_wall_s",
+    "real_time_factor",
+}
+#: Metrics an objective or a constraint may name (deterministic numbers of the run).
+OBJECTIVE_METRICS = tuple(f.name for f in fields(Metrics) if f.name not in _NOT_OBJECTIVES)
+
+
+class TuneError(ImpedanceLabError):
+    """A tune file, a tune folder or a tune option that cannot be used."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, allow_inf_nan=False, strict=True, populate_by_name=True
+    )
+
+
+class ParamSpec(_Strict):
+    """The search range of one gain."""
+
+    low: float = Field(description="lower bound [unit of the key]")
+    high: float = Field(description="upper bound [unit of the key]")
+    log: bool = Field(False, description="sample log-uniformly (needs 0 < low) [-]")
+    integer: bool = Field(False, alias="int", description="integer values only [-]")
+    axes: Literal["tied", "per_axis"] | None = Field(
+        None,
+        description="for a vector gain: one value for every axis (tied), or one each (per_axis)",
+    )
+
+
+class ObjectiveSpec(_Strict):
+    """One objective: a metric or a weighted sum of metrics, aggregated over scenarios."""
+
+    metric: str | dict[str, float] = Field(description="a metric, or metric -> weight [-]")
+    aggregate: Literal["max", "mean"] = Field("max", description="over the scenarios [-]")
+
+    def weights(self) -> dict[str, float]:
+        """Metric -> weight (a single metric has weight 1)."""
+        return {self.metric: 1.0} if isinstance(self.metric, str) else dict(self.metric)
+
+
+class ConstraintsSpec(_Strict):
+    """What a feasible trial must satisfy in every scenario."""
+
+    ok: Literal[True] = Field(True, description="every scenario ends ok (always required) [-]")
+    max: dict[str, float] = Field(
+        default_factory=dict, description="metric -> largest value allowed in any scenario"
+    )
+
+
+class SamplerSpec(_Strict):
+    """Optuna's sampler, seeded."""
+
+    kind: Literal["tpe", "cmaes", "random"] = Field("tpe", description="the sampler [-]")
+    seed: int = Field(0, description="its seed [-]")
+
+
+class TuneSpec(_Strict):
+    """A whole tune file."""
+
+    description: str = ""
+    config: str = Field(description="the base config: a file or a shipped name")
+    set: list[str] = Field(default_factory=list, description="fixed KEY=VALUE overrides")
+    trials: Annotated[int, Field(ge=1, le=1_000_000)] = Field(100, description="trial budget [-]")
+    params: dict[str, ParamSpec] = Field(min_length=1, description="dotted key -> range")
+    scenarios: list[dict[str, Any]] = Field(
+        min_length=1, description="override sets (dotted key -> value); the first is nominal"
+    )
+    objective: ObjectiveSpec | list[ObjectiveSpec] = Field(description="one, or two (Pareto)")
+    constraints: ConstraintsSpec = Field(
+        default_factory=lambda: ConstraintsSpec.model_validate({})
+    )
+    sampler: SamplerSpec = Field(default_factory=lambda: SamplerSpec.model_validate({}))
+
+    def objectives(self) -> list[ObjectiveSpec]:
+        """The objectives as a list (one or two)."""
+        return list(self.objective) if isinstance(self.objective, list) else [self.objective]
+
+
+@dataclass(frozen=True)
+class Dimension:
+    """One Optuna parameter: a gain, or one axis of a per-axis vector gain.
+
+    Attributes:
+        name: Optuna's parameter name (the dotted key, ``controller.K1[0]`` per axis).
+        key: The dotted config key it sets.
+        axis: The vector index it sets (None: the whole key).
+        size: Length of the vector the key holds (None: a scalar).
+        spec: Its range.
+    """
+
+    name: str
+    key: str
+    axis: int | None
+    size: int | None
+    spec: ParamSpec
+
+
+@dataclass(frozen=True)
+class TuneSetup:
+    """A validated tune file, ready to run.
+
+    Attributes:
+        spec: The file's content.
+        path: The tune file (None for a spec given in Python).
+        config_path: The base config file.
+        base: The base config's raw mapping with ``set`` applied.
+        dimensions: Optuna's parameters, in order.
+        scenario_sets: Each scenario's overrides as ``KEY=VALUE`` strings.
+        cwd: Folder relative paths in ``set`` and scenarios are resolved against.
+    """
+
+    spec: TuneSpec
+    path: Path | None
+    config_path: Path
+    base: dict
+    dimensions: tuple[Dimension, ...]
+    scenario_sets: tuple[tuple[str, ...], ...]
+    cwd: Path
+
+    def overrides(self, values: dict[str, float]) -> list[str]:
+        """The ``KEY=VALUE`` overrides of one trial's parameter values (by Optuna name)."""
+        out: list[str] = []
+        by_key: dict[str, list[Dimension]] = {}
+        for d in self.dimensions:
+            by_key.setdefault(d.key, []).append(d)
+        for key, dims in by_key.items():
+            first = dims[0]
+            if first.size is None:
+                out.append(f"{key}={json.dumps(_number(values[first.name], first.spec))}")
+            elif first.axis is None:
+                v = _number(values[first.name], first.spec)
+                out.append(f"{key}={json.dumps([v] * first.size)}")
+            else:
+                vec = [_number(values[d.name], d.spec) for d in sorted(dims, key=lambda d: d.axis)]
+                out.append(f"{key}={json.dumps(vec)}")
+        return out
+
+    def trial_raw(self, values: dict[str, float], scenario: int) -> dict:
+        """The raw config of one trial in one scenario (not yet validated)."""
+        raw = apply_overrides(self.base, self.overrides(values), cwd=self.cwd)
+        return apply_overrides(raw, list(self.scenario_sets[scenario]), cwd=self.cwd)
+
+
+def _number(value: float, spec: ParamSpec) -> float | int:
+    return int(round(value)) if spec.integer else float(value)
+
+
+def _fail(where: str, key: str, msg: str) -> TuneError:
+    return TuneError(f"tune file {where}: {key}: {msg}" if key else f"tune file {where}: {msg}")
+
+
+def _first(exc: ImpedanceLabError) -> str:
+    if isinstance(exc, ConfigError) and exc.problems:
+        key, msg = exc.problems[0]
+        return f"{key}: {msg}" if key else msg
+    return " ".join(str(exc).split())
+
+
+def load_tune(path: str | Path) -> TuneSetup:
+    """Read and validate a tune file (a path, or a shipped tune file's name).
+
+    Raises:
+        TuneError: One line naming the dotted key and what was expected.
+    """
+    from ..resources import resolve_tune
+
+    path = resolve_tune(path)
+    data = read_yaml_text(path.read_bytes(), str(path))
+    if not isinstance(data, dict):
+        raise TuneError(f"tune file {path}: top level must be a mapping")
+    try:
+        spec = TuneSpec.model_validate(data)
+    except ValidationError as exc:
+        key, msg = format_errors(exc, TuneSpec)[0]
+        raise _fail(str(path), key, msg) from None
+    return prepare(spec, path.parent, str(path), path)
+
+
+def _config_path(config: str, base_dir: Path, where: str) -> Path:
+    from ..resources import resolve_config
+
+    candidate = base_dir / config
+    if candidate.is_file():
+        return candidate
+    try:
+        return resolve_config(config)
+    except ConfigError:
+        raise _fail(
+            where, "config", f"{config!r} is neither a file beside the tune file nor a shipped config"
+        ) from None
+
+
+def _lookup(tree: Any, key: str) -> tuple[bool, Any, list[str]]:
+    """(found, value, valid keys at the level where the lookup stopped)."""
+    node = tree
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return False, None, sorted(node) if isinstance(node, dict) else []
+        node = node[part]
+    return True, node, []
+
+
+def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=None) -> TuneSetup:
+    """Check a parsed tune file against its config: keys, bounds, scenarios, metrics.
+
+    Raises:
+        TuneError: The first problem, one line with its dotted key.
+    """
+    base_dir = Path(base_dir).resolve()
+    config_path = _config_path(spec.config, base_dir, where)
+    try:
+        base = apply_overrides(load_raw(config_path), spec.set, cwd=base_dir)
+        cfg = validate_config(base, str(config_path))
+        build_experiment(cfg, str(config_path))
+    except ImpedanceLabError as exc:
+        raise _fail(where, "set" if spec.set else "config", _first(exc)) from None
+    resolved = cfg.model_dump(mode="json")
+
+    dims: list[Dimension] = []
+    for key, p in spec.params.items():
+        at = f"params.{key}"
+        if not p.low < p.high:
+            raise _fail(where, at, f"needs low < high (got low {p.low:g}, high {p.high:g})")
+        if p.log and not p.low > 0:
+            raise _fail(where, at, f"log: true needs 0 < low (got low {p.low:g})")
+        if p.integer and math.floor(p.high) < math.ceil(p.low):
+            raise _fail(where, at, "int: true needs an integer between low and high")
+        found, value, valid = _lookup(resolved, key)
+        if not found:
+            raise _fail(
+                where,
+                at,
+                f"{key} is not a key of config {spec.config}"
+                + (f"; valid keys there: {', '.join(valid)}" if valid else ""),
+            )
+        if isinstance(value, list):
+            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+                raise _fail(where, at, f"{key} is not a number or a vector of numbers")
+            if p.axes is None:
+                raise _fail(
+                    where,
+                    f"{at}.axes",
+                    f"{key} is a vector of {len(value)}: give axes: tied or axes: per_axis",
+                )
+            if p.axes == "tied":
+                dims.append(Dimension(key, key, None, len(value), p))
+            else:
+                dims += [Dimension(f"{key}[{i}]", key, i, len(value), p) for i in range(len(value))]
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            if p.axes == "per_axis":
+                raise _fail(where, f"{at}.axes", f"{key} is a scalar: per_axis needs a vector")
+            dims.append(Dimension(key, key, None, None, p))
+        else:
+            raise _fail(where, at, f"{key} is {short_repr(value)}, not a number to tune")
+
+    scenario_sets: list[tuple[str, ...]] = []
+    for i, scenario in enumerate(spec.scenarios):
+        items = []
+        for key, value in scenario.items():
+            if not isinstance(key, str) or not key or not all(p.strip() for p in key.split(".")):
+                raise _fail(where, f"scenarios[{i}]", f"{short_repr(key)} is not a dotted key")
+            if key in spec.params:
+                raise _fail(where, f"scenarios[{i}].{key}", "is a tuned param; a scenario may not set it")
+            items.append(f"{key}={json.dumps(value)}")
+        scenario_sets.append(tuple(items))
+
+    for o, obj in enumerate(spec.objectives()):
+        at = "objective" if not isinstance(spec.objective, list) else f"objective[{o}]"
+        weights = obj.weights()
+        if not weights:
+            raise _fail(where, f"{at}.metric", "needs at least one metric")
+        for name in weights:
+            if name not in OBJECTIVE_METRICS:
+                raise _fail(
+                    where,
+                    f"{at}.metric",
+                    f"unknown metric {name!r}; one of {', '.join(OBJECTIVE_METRICS)}",
+                )
+    if isinstance(spec.objective, list) and not 1 <= len(spec.objective) <= 2:
+        raise _fail(where, "objective", f"one objective or a list of two (got {len(spec.objective)})")
+    for name in spec.constraints.max:
+        if name not in OBJECTIVE_METRICS:
+            raise _fail(
+                where,
+                f"constraints.max.{name}",
+                f"unknown metric; one of {', '.join(OBJECTIVE_METRICS)}",
+            )
+
+    setup_ = TuneSetup(spec, path, config_path, base, tuple(dims), tuple(scenario_sets), base_dir)
+    nominal = {d.name: _start(d, resolved) for d in dims}
+    for i in range(len(scenario_sets)):
+        _check(setup_, nominal, i, f"scenarios[{i}]", where)
+    for d in dims:
+        for bound in ("low", "high"):
+            values = dict(nominal)
+            values[d.name] = getattr(d.spec, bound)
+            _check(setup_, values, 0, f"params.{d.key}", where, f" at its {bound} bound")
+    return setup_
+
+
+def _start(d: Dimension, resolved: dict) -> float:
+    """The config's own value of a dimension (for the scenario checks)."""
+    _, value, _ = _lookup(resolved, d.key)
+    if isinstance(value, list):
+        value = value[d.axis if d.axis is not None else 0]
+    return float(value)
+
+
+def _check(setup_: TuneSetup, values: dict, scenario: int, at: str, where: str, what: str = ""):
+    try:
+        raw = setup_.trial_raw(values, scenario)
+        cfg = validate_config(raw, str(setup_.config_path))
+        build_experiment(cfg, str(setup_.config_path))
+    except ImpedanceLabError as exc:
+        raise _fail(where, at, f"the config refuses it{what}: {_first(exc)}") from None

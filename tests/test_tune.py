@@ -1,0 +1,277 @@
+"""impedance-lab tune: a closed-form optimum found, infeasible trials recorded, resume after
+SIGTERM, a real cluster, best.yaml reproducing its trial, the SQLite study."""
+
+from __future__ import annotations
+
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+pytest.importorskip("optuna")
+
+from impedance_lab.cli import main  # noqa: E402
+from impedance_lab.resources import shipped_tunes  # noqa: E402
+from impedance_lab.runner import run_config  # noqa: E402
+from impedance_lab.tune import load_tune, run_tune  # noqa: E402
+from impedance_lab.tune.cache import cached_config, worker_caches  # noqa: E402
+from impedance_lab.tune.objective import judge  # noqa: E402
+
+from .conftest import CONFIGS  # noqa: E402
+from .test_sweep import EXACT, _real_cluster  # noqa: E402
+
+SHORT = ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"]
+
+
+def _tune_file(tmp_path: Path, body: str, name: str = "tune.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(body)
+    return path
+
+
+def _small(tmp_path: Path, extra: str = "", trials: int = 6, sampler: str = "random") -> Path:
+    """DAC on the paper's task cut to 0.2 s; K1 and Lambda tuned over two scenarios."""
+    sets = "".join(f"  - {s}\n" for s in SHORT)
+    return _tune_file(
+        tmp_path,
+        f"config: {CONFIGS / 'paper' / 'dac_1ms.yaml'}\nset:\n{sets}trials: {trials}\n"
+        "params:\n"
+        "  controller.K1: {low: 1000, high: 8000, log: true, axes: tied}\n"
+        "  controller.Lambda: {low: 10, high: 60, log: true}\n"
+        "scenarios:\n  - {}\n  - {environment.stiffness.scale: 2.0}\n"
+        "objective: {metric: {max_abs_force_error: 1.0, max_abs_position_error_mm: 1.0}, "
+        "aggregate: max}\n"
+        f"sampler: {{kind: {sampler}, seed: 3}}\n{extra}",
+    )
+
+
+def _rows(out: Path) -> list[dict]:
+    return pq.read_table(out / "trials.parquet").to_pylist()
+
+
+def _by_trial(rows: list[dict]) -> dict[int, list[dict]]:
+    out: dict[int, list[dict]] = {}
+    for r in rows:
+        out.setdefault(r["trial"], []).append(r)
+    return out
+
+
+def test_closed_form_optimum_of_the_impedance_stiffness(tmp_path):
+    """Impedance control without force feedforward, ramping x_d δ_c = 5 mm into a constant
+    wall K_e = 10⁴ N/m while f_d ramps to F = 20 N on the same cycloid, then holding: the
+    force error is smallest where the series spring K_e K/(K_e + K) δ_c equals F, i.e.
+    K* = K_e F / (K_e δ_c − F) = 6666.7 N/m. TPE over K ∈ [1000, 20000] (log) finds it within
+    3 % in 40 trials."""
+    Ke, dc, F = 1.0e4, 0.005, 20.0
+    k_star = Ke * F / (Ke * dc - F)
+    path = _tune_file(
+        tmp_path,
+        f"config: {CONFIGS / 'zoo' / 'impedance.yaml'}\n"
+        "set:\n"
+        "  - task.duration=4.0\n"
+        "  - 'environment.stiffness={kind: constant, value: 10000.0}'\n"
+        "  - initial_state.tolerance=0.01\n"
+        "  - controller.force_feedforward=false\n"
+        f"  - 'task.position={{kind: cycloidal, start: [0.432, -0.432], "
+        f"goal: [{0.432 + dc}, -0.432], duration: 2.0}}'\n"
+        f"  - 'task.force={{kind: cycloidal, magnitude: {F}, duration: 2.0}}'\n"
+        "trials: 40\n"
+        "params:\n"
+        "  controller.K: {low: 1000, high: 20000, log: true, axes: tied}\n"
+        "scenarios: [{}]\n"
+        "objective: {metric: max_abs_force_error}\n"
+        "sampler: {kind: tpe, seed: 0}\n",
+    )
+    result = run_tune(path, tmp_path / "out", workers=2, progress=False)
+    assert result.total == 40 and result.infeasible == 0
+    assert result.best_params["controller.K"] == pytest.approx(k_star, rel=0.03)
+
+
+def test_infeasible_trials_carry_their_reason(tmp_path):
+    """A scenario at T_s = 6 ms, where the DAC's sampled loop diverges for stiff gains: every
+    trial with a scenario not ``ok`` has no value and its reason names that scenario and the
+    divergence; every feasible trial's value is the max over its scenarios of the weighted
+    sum of its own rows' metrics (exactly)."""
+    path = _small(tmp_path, trials=8)
+    text = path.read_text().replace(
+        "  - {environment.stiffness.scale: 2.0}\n", "  - {simulation.dt: 0.006}\n"
+    ).replace("high: 8000", "high: 30000")
+    path.write_text(text)
+    out = tmp_path / "out"
+    result = run_tune(path, out, workers=2, progress=False)
+    trials = _by_trial(_rows(out))
+    assert len(trials) == 8 == result.total
+    bad = [n for n, rows in trials.items() if any(r["status"] != "ok" for r in rows)]
+    assert bad and len(bad) == result.infeasible
+    for n, rows in trials.items():
+        if n in bad:
+            assert all(r["value"] is None for r in rows)
+            failing = [r for r in rows if r["status"] != "ok"]
+            assert all(r["reason"] for r in failing)
+        else:
+            expected = max(r["max_abs_force_error"] + r["max_abs_position_error_mm"] for r in rows)
+            assert all(r["value"] == expected for r in rows)
+
+
+def test_judge_names_the_failing_scenario():
+    """The objective of rows where scenario 1 diverged is None with that scenario's reason."""
+    spec = load_tune("tuned_comparison/dac").spec
+    ok = {"status": "ok", "max_abs_force_error": 1.0, "max_abs_position_error_mm": 2.0}
+    rows = [
+        {"scenario": 0, **ok},
+        {"scenario": 1, "status": "diverged", "reason": "joint speed", "t_end": 0.5},
+    ]
+    verdict = judge(spec, rows)
+    assert verdict.values is None and verdict.reason.startswith("scenario 1: diverged")
+    assert judge(spec, [rows[0], {**rows[0], "scenario": 1}]).values == (3.0,)
+
+
+def test_sigterm_then_rerun_counts_every_trial_once(tmp_path):
+    """SIGTERM part way through a 10-trial study (one worker), then a rerun into the same
+    folder: the study ends with exactly 10 finished trials, no (trial, scenario) row twice,
+    the finished trials of the first run unchanged, and best.yaml naming the trial with the
+    smallest value of the table."""
+    path = _small(tmp_path, trials=10)
+    path.write_text(path.read_text().replace("task.duration=0.2", "task.duration=0.6"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
+    proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 180
+    first: list[tuple] = []
+    while time.monotonic() < deadline:
+        time.sleep(0.3)
+        if (out / "study.db").is_file():
+            try:
+                with sqlite3.connect(out / "study.db", timeout=1) as db:
+                    first = db.execute(
+                        "SELECT number, state FROM trials WHERE state != 'RUNNING'"
+                    ).fetchall()
+            except sqlite3.OperationalError:
+                continue
+            if len(first) >= 3:
+                break
+    proc.send_signal(15)
+    proc.wait(timeout=60)
+    assert proc.returncode == 143, proc.stderr.read() if proc.stderr else ""
+    with sqlite3.connect(out / "study.db") as db:
+        before = dict(
+            db.execute(
+                "SELECT t.number, v.value FROM trials t JOIN trial_values v "
+                "ON v.trial_id = t.trial_id"
+            ).fetchall()
+        )
+        n_before = db.execute("SELECT count(*) FROM trials WHERE state != 'RUNNING'").fetchone()
+    assert 3 <= n_before[0] < 10
+    rerun = subprocess.run(
+        [*cmd, "--workers", "2", "--no-progress"], capture_output=True, text=True, timeout=600
+    )
+    assert rerun.returncode == 0, rerun.stderr
+    rows = _rows(out)
+    keys = [(r["trial"], r["scenario"]) for r in rows]
+    assert len(keys) == len(set(keys)) == 10 * 2
+    values = {r["trial"]: r["value"] for r in rows}
+    assert all(values[n] == v for n, v in before.items())
+    feasible = {n: v for n, v in values.items() if v is not None}
+    best = min(feasible, key=lambda n: (feasible[n], n))
+    assert yaml.safe_load((out / "best.yaml").read_text())["name"].endswith("_tuned")
+    assert f"# Best trial {best} " in (out / "best.yaml").read_text()
+
+
+def test_tune_on_a_real_distributed_cluster(tmp_path):
+    """`dask scheduler` and two `dask worker` processes on 127.0.0.1: `impedance-lab tune
+    --scheduler` runs its cells there (both workers take cells), and each feasible trial's
+    value is the max over its scenarios of its rows' objective."""
+    path = _small(tmp_path, trials=6)
+    out = tmp_path / "out"
+    with _real_cluster(tmp_path) as (address, _):
+        code = main(["tune", str(path), "--out", str(out), "--scheduler", address, "--no-progress"])
+    assert code == 0
+    rows = _rows(out)
+    assert len({r["worker"] for r in rows}) == 2
+    for rs in _by_trial(rows).values():
+        expected = max(r["max_abs_force_error"] + r["max_abs_position_error_mm"] for r in rs)
+        assert all(r["value"] == expected for r in rs)
+
+
+def test_best_yaml_reproduces_its_trial_bit_for_bit(tmp_path):
+    """`impedance-lab run DIR/best.yaml` gives the best trial's nominal-scenario metrics
+    exactly (every non-timing metric), on the compiled and on the Python engine alike."""
+    out = tmp_path / "out"
+    result = run_tune(_small(tmp_path, trials=5), out, workers=1, progress=False)
+    nominal = next(
+        r for r in _rows(out) if r["trial"] == result.best_number and r["scenario"] == 0
+    )
+    run = run_config(out / "best.yaml")
+    got = run.metrics.as_dict()
+    assert {k: got[k] for k in EXACT} == {k: nominal[k] for k in EXACT}
+
+
+def test_the_study_is_a_sqlite_database(tmp_path):
+    """DIR/study.db opens with sqlite3: it holds one row per trial, the same number of
+    complete trials as the table's feasible ones, and each trial's parameters as in the
+    table."""
+    out = tmp_path / "out"
+    run_tune(_small(tmp_path, trials=4), out, workers=1, progress=False)
+    with sqlite3.connect(out / "study.db") as db:
+        states = db.execute("SELECT number, state FROM trials ORDER BY number").fetchall()
+        params = db.execute(
+            "SELECT t.number, p.param_name, p.param_value FROM trial_params p "
+            "JOIN trials t ON t.trial_id = p.trial_id"
+        ).fetchall()
+    rows = _rows(out)
+    assert [n for n, _ in states] == [0, 1, 2, 3]
+    complete = {n for n, s in states if s == "COMPLETE"}
+    assert complete == {r["trial"] for r in rows if r["value"] is not None}
+    for number, name, value in params:
+        assert all(r[name] == value for r in rows if r["trial"] == number)
+
+
+def test_seeded_study_on_one_worker_is_repeatable(tmp_path):
+    """The same tune file and seed on one worker, twice: the same parameters and values."""
+    a = run_tune(_small(tmp_path, trials=4, sampler="tpe"), tmp_path / "a", workers=1,
+                 progress=False)  # fmt: skip
+    b = run_tune(_small(tmp_path, trials=4, sampler="tpe"), tmp_path / "b", workers=1,
+                 progress=False)  # fmt: skip
+    cols = ["trial", "scenario", "value", "controller.K1", "controller.Lambda"]
+    assert [{c: r[c] for c in cols} for r in _rows(a.out_dir)] == [
+        {c: r[c] for c in cols} for r in _rows(b.out_dir)
+    ]
+
+
+def test_worker_caches_give_the_same_run():
+    """A run built through the per-worker caches (validated config, robot model, identified
+    base parameters) equals one built from scratch in every non-timing metric: the UR5's IAC
+    on its base parameters, twice (a miss, then a hit)."""
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.metrics import compute_metrics
+    from impedance_lab.tune.cache import cache_stats
+
+    path = CONFIGS / "ur5" / "iac.yaml"
+    cfg = load_config(path, ["task.duration=0.05"])
+    fresh = compute_metrics(build_experiment(cfg, str(path)).run()).as_dict()
+    raw = cfg.model_dump(mode="json")
+    hits = cache_stats()["robot_hits"]
+    for _ in range(2):
+        with worker_caches():
+            exp = build_experiment(cached_config(raw, str(path)), str(path))
+        cached = compute_metrics(exp.run()).as_dict()
+        assert {k: cached[k] for k in EXACT} == {k: fresh[k] for k in EXACT}
+    assert cache_stats()["robot_hits"] > hits
+
+
+def test_shipped_tunes_validate_and_share_one_protocol():
+    """Every shipped tune file validates; the tuned comparison's files share one sampler, one
+    budget, one objective, one constraint set and one scenario list."""
+    setups = {name: load_tune(name) for name, _ in shipped_tunes()}
+    comparison = [s.spec for n, s in setups.items() if n.startswith("tuned_comparison/")]
+    assert len(comparison) == 8
+    first = comparison[0]
+    for spec in comparison[1:]:
+        assert (spec.sampler, spec.trials, spec.objective, spec.constraints, spec.scenarios) == (
+            first.sampler, first.trials, first.objective, first.constraints, first.scenarios
+        )  # fmt: skip
