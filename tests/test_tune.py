@@ -63,43 +63,45 @@ def _by_trial(rows: list[dict]) -> dict[int, list[dict]]:
 
 def test_closed_form_optimum_of_the_impedance_stiffness(tmp_path):
     """Impedance control without force feedforward, ramping x_d δ_c = 5 mm into a constant
-    wall K_e = 10⁴ N/m while f_d ramps to F = 20 N on the same cycloid, then holding: the
-    force error is smallest where the series spring K_e K/(K_e + K) δ_c equals F, i.e.
-    K* = K_e F / (K_e δ_c − F) = 6666.7 N/m. TPE over K ∈ [1000, 20000] (log) finds it within
-    3 % in 40 trials."""
+    wall K_e = 10⁴ N/m in 4 s while f_d ramps to F = 20 N on the same cycloid, then holding
+    2 s: the largest force error is smallest where the rest force of the series spring,
+    K_e K/(K_e + K) δ_c, equals F, i.e. K* = K_e F / (K_e δ_c − F) = 6666.7 N/m (the slow
+    ramp and light normal damping keep the lag under 0.06 N, 0.5 % of K*). TPE over
+    K ∈ [2000, 20000] (log) finds it within 2 % in 40 trials."""
     Ke, dc, F = 1.0e4, 0.005, 20.0
     k_star = Ke * F / (Ke * dc - F)
     path = _tune_file(
         tmp_path,
         f"config: {CONFIGS / 'zoo' / 'impedance.yaml'}\n"
         "set:\n"
-        "  - task.duration=4.0\n"
+        "  - task.duration=6.0\n"
         "  - 'environment.stiffness={kind: constant, value: 10000.0}'\n"
         "  - initial_state.tolerance=0.01\n"
         "  - controller.force_feedforward=false\n"
+        "  - controller.D=[60.0, 227.2]\n"
         f"  - 'task.position={{kind: cycloidal, start: [0.432, -0.432], "
-        f"goal: [{0.432 + dc}, -0.432], duration: 2.0}}'\n"
-        f"  - 'task.force={{kind: cycloidal, magnitude: {F}, duration: 2.0}}'\n"
+        f"goal: [{0.432 + dc}, -0.432], duration: 4.0}}'\n"
+        f"  - 'task.force={{kind: cycloidal, magnitude: {F}, duration: 4.0}}'\n"
         "trials: 40\n"
         "params:\n"
-        "  controller.K: {low: 1000, high: 20000, log: true, axes: tied}\n"
+        "  controller.K: {low: 2000, high: 20000, log: true, axes: tied}\n"
         "scenarios: [{}]\n"
         "objective: {metric: max_abs_force_error}\n"
         "sampler: {kind: tpe, seed: 0}\n",
     )
     result = run_tune(path, tmp_path / "out", workers=2, progress=False)
     assert result.total == 40 and result.infeasible == 0
-    assert result.best_params["controller.K"] == pytest.approx(k_star, rel=0.03)
+    assert result.best_params["controller.K"] == pytest.approx(k_star, rel=0.02)
 
 
 def test_infeasible_trials_carry_their_reason(tmp_path):
-    """A scenario at T_s = 6 ms, where the DAC's sampled loop diverges for stiff gains: every
+    """A scenario at T_s = 4 ms, where the DAC's sampled loop diverges for stiff gains: every
     trial with a scenario not ``ok`` has no value and its reason names that scenario and the
     divergence; every feasible trial's value is the max over its scenarios of the weighted
     sum of its own rows' metrics (exactly)."""
     path = _small(tmp_path, trials=8)
     text = path.read_text().replace(
-        "  - {environment.stiffness.scale: 2.0}\n", "  - {simulation.dt: 0.006}\n"
+        "  - {environment.stiffness.scale: 2.0}\n", "  - {simulation.dt: 0.004}\n"
     ).replace("high: 8000", "high: 30000")
     path.write_text(text)
     out = tmp_path / "out"
@@ -212,9 +214,8 @@ def test_best_yaml_reproduces_its_trial_bit_for_bit(tmp_path):
 
 
 def test_the_study_is_a_sqlite_database(tmp_path):
-    """DIR/study.db opens with sqlite3: it holds one row per trial, the same number of
-    complete trials as the table's feasible ones, and each trial's parameters as in the
-    table."""
+    """DIR/study.db opens with sqlite3: it holds every trial as COMPLETE, each one's
+    objective value and parameters exactly as in the table (feasible trials here)."""
     out = tmp_path / "out"
     run_tune(_small(tmp_path, trials=4), out, workers=1, progress=False)
     with sqlite3.connect(out / "study.db") as db:
@@ -223,10 +224,15 @@ def test_the_study_is_a_sqlite_database(tmp_path):
             "SELECT t.number, p.param_name, p.param_value FROM trial_params p "
             "JOIN trials t ON t.trial_id = p.trial_id"
         ).fetchall()
+        values = dict(
+            db.execute(
+                "SELECT t.number, v.value FROM trial_values v JOIN trials t "
+                "ON t.trial_id = v.trial_id"
+            ).fetchall()
+        )
     rows = _rows(out)
-    assert [n for n, _ in states] == [0, 1, 2, 3]
-    complete = {n for n, s in states if s == "COMPLETE"}
-    assert complete == {r["trial"] for r in rows if r["value"] is not None}
+    assert states == [(n, "COMPLETE") for n in range(4)]
+    assert all(r["value"] is not None and r["value"] == values[r["trial"]] for r in rows)
     for number, name, value in params:
         assert all(r[name] == value for r in rows if r["trial"] == number)
 

@@ -13,7 +13,10 @@
   A trial left running by an interrupted run (Ctrl-C, SIGTERM, a killed driver) is closed as
   failed with ``interrupted`` set and is not counted; finished trials are never rerun.
 * **Infeasible.** A trial any of whose scenarios does not end ``ok`` (or breaks a
-  ``constraints.max`` bound) is told as failed with its ``reason``: recorded, not optimized on.
+  ``constraints.max`` bound) is stored with its ``reason`` (a user attribute) and told
+  +∞ for every objective: the sampler learns to avoid its region (TPE ranks it among the
+  worst; a failed trial would be ignored and the region sampled again), and it can never be
+  the best. The tables show its value empty.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ from ..outputs import write_text_atomic
 from .objective import judge
 from .spec import TuneError, TuneSetup, TuneSpec, load_tune, prepare
 
-__all__ = ["STUDY_NAME", "TuneResult", "run_tune"]
+__all__ = ["STUDY_NAME", "TuneResult", "is_feasible", "run_tune"]
 
 #: The study's name inside ``study.db``.
 STUDY_NAME = "tune"
@@ -172,28 +175,31 @@ def _storage(out: Path):
 
 
 def _finished(study) -> tuple[list, list]:
-    """(counted trials: complete or infeasible, infeasible trials), by number."""
+    """(finished trials: feasible or infeasible, the infeasible ones)."""
     from optuna.trial import TrialState
 
-    counted, infeasible = [], []
-    for t in study.get_trials(deepcopy=False):
-        if t.state == TrialState.COMPLETE:
-            counted.append(t)
-        elif t.state == TrialState.FAIL and "reason" in t.user_attrs:
-            counted.append(t)
-            infeasible.append(t)
-    return counted, infeasible
+    counted = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+    return counted, [t for t in counted if "reason" in t.user_attrs]
+
+
+def is_feasible(trial) -> bool:
+    """A finished trial whose every scenario ended ``ok`` within the constraints."""
+    return "reason" not in trial.user_attrs
 
 
 def _best_text(study, n_obj: int) -> str:
     from optuna.trial import TrialState
 
-    done = [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))]
+    done = [
+        t
+        for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+        if is_feasible(t)
+    ]
     if not done:
         return "—"
     if n_obj == 1:
         return f"{min(t.values[0] for t in done):.4g}"
-    return f"{len(study.best_trials)} on the front"
+    return f"{len(done)} feasible"
 
 
 def run_tune(
@@ -369,7 +375,7 @@ def _loop(study, setup: TuneSetup, n_new: int, workers, scheduler, bar, n_obj, s
                     storage.set_trial_user_attr(trial_id, "rows", ordered)
                     if verdict.values is None:
                         storage.set_trial_user_attr(trial_id, "reason", verdict.reason)
-                        study.tell(trial, state=_fail_state())
+                        study.tell(trial, [math.inf] * n_obj)
                         infeasible += 1
                     else:
                         study.tell(trial, list(verdict.values))
@@ -382,8 +388,3 @@ def _loop(study, setup: TuneSetup, n_new: int, workers, scheduler, bar, n_obj, s
                 f.cancel()
     return told
 
-
-def _fail_state():
-    from optuna.trial import TrialState
-
-    return TrialState.FAIL

@@ -43,12 +43,28 @@ def best_trial(study):
     """The best feasible trial (None when there is none)."""
     from optuna.trial import TrialState
 
-    done = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+    done = [
+        t
+        for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+        if "reason" not in t.user_attrs
+    ]
     if not done:
         return None
     if len(study.directions) == 1:
         return min(done, key=lambda t: (t.values[0], t.number))
-    return min(study.best_trials, key=lambda t: (t.values[0], t.number))
+    return min(_front(done), key=lambda t: (t.values[0], t.number))
+
+
+def _front(done: list) -> list:
+    """The non-dominated trials of ``done`` (every objective minimized)."""
+    return [
+        t
+        for t in done
+        if not any(
+            all(a <= b for a, b in zip(o.values, t.values, strict=True)) and o.values != t.values
+            for o in done
+        )
+    ]
 
 
 def best_config_yaml(setup: TuneSetup, params: dict[str, float], header: str = "") -> str:
@@ -100,8 +116,9 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
     from optuna.trial import TrialState
 
     trials = sorted(study.get_trials(deepcopy=False), key=lambda t: t.number)
-    done = [t for t in trials if t.state == TrialState.COMPLETE]
-    failed = [t for t in trials if t.state == TrialState.FAIL and "reason" in t.user_attrs]
+    finished = [t for t in trials if t.state == TrialState.COMPLETE]
+    done = [t for t in finished if "reason" not in t.user_attrs]
+    failed = [t for t in finished if "reason" in t.user_attrs]
     n_obj = len(study.directions)
     written = []
 
@@ -137,7 +154,7 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
     written.append(_save(fig, out / "history.png"))
 
     if n_obj == 2 and done:
-        front = {t.number for t in study.best_trials}
+        front = {t.number for t in _front(done)}
         fig = Figure(figsize=(6.4, 4.8))
         ax = fig.add_subplot(1, 1, 1)
         others = [t for t in done if t.number not in front]
@@ -155,7 +172,9 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
     if n_obj == 1 and len(done) >= 2 and len(setup.dimensions) >= 2:
         import optuna
 
-        importances = optuna.importance.get_param_importances(study)
+        feasible = optuna.create_study(directions=study.directions)  # in memory
+        feasible.add_trials(done)
+        importances = optuna.importance.get_param_importances(feasible)
         names = list(importances)[::-1]
         fig = Figure(figsize=(6.4, 0.5 * len(names) + 1.5))
         ax = fig.add_subplot(1, 1, 1)

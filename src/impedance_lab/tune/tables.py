@@ -49,9 +49,9 @@ def trial_rows(study, setup: TuneSetup) -> list[dict[str, Any]]:
     n_obj = len(setup.spec.objectives())
     out = []
     for t in sorted(study.get_trials(deepcopy=False), key=lambda t: t.number):
-        feasible = t.state == TrialState.COMPLETE
-        if not feasible and not (t.state == TrialState.FAIL and "reason" in t.user_attrs):
-            continue
+        if t.state != TrialState.COMPLETE:
+            continue  # cut short by an interruption: never finished
+        feasible = "reason" not in t.user_attrs
         for row in t.user_attrs.get("rows", []):
             r: dict[str, Any] = {c: None for c in columns}
             r.update({k: v for k, v in row.items() if k in r})

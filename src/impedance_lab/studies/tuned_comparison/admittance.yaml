@@ -5,7 +5,7 @@ params:
   controller.M: {low: 0.25, high: 25.0, log: true, axes: tied}          # admittance mass [kg]
   controller.D: {low: 5.0, high: 500.0, log: true, axes: tied}          # admittance damping [N s/m]
   controller.inner_bandwidth: {low: 20.0, high: 400.0, log: true}        # inner joint PD [rad/s]
-trials: 60
+trials: 150
 scenarios:                               # every trial is judged on all five (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal

@@ -5,7 +5,7 @@ params:
   controller.Kp: {low: 90.0, high: 9000.0, log: true}                    # [1/s^2]
   controller.Kv: {low: 6.0, high: 600.0, log: true}                      # [1/s]
   impedance.M_d: {low: 0.25, high: 25.0, log: true, axes: tied}          # target mass [kg]: the force loop's speed
-trials: 60
+trials: 150
 scenarios:                               # every trial is judged on all five (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal

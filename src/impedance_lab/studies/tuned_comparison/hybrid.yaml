@@ -6,7 +6,7 @@ params:
   controller.Kd: {low: 6.0, high: 600.0, log: true}                      # [1/s]
   controller.KI: {low: 0.5, high: 500.0, log: true}                      # force integral gain [1/s]
   controller.Kv: {low: 4.0, high: 400.0, log: true}                      # active damping along the force [1/s]
-trials: 60
+trials: 150
 scenarios:                               # every trial is judged on all five (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal

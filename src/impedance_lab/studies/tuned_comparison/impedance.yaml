@@ -4,7 +4,7 @@ config: zoo/impedance
 params:
   controller.K: {low: 100.0, high: 100000.0, log: true, axes: per_axis} # [N/m]: normal, tangent
   controller.D: {low: 10.0, high: 3000.0, log: true, axes: per_axis}    # [N s/m]: normal, tangent
-trials: 60
+trials: 150
 scenarios:                               # every trial is judged on all five (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal
