@@ -34,7 +34,16 @@ from impedance_lab.tune.objective import judge
 from impedance_lab.tune.spec import _start
 from impedance_lab.tune.worker import run_trial_cell
 
-ORDER = ["dac", "iac", "baseline", "impedance", "admittance", "parallel", "hybrid", "seraji_colbert"]
+ORDER = [
+    "dac",
+    "iac",
+    "baseline",
+    "impedance",
+    "admittance",
+    "parallel",
+    "hybrid",
+    "seraji_colbert",
+]
 SCENARIOS = ["nominal", "K_e x 0.5", "K_e x 4", "payload 2 kg", "T_s = 2 ms"]
 
 
@@ -138,8 +147,10 @@ def markdown(summary: dict, seeds: list[int]) -> str:
     """The summary tables."""
     s0 = seeds[0]
     lines = [
-        "| controller | objective, one rule | tuned, seed " + " | seed ".join(map(str, seeds))
-        + " | spread | " + " | ".join(f"{s}: max f err [N] / max y err [mm]" for s in SCENARIOS)
+        "| controller | objective, one rule | tuned, seed "
+        + " | seed ".join(map(str, seeds))
+        + " | spread | "
+        + " | ".join(f"{s}: max f err [N] / max y err [mm]" for s in SCENARIOS)
         + " |",
         "|---" * (3 + len(seeds) + len(SCENARIOS)) + "|",
     ]
@@ -171,7 +182,7 @@ def plot(summary: dict, path: Path) -> None:
     fig = Figure(figsize=(8, 5))
     ax = fig.add_subplot(1, 1, 1)
     for i, entry in enumerate(summary.values()):
-        for j, (seed, data) in enumerate(entry["seeds"].items()):
+        for j, (_seed, data) in enumerate(entry["seeds"].items()):
             h = [v if v != float("inf") else None for v in data["history"]]
             ax.plot(range(len(h)), h, color=f"C{i}", ls="-" if j == 0 else "--",
                     label=entry["controller"] if j == 0 else None)  # fmt: skip

@@ -13,17 +13,15 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 
-pytest.importorskip("optuna")
+from impedance_lab.cli import main
+from impedance_lab.resources import shipped_tunes
+from impedance_lab.runner import run_config
+from impedance_lab.tune import load_tune, run_tune
+from impedance_lab.tune.cache import cached_config, worker_caches
+from impedance_lab.tune.objective import judge
 
-from impedance_lab.cli import main  # noqa: E402
-from impedance_lab.resources import shipped_tunes  # noqa: E402
-from impedance_lab.runner import run_config  # noqa: E402
-from impedance_lab.tune import load_tune, run_tune  # noqa: E402
-from impedance_lab.tune.cache import cached_config, worker_caches  # noqa: E402
-from impedance_lab.tune.objective import judge  # noqa: E402
-
-from .conftest import CONFIGS  # noqa: E402
-from .test_sweep import EXACT, _real_cluster  # noqa: E402
+from .conftest import CONFIGS
+from .test_sweep import EXACT, _real_cluster
 
 SHORT = ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"]
 
@@ -100,9 +98,11 @@ def test_infeasible_trials_carry_their_reason(tmp_path):
     divergence; every feasible trial's value is the max over its scenarios of the weighted
     sum of its own rows' metrics (exactly)."""
     path = _small(tmp_path, trials=8)
-    text = path.read_text().replace(
-        "  - {environment.stiffness.scale: 2.0}\n", "  - {simulation.dt: 0.004}\n"
-    ).replace("high: 8000", "high: 30000")
+    text = (
+        path.read_text()
+        .replace("  - {environment.stiffness.scale: 2.0}\n", "  - {simulation.dt: 0.004}\n")
+        .replace("high: 8000", "high: 30000")
+    )
     path.write_text(text)
     out = tmp_path / "out"
     result = run_tune(path, out, workers=2, progress=False)
@@ -205,9 +205,7 @@ def test_best_yaml_reproduces_its_trial_bit_for_bit(tmp_path):
     exactly (every non-timing metric), on the compiled and on the Python engine alike."""
     out = tmp_path / "out"
     result = run_tune(_small(tmp_path, trials=5), out, workers=1, progress=False)
-    nominal = next(
-        r for r in _rows(out) if r["trial"] == result.best_number and r["scenario"] == 0
-    )
+    nominal = next(r for r in _rows(out) if r["trial"] == result.best_number and r["scenario"] == 0)
     run = run_config(out / "best.yaml")
     got = run.metrics.as_dict()
     assert {k: got[k] for k in EXACT} == {k: nominal[k] for k in EXACT}

@@ -27,7 +27,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-__all__ = ["cached_config", "cache_stats", "worker_caches"]
+__all__ = ["cache_stats", "cached_config", "worker_caches"]
 
 _LIMIT = 256
 _configs: OrderedDict[str, Any] = OrderedDict()

@@ -122,7 +122,9 @@ def _suggest(trial, setup: TuneSetup) -> dict[str, float]:
     for d in setup.dimensions:
         p = d.spec
         if p.integer:
-            values[d.name] = trial.suggest_int(d.name, math.ceil(p.low), math.floor(p.high), log=p.log)
+            values[d.name] = trial.suggest_int(
+                d.name, math.ceil(p.low), math.floor(p.high), log=p.log
+            )
         else:
             values[d.name] = trial.suggest_float(d.name, p.low, p.high, log=p.log)
     return values
@@ -191,9 +193,7 @@ def _best_text(study, n_obj: int) -> str:
     from optuna.trial import TrialState
 
     done = [
-        t
-        for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
-        if is_feasible(t)
+        t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)) if is_feasible(t)
     ]
     if not done:
         return "—"
@@ -347,7 +347,7 @@ def _loop(study, setup: TuneSetup, n_new: int, workers, scheduler, bar, n_obj, s
                 f = client.submit(
                     run_trial_cell, trial.number, s, raw, source, root, pure=False, retries=2
                 )
-                f.cell = (trial.number, s)  # type: ignore[attr-defined]
+                f.cell = (trial.number, s)
                 futures.append(f)
                 queue.add(f)
 
@@ -364,7 +364,9 @@ def _loop(study, setup: TuneSetup, n_new: int, workers, scheduler, bar, n_obj, s
                         row = future.result()
                     except Exception as exc:  # the task failed even after retries
                         row = {"trial": number, "scenario": s, "status": "error"}
-                        row["reason"] = f"task failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
+                        row["reason"] = (
+                            f"task failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
+                        )
                     open_trials[number][1][s] = row
                     continue
                 for number in ready:
@@ -387,4 +389,3 @@ def _loop(study, setup: TuneSetup, n_new: int, workers, scheduler, bar, n_obj, s
             for f in futures:
                 f.cancel()
     return told
-

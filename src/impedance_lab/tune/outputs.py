@@ -104,9 +104,7 @@ def _save(fig, path: Path) -> Path:
 
 def _label(setup: TuneSetup, i: int) -> str:
     obj = setup.spec.objectives()[i]
-    terms = " + ".join(
-        (f"{w:g}·{m}" if w != 1 else m) for m, w in obj.weights().items()
-    )
+    terms = " + ".join((f"{w:g}·{m}" if w != 1 else m) for m, w in obj.weights().items())
     return f"{obj.aggregate} over scenarios of {terms}"
 
 
@@ -158,8 +156,13 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
         fig = Figure(figsize=(6.4, 4.8))
         ax = fig.add_subplot(1, 1, 1)
         others = [t for t in done if t.number not in front]
-        ax.plot([t.values[0] for t in others], [t.values[1] for t in others], ".", color="0.6",
-                label="trial")
+        ax.plot(
+            [t.values[0] for t in others],
+            [t.values[1] for t in others],
+            ".",
+            color="0.6",
+            label="trial",
+        )
         pts = sorted((t.values[0], t.values[1]) for t in done if t.number in front)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color="C3", label="Pareto front")
         ax.set_xlabel(_label(setup, 0), fontsize=8)

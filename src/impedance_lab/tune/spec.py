@@ -40,8 +40,8 @@ __all__ = [
     "ObjectiveSpec",
     "ParamSpec",
     "TuneError",
-    "TuneSpec",
     "TuneSetup",
+    "TuneSpec",
     "load_tune",
     "prepare",
 ]
@@ -122,9 +122,7 @@ class TuneSpec(_Strict):
         min_length=1, description="override sets (dotted key -> value); the first is nominal"
     )
     objective: ObjectiveSpec | list[ObjectiveSpec] = Field(description="one, or two (Pareto)")
-    constraints: ConstraintsSpec = Field(
-        default_factory=lambda: ConstraintsSpec.model_validate({})
-    )
+    constraints: ConstraintsSpec = Field(default_factory=lambda: ConstraintsSpec.model_validate({}))
     sampler: SamplerSpec = Field(default_factory=lambda: SamplerSpec.model_validate({}))
 
     def objectives(self) -> list[ObjectiveSpec]:
@@ -187,7 +185,9 @@ class TuneSetup:
                 v = _number(values[first.name], first.spec)
                 out.append(f"{key}={json.dumps([v] * first.size)}")
             else:
-                vec = [_number(values[d.name], d.spec) for d in sorted(dims, key=lambda d: d.axis)]
+                vec = [
+                    _number(values[d.name], d.spec) for d in sorted(dims, key=lambda d: d.axis or 0)
+                ]
                 out.append(f"{key}={json.dumps(vec)}")
         return out
 
@@ -198,7 +198,7 @@ class TuneSetup:
 
 
 def _number(value: float, spec: ParamSpec) -> float | int:
-    return int(round(value)) if spec.integer else float(value)
+    return round(value) if spec.integer else float(value)
 
 
 def _fail(where: str, key: str, msg: str) -> TuneError:
@@ -224,6 +224,14 @@ def load_tune(path: str | Path) -> TuneSetup:
     data = read_yaml_text(path.read_bytes(), str(path))
     if not isinstance(data, dict):
         raise TuneError(f"tune file {path}: top level must be a mapping")
+    params = data.get("params")
+    for key, bounds in params.items() if isinstance(params, dict) else ():
+        try:  # each entry alone, so that its own keys are named (params.K1.hi)
+            ParamSpec.model_validate(bounds)
+        except ValidationError as exc:
+            problems = sorted(format_errors(exc, ParamSpec), key=lambda p: "unknown" not in p[1])
+            sub, msg = problems[0]
+            raise _fail(str(path), f"params.{key}" + (f".{sub}" if sub else ""), msg) from None
     try:
         spec = TuneSpec.model_validate(data)
     except ValidationError as exc:
@@ -242,7 +250,9 @@ def _config_path(config: str, base_dir: Path, where: str) -> Path:
         return resolve_config(config)
     except ConfigError:
         raise _fail(
-            where, "config", f"{config!r} is neither a file beside the tune file nor a shipped config"
+            where,
+            "config",
+            f"{config!r} is neither a file beside the tune file nor a shipped config",
         ) from None
 
 
@@ -316,7 +326,9 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
             if not isinstance(key, str) or not key or not all(p.strip() for p in key.split(".")):
                 raise _fail(where, f"scenarios[{i}]", f"{short_repr(key)} is not a dotted key")
             if key in spec.params:
-                raise _fail(where, f"scenarios[{i}].{key}", "is a tuned param; a scenario may not set it")
+                raise _fail(
+                    where, f"scenarios[{i}].{key}", "is a tuned param; a scenario may not set it"
+                )
             items.append(f"{key}={json.dumps(value)}")
         scenario_sets.append(tuple(items))
 
@@ -333,7 +345,9 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
                     f"unknown metric {name!r}; one of {', '.join(OBJECTIVE_METRICS)}",
                 )
     if isinstance(spec.objective, list) and not 1 <= len(spec.objective) <= 2:
-        raise _fail(where, "objective", f"one objective or a list of two (got {len(spec.objective)})")
+        raise _fail(
+            where, "objective", f"one objective or a list of two (got {len(spec.objective)})"
+        )
     for name in spec.constraints.max:
         if name not in OBJECTIVE_METRICS:
             raise _fail(
