@@ -279,3 +279,43 @@ def test_shipped_tunes_validate_and_share_one_protocol():
         assert (spec.sampler, spec.trials, spec.objective, spec.constraints, spec.scenarios) == (
             first.sampler, first.trials, first.objective, first.constraints, first.scenarios
         )  # fmt: skip
+
+
+TUNED = sorted(p.stem for p in (CONFIGS / "zoo" / "tuned").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", TUNED)
+def test_tuned_configs_agree_on_both_engines(name):
+    """Each configs/zoo/tuned config (written from a tune's best.yaml): the compiled engine's
+    run agrees with the Python engine's to 1e-9 in every signal, state and SSE, as every
+    shipped config must (the shipped-config tests list only configs/<folder>/*.yaml)."""
+    from .test_compiled import ENGINE, test_both_engines_agree_on_every_shipped_config
+
+    if ENGINE is None:
+        pytest.skip("the compiled engine is not built")
+    test_both_engines_agree_on_every_shipped_config(f"zoo/tuned/{name}")
+
+
+def test_tuned_configs_are_their_tunes_best_trials():
+    """Each configs/zoo/tuned config is its tune file's nominal scenario at the parameters
+    its header records: the tuned sections equal those of the tune's own best config."""
+    import re
+
+    from impedance_lab.config import load_config
+    from impedance_lab.tune.outputs import best_config_yaml
+
+    assert len(TUNED) == 8
+    for name in TUNED:
+        path = CONFIGS / "zoo" / "tuned" / f"{name}.yaml"
+        header = path.read_text().splitlines()[1]
+        setup = load_tune(f"tuned_comparison/{name}")
+        params = {d.name: None for d in setup.dimensions}
+        for key in params:
+            found = re.search(re.escape(key) + r" = ([-0-9.e+]+)", header)
+            assert found, (name, key)
+            params[key] = float(found.group(1))
+        shipped = load_config(path).model_dump(mode="json")
+        best = yaml.safe_load(best_config_yaml(setup, params))
+        for section in {d.key.split(".")[0] for d in setup.dimensions}:
+            for k, v in best[section].items():
+                assert shipped[section][k] == pytest.approx(v, rel=1e-5), (name, section, k)
