@@ -188,7 +188,7 @@ def plot(summary: dict, path: Path) -> None:
                     label=entry["controller"] if j == 0 else None)  # fmt: skip
     ax.set_yscale("log")
     ax.set_xlabel("trial")
-    ax.set_ylabel("best so far: max over scenarios of max|Δf| [N] + 1 N/mm · max|Δy| [mm]")
+    ax.set_ylabel("best so far [N]: max over scenarios of\nmax|Δf| + 1 N/mm · max|Δy|")
     ax.set_title("tuned_comparison: seed 0 solid, seed 1 dashed", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
