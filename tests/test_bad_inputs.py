@@ -793,6 +793,17 @@ CASES += [
      "0"], "--trials: must be at least 1"),
     ("tune-file-trials-zero", lambda d, w, g: ["tune", _file(d, "t0.yaml", Path(_tune(
         d)).read_text().replace("trials: 2", "trials: 0")), "--out", str(w / "t")], "trials"),
+    ("tune-config-unknown", lambda d, w, g: ["tune", _file(d, "tc.yaml", Path(_tune(
+        d)).read_text().replace(f"config: {DAC}", "config: paper/nope")), "--out", str(w / "t")],
+     "config: 'paper/nope' is neither a file"),
+    ("tune-set-bad-value", lambda d, w, g: ["tune", _file(d, "ts.yaml", Path(_tune(
+        d)).read_text().replace("set: [task.duration=0.2]", "set: [task.duration=-1]")),
+     "--out", str(w / "t")], "task.duration"),
+    ("tune-int-without-integer", lambda d, w, g: ["tune", _tune(
+        d, "  controller.Lambda: {low: 10.2, high: 10.7, int: true}\n"), "--out", str(w / "t")],
+     "params.controller.Lambda: int: true needs an integer"),
+    ("tune-sampler-seed-text", lambda d, w, g: ["tune", _tune(
+        d, extra="sampler: {kind: tpe, seed: abc}\n"), "--out", str(w / "t")], "sampler.seed"),
     ("tune-workers-zero", lambda d, w, g: ["tune", _tune(d), "--out", str(w / "t"),
      "--workers", "0"], "--workers: must be at least 1"),
     ("tune-folder-of-another-tune", lambda d, w, g: _taken_by_another_tune(d, w),
