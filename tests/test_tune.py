@@ -313,9 +313,51 @@ def test_tuned_configs_are_their_tunes_best_trials():
         for key in params:
             found = re.search(re.escape(key) + r" = ([-0-9.e+]+)", header)
             assert found, (name, key)
-            params[key] = float(found.group(1))
+            params[key] = float(found.group(1).rstrip("."))
         shipped = load_config(path).model_dump(mode="json")
         best = yaml.safe_load(best_config_yaml(setup, params))
         for section in {d.key.split(".")[0] for d in setup.dimensions}:
             for k, v in best[section].items():
-                assert shipped[section][k] == pytest.approx(v, rel=1e-5), (name, section, k)
+                numeric = isinstance(v, (int, float, list)) and not isinstance(v, bool)
+                want = pytest.approx(v, rel=1e-5) if numeric else v
+                assert shipped[section][k] == want, (name, section, k)
+
+
+def test_a_worker_killed_mid_tune_loses_no_trial(tmp_path):
+    """On a real cluster of two workers, SIGKILL one of them once trials have finished: Dask
+    retries its cells on the survivor; the study still ends with exactly the requested trials,
+    each with one row per scenario, every row ``ok`` (no trial lost, none counted twice)."""
+    import os
+    import signal
+
+    path = _small(tmp_path, trials=8)
+    slow = ["task.duration=0.5", "task.force.duration=3.0\n  - simulation.engine=python"]
+    text = path.read_text().replace("task.duration=0.2", slow[0])
+    path.write_text(text.replace("task.force.duration=3.0", slow[1]))
+    out = tmp_path / "out"
+    with _real_cluster(tmp_path) as (address, procs):
+        cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
+        runner = subprocess.Popen(
+            [*cmd, "--scheduler", address, "--no-progress"], stderr=subprocess.PIPE
+        )
+        deadline = time.monotonic() + 180
+        while time.monotonic() < deadline:
+            time.sleep(0.2)
+            if (out / "study.db").is_file():
+                try:
+                    with sqlite3.connect(out / "study.db", timeout=1) as db:
+                        n = db.execute(
+                            "SELECT count(*) FROM trials WHERE state = 'COMPLETE'"
+                        ).fetchone()[0]
+                except sqlite3.OperationalError:
+                    continue
+                if n >= 1:
+                    break
+        os.kill(procs[1].pid, signal.SIGKILL)  # one worker dies mid-study
+        procs[1].wait(timeout=20)
+        _, err = runner.communicate(timeout=600)
+        assert runner.returncode == 0, err
+    rows = _rows(out)
+    keys = [(r["trial"], r["scenario"]) for r in rows]
+    assert len(keys) == len(set(keys)) == 8 * 2
+    assert all(r["status"] == "ok" for r in rows)
