@@ -235,11 +235,12 @@ def test_the_study_is_a_sqlite_database(tmp_path):
         assert all(r[name] == value for r in rows if r["trial"] == number)
 
 
-def test_seeded_study_on_one_worker_is_repeatable(tmp_path):
+@pytest.mark.parametrize("sampler", ["tpe", "cmaes"])
+def test_seeded_study_on_one_worker_is_repeatable(tmp_path, sampler):
     """The same tune file and seed on one worker, twice: the same parameters and values."""
-    a = run_tune(_small(tmp_path, trials=4, sampler="tpe"), tmp_path / "a", workers=1,
+    a = run_tune(_small(tmp_path, trials=4, sampler=sampler), tmp_path / "a", workers=1,
                  progress=False)  # fmt: skip
-    b = run_tune(_small(tmp_path, trials=4, sampler="tpe"), tmp_path / "b", workers=1,
+    b = run_tune(_small(tmp_path, trials=4, sampler=sampler), tmp_path / "b", workers=1,
                  progress=False)  # fmt: skip
     cols = ["trial", "scenario", "value", "controller.K1", "controller.Lambda"]
     assert [{c: r[c] for c in cols} for r in _rows(a.out_dir)] == [
@@ -361,3 +362,23 @@ def test_a_worker_killed_mid_tune_loses_no_trial(tmp_path):
     keys = [(r["trial"], r["scenario"]) for r in rows]
     assert len(keys) == len(set(keys)) == 8 * 2
     assert all(r["status"] == "ok" for r in rows)
+
+
+def test_two_objectives_make_a_pareto_study(tmp_path):
+    """Two objectives (max force error, max tangent error): the table has ``value`` and
+    ``value_1``, pareto.png is written, and best.yaml's trial is dominated by no other
+    feasible trial."""
+    path = _small(tmp_path, trials=6)
+    path.write_text(
+        path.read_text().replace(
+            "objective: {metric: {max_abs_force_error: 1.0, max_abs_position_error_mm: 1.0}, "
+            "aggregate: max}",
+            "objective: [{metric: max_abs_force_error}, {metric: max_abs_position_error_mm}]",
+        )
+    )
+    out = tmp_path / "out"
+    result = run_tune(path, out, workers=2, progress=False)
+    assert (out / "pareto.png").is_file()
+    points = {r["trial"]: (r["value"], r["value_1"]) for r in _rows(out) if r["value"] is not None}
+    best = points[result.best_number]
+    assert not any(p[0] <= best[0] and p[1] <= best[1] and p != best for p in points.values())
