@@ -4,8 +4,8 @@ A wheel carries the top-level ``configs/`` and ``urdf/`` folders as package data
 ``impedance_lab/_data/`` (copied at build time, see ``setup.py``); a source checkout or an
 editable install reads them in place. Shipped configs are named by their path below
 ``configs/`` without ``.yaml``: ``paper/iac_1ms``, ``ur5/dac``. Studies (sweep files) live in
-the package itself, ``impedance_lab/studies/``, and tune files in ``impedance_lab/tunes/``,
-both named by file stem.
+the package itself, ``impedance_lab/studies/``, named by file stem; tune files in its
+subfolders, named ``<study>/<stem>`` (``tuned_comparison/dac``).
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ __all__ = [
     "describe_file",
     "resolve_config",
     "resolve_study",
+    "resolve_tune",
     "shipped_configs",
     "shipped_studies",
     "shipped_tunes",
@@ -142,16 +143,18 @@ def study_description(path: Path) -> str:
 
 
 def tunes_dir() -> Path:
-    """The shipped tune files, ``impedance_lab/tunes/`` (may be absent: then none are shipped)."""
-    return Path(__file__).resolve().parent / "tunes"
+    """The shipped tune files' folder: ``impedance_lab/studies/``, one subfolder per study
+    (``studies/tuned_comparison/dac.yaml`` is the tune file ``tuned_comparison/dac``)."""
+    return studies_dir()
 
 
 def shipped_tunes() -> list[tuple[str, Path, str]]:
-    """(name, path, description) of every shipped tune file (``tunes/*.yaml``), sorted."""
-    folder = tunes_dir()
-    if not folder.is_dir():
-        return []
-    return [(p.stem, p, study_description(p)) for p in sorted(folder.glob("*.yaml"))]
+    """(name, path, description) of every shipped tune file (``studies/<study>/<name>.yaml``),
+    sorted."""
+    return [
+        (f"{p.parent.name}/{p.stem}", p, study_description(p))
+        for p in sorted(tunes_dir().glob("*/*.yaml"))
+    ]
 
 
 def resolve_study(name_or_path: str | Path) -> Path:
@@ -172,4 +175,26 @@ def resolve_study(name_or_path: str | Path) -> Path:
     listed = ", ".join(s for s, _ in shipped_studies())
     raise ConfigError(
         [("", f"sweep file {name_or_path} does not exist and is not a shipped study ({listed})")]
+    )
+
+
+def resolve_tune(name_or_path: str | Path) -> Path:
+    """A tune file: ``name_or_path`` itself if it exists, else the shipped tune of that name
+    (``tuned_comparison/dac``).
+
+    Raises:
+        ConfigError: Neither (the message lists the shipped tune files).
+    """
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    if path.is_dir():
+        raise ConfigError([("", f"{path} is a folder, not a tune file")])
+    name = str(name_or_path).removesuffix(".yaml")
+    for tune, tune_path, _ in shipped_tunes():
+        if tune == name:
+            return tune_path
+    listed = ", ".join(t for t, _, _ in shipped_tunes())
+    raise ConfigError(
+        [("", f"tune file {name_or_path} does not exist and is not a shipped tune file ({listed})")]
     )

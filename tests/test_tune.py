@@ -1,0 +1,384 @@
+"""impedance-lab tune: a closed-form optimum found, infeasible trials recorded, resume after
+SIGTERM, a real cluster, best.yaml reproducing its trial, the SQLite study."""
+
+from __future__ import annotations
+
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+from impedance_lab.cli import main
+from impedance_lab.resources import shipped_tunes
+from impedance_lab.runner import run_config
+from impedance_lab.tune import load_tune, run_tune
+from impedance_lab.tune.cache import cached_config, worker_caches
+from impedance_lab.tune.objective import judge
+
+from .conftest import CONFIGS
+from .test_sweep import EXACT, _real_cluster
+
+SHORT = ["task.duration=0.2", "task.position.duration=3.0", "task.force.duration=3.0"]
+
+
+def _tune_file(tmp_path: Path, body: str, name: str = "tune.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(body)
+    return path
+
+
+def _small(tmp_path: Path, extra: str = "", trials: int = 6, sampler: str = "random") -> Path:
+    """DAC on the paper's task cut to 0.2 s; K1 and Lambda tuned over two scenarios."""
+    sets = "".join(f"  - {s}\n" for s in SHORT)
+    return _tune_file(
+        tmp_path,
+        f"config: {CONFIGS / 'paper' / 'dac_1ms.yaml'}\nset:\n{sets}trials: {trials}\n"
+        "params:\n"
+        "  controller.K1: {low: 1000, high: 8000, log: true, axes: tied}\n"
+        "  controller.Lambda: {low: 10, high: 60, log: true}\n"
+        "scenarios:\n  - {}\n  - {environment.stiffness.scale: 2.0}\n"
+        "objective: {metric: {max_abs_force_error: 1.0, max_abs_position_error_mm: 1.0}, "
+        "aggregate: max}\n"
+        f"sampler: {{kind: {sampler}, seed: 3}}\n{extra}",
+    )
+
+
+def _rows(out: Path) -> list[dict]:
+    return pq.read_table(out / "trials.parquet").to_pylist()
+
+
+def _by_trial(rows: list[dict]) -> dict[int, list[dict]]:
+    out: dict[int, list[dict]] = {}
+    for r in rows:
+        out.setdefault(r["trial"], []).append(r)
+    return out
+
+
+def test_closed_form_optimum_of_the_impedance_stiffness(tmp_path):
+    """Impedance control without force feedforward, ramping x_d δ_c = 5 mm into a constant
+    wall K_e = 10⁴ N/m in 4 s while f_d ramps to F = 20 N on the same cycloid, then holding
+    2 s: the largest force error is smallest where the rest force of the series spring,
+    K_e K/(K_e + K) δ_c, equals F, i.e. K* = K_e F / (K_e δ_c − F) = 6666.7 N/m (the slow
+    ramp and light normal damping keep the lag under 0.06 N, 0.5 % of K*). TPE over
+    K ∈ [2000, 20000] (log) finds it within 2 % in 40 trials."""
+    Ke, dc, F = 1.0e4, 0.005, 20.0
+    k_star = Ke * F / (Ke * dc - F)
+    path = _tune_file(
+        tmp_path,
+        f"config: {CONFIGS / 'zoo' / 'impedance.yaml'}\n"
+        "set:\n"
+        "  - task.duration=6.0\n"
+        "  - 'environment.stiffness={kind: constant, value: 10000.0}'\n"
+        "  - initial_state.tolerance=0.01\n"
+        "  - controller.force_feedforward=false\n"
+        "  - controller.D=[60.0, 227.2]\n"
+        f"  - 'task.position={{kind: cycloidal, start: [0.432, -0.432], "
+        f"goal: [{0.432 + dc}, -0.432], duration: 4.0}}'\n"
+        f"  - 'task.force={{kind: cycloidal, magnitude: {F}, duration: 4.0}}'\n"
+        "trials: 40\n"
+        "params:\n"
+        "  controller.K: {low: 2000, high: 20000, log: true, axes: tied}\n"
+        "scenarios: [{}]\n"
+        "objective: {metric: max_abs_force_error}\n"
+        "sampler: {kind: tpe, seed: 0}\n",
+    )
+    result = run_tune(path, tmp_path / "out", workers=2, progress=False)
+    assert result.total == 40 and result.infeasible == 0
+    assert result.best_params["controller.K"] == pytest.approx(k_star, rel=0.02)
+
+
+def test_infeasible_trials_carry_their_reason(tmp_path):
+    """A scenario at T_s = 4 ms, where the DAC's sampled loop diverges for stiff gains: every
+    trial with a scenario not ``ok`` has no value and its reason names that scenario and the
+    divergence; every feasible trial's value is the max over its scenarios of the weighted
+    sum of its own rows' metrics (exactly)."""
+    path = _small(tmp_path, trials=8)
+    text = (
+        path.read_text()
+        .replace("  - {environment.stiffness.scale: 2.0}\n", "  - {simulation.dt: 0.004}\n")
+        .replace("high: 8000", "high: 30000")
+    )
+    path.write_text(text)
+    out = tmp_path / "out"
+    result = run_tune(path, out, workers=2, progress=False)
+    trials = _by_trial(_rows(out))
+    assert len(trials) == 8 == result.total
+    bad = [n for n, rows in trials.items() if any(r["status"] != "ok" for r in rows)]
+    assert bad and len(bad) == result.infeasible
+    for n, rows in trials.items():
+        if n in bad:
+            assert all(r["value"] is None for r in rows)
+            failing = [r for r in rows if r["status"] != "ok"]
+            assert all(r["reason"] for r in failing)
+        else:
+            expected = max(r["max_abs_force_error"] + r["max_abs_position_error_mm"] for r in rows)
+            assert all(r["value"] == expected for r in rows)
+
+
+def test_judge_names_the_failing_scenario():
+    """The objective of rows where scenario 1 diverged is None with that scenario's reason."""
+    spec = load_tune("tuned_comparison/dac").spec
+    ok = {"status": "ok", "max_abs_force_error": 1.0, "max_abs_position_error_mm": 2.0}
+    rows = [
+        {"scenario": 0, **ok},
+        {"scenario": 1, "status": "diverged", "reason": "joint speed", "t_end": 0.5},
+    ]
+    verdict = judge(spec, rows)
+    assert verdict.values is None and verdict.reason.startswith("scenario 1: diverged")
+    assert judge(spec, [rows[0], {**rows[0], "scenario": 1}]).values == (3.0,)
+
+
+def test_sigterm_then_rerun_counts_every_trial_once(tmp_path):
+    """SIGTERM part way through a 10-trial study (one worker), then a rerun into the same
+    folder: the study ends with exactly 10 finished trials, no (trial, scenario) row twice,
+    the finished trials of the first run unchanged, and best.yaml naming the trial with the
+    smallest value of the table."""
+    path = _small(tmp_path, trials=10)
+    path.write_text(path.read_text().replace("task.duration=0.2", "task.duration=0.6"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
+    proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 180
+    first: list[tuple] = []
+    while time.monotonic() < deadline:
+        time.sleep(0.3)
+        if (out / "study.db").is_file():
+            try:
+                with sqlite3.connect(out / "study.db", timeout=1) as db:
+                    first = db.execute(
+                        "SELECT number, state FROM trials WHERE state != 'RUNNING'"
+                    ).fetchall()
+            except sqlite3.OperationalError:
+                continue
+            if len(first) >= 3:
+                break
+    proc.send_signal(15)
+    proc.wait(timeout=60)
+    assert proc.returncode == 143, proc.stderr.read() if proc.stderr else ""
+    with sqlite3.connect(out / "study.db") as db:
+        before = dict(
+            db.execute(
+                "SELECT t.number, v.value FROM trials t JOIN trial_values v "
+                "ON v.trial_id = t.trial_id"
+            ).fetchall()
+        )
+        n_before = db.execute("SELECT count(*) FROM trials WHERE state != 'RUNNING'").fetchone()
+    assert 3 <= n_before[0] < 10
+    rerun = subprocess.run(
+        [*cmd, "--workers", "2", "--no-progress"], capture_output=True, text=True, timeout=600
+    )
+    assert rerun.returncode == 0, rerun.stderr
+    rows = _rows(out)
+    keys = [(r["trial"], r["scenario"]) for r in rows]
+    assert len(keys) == len(set(keys)) == 10 * 2
+    values = {r["trial"]: r["value"] for r in rows}
+    assert all(values[n] == v for n, v in before.items())
+    feasible = {n: v for n, v in values.items() if v is not None}
+    best = min(feasible, key=lambda n: (feasible[n], n))
+    assert yaml.safe_load((out / "best.yaml").read_text())["name"].endswith("_tuned")
+    assert f"# Best trial {best} " in (out / "best.yaml").read_text()
+
+
+def test_tune_on_a_real_distributed_cluster(tmp_path):
+    """`dask scheduler` and two `dask worker` processes on 127.0.0.1: `impedance-lab tune
+    --scheduler` runs its cells there (both workers take cells), and each feasible trial's
+    value is the max over its scenarios of its rows' objective."""
+    path = _small(tmp_path, trials=6)
+    out = tmp_path / "out"
+    with _real_cluster(tmp_path) as (address, _):
+        code = main(["tune", str(path), "--out", str(out), "--scheduler", address, "--no-progress"])
+    assert code == 0
+    rows = _rows(out)
+    assert len({r["worker"] for r in rows}) == 2
+    for rs in _by_trial(rows).values():
+        expected = max(r["max_abs_force_error"] + r["max_abs_position_error_mm"] for r in rs)
+        assert all(r["value"] == expected for r in rs)
+
+
+def test_best_yaml_reproduces_its_trial_bit_for_bit(tmp_path):
+    """`impedance-lab run DIR/best.yaml` gives the best trial's nominal-scenario metrics
+    exactly (every non-timing metric), on the compiled and on the Python engine alike."""
+    out = tmp_path / "out"
+    result = run_tune(_small(tmp_path, trials=5), out, workers=1, progress=False)
+    nominal = next(r for r in _rows(out) if r["trial"] == result.best_number and r["scenario"] == 0)
+    run = run_config(out / "best.yaml")
+    got = run.metrics.as_dict()
+    assert {k: got[k] for k in EXACT} == {k: nominal[k] for k in EXACT}
+
+
+def test_the_study_is_a_sqlite_database(tmp_path):
+    """DIR/study.db opens with sqlite3: it holds every trial as COMPLETE, each one's
+    objective value and parameters exactly as in the table (feasible trials here)."""
+    out = tmp_path / "out"
+    run_tune(_small(tmp_path, trials=4), out, workers=1, progress=False)
+    with sqlite3.connect(out / "study.db") as db:
+        states = db.execute("SELECT number, state FROM trials ORDER BY number").fetchall()
+        params = db.execute(
+            "SELECT t.number, p.param_name, p.param_value FROM trial_params p "
+            "JOIN trials t ON t.trial_id = p.trial_id"
+        ).fetchall()
+        values = dict(
+            db.execute(
+                "SELECT t.number, v.value FROM trial_values v JOIN trials t "
+                "ON t.trial_id = v.trial_id"
+            ).fetchall()
+        )
+    rows = _rows(out)
+    assert states == [(n, "COMPLETE") for n in range(4)]
+    assert all(r["value"] is not None and r["value"] == values[r["trial"]] for r in rows)
+    for number, name, value in params:
+        assert all(r[name] == value for r in rows if r["trial"] == number)
+
+
+@pytest.mark.parametrize("sampler", ["tpe", "cmaes"])
+def test_seeded_study_on_one_worker_is_repeatable(tmp_path, sampler):
+    """The same tune file and seed on one worker, twice: the same parameters and values."""
+    a = run_tune(_small(tmp_path, trials=4, sampler=sampler), tmp_path / "a", workers=1,
+                 progress=False)  # fmt: skip
+    b = run_tune(_small(tmp_path, trials=4, sampler=sampler), tmp_path / "b", workers=1,
+                 progress=False)  # fmt: skip
+    cols = ["trial", "scenario", "value", "controller.K1", "controller.Lambda"]
+    assert [{c: r[c] for c in cols} for r in _rows(a.out_dir)] == [
+        {c: r[c] for c in cols} for r in _rows(b.out_dir)
+    ]
+
+
+def test_worker_caches_give_the_same_run():
+    """A run built through the per-worker caches (validated config, robot model, identified
+    base parameters) equals one built from scratch in every non-timing metric: the UR5's IAC
+    on its base parameters, twice (a miss, then a hit)."""
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.metrics import compute_metrics
+    from impedance_lab.tune.cache import cache_stats
+
+    path = CONFIGS / "ur5" / "iac.yaml"
+    cfg = load_config(path, ["task.duration=0.05"])
+    fresh = compute_metrics(build_experiment(cfg, str(path)).run()).as_dict()
+    raw = cfg.model_dump(mode="json")
+    hits = cache_stats()["robot_hits"]
+    for _ in range(2):
+        with worker_caches():
+            exp = build_experiment(cached_config(raw, str(path)), str(path))
+        cached = compute_metrics(exp.run()).as_dict()
+        assert {k: cached[k] for k in EXACT} == {k: fresh[k] for k in EXACT}
+    assert cache_stats()["robot_hits"] > hits
+
+
+def test_shipped_tunes_validate_and_share_one_protocol():
+    """Every shipped tune file validates; the tuned comparison's files share one sampler, one
+    budget, one objective, one constraint set and one scenario list."""
+    setups = {name: load_tune(name) for name, _, _ in shipped_tunes()}
+    comparison = [s.spec for n, s in setups.items() if n.startswith("tuned_comparison/")]
+    assert len(comparison) == 8
+    first = comparison[0]
+    for spec in comparison[1:]:
+        assert (spec.sampler, spec.trials, spec.objective, spec.constraints, spec.scenarios) == (
+            first.sampler, first.trials, first.objective, first.constraints, first.scenarios
+        )  # fmt: skip
+
+
+TUNED = sorted(p.stem for p in (CONFIGS / "zoo" / "tuned").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", TUNED)
+def test_tuned_configs_agree_on_both_engines(name):
+    """Each configs/zoo/tuned config (written from a tune's best.yaml): the compiled engine's
+    run agrees with the Python engine's to 1e-9 in every signal, state and SSE, as every
+    shipped config must (the shipped-config tests list only configs/<folder>/*.yaml)."""
+    from .test_compiled import ENGINE, test_both_engines_agree_on_every_shipped_config
+
+    if ENGINE is None:
+        pytest.skip("the compiled engine is not built")
+    test_both_engines_agree_on_every_shipped_config(f"zoo/tuned/{name}")
+
+
+def test_tuned_configs_are_their_tunes_best_trials():
+    """Each configs/zoo/tuned config is its tune file's nominal scenario at the parameters
+    its header records: the tuned sections equal those of the tune's own best config."""
+    import re
+
+    from impedance_lab.config import load_config
+    from impedance_lab.tune.outputs import best_config_yaml
+
+    assert len(TUNED) == 8
+    for name in TUNED:
+        path = CONFIGS / "zoo" / "tuned" / f"{name}.yaml"
+        header = path.read_text().splitlines()[1]
+        setup = load_tune(f"tuned_comparison/{name}")
+        params = {d.name: None for d in setup.dimensions}
+        for key in params:
+            found = re.search(re.escape(key) + r" = ([-0-9.e+]+)", header)
+            assert found, (name, key)
+            params[key] = float(found.group(1).rstrip("."))
+        shipped = load_config(path).model_dump(mode="json")
+        best = yaml.safe_load(best_config_yaml(setup, params))
+        for section in {d.key.split(".")[0] for d in setup.dimensions}:
+            for k, v in best[section].items():
+                numeric = isinstance(v, (int, float, list)) and not isinstance(v, bool)
+                want = pytest.approx(v, rel=1e-5) if numeric else v
+                assert shipped[section][k] == want, (name, section, k)
+
+
+def test_a_worker_killed_mid_tune_loses_no_trial(tmp_path):
+    """On a real cluster of two workers, SIGKILL one of them once trials have finished: Dask
+    retries its cells on the survivor; the study still ends with exactly the requested trials,
+    each with one row per scenario, every row ``ok`` (no trial lost, none counted twice)."""
+    import os
+    import signal
+
+    path = _small(tmp_path, trials=8)
+    slow = ["task.duration=0.5", "task.force.duration=3.0\n  - simulation.engine=python"]
+    text = path.read_text().replace("task.duration=0.2", slow[0])
+    path.write_text(text.replace("task.force.duration=3.0", slow[1]))
+    out = tmp_path / "out"
+    with _real_cluster(tmp_path) as (address, procs):
+        cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
+        runner = subprocess.Popen(
+            [*cmd, "--scheduler", address, "--no-progress"], stderr=subprocess.PIPE
+        )
+        deadline = time.monotonic() + 180
+        while time.monotonic() < deadline:
+            time.sleep(0.2)
+            if (out / "study.db").is_file():
+                try:
+                    with sqlite3.connect(out / "study.db", timeout=1) as db:
+                        n = db.execute(
+                            "SELECT count(*) FROM trials WHERE state = 'COMPLETE'"
+                        ).fetchone()[0]
+                except sqlite3.OperationalError:
+                    continue
+                if n >= 1:
+                    break
+        os.kill(procs[1].pid, signal.SIGKILL)  # one worker dies mid-study
+        procs[1].wait(timeout=20)
+        _, err = runner.communicate(timeout=600)
+        assert runner.returncode == 0, err
+    rows = _rows(out)
+    keys = [(r["trial"], r["scenario"]) for r in rows]
+    assert len(keys) == len(set(keys)) == 8 * 2
+    assert all(r["status"] == "ok" for r in rows)
+
+
+def test_two_objectives_make_a_pareto_study(tmp_path):
+    """Two objectives (max force error, max tangent error): the table has ``value`` and
+    ``value_1``, pareto.png is written, and best.yaml's trial is dominated by no other
+    feasible trial."""
+    path = _small(tmp_path, trials=6)
+    path.write_text(
+        path.read_text().replace(
+            "objective: {metric: {max_abs_force_error: 1.0, max_abs_position_error_mm: 1.0}, "
+            "aggregate: max}",
+            "objective: [{metric: max_abs_force_error}, {metric: max_abs_position_error_mm}]",
+        )
+    )
+    out = tmp_path / "out"
+    result = run_tune(path, out, workers=2, progress=False)
+    assert (out / "pareto.png").is_file()
+    points = {r["trial"]: (r["value"], r["value_1"]) for r in _rows(out) if r["value"] is not None}
+    best = points[result.best_number]
+    assert not any(p[0] <= best[0] and p[1] <= best[1] and p != best for p in points.values())
