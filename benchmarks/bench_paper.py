@@ -11,7 +11,8 @@ Prints, measured in the same process (the machine is shared and noisy: read the 
 3. what a user would compare with: a MuJoCo loop on the same 2-link arm (RK4 at 1 ms, the wall
    force and a joint PD stand-in controller computed in Python every step), µs per step. Needs
    ``pip install 'impedance_lab[bench]'``; skipped without mujoco;
-4. the Python engine's stages (plant RK4 step, sampling, outer loop, each controller).
+4. the Python engine's stages (plant RK4 step, sampling, outer loop, each controller);
+5. a Python controller (README's TaskPD) on the Python engine and hosted in the compiled loop.
 
 Run:  python benchmarks/bench_paper.py [--repeats 5] [--no-reproduce]
 """
@@ -30,7 +31,7 @@ import numpy as np
 
 from impedance_lab.config import build_experiment, load_config
 from impedance_lab.signals import Sample
-from impedance_lab.simulation.compiled import engine_module, robot_spec, unsupported_reason
+from impedance_lab.simulation.compiled import engine_module, prepare, unsupported_reason
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
@@ -68,8 +69,6 @@ def engines(reps: int) -> None:
         steps = e_py.steps + 1
         module = engine_module()
         assert module is not None
-        from impedance_lab.simulation.compiled import _settings
-
         for _ in range(reps):
             t0 = time.perf_counter()
             e_py.run()
@@ -78,13 +77,35 @@ def engines(reps: int) -> None:
             result = e_c.run()
             comp.append((time.perf_counter() - t0) / steps * 1e6)
             assert result.meta["engine"] == "compiled"
-            log = module.simulate(
-                robot_spec(e_c.plant.robot), robot_spec(e_c.controller_robot), _settings(e_c)
-            )
+            prepared = prepare(e_c)
+            assert not isinstance(prepared, str)
+            log = module.loop.simulate(prepared.loop)
             loop.append(log.loop_seconds / steps * 1e6)
         p, c, lo = statistics.median(py), statistics.median(comp), statistics.median(loop)
         rtf = e_c.dt * 1e6 / c
         print(f"   {name:<20} {p:9.1f} {c:9.2f} {lo:9.2f} {p / c:8.1f}x {rtf:9.0f}x")
+
+
+def hosted(reps: int) -> None:
+    print("5. README's TaskPD (a Python controller): Python engine vs hosted in the compiled loop")
+    path = ROOT / "examples" / "custom_controller.yaml"
+    if engine_module() is None:
+        return
+    runs = {}
+    for engine in ("python", "compiled"):
+        runs[engine] = build_experiment(
+            load_config(path, [f"simulation.engine={engine}"]), str(path)
+        )
+    steps = runs["python"].steps + 1
+    times: dict[str, list[float]] = {"python": [], "compiled": []}
+    for _ in range(reps):
+        for engine, exp in runs.items():
+            t0 = time.perf_counter()
+            result = exp.run()
+            times[engine].append((time.perf_counter() - t0) / steps * 1e6)
+            assert result.meta["engine"] == engine
+    p, c = statistics.median(times["python"]), statistics.median(times["compiled"])
+    print(f"   task_pd: python {p:.1f} µs/step, compiled (hosted) {c:.1f} µs/step, {p / c:.1f}x")
 
 
 def reproduce(reps: int) -> None:
@@ -205,6 +226,7 @@ def main() -> None:
     args = ap.parse_args()
     print(f"impedance_lab benchmark, medians of {args.repeats} repeats")
     engines(args.repeats)
+    hosted(args.repeats)
     if not args.no_reproduce:
         reproduce(max(3, args.repeats // 2))
     mujoco_loop(args.repeats)

@@ -105,17 +105,35 @@ def test_every_shipped_config_runs_compiled():
     assert {n for n in NAMES if n.startswith("ur5/")}
 
 
-def test_a_custom_controller_runs_on_the_python_engine_and_says_why():
-    """The example plug-in controller (examples/custom_controller.py) is not built in: its run
-    takes the Python loop, and meta and metrics.json's engine name the reason."""
+def test_a_custom_controller_runs_inside_the_compiled_loop_and_agrees():
+    """The example plug-in controller (examples/custom_controller.py, pure Python) runs hosted
+    in the compiled plant, sampling and outer loop (its base class's ``to_compiled``) and
+    agrees with the Python engine to 1e-9 on every signal."""
     from .conftest import ROOT
 
     path = ROOT / "examples" / "custom_controller.yaml"
-    exp = build_experiment(load_config(path), str(path))
-    why = unsupported_reason(exp)
-    assert why is not None and "is not built in" in why
+    exp = build_experiment(load_config(path, ["task.duration=0.3"]), str(path))
+    assert unsupported_reason(exp) is None
     result = exp.run()
-    assert result.meta["engine"] == f"python ({why})"
+    assert result.meta["engine"] == "compiled"
+    reference = simulate(build_experiment(load_config(path, ["task.duration=0.3"]), str(path)))
+    _assert_same_run(reference, result)
+
+
+def test_a_part_without_to_compiled_runs_on_python_and_says_which():
+    """A sensor stage with no ``to_compiled`` sends the run to the Python engine; the reason
+    names the part and says it has no ``to_compiled``."""
+    from impedance_lab.environment import ForceSensorModel
+
+    class Halve(ForceSensorModel):
+        def measure(self, force):
+            return 0.5 * np.asarray(force, float)
+
+    exp = _experiment("paper/dac_1ms", ["task.duration=0.05"])
+    exp.sensor = Halve()
+    why = unsupported_reason(exp)
+    assert why == "sensor Halve: this part has no `to_compiled`"
+    assert exp.run().meta["engine"] == f"python ({why})"
 
 
 @pytest.mark.parametrize(
@@ -123,40 +141,52 @@ def test_a_custom_controller_runs_on_the_python_engine_and_says_why():
     [("paper/iac_1ms", 2), ("planar3/iac", 3), ("ur5/iac", 6), ("double_pendulum/iac", 2)],
 )
 def test_the_compiled_robot_is_the_python_robot(name, joints, rng):
-    """Rebuilt joint by joint in C++, each robot gives Pinocchio's own ABA, RNEA, task
-    position, J, J̇ and Slotine–Li regressor to 1e-12 at seeded random states."""
+    """Rebuilt in C++ from Pinocchio's own serialization, each robot gives Pinocchio's own
+    ABA, RNEA, task position, J, J̇ and Slotine–Li regressor to 1e-12 at seeded random
+    states."""
     robot = _experiment(name).controller_robot
     assert robot.nv == joints
-    spec = robot_spec(robot)
+    _assert_compiled_robot_matches(robot, rng)
+
+
+def _assert_compiled_robot_matches(robot, rng, q_range: float = 2.0) -> None:
+    compiled = ENGINE.robot.Robot(robot_spec(robot))
+    nv = robot.nv
     for _ in range(10):
-        q, dq, tau = rng.uniform(-2, 2, joints), rng.normal(0, 2, joints), rng.normal(0, 5, joints)
-        out = ENGINE.probe(spec, q, dq, tau)
+        q = rng.uniform(-q_range, q_range, nv)
+        dq, tau = rng.normal(0, 2, nv), rng.normal(0, 5, nv)
         kin = robot.kinematics(q, dq)
+        x, J, dJ = compiled.kinematics(q, dq)
         np.testing.assert_allclose(
-            out.aba, robot.forward_dynamics(q, dq, tau), rtol=1e-12, atol=1e-9
+            compiled.aba(q, dq, tau), robot.forward_dynamics(q, dq, tau), rtol=1e-12, atol=1e-9
         )
-        np.testing.assert_allclose(out.rnea, robot.rnea(q, dq, tau), rtol=1e-12, atol=1e-9)
-        np.testing.assert_allclose(out.position, kin.position, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(out.jacobian, kin.jacobian, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(out.jacobian_dot, kin.jacobian_dot, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(
-            out.regressor, robot.slotine_li_regressor(q, dq, dq, tau), rtol=1e-12, atol=1e-9
+            compiled.rnea(q, dq, tau), robot.rnea(q, dq, tau), rtol=1e-12, atol=1e-9
+        )
+        np.testing.assert_allclose(x, kin.position, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(J, kin.jacobian, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(dJ, kin.jacobian_dot, rtol=1e-9, atol=1e-9)
+        Y = compiled.inertial_regressor(q, dq, dq, tau) + compiled.gravity_regressor(q)
+        np.testing.assert_allclose(
+            Y, robot.slotine_li_regressor(q, dq, dq, tau), rtol=1e-12, atol=1e-9
         )
 
 
 def test_compiled_paper_arm_matches_the_closed_form(paper_robot, two_link, rng):
     """The compiled paper arm's M q̈ + C q̇ + g (ABA inverted) and J equal Spong's closed-form
     2-link formulas to 1e-9."""
-    spec = robot_spec(paper_robot)
+    compiled = ENGINE.robot.Robot(robot_spec(paper_robot))
     for _ in range(10):
         q, dq, tau = rng.uniform(-np.pi, np.pi, 2), rng.normal(0, 2, 2), rng.normal(0, 5, 2)
-        out = ENGINE.probe(spec, q, dq, tau)
-        lhs = two_link.mass(q) @ out.aba + two_link.coriolis(q, dq) @ dq + two_link.gravity(q)
+        ddq = compiled.aba(q, dq, tau)
+        x, J, _ = compiled.kinematics(q, dq)
+        lhs = two_link.mass(q) @ ddq + two_link.coriolis(q, dq) @ dq + two_link.gravity(q)
         np.testing.assert_allclose(lhs, tau, atol=1e-9)
-        np.testing.assert_allclose(out.jacobian, two_link.jacobian(q), atol=1e-12)
-        np.testing.assert_allclose(out.position, two_link.fk(q), atol=1e-12)
+        np.testing.assert_allclose(J, two_link.jacobian(q), atol=1e-12)
+        np.testing.assert_allclose(x, two_link.fk(q), atol=1e-12)
+        Y = compiled.inertial_regressor(q, dq, dq, tau) + compiled.gravity_regressor(q)
         W = two_link.regressor(q, dq, dq, tau) @ two_link.params()
-        np.testing.assert_allclose(out.regressor @ paper_robot.standard_parameters(), W, atol=1e-9)
+        np.testing.assert_allclose(Y @ paper_robot.standard_parameters(), W, atol=1e-9)
 
 
 def test_non_finite_and_misshapen_inputs_are_refused_before_cpp():
@@ -174,15 +204,14 @@ def test_non_finite_and_misshapen_inputs_are_refused_before_cpp():
         simulate_compiled(exp)
 
     spec = robot_spec(_experiment("paper/iac_1ms").controller_robot)
-    with pytest.raises(ValueError, match="q has 3 entries, expected 2"):
-        ENGINE.probe(spec, np.zeros(3), np.zeros(2), np.zeros(2))
-    spec.masses = np.array([1.0])
-    with pytest.raises(ValueError, match="masses"):
-        ENGINE.probe(spec, np.zeros(2), np.zeros(2), np.zeros(2))
-    settings = ENGINE.Settings()
-    good = robot_spec(_experiment("paper/iac_1ms").controller_robot)
-    with pytest.raises(ValueError, match="dt"):
-        ENGINE.simulate(good, good, settings)
+    robot = ENGINE.robot.Robot(spec)
+    with pytest.raises(ValueError, match="q or dq"):
+        robot.kinematics(np.zeros(3), np.zeros(2))
+    spec.tool_frame = 10_000
+    with pytest.raises(ValueError, match="tool_frame"):
+        ENGINE.robot.Robot(spec)
+    with pytest.raises(ValueError, match="a part"):
+        ENGINE.loop.simulate(ENGINE.loop.Loop())
 
 
 @pytest.mark.parametrize("controller", ["iac", "dac", "baseline"])
@@ -323,3 +352,354 @@ def test_a_profile_plugin_returning_nan_is_one_line_from_the_cli(tmp_path):
     assert "Traceback" not in proc.stderr
     assert proc.stderr.startswith("impedance-lab: error:") and "task.force" in proc.stderr
     assert "not finite" in proc.stderr and not (tmp_path / "o").exists()
+
+
+# ------------------------------------------------------------------ the equivalence meta-test
+# Every option of every plug-in Config, of the robot, environment (wall) and simulation
+# sections and of the task's null space, as the schema declares it: each Literal value, each
+# bool both ways, each optional feature (default None, an empty list or dict, a numeric 0)
+# switched on, and each built-in kind. CASES says which 0.2 s case covers each; a new option
+# without a case fails test_every_option_has_an_equivalence_case.
+C, S, A = "impedance_lab.controllers:", "impedance_lab.sensors:", "impedance_lab.actuators:"
+K, P, F = (
+    "impedance_lab.stiffness_profiles:",
+    "impedance_lab.position_profiles:",
+    "impedance_lab.force_profiles:",
+)
+PANDA_Q9 = "initial_state.q=[0.0,-0.7853981633974483,0.0,-2.356194490192345,0.0,1.5707963267948966,0.7853981633974483,0.02,0.02]"
+WALL_BANDS = (
+    "environment.wall.features=[{along: [0.0, 1.0, 0.0], start: -0.44, end: -0.4315, "
+    "depth: 0.001}, {along: [0.0, 1.0, 0.0], start: -0.4315, end: -0.40}]"
+)
+CASES: dict[str, tuple[str, list[str], set[str]]] = {
+    "dac": (
+        "paper/dac_1ms",
+        [],
+        {
+            C + "dac",
+            S + "gaussian",
+            K + "paper",
+            P + "cycloidal",
+            F + "cycloidal",
+            "robot.urdf",
+            "robot.task_axes=x",
+            "robot.task_axes=y",
+            "robot.orientation_reference=initial",
+            "environment.sensor",
+            "simulation.engine=compiled",
+            "simulation.joint_limits=stop",
+            "simulation.singularity=stop",
+        },
+    ),
+    "dac_alpha1": ("paper/dac_1ms", ["controller.alpha1=0.5"], {C + "dac.alpha1!=0"}),
+    "iac_paper": (
+        "paper/iac_1ms",
+        [],
+        {
+            C + "iac",
+            C + "iac.parameters=paper",
+            C + "iac.kd_space=task",
+            C + "iac.adapt=true",
+            C + "iac.p0",
+        },
+    ),
+    "iac_base": (
+        "planar3/iac",
+        [],
+        {
+            C + "iac.parameters=base",
+            C + "iac.p0_scale",
+            "robot.task_axes=rz",
+            "robot.orientation_reference=identity",
+        },
+    ),
+    "iac_kd_paper": ("paper/iac_1ms", ["controller.kd_space=paper"], {C + "iac.kd_space=paper"}),
+    "iac_kd_joint": ("paper/iac_1ms", ["controller.kd_space=joint"], {C + "iac.kd_space=joint"}),
+    "iac_frozen": ("paper/iac_1ms", ["controller.adapt=false"], {C + "iac.adapt=false"}),
+    "iac_leak": ("paper/iac_1ms", ["controller.integral_leak=20.0"], {C + "iac.integral_leak!=0"}),
+    "iac_hold": (
+        "paper/iac_1ms",
+        ["controller.integral_hold_below=40.0"],
+        {C + "iac.integral_hold_below!=0"},
+    ),
+    "baseline": ("paper/baseline_1ms", [], {C + "baseline"}),
+    "impedance": (
+        "zoo/impedance",
+        [],
+        {
+            C + "impedance",
+            C + "impedance.coriolis=true",
+            C + "impedance.force_feedforward=true",
+        },
+    ),
+    "impedance_plain": (
+        "zoo/impedance",
+        ["controller.coriolis=false", "controller.force_feedforward=false"],
+        {C + "impedance.coriolis=false", C + "impedance.force_feedforward=false"},
+    ),
+    "admittance": ("zoo/admittance", [], {C + "admittance"}),
+    "parallel": ("zoo/parallel", ["controller.KF=0.0001"], {C + "parallel", C + "parallel.KF!=0"}),
+    "hybrid": ("zoo/hybrid", [], {C + "hybrid"}),
+    "seraji_colbert": (
+        "zoo/seraji_colbert",
+        ["controller.kp=0.0002"],
+        {C + "seraji_colbert", C + "seraji_colbert.kp!=0"},
+    ),
+    "noise": (
+        "paper/iac_1ms",
+        ["environment.sensor.noise_std=0.3", "environment.sensor.seed=3"],
+        {S + "gaussian.noise_std!=0", S + "gaussian.seed!=0"},
+    ),
+    **{
+        f"sensor_{kind}": (
+            "paper/dac_1ms",
+            [FAULTS[kind], "environment.sensor.noise_std=0.2"],
+            {S + kind, "environment.sensor_faults"},
+        )
+        for kind in ("bias", "lowpass", "delay", "quantization", "saturation")
+    },
+    "sensor_dropout": (
+        "paper/dac_1ms",
+        [FAULTS["dropout"]],
+        {S + "dropout", S + "dropout.seed!=0", "environment.sensor_faults"},
+    ),
+    "actuator_saturation": (
+        "paper/iac_1ms",
+        [FAULTS["torque_saturation"]],
+        {A + "saturation", "simulation.actuator_faults"},
+    ),
+    "actuator_rate_limit": ("paper/iac_1ms", [FAULTS["rate_limit"]], {A + "rate_limit"}),
+    "actuator_delay": ("paper/iac_1ms", [FAULTS["command_delay"]], {A + "delay"}),
+    "stiffness_constant": (
+        "paper/dac_1ms",
+        ["environment.stiffness={kind: constant, value: 8000.0}"],
+        {K + "constant"},
+    ),
+    "stiffness_table": (
+        "paper/iac_1ms",
+        [
+            "environment.stiffness={kind: table, times: [0.0, 0.1, 0.2], values: [9000.0, 12000.0, 10000.0]}"
+        ],
+        {K + "table"},
+    ),
+    "constant_profiles": (
+        "paper/dac_1ms",
+        [
+            "task.position={kind: constant, position: [0.432, -0.432]}",
+            "task.force={kind: constant, value: 20.0}",
+        ],
+        {P + "constant", F + "constant"},
+    ),
+    "delayed_profiles": (
+        "paper/iac_1ms",
+        [
+            "task.position.start_time=0.05",
+            "task.position.duration=0.5",
+            "task.force.start_time=0.02",
+            "task.force.duration=0.3",
+        ],
+        {
+            P + "cycloidal.start_time!=0",
+            P + "cycloidal.duration",
+            F + "cycloidal.start_time!=0",
+            F + "cycloidal.duration",
+        },
+    ),
+    "ur5": (
+        "ur5/iac",
+        [],
+        {
+            "robot.stock",
+            "robot.task_axes=z",
+            "robot.task_axes=rx",
+            "robot.task_axes=ry",
+        },
+    ),
+    "payload": ("paper/payload_iac_1ms", [], {"robot.payload"}),
+    "controller_urdf": (
+        "paper/payload_dac_1ms",
+        [f"robot.controller_urdf={CONFIGS.parent / 'urdf' / 'puma560_planar.urdf'}"],
+        {"robot.controller_urdf"},
+    ),
+    "joint_friction": (
+        "paper/iac_1ms",
+        ["robot.joint_friction={viscous: [0.8, 0.5], coulomb: [0.4, 0.2]}"],
+        {
+            "robot.joint_friction",
+            "robot.joint_friction.viscous!=0",
+            "robot.joint_friction.coulomb!=0",
+        },
+    ),
+    "panda_locked": ("panda/iac", [], {"robot.locked_joints", "task.null_space"}),
+    "panda_free_fingers": ("panda/baseline", ["robot.locked_joints={}", PANDA_Q9], set()),
+    "null_space_posture": (
+        "planar3/position_only_iac",
+        ["task.null_space.posture=[-0.9, 1.4, -0.4]"],
+        {"task.null_space.posture"},
+    ),
+    "wall_friction": ("contact/friction_dac", [], {"environment.friction"}),
+    "wall_retreat": (
+        "paper/dac_1ms",
+        ["environment.wall.retreat={times: [0.0, 0.05, 0.1], values: [0.0, 0.002, 0.0]}"],
+        {"environment.wall.retreat"},
+    ),
+    "wall_features": (
+        "paper/iac_1ms",
+        [WALL_BANDS],
+        {"environment.wall.features", "environment.wall.features.depth"},
+    ),
+    "joint_limits_ignore": (
+        "paper/dac_1ms",
+        ["simulation.joint_limits=ignore"],
+        {"simulation.joint_limits=ignore"},
+    ),
+    "singularity_damped": (
+        "panda/iac",
+        ["simulation.singularity=damped"],
+        {"simulation.singularity=damped"},
+    ),
+    "engine_python": ("paper/dac_1ms", ["simulation.engine=python"], {"simulation.engine=python"}),
+}
+
+
+def _literals(annotation) -> list:
+    import typing
+
+    if typing.get_origin(annotation) is typing.Literal:
+        return list(typing.get_args(annotation))
+    return [v for arg in typing.get_args(annotation) for v in _literals(arg)]
+
+
+def _submodels(annotation) -> list:
+    import typing
+
+    from pydantic import BaseModel
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in typing.get_args(annotation) for m in _submodels(arg)]
+
+
+def _option_keys(model, prefix: str) -> set[str]:
+    """The options of a pydantic model: Literal values, bools both ways, optional features on."""
+    keys: set[str] = set()
+    for name, field in model.model_fields.items():
+        path, ann, default = f"{prefix}.{name}", field.annotation, field.default
+        for value in _literals(ann):
+            keys.add(f"{path}={str(value).lower() if isinstance(value, bool) else value}")
+        if ann is bool:
+            keys |= {f"{path}=true", f"{path}=false"}
+        if (not field.is_required() and default is None) or field.default_factory is not None:
+            keys.add(path)
+        if not isinstance(default, bool) and isinstance(default, (int, float)) and default == 0:
+            keys.add(f"{path}!=0")
+        for sub in _submodels(ann):
+            keys |= _option_keys(sub, path)
+    return keys
+
+
+def all_options() -> set[str]:
+    """Every option the schema and the built-in plug-ins declare (see CASES)."""
+    from impedance_lab import plugins
+    from impedance_lab.config import schema
+
+    keys: set[str] = set()
+    for registry in (
+        plugins.CONTROLLERS,
+        plugins.SENSORS,
+        plugins.ACTUATORS,
+        plugins.STIFFNESS_PROFILES,
+        plugins.POSITION_PROFILES,
+        plugins.FORCE_PROFILES,
+    ):
+        for kind in registry.builtin_kinds():
+            prefix = f"{registry.group}:{kind}"
+            keys |= {prefix} | _option_keys(registry.get(kind).Config, prefix)
+    keys |= _option_keys(schema.RobotConfig, "robot")
+    keys |= _option_keys(schema.EnvironmentConfig, "environment")
+    keys |= _option_keys(schema.SimulationConfig, "simulation")
+    keys |= {"task.null_space"} | _option_keys(schema.NullSpaceConfig, "task.null_space")
+    return keys
+
+
+def test_every_option_has_an_equivalence_case():
+    """Each option the schema declares (a Literal value, a bool, an optional feature, a
+    built-in kind) is covered by a case of CASES: a new option without a case fails here."""
+    covered = set().union(*(case[2] for case in CASES.values()))
+    missing = all_options() - covered
+    assert not missing, f"options without an equivalence case: {sorted(missing)}"
+    assert not covered - all_options(), "CASES names options the schema does not have"
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_each_option_agrees_on_both_engines(case):
+    """A 0.2 s run of the case on the compiled engine (every part compiled) and on the Python
+    engine: the same status, reason and steps, every signal, adaptive state, applied torque
+    and friction force within 1e-9."""
+    name, overrides, _ = CASES[case]
+    overrides = [*overrides, "task.duration=0.2"]
+    reference = simulate(_experiment(name, overrides))
+    exp = _experiment(name, overrides)
+    if exp.engine == "compiled":
+        assert unsupported_reason(exp) is None
+    result = exp.run()
+    _assert_same_run(reference, result)
+    assert reference.states.keys() == result.states.keys()
+    for key, values in reference.states.items():
+        assert _close(values, result.states[key]) <= 1e-9, key
+    for key in ("tau_applied", "f_friction"):
+        a, b = getattr(reference, key), getattr(result, key)
+        assert (a is None) == (b is None), key
+        if a is not None:
+            assert _close(a, b) <= 1e-9, key
+
+
+def test_the_panda_with_free_fingers_runs_compiled():
+    """The issue's repro: the Panda with its fingers free (PrismaticUnaligned, axis 0 −1 0)
+    runs 0.3 s on the compiled engine with status ok, as on the Python engine."""
+    overrides = ["robot.locked_joints={}", PANDA_Q9, "task.duration=0.3"]
+    exp = _experiment("panda/baseline", overrides)
+    kinds = {j.shortname() for j in exp.plant.robot.model.joints[1:]}
+    assert "JointModelPrismaticUnaligned" in kinds
+    result = exp.run()
+    assert result.meta["engine"] == "compiled" and result.status == "ok", result.reason
+    _assert_same_run(simulate(_experiment("panda/baseline", overrides)), result)
+
+
+def test_unaligned_joint_axes_match_pinocchio_and_agree(tmp_path, rng):
+    """A spatial arm with axes (0, 0, −1), (0, 1, 1)/√2 and an unaligned prismatic joint:
+    the compiled robot gives Pinocchio's ABA, RNEA, J, J̇ and regressor, and a closed-loop
+    run agrees with the Python engine to 1e-9."""
+    from impedance_lab.robot.model import RobotModel
+
+    from .conftest import ROOT
+
+    urdf = ROOT / "tests" / "data" / "urdf" / "unaligned3.urdf"
+    robot = RobotModel.from_urdf(urdf, "tool", ["x", "y", "z"], (0.0, 0.0, -9.81))
+    kinds = [j.shortname() for j in robot.model.joints[1:]]
+    assert kinds == ["JointModelRevoluteUnaligned"] * 2 + ["JointModelPrismaticUnaligned"]
+    _assert_compiled_robot_matches(robot, rng, q_range=0.4)
+    q0 = [0.3, 0.4, 0.1]
+    x0 = robot.task_position(np.array(q0))
+    cfg = tmp_path / "unaligned.yaml"
+    cfg.write_text(
+        "name: unaligned\n"
+        f"robot: {{urdf: {urdf}, tool_frame: tool, task_axes: [x, y, z], gravity: [0.0, 0.0, -9.81]}}\n"
+        f"initial_state: {{q: {q0}, on_wall: false}}\n"
+        "environment:\n"
+        f"  wall: {{point: [{x0[0] + 0.002}, 0.0, 0.0], normal: [-1.0, 0.0, 0.0]}}\n"
+        "  stiffness: {kind: constant, value: 5000.0}\n"
+        "  damping: 5.0\n"
+        "task:\n  duration: 0.2\n"
+        f"  position: {{kind: constant, position: {[float(v) for v in x0]}}}\n"
+        "  force: {kind: constant, value: 5.0}\n"
+        "impedance: {M_d: [1.0, 1.0, 1.0], K_d: [200.0, 200.0, 200.0]}\n"
+        "controller: {kind: baseline}\n"
+        "simulation: {dt: 0.001, joint_limits: ignore}\n"
+    )
+    build = lambda: build_experiment(load_config(cfg), str(cfg))  # noqa: E731
+    result = build().run()
+    assert result.meta["engine"] == "compiled", result.meta["engine"]
+    reference = simulate(build())
+    _assert_same_run(reference, result)
+    assert np.max(result.f_e) > 0.0  # the wall was touched

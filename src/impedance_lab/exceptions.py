@@ -15,6 +15,7 @@ __all__ = [
     "EngineInputError",
     "FrameNotFound",
     "ImpedanceLabError",
+    "NotCompilable",
     "OutputError",
     "OutputExistsError",
     "ParameterizationError",
@@ -167,6 +168,21 @@ class ControllerError(ImpedanceLabError):
 class EngineInputError(ImpedanceLabError, ValueError):
     """An input the compiled engine refuses before it reaches C++: a profile, state or gain
     that is not finite or has the wrong shape (a user's plug-in returning NaN, say), named."""
+
+
+class NotCompilable(ImpedanceLabError):
+    """A part of an experiment cannot run on the compiled engine (the run takes the Python
+    loop instead). Raised by a ``to_compiled`` that cannot compile this instance.
+
+    Attributes:
+        part: What the part is (``controller``, ``sensor``, …) and its class.
+        why: The reason, one phrase.
+    """
+
+    def __init__(self, part: str, why: str) -> None:
+        self.part = part
+        self.why = why
+        super().__init__(f"{part}: {why}")
 
 
 class SingularConfiguration(ImpedanceLabError):

@@ -13,6 +13,8 @@ and the target trajectory is integrated once per control period by semi-implicit
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .robot.model import RobotModel
@@ -116,3 +118,9 @@ class HybridImpedance:
         self.dx_t = self.dx_t + self.dt * ddx_t
         self.x_t = self.x_t + self.dt * self.dx_t
         return target
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The compiled outer loop (eqs. 4–7) on the experiment's controller robot."""
+        o = ctx.engine.loop.OuterLoopOptions()
+        o.M_d, o.B_d, o.K_d, o.selection = self.M_d, self.B_d, self.K_d, self.S
+        return ctx.engine.loop.OuterLoop(ctx.robot(ctx.experiment.controller_robot), self.dt, o)

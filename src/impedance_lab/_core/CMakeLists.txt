@@ -41,8 +41,12 @@ execute_process(
 find_package(nanobind CONFIG REQUIRED)
 
 # No -march=native: Eigen's alignment must match the pin library's (boost::bad_get otherwise).
-# One translation unit per part (Pinocchio's templates are costly to compile): both cores work.
-nanobind_add_module(_engine NB_STATIC NOMINSIZE engine.cpp robot.cpp regressor.cpp plant.cpp bindings.cpp)
+# One translation unit per law and per binding submodule (Pinocchio's templates stay in the
+# robot's three units), so that both cores work and a law's edit rebuilds one file.
+file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
+nanobind_add_module(_engine NB_STATIC NOMINSIZE ${ENGINE_SOURCES})
+target_include_directories(_engine PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(_engine PRIVATE pinocchio::pinocchio_default)
 target_compile_options(_engine PRIVATE -O2)
 # Find libpinocchio_default.so in the runtime environment's pin wheel, next to this package.

@@ -58,3 +58,7 @@ class ActuatorChain(ActuatorModel):
 
     def describe(self) -> str:
         return " -> ".join(stage.describe() for stage in self.stages)
+
+    def to_compiled(self, ctx: Any) -> list:
+        """The compiled stages, in order (each stage's own ``to_compiled``)."""
+        return [ctx.compile(stage, "stage") for stage in self.stages]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -36,3 +38,9 @@ class CommandDelay(ActuatorModel):
 
     def apply(self, tau: np.ndarray) -> np.ndarray:
         return self._delay.push(tau)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: the command of ``samples`` periods ago."""
+        o = ctx.engine.stages.CommandDelayOptions()
+        o.samples = self.samples
+        return ctx.engine.stages.CommandDelay(o)

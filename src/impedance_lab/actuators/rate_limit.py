@@ -53,3 +53,10 @@ class RateLimit(ActuatorModel):
             step = self.rate * self.dt
             self._last = self._last + np.clip(tau - self._last, -step, step)
         return self._last.copy()
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: |Δτ| ≤ ρ T_s per period, at this stage's own period."""
+        o = ctx.engine.stages.RateLimitOptions()
+        o.rate = np.broadcast_to(self.rate, (ctx.experiment.plant.robot.nv,)).astype(float)
+        o.dt = self.dt
+        return ctx.engine.stages.RateLimit(o)

@@ -41,3 +41,9 @@ class TorqueSaturation(ActuatorModel):
 
     def apply(self, tau: np.ndarray) -> np.ndarray:
         return np.clip(tau, -self.limit, self.limit)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: τ clipped to ±τ_max per joint."""
+        o = ctx.engine.stages.TorqueSaturationOptions()
+        o.limit = np.broadcast_to(self.limit, (ctx.experiment.plant.robot.nv,)).astype(float)
+        return ctx.engine.stages.TorqueSaturation(o)

@@ -92,6 +92,17 @@ class AdmittanceController(Controller):
         q0 = np.zeros(ctx.robot.nq)
         return cls(ctx.robot, ctx.dt, M, D, K, config.inner_bandwidth, config.ik_gain, q0)
 
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/admittance.cpp``): the exact ZOH of each axis'
+        admittance and the inner bandwidth (its gains come from M(q) at the run's start)."""
+        eng, n = ctx.engine.controllers, self.robot.n_task
+        o = eng.AdmittanceOptions()
+        o.inner_bandwidth, o.ik_gain = self.inner_bandwidth, self.ik_gain
+        o.zoh = np.array(
+            [np.concatenate([Phi.ravel(), Gamma]) for Phi, Gamma in self.steps], float
+        ).reshape(n, 6)
+        return eng.Admittance(ctx.robot(self.robot), self.dt, o)
+
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         n = self.robot.n_task
         self.x_a = np.zeros(n)  # [m | rad]

@@ -11,7 +11,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
-from .controller import Controller
+from .controller import Controller, compiled_null_space
 
 __all__ = ["InverseDynamicsController"]
 
@@ -70,6 +70,15 @@ class InverseDynamicsController(Controller):
         Kv = ctx.per_axis("Kv", config.Kv)
         ctx.check()
         return cls(ctx.robot, ctx.dt, Kp, Kv, ctx.null_space, ctx.singularity_damping)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/baseline.cpp``) with these gains."""
+        eng = ctx.engine.controllers
+        o = eng.BaselineOptions()
+        o.Kp, o.Kv = self.Kp, self.Kv
+        o.null_space = compiled_null_space(ctx, self.null_space, self.robot.nv)
+        o.damping = self.damping
+        return eng.Baseline(ctx.robot(self.robot), self.dt, o)
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics

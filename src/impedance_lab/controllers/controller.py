@@ -12,7 +12,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 
-__all__ = ["Controller"]
+__all__ = ["Controller", "compiled_null_space", "per_axis"]
 
 
 class Controller(abc.ABC):
@@ -57,6 +57,18 @@ class Controller(abc.ABC):
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         """Joint torque τ [N·m], shape (nv,), to hold over the next period."""
 
+    def to_compiled(self, ctx: Any) -> Any:
+        """This controller as the compiled loop's C++ ``Controller``.
+
+        A built-in law returns its C++ class (``ctx.engine.controllers.DAC`` …) built from its
+        options. This default hosts :meth:`compute` itself in the compiled loop (a subclass
+        of the bound C++ ``Controller``, :mod:`.hosted`): the plant, sampling, sensor, outer
+        loop and actuators run in C++ and call this Python controller once per period.
+        """
+        from .hosted import hosted
+
+        return hosted(self, ctx)
+
     def info(self) -> dict:
         """Facts about the built controller for the run's outputs (e.g. a loop bandwidth)."""
         return {}
@@ -64,3 +76,20 @@ class Controller(abc.ABC):
     def state_norms(self) -> dict[str, float]:
         """Norms of the adaptive states, for logging (empty when there are none)."""
         return {}
+
+
+def per_axis(value, n: int) -> np.ndarray:
+    """``value`` (a scalar or one per axis) as a float vector of length ``n``."""
+    return np.broadcast_to(np.asarray(value, float), (n,)).copy()
+
+
+def compiled_null_space(ctx: Any, task: Any, nv: int) -> Any:
+    """The compiled ``NullSpace`` of a :class:`~impedance_lab.signals.NullSpaceTask` (inactive
+    for None): posture q₀ [rad], K_n [N·m/rad], D_n [N·m·s/rad], each (nv,)."""
+    out = ctx.engine.controllers.NullSpace()
+    if task is not None:
+        out.active = True
+        out.posture = per_axis(task.posture, nv)
+        out.stiffness = per_axis(task.stiffness, nv)
+        out.damping = per_axis(task.damping, nv)
+    return out

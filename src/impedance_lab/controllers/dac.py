@@ -12,7 +12,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..robot.redundancy import moore_penrose
 from ..signals import Sample, Target
-from .controller import Controller
+from .controller import Controller, compiled_null_space
 
 __all__ = ["DirectAdaptiveController"]
 
@@ -136,6 +136,21 @@ class DirectAdaptiveController(Controller):
             null_space=ctx.null_space,
             damping=ctx.singularity_damping,
         )
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/dac.cpp``) with these gains."""
+        eng, n = ctx.engine.controllers, self.robot.n_task
+        o = eng.DACOptions()
+        o.K1 = np.diag(self.K1).copy()
+        o.Lambda = self.Lambda
+        o.alpha0, o.alpha1, o.beta = self.alpha0, self.alpha1, self.beta
+        o.f_a0, o.A0, o.B0, o.K_a0 = (
+            np.asarray(v, float).reshape(shape)
+            for v, shape in zip(self._initial, ((n,), (n, n), (n, n), (n, n)), strict=True)
+        )
+        o.null_space = compiled_null_space(ctx, self.null_space, self.robot.nv)
+        o.damping = self.damping
+        return eng.DAC(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)

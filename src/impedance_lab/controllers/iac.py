@@ -7,13 +7,13 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from ..exceptions import ControllerError, ImpedanceLabError
+from ..exceptions import ControllerError, ImpedanceLabError, NotCompilable
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..robot.parameters import BaseParameterization, PaperParameterization, Parameterization
 from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
-from .controller import Controller
+from .controller import Controller, compiled_null_space
 
 __all__ = ["PassivityAdaptiveController"]
 
@@ -206,6 +206,26 @@ class PassivityAdaptiveController(Controller):
             null_space=ctx.null_space,
             damping=ctx.singularity_damping,
         )
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/iac.cpp``) with these gains and the compiled
+        form of its parameterization."""
+        eng = ctx.engine.controllers
+        param = self.parameterization
+        if getattr(param, "robot", self.robot) is not self.robot:
+            raise NotCompilable("controller iac", "the parameterization belongs to another robot")
+        o = eng.IACOptions()
+        o.parameterization = ctx.compile(param, "parameterization")
+        o.K_D = np.diag(self.K_D).copy()
+        o.gamma_inv, o.p0 = self.gamma_inv, self.p0
+        o.lambda1, o.lambda2, o.adapt = self.lambda1, self.lambda2, self.adapt
+        o.kd_space = eng.DampingSpace.__members__[self.kd_space]
+        o.integral_scale = self.integral_scale
+        o.integral_leak = self.integral_leak
+        o.integral_hold_below = self.integral_hold_below
+        o.null_space = compiled_null_space(ctx, self.null_space, self.robot.nv)
+        o.damping = self.damping
+        return eng.IAC(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.p_hat = self.p0.copy()

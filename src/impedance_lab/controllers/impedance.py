@@ -10,7 +10,7 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
-from .controller import Controller
+from .controller import Controller, per_axis
 
 __all__ = ["ImpedanceController"]
 
@@ -61,6 +61,14 @@ class ImpedanceController(Controller):
         K, D = ctx.per_axis("K", config.K), ctx.per_axis("D", config.D)
         ctx.check()
         return cls(ctx.robot, ctx.dt, K, D, config.coriolis, config.force_feedforward)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/impedance.cpp``) with these gains."""
+        eng, n = ctx.engine.controllers, self.robot.n_task
+        o = eng.ImpedanceOptions()
+        o.K, o.D = per_axis(self.K, n), per_axis(self.D, n)
+        o.coriolis, o.force_feedforward = self.coriolis, self.force_feedforward
+        return eng.Impedance(ctx.robot(self.robot), self.dt, o)
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         J = sample.kinematics.jacobian

@@ -10,7 +10,7 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
-from .controller import Controller
+from .controller import Controller, per_axis
 
 __all__ = ["ParallelForcePositionController"]
 
@@ -67,6 +67,14 @@ class ParallelForcePositionController(Controller):
         Kp, Kd = ctx.per_axis("Kp", config.Kp), ctx.per_axis("Kd", config.Kd)
         ctx.check()
         return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/parallel.cpp``) with these gains."""
+        eng, n = ctx.engine.controllers, self.robot.n_task
+        o = eng.ParallelOptions()
+        o.Kp, o.Kd = per_axis(self.Kp, n), per_axis(self.Kd, n)
+        o.KF, o.KI = self.KF, self.KI
+        return eng.Parallel(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.force_integral = np.zeros(self.robot.n_task)  # ∫Δf dt [N·s]

@@ -11,7 +11,7 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
-from .controller import Controller
+from .controller import Controller, per_axis
 
 __all__ = ["AdaptiveForceTrackingImpedance"]
 
@@ -64,6 +64,14 @@ class AdaptiveForceTrackingImpedance(Controller):
         K, D = ctx.per_axis("K", config.K), ctx.per_axis("D", config.D)
         ctx.check()
         return cls(ctx.robot, ctx.dt, K, D, config.kp, config.ki)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/controllers/seraji_colbert.cpp``) with these gains."""
+        eng, n = ctx.engine.controllers, self.robot.n_task
+        o = eng.SerajiColbertOptions()
+        o.K, o.D = per_axis(self.K, n), per_axis(self.D, n)
+        o.kp, o.ki = self.kp, self.ki
+        return eng.SerajiColbert(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.force_integral = np.zeros(self.robot.n_task)  # ∫Δf dt [N·s]

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -189,3 +190,29 @@ class Wall:
         if self.plain:
             return -self.normal_force(t, position, velocity) * self.normal
         return -self.force_on_robot(t, position, velocity)
+
+    # ---------------------------------------------------------------- compiled
+    def to_compiled(self, ctx: Any) -> Any:
+        """This wall as the compiled engine's contact law (``PlaneWall``): the same law, with
+        K_e(t) and the retreat r(t), ṙ(t) tabulated at the samples and RK4 stage times."""
+        o = ctx.engine.stages.PlaneWallOptions()
+        o.normal, o.offset, o.damping = self.normal, self.offset, self.damping
+        o.stiffness_sample, o.stiffness_stage = ctx.compile(self.stiffness, "stiffness profile")
+        o.plain = self.plain
+        if not self.plain:
+            o.point, o.friction, o.slip_speed = self.point, self.friction, self.slip_speed
+            features = self.features
+            o.feature_along = np.array([f.along for f in features], float).reshape(-1, 3)
+            o.feature_start = np.array([f.start for f in features], float)
+            o.feature_end = np.array([f.end for f in features], float)
+            # A gap (no surface) is NaN: the only non-finite value the law accepts.
+            o.feature_depth = np.array(
+                [np.nan if f.depth is None else f.depth for f in features], float
+            )
+            if self._times is not None:
+                r, rate = self.retreat_sample(ctx.sample_times)
+                o.retreat_sample = np.stack([r, rate], axis=1)
+                times = ctx.stage_times
+                r, rate = self.retreat_sample(times)
+                o.retreat_stage = np.stack([r, rate], axis=2).reshape(len(times), 6)
+        return ctx.engine.stages.PlaneWall(o)

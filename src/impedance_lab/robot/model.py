@@ -19,12 +19,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import FrameNotFound, ShapeError, TaskSpaceError, URDFError
+from ..exceptions import FrameNotFound, NotCompilable, ShapeError, TaskSpaceError, URDFError
 from .loading import package_dirs_for, stock_robot_urdf
 
 __all__ = ["TASK_AXES", "RobotModel", "TaskKinematics", "ToolPose"]
@@ -409,6 +409,32 @@ class RobotModel:
             Ra, Rb = pin.exp3(a[nl:]), pin.exp3(b[nl:])
             d[nl:] = _jl_inv(b[nl:]) @ pin.log3(Ra @ Rb.T)
         return d
+
+    def compiled_spec(self, engine: Any) -> Any:
+        """The compiled engine's ``RobotSpec`` of this robot: the Pinocchio model as Pinocchio
+        serializes it (``saveToString``: every joint type, placement, inertia, armature, limit
+        and the gravity, exactly), the tool frame and the task rows."""
+        spec = engine.robot.RobotSpec()
+        spec.model = self.model.saveToString()
+        spec.tool_frame = int(self.tool_frame_id)
+        spec.lin_rows = np.asarray(self.translational_rows, dtype=np.int32)
+        spec.ang_rows = np.asarray(self.rotational_rows, dtype=np.int32)
+        spec.rotation_reference = np.asarray(self.rotation_reference, float)
+        return spec
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """This robot as the compiled engine's ``Robot`` (Pinocchio's model rebuilt in C++).
+
+        Raises:
+            NotCompilable: A joint has nq ≠ nv (continuous, free), which the compiled plant
+                does not integrate yet.
+        """
+        if self.model.nq != self.model.nv:
+            raise NotCompilable(
+                "robot",
+                f"nq = {self.model.nq} != nv = {self.model.nv} (a continuous or free joint)",
+            )
+        return ctx.engine.robot.Robot(self.compiled_spec(ctx.engine))
 
     def set_rotation_reference(self, rotation) -> None:
         """Make ``rotation`` (3×3) the orientation at which the rotational coordinates are 0."""

@@ -18,6 +18,7 @@ standard regressor stacked over random states, by QR with column pivoting (Gauti
 from __future__ import annotations
 
 import abc
+from typing import Any
 
 import numpy as np
 
@@ -125,6 +126,10 @@ class PaperParameterization(Parameterization):
         W[:, 3:] = self.robot._gravity_regressor(q) @ self._R_g  # (2, 2)
         return W
 
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ parameterization: W = [Y_i R_i | Y_g R_g] with this arm's maps."""
+        return ctx.engine.controllers.PaperParameterization(self._R_i, self._R_g)
+
 
 class BaseParameterization(Parameterization):
     """Base parameters of any arm, identified numerically (Gautier & Khalil).
@@ -194,6 +199,12 @@ class BaseParameterization(Parameterization):
     def torque_regressor(self, q, dq, ddq) -> np.ndarray:
         """Base regressor Y_b(q, q̇, q̈) with Y_b p_b = RNEA(q, q̇, q̈), shape (nv, r)."""
         return self.robot.torque_regressor(q, dq, ddq)[:, self.independent]
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ parameterization: W = (Y_i + Y_g)[:, independent]."""
+        return ctx.engine.controllers.BaseParameterization(
+            np.asarray(self.independent, dtype=np.int32)
+        )
 
 
 def _regroup_name(std_names: list[str], lead: int, row: np.ndarray) -> str:

@@ -1,9 +1,11 @@
 """The fixed-step simulation loop, the plant, the integrator and the run's Result."""
 
+from .experiment import DivergenceLimits, Experiment
 from .integrators import rk4_step
 from .plant import Contact, JointFriction, Plant
 from .result import Result
-from .simulator import DivergenceLimits, Experiment, simulate
+from .simulator import simulate
+from .stop import Stop, StopKind
 
 __all__ = [
     "Contact",
@@ -12,6 +14,8 @@ __all__ = [
     "JointFriction",
     "Plant",
     "Result",
+    "Stop",
+    "StopKind",
     "rk4_step",
     "simulate",
 ]

@@ -2,73 +2,53 @@
 
 :func:`~impedance_lab.simulation.simulator.simulate` (the Python engine) is the readable,
 executable specification; ``impedance_lab._engine`` (sources in ``impedance_lab/_core``, bound
-with nanobind) runs the same closed loop, step for step, for the built-in parts:
+with nanobind) runs the same closed loop, step for step, composed of C++ parts:
 
-* the plant: RK4 with zero-order hold and ``substeps``, the wall of eq. 3 in every stage
-  (plain, moving, stepped, with friction), joint friction;
-* sampling: task kinematics (J, J̇, rotational rows included), contact force, the sensor and
-  its fault stages (Gaussian noise, bias, low-pass, delay, dropout, quantization, saturation);
-* the hybrid impedance outer loop (eqs. 4–7);
-* DAC (eqs. 8–14), IAC (eqs. 15–23, paper and base parameterizations), the baseline, and
-  the classic controllers (impedance, admittance, parallel, hybrid, Seraji–Colbert);
-* the redundant-arm paths (J⁺ᴹ with exact derivatives, null-space posture, damped least
-  squares) and the actuator stages (saturation, rate limit, delay);
-* the singularity, torque, speed and joint-limit checks; logging into preallocated arrays.
+* every part of an experiment says how it compiles: its optional ``to_compiled(ctx)`` returns
+  its C++ object (a controller law, a sensor or actuator stage, the contact law, the joint
+  friction, the plant, the outer loop, the robot as Pinocchio's own serialized model) or, for
+  a profile of time (x_d(t), f_d(t), K_e(t)), its table at the samples and RK4 stage times;
+* this module asks each part for that and nothing else: it imports no concrete plug-in, reads
+  no private state and tests no names. A part without ``to_compiled`` sends the run to the
+  Python engine, and :func:`unsupported_reason` says which part;
+* a Python controller runs inside the compiled plant too: the base
+  :class:`~impedance_lab.controllers.controller.Controller`'s ``to_compiled`` hosts its
+  ``compute`` in a subclass of the bound C++ ``Controller`` (a nanobind trampoline).
 
-What only depends on time is tabulated here first and handed over: x_d(t), f_d(t), K_e(t) (at
-the samples and at the RK4 stage times) and the sensor's noise (drawn from the same seeded
-generator, in the same order). So any profile plug-in, a user's included, runs compiled. A
-config with any other part (a custom controller, sensor or actuator model, a live observer)
-runs on the Python engine;
-:func:`unsupported_reason` says why. Both engines return the same :class:`Result`.
-
-Everything is validated here, in Python, before it reaches C++ (shapes, finiteness, kinds):
-the C++ side never sees input it could crash on.
+Everything is validated before it reaches C++ (shapes, finiteness), here and in the bound
+constructors: the C++ side never sees input it could crash on.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from functools import cache
 from types import ModuleType
+from typing import Any
 
 import numpy as np
 
-from ..exceptions import EngineInputError, SingularConfiguration
+from ..exceptions import EngineInputError, NotCompilable
 from ..robot.model import RobotModel
+from .experiment import Experiment, run_meta
 from .result import Result
-from .simulator import Experiment, limit_reason, run_meta, speed_reason, torque_reason
+from .stop import Stop, StopKind, stop_reason
 
-__all__ = ["engine_module", "robot_spec", "simulate_compiled", "unsupported_reason"]
-
-# Pinocchio joint models the compiled engine rebuilds, by their short names.
-_JOINT_KINDS = {
-    "JointModelRX": 0,
-    "JointModelRY": 1,
-    "JointModelRZ": 2,
-    "JointModelPX": 3,
-    "JointModelPY": 4,
-    "JointModelPZ": 5,
-    "JointModelRevoluteUnaligned": 6,
-    "JointModelPrismaticUnaligned": 7,
-}
-_CONTROLLERS = {
-    "dac": 0,
-    "iac": 1,
-    "baseline": 2,
-    "impedance": 3,
-    "admittance": 4,
-    "parallel": 5,
-    "hybrid": 6,
-    "seraji_colbert": 7,
-}
-_KD_SPACE = {"task": 0, "paper": 1, "joint": 2}
+__all__ = [
+    "CompileContext",
+    "NotCompilable",
+    "Prepared",
+    "engine_module",
+    "prepare",
+    "robot_spec",
+    "simulate_compiled",
+    "unsupported_reason",
+]
 
 # The signals the compiled loop logs, by their Result names.
 _LOGGED = ("q", "dq", "tau", "x", "dx", "x_t", "dx_t", "f_measured", "f_e")
-
-# StopCode of engine.hpp.
-_OK, _SINGULAR, _TORQUE_NAN, _TORQUE, _STATE_NAN, _SPEED, _LIMIT = range(7)
+NO_TO_COMPILED = "this part has no `to_compiled`"
 
 
 @cache
@@ -92,441 +72,244 @@ def engine_module() -> ModuleType | None:
     return _load()[0]
 
 
-def _robot_problem(robot: RobotModel) -> str | None:
-    model = robot.model
-    for j in range(1, model.njoints):
-        kind = model.joints[j].shortname()
-        if kind not in _JOINT_KINDS:
-            return f"joint {model.names[j]} is a {kind}, which the compiled engine does not build"
-    return None
+def robot_spec(robot: RobotModel) -> Any:
+    """The ``_engine.robot.RobotSpec`` of ``robot``: its Pinocchio model as Pinocchio serializes
+    it (every joint type, placement, inertia [kg, m, kg·m²], armature, limit and gravity
+    [m/s²], exactly), its tool frame and its task rows."""
+    module = engine_module()
+    assert module is not None
+    return robot.compiled_spec(module)
 
 
-def unsupported_reason(exp: Experiment, observer=None) -> str | None:
-    """Why ``exp`` cannot run on the compiled engine, in one phrase (None: it can)."""
-    from ..controllers.baseline import InverseDynamicsController
-    from ..controllers.dac import DirectAdaptiveController
-    from ..controllers.iac import PassivityAdaptiveController
-    from ..robot.parameters import BaseParameterization, PaperParameterization
+class CompileContext:
+    """What a part's ``to_compiled(ctx)`` may use to build its C++ object.
 
+    Attributes:
+        engine: The extension module (``engine.controllers``, ``engine.stages``,
+            ``engine.loop``, ``engine.robot``).
+        experiment: The experiment being compiled.
+        dt: Control period T_s [s].
+        steps: N periods (N + 1 samples).
+        samples: N + 1.
+        sample_times: t_k = k T_s [s], shape (N + 1,).
+        stage_times: The RK4 stage times t_i, t_i + h/2, t_i + h of every substep [s],
+            shape (N·substeps, 3).
+    """
+
+    def __init__(self, engine: ModuleType, exp: Experiment) -> None:
+        self.engine = engine
+        self.experiment = exp
+        self.dt = float(exp.dt)
+        self.steps = exp.steps
+        self.samples = self.steps + 1
+        N, substeps = self.steps, exp.plant.substeps
+        # Times exactly as the Python loop computes them: t_k = k·T_s, t_i = t_k + i·h.
+        self.sample_times = np.arange(N + 1) * self.dt
+        h = self.dt / substeps
+        t_i = (self.sample_times[:N, None] + np.arange(substeps) * h).ravel()
+        self.stage_times = np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)
+        self._robots: dict[int, Any] = {}
+        self._after: list[Callable[[], None]] = []
+
+    def robot(self, model: RobotModel) -> Any:
+        """The compiled ``Robot`` of ``model`` (one per model object in this experiment)."""
+        key = id(model)
+        if key not in self._robots:
+            self._robots[key] = compile_part(model, self, "robot")
+        return self._robots[key]
+
+    def after_run(self, callback: Callable[[], None]) -> None:
+        """Call ``callback()`` once the compiled run has ended (e.g. to read back a count)."""
+        self._after.append(callback)
+
+    def finite(self, values, shape: tuple, what: str) -> np.ndarray:
+        """``values`` as a C-contiguous float array of ``shape``, all finite.
+
+        Raises:
+            EngineInputError: The shape differs or a value is not finite (names ``what``).
+        """
+        out = np.asarray(values, dtype=float)
+        if out.shape != tuple(shape):
+            raise EngineInputError(f"{what} tabulated to shape {out.shape}, expected {shape}")
+        if not np.all(np.isfinite(out)):
+            k = int(np.argmax(~np.isfinite(out).reshape(len(out), -1).all(axis=1)))
+            raise EngineInputError(f"{what} is not finite at tabulated row {k}")
+        return np.ascontiguousarray(out)
+
+    def compile(self, part: Any, what: str) -> Any:
+        """``part.to_compiled(self)``; :class:`NotCompilable` naming ``what`` without one."""
+        return compile_part(part, self, what)
+
+
+def compile_part(part: Any, ctx: CompileContext, what: str) -> Any:
+    """``part.to_compiled(ctx)``, or :class:`NotCompilable` when the part has none."""
+    to_compiled = getattr(part, "to_compiled", None)
+    if to_compiled is None:
+        raise NotCompilable(f"{what} {type(part).__name__}", NO_TO_COMPILED)
+    return to_compiled(ctx)
+
+
+def _as_list(compiled: Any) -> list:
+    """A stage chain compiles to a list of stages; a single stage to itself."""
+    return list(compiled) if isinstance(compiled, (list, tuple)) else [compiled]
+
+
+def _limits(ctx: CompileContext) -> Any:
+    exp = ctx.experiment
+    lim = ctx.engine.loop.Limits()
+    limits = exp.limits
+    lim.max_joint_speed, lim.max_torque = limits.max_joint_speed, limits.max_torque
+    lim.min_singular_value = limits.min_singular_value
+    lower, upper = exp.plant.robot.position_limits
+    limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
+    lim.check_joint_limits = bool(limits.joint_limits and limited.any())
+    lim.lower, lim.upper = np.nan_to_num(lower), np.nan_to_num(upper)
+    lim.limited = limited.astype(np.int32)
+    return lim
+
+
+def _tables(ctx: CompileContext) -> Any:
+    exp = ctx.experiment
+    n, N1 = exp.controller_robot.n_task, ctx.samples
+    desired = compile_part(exp.position_profile, ctx, "task.position")
+    tables = ctx.engine.loop.Tables()
+    tables.x_d = ctx.finite(desired.position, (N1, n), "task.position")
+    tables.dx_d = ctx.finite(desired.velocity, (N1, n), "task.position")
+    tables.ddx_d = ctx.finite(desired.acceleration, (N1, n), "task.position")
+    tables.f_d = ctx.finite(compile_part(exp.force_profile, ctx, "task.force"), (N1,), "task.force")
+    tables.push_direction = ctx.finite(exp.push_direction, (n,), "push_direction")
+    return tables
+
+
+def _initial_state(ctx: CompileContext, loop: Any) -> None:
+    exp, robot = ctx.experiment, ctx.experiment.controller_robot
+    loop.q0 = ctx.finite(exp.q0, (robot.nq,), "q0 (initial_state.q)")
+    loop.dq0 = ctx.finite(exp.dq0, (robot.nv,), "dq0 (initial_state.dq)")
+
+
+class Prepared:
+    """An experiment compiled into a ``_engine.loop.Loop``, ready to run once."""
+
+    def __init__(self, ctx: CompileContext, loop: Any, build_seconds: float) -> None:
+        self.ctx, self.loop, self.build_seconds = ctx, loop, build_seconds
+
+    def run(self) -> Result:
+        """Run the compiled loop; the same :class:`Result` as the Python engine."""
+        start = time.perf_counter()
+        log = self.ctx.engine.loop.simulate(self.loop)
+        sim_wall = self.build_seconds + time.perf_counter() - start
+        for callback in self.ctx._after:
+            callback()
+        return _result(self.ctx, self.loop, log, sim_wall)
+
+
+def prepare(exp: Experiment, observer=None) -> Prepared | str:
+    """``exp`` compiled, or why it cannot be (one phrase naming the part).
+
+    Raises:
+        EngineInputError: A tabulated profile, the initial state or a gain is not finite or
+            has the wrong shape (the message names it).
+    """
     module, why = _load()
     if module is None:
         return why
     if observer is not None:
         return "a live observer is called from the Python loop"
-    ctrl = exp.controller
-    builtin = (
-        DirectAdaptiveController,
-        PassivityAdaptiveController,
-        InverseDynamicsController,
-        *_classic_controllers(),
-    )
-    if type(ctrl) not in builtin:
-        return (
-            f"controller {ctrl.name!r} ({type(ctrl).__name__}) is not built in "
-            f"({', '.join(_CONTROLLERS)})"
+    start = time.perf_counter()
+    ctx = CompileContext(module, exp)
+    try:
+        loop = module.loop.Loop()
+        loop.steps, loop.dt = ctx.steps, ctx.dt
+        _initial_state(ctx, loop)
+        loop.plant = compile_part(exp.plant, ctx, "plant")
+        loop.robot = ctx.robot(exp.controller_robot)
+        loop.sensor = _as_list(compile_part(exp.sensor, ctx, "sensor"))
+        loop.outer = compile_part(exp.outer_loop, ctx, "outer loop")
+        loop.controller = compile_part(exp.controller, ctx, "controller")
+        actuator = exp.actuator
+        loop.actuator = (
+            [] if actuator is None else _as_list(compile_part(actuator, ctx, "actuator"))
         )
-    if ctrl.robot is not exp.controller_robot:
-        return "the controller's model is not the experiment's controller_robot"
-    robot = exp.controller_robot
-    if isinstance(ctrl, PassivityAdaptiveController):
-        if type(ctrl.parameterization) not in (PaperParameterization, BaseParameterization):
-            return f"parameterization {type(ctrl.parameterization).__name__} is not built in"
-        if getattr(ctrl.parameterization, "robot", None) is not robot:
-            return "the parameterization belongs to another robot model"
-    if isinstance(ctrl, DirectAdaptiveController) and any(np.any(v) for v in ctrl._initial):
-        return "non-zero initial DAC gains are Python-only"
-    for stage in _stages(exp.sensor):
-        if type(stage) not in _sensor_kinds():
-            return f"sensor stage {type(stage).__name__} is not built in"
-    for stage in _stages(exp.actuator):
-        if type(stage) not in _actuator_kinds():
-            return f"actuator stage {type(stage).__name__} is not built in"
-        if getattr(stage, "dt", exp.dt) != exp.dt:
-            return "an actuator stage with its own period"
-    for r in (exp.plant.robot, robot):
-        problem = _robot_problem(r)
-        if problem:
-            return problem
-    return None
+        loop.tables = _tables(ctx)
+        loop.limits = _limits(ctx)
+    except NotCompilable as exc:
+        return str(exc)
+    except ValueError as exc:  # a bound constructor refused a size: a part Python must run
+        if isinstance(exc, EngineInputError):
+            raise
+        return f"a part does not fit the compiled engine ({exc})"
+    return Prepared(ctx, loop, time.perf_counter() - start)
 
 
-def _classic_controllers() -> tuple[type, ...]:
-    from ..controllers.admittance import AdmittanceController
-    from ..controllers.hybrid import HybridForcePositionController
-    from ..controllers.impedance import ImpedanceController
-    from ..controllers.parallel import ParallelForcePositionController
-    from ..controllers.seraji_colbert import AdaptiveForceTrackingImpedance
-
-    return (
-        ImpedanceController,
-        AdmittanceController,
-        ParallelForcePositionController,
-        HybridForcePositionController,
-        AdaptiveForceTrackingImpedance,
-    )
-
-
-def _classic_settings(s, ctrl, exp: Experiment) -> None:
-    """The gains of a classic controller (impedance … seraji_colbert) into ``s``."""
-    name, n = ctrl.name, exp.controller_robot.n_task
-    if name in ("impedance", "seraji_colbert"):
-        s.K_task = np.broadcast_to(np.asarray(ctrl.K, float), (n,)).copy()
-        s.D_task = np.broadcast_to(np.asarray(ctrl.D, float), (n,)).copy()
-    if name == "impedance":
-        s.coriolis, s.force_feedforward = ctrl.coriolis, ctrl.force_feedforward
-    elif name == "seraji_colbert":
-        s.KF, s.KI = ctrl.kp, ctrl.ki
-    elif name in ("parallel", "hybrid"):
-        s.Kp = np.broadcast_to(np.asarray(ctrl.Kp, float), (n,)).copy()
-        s.Kd = np.broadcast_to(np.asarray(ctrl.Kd, float), (n,)).copy()
-        s.KF, s.KI = ctrl.KF, ctrl.KI
-        if name == "hybrid":
-            s.Kv_force = ctrl.Kv
-    else:  # admittance: the inner gains as its reset() sets them, at the run's start
-        m_jj = np.diag(exp.controller_robot.mass_matrix(np.asarray(exp.q0, float)))
-        s.Kp_joint = m_jj * ctrl.inner_bandwidth**2  # [N·m/rad]
-        s.Kv_joint = 2.0 * m_jj * ctrl.inner_bandwidth  # [N·m·s/rad]
-        s.admittance_zoh = np.array(
-            [np.concatenate([Phi.ravel(), Gamma]) for Phi, Gamma in ctrl.steps], float
-        ).reshape(n, 6)
-        s.ik_gain = ctrl.ik_gain
-
-
-@cache
-def _sensor_kinds() -> dict[type, int]:
-    from ..environment.sensors.bias import Bias
-    from ..environment.sensors.delay import Delay
-    from ..environment.sensors.dropout import Dropout
-    from ..environment.sensors.gaussian import GaussianSensor
-    from ..environment.sensors.lowpass import LowPass
-    from ..environment.sensors.quantization import Quantization
-    from ..environment.sensors.saturation import Saturation
-
-    kinds = (GaussianSensor, Bias, LowPass, Delay, Dropout, Quantization, Saturation)
-    return {kind: i for i, kind in enumerate(kinds)}  # SensorKind of engine.hpp
-
-
-@cache
-def _actuator_kinds() -> dict[type, int]:
-    from ..actuators.delay import CommandDelay
-    from ..actuators.rate_limit import RateLimit
-    from ..actuators.saturation import TorqueSaturation
-
-    return {TorqueSaturation: 0, RateLimit: 1, CommandDelay: 2}  # ActuatorKind of engine.hpp
-
-
-def _stages(model) -> list:
-    """The stages of a sensor or actuator model: a chain's, itself alone, or none for None."""
-    if model is None:
-        return []
-    return list(getattr(model, "stages", [model]))
-
-
-def _chains(s, exp: Experiment, samples: int, nv: int) -> None:
-    """The sensor and actuator stages into ``s``: kinds, parameters and their random draws
-    (each stage's own seeded generator, the draws the Python engine makes, in its order)."""
-    kinds, params, noise, uniform = [], [], [], []
-    for stage in _stages(exp.sensor):
-        kind = _sensor_kinds()[type(stage)]
-        kinds.append(kind)
-        row = np.zeros(3)
-        if kind == 0:  # Gaussian: σ ≠ 0 adds its noise
-            row[0] = float(stage.noise_std != 0.0)
-            noise.append(stage.noise_table(samples))
-        elif kind == 1:
-            row[:] = stage.value
-        elif kind == 2:
-            row[0] = stage.a
-        elif kind == 3:
-            row[0] = stage.samples
-        elif kind == 4:
-            row[0] = stage.probability
-            uniform.append(stage.uniform_table(samples))
-        elif kind == 5:
-            row[0] = stage.step
-        else:
-            row[0] = stage.limit
-        params.append(row)
-    s.sensor_kinds = np.array(kinds, dtype=np.int32)
-    s.sensor_params = np.array(params, float).reshape(-1, 3)
-    s.sensor_noise = np.concatenate(noise) if noise else np.zeros((0, 3))
-    s.sensor_uniform = np.array(uniform, float).reshape(-1, samples)
-    kinds, params = [], []
-    for stage in _stages(exp.actuator):
-        kind = _actuator_kinds()[type(stage)]
-        kinds.append(kind)
-        if kind == 0:
-            params.append(np.broadcast_to(np.asarray(stage.limit, float), (nv,)))
-        elif kind == 1:
-            params.append(np.broadcast_to(np.asarray(stage.rate, float), (nv,)))
-        else:
-            params.append(np.full(nv, float(stage.samples)))
-    s.actuator_kinds = np.array(kinds, dtype=np.int32)
-    s.actuator_params = np.array(params, float).reshape(-1, nv)
-
-
-def _finite(values, shape: tuple, what: str) -> np.ndarray:
-    """``values`` as a float array of ``shape``, all finite (else an EngineInputError naming ``what``)."""
-    out = np.asarray(values, dtype=float)
-    if out.shape != shape:
-        raise EngineInputError(f"{what} tabulated to shape {out.shape}, expected {shape}")
-    if not np.all(np.isfinite(out)):
-        k = int(np.argmax(~np.isfinite(out).reshape(len(out), -1).all(axis=1)))
-        raise EngineInputError(f"{what} is not finite at tabulated row {k}")
-    return np.ascontiguousarray(out)
-
-
-def robot_spec(robot: RobotModel):
-    """The :class:`impedance_lab._engine.RobotSpec` of ``robot``: its Pinocchio model joint by
-    joint (placements, inertias [kg, m, kg·m²], armature, gravity [m/s²]) and its task rows."""
-    module = engine_module()
-    assert module is not None
-    model = robot.model
-    nj = model.njoints - 1
-    spec = module.RobotSpec()
-    spec.parents = np.array([model.parents[j] for j in range(1, nj + 1)], dtype=np.int32)
-    spec.kinds = np.array(
-        [_JOINT_KINDS[model.joints[j].shortname()] for j in range(1, nj + 1)], dtype=np.int32
-    )
-    axes = np.zeros((nj, 3))
-    for j in range(1, nj + 1):
-        joint = model.joints[j]
-        if hasattr(joint, "axis"):
-            axes[j - 1] = np.asarray(joint.axis, float)
-    spec.axes = axes
-    spec.rotations = np.vstack([model.jointPlacements[j].rotation for j in range(1, nj + 1)])
-    spec.translations = np.array([model.jointPlacements[j].translation for j in range(1, nj + 1)])
-    spec.masses = np.array([model.inertias[j].mass for j in range(1, nj + 1)])
-    spec.levers = np.array([model.inertias[j].lever for j in range(1, nj + 1)])
-    spec.inertias = np.vstack([model.inertias[j].inertia for j in range(1, nj + 1)])
-    spec.armature = np.asarray(model.armature, float)
-    spec.gravity = np.asarray(robot.gravity, float)
-    frame = model.frames[robot.tool_frame_id]
-    spec.tool_joint = int(frame.parentJoint)
-    spec.tool_rotation = np.asarray(frame.placement.rotation, float)
-    spec.tool_translation = np.asarray(frame.placement.translation, float)
-    spec.lin_rows = np.asarray(robot.translational_rows, dtype=np.int32)
-    spec.ang_rows = np.asarray(robot.rotational_rows, dtype=np.int32)
-    spec.rotation_reference = np.asarray(robot.rotation_reference, float)
-    return spec
-
-
-def _settings(exp: Experiment):
-    """The :class:`impedance_lab._engine.Settings` of ``exp``: tables, gains and bounds."""
-    from ..controllers.baseline import InverseDynamicsController
-    from ..controllers.dac import DirectAdaptiveController
-    from ..controllers.iac import PassivityAdaptiveController
-    from ..robot.parameters import BaseParameterization, PaperParameterization
-
-    module = engine_module()
-    assert module is not None
-    robot, plant, ctrl, outer = exp.controller_robot, exp.plant, exp.controller, exp.outer_loop
-    N, dt, n, nv = exp.steps, float(exp.dt), robot.n_task, robot.nv
-    s = module.Settings()
-    s.steps, s.dt, s.substeps = N, dt, plant.substeps
-    s.q0 = np.asarray(exp.q0, float)
-    s.dq0 = np.asarray(exp.dq0, float)
-
-    # Times exactly as the Python loop computes them: t_k = k·T_s, t_i = t_k + i·h.
-    t = np.arange(N + 1) * dt
-    wall = plant.wall
-    s.has_wall = wall is not None
-    if wall is not None:
-        s.normal, s.offset, s.wall_damping = wall.normal, wall.offset, wall.damping
-        K = wall.stiffness
-        s.stiffness_sample = _finite(K.sample(t), (N + 1,), "environment.stiffness")
-        h = dt / plant.substeps
-        t_i = (t[:N, None] + np.arange(plant.substeps) * h).ravel()  # t_k + i·h, (N·substeps,)
-        stage_times = np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)  # (N·substeps, 3)
-        s.stiffness_stage = _finite(
-            K.sample(stage_times), stage_times.shape, "environment.stiffness"
-        )
-        s.wall_plain = wall.plain
-        if not wall.plain:  # moving, stepped or with friction: the general law
-            s.point, s.friction, s.slip_speed = wall.point, wall.friction, wall.slip_speed
-            features = wall.features
-            s.feature_along = np.array([f.along for f in features], float).reshape(-1, 3)
-            s.feature_start = np.array([f.start for f in features], float)
-            s.feature_end = np.array([f.end for f in features], float)
-            # A gap (no surface) is NaN here: the only non-finite value the engine accepts.
-            s.feature_depth = np.array(
-                [np.nan if f.depth is None else f.depth for f in features], float
-            )
-            if wall._times is not None:
-                r, rate = wall.retreat_sample(t)
-                s.retreat_sample = np.stack([r, rate], axis=1)
-                r, rate = wall.retreat_sample(stage_times)
-                s.retreat_stage = np.stack([r, rate], axis=2).reshape(len(stage_times), 6)
-    else:
-        s.normal, s.stiffness_sample, s.stiffness_stage = (
-            np.zeros(3),
-            np.zeros(N + 1),
-            np.zeros((N, 3)),
-        )
-    jf = plant.joint_friction
-    s.has_joint_friction = jf is not None
-    if jf is not None:
-        s.friction_viscous = np.asarray(jf.viscous, float)
-        s.friction_coulomb = np.asarray(jf.coulomb, float)
-        s.friction_slip_speed = float(jf.slip_speed)
-
-    _chains(s, exp, N + 1, nv)
-
-    desired = exp.position_profile.sample(t)
-    s.x_d = _finite(desired.position, (N + 1, n), "task.position")
-    s.dx_d = _finite(desired.velocity, (N + 1, n), "task.position")
-    s.ddx_d = _finite(desired.acceleration, (N + 1, n), "task.position")
-    s.f_d = _finite(exp.force_profile.sample(t), (N + 1,), "task.force")
-    s.push_direction = np.asarray(exp.push_direction, float)
-    s.M_d, s.B_d, s.K_d = outer.M_d, outer.B_d, outer.K_d
-    s.selection = outer.S
-
-    s.controller = _CONTROLLERS[ctrl.name]
-    if isinstance(ctrl, DirectAdaptiveController):
-        s.K1 = np.diag(ctrl.K1).copy()
-        s.Lambda = ctrl.Lambda
-        s.alpha0, s.alpha1, s.beta = ctrl.alpha0, ctrl.alpha1, ctrl.beta
-    elif isinstance(ctrl, PassivityAdaptiveController):
-        param = ctrl.parameterization
-        if isinstance(param, PaperParameterization):
-            s.regressor = 0
-            s.map_inertial, s.map_gravity = param._R_i, param._R_g
-        else:
-            assert isinstance(param, BaseParameterization)
-            s.regressor = 1
-            s.columns = np.asarray(param.independent, dtype=np.int32)
-        s.K_D = np.diag(ctrl.K_D).copy()
-        s.gamma_inv, s.p0 = ctrl.gamma_inv, ctrl.p0
-        s.lambda1, s.lambda2, s.adapt = ctrl.lambda1, ctrl.lambda2, ctrl.adapt
-        s.kd_space = _KD_SPACE[ctrl.kd_space]
-        s.integral_scale = ctrl.integral_scale
-        s.integral_leak = ctrl.integral_leak
-        s.integral_hold_below = ctrl.integral_hold_below
-    elif isinstance(ctrl, InverseDynamicsController):
-        s.Kp, s.Kv = ctrl.Kp, ctrl.Kv
-    else:
-        _classic_settings(s, ctrl, exp)
-    ns = getattr(ctrl, "null_space", None)  # the posture task of a redundant arm
-    s.has_null_space = ns is not None
-    if ns is not None:
-        s.posture = np.broadcast_to(np.asarray(ns.posture, float), (nv,)).copy()
-        s.null_stiffness = np.broadcast_to(np.asarray(ns.stiffness, float), (nv,)).copy()
-        s.null_damping = np.broadcast_to(np.asarray(ns.damping, float), (nv,)).copy()
-    s.singularity_damping = float(getattr(ctrl, "damping", 0.0))
-
-    limits = exp.limits
-    s.max_joint_speed, s.max_torque = limits.max_joint_speed, limits.max_torque
-    s.min_singular_value = limits.min_singular_value
-    lower, upper = plant.robot.position_limits
-    limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
-    s.check_limits = bool(limits.joint_limits and limited.any())
-    s.lower, s.upper = lower, upper
-    s.limited = limited.astype(np.int32)
-    _check_finite(s, nv)
-    return s
-
-
-def _check_finite(s, nv: int) -> None:
-    """Refuse non-finite inputs before they reach C++ (the config layer already did; this is
-    the engine's own guard for experiments built in Python)."""
-    # The tabulated profiles were checked by _finite() as they were made.
-    for name in (
-        "q0",
-        "dq0",
-        "sensor_noise",
-        "sensor_params",
-        "actuator_params",
-        "M_d",
-        "B_d",
-        "K_d",
-        "selection",
-        "push_direction",
-    ):
-        value = np.asarray(getattr(s, name))
-        if not np.all(np.isfinite(value)):
-            raise EngineInputError(f"the compiled engine was given a non-finite {name}")
-    if np.asarray(s.q0).shape != (nv,) or np.asarray(s.dq0).shape != (nv,):
-        raise EngineInputError(f"q0 and dq0 must have shape ({nv},)")
-    if not (np.asarray(s.M_d) > 0).all():
-        raise EngineInputError("M_d must be positive")
+def unsupported_reason(exp: Experiment, observer=None) -> str | None:
+    """Why ``exp`` cannot run on the compiled engine, in one phrase (None: it can)."""
+    prepared = prepare(exp, observer)
+    return prepared if isinstance(prepared, str) else None
 
 
 def simulate_compiled(exp: Experiment) -> Result:
     """Run ``exp`` on the compiled engine; the same :class:`Result` as the Python engine.
 
     Raises:
-        RuntimeError: ``exp`` has a part the compiled engine does not run (see
-            :func:`unsupported_reason`, which callers check first).
+        RuntimeError: A part of ``exp`` has no ``to_compiled`` (see :func:`unsupported_reason`,
+            which callers check first).
         EngineInputError: A tabulated profile, the initial state or a gain is not finite or
             has the wrong shape (the message names it).
     """
-    reason = unsupported_reason(exp)
-    if reason is not None:
-        raise RuntimeError(f"the compiled engine cannot run this experiment: {reason}")
-    module = engine_module()
-    assert module is not None
-    start = time.perf_counter()
-    robot, ctrl, dt = exp.controller_robot, exp.controller, float(exp.dt)
-    settings = _settings(exp)
-    log = module.simulate(robot_spec(exp.plant.robot), robot_spec(robot), settings)
-    sim_wall = time.perf_counter() - start
+    prepared = prepare(exp)
+    if isinstance(prepared, str):
+        raise RuntimeError(f"the compiled engine cannot run this experiment: {prepared}")
+    return prepared.run()
 
-    K = log.last + 1  # samples 0 … last are kept
-    limits = exp.limits
-    status, reason = "ok", ""
-    t_stop = log.step * dt
-    if log.code == _SINGULAR:
-        status = "diverged"
+
+def _stop(ctx: CompileContext, log: Any) -> Stop:
+    """The compiled loop's stop record as the Python engine's :class:`Stop`."""
+    s = log.stop
+    kind = StopKind[s.kind.name]
+    q = np.array(s.q) if len(s.q) else None
+    value = float(s.value)
+    if kind is StopKind.singular and q is not None:
         # σ_min as the Python engine computes it (LAPACK's SVD of the same J): near a
         # singularity it is round-off, which two SVD codes round differently.
-        q_stop = np.array(log.q_stop)
-        jac = robot.task_jacobian(q_stop)
-        sigma = float(np.linalg.svd(jac, compute_uv=False)[-1])
-        reason = str(SingularConfiguration(t_stop, q_stop, sigma, limits.min_singular_value))
-    elif log.code in (_TORQUE_NAN, _TORQUE):
-        status = "diverged"
-        j = None if log.code == _TORQUE_NAN else log.joint
-        reason = torque_reason(t_stop, j, log.value, limits)
-    elif log.code in (_STATE_NAN, _SPEED):
-        status = "diverged"
-        j = None if log.code == _STATE_NAN else log.joint
-        reason = speed_reason(t_stop, dt, j, log.value, limits)
-    elif log.code == _LIMIT:
-        status = "stopped"
-        lower, upper = exp.plant.robot.position_limits
-        reason = limit_reason(
-            t_stop, dt, log.joint, np.array(log.q_stop), lower, upper, exp.plant.robot.joint_names
-        )
+        jac = ctx.experiment.controller_robot.task_jacobian(q)
+        value = float(np.linalg.svd(jac, compute_uv=False)[-1])
+    joint = int(s.joint) if s.joint >= 0 else None
+    return Stop(kind, float(s.t), joint, value, q)
 
-    # What a stage reports of its run (Dropout.lost): the Python engine's count of the readings
-    # lost after the first, over the samples measured (one more than kept after a singular stop).
-    measured = K + (1 if log.code == _SINGULAR else 0)
-    dropouts = [st for st in _stages(exp.sensor) if _sensor_kinds()[type(st)] == 4]
-    for i, stage in enumerate(dropouts):
-        stage.lost = int(np.sum(settings.sensor_uniform[i, 1:measured] < stage.probability))
+
+def _result(ctx: CompileContext, loop: Any, log: Any, sim_wall: float) -> Result:
+    exp = ctx.experiment
+    ctrl, dt, K = exp.controller, ctx.dt, log.last + 1  # samples 0 … last are kept
+    stop = _stop(ctx, log)
     state_names = list(ctrl.state_norms()) if K > 0 else []
     states_arr = np.array(log.states[:K])
     meta = run_meta(exp)
     meta["engine"] = "compiled"
+    tables = loop.tables
     wall = exp.plant.wall
+    stiffness = (
+        np.asarray(wall.stiffness.sample(ctx.sample_times[:K]), float)
+        if wall is not None
+        else np.full(K, np.nan)
+    )
     return Result(
         t=np.arange(K) * dt,
         **{key: np.array(getattr(log, key)[:K]) for key in _LOGGED},
-        **{key: np.array(getattr(settings, key)[:K]) for key in ("x_d", "dx_d", "f_d")},
-        stiffness=np.array(settings.stiffness_sample[:K])
-        if wall is not None
-        else np.full(K, np.nan),
+        x_d=np.array(tables.x_d[:K]),
+        dx_d=np.array(tables.dx_d[:K]),
+        f_d=np.array(tables.f_d[:K]),
+        stiffness=stiffness,
         states={name: states_arr[:, i].copy() for i, name in enumerate(state_names)},
         controller_seconds=np.array(log.controller_seconds[:K]),
-        status=status,
-        reason=reason,
+        stop=stop,
+        reason=stop_reason(stop, exp),
         dt=dt,
         controller=ctrl.name,
-        task_axes=robot.task_axes,
+        task_axes=exp.controller_robot.task_axes,
         push_direction=np.asarray(exp.push_direction, float),
         selection=exp.outer_loop.S,
         sim_wall_s=sim_wall,
         meta=meta,
         tau_applied=np.array(log.tau_applied[:K]) if exp.actuator is not None else None,
-        f_friction=np.array(log.f_friction[:K]) if wall is not None and not wall.plain else None,
+        f_friction=np.array(log.f_friction[:K]) if len(log.f_friction) else None,
     )

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -49,6 +49,14 @@ class JointFriction(NamedTuple):
     viscous: np.ndarray
     coulomb: np.ndarray
     slip_speed: float
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The compiled engine's ``JointFriction`` law."""
+        o = ctx.engine.stages.JointFrictionOptions()
+        o.viscous = np.asarray(self.viscous, float)
+        o.coulomb = np.asarray(self.coulomb, float)
+        o.slip_speed = float(self.slip_speed)
+        return ctx.engine.stages.JointFriction(o)
 
     def torque(self, dq: np.ndarray) -> np.ndarray:
         """τ_f at joint velocity q̇ [rad/s], shape (nv,)."""
@@ -149,3 +157,15 @@ class Plant:
             q = q + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4)
             v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
         return np.concatenate((q, v))
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The compiled plant: this robot, the wall's contact law and the joint friction."""
+        contact = None if self.wall is None else ctx.compile(self.wall, "wall")
+        forces = (
+            []
+            if self.joint_friction is None
+            else [ctx.compile(self.joint_friction, "joint friction")]
+        )
+        options = ctx.engine.loop.PlantOptions()
+        options.substeps = self.substeps
+        return ctx.engine.loop.Plant(ctx.robot(self.robot), contact, forces, options)

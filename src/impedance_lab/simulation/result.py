@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..exceptions import SimulationDiverged
+from .stop import Stop
 
 __all__ = ["Result"]
 
@@ -30,8 +31,9 @@ class Result:
         stiffness: K_e(t) [N/m], shape (K+1,).
         states: Adaptive-state norms by name, each shape (K+1,).
         controller_seconds: Wall time of each ``compute`` call [s], shape (K+1,).
-        status: ``"ok"`` or ``"diverged"``.
-        reason: Why the run stopped early ("" when ok).
+        stop: How the run ended (kind, time, joint, value, q), filled alike by both engines.
+        reason: Why the run stopped early, one sentence ("" when ok; see
+            :func:`~impedance_lab.simulation.stop.stop_reason`).
         dt: Control period [s].
         controller: Controller name.
         task_axes: Names of the task coordinates.
@@ -59,7 +61,7 @@ class Result:
     stiffness: np.ndarray
     states: dict[str, np.ndarray]
     controller_seconds: np.ndarray
-    status: str
+    stop: Stop
     reason: str
     dt: float
     controller: str
@@ -75,6 +77,11 @@ class Result:
     def steps(self) -> int:
         """Number of samples logged (K + 1)."""
         return len(self.t)
+
+    @property
+    def status(self) -> str:
+        """``"ok"``, ``"stopped"`` (a joint limit) or ``"diverged"``, from :attr:`stop`."""
+        return self.stop.status
 
     @property
     def ok(self) -> bool:

@@ -87,6 +87,11 @@ class PositionProfile(abc.ABC):
             np.array([r.acceleration for r in rows], dtype=float),
         )
 
+    def to_compiled(self, ctx: Any) -> DesiredMotion:
+        """x_d, ẋ_d, ẍ_d tabulated at the samples for the compiled engine, each (N + 1, n),
+        through :meth:`sample` (so any profile compiles)."""
+        return self.sample(ctx.sample_times)
+
 
 class ForceProfile(abc.ABC):
     """f_d(t): desired normal contact force [N]; a plug-in sets ``Config`` and ``from_config``."""
@@ -105,3 +110,7 @@ class ForceProfile(abc.ABC):
     def sample(self, times: np.ndarray) -> np.ndarray:
         """f_d at many times [s] at once [N], shape (len(times),) (default: one call each)."""
         return np.array([float(self(t)) for t in np.asarray(times, float).tolist()])
+
+    def to_compiled(self, ctx: Any) -> np.ndarray:
+        """f_d tabulated at the samples for the compiled engine [N], (N + 1,)."""
+        return self.sample(ctx.sample_times)

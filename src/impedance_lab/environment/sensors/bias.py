@@ -39,3 +39,9 @@ class Bias(ForceSensorModel):
 
     def measure(self, force: np.ndarray) -> np.ndarray:
         return force + self.value
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: f + b."""
+        o = ctx.engine.stages.BiasOptions()
+        o.value = np.broadcast_to(self.value, (3,)).astype(float)
+        return ctx.engine.stages.Bias(o)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -36,3 +38,9 @@ class Delay(ForceSensorModel):
 
     def measure(self, force: np.ndarray) -> np.ndarray:
         return self._delay.push(force)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: the reading of ``samples`` periods ago."""
+        o = ctx.engine.stages.SensorDelayOptions()
+        o.samples = self.samples
+        return ctx.engine.stages.SensorDelay(o)

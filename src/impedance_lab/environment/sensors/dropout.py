@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -52,3 +54,13 @@ class Dropout(ForceSensorModel):
         else:
             self.lost += 1
         return self._last.copy()
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage with this stage's uniform draws for the run; after the run
+        :attr:`lost` holds the compiled stage's count."""
+        o = ctx.engine.stages.DropoutOptions()
+        o.probability = self.probability
+        o.uniform = self.uniform_table(ctx.samples)
+        stage = ctx.engine.stages.Dropout(o)
+        ctx.after_run(lambda: setattr(self, "lost", int(stage.lost)))
+        return stage

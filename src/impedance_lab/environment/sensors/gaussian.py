@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -52,6 +54,14 @@ class GaussianSensor(ForceSensorModel):
         if self.noise_std == 0.0:
             return force
         return force + self._rng.normal(0.0, self.noise_std, size=force.shape)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage, with this stage's draws for the run tabulated (the same seeded
+        generator, the same order as :meth:`measure` makes them)."""
+        o = ctx.engine.stages.GaussianNoiseOptions()
+        o.active = self.noise_std != 0.0
+        o.noise = np.ascontiguousarray(self.noise_table(ctx.samples), dtype=float)
+        return ctx.engine.stages.GaussianNoise(o)
 
 
 #: The historical name of :class:`GaussianSensor`.

@@ -63,3 +63,9 @@ class LowPass(ForceSensorModel):
         self._y = self.a * self._y + (1.0 - self.a) * self._u
         self._u = np.array(force, float)
         return self._y.copy()
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage with this filter's pole a = exp(−T_s/τ)."""
+        o = ctx.engine.stages.LowPassOptions()
+        o.a = self.a
+        return ctx.engine.stages.LowPass(o)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -31,3 +33,9 @@ class Quantization(ForceSensorModel):
 
     def measure(self, force: np.ndarray) -> np.ndarray:
         return self.step * np.round(np.asarray(force, float) / self.step)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: q round(f / q), half to even."""
+        o = ctx.engine.stages.QuantizationOptions()
+        o.step = self.step
+        return ctx.engine.stages.Quantization(o)

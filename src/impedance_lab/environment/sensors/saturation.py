@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -31,3 +33,9 @@ class Saturation(ForceSensorModel):
 
     def measure(self, force: np.ndarray) -> np.ndarray:
         return np.clip(np.asarray(force, float), -self.limit, self.limit)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ stage: f clipped to ±limit."""
+        o = ctx.engine.stages.SensorSaturationOptions()
+        o.limit = self.limit
+        return ctx.engine.stages.SensorSaturation(o)

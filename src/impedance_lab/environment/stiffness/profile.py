@@ -53,6 +53,16 @@ class StiffnessProfile(abc.ABC):
         t = np.asarray(times, float)
         return np.array([float(self(v)) for v in t.ravel().tolist()]).reshape(t.shape)
 
+    def to_compiled(self, ctx: Any) -> tuple[np.ndarray, np.ndarray]:
+        """K_e(t) tabulated for the compiled engine [N/m]: at the samples (N + 1,) and at the
+        RK4 stage times (N·substeps, 3), through :meth:`sample` (so any profile compiles)."""
+        at_samples = ctx.finite(
+            self.sample(ctx.sample_times), (ctx.samples,), "environment.stiffness"
+        )
+        times = ctx.stage_times
+        at_stages = ctx.finite(self.sample(times), times.shape, "environment.stiffness")
+        return at_samples, at_stages
+
 
 class ScaledStiffness(StiffnessProfile):
     """K_e(t) = factor · inner(t) [N/m].

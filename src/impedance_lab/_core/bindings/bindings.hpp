@@ -1,0 +1,23 @@
+// The nanobind module impedance_lab._engine, one file per submodule (robot, controllers,
+// stages, loop), each with its init_* function; module.cpp calls them in order.
+#pragma once
+
+#include <nanobind/eigen/dense.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/shared_ptr.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+namespace impedance_lab {
+
+namespace nb = nanobind;
+
+void init_robot(nb::module_& m);
+void init_controllers(nb::module_& m);
+void init_stages(nb::module_& m);
+void init_loop(nb::module_& m);
+
+}  // namespace impedance_lab
+
+// A read-write field of an options struct, by its C++ name.
+#define IL_RW(Class, field) .def_rw(#field, &Class::field)

@@ -1,0 +1,35 @@
+// controllers/dac.py: the direct adaptive controller (eqs. 8–14).
+#pragma once
+
+#include "impedance_lab/controller.hpp"
+#include "impedance_lab/redundancy.hpp"
+
+namespace impedance_lab {
+
+struct DACOptions {
+  Vec K1;                    // diag K₁ [N·s/m], (n,)
+  double Lambda = 0.0;       // Λ [1/s]
+  Vec alpha0, alpha1, beta;  // α_i0 [1/s], α_i1 [1/m], β_i, each (4,) for (f_a, A, B, K_a)
+  Vec f_a0;                  // initial f_a [N], (n,) (empty: zero)
+  Mat A0, B0, K_a0;          // initial A, B, K_a, (n, n) each (empty: zero)
+  NullSpace null_space;      // the posture task of a redundant arm
+  double damping = 0.0;      // λ of damped least squares [m]
+};
+
+class DAC : public Controller {
+ public:
+  DAC(std::shared_ptr<Robot> robot, double dt, const DACOptions& options);
+  void reset(const Sample& sample, const Target& target) override;
+  Vec compute(const Sample& s, const Target& t) override;
+  Vec states() const override;  // ‖f_a‖, ‖A‖_F, ‖B‖_F, ‖K_a‖_F
+
+ private:
+  DACOptions o_;
+  Mat K1_;
+  bool alpha_constant_;
+  double keep_[4], dt_beta_[4];
+  Vec f_a_;
+  Mat A_, B_, K_a_;
+};
+
+}  // namespace impedance_lab

@@ -1,0 +1,26 @@
+// controllers/hybrid.py: Raibert–Craig hybrid force/position with Λ of the believed model.
+#pragma once
+
+#include "impedance_lab/controller.hpp"
+
+namespace impedance_lab {
+
+struct HybridOptions {
+  Vec Kp, Kd;                 // [1/s²], [1/s], (n,)
+  double KF = 0.0, KI = 0.0;  // K_F [-], K_I [1/s]
+  double Kv = 0.0;            // K_v on the force axes [1/s]
+};
+
+class Hybrid : public Controller {
+ public:
+  Hybrid(std::shared_ptr<Robot> robot, double dt, const HybridOptions& options);
+  void reset(const Sample& sample, const Target& target) override;
+  Vec compute(const Sample& s, const Target& t) override;
+  Vec states() const override;  // ‖∫Δf‖
+
+ private:
+  HybridOptions o_;
+  Vec integral_;
+};
+
+}  // namespace impedance_lab

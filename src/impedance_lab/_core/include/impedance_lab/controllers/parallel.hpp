@@ -1,0 +1,25 @@
+// controllers/parallel.py: x_F = K_F Δf + K_I ∫Δf added to the position error, inverse dynamics.
+#pragma once
+
+#include "impedance_lab/controller.hpp"
+
+namespace impedance_lab {
+
+struct ParallelOptions {
+  Vec Kp, Kd;             // [1/s²], [1/s], (n,)
+  double KF = 0.0, KI = 0.0;  // K_F [m/N], K_I [m/(N·s)]
+};
+
+class Parallel : public Controller {
+ public:
+  Parallel(std::shared_ptr<Robot> robot, double dt, const ParallelOptions& options);
+  void reset(const Sample& sample, const Target& target) override;
+  Vec compute(const Sample& s, const Target& t) override;
+  Vec states() const override;  // ‖∫Δf‖
+
+ private:
+  ParallelOptions o_;
+  Vec integral_;
+};
+
+}  // namespace impedance_lab

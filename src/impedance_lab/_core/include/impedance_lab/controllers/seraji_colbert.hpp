@@ -1,0 +1,25 @@
+// controllers/seraji_colbert.py: impedance whose reference shifts by k_p Δf + k_i ∫Δf.
+#pragma once
+
+#include "impedance_lab/controller.hpp"
+
+namespace impedance_lab {
+
+struct SerajiColbertOptions {
+  Vec K, D;                   // [N/m], [N·s/m], (n,)
+  double kp = 0.0, ki = 0.0;  // [m/N], [m/(N·s)]
+};
+
+class SerajiColbert : public Controller {
+ public:
+  SerajiColbert(std::shared_ptr<Robot> robot, double dt, const SerajiColbertOptions& options);
+  void reset(const Sample& sample, const Target& target) override;
+  Vec compute(const Sample& s, const Target& t) override;
+  Vec states() const override;  // ‖k_i ∫Δf‖
+
+ private:
+  SerajiColbertOptions o_;
+  Vec integral_;
+};
+
+}  // namespace impedance_lab

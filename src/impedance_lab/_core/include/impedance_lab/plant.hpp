@@ -1,0 +1,39 @@
+// simulation/plant.py Plant: the arm of eq. 1 against its contact law, RK4 with τ held.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "impedance_lab/contact_law.hpp"
+#include "impedance_lab/joint_force.hpp"
+#include "impedance_lab/robot.hpp"
+
+namespace impedance_lab {
+
+struct PlantOptions {
+  int substeps = 1;  // RK4 steps per control period
+};
+
+class Plant {
+ public:
+  Plant(std::shared_ptr<Robot> robot, std::shared_ptr<ContactLaw> contact,
+        std::vector<std::shared_ptr<JointForce>> joint_forces, const PlantOptions& options);
+  const Robot& robot() const { return *robot_; }
+  const ContactLaw* contact() const { return contact_.get(); }
+  // The contact force at sample k and state (q, q̇) (Plant.contact).
+  ContactForce sample(int k, const Vec& q, const Vec& dq);
+  // `substeps` classic RK4 steps over dt [s] from period k with τ held (Plant.step).
+  void step(int k, double dt, Vec& q, Vec& v, const Vec& tau);
+  // q̈ [rad/s²] at (q, q̇) with τ held, the contact law at its selected instant.
+  Vec acceleration(const Vec& q, const Vec& v, const Vec& tau_held);
+
+ private:
+  std::shared_ptr<Robot> robot_;
+  std::shared_ptr<ContactLaw> contact_;
+  std::vector<std::shared_ptr<JointForce>> joint_forces_;
+  int substeps_;
+  Vec3 p_;
+  Mat3X J_lin_;
+};
+
+}  // namespace impedance_lab

@@ -1,0 +1,63 @@
+// A robot as Pinocchio's own model (robot/model.py RobotModel): kinematics of the tool frame,
+// task coordinates and the dynamics the controllers and the plant use. Pinocchio stays behind
+// the pointer so that the laws compile against Eigen alone.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "impedance_lab/types.hpp"
+
+namespace impedance_lab {
+
+// What crosses over from Python: the model as pinocchio.Model.saveToString() writes it.
+struct RobotSpec {
+  std::string model;          // joints, frames, inertias, armature, limits and gravity
+  int tool_frame = 0;         // index of the tool frame in the model's frames
+  IVec lin_rows;              // task rows among x y z (indices 0..2)
+  IVec ang_rows;              // task rows among rx ry rz (indices 0..2)
+  RowMat rotation_reference;  // R_ref: rotational coordinates are log(R R_refᵀ), (3, 3)
+};
+
+class Robot {
+ public:
+  explicit Robot(const RobotSpec& spec);
+  ~Robot();
+  Robot(const Robot&) = delete;
+  Robot& operator=(const Robot&) = delete;
+
+  int nq() const { return nq_; }
+  int nv() const { return nv_; }
+  int n() const { return nl_ + na_; }  // task dimension
+  int nl() const { return nl_; }       // translational task rows
+  const IVec& lin_rows() const { return lin_rows_; }
+
+  // Task x, J, J̇ at (q, q̇) in one Pinocchio pass (RobotModel.kinematics).
+  void kinematics(const Vec& q, const Vec& dq, Vec& x, Mat& J, Mat& dJ);
+  // The tool frame's origin [m], rotation and 6-D world-aligned Jacobian of the last
+  // kinematics() call.
+  void tool_frame(Vec3& p, Mat3& R, Mat& J6) const;
+  // a ⊖ b: geodesic on the rotational rows when all three are tasks (task_difference).
+  Vec difference(const Vec& a, const Vec& b) const;
+  // Y₀(q, v+w, 2a) − Y₀(q, v−w, −2a) = 4 (M a + C(q, v) w), gravity off, /4.
+  Mat inertial_regressor(const Vec& q, const Vec& v, const Vec& w, const Vec& a);
+  Mat gravity_regressor(const Vec& q);  // Y(q, 0, 0)
+  Vec rnea(const Vec& q, const Vec& dq, const Vec& ddq);  // [N·m]
+  Vec gravity_torque(const Vec& q);                       // g(q) [N·m]
+  Mat mass_matrix(const Vec& q);                          // M(q), symmetric (CRBA) [kg·m²]
+  Mat coriolis_matrix(const Vec& q, const Vec& dq);       // C(q, q̇)
+  Vec aba(const Vec& q, const Vec& v, const Vec& tau);    // q̈ [rad/s²]
+  // Tool origin p [m] and the linear rows of its world-aligned Jacobian [m/rad], (3, nv).
+  void tool_point(const Vec& q, Vec3& p, Mat3X& J_lin);
+  // q ⊕ v·1: pinocchio::integrate (q + v for nq == nv joints).
+  Vec integrate(const Vec& q, const Vec& v) const;
+
+  struct Impl;  // Pinocchio's model and data (robot.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  int nq_ = 0, nv_ = 0, nl_ = 0, na_ = 0;
+  IVec lin_rows_;
+};
+
+}  // namespace impedance_lab

@@ -1,0 +1,49 @@
+// controllers/admittance.py AdmittanceController: x_r = x_d + x_a, IK, joint PD + g.
+#include "impedance_lab/controllers/admittance.hpp"
+
+#include <Eigen/LU>
+
+namespace impedance_lab {
+
+Admittance::Admittance(std::shared_ptr<Robot> robot, double dt, const AdmittanceOptions& options)
+    : Controller(std::move(robot), dt), o_(options) {
+  require(o_.zoh.rows() == robot_->n() && o_.zoh.cols() == 6, "admittance zoh must be (n, 6)");
+  require(robot_->n() == robot_->nv(), "admittance needs a square task Jacobian");
+}
+
+void Admittance::reset(const Sample& s, const Target&) {
+  // The inner gains from the believed M's diagonal at the start (admittance.py reset).
+  const Vec m_jj = robot_->mass_matrix(s.q).diagonal();
+  const double w = o_.inner_bandwidth;
+  Kp_ = m_jj * (w * w);      // [N·m/rad]
+  Kv_ = 2.0 * m_jj * w;      // [N·m·s/rad]
+  q_r_ = s.q;
+  x_a_ = Vec::Zero(robot_->n());
+  dx_a_ = Vec::Zero(robot_->n());
+}
+
+Vec Admittance::compute(const Sample& s, const Target& t) {
+  const int n = robot_->n(), nv = robot_->nv();
+  const Vec x_r = t.x_d + x_a_, dx_r = t.dx_d + dx_a_;
+  Vec x_qr(n);
+  Mat J_r(n, nv), dJ_r(n, nv);
+  robot_->kinematics(q_r_, Vec::Zero(nv), x_qr, J_r, dJ_r);
+  const Vec correction = o_.ik_gain * robot_->difference(x_r, x_qr);
+  const Vec dq_r = J_r.partialPivLu().solve(Vec(dx_r + correction));  // [rad/s]
+  Vec tau = Kp_.cwiseProduct(q_r_ - s.q) + Kv_.cwiseProduct(dq_r - s.dq);
+  tau = tau + robot_->gravity_torque(s.q);
+  q_r_ = q_r_ + dt_ * dq_r;
+  const Vec force_error = t.f_d - s.force;  // held over the period
+  for (int i = 0; i < n; ++i) {  // z⁺ = Φ z + Γ u, exact for u held
+    const auto z = o_.zoh.row(i);
+    const double xa = z[0] * x_a_[i] + z[1] * dx_a_[i] + z[4] * force_error[i];
+    const double dxa = z[2] * x_a_[i] + z[3] * dx_a_[i] + z[5] * force_error[i];
+    x_a_[i] = xa;
+    dx_a_[i] = dxa;
+  }
+  return tau;
+}
+
+Vec Admittance::states() const { return Vec::Constant(1, x_a_.norm()); }
+
+}  // namespace impedance_lab

@@ -1,0 +1,68 @@
+// controllers/dac.py DirectAdaptiveController, eqs. 8–14.
+#include "impedance_lab/controllers/dac.hpp"
+
+#include <cmath>
+
+namespace impedance_lab {
+
+DAC::DAC(std::shared_ptr<Robot> robot, double dt, const DACOptions& options)
+    : Controller(std::move(robot), dt), o_(options) {
+  const int n = robot_->n();
+  require(o_.K1.size() == n, "DAC K1 needs one entry per task axis");
+  require(o_.alpha0.size() == 4 && o_.alpha1.size() == 4 && o_.beta.size() == 4,
+          "DAC alpha0, alpha1 and beta need 4 entries");
+  require((o_.f_a0.size() == 0 || o_.f_a0.size() == n) &&
+              (o_.A0.size() == 0 || (o_.A0.rows() == n && o_.A0.cols() == n)) &&
+              (o_.B0.size() == 0 || (o_.B0.rows() == n && o_.B0.cols() == n)) &&
+              (o_.K_a0.size() == 0 || (o_.K_a0.rows() == n && o_.K_a0.cols() == n)),
+          "DAC initial gains must be (n,) and (n, n)");
+  K1_ = o_.K1.asDiagonal();
+  alpha_constant_ = (o_.alpha1.array() == 0.0).all();
+  for (int i = 0; i < 4; ++i) {
+    keep_[i] = 1.0 - dt * o_.alpha0[i];
+    dt_beta_[i] = dt * o_.beta[i];
+  }
+  reset(Sample(), Target());
+}
+
+void DAC::reset(const Sample&, const Target&) {
+  const int n = robot_->n();
+  f_a_ = o_.f_a0.size() ? o_.f_a0 : Vec::Zero(n);
+  A_ = o_.A0.size() ? o_.A0 : Mat::Zero(n, n);
+  B_ = o_.B0.size() ? o_.B0 : Mat::Zero(n, n);
+  K_a_ = o_.K_a0.size() ? o_.K_a0 : Mat::Zero(n, n);
+}
+
+Vec DAC::compute(const Sample& s, const Target& t) {
+  const double lam = o_.Lambda;
+  const Vec e = robot_->difference(t.x, s.x);
+  const Vec de = t.dx - s.dx;
+  const Vec sigma = de + lam * e;      // eq. 8 [m/s]
+  const Vec dx_r = t.dx + lam * e;     // eq. 9 [m/s]
+  const Vec ddx_r = t.ddx + lam * de;  // [m/s²]
+  const Vec f_c = A_ * ddx_r + B_ * dx_r + f_a_ + s.force + (K1_ + K_a_) * sigma;  // eq. 10 [N]
+  Vec tau = s.J.transpose() * f_c;  // [N·m]
+  if (o_.null_space.active) {  // τ += Nᵀ τ₀, N from the Moore–Penrose inverse (no model)
+    tau = tau + moore_penrose_null(s.J, o_.damping).transpose() * o_.null_space.torque(s.q, s.dq);
+  }
+  double keep[4];
+  if (alpha_constant_) {
+    for (int i = 0; i < 4; ++i) keep[i] = keep_[i];
+  } else {
+    const double speed = std::sqrt(s.dx.dot(s.dx));  // ‖ẋ‖ [m/s]
+    for (int i = 0; i < 4; ++i) keep[i] = 1.0 - dt_ * (o_.alpha0[i] + o_.alpha1[i] * speed);
+  }
+  f_a_ = keep[0] * f_a_ + dt_beta_[0] * sigma;                          // eq. 11
+  A_ = keep[1] * A_ + dt_beta_[1] * (sigma * ddx_r.transpose());        // eq. 12
+  B_ = keep[2] * B_ + dt_beta_[2] * (sigma * dx_r.transpose());         // eq. 13
+  K_a_ = keep[3] * K_a_ + dt_beta_[3] * (sigma * sigma.transpose());    // eq. 14
+  return tau;
+}
+
+Vec DAC::states() const {
+  Vec out(4);
+  out << f_a_.norm(), A_.norm(), B_.norm(), K_a_.norm();
+  return out;
+}
+
+}  // namespace impedance_lab

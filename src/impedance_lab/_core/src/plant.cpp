@@ -1,0 +1,51 @@
+// simulation/plant.py Plant: ABA with the contact law and the joint forces, RK4 with τ held.
+#include "impedance_lab/plant.hpp"
+
+namespace impedance_lab {
+
+Plant::Plant(std::shared_ptr<Robot> robot, std::shared_ptr<ContactLaw> contact,
+             std::vector<std::shared_ptr<JointForce>> joint_forces, const PlantOptions& options)
+    : robot_(std::move(robot)), contact_(std::move(contact)),
+      joint_forces_(std::move(joint_forces)), substeps_(options.substeps),
+      J_lin_(Mat3X::Zero(3, robot_->nv())) {
+  require(substeps_ >= 1, "substeps must be >= 1");
+}
+
+ContactForce Plant::sample(int k, const Vec& q, const Vec& dq) {
+  if (!contact_) return ContactForce();
+  contact_->at_sample(k);
+  robot_->tool_point(q, p_, J_lin_);
+  return contact_->force(p_, J_lin_ * dq);
+}
+
+Vec Plant::acceleration(const Vec& q, const Vec& v, const Vec& tau_held) {
+  Vec tau = tau_held;
+  for (const auto& law : joint_forces_) law->add(v, tau);
+  if (contact_) {
+    robot_->tool_point(q, p_, J_lin_);
+    const ContactForce f = contact_->force(p_, J_lin_ * v);
+    if ((f.on_robot.array() != 0.0).any()) tau = tau + J_lin_.transpose() * f.on_robot;
+  }
+  return robot_->aba(q, v, tau);
+}
+
+void Plant::step(int k, double dt, Vec& q, Vec& v, const Vec& tau) {
+  const double h = dt / substeps_;
+  for (int i = 0; i < substeps_; ++i) {
+    const Eigen::Index row = static_cast<Eigen::Index>(k) * substeps_ + i;
+    if (contact_) contact_->at_stage(row, 0);
+    const Vec a1 = acceleration(q, v, tau);
+    const Vec q2 = q + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+    if (contact_) contact_->at_stage(row, 1);
+    const Vec a2 = acceleration(q2, v2, tau);
+    const Vec q3 = q + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+    const Vec a3 = acceleration(q3, v3, tau);
+    const Vec q4 = q + h * v3, v4 = v + h * a3;
+    if (contact_) contact_->at_stage(row, 2);
+    const Vec a4 = acceleration(q4, v4, tau);
+    q = q + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4);
+    v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+  }
+}
+
+}  // namespace impedance_lab

@@ -1,0 +1,13 @@
+#include "impedance_lab/sensors/delay.hpp"
+
+namespace impedance_lab {
+
+SensorDelay::SensorDelay(const SensorDelayOptions& options) : o_(options), line_(options.samples) {
+  require(o_.samples >= 0, "a sensor delay must be >= 0");
+}
+
+void SensorDelay::reset() { line_.reset(); }
+
+Vec3 SensorDelay::measure(int, const Vec3& f) { return line_.push(f); }
+
+}  // namespace impedance_lab

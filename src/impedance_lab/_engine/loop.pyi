@@ -1,0 +1,374 @@
+"""The plant, the outer loop and the closed loop."""
+
+from collections.abc import Sequence
+import enum
+from typing import Annotated
+
+import numpy
+from numpy.typing import NDArray
+
+import impedance_lab._engine.controllers
+import impedance_lab._engine.robot
+import impedance_lab._engine.stages
+
+
+class PlantOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def substeps(self) -> int: ...
+
+    @substeps.setter
+    def substeps(self, arg: int, /) -> None: ...
+
+class Plant:
+    """simulation/plant.py: the arm, its contact law, RK4."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, contact: impedance_lab._engine.stages.ContactLaw | None, joint_forces: Sequence[impedance_lab._engine.stages.JointForce], options: PlantOptions) -> None: ...
+
+class OuterLoopOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def M_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @M_d.setter
+    def M_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def B_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @B_d.setter
+    def B_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def K_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @K_d.setter
+    def K_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def selection(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @selection.setter
+    def selection(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+class OuterLoop:
+    """outer_loop.py HybridImpedance, eqs. 4–7."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: OuterLoopOptions) -> None: ...
+
+class Tables:
+    """x_d(t), f_d(t) tabulated at the samples."""
+
+    def __init__(self) -> None: ...
+
+    @property
+    def x_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @x_d.setter
+    def x_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def dx_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @dx_d.setter
+    def dx_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def ddx_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @ddx_d.setter
+    def ddx_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def f_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @f_d.setter
+    def f_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def push_direction(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @push_direction.setter
+    def push_direction(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+class Limits:
+    """Divergence bounds and joint ranges."""
+
+    def __init__(self) -> None: ...
+
+    @property
+    def max_joint_speed(self) -> float: ...
+
+    @max_joint_speed.setter
+    def max_joint_speed(self, arg: float, /) -> None: ...
+
+    @property
+    def max_torque(self) -> float: ...
+
+    @max_torque.setter
+    def max_torque(self, arg: float, /) -> None: ...
+
+    @property
+    def min_singular_value(self) -> float: ...
+
+    @min_singular_value.setter
+    def min_singular_value(self, arg: float, /) -> None: ...
+
+    @property
+    def check_joint_limits(self) -> bool: ...
+
+    @check_joint_limits.setter
+    def check_joint_limits(self, arg: bool, /) -> None: ...
+
+    @property
+    def lower(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @lower.setter
+    def lower(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def upper(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @upper.setter
+    def upper(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def limited(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+
+    @limited.setter
+    def limited(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+class StopKind(enum.Enum):
+    """Why a run ended."""
+
+    ok = 0
+
+    singular = 1
+
+    torque_nonfinite = 2
+
+    torque_bound = 3
+
+    state_nonfinite = 4
+
+    speed_bound = 5
+
+    joint_limit = 6
+
+    interrupted = 7
+
+class Stop:
+    """How a run ended: kind, t [s], joint, value, q [rad]."""
+
+    @property
+    def kind(self) -> StopKind: ...
+
+    @kind.setter
+    def kind(self, arg: StopKind, /) -> None: ...
+
+    @property
+    def t(self) -> float: ...
+
+    @t.setter
+    def t(self, arg: float, /) -> None: ...
+
+    @property
+    def joint(self) -> int: ...
+
+    @joint.setter
+    def joint(self, arg: int, /) -> None: ...
+
+    @property
+    def value(self) -> float: ...
+
+    @value.setter
+    def value(self, arg: float, /) -> None: ...
+
+    @property
+    def q(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @q.setter
+    def q(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+class Loop:
+    """The parts of one run, composed."""
+
+    def __init__(self) -> None: ...
+
+    @property
+    def steps(self) -> int: ...
+
+    @steps.setter
+    def steps(self, arg: int, /) -> None: ...
+
+    @property
+    def dt(self) -> float: ...
+
+    @dt.setter
+    def dt(self, arg: float, /) -> None: ...
+
+    @property
+    def q0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @q0.setter
+    def q0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def dq0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @dq0.setter
+    def dq0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def plant(self) -> Plant: ...
+
+    @plant.setter
+    def plant(self, arg: Plant, /) -> None: ...
+
+    @property
+    def robot(self) -> impedance_lab._engine.robot.Robot: ...
+
+    @robot.setter
+    def robot(self, arg: impedance_lab._engine.robot.Robot, /) -> None: ...
+
+    @property
+    def sensor(self) -> list[impedance_lab._engine.stages.SensorStage]: ...
+
+    @sensor.setter
+    def sensor(self, arg: Sequence[impedance_lab._engine.stages.SensorStage], /) -> None: ...
+
+    @property
+    def outer(self) -> OuterLoop: ...
+
+    @outer.setter
+    def outer(self, arg: OuterLoop, /) -> None: ...
+
+    @property
+    def controller(self) -> impedance_lab._engine.controllers.Controller: ...
+
+    @controller.setter
+    def controller(self, arg: impedance_lab._engine.controllers.Controller, /) -> None: ...
+
+    @property
+    def actuator(self) -> list[impedance_lab._engine.stages.ActuatorStage]: ...
+
+    @actuator.setter
+    def actuator(self, arg: Sequence[impedance_lab._engine.stages.ActuatorStage], /) -> None: ...
+
+    @property
+    def tables(self) -> Tables: ...
+
+    @tables.setter
+    def tables(self, arg: Tables, /) -> None: ...
+
+    @property
+    def limits(self) -> Limits: ...
+
+    @limits.setter
+    def limits(self, arg: Limits, /) -> None: ...
+
+class Log:
+    """The log of one run, one row per sample, and its stop."""
+
+    @property
+    def q(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @q.setter
+    def q(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def dq(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @dq.setter
+    def dq(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def tau(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @tau.setter
+    def tau(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def tau_applied(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @tau_applied.setter
+    def tau_applied(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def x(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @x.setter
+    def x(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def dx(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @dx.setter
+    def dx(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def x_t(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @x_t.setter
+    def x_t(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def dx_t(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @dx_t.setter
+    def dx_t(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def f_measured(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @f_measured.setter
+    def f_measured(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def f_e(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @f_e.setter
+    def f_e(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def f_friction(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @f_friction.setter
+    def f_friction(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def states(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @states.setter
+    def states(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def controller_seconds(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @controller_seconds.setter
+    def controller_seconds(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def last(self) -> int: ...
+
+    @last.setter
+    def last(self, arg: int, /) -> None: ...
+
+    @property
+    def stop(self) -> Stop: ...
+
+    @stop.setter
+    def stop(self, arg: Stop, /) -> None: ...
+
+    @property
+    def loop_seconds(self) -> float: ...
+
+    @loop_seconds.setter
+    def loop_seconds(self, arg: float, /) -> None: ...
+
+def simulate(loop: Loop) -> Log:
+    """
+    Run the closed loop. A signal handler that raises (KeyboardInterrupt, SystemExit) stops it within 1000 periods.
+    """

@@ -1,0 +1,79 @@
+"""A Python controller inside the compiled loop: its ``compute`` hosted by a nanobind trampoline.
+
+:meth:`Controller.to_compiled <impedance_lab.controllers.controller.Controller.to_compiled>`
+returns a :func:`hosted` object: a subclass of the bound C++ ``Controller`` whose methods the
+compiled loop calls (holding the interpreter lock) at every period, with the plant, sampling,
+sensor, outer loop and actuators all in C++. The controller sees the same
+:class:`~impedance_lab.signals.Sample` and :class:`~impedance_lab.signals.Target` as on the
+Python engine, with the same :class:`~impedance_lab.robot.model.TaskKinematics`; the arrays
+are fresh copies each period, so a controller may keep them.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+from ..robot.model import TaskKinematics
+from ..signals import Sample, Target
+
+__all__ = ["hosted"]
+
+
+@cache
+def _host_class(engine: Any) -> type:
+    base = engine.controllers.Controller
+
+    class Hosted(base):  # type: ignore[misc, valid-type]
+        """Calls a Python controller's reset, compute and state_norms from the compiled loop."""
+
+        def __init__(self, controller: Any, robot: Any, dt: float) -> None:
+            super().__init__(robot, dt)
+            self.controller = controller
+
+        def _views(self, s: Any, t: Any) -> tuple[Sample, Target]:
+            q, dq = np.array(s.q), np.array(s.dq)
+            J, dJ, J6 = np.array(s.J), np.array(s.dJ), np.array(s.J6)
+            kin = TaskKinematics(
+                np.array(s.x),
+                np.array(s.dx),
+                J,
+                dJ,
+                dJ @ dq,
+                np.array(s.tool_position),
+                np.array(s.tool_rotation),
+                J6[:3] @ dq,
+                J6,
+            )
+            sample = Sample(s.t, q, dq, kin.position, kin.velocity, np.array(s.force), kin)
+            target = Target(
+                np.array(t.x),
+                np.array(t.dx),
+                np.array(t.ddx),
+                np.array(t.x_d),
+                np.array(t.dx_d),
+                np.array(t.ddx_d),
+                np.array(t.f_d),
+                np.array(t.selection),
+            )
+            return sample, target
+
+        def reset(self, s: Any, t: Any) -> None:
+            self.controller.reset(*self._views(s, t))
+
+        def compute(self, s: Any, t: Any) -> np.ndarray:
+            tau = self.controller.compute(*self._views(s, t))
+            return np.ascontiguousarray(tau, dtype=float)
+
+        def states(self) -> np.ndarray:
+            return np.array(list(self.controller.state_norms().values()), dtype=float)
+
+    return Hosted
+
+
+def hosted(controller: Any, ctx: Any) -> Any:
+    """``controller`` (any :class:`~impedance_lab.controllers.controller.Controller`) as a
+    compiled-loop controller that calls its Python ``compute``."""
+    return _host_class(ctx.engine)(controller, ctx.robot(controller.robot), ctx.dt)

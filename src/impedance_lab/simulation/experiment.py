@@ -1,0 +1,142 @@
+"""What one run is: the parts of the experiment, its divergence bounds and its run meta.
+
+Both engines take an :class:`Experiment`: :func:`~impedance_lab.simulation.simulator.simulate`
+(the Python loop, the readable specification) and
+:func:`~impedance_lab.simulation.compiled.simulate_compiled` (the compiled loop). Neither imports
+the other; :meth:`Experiment.run` picks one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..controllers.controller import Controller
+from ..environment import ForceSensorModel
+from ..outer_loop import HybridImpedance
+from ..robot.model import RobotModel
+from ..trajectories import ForceProfile, PositionProfile
+from .plant import Plant
+
+if TYPE_CHECKING:
+    from .result import Result
+
+__all__ = ["DivergenceLimits", "Experiment", "run_meta"]
+
+
+@dataclass(frozen=True)
+class DivergenceLimits:
+    """Bounds beyond which a run is declared diverged.
+
+    Attributes:
+        max_joint_speed: Largest |q̇_i| allowed [rad/s].
+        max_torque: Largest |τ_i| allowed [N·m].
+        min_singular_value: Smallest singular value of J allowed [m/rad]; 0 disables the check.
+        joint_limits: Stop (status ``stopped``) when a joint leaves its URDF range.
+    """
+
+    max_joint_speed: float = 50.0
+    max_torque: float = 1.0e5
+    min_singular_value: float = 1.0e-3
+    joint_limits: bool = True
+
+
+@dataclass
+class Experiment:
+    """Everything one run needs; usually built from YAML by :mod:`impedance_lab.config`.
+
+    Attributes:
+        plant: The simulated arm and wall.
+        controller_robot: The model the controller believes (kinematics for the loop).
+        controller: The inner-loop controller.
+        outer_loop: The hybrid impedance target generator.
+        position_profile: x_d(t).
+        force_profile: f_d(t) [N].
+        push_direction: d, direction of f_e in task coordinates, shape (n,).
+        sensor: Force sensor.
+        q0: Initial joint positions [rad], shape (nq,).
+        dq0: Initial joint velocities [rad/s], shape (nv,).
+        dt: Control period T_s [s].
+        duration: Length of the run T [s].
+        limits: Divergence bounds.
+        name: Label of the run.
+        actuator: Actuator model between the controller's τ and the plant (None: ideal).
+        engine: ``compiled`` (the C++ loop of :mod:`.compiled` when every part is built in,
+            else this module's loop) or ``python`` (always this module's loop).
+    """
+
+    plant: Plant
+    controller_robot: RobotModel
+    controller: Controller
+    outer_loop: HybridImpedance
+    position_profile: PositionProfile
+    force_profile: ForceProfile
+    push_direction: np.ndarray
+    sensor: ForceSensorModel
+    q0: np.ndarray
+    dq0: np.ndarray
+    dt: float
+    duration: float
+    limits: DivergenceLimits = DivergenceLimits()
+    name: str = "run"
+    actuator: Any = None
+    engine: str = "compiled"
+
+    @property
+    def steps(self) -> int:
+        """N = T / T_s control periods (N + 1 samples)."""
+        return round(self.duration / self.dt)
+
+    def run(self, observer: Callable[[float, np.ndarray, float], None] | None = None) -> Result:
+        """Simulate on the chosen engine; see :func:`simulate` (the specification) and
+        :func:`~impedance_lab.simulation.compiled.simulate_compiled`.
+
+        ``result.meta["engine"]`` records which loop ran, and why Python when compiled was
+        asked for but a part of the experiment is not built in.
+        """
+        from .simulator import simulate
+
+        if self.engine == "compiled":
+            from .compiled import prepare
+
+            prepared = prepare(self, observer)
+            if not isinstance(prepared, str):
+                return prepared.run()
+            result = simulate(self, observer)
+            result.meta["engine"] = f"python ({prepared})"
+            return result
+        result = simulate(self, observer)
+        result.meta["engine"] = "python"
+        return result
+
+
+def run_meta(exp: Experiment) -> dict:
+    """The Result's ``meta`` of a run of ``exp``: its name, the faults and friction models in
+    it (one line each) and the controller's facts; the same whichever engine runs it."""
+    plant, wall = exp.plant, exp.plant.wall
+    meta: dict = {"name": exp.name}
+    faults = []
+    if hasattr(exp.sensor, "stages"):
+        faults.append(f"sensor: {exp.sensor.describe()}")
+    if exp.actuator is not None:
+        faults.append(f"actuator: {exp.actuator.describe()}")
+    if plant.joint_friction is not None:
+        jf = plant.joint_friction
+        faults.append(
+            f"joint friction: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
+            f"{jf.coulomb.tolist()} N·m"
+        )
+    if wall is not None and not wall.plain:
+        faults.append(
+            f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
+            f"{'moving' if wall._times is not None else 'fixed'}"
+        )
+    if faults:
+        meta["faults"] = faults
+    info = exp.controller.info()
+    if info:
+        meta["controller_info"] = info
+    return meta
