@@ -34,6 +34,9 @@ from impedance_lab.signals import Sample
 from impedance_lab.simulation.compiled import engine_module, prepare, unsupported_reason
 
 ROOT = Path(__file__).resolve().parents[1]
+#: The timer: wall time (perf_counter), or with --clock cpu this process's CPU time
+#: (process_time), which a shared, loaded machine disturbs far less.
+CLOCK = time.perf_counter
 CONFIGS = ROOT / "configs"
 RUNS = ("paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms", "ur5/iac")
 
@@ -42,10 +45,10 @@ def per_call_us(fn, calls: int, repeats: int) -> float:
     """Median over ``repeats`` of the mean time of ``calls`` calls [µs]."""
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         for _ in range(calls):
             fn()
-        times.append((time.perf_counter() - t0) / calls * 1e6)
+        times.append((CLOCK() - t0) / calls * 1e6)
     return statistics.median(times)
 
 
@@ -70,12 +73,12 @@ def engines(reps: int) -> None:
         module = engine_module()
         assert module is not None
         for _ in range(reps):
-            t0 = time.perf_counter()
+            t0 = CLOCK()
             e_py.run()
-            py.append((time.perf_counter() - t0) / steps * 1e6)
-            t0 = time.perf_counter()
+            py.append((CLOCK() - t0) / steps * 1e6)
+            t0 = CLOCK()
             result = e_c.run()
-            comp.append((time.perf_counter() - t0) / steps * 1e6)
+            comp.append((CLOCK() - t0) / steps * 1e6)
             assert result.meta["engine"] == "compiled"
             prepared = prepare(e_c)
             assert not isinstance(prepared, str)
@@ -100,9 +103,9 @@ def hosted(reps: int) -> None:
     times: dict[str, list[float]] = {"python": [], "compiled": []}
     for _ in range(reps):
         for engine, exp in runs.items():
-            t0 = time.perf_counter()
+            t0 = CLOCK()
             result = exp.run()
-            times[engine].append((time.perf_counter() - t0) / steps * 1e6)
+            times[engine].append((CLOCK() - t0) / steps * 1e6)
             assert result.meta["engine"] == engine
     p, c = statistics.median(times["python"]), statistics.median(times["compiled"])
     print(f"   task_pd: python {p:.1f} µs/step, compiled (hosted) {c:.1f} µs/step, {p / c:.1f}x")
@@ -113,7 +116,7 @@ def reproduce(reps: int) -> None:
     times = []
     for _ in range(reps):
         with tempfile.TemporaryDirectory() as tmp:
-            t0 = time.perf_counter()
+            t0 = time.perf_counter()  # wall time always: the work is in a child process
             subprocess.run(
                 [sys.executable, "-m", "impedance_lab.cli", "reproduce", "--out", f"{tmp}/r"],
                 check=True,
@@ -223,8 +226,12 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--no-reproduce", action="store_true", help="skip the fresh-process timing")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="timer (default wall)")
     args = ap.parse_args()
-    print(f"impedance_lab benchmark, medians of {args.repeats} repeats")
+    global CLOCK
+    if args.clock == "cpu":
+        CLOCK = time.process_time
+    print(f"impedance_lab benchmark, medians of {args.repeats} repeats, {args.clock} clock")
     engines(args.repeats)
     hosted(args.repeats)
     if not args.no_reproduce:

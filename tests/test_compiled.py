@@ -703,3 +703,49 @@ def test_unaligned_joint_axes_match_pinocchio_and_agree(tmp_path, rng):
     reference = simulate(build())
     _assert_same_run(reference, result)
     assert np.max(result.f_e) > 0.0  # the wall was touched
+
+
+def test_a_hosted_python_controller_sees_the_python_engines_sample_and_target():
+    """A Python controller without a C++ law, hosted in the compiled loop (the trampoline),
+    is given the same Sample (every TaskKinematics field) and Target at every period as on
+    the Python engine, to 1e-9, and its states are logged under their names."""
+    from impedance_lab.controllers import Controller
+
+    class Recorder(Controller):
+        name = "recorder"
+
+        def __init__(self, inner):
+            super().__init__(inner.robot, inner.dt)
+            self.inner, self.seen = inner, []
+
+        def reset(self, sample, target):
+            self.inner.reset(sample, target)
+
+        def compute(self, sample, target):
+            self.seen.append((sample, target))
+            return self.inner.compute(sample, target)
+
+        def state_norms(self):
+            return self.inner.state_norms()
+
+    runs = []
+    for engine in ("python", "compiled"):
+        exp = _experiment("paper/dac_1ms", ["task.duration=0.05", f"simulation.engine={engine}"])
+        exp.controller = Recorder(exp.controller)
+        result = exp.run()
+        assert result.meta["engine"] == engine
+        runs.append((result, exp.controller.seen))
+    (reference, seen_py), (result, seen_c) = runs
+    _assert_same_run(reference, result)
+    assert (
+        result.states.keys()
+        == reference.states.keys()
+        == {"norm_f_a", "norm_A", "norm_B", "norm_K_a"}
+    )
+    assert len(seen_py) == len(seen_c) == reference.steps
+    for (s_py, t_py), (s_c, t_c) in zip(seen_py, seen_c, strict=True):
+        assert s_py.t == s_c.t
+        for a, b in zip((*s_py[1:6], *s_py.kinematics), (*s_c[1:6], *s_c.kinematics), strict=True):
+            np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12)
+        for a, b in zip(t_py, t_c, strict=True):
+            np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12)
