@@ -749,3 +749,39 @@ def test_a_hosted_python_controller_sees_the_python_engines_sample_and_target():
             np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12)
         for a, b in zip(t_py, t_c, strict=True):
             np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12)
+
+
+def test_stop_kinds_are_one_enumeration_on_both_engines():
+    """The compiled engine's StopKind (nb::enum_) and the Python engine's StopKind have the
+    same names, so a stop crosses over by name (no integer map), and Result.status follows
+    from the kind: ok, stopped for a joint limit, diverged otherwise."""
+    from impedance_lab.simulation.stop import StopKind
+
+    compiled = set(ENGINE.loop.StopKind.__members__)
+    assert compiled == {kind.name for kind in StopKind}
+    assert {k.name: k.status for k in StopKind if k is not StopKind.interrupted} == {
+        "ok": "ok",
+        "singular": "diverged",
+        "torque_nonfinite": "diverged",
+        "torque_bound": "diverged",
+        "state_nonfinite": "diverged",
+        "speed_bound": "diverged",
+        "joint_limit": "stopped",
+    }
+
+
+def test_compiled_and_simulator_do_not_import_each_other():
+    """compiled.py and simulator.py each import experiment.py, never one another (the
+    import cycle is gone); compiled.py imports no concrete plug-in."""
+    import ast
+
+    from .conftest import ROOT
+
+    def imports(name: str) -> set[str]:
+        tree = ast.parse((ROOT / "src" / "impedance_lab" / "simulation" / f"{name}.py").read_text())
+        return {node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+
+    assert not {m for m in imports("compiled") if m.endswith("simulator")}
+    assert not {m for m in imports("simulator") if m.endswith("compiled")}
+    concrete = ("controllers", "environment", "actuators", "trajectories", "robot.parameters")
+    assert not {m for m in imports("compiled") if any(c in m for c in concrete)}

@@ -64,8 +64,9 @@ class Experiment:
         limits: Divergence bounds.
         name: Label of the run.
         actuator: Actuator model between the controller's τ and the plant (None: ideal).
-        engine: ``compiled`` (the C++ loop of :mod:`.compiled` when every part is built in,
-            else this module's loop) or ``python`` (always this module's loop).
+        engine: ``compiled`` (the C++ loop of :mod:`.compiled` when every part has a
+            ``to_compiled``, else the Python loop of :mod:`.simulator`) or ``python`` (always
+            the Python loop).
     """
 
     plant: Plant
@@ -95,7 +96,7 @@ class Experiment:
         :func:`~impedance_lab.simulation.compiled.simulate_compiled`.
 
         ``result.meta["engine"]`` records which loop ran, and why Python when compiled was
-        asked for but a part of the experiment is not built in.
+        asked for but a part of the experiment has no ``to_compiled``.
         """
         from .simulator import simulate
 
