@@ -122,6 +122,11 @@ class CompileContext:
         """Call ``callback()`` once the compiled run has ended (e.g. to read back a count)."""
         self._after.append(callback)
 
+    def run_finished(self) -> None:
+        """Call the :meth:`after_run` callbacks, in order (the compiled run has ended)."""
+        for callback in self._after:
+            callback()
+
     def finite(self, values, shape: tuple, what: str) -> np.ndarray:
         """``values`` as a C-contiguous float array of ``shape``, all finite.
 
@@ -198,8 +203,7 @@ class Prepared:
         start = time.perf_counter()
         log = self.ctx.engine.loop.simulate(self.loop)
         sim_wall = self.build_seconds + time.perf_counter() - start
-        for callback in self.ctx._after:
-            callback()
+        self.ctx.run_finished()
         return _result(self.ctx, self.loop, log, sim_wall)
 
 
