@@ -31,20 +31,26 @@ Vec Plant::acceleration(const Vec& q, const Vec& v, const Vec& tau_held) {
 
 void Plant::step(int k, double dt, Vec& q, Vec& v, const Vec& tau) {
   const double h = dt / substeps_;
+  // Positions advance by q ⊕ δ: Robot::integrate for nq ≠ nv, plain q + δ (one expression,
+  // no temporary) otherwise.
+  const bool flat = robot_->nq() == robot_->nv();
+  const auto advance = [&](const Vec& from, const auto& delta) -> Vec {
+    if (flat) return from + delta;
+    return robot_->integrate(from, Vec(delta));
+  };
   for (int i = 0; i < substeps_; ++i) {
     const Eigen::Index row = static_cast<Eigen::Index>(k) * substeps_ + i;
     if (contact_) contact_->at_stage(row, 0);
-    // Positions advance through Robot::integrate (q ⊕ δ: q + δ when nq == nv).
     const Vec a1 = acceleration(q, v, tau);
-    const Vec q2 = robot_->integrate(q, 0.5 * h * v), v2 = v + 0.5 * h * a1;
+    const Vec q2 = advance(q, 0.5 * h * v), v2 = v + 0.5 * h * a1;
     if (contact_) contact_->at_stage(row, 1);
     const Vec a2 = acceleration(q2, v2, tau);
-    const Vec q3 = robot_->integrate(q, 0.5 * h * v2), v3 = v + 0.5 * h * a2;
+    const Vec q3 = advance(q, 0.5 * h * v2), v3 = v + 0.5 * h * a2;
     const Vec a3 = acceleration(q3, v3, tau);
-    const Vec q4 = robot_->integrate(q, h * v3), v4 = v + h * a3;
+    const Vec q4 = advance(q, h * v3), v4 = v + h * a3;
     if (contact_) contact_->at_stage(row, 2);
     const Vec a4 = acceleration(q4, v4, tau);
-    q = robot_->integrate(q, (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4));
+    q = advance(q, (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4));
     v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
   }
 }
