@@ -174,6 +174,25 @@ class PaperParameterization(Parameterization):
 class BaseParameterization(Parameterization):
     def __init__(self, columns: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]) -> None: ...
 
+class Controller:
+    """
+    The inner-loop controller. Subclass it in Python (call super().__init__(robot, dt), define compute(sample, target) -> tau, optionally reset and states) and the compiled loop runs it; the sample and target it receives are views valid during the call only.
+    """
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float) -> None: ...
+
+    def reset(self, sample: Sample, target: Target) -> None: ...
+
+    def compute(self, sample: Sample, target: Target) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    def states(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @property
+    def robot(self) -> impedance_lab._engine.robot.Robot: ...
+
+    @property
+    def dt(self) -> float: ...
+
 class DACOptions:
     def __init__(self) -> None: ...
 
@@ -242,6 +261,11 @@ class DACOptions:
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
+
+class DAC(Controller):
+    """controllers/dac.py, eqs. 8–14."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: DACOptions) -> None: ...
 
 class DampingSpace(enum.Enum):
     """Where K_D acts in eq. 22."""
@@ -333,6 +357,11 @@ class IACOptions:
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
 
+class IAC(Controller):
+    """controllers/iac.py, eqs. 15–23."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: IACOptions) -> None: ...
+
 class BaselineOptions:
     def __init__(self) -> None: ...
 
@@ -359,6 +388,11 @@ class BaselineOptions:
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
+
+class Baseline(Controller):
+    """controllers/baseline.py."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: BaselineOptions) -> None: ...
 
 class ImpedanceOptions:
     def __init__(self) -> None: ...
@@ -387,6 +421,11 @@ class ImpedanceOptions:
     @force_feedforward.setter
     def force_feedforward(self, arg: bool, /) -> None: ...
 
+class Impedance(Controller):
+    """controllers/impedance.py."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: ImpedanceOptions) -> None: ...
+
 class AdmittanceOptions:
     def __init__(self) -> None: ...
 
@@ -407,6 +446,11 @@ class AdmittanceOptions:
 
     @ik_gain.setter
     def ik_gain(self, arg: float, /) -> None: ...
+
+class Admittance(Controller):
+    """controllers/admittance.py."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: AdmittanceOptions) -> None: ...
 
 class ParallelOptions:
     def __init__(self) -> None: ...
@@ -434,6 +478,11 @@ class ParallelOptions:
 
     @KI.setter
     def KI(self, arg: float, /) -> None: ...
+
+class Parallel(Controller):
+    """controllers/parallel.py."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: ParallelOptions) -> None: ...
 
 class HybridOptions:
     def __init__(self) -> None: ...
@@ -468,6 +517,11 @@ class HybridOptions:
     @Kv.setter
     def Kv(self, arg: float, /) -> None: ...
 
+class Hybrid(Controller):
+    """controllers/hybrid.py."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: HybridOptions) -> None: ...
+
 class SerajiColbertOptions:
     def __init__(self) -> None: ...
 
@@ -494,60 +548,6 @@ class SerajiColbertOptions:
 
     @ki.setter
     def ki(self, arg: float, /) -> None: ...
-
-class Controller:
-    """
-    The inner-loop controller. Subclass it in Python (call super().__init__(robot, dt), define compute(sample, target) -> tau, optionally reset and states) and the compiled loop runs it; the sample and target it receives are views valid during the call only.
-    """
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float) -> None: ...
-
-    def reset(self, sample: Sample, target: Target) -> None: ...
-
-    def compute(self, sample: Sample, target: Target) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
-
-    def states(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
-
-    @property
-    def robot(self) -> impedance_lab._engine.robot.Robot: ...
-
-    @property
-    def dt(self) -> float: ...
-
-class DAC(Controller):
-    """controllers/dac.py, eqs. 8–14."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: DACOptions) -> None: ...
-
-class IAC(Controller):
-    """controllers/iac.py, eqs. 15–23."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: IACOptions) -> None: ...
-
-class Baseline(Controller):
-    """controllers/baseline.py."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: BaselineOptions) -> None: ...
-
-class Impedance(Controller):
-    """controllers/impedance.py."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: ImpedanceOptions) -> None: ...
-
-class Admittance(Controller):
-    """controllers/admittance.py."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: AdmittanceOptions) -> None: ...
-
-class Parallel(Controller):
-    """controllers/parallel.py."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: ParallelOptions) -> None: ...
-
-class Hybrid(Controller):
-    """controllers/hybrid.py."""
-
-    def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: HybridOptions) -> None: ...
 
 class SerajiColbert(Controller):
     """controllers/seraji_colbert.py."""

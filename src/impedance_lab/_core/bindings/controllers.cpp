@@ -2,6 +2,10 @@
 // Python: a trampoline) and one class per law with its options.
 #include <nanobind/trampoline.h>
 
+#include <deque>
+#include <string>
+#include <utility>
+
 #include "bindings.hpp"
 #include "impedance_lab/controllers/admittance.hpp"
 #include "impedance_lab/controllers/baseline.hpp"
@@ -29,8 +33,22 @@ struct PyController : Controller {
   bool needs_gil() const override { return true; }
 };
 
-template <typename Law, typename Options>
-void bind_law(nb::module_& m, const char* name, const char* doc) {
+// One option of a law: its Python name and the member it sets.
+template <typename Options, typename T>
+std::pair<const char*, T Options::*> option(const char* name, T Options::*member) {
+  return {name, member};
+}
+
+// A law and its options struct, in one statement: bind_law<Law, LawOptions>(m, "Law", doc,
+// option("gain", &LawOptions::gain), …) binds LawOptions (default-constructible, one
+// read-write attribute per option) and Law(robot, dt, options).
+template <typename Law, typename Options, typename... Fields>
+void bind_law(nb::module_& m, const char* name, const char* doc, Fields... fields) {
+  static std::deque<std::string> names;  // the options' type names outlive the module's init
+  names.push_back(std::string(name) + "Options");
+  nb::class_<Options> cls(m, names.back().c_str());
+  cls.def(nb::init<>());
+  (cls.def_rw(fields.first, fields.second), ...);
   nb::class_<Law, Controller>(m, name, doc)
       .def(nb::init<std::shared_ptr<Robot>, double, const Options&>(), nb::arg("robot"),
            nb::arg("dt"), nb::arg("options"));
@@ -52,41 +70,6 @@ void init_signals(nb::module_& m) {
       IL_RW(NullSpace, damping);
 }
 
-void init_options(nb::module_& m) {
-  nb::class_<DACOptions>(m, "DACOptions").def(nb::init<>())
-      IL_RW(DACOptions, K1) IL_RW(DACOptions, Lambda) IL_RW(DACOptions, alpha0)
-      IL_RW(DACOptions, alpha1) IL_RW(DACOptions, beta) IL_RW(DACOptions, f_a0)
-      IL_RW(DACOptions, A0) IL_RW(DACOptions, B0) IL_RW(DACOptions, K_a0) IL_RW(DACOptions, null_space)
-      IL_RW(DACOptions, damping);
-  nb::enum_<DampingSpace>(m, "DampingSpace", "Where K_D acts in eq. 22.")
-      .value("task", DampingSpace::task).value("paper", DampingSpace::paper)
-      .value("joint", DampingSpace::joint);
-  nb::class_<IACOptions>(m, "IACOptions").def(nb::init<>())
-      IL_RW(IACOptions, parameterization) IL_RW(IACOptions, K_D) IL_RW(IACOptions, gamma_inv)
-      IL_RW(IACOptions, p0) IL_RW(IACOptions, lambda1) IL_RW(IACOptions, lambda2)
-      IL_RW(IACOptions, adapt) IL_RW(IACOptions, kd_space) IL_RW(IACOptions, integral_scale)
-      IL_RW(IACOptions, integral_leak) IL_RW(IACOptions, integral_hold_below)
-      IL_RW(IACOptions, null_space) IL_RW(IACOptions, damping);
-  nb::class_<BaselineOptions>(m, "BaselineOptions").def(nb::init<>())
-      IL_RW(BaselineOptions, Kp) IL_RW(BaselineOptions, Kv) IL_RW(BaselineOptions, null_space)
-      IL_RW(BaselineOptions, damping);
-  nb::class_<ImpedanceOptions>(m, "ImpedanceOptions").def(nb::init<>())
-      IL_RW(ImpedanceOptions, K) IL_RW(ImpedanceOptions, D) IL_RW(ImpedanceOptions, coriolis)
-      IL_RW(ImpedanceOptions, force_feedforward);
-  nb::class_<AdmittanceOptions>(m, "AdmittanceOptions").def(nb::init<>())
-      IL_RW(AdmittanceOptions, inner_bandwidth) IL_RW(AdmittanceOptions, zoh)
-      IL_RW(AdmittanceOptions, ik_gain);
-  nb::class_<ParallelOptions>(m, "ParallelOptions").def(nb::init<>())
-      IL_RW(ParallelOptions, Kp) IL_RW(ParallelOptions, Kd) IL_RW(ParallelOptions, KF)
-      IL_RW(ParallelOptions, KI);
-  nb::class_<HybridOptions>(m, "HybridOptions").def(nb::init<>())
-      IL_RW(HybridOptions, Kp) IL_RW(HybridOptions, Kd) IL_RW(HybridOptions, KF)
-      IL_RW(HybridOptions, KI) IL_RW(HybridOptions, Kv);
-  nb::class_<SerajiColbertOptions>(m, "SerajiColbertOptions").def(nb::init<>())
-      IL_RW(SerajiColbertOptions, K) IL_RW(SerajiColbertOptions, D)
-      IL_RW(SerajiColbertOptions, kp) IL_RW(SerajiColbertOptions, ki);
-}
-
 }  // namespace
 
 void init_controllers(nb::module_& m) {
@@ -97,7 +80,6 @@ void init_controllers(nb::module_& m) {
       .def(nb::init<RowMat, RowMat>(), nb::arg("map_inertial"), nb::arg("map_gravity"));
   nb::class_<BaseParameterization, Parameterization>(m, "BaseParameterization")
       .def(nb::init<IVec>(), nb::arg("columns"));
-  init_options(m);
   nb::class_<Controller, PyController>(
       m, "Controller",
       "The inner-loop controller. Subclass it in Python (call super().__init__(robot, dt), "
@@ -109,15 +91,49 @@ void init_controllers(nb::module_& m) {
       .def("states", &Controller::states)
       .def_prop_ro("robot", &Controller::robot)
       .def_prop_ro("dt", &Controller::dt);
-  bind_law<DAC, DACOptions>(m, "DAC", "controllers/dac.py, eqs. 8–14.");
-  bind_law<IAC, IACOptions>(m, "IAC", "controllers/iac.py, eqs. 15–23.");
-  bind_law<Baseline, BaselineOptions>(m, "Baseline", "controllers/baseline.py.");
-  bind_law<Impedance, ImpedanceOptions>(m, "Impedance", "controllers/impedance.py.");
-  bind_law<Admittance, AdmittanceOptions>(m, "Admittance", "controllers/admittance.py.");
-  bind_law<Parallel, ParallelOptions>(m, "Parallel", "controllers/parallel.py.");
-  bind_law<Hybrid, HybridOptions>(m, "Hybrid", "controllers/hybrid.py.");
-  bind_law<SerajiColbert, SerajiColbertOptions>(m, "SerajiColbert",
-                                                "controllers/seraji_colbert.py.");
+  using D = DACOptions;
+  bind_law<DAC, D>(m, "DAC", "controllers/dac.py, eqs. 8–14.", option("K1", &D::K1),
+                   option("Lambda", &D::Lambda), option("alpha0", &D::alpha0),
+                   option("alpha1", &D::alpha1), option("beta", &D::beta),
+                   option("f_a0", &D::f_a0), option("A0", &D::A0), option("B0", &D::B0),
+                   option("K_a0", &D::K_a0), option("null_space", &D::null_space),
+                   option("damping", &D::damping));
+  nb::enum_<DampingSpace>(m, "DampingSpace", "Where K_D acts in eq. 22.")
+      .value("task", DampingSpace::task).value("paper", DampingSpace::paper)
+      .value("joint", DampingSpace::joint);
+  using I = IACOptions;
+  bind_law<IAC, I>(m, "IAC", "controllers/iac.py, eqs. 15–23.",
+                   option("parameterization", &I::parameterization), option("K_D", &I::K_D),
+                   option("gamma_inv", &I::gamma_inv), option("p0", &I::p0),
+                   option("lambda1", &I::lambda1), option("lambda2", &I::lambda2),
+                   option("adapt", &I::adapt), option("kd_space", &I::kd_space),
+                   option("integral_scale", &I::integral_scale),
+                   option("integral_leak", &I::integral_leak),
+                   option("integral_hold_below", &I::integral_hold_below),
+                   option("null_space", &I::null_space), option("damping", &I::damping));
+  using B = BaselineOptions;
+  bind_law<Baseline, B>(m, "Baseline", "controllers/baseline.py.", option("Kp", &B::Kp),
+                        option("Kv", &B::Kv), option("null_space", &B::null_space),
+                        option("damping", &B::damping));
+  using Im = ImpedanceOptions;
+  bind_law<Impedance, Im>(m, "Impedance", "controllers/impedance.py.", option("K", &Im::K),
+                          option("D", &Im::D), option("coriolis", &Im::coriolis),
+                          option("force_feedforward", &Im::force_feedforward));
+  using Ad = AdmittanceOptions;
+  bind_law<Admittance, Ad>(m, "Admittance", "controllers/admittance.py.",
+                           option("inner_bandwidth", &Ad::inner_bandwidth),
+                           option("zoh", &Ad::zoh), option("ik_gain", &Ad::ik_gain));
+  using Pa = ParallelOptions;
+  bind_law<Parallel, Pa>(m, "Parallel", "controllers/parallel.py.", option("Kp", &Pa::Kp),
+                         option("Kd", &Pa::Kd), option("KF", &Pa::KF), option("KI", &Pa::KI));
+  using Hy = HybridOptions;
+  bind_law<Hybrid, Hy>(m, "Hybrid", "controllers/hybrid.py.", option("Kp", &Hy::Kp),
+                       option("Kd", &Hy::Kd), option("KF", &Hy::KF), option("KI", &Hy::KI),
+                       option("Kv", &Hy::Kv));
+  using SC = SerajiColbertOptions;
+  bind_law<SerajiColbert, SC>(m, "SerajiColbert", "controllers/seraji_colbert.py.",
+                              option("K", &SC::K), option("D", &SC::D), option("kp", &SC::kp),
+                              option("ki", &SC::ki));
 }
 
 }  // namespace impedance_lab
