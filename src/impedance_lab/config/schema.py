@@ -239,8 +239,8 @@ class SimulationConfig(_Strict):
     )
     engine: Literal["compiled", "python"] = Field(
         "compiled",
-        description="compiled: the C++ loop, wherever the config uses only the parts it builds "
-        "in (else the Python loop runs, and metrics.json says why); python: the readable "
+        description="compiled: the C++ loop, whenever every part of the run has a to_compiled "
+        "(else the Python loop runs, and metrics.json says why); python: the readable "
         "reference loop; both give the same results to 1e-9 [-]",
     )
     max_steps: Annotated[int, Field(ge=1)] = Field(
