@@ -654,13 +654,15 @@ def test_each_option_agrees_on_both_engines(case):
             assert _close(a, b) <= 1e-9, key
 
 
-def test_the_panda_with_free_fingers_runs_compiled():
-    """The issue's repro: the Panda with its fingers free (PrismaticUnaligned, axis 0 −1 0)
-    runs 0.3 s on the compiled engine with status ok, as on the Python engine."""
+def test_the_panda_with_free_fingers_runs_compiled(rng):
+    """The issue's repro: the Panda with its fingers free (PrismaticUnaligned, axis 0 −1 0):
+    its compiled model gives Pinocchio's ABA, RNEA, J, J̇ and regressor, and it runs 0.3 s on
+    the compiled engine with status ok, as on the Python engine."""
     overrides = ["robot.locked_joints={}", PANDA_Q9, "task.duration=0.3"]
     exp = _experiment("panda/baseline", overrides)
     kinds = {j.shortname() for j in exp.plant.robot.model.joints[1:]}
     assert "JointModelPrismaticUnaligned" in kinds
+    _assert_compiled_robot_matches(exp.plant.robot, rng, q_range=1.0)
     result = exp.run()
     assert result.meta["engine"] == "compiled" and result.status == "ok", result.reason
     _assert_same_run(simulate(_experiment("panda/baseline", overrides)), result)
