@@ -748,9 +748,10 @@ CASES = [
 ]
 
 
-
 # --------------------------------------------------------------------------- tune files
-def _tune(d: Path, params: str = "", scenarios: str = "[{}]", objective: str = "", extra: str = "") -> str:
+def _tune(
+    d: Path, params: str = "", scenarios: str = "[{}]", objective: str = "", extra: str = ""
+) -> str:
     """A tune file of the DAC (a valid one when every argument is left out)."""
     params = params or "  controller.Lambda: {low: 10, high: 60}\n"
     objective = objective or "{metric: max_abs_force_error}"
@@ -837,6 +838,7 @@ CASES += [
     ("tune-folder-not-a-tune", lambda d, w, g: ["tune", _tune(d), "--out", str(g)],
      "is not a tune folder"),
 ]  # fmt: skip
+
 
 def _snapshot(folder: Path) -> dict[str, str]:
     out = {}
@@ -1107,6 +1109,8 @@ def test_sweep_mistake_is_one_line_exit_2_and_leaves_nothing(
     assert elapsed < 10
     assert _snapshot(work) == {}, "something was written"
     assert _snapshot(inputs) == before
+
+
 # =========================================================================== issue 21: single
 # runs — user plug-ins failing (exit 4), nonsense refused, negative seeds, the trust model
 # (--safe). Same rules as above: one line (a plug-in failure: one line, then only the user's
@@ -1203,6 +1207,11 @@ CASES_21B = [
             _urdf(d, _edit_joint("joint2", "<axis", '<mimic joint="joint1"/><axis')),
         ],
         "'joint2' is a <mimic> joint",
+    ),
+    (
+        "robot-mimic-unknown-word",
+        lambda d, w, g: ["run", DAC, "--set", "robot.mimic=couple"],
+        "robot.mimic",
     ),
     (
         "urdf-axis-zero",

@@ -206,11 +206,13 @@ def test_sweep_ends_with_the_cells_not_ok_first_ten_and_the_count():
     assert lines[1] == "  cell 0 (paper/dac_1ms, simulation.dt=0.001): diverged: why 0"
     assert lines[10].startswith("  cell 18 ") and lines[-1].startswith("2 cells have no row")
     assert _not_ok_lines([r for r in rows if r["status"] == "ok"], total=12) == []
+
+
 def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(capsys):
     """`configs` has the sections configs, fragments, studies and tune files; every shipped
-    config, _ fragment and study is listed once under its own section, each with a
-    description that is a whole sentence (never blank, never cut)."""
-    from impedance_lab.resources import configs_dir, shipped_studies
+    config, _ fragment, study and tune file is listed once under its own section, each with a
+    description (configs and fragments: a whole sentence, never cut)."""
+    from impedance_lab.resources import configs_dir, shipped_studies, shipped_tunes
 
     assert main(["configs"]) == 0
     out = capsys.readouterr().out
@@ -221,10 +223,12 @@ def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(c
     described = {name: about for name, about in (r for r in rows if len(r) == 2)}
     files = sorted(configs_dir().glob("*/*.yaml"))
     names = [f"{p.parent.name}/{p.stem}" for p in files] + [s for s, _ in shipped_studies()]
+    names += [t for t, _, _ in shipped_tunes()]
     assert sorted(described) == sorted(names)
+    config_names = {f"{p.parent.name}/{p.stem}" for p in files}
     for name, about in described.items():
         assert about.strip(), name
-        if "/" in name:  # configs and fragments: a whole first sentence of their comment
+        if name in config_names:  # configs and fragments: a whole first sentence of their comment
             assert about.rstrip().endswith((".", "?", ")")), (name, about)
     fragments = out.split("fragments (", 1)[1].split("studies (", 1)[0]
     assert "paper/_base" in fragments and "paper/dac_1ms" not in fragments

@@ -387,6 +387,7 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             "robot.task_axes=x",
             "robot.task_axes=y",
             "robot.orientation_reference=initial",
+            "robot.mimic=refuse",
             "environment.sensor",
             "simulation.engine=compiled",
             "simulation.joint_limits=stop",
@@ -533,7 +534,11 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         },
     ),
     "panda_locked": ("panda/iac", [], {"robot.locked_joints", "task.null_space"}),
-    "panda_free_fingers": ("panda/baseline", ["robot.locked_joints={}", PANDA_Q9], set()),
+    "panda_free_fingers": (
+        "panda/baseline",
+        ["robot.locked_joints={}", "robot.mimic=independent", PANDA_Q9],
+        {"robot.mimic=independent"},
+    ),
     "null_space_posture": (
         "planar3/position_only_iac",
         ["task.null_space.posture=[-0.9, 1.4, -0.4]"],
@@ -660,7 +665,7 @@ def test_the_panda_with_free_fingers_runs_compiled(rng):
     """The issue's repro: the Panda with its fingers free (PrismaticUnaligned, axis 0 −1 0):
     its compiled model gives Pinocchio's ABA, RNEA, J, J̇ and regressor, and it runs 0.3 s on
     the compiled engine with status ok, as on the Python engine."""
-    overrides = ["robot.locked_joints={}", PANDA_Q9, "task.duration=0.3"]
+    overrides = ["robot.locked_joints={}", "robot.mimic=independent", PANDA_Q9, "task.duration=0.3"]
     exp = _experiment("panda/baseline", overrides)
     kinds = {j.shortname() for j in exp.plant.robot.model.joints[1:]}
     assert "JointModelPrismaticUnaligned" in kinds

@@ -638,6 +638,8 @@ def test_validation_progress_past_1000_cells(tmp_path):
     for i in range(1, 1001):
         report(i, 1000)
     assert small == []
+
+
 def test_load_results_reads_back_the_sweeps_table(tmp_path):
     """load_results(DIR) is results.parquet as a pyarrow Table, row for row, and its
     to_pandas() (where pandas is installed) has one row per cell."""

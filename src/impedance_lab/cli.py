@@ -426,6 +426,8 @@ def _swept_columns(rows: list[dict]) -> list[str]:
         return []
     columns = list(rows[0])
     return columns[1 : columns.index("repeat")] if "repeat" in columns else []
+
+
 def _cpu_count() -> int:
     """CPU cores this process may run on."""
     try:

@@ -120,14 +120,15 @@ def _check_mimic_and_locks(
     cfg: ExperimentConfig, ctx: BuildContext, plant_robot, controller_robot
 ) -> None:
     """Refuse a ``<mimic>`` joint that is not locked (it would move freely: neither engine
-    couples it) and a locked joint held outside its URDF limits."""
+    couples it) unless ``robot.mimic: independent`` says so, and a locked joint held outside
+    its URDF limits."""
     from ..robot.inspection import mimic_joints
 
     rc = cfg.robot
     robots = [("robot.urdf" if rc.urdf else "robot.stock", plant_robot)]
     if rc.controller_urdf:
         robots.append(("robot.controller_urdf", controller_robot))
-    for key, robot in robots:
+    for key, robot in (robots if rc.mimic == "refuse" else []):
         for name, leader in mimic_joints(robot.urdf_xml or "<robot/>").items():
             if name in rc.locked_joints or not robot.model.existJointName(name):
                 continue
@@ -136,7 +137,8 @@ def _check_mimic_and_locks(
                     key,
                     f"joint {name!r} is a <mimic> joint (it follows {leader!r}), which is not "
                     "simulated: it would move on its own; lock it (robot.locked_joints: "
-                    f"{{{name}: VALUE}}) or remove its <mimic> element",
+                    f"{{{name}: VALUE}}), remove its <mimic> element, or accept it as an independent "
+                    "joint (robot.mimic: independent)",
                 )
             )
             break

@@ -116,6 +116,11 @@ class RobotConfig(_Strict):
         default_factory=dict,
         description="joints held fixed (e.g. a gripper's fingers), name -> position [rad | m]",
     )
+    mimic: Literal["refuse", "independent"] = Field(
+        "refuse",
+        description="a URDF <mimic> joint that is not locked: refuse the config, or simulate it "
+        "as an independent joint (its coupling to the leader ignored, by both engines)",
+    )
 
     def model_post_init(self, __context: Any) -> None:
         if (self.urdf is None) == (self.stock is None):

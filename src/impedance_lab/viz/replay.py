@@ -119,6 +119,8 @@ def run_folders_in(folder: Path) -> list[Path]:
     return [
         p for p in children if (p / "config.yaml").is_file() and (p / "trajectory.csv").is_file()
     ]
+
+
 def _check_samples(path: Path, t: np.ndarray, columns: dict[str, np.ndarray]) -> None:
     """Times strictly increasing, and every value drawn finite (a run writes no NaN: even a
     diverged run keeps only its good samples), else a one-line error naming the line."""

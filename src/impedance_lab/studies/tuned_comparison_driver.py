@@ -1,6 +1,6 @@
 """The tuned comparison: every controller tuned by the same protocol, twice (seeds 0 and 1).
 
-    python examples/tuned_comparison.py --out runs/tuned_comparison [--workers 2] [--trials N]
+    python -m impedance_lab.studies.tuned_comparison_driver --out runs/tuned_comparison [--workers 2] [--trials N]
 
 For each tune file of the shipped study ``tuned_comparison`` (DAC, IAC, the exact-model
 baseline and the five classics, one file each, sharing one sampler, budget, objective and
@@ -85,7 +85,9 @@ def main() -> None:
     ap.add_argument("--only", nargs="+", help="only these controllers")
     ap.add_argument("--write-configs", action="store_true")
     args = ap.parse_args()
-    names = {n.split("/", 1)[1]: n for n, _ in shipped_tunes() if n.startswith("tuned_comparison/")}
+    names = {
+        n.split("/", 1)[1]: n for n, _, _ in shipped_tunes() if n.startswith("tuned_comparison/")
+    }
     chosen = [c for c in ORDER if c in names and (not args.only or c in args.only)]
     summary = {}
     for c in chosen:
@@ -108,10 +110,10 @@ def main() -> None:
                 if t.values is not None:
                     best = min(best, t.values[0])
                 history.append(best)
-            best_rows = []
+            best_rows: list = []
             if result.best_number is not None:
-                best_rows = next(t for t in study.trials if t.number == result.best_number)
-                best_rows = best_rows.user_attrs["rows"]
+                best_trial = next(t for t in study.trials if t.number == result.best_number)
+                best_rows = best_trial.user_attrs["rows"]
             entry["seeds"][seed] = {
                 "value": result.best_values[0] if result.best_values else None,
                 "params": result.best_params,
@@ -183,7 +185,7 @@ def plot(summary: dict, path: Path) -> None:
     ax = fig.add_subplot(1, 1, 1)
     for i, entry in enumerate(summary.values()):
         for j, (_seed, data) in enumerate(entry["seeds"].items()):
-            h = [v if v != float("inf") else None for v in data["history"]]
+            h = [v if v != float("inf") else float("nan") for v in data["history"]]
             ax.plot(range(len(h)), h, color=f"C{i}", ls="-" if j == 0 else "--",
                     label=entry["controller"] if j == 0 else None)  # fmt: skip
     ax.set_yscale("log")
