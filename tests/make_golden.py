@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy
 import pinocchio
 
+from impedance_lab.resources import config_files, config_name
 from impedance_lab.runner import run_config
 
 FIELDS = (
@@ -26,15 +27,15 @@ FIELDS = (
 
 
 def shipped_configs(root: Path) -> list[Path]:
-    """Every runnable shipped config (files starting with '_' are fragments)."""
-    return [p for p in sorted(root.glob("*/*.yaml")) if not p.name.startswith("_")]
+    """Every runnable shipped config, in any subfolder (files starting with '_' are fragments)."""
+    return [p for p in config_files(root) if not p.name.startswith("_")]
 
 
 def golden(root: Path) -> dict:
     out = {}
     for path in shipped_configs(root):
         m = run_config(path, ["simulation.engine=python"]).metrics.as_dict()
-        out[f"{path.parent.name}/{path.stem}"] = {k: m[k] for k in FIELDS}
+        out[config_name(path, root)] = {k: m[k] for k in FIELDS}
     return out
 
 

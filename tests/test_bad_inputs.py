@@ -1007,6 +1007,10 @@ SWEEP_CASES = [
     ("sweep-past-max-cells-option",
      lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--out", str(w / "o"), "--max-cells", "1"],
      "more than --max-cells 1", {}),
+    ("sweep-random-seed-negative",
+     lambda d, w: ["sweep", _sweep(d, "configs: [paper/dac_1ms]\nrandom: {samples: 2, seed: -1, "
+                   "keys: {robot.payload.mass: {low: 0, high: 1}}}\n"), "--out", str(w / "o")],
+     "random.seed", {}),
     ("sweep-max-cells-zero",
      lambda d, w: ["sweep", _sweep(d, _OK_SWEEP), "--max-cells", "0"], "--max-cells", {}),
     ("sweep-workers-zero",

@@ -212,7 +212,12 @@ def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(c
     """`configs` has the sections configs, fragments, studies and tune files; every shipped
     config, _ fragment, study and tune file is listed once under its own section, each with a
     description (configs and fragments: a whole sentence, never cut)."""
-    from impedance_lab.resources import configs_dir, shipped_studies, shipped_tunes
+    from impedance_lab.resources import (
+        config_files,
+        config_name,
+        shipped_studies,
+        shipped_tunes,
+    )
 
     assert main(["configs"]) == 0
     out = capsys.readouterr().out
@@ -221,11 +226,11 @@ def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(c
     rows = [line.split(None, 1) for line in out.splitlines() if line.startswith("  ")]
     rows = [r for r in rows if not r[0].startswith("(")]  # "(none shipped)"
     described = {name: about for name, about in (r for r in rows if len(r) == 2)}
-    files = sorted(configs_dir().glob("*/*.yaml"))
-    names = [f"{p.parent.name}/{p.stem}" for p in files] + [s for s, _ in shipped_studies()]
+    files = config_files()
+    names = [config_name(p) for p in files] + [s for s, _ in shipped_studies()]
     names += [t for t, _, _ in shipped_tunes()]
     assert sorted(described) == sorted(names)
-    config_names = {f"{p.parent.name}/{p.stem}" for p in files}
+    config_names = {config_name(p) for p in files}
     for name, about in described.items():
         assert about.strip(), name
         if name in config_names:  # configs and fragments: a whole first sentence of their comment

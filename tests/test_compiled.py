@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from impedance_lab.config import build_experiment, load_config
+from impedance_lab.resources import config_name
 from impedance_lab.simulation.compiled import (
     engine_module,
     robot_spec,
@@ -31,7 +32,7 @@ pytestmark = pytest.mark.skipif(ENGINE is None, reason="the compiled engine is n
 #: Shipped configs that run on the Python engine, and the phrase that says why (none today:
 #: a config listed here must fall back, any other must not).
 PYTHON_ONLY: dict[str, str] = {}
-NAMES = [f"{p.parent.name}/{p.stem}" for p in shipped_configs(CONFIGS)]
+NAMES = [config_name(p, CONFIGS) for p in shipped_configs(CONFIGS)]
 SIGNALS = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured", "f_e", "f_d")
 SSES = ("sse_position", "sse_velocity", "sse_force", "sse_orientation")
 

@@ -10,6 +10,8 @@ import numpy
 import pinocchio
 import pytest
 
+from impedance_lab.resources import config_name
+
 from .conftest import CONFIGS
 from .make_golden import FIELDS, shipped_configs
 
@@ -19,7 +21,7 @@ SAME_LIBRARIES = GOLDEN["versions"] == {"numpy": numpy.__version__, "pin": pinoc
 
 def test_golden_table_covers_every_shipped_config():
     """The golden table has one row per shipped config, no more, no less."""
-    names = {f"{p.parent.name}/{p.stem}" for p in shipped_configs(CONFIGS)}
+    names = {config_name(p, CONFIGS) for p in shipped_configs(CONFIGS)}
     assert names == set(GOLDEN["configs"])
 
 

@@ -17,6 +17,8 @@ from pathlib import Path
 from .exceptions import ConfigError, ImpedanceLabError
 
 __all__ = [
+    "config_files",
+    "config_name",
     "configs_dir",
     "data_root",
     "describe_file",
@@ -85,10 +87,24 @@ def shipped_configs(fragments: bool = False) -> list[tuple[str, Path, str]]:
     """
     root = configs_dir()
     return [
-        (f"{path.parent.name}/{path.stem}", path, describe_file(path))
-        for path in sorted(root.glob("*/*.yaml"))
+        (config_name(path, root), path, describe_file(path))
+        for path in config_files(root)
         if path.name.startswith("_") == fragments
     ]
+
+
+def config_files(root: Path | None = None) -> list[Path]:
+    """Every YAML file below the shipped ``configs/`` folder (or ``root``), in any subfolder
+    (``zoo/tuned/iac.yaml`` too), sorted by name."""
+    root = configs_dir() if root is None else root
+    return sorted(root.glob("*/**/*.yaml"), key=lambda p: config_name(p, root))
+
+
+def config_name(path: Path, root: Path | None = None) -> str:
+    """A shipped config's name: its path below ``configs/`` without ``.yaml``
+    (``paper/iac_1ms``, ``zoo/tuned/iac``)."""
+    root = configs_dir() if root is None else root
+    return path.relative_to(root).with_suffix("").as_posix()
 
 
 def resolve_config(name_or_path: str | Path) -> Path:

@@ -1,5 +1,5 @@
 # admittance, tuned by 'impedance-lab tune tuned_comparison/admittance'
-# (seed 0; see the README's tuning section). From its best.yaml: Best trial 148 of a tune of zoo/admittance: objective 0.204226; controller.M = 8.58139, controller.D = 6.44801, controller.inner_bandwidth = 293.704.
+# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 148 of a tune of zoo/admittance: objective 0.204226; controller.M = 8.58139, controller.D = 6.44801, controller.inner_bandwidth = 293.704.
 extends: ../../zoo/admittance.yaml
 name: tuned_admittance
 controller:

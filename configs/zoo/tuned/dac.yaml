@@ -1,5 +1,5 @@
 # DAC, tuned by 'impedance-lab tune tuned_comparison/dac'
-# (seed 0; see the README's tuning section). From its best.yaml: Best trial 104 of a tune of paper/dac_1ms: objective 0.512561; controller.K1 = 3771.44, controller.Lambda = 216.404, impedance.M_d = 3.48143.
+# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 104 of a tune of paper/dac_1ms: objective 0.512561; controller.K1 = 3771.44, controller.Lambda = 216.404, impedance.M_d = 3.48143.
 extends: ../../paper/dac_1ms.yaml
 name: tuned_dac
 controller:

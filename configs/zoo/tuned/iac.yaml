@@ -1,5 +1,5 @@
 # IAC, tuned by 'impedance-lab tune tuned_comparison/iac'
-# (seed 0; see the README's tuning section). From its best.yaml: Best trial 108 of a tune of paper/iac_1ms: objective 0.261002; controller.K_D = 2440.84, controller.lambda1 = 257.039, impedance.M_d = 0.843582.
+# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 108 of a tune of paper/iac_1ms: objective 0.261002; controller.K_D = 2440.84, controller.lambda1 = 257.039, impedance.M_d = 0.843582.
 extends: ../../paper/iac_1ms.yaml
 name: tuned_iac
 controller:

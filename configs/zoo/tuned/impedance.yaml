@@ -1,5 +1,5 @@
 # impedance, tuned by 'impedance-lab tune tuned_comparison/impedance'
-# (seed 0; see the README's tuning section). From its best.yaml: Best trial 128 of a tune of zoo/impedance: objective 14.8273; controller.K[0] = 1444.69, controller.K[1] = 96006.7, controller.D[0] = 188.795, controller.D[1] = 1416.1.
+# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 128 of a tune of zoo/impedance: objective 14.8273; controller.K[0] = 1444.69, controller.K[1] = 96006.7, controller.D[0] = 188.795, controller.D[1] = 1416.1.
 extends: ../../zoo/impedance.yaml
 name: tuned_impedance
 controller:

@@ -1,5 +1,5 @@
 # Seraji-Colbert, tuned by 'impedance-lab tune tuned_comparison/seraji_colbert'
-# (seed 0; see the README's tuning section). From its best.yaml: Best trial 134 of a tune of zoo/seraji_colbert: objective 0.562461; controller.K[0] = 2121.09, controller.K[1] = 99415.1, controller.D = 2845.62, controller.ki = 0.110324.
+# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 134 of a tune of zoo/seraji_colbert: objective 0.562461; controller.K[0] = 2121.09, controller.K[1] = 99415.1, controller.D = 2845.62, controller.ki = 0.110324.
 extends: ../../zoo/seraji_colbert.yaml
 name: tuned_seraji_colbert
 controller:

@@ -152,11 +152,10 @@ def _suggest_shipped(parent: str) -> str:
     import difflib
 
     from ..exceptions import ImpedanceLabError
-    from ..resources import configs_dir
+    from ..resources import config_files, config_name
 
     try:
-        root = configs_dir()
-        names = sorted(f"{p.parent.name}/{p.stem}" for p in root.glob("*/*.yaml"))
+        names = sorted(config_name(p) for p in config_files())
     except (ImpedanceLabError, OSError):
         return ""
     parts = Path(parent.removesuffix(".yaml")).parts

@@ -128,7 +128,7 @@ def _check_mimic_and_locks(
     robots = [("robot.urdf" if rc.urdf else "robot.stock", plant_robot)]
     if rc.controller_urdf:
         robots.append(("robot.controller_urdf", controller_robot))
-    for key, robot in (robots if rc.mimic == "refuse" else []):
+    for key, robot in robots if rc.mimic == "refuse" else []:
         for name, leader in mimic_joints(robot.urdf_xml or "<robot/>").items():
             if name in rc.locked_joints or not robot.model.existJointName(name):
                 continue

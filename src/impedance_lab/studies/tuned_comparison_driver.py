@@ -70,7 +70,7 @@ def tuned_config(name: str, setup, best_yaml: Path) -> str:
     header = best_yaml.read_text().splitlines()[0].lstrip("# ")
     text = (
         f"# {setup.spec.description}, tuned by 'impedance-lab tune tuned_comparison/{name}'\n"
-        f"# (seed 0; see the README's tuning section). From its best.yaml: {header}\n"
+        f"# (seed 0; see the docs' tuning page). From its best.yaml: {header}\n"
     )
     return text + yaml.safe_dump(body, sort_keys=False, default_flow_style=None)
 

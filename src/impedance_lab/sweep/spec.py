@@ -65,7 +65,7 @@ class RandomSpec(_Strict):
     """N random samples of several keys at once."""
 
     samples: Annotated[int, Field(ge=0)] = Field(0, description="how many samples [-]")
-    seed: int = Field(0, description="seed of the sampler [-]")
+    seed: int = Field(0, ge=0, description="seed of the sampler [-]")
     keys: dict[str, RandomKey] = Field(default_factory=dict, description="key -> bounds")
 
 
