@@ -48,6 +48,7 @@ import yaml
 
 from ..exceptions import SchedulerError, SweepBusy, SweepFolderDamaged, SweepTooLarge
 from ..outputs import write_text_atomic
+from ..progress import Progress
 from .spec import (
     STEP_SECONDS,
     Cell,
@@ -181,45 +182,24 @@ def _batches(cells: list[Cell], workers: int) -> list[list[Cell]]:
     return [cells[i : i + size] for i in range(0, len(cells), size)]
 
 
-class _Progress:
-    """A live bar on a terminal (tqdm), else a plain line every 10 %."""
+class _Progress(Progress):
+    """The sweep's progress: cells, and how many were not ok."""
 
     def __init__(self, total: int, done: int, diverged: int, enabled: bool, out=sys.stderr):
-        self.total, self.done, self.diverged = total, done, diverged
-        self.start_done = done
-        self.enabled, self.out = enabled, out
-        self.t0 = time.monotonic()
-        self.next_tenth = (10 * done // max(total, 1) + 1) if total else 11
-        self.bar = None
-        if enabled and getattr(out, "isatty", lambda: False)():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, initial=done, unit="cell", file=out, dynamic_ncols=True)
-            self.bar.set_postfix(diverged=diverged)
+        super().__init__(total, done, enabled, "cell", out, diverged=diverged)
+        self.diverged = diverged
 
     def update(self, rows: list[dict]) -> None:
-        self.done += len(rows)
         self.diverged += sum(1 for r in rows if r.get("status") != "ok")
-        if not self.enabled:
-            return
-        if self.bar is not None:
-            self.bar.update(len(rows))
-            self.bar.set_postfix(diverged=self.diverged)
-            return
-        if self.total and self.done * 10 >= self.next_tenth * self.total:
-            rate = (self.done - self.start_done) / max(time.monotonic() - self.t0, 1e-9)
-            eta = (self.total - self.done) / rate if rate > 0 else float("inf")
-            print(
-                f"sweep: {self.done}/{self.total} cells ({100 * self.done // self.total} %), "
-                f"{self.diverged} not ok, {rate:.2f} cells/s, ETA {eta:.0f} s",
-                file=self.out,
-                flush=True,
-            )
-            self.next_tenth = 10 * self.done // self.total + 1
+        self.advance(len(rows), self._line, diverged=self.diverged)
 
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
+    def _line(self, p: Progress) -> str:
+        rate = p.rate
+        eta = (p.total - p.done) / rate if rate > 0 else float("inf")
+        return (
+            f"sweep: {p.done}/{p.total} cells ({100 * p.done // p.total} %), "
+            f"{self.diverged} not ok, {rate:.2f} cells/s, ETA {eta:.0f} s"
+        )
 
 
 _ADDRESS = re.compile(

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 import sys
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +31,7 @@ from typing import Any
 import yaml
 
 from ..outputs import write_text_atomic
+from ..progress import Progress
 from .objective import judge
 from .spec import TuneError, TuneSetup, TuneSpec, load_tune, prepare
 
@@ -130,41 +130,20 @@ def _suggest(trial, setup: TuneSetup) -> dict[str, float]:
     return values
 
 
-class _Bar:
-    """A live tqdm bar with the best value so far on a terminal, else a line every 10 %."""
+class _Bar(Progress):
+    """The tune's progress: trials, with the best value so far and the infeasible count."""
 
     def __init__(self, total: int, done: int, enabled: bool, out=sys.stderr):
-        self.total, self.done, self.start = total, done, done
-        self.enabled, self.out = enabled, out
-        self.t0 = time.monotonic()
-        self.next_tenth = 10 * done // max(total, 1) + 1
-        self.bar = None
-        if enabled and getattr(out, "isatty", lambda: False)():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, initial=done, unit="trial", file=out, dynamic_ncols=True)
+        super().__init__(total, done, enabled, "trial", out)
 
     def update(self, best: str, infeasible: int) -> None:
-        self.done += 1
-        if not self.enabled:
-            return
-        if self.bar is not None:
-            self.bar.update(1)
-            self.bar.set_postfix(best=best, infeasible=infeasible)
-            return
-        if self.done * 10 >= self.next_tenth * self.total:
-            rate = (self.done - self.start) / max(time.monotonic() - self.t0, 1e-9)
-            print(
-                f"tune: {self.done}/{self.total} trials, best {best}, {infeasible} infeasible, "
-                f"{rate:.2f} trials/s",
-                file=self.out,
-                flush=True,
+        def line(p: Progress) -> str:
+            return (
+                f"tune: {p.done}/{p.total} trials, best {best}, {infeasible} infeasible, "
+                f"{p.rate:.2f} trials/s"
             )
-            self.next_tenth = 10 * self.done // self.total + 1
 
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
+        self.advance(1, line, best=best, infeasible=infeasible)
 
 
 def _storage(out: Path):
