@@ -382,3 +382,14 @@ def test_two_objectives_make_a_pareto_study(tmp_path):
     points = {r["trial"]: (r["value"], r["value_1"]) for r in _rows(out) if r["value"] is not None}
     best = points[result.best_number]
     assert not any(p[0] <= best[0] and p[1] <= best[1] and p != best for p in points.values())
+
+
+def test_listing_of_a_tune_file_names_every_tuned_key():
+    """The `configs` line of each shipped tune file names its base config, every key its
+    spec tunes, its trials and its scenario count, read from the validated spec."""
+    for name, path, text in shipped_tunes():
+        setup = load_tune(name)
+        for dim in setup.dimensions:
+            assert dim.key.rsplit(".", 1)[-1] in text, (name, dim.key, text)
+        assert f"{setup.spec.trials} trials x {len(setup.spec.scenarios)} scenarios" in text
+        assert yaml.safe_load(path.read_text())["config"] in text

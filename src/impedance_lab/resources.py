@@ -30,6 +30,7 @@ __all__ = [
     "shipped_tunes",
     "studies_dir",
     "study_description",
+    "tune_description",
     "tunes_dir",
 ]
 
@@ -168,9 +169,34 @@ def shipped_tunes() -> list[tuple[str, Path, str]]:
     """(name, path, description) of every shipped tune file (``studies/<study>/<name>.yaml``),
     sorted."""
     return [
-        (f"{p.parent.name}/{p.stem}", p, study_description(p))
+        (f"{p.parent.name}/{p.stem}", p, tune_description(p))
         for p in sorted(tunes_dir().glob("*/*.yaml"))
     ]
+
+
+def tune_description(path: Path) -> str:
+    """A tune file's ``description:`` and what it tunes, read from the file itself
+    ("DAC: K1, Lambda, M_d on paper/dac_1ms; 150 trials x 5 scenarios"), so the listing
+    never goes stale."""
+    from .config.yaml_io import read_yaml_text
+
+    text = study_description(path)
+    try:
+        data = read_yaml_text(path.read_bytes(), str(path))
+    except ImpedanceLabError:
+        return text
+    if not isinstance(data, dict):
+        return text
+    params = data.get("params")
+    if isinstance(params, dict) and params:
+        text += ": " + ", ".join(str(key).rsplit(".", 1)[-1] for key in params)
+    if isinstance(data.get("config"), str):
+        text += f" on {data['config']}"
+    trials, scenarios = data.get("trials"), data.get("scenarios")
+    if isinstance(trials, int):
+        n = len(scenarios) if isinstance(scenarios, list) and scenarios else 1
+        text += f"; {trials} trials x {n} scenario{'s' if n != 1 else ''}"
+    return text
 
 
 def resolve_study(name_or_path: str | Path) -> Path:
