@@ -1401,6 +1401,33 @@ CASES_21B = [
         ],
         "simulation.actuator_faults[0].kind",
     ),
+    # ---- the URDF's joint dynamics (robot.urdf_dynamics)
+    (
+        "robot-urdf-dynamics-unknown-word",
+        lambda d, w, g: ["run", DAC, "--set", "robot.urdf_dynamics=add"],
+        "robot.urdf_dynamics",
+    ),
+    (
+        "robot-urdf-dynamics-not-a-string",
+        lambda d, w, g: ["run", DAC, "--set", "robot.urdf_dynamics=[apply]"],
+        "robot.urdf_dynamics",
+    ),
+    (
+        "urdf-negative-damping",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint2", "<axis", '<dynamics damping="-0.5"/><axis')),
+        ],
+        "robot.urdf: joint 'joint2' declares <dynamics damping=\"-0.5\">",
+    ),
+    (
+        "urdf-negative-friction",
+        lambda d, w, g: [
+            "run",
+            _urdf(d, _edit_joint("joint1", "<axis", '<dynamics friction="-2"/><axis')),
+        ],
+        "Some components of min_dry_friction are greater than max_dry_friction",
+    ),
 ]
 
 

@@ -567,6 +567,25 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         {"simulation.singularity=damped"},
     ),
     "engine_python": ("paper/dac_1ms", ["simulation.engine=python"], {"simulation.engine=python"}),
+    # ---- the URDF's joint dynamics (robot.urdf_dynamics): damping and Coulomb friction from
+    # the URDF (the paper's arm with <dynamics> declared; the double pendulum's damping), the
+    # switch off, and robot.joint_friction replacing the URDF's values
+    "urdf_dynamics_apply": (
+        "paper/iac_1ms",
+        [f"robot.urdf={CONFIGS.parent / 'tests' / 'data' / 'urdf' / 'puma560_planar_dynamics.urdf'}"],
+        {"robot.urdf_dynamics=apply"},
+    ),
+    "urdf_dynamics_double_pendulum": ("double_pendulum/iac", [], {"robot.urdf_dynamics=apply"}),
+    "urdf_dynamics_ignore": (
+        "double_pendulum/iac",
+        ["robot.urdf_dynamics=ignore"],
+        {"robot.urdf_dynamics=ignore"},
+    ),
+    "urdf_dynamics_replaced": (
+        "double_pendulum/dac",
+        ["robot.joint_friction={viscous: [0.2, 0.1], coulomb: 0.05}"],
+        {"robot.joint_friction"},
+    ),
 }
 
 

@@ -6,6 +6,9 @@
   centre of mass at l/2 on the link axis, Izz = m l^2/12 about the centre of mass.
   Both joints rotate about world +z; the arm moves in the vertical x-y plane (gravity along -y is
   set by the experiment, not by this file). Frame "tool" is at the tip of link 2.
+  The paper's arm is frictionless (its eq. 1 has no friction term): no joint declares a
+  <dynamics> element, so the URDF's damping and friction are 0 and robot.urdf_dynamics: apply
+  adds nothing to the plant.
 -->
 <robot name="puma560_planar">
   <material name="base_grey"><color rgba="0.35 0.35 0.38 1"/></material>

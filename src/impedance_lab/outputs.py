@@ -196,6 +196,8 @@ def write_run(
         data["faults"] = list(result.meta.get("faults", []))
         if result.meta.get("controller_info"):
             data["controller_info"] = result.meta["controller_info"]
+        if "joint_friction" in result.meta:
+            data["joint_friction"] = result.meta["joint_friction"]
         data["engine"] = result.meta.get("engine", "python")
         data.update(provenance)
         write_json(stage / "metrics.json", data)

@@ -265,20 +265,51 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
 
 
 def joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
+    """The plant's joint friction: ``robot.joint_friction`` when given (it replaces the URDF's
+    values on every joint), else the plant URDF's ``<dynamics damping friction>`` (as Pinocchio
+    reads them into ``model.damping`` and ``model.friction``, of the reduced model when joints
+    are locked) unless ``robot.urdf_dynamics: ignore``; None when every value is zero (the
+    frictionless plant, bit for bit as without friction)."""
     from ..simulation import JointFriction
+    from .schema import JointFrictionConfig
 
-    jf = cfg.robot.joint_friction
-    if jf is None:
+    rc = cfg.robot
+    jf = rc.joint_friction
+    if jf is not None:
+        at = ctx.at("robot.joint_friction")
+        viscous = at.vector("viscous", jf.viscous, robot.nv, "one per joint in N·m·s/rad")
+        coulomb = at.vector("coulomb", jf.coulomb, robot.nv, "one per joint in N·m")
+        for key, value in (("viscous", viscous), ("coulomb", coulomb)):
+            if value is not None and np.any(value < 0):
+                at.problem(key, "must be non-negative")
+        ctx.check()
+        assert viscous is not None and coulomb is not None
+        return JointFriction(viscous, coulomb, jf.slip_speed, ("config",) * robot.nv)
+    if rc.urdf_dynamics == "ignore":
         return None
-    at = ctx.at("robot.joint_friction")
-    viscous = at.vector("viscous", jf.viscous, robot.nv, "one per joint in N·m·s/rad")
-    coulomb = at.vector("coulomb", jf.coulomb, robot.nv, "one per joint in N·m")
-    for key, value in (("viscous", viscous), ("coulomb", coulomb)):
-        if value is not None and np.any(value < 0):
-            at.problem(key, "must be non-negative")
+    viscous = np.array(robot.model.damping, float)  # [N·m·s/rad | N·s/m], (nv,)
+    coulomb = np.array(robot.model.friction, float)  # [N·m | N], (nv,)
+    key = "robot.urdf" if rc.urdf else "robot.stock"
+    model = robot.model
+    for j in range(1, model.njoints):
+        sl = slice(model.joints[j].idx_v, model.joints[j].idx_v + model.joints[j].nv)
+        for attr, values in (("damping", viscous[sl]), ("friction", coulomb[sl])):
+            if not (np.all(np.isfinite(values)) and np.all(values >= 0)):
+                ctx.problems.append(
+                    (
+                        key,
+                        f"joint {model.names[j]!r} declares <dynamics {attr}="
+                        f"\"{', '.join(f'{v:g}' for v in values)}\">: it must be a finite "
+                        "number >= 0; fix the URDF, or set robot.urdf_dynamics: ignore or "
+                        "robot.joint_friction",
+                    )
+                )
     ctx.check()
-    assert viscous is not None and coulomb is not None
-    return JointFriction(viscous, coulomb, jf.slip_speed)
+    if not (np.any(viscous) or np.any(coulomb)):
+        return None
+    sources = tuple("urdf" if b or c else "none" for b, c in zip(viscous, coulomb, strict=True))
+    slip_speed = JointFrictionConfig.model_fields["slip_speed"].default  # [rad/s]
+    return JointFriction(viscous, coulomb, float(slip_speed), sources)
 
 
 def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):

@@ -24,7 +24,7 @@ from .plant import Plant
 if TYPE_CHECKING:
     from .result import Result
 
-__all__ = ["DivergenceLimits", "Experiment", "run_meta"]
+__all__ = ["DivergenceLimits", "Experiment", "applied_joint_friction", "run_meta"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +114,29 @@ class Experiment:
         return result
 
 
+def applied_joint_friction(robot: RobotModel, friction: Any) -> dict[str, dict]:
+    """What joint friction the plant applies, per joint name of the (reduced) plant model:
+    ``viscous`` b [N·m·s/rad | N·s/m], ``coulomb`` τ_c [N·m | N] and ``source`` (``config``
+    for ``robot.joint_friction``, ``urdf`` for the URDF's ``<dynamics>``, ``none``)."""
+    model = robot.model
+    out: dict[str, dict] = {}
+    for j in range(1, model.njoints):
+        i, n = model.joints[j].idx_v, model.joints[j].nv
+        if friction is None:
+            b, c, src = [0.0] * n, [0.0] * n, ["none"] * n
+        else:
+            b = [float(x) for x in friction.viscous[i : i + n]]
+            c = [float(x) for x in friction.coulomb[i : i + n]]
+            src = list(friction.sources[i : i + n]) if friction.sources else ["config"] * n
+        one = n == 1
+        out[model.names[j]] = {
+            "viscous": b[0] if one else b,
+            "coulomb": c[0] if one else c,
+            "source": src[0] if one else src,
+        }
+    return out
+
+
 def run_meta(exp: Experiment) -> dict:
     """The Result's ``meta`` of a run of ``exp``: its name, the faults and friction models in
     it (one line each) and the controller's facts; the same whichever engine runs it."""
@@ -126,8 +149,9 @@ def run_meta(exp: Experiment) -> dict:
         faults.append(f"actuator: {exp.actuator.describe()}")
     if plant.joint_friction is not None:
         jf = plant.joint_friction
+        origin = " (the URDF's <dynamics>)" if "urdf" in jf.sources else ""
         faults.append(
-            f"joint friction: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
+            f"joint friction{origin}: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
             f"{jf.coulomb.tolist()} N·m"
         )
     if wall is not None and not wall.plain:
@@ -137,6 +161,7 @@ def run_meta(exp: Experiment) -> dict:
         )
     if faults:
         meta["faults"] = faults
+    meta["joint_friction"] = applied_joint_friction(plant.robot, plant.joint_friction)
     info = exp.controller.info()
     if info:
         meta["controller_info"] = info

@@ -38,17 +38,22 @@ class JointFriction(NamedTuple):
 
         τ_f = −b ∘ q̇ − τ_c ∘ q̇ / sqrt(q̇² + ω_s²)      [N·m]
 
-    the Coulomb part regularized below the slip speed ω_s, like the wall's friction.
+    the Coulomb part regularized below the slip speed ω_s, like the wall's friction. Not in
+    the paper (its arm is frictionless, eq. 1); the controllers do not know it.
 
     Attributes:
-        viscous: b per joint [N·m·s/rad], shape (nv,).
-        coulomb: τ_c per joint [N·m], shape (nv,).
+        viscous: b per joint [N·m·s/rad, N·s/m for a prismatic joint], shape (nv,).
+        coulomb: τ_c per joint [N·m, N for a prismatic joint], shape (nv,).
         slip_speed: ω_s [rad/s].
+        sources: Where each joint's values came from, per velocity coordinate: ``config``
+            (``robot.joint_friction``), ``urdf`` (the URDF's ``<dynamics>``) or ``none``;
+            empty: all ``config``.
     """
 
     viscous: np.ndarray
     coulomb: np.ndarray
     slip_speed: float
+    sources: tuple[str, ...] = ()
 
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled engine's ``JointFriction`` law."""
