@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pyarrow.parquet as pq
 import pytest
 import yaml
@@ -17,7 +18,7 @@ from impedance_lab.cli import main
 from impedance_lab.resources import shipped_tunes
 from impedance_lab.runner import run_config
 from impedance_lab.tune import load_tune, run_tune
-from impedance_lab.tune.cache import cached_config, worker_caches
+from impedance_lab.tune.cache import cached_config, worker_robot_cache
 from impedance_lab.tune.objective import judge
 
 from .conftest import CONFIGS
@@ -260,13 +261,73 @@ def test_worker_caches_give_the_same_run():
     cfg = load_config(path, ["task.duration=0.05"])
     fresh = compute_metrics(build_experiment(cfg, str(path)).run()).as_dict()
     raw = cfg.model_dump(mode="json")
-    hits = cache_stats()["robot_hits"]
+    hits = cache_stats()
     for _ in range(2):
-        with worker_caches():
-            exp = build_experiment(cached_config(raw, str(path)), str(path))
+        cfg = cached_config(raw, str(path))
+        exp = build_experiment(cfg, str(path), robot_cache=worker_robot_cache())
         cached = compute_metrics(exp.run()).as_dict()
         assert {k: cached[k] for k in EXACT} == {k: fresh[k] for k in EXACT}
-    assert cache_stats()["robot_hits"] > hits
+    after = cache_stats()
+    assert after["robot_hits"] > hits["robot_hits"] and after["param_hits"] > hits["param_hits"]
+
+
+def test_two_threads_building_different_configs_share_one_cache_and_get_their_robots():
+    """Two threads build different configs (the planar 3-link arm's and the double pendulum's
+    IAC, base parameters both) at the same time, 6 times each, through one shared
+    RobotCache: every build has its own config's plant and controller robots (same URDF,
+    joints, standard parameters as an uncached build), base parameters identified for and
+    bound to its own controller robot, and robots that no other build shares; the cache hits;
+    RobotModel.from_urdf is never replaced."""
+    import threading
+
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.robot import RobotModel
+    from impedance_lab.robot.cache import RobotCache
+
+    names = ("planar3/iac", "double_pendulum/iac")
+    cfgs = {n: load_config(CONFIGS / f"{n}.yaml", ["task.duration=0.05"]) for n in names}
+    fresh = {n: build_experiment(cfgs[n], n) for n in names}
+    original = RobotModel.__dict__["from_urdf"]
+    cache, barrier = RobotCache(), threading.Barrier(2)
+    built: dict[str, list] = {n: [] for n in names}
+    errors: list[BaseException] = []
+
+    def work(name):
+        try:
+            barrier.wait()
+            for _ in range(6):
+                built[name].append(build_experiment(cfgs[name], name, robot_cache=cache))
+        except BaseException as exc:  # reported below, in the main thread
+            errors.append(exc)
+
+    threads = [threading.Thread(target=work, args=(n,)) for n in names]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    assert RobotModel.__dict__["from_urdf"] is original
+    seen: set[int] = set()
+    for name in names:
+        ref = fresh[name]
+        for exp in built[name]:
+            for robot, expected in (
+                (exp.plant.robot, ref.plant.robot),
+                (exp.controller_robot, ref.controller_robot),
+            ):
+                assert robot.source == expected.source
+                assert robot.joint_names == expected.joint_names
+                np.testing.assert_array_equal(
+                    robot.standard_parameters(), expected.standard_parameters()
+                )
+                assert id(robot) not in seen
+                seen.add(id(robot))
+            param = exp.controller.parameterization
+            assert param.robot is exp.controller_robot
+            assert param.names == ref.controller.parameterization.names
+    stats = cache.stats()
+    assert stats["robot_misses"] == 2 and stats["robot_hits"] == 2 * 6 - 2
+    assert stats["param_misses"] == 2 and stats["param_hits"] == 2 * 6 - 2
 
 
 def test_shipped_tunes_validate_and_share_one_protocol():

@@ -98,6 +98,8 @@ class BuildContext:
         null_space: The posture task of a redundant arm (None when the task is square).
         singularity_damping: λ of damped least squares [m]; 0 unless
             ``simulation.singularity: damped``.
+        robot_cache: A :class:`~impedance_lab.robot.cache.RobotCache` the robots and base
+            parameterizations come from, or None (nothing cached; the default).
     """
 
     section: str
@@ -109,6 +111,7 @@ class BuildContext:
     source: str | None = None
     null_space: Any = None
     singularity_damping: float = 0.0
+    robot_cache: Any = None
 
     def at(self, section: str) -> BuildContext:
         """The same context for another section (problems stay shared)."""
@@ -122,6 +125,7 @@ class BuildContext:
             self.source,
             self.null_space,
             self.singularity_damping,
+            self.robot_cache,
         )
 
     def require_square(self, what: str) -> None:

@@ -41,8 +41,15 @@ def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     return stages
 
 
-def build_experiment(cfg: ExperimentConfig, source: str | None = None):
+def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cache=None):
     """Build the :class:`~impedance_lab.simulation.Experiment` of a validated config.
+
+    Args:
+        cfg: The validated config.
+        source: The config file, for messages.
+        robot_cache: A :class:`~impedance_lab.robot.cache.RobotCache` the robots and the IAC's
+            base parameters come from (shared by many builds, e.g. a tune worker's), or None
+            (the default: nothing cached).
 
     Raises:
         ConfigError: A shape or value that does not fit the robot (dotted key named).
@@ -51,7 +58,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     from ..outer_loop import HybridImpedance, critical_damping, selection_from_normal
     from ..simulation import DivergenceLimits, Experiment, Plant
 
-    (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source)
+    (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source, robot_cache)
     tc, sim = cfg.task, cfg.simulation
     from ..actuators import ActuatorChain
     from ..environment import SensorChain

@@ -55,12 +55,20 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
     ctx.check()
     gravity = [float(g) for g in np.asarray(gravity_or_none)]  # [m/s²], (3,)
 
+    cache = ctx.robot_cache
+
     def load(urdf: str | None):
         if urdf is None:
             assert rc.stock is not None  # the schema requires exactly one of urdf, stock
-            return RobotModel.from_example_robot_data(
-                rc.stock, rc.tool_frame, rc.task_axes, gravity
-            )
+            if cache is None:
+                return RobotModel.from_example_robot_data(
+                    rc.stock, rc.tool_frame, rc.task_axes, gravity
+                )
+            from ..robot.loading import stock_robot_urdf
+
+            urdf = str(stock_robot_urdf(rc.stock))
+        if cache is not None:
+            return cache.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
         return RobotModel.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
 
     plant_robot = load(rc.urdf)
@@ -341,8 +349,17 @@ def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     return NullSpaceTask(np.asarray(posture, float), K, D)
 
 
-def setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, BuildContext]:
+def setup(
+    cfg: ExperimentConfig, source: str | None, robot_cache: Any = None
+) -> tuple[PlantSetup, BuildContext]:
+    """The physical side and the build context of a config (problems collected, not raised).
+
+    Args:
+        robot_cache: A :class:`~impedance_lab.robot.cache.RobotCache` the robots (and the
+            IAC's base parameters) come from; None: nothing cached.
+    """
     ctx = BuildContext("", None, None, cfg.simulation.dt, cfg.task.duration, [], source)
+    ctx.robot_cache = robot_cache
     plant_robot, controller_robot = _robots(cfg, ctx)
     ctx.robot, ctx.plant_robot = controller_robot, plant_robot
     q0, dq0 = _initial_state(cfg, ctx, plant_robot, controller_robot)
@@ -401,9 +418,12 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
     ctx.check()
 
 
-def build_plant(cfg: ExperimentConfig, source: str | None = None) -> PlantSetup:
+def build_plant(
+    cfg: ExperimentConfig, source: str | None = None, robot_cache: Any = None
+) -> PlantSetup:
     """Only the physical side of a config (robots, initial state, wall): no controller is
-    built, no base parameters identified. Raises :class:`ConfigError` on any problem."""
-    setup_, ctx = setup(cfg, source)
+    built, no base parameters identified. Raises :class:`ConfigError` on any problem.
+    ``robot_cache``: as for :func:`setup`."""
+    setup_, ctx = setup(cfg, source, robot_cache)
     ctx.check()
     return setup_

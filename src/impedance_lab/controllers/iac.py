@@ -174,6 +174,8 @@ class PassivityAdaptiveController(Controller):
                 PaperParameterization(ctx.robot)
                 if config.parameters == "paper"
                 else BaseParameterization(ctx.robot)
+                if ctx.robot_cache is None
+                else ctx.robot_cache.base_parameterization(ctx.robot)
             )
         except ImpedanceLabError as exc:
             ctx.problem("parameters", f"{exc} (use parameters: base for other arms)")

@@ -5,42 +5,32 @@ loading its robot (parsing the URDF, building Pinocchio's model, identifying the
 parameters by QR over random states) cost several times the run itself on small arms, so each
 worker process keeps:
 
-* validated configs, keyed by the hash of their raw mapping;
-* robot models, keyed by the URDF file (resolved path, size, modification time), the tool
-  frame, the task axes and gravity; each use gets its own :meth:`RobotModel.copy`;
-* base parameterizations, keyed by the URDF text, the tool frame, the task axes, gravity and
-  the standard parameters (so a payload or another URDF gets its own); each use gets a shallow
-  copy bound to the robot it is built for.
+* validated configs, keyed by the hash of their raw mapping and the config's source;
+* one :class:`~impedance_lab.robot.cache.RobotCache` (robot models and base
+  parameterizations), handed explicitly to
+  :func:`~impedance_lab.config.build_experiment` by the trial cell.
 
-The caches are installed only inside :func:`worker_caches` (a trial cell), so nothing else in
-the package sees them.
+Nothing is patched: the caches are guarded by locks, so a worker running several cells at
+once (``--nthreads`` > 1) builds each with its own robots.
 """
 
 from __future__ import annotations
 
-import contextlib
-import copy
 import hashlib
 import json
+import threading
 from collections import OrderedDict
-from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
-__all__ = ["cache_stats", "cached_config", "worker_caches"]
+from ..robot.cache import RobotCache
+
+__all__ = ["cache_stats", "cached_config", "worker_robot_cache"]
 
 _LIMIT = 256
 _configs: OrderedDict[str, Any] = OrderedDict()
-_robots: OrderedDict[tuple, Any] = OrderedDict()
-_params: OrderedDict[tuple, Any] = OrderedDict()
-_stats = {"config_hits": 0, "config_misses": 0, "robot_hits": 0, "robot_misses": 0}
-
-
-def _remember(cache: OrderedDict, key: Any, value: Any) -> None:
-    cache[key] = value
-    cache.move_to_end(key)
-    while len(cache) > _LIMIT:
-        cache.popitem(last=False)
+_lock = threading.Lock()
+_stats = {"config_hits": 0, "config_misses": 0}
+_robot_cache = RobotCache(_LIMIT)
 
 
 def raw_hash(raw: dict) -> str:
@@ -54,79 +44,27 @@ def cached_config(raw: dict, source: str):
     from ..config import validate_config
 
     key = raw_hash(raw) + "\0" + source
-    cfg = _configs.get(key)
+    with _lock:
+        cfg = _configs.get(key)
+        _stats["config_hits" if cfg is not None else "config_misses"] += 1
+        if cfg is not None:
+            _configs.move_to_end(key)
     if cfg is None:
-        _stats["config_misses"] += 1
         cfg = validate_config(raw, source)
-        _remember(_configs, key, cfg)
-    else:
-        _stats["config_hits"] += 1
-        _configs.move_to_end(key)
+        with _lock:
+            _configs[key] = cfg
+            while len(_configs) > _LIMIT:
+                _configs.popitem(last=False)
     return cfg
 
 
+def worker_robot_cache() -> RobotCache:
+    """This process's robot cache, for :func:`~impedance_lab.config.build_experiment`."""
+    return _robot_cache
+
+
 def cache_stats() -> dict[str, int]:
-    """Hits and misses of this process's caches so far."""
-    return dict(_stats)
-
-
-@contextlib.contextmanager
-def worker_caches() -> Iterator[None]:
-    """Within the block, robot models and base parameterizations come from this process's
-    caches (the classes' own constructors are restored afterwards)."""
-    from ..controllers import iac
-    from ..robot.model import RobotModel
-
-    original_from_urdf = RobotModel.__dict__["from_urdf"]
-    original_base = iac.BaseParameterization
-
-    def from_urdf(cls, path, tool_frame, task_axes=("x", "y"), gravity=(0.0, -9.81, 0.0)):
-        p = Path(path)
-        try:
-            st = p.resolve().stat()
-            key: tuple | None = (
-                str(p.resolve()),
-                st.st_size,
-                st.st_mtime_ns,
-                tool_frame,
-                tuple(task_axes),
-                tuple(float(g) for g in gravity),
-            )
-        except OSError:
-            key = None  # let the real constructor report the missing file
-        if key is None:
-            return original_from_urdf.__func__(cls, path, tool_frame, task_axes, gravity)
-        robot = _robots.get(key)
-        if robot is None:
-            _stats["robot_misses"] += 1
-            robot = original_from_urdf.__func__(cls, path, tool_frame, task_axes, gravity)
-            _remember(_robots, key, robot)
-        else:
-            _stats["robot_hits"] += 1
-        return robot.copy()
-
-    def base_parameterization(robot, *args, **kwargs):
-        key = (
-            robot.urdf_xml,
-            robot.tool_frame,
-            tuple(robot.task_axes),
-            tuple(float(g) for g in robot.gravity),
-            robot.standard_parameters().tobytes(),
-            repr(args),
-            repr(sorted(kwargs.items())),
-        )
-        found = _params.get(key)
-        if found is None:
-            found = original_base(robot, *args, **kwargs)
-            _remember(_params, key, found)
-        bound = copy.copy(found)
-        bound.robot = robot
-        return bound
-
-    RobotModel.from_urdf = classmethod(from_urdf)  # type: ignore[method-assign,assignment]
-    iac.BaseParameterization = base_parameterization  # type: ignore[misc,assignment]
-    try:
-        yield
-    finally:
-        RobotModel.from_urdf = original_from_urdf  # type: ignore[method-assign]
-        iac.BaseParameterization = original_base  # type: ignore[misc]
+    """Hits and misses of this process's caches so far (configs, robots, base parameters)."""
+    with _lock:
+        stats = dict(_stats)
+    return stats | _robot_cache.stats()

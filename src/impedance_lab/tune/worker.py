@@ -36,15 +36,14 @@ def run_trial_cell(
     from ..metrics import compute_metrics
     from ..resources import data_root as local_root
     from ..sweep.engine import _translate
-    from .cache import cached_config, worker_caches
+    from .cache import cached_config, worker_robot_cache
 
     start = time.perf_counter()
     row: dict[str, Any] = {"trial": trial, "scenario": scenario}
     try:
         raw = _translate(raw, (data_root, str(local_root())))
-        with worker_caches():
-            cfg = cached_config(raw, source)
-            experiment = build_experiment(cfg, source)
+        cfg = cached_config(raw, source)
+        experiment = build_experiment(cfg, source, robot_cache=worker_robot_cache())
         row.update(compute_metrics(experiment.run()).as_dict())
     except ImpedanceLabError as exc:
         row.update(status="error", reason=" ".join(str(exc).split()))
