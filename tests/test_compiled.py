@@ -572,7 +572,9 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
     # switch off, and robot.joint_friction replacing the URDF's values
     "urdf_dynamics_apply": (
         "paper/iac_1ms",
-        [f"robot.urdf={CONFIGS.parent / 'tests' / 'data' / 'urdf' / 'puma560_planar_dynamics.urdf'}"],
+        [
+            f"robot.urdf={CONFIGS.parent / 'tests' / 'data' / 'urdf' / 'puma560_planar_dynamics.urdf'}"
+        ],
         {"robot.urdf_dynamics=apply"},
     ),
     "urdf_dynamics_double_pendulum": ("double_pendulum/iac", [], {"robot.urdf_dynamics=apply"}),

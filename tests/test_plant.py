@@ -90,9 +90,7 @@ def test_urdf_coulomb_friction_is_the_regularized_law(rng):
         law = -B_URDF * dq - TC_URDF * dq / np.sqrt(dq**2 + SLIP**2)
         np.testing.assert_allclose(jf.torque(dq), law, rtol=1e-15, atol=0)
     fast = np.array([30.0, -40.0])
-    np.testing.assert_allclose(
-        jf.torque(fast), -B_URDF * fast - TC_URDF * np.sign(fast), rtol=1e-6
-    )
+    np.testing.assert_allclose(jf.torque(fast), -B_URDF * fast - TC_URDF * np.sign(fast), rtol=1e-6)
 
 
 def test_ignore_gives_exactly_the_frictionless_run(tmp_path):
@@ -102,7 +100,9 @@ def test_ignore_gives_exactly_the_frictionless_run(tmp_path):
     bare = tmp_path / "bare.urdf"
     bare.write_text(re.sub(r"<dynamics[^>]*/>", "", text))
     short = ["task.duration=0.1", *SHORT]
-    ignored = _experiment(PAPER_IAC, [f"robot.urdf={DYN_URDF}", "robot.urdf_dynamics=ignore", *short])
+    ignored = _experiment(
+        PAPER_IAC, [f"robot.urdf={DYN_URDF}", "robot.urdf_dynamics=ignore", *short]
+    )
     plain = _experiment(PAPER_IAC, [f"robot.urdf={bare}", *short])
     applied = _experiment(PAPER_IAC, [f"robot.urdf={DYN_URDF}", *short])
     assert ignored.plant.joint_friction is None and plain.plant.joint_friction is None

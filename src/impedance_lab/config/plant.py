@@ -307,7 +307,7 @@ def joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
                     (
                         key,
                         f"joint {model.names[j]!r} declares <dynamics {attr}="
-                        f"\"{', '.join(f'{v:g}' for v in values)}\">: it must be a finite "
+                        f'"{", ".join(f"{v:g}" for v in values)}">: it must be a finite '
                         "number >= 0; fix the URDF, or set robot.urdf_dynamics: ignore or "
                         "robot.joint_friction",
                     )
