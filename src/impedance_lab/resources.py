@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import importlib.resources
 import re
+from collections.abc import Callable
 from pathlib import Path
 
 from .exceptions import ConfigError, ImpedanceLabError
 
 __all__ = [
+    "config_beside",
     "config_files",
     "config_name",
     "configs_dir",
@@ -134,6 +136,30 @@ def resolve_config(name_or_path: str | Path) -> Path:
             )
         ]
     )
+
+
+def config_beside(
+    config: str, base_dir: str | Path, beside: str, fail: Callable[[str], Exception]
+) -> Path:
+    """The ``config`` entry of a sweep or tune file: the file ``base_dir / config`` if there is
+    one, else the shipped config of that name.
+
+    Args:
+        config: The entry, a path relative to the spec file or a shipped name.
+        base_dir: The spec file's folder.
+        beside: What the spec file is, for the message (e.g. ``the sweep``).
+        fail: Makes the caller's error from the one-line message.
+
+    Raises:
+        Exception: ``fail(message)`` when it is neither.
+    """
+    candidate = Path(base_dir) / config
+    if candidate.is_file():
+        return candidate
+    try:
+        return resolve_config(config)
+    except ConfigError:
+        raise fail(f"{config!r} is neither a file beside {beside} nor a shipped config") from None
 
 
 def studies_dir() -> Path:

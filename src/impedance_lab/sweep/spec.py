@@ -36,7 +36,7 @@ from ..config.build import build_experiment
 from ..config.errors import format_errors, short_repr
 from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
 from ..exceptions import ConfigError, ImpedanceLabError, SweepError
-from ..resources import resolve_config
+from ..resources import config_beside
 
 __all__ = [
     "Cell",
@@ -463,12 +463,5 @@ def _first(exc: ImpedanceLabError) -> str:
 
 
 def _config_path(config: str, base_dir: Path) -> Path:
-    candidate = base_dir / config
-    if candidate.is_file():
-        return candidate
-    try:
-        return resolve_config(config)
-    except ConfigError:
-        raise SweepError(
-            f"configs: {config!r} is neither a file beside the sweep nor a shipped config"
-        ) from None
+    """A ``configs`` entry of a sweep (:func:`~impedance_lab.resources.config_beside`)."""
+    return config_beside(config, base_dir, "the sweep", lambda m: SweepError(f"configs: {m}"))

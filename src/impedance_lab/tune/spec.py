@@ -33,6 +33,7 @@ from ..config.errors import format_errors, short_repr
 from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
 from ..exceptions import ConfigError, ImpedanceLabError
 from ..metrics import Metrics
+from ..resources import config_beside
 
 __all__ = [
     "OBJECTIVE_METRICS",
@@ -240,22 +241,6 @@ def load_tune(path: str | Path) -> TuneSetup:
     return prepare(spec, path.parent, str(path), path)
 
 
-def _config_path(config: str, base_dir: Path, where: str) -> Path:
-    from ..resources import resolve_config
-
-    candidate = base_dir / config
-    if candidate.is_file():
-        return candidate
-    try:
-        return resolve_config(config)
-    except ConfigError:
-        raise _fail(
-            where,
-            "config",
-            f"{config!r} is neither a file beside the tune file nor a shipped config",
-        ) from None
-
-
 def _lookup(tree: Any, key: str) -> tuple[bool, Any, list[str]]:
     """(found, value, valid keys at the level where the lookup stopped)."""
     node = tree
@@ -273,7 +258,9 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
         TuneError: The first problem, one line with its dotted key.
     """
     base_dir = Path(base_dir).resolve()
-    config_path = _config_path(spec.config, base_dir, where)
+    config_path = config_beside(
+        spec.config, base_dir, "the tune file", lambda m: _fail(where, "config", m)
+    )
     try:
         base = apply_overrides(load_raw(config_path), spec.set, cwd=base_dir)
         cfg = validate_config(base, str(config_path))
