@@ -62,7 +62,7 @@ def test_a_free_swinging_arm_loses_energy_at_the_urdf_friction_power():
     plant = _plant(PAPER_IAC, [f"robot.urdf={DYN_URDF}"])
     robot, jf = plant.robot, plant.joint_friction
     free = Plant(robot, None, 1, jf)
-    dt, steps = 1e-3, 2000
+    dt, steps = 5e-4, 4000
     y = np.array([-1.0, 1.2, 0.0, 0.0])
     energy, power = [], []
     for k in range(steps + 1):
@@ -74,7 +74,7 @@ def test_a_free_swinging_arm_loses_energy_at_the_urdf_friction_power():
     p = np.array(power)
     dissipated = dt / 3.0 * (p[0] + p[-1] + 4.0 * p[1:-1:2].sum() + 2.0 * p[2:-1:2].sum())
     lost = energy[0] - energy[-1]
-    assert dissipated > 1.0  # [J]: the friction matters over the 2 s swing
+    assert dissipated > 10.0  # [J]: the friction matters over the 2 s swing (17 J)
     assert abs(lost - dissipated) <= 1e-7 * dissipated, (lost, dissipated)
 
 

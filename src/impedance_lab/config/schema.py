@@ -112,11 +112,11 @@ class RobotConfig(_Strict):
     joint_friction: JointFrictionConfig | None = Field(
         None,
         description="viscous and Coulomb joint friction of the plant only; when given it "
-        "replaces the URDF's <dynamics> values on every joint (urdf_dynamics then has no effect)",
+        "replaces the URDF's `<dynamics>` values on every joint (urdf_dynamics then has no effect)",
     )
     urdf_dynamics: Literal["apply", "ignore"] = Field(
         "apply",
-        description="the plant URDF's <dynamics damping friction> per joint: apply them as the "
+        description="the plant URDF's `<dynamics damping friction>` per joint: apply them as the "
         "plant's joint friction (viscous b = damping [N·m·s/rad | N·s/m], Coulomb τ_c = friction "
         "[N·m | N], regularized with ω_s = 0.01 rad/s as joint_friction is; the controllers do "
         "not know it), or ignore them (a frictionless plant). robot.joint_friction, when given, "
