@@ -55,12 +55,20 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
     ctx.check()
     gravity = [float(g) for g in np.asarray(gravity_or_none)]  # [m/s²], (3,)
 
+    cache = ctx.robot_cache
+
     def load(urdf: str | None):
         if urdf is None:
             assert rc.stock is not None  # the schema requires exactly one of urdf, stock
-            return RobotModel.from_example_robot_data(
-                rc.stock, rc.tool_frame, rc.task_axes, gravity
-            )
+            if cache is None:
+                return RobotModel.from_example_robot_data(
+                    rc.stock, rc.tool_frame, rc.task_axes, gravity
+                )
+            from ..robot.loading import stock_robot_urdf
+
+            urdf = str(stock_robot_urdf(rc.stock))
+        if cache is not None:
+            return cache.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
         return RobotModel.from_urdf(urdf, rc.tool_frame, rc.task_axes, gravity)
 
     plant_robot = load(rc.urdf)
@@ -265,20 +273,51 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
 
 
 def joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
+    """The plant's joint friction: ``robot.joint_friction`` when given (it replaces the URDF's
+    values on every joint), else the plant URDF's ``<dynamics damping friction>`` (as Pinocchio
+    reads them into ``model.damping`` and ``model.friction``, of the reduced model when joints
+    are locked) unless ``robot.urdf_dynamics: ignore``; None when every value is zero (the
+    frictionless plant, bit for bit as without friction)."""
     from ..simulation import JointFriction
+    from .schema import JointFrictionConfig
 
-    jf = cfg.robot.joint_friction
-    if jf is None:
+    rc = cfg.robot
+    jf = rc.joint_friction
+    if jf is not None:
+        at = ctx.at("robot.joint_friction")
+        viscous = at.vector("viscous", jf.viscous, robot.nv, "one per joint in N·m·s/rad")
+        coulomb = at.vector("coulomb", jf.coulomb, robot.nv, "one per joint in N·m")
+        for key, value in (("viscous", viscous), ("coulomb", coulomb)):
+            if value is not None and np.any(value < 0):
+                at.problem(key, "must be non-negative")
+        ctx.check()
+        assert viscous is not None and coulomb is not None
+        return JointFriction(viscous, coulomb, jf.slip_speed, ("config",) * robot.nv)
+    if rc.urdf_dynamics == "ignore":
         return None
-    at = ctx.at("robot.joint_friction")
-    viscous = at.vector("viscous", jf.viscous, robot.nv, "one per joint in N·m·s/rad")
-    coulomb = at.vector("coulomb", jf.coulomb, robot.nv, "one per joint in N·m")
-    for key, value in (("viscous", viscous), ("coulomb", coulomb)):
-        if value is not None and np.any(value < 0):
-            at.problem(key, "must be non-negative")
+    viscous = np.array(robot.model.damping, float)  # [N·m·s/rad | N·s/m], (nv,)
+    coulomb = np.array(robot.model.friction, float)  # [N·m | N], (nv,)
+    key = "robot.urdf" if rc.urdf else "robot.stock"
+    model = robot.model
+    for j in range(1, model.njoints):
+        sl = slice(model.joints[j].idx_v, model.joints[j].idx_v + model.joints[j].nv)
+        for attr, values in (("damping", viscous[sl]), ("friction", coulomb[sl])):
+            if not (np.all(np.isfinite(values)) and np.all(values >= 0)):
+                ctx.problems.append(
+                    (
+                        key,
+                        f"joint {model.names[j]!r} declares <dynamics {attr}="
+                        f'"{", ".join(f"{v:g}" for v in values)}">: it must be a finite '
+                        "number >= 0; fix the URDF, or set robot.urdf_dynamics: ignore or "
+                        "robot.joint_friction",
+                    )
+                )
     ctx.check()
-    assert viscous is not None and coulomb is not None
-    return JointFriction(viscous, coulomb, jf.slip_speed)
+    if not (np.any(viscous) or np.any(coulomb)):
+        return None
+    sources = tuple("urdf" if b or c else "none" for b, c in zip(viscous, coulomb, strict=True))
+    slip_speed = JointFrictionConfig.model_fields["slip_speed"].default  # [rad/s]
+    return JointFriction(viscous, coulomb, float(slip_speed), sources)
 
 
 def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
@@ -310,8 +349,17 @@ def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     return NullSpaceTask(np.asarray(posture, float), K, D)
 
 
-def setup(cfg: ExperimentConfig, source: str | None) -> tuple[PlantSetup, BuildContext]:
+def setup(
+    cfg: ExperimentConfig, source: str | None, robot_cache: Any = None
+) -> tuple[PlantSetup, BuildContext]:
+    """The physical side and the build context of a config (problems collected, not raised).
+
+    Args:
+        robot_cache: A :class:`~impedance_lab.robot.cache.RobotCache` the robots (and the
+            IAC's base parameters) come from; None: nothing cached.
+    """
     ctx = BuildContext("", None, None, cfg.simulation.dt, cfg.task.duration, [], source)
+    ctx.robot_cache = robot_cache
     plant_robot, controller_robot = _robots(cfg, ctx)
     ctx.robot, ctx.plant_robot = controller_robot, plant_robot
     q0, dq0 = _initial_state(cfg, ctx, plant_robot, controller_robot)
@@ -370,9 +418,12 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
     ctx.check()
 
 
-def build_plant(cfg: ExperimentConfig, source: str | None = None) -> PlantSetup:
+def build_plant(
+    cfg: ExperimentConfig, source: str | None = None, robot_cache: Any = None
+) -> PlantSetup:
     """Only the physical side of a config (robots, initial state, wall): no controller is
-    built, no base parameters identified. Raises :class:`ConfigError` on any problem."""
-    setup_, ctx = setup(cfg, source)
+    built, no base parameters identified. Raises :class:`ConfigError` on any problem.
+    ``robot_cache``: as for :func:`setup`."""
+    setup_, ctx = setup(cfg, source, robot_cache)
     ctx.check()
     return setup_
