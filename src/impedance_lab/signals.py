@@ -6,7 +6,7 @@ the same controller object could drive a real arm.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -66,7 +66,8 @@ class NullSpaceTask(NamedTuple):
     """The joint posture a redundant arm holds in the null space of its task.
 
     Attributes:
-        posture: q₀ [rad], shape (nv,).
+        posture: q₀, a configuration [rad] (Pinocchio's q, shape (nq,); equal to the joint
+            angles for revolute arms).
         stiffness: K_n per joint [N·m/rad], shape (nv,).
         damping: D_n per joint [N·m·s/rad], shape (nv,).
     """
@@ -75,6 +76,11 @@ class NullSpaceTask(NamedTuple):
     stiffness: np.ndarray
     damping: np.ndarray
 
-    def torque(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        """τ₀ = K_n (q₀ − q) − D_n q̇ [N·m], shape (nv,)."""
-        return self.stiffness * (self.posture - q) - self.damping * dq
+    def offset(self, q: np.ndarray, robot: Any = None) -> np.ndarray:
+        """q₀ ⊖ q [rad], shape (nv,): q₀ − q, or ``robot.difference(q, q₀)`` when given (a
+        :class:`~impedance_lab.robot.RobotModel`; needed with continuous joints)."""
+        return self.posture - q if robot is None else robot.difference(q, self.posture)
+
+    def torque(self, q: np.ndarray, dq: np.ndarray, robot: Any = None) -> np.ndarray:
+        """τ₀ = K_n (q₀ ⊖ q) − D_n q̇ [N·m], shape (nv,) (see :meth:`offset`)."""
+        return self.stiffness * self.offset(q, robot) - self.damping * dq

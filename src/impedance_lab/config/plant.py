@@ -182,11 +182,15 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
     if ist.ik is not None:
         seed_value = ist.ik.seed if ist.ik.seed is not None else np.zeros(nv)
         seed = at.vector("ik.seed", seed_value, nv, "joint positions in rad")
+        if seed is not None:  # joint angles θ → Pinocchio's q (cos θ, sin θ: continuous)
+            seed = plant_robot.configuration(seed)
     if ref == "identity":
         R_ref = np.eye(3)
     elif ref == "initial":
         q_ref = ist.q if ist.q is not None else seed
         R_ref = None
+        if ist.q is not None and len(ist.q) == nv:
+            q_ref = plant_robot.configuration(ist.q)
         if q_ref is not None and len(q_ref) == plant_robot.nq:
             R_ref = plant_robot.tool_pose(q_ref).rotation_tool_in_world
     else:
@@ -198,7 +202,9 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
 
     q0 = None
     if ist.q is not None:
-        q0 = at.vector("q", ist.q, plant_robot.nq, "joint positions in rad")
+        theta0 = at.vector("q", ist.q, nv, "joint positions in rad")
+        # The user writes joint angles θ (one per joint); the state holds Pinocchio's q.
+        q0 = None if theta0 is None else plant_robot.configuration(theta0)
     elif ist.ik is not None:
         axes = ", ".join(plant_robot.task_axes)
         target = at.vector("ik.position", ist.ik.position, n, f"one per task axis {axes}")
@@ -302,7 +308,9 @@ def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     ns_d: Any = 5.0 if ns is None else ns.damping
     at = ctx.at("task.null_space")
     joints = "one per joint in rad"
-    posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else q0
+    posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else None
+    # The posture in joint angles θ becomes a configuration (cos θ, sin θ: continuous joints).
+    posture = q0 if ns_posture is None else None if posture is None else robot.configuration(posture)
     K = at.vector("stiffness", ns_k, robot.nv, "one per joint in N·m/rad")
     D = at.vector("damping", ns_d, robot.nv, "one per joint in N·m·s/rad")
     ctx.check()

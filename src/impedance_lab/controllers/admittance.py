@@ -93,7 +93,7 @@ class AdmittanceController(Controller):
         ctx.require_square(cls.name)
         M, D, K = (ctx.per_axis(k, getattr(config, k)) for k in ("M", "D", "K"))
         ctx.check()
-        q0 = np.zeros(ctx.robot.nq)
+        q0 = ctx.robot.neutral()
         return cls(ctx.robot, ctx.dt, M, D, K, config.inner_bandwidth, config.ik_gain, q0)
 
     def to_compiled(self, ctx: Any) -> Any:
@@ -131,9 +131,9 @@ class AdmittanceController(Controller):
         kin_r = self.robot.kinematics(self.q_r, np.zeros(self.robot.nv))
         correction = self.ik_gain * self.robot.task_difference(x_r, kin_r.position)
         dq_r = np.linalg.solve(kin_r.jacobian, dx_r + correction)  # [rad/s]
-        tau = self.Kp * (self.q_r - sample.q) + self.Kv * (dq_r - sample.dq)
+        tau = self.Kp * self.robot.difference(sample.q, self.q_r) + self.Kv * (dq_r - sample.dq)
         tau = tau + self.robot.gravity_torque(sample.q)
-        self.q_r = self.q_r + self.dt * dq_r
+        self.q_r = self.robot.integrate(self.q_r, self.dt * dq_r)  # q_r ⊕ T_s q̇_r
         self.admittance_step(target.f_d - sample.force)
         return tau
 

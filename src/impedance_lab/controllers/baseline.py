@@ -94,6 +94,6 @@ class InverseDynamicsController(Controller):
             P = dynamically_consistent(kin.jacobian, M, damping=self.damping)
             ddq = P.inverse @ (a - kin.jacobian_dot_times_dq)
             if self.null_space is not None:
-                tau0 = self.null_space.torque(sample.q, sample.dq)  # τ₀ [N·m]
+                tau0 = self.null_space.torque(sample.q, sample.dq, self.robot)  # τ₀ [N·m]
                 ddq = ddq + P.null @ np.linalg.solve(M, tau0)
         return self.robot.rnea(sample.q, sample.dq, ddq) + kin.jacobian.T @ sample.force

@@ -85,11 +85,12 @@ def per_axis(value, n: int) -> np.ndarray:
 
 def compiled_null_space(ctx: Any, task: Any, nv: int) -> Any:
     """The compiled ``NullSpace`` of a :class:`~impedance_lab.signals.NullSpaceTask` (inactive
-    for None): posture q₀ [rad], K_n [N·m/rad], D_n [N·m·s/rad], each (nv,)."""
+    for None): posture q₀ [rad] (a configuration, (nq,)), K_n [N·m/rad], D_n [N·m·s/rad],
+    each (nv,)."""
     out = ctx.engine.controllers.NullSpace()
     if task is not None:
         out.active = True
-        out.posture = per_axis(task.posture, nv)
+        out.posture = np.asarray(task.posture, float).copy()
         out.stiffness = per_axis(task.stiffness, nv)
         out.damping = per_axis(task.damping, nv)
     return out

@@ -171,7 +171,7 @@ class DirectAdaptiveController(Controller):
         tau = J.T @ f_c  # [N·m], (nv,)
         if self.null_space is not None:
             N = moore_penrose(J, self.damping).null
-            tau = tau + N.T @ self.null_space.torque(sample.q, sample.dq)
+            tau = tau + N.T @ self.null_space.torque(sample.q, sample.dq, self.robot)
         # Adaptation, eqs. 11–14 (forward Euler at T_s): X ← (1 − T_s α) X + T_s β (…).
         if self._alpha_constant:
             keep = self._keep

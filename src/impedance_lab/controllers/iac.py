@@ -261,7 +261,7 @@ class PassivityAdaptiveController(Controller):
             if self.null_space is not None:
                 ns = self.null_space
                 rate = ns.stiffness / ns.damping  # K_n / D_n [1/s]
-                dq_n, ddq_n = rate * (ns.posture - q), -rate * dq  # [rad/s], [rad/s²]
+                dq_n, ddq_n = rate * ns.offset(q, self.robot), -rate * dq  # [rad/s], [rad/s²]
                 dq_r = dq_r + P.null @ dq_n
                 ddq_r = ddq_r + P.null_dot @ dq_n + P.null @ ddq_n
                 null_damping = P.null.T @ (ns.damping * (P.null @ (dq_r - dq)))

@@ -26,7 +26,8 @@ class IKSolution(NamedTuple):
     """Result of an IK solve.
 
     Attributes:
-        q: Joint positions [rad], shape (nq,).
+        q: Joint configuration [rad], Pinocchio's q, shape (nq,) (a continuous joint is
+            (cos θ, sin θ); ``robot.joint_angles(q)`` gives θ).
         residual: |x(q) − x_target| after the solve [m | rad].
     """
 
@@ -50,7 +51,8 @@ def planar_2link_ik(robot: RobotModel, position, elbow: int = +1) -> IKSolution:
         ParameterizationError: The robot is not a planar 2R arm.
     """
     model = robot.model
-    if model.nv != 2 or any(model.joints[j].shortname() != "JointModelRZ" for j in (1, 2)):
+    about_z = ("JointModelRZ", "JointModelRUBZ")  # revolute or continuous
+    if model.nv != 2 or any(model.joints[j].shortname() not in about_z for j in (1, 2)):
         raise ParameterizationError("planar_2link_ik needs two revolute joints about z")
     if elbow not in (1, -1):
         raise ValueError("elbow must be +1 or -1")
@@ -71,7 +73,7 @@ def planar_2link_ik(robot: RobotModel, position, elbow: int = +1) -> IKSolution:
     beta = elbow * float(np.arccos(np.clip(c, -1.0, 1.0)))
     theta1 = np.arctan2(d[1], d[0]) - np.arctan2(l2 * np.sin(beta), l1 + l2 * np.cos(beta))
     q = np.array([theta1 - o1, beta - o2 + o1])
-    q = (q + np.pi) % (2 * np.pi) - np.pi
+    q = robot.configuration((q + np.pi) % (2 * np.pi) - np.pi)  # (cos, sin) if continuous
     reached = robot.tool_pose(q).position_tool_in_world[:2]
     return IKSolution(q, float(np.linalg.norm(reached - np.asarray(position, float)[:2])))
 
@@ -88,8 +90,10 @@ def solve_ik(
 ) -> IKSolution:
     """Damped-least-squares IK on the task coordinates, from ``q_seed`` [rad].
 
-    Iterates q ← q + Δq with Δq = Jᵀ(JJᵀ + λI)⁻¹ (x_target ⊖ x(q)), its norm capped at
-    ``max_step`` [rad] so that long moves do not overshoot.
+    Iterates q ← q ⊕ Δq with Δq = Jᵀ(JJᵀ + λI)⁻¹ (x_target ⊖ x(q)), its norm capped at
+    ``max_step`` [rad] so that long moves do not overshoot (⊕: Pinocchio's ``integrate``, so
+    continuous joints stay on their circle; q + Δq for revolute/prismatic arms).
+    ``q_seed`` is a configuration (nq,).
 
     Raises:
         UnreachableTarget: No convergence to ``tol`` within ``max_iter`` iterations.
@@ -108,7 +112,7 @@ def solve_ik(
         norm = float(np.linalg.norm(step))
         if norm > max_step:
             step *= max_step / norm
-        q = q + step
+        q = robot.integrate(q, step)
     raise UnreachableTarget(
         f"IK did not converge to {target.tolist()} from q = {np.asarray(q_seed).tolist()}: "
         f"residual {err:.3e} after {max_iter} iterations"

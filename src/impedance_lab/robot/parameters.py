@@ -159,6 +159,8 @@ class BaseParameterization(Parameterization):
         rows = []
         for _ in range(samples):
             q = rng.uniform(lo, hi)
+            if not robot.vector_space:  # a continuous joint's (cos, sin) back on its circle
+                q = robot.configuration(robot.joint_angles(q))
             rows.append(
                 robot.torque_regressor(q, rng.normal(size=robot.nv), rng.normal(size=robot.nv))
             )

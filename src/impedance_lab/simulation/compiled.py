@@ -165,8 +165,8 @@ def _limits(ctx: CompileContext) -> Any:
     limits = exp.limits
     lim.max_joint_speed, lim.max_torque = limits.max_joint_speed, limits.max_torque
     lim.min_singular_value = limits.min_singular_value
-    lower, upper = exp.plant.robot.position_limits
-    limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
+    lower, upper = exp.plant.robot.position_limits  # per coordinate of q, (nq,)
+    limited = exp.plant.robot.bounded_coordinates  # continuous joints never bind
     lim.check_joint_limits = bool(limits.joint_limits and limited.any())
     lim.lower, lim.upper = np.nan_to_num(lower), np.nan_to_num(upper)
     lim.limited = limited.astype(np.int32)
@@ -278,6 +278,8 @@ def _stop(ctx: CompileContext, log: Any) -> Stop:
         jac = ctx.experiment.controller_robot.task_jacobian(q)
         value = float(np.linalg.svd(jac, compute_uv=False)[-1])
     joint = int(s.joint) if s.joint >= 0 else None
+    if kind is StopKind.joint_limit and joint is not None:  # the loop names a coordinate of q
+        joint = ctx.experiment.plant.robot.joint_of_coordinate(joint)
     return Stop(kind, float(s.t), joint, value, q)
 
 
@@ -298,7 +300,9 @@ def _result(ctx: CompileContext, loop: Any, log: Any, sim_wall: float) -> Result
     )
     return Result(
         t=np.arange(K) * dt,
-        **{key: np.array(getattr(log, key)[:K]) for key in _LOGGED},
+        **{key: np.array(getattr(log, key)[:K]) for key in _LOGGED if key != "q"},
+        # The loop logs Pinocchio's q (nq); the result holds the joint angles θ (nv).
+        q=exp.plant.robot.joint_path(np.array(log.q[:K])),
         x_d=np.array(tables.x_d[:K]),
         dx_d=np.array(tables.dx_d[:K]),
         f_d=np.array(tables.f_d[:K]),

@@ -66,6 +66,9 @@ class JointFriction(NamedTuple):
 class Plant:
     """Rigid arm + wall: ẏ = (q̇, ABA(q, q̇, τ + Jᵀ n f_n)), y = (q, q̇), τ held over a period.
 
+    The state is y = (q ∈ R^nq, q̇ ∈ R^nv): q is Pinocchio's configuration (a continuous joint
+    is (cos θ, sin θ)), q̇ the joint velocities.
+
     The robot feels −f_e = f_n·n at the tool origin (eq. 1 with eq. 3).
 
     Args:
@@ -90,6 +93,7 @@ class Plant:
         self._data = robot.model.createData()
         self._fid = robot.tool_frame_id
         self._nv = robot.nv
+        self._nq = robot.nq
         self._tau = np.zeros(robot.nv)
         self._normal = wall.normal if wall is not None else np.zeros(3)
 
@@ -129,9 +133,10 @@ class Plant:
         return pin.aba(self._model, self._data, q, v, tau)
 
     def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
-        """ẏ = (q̇, q̈) at (t, y) with the torque held by :meth:`step`, shape (2 nv,)."""
-        nv = self._nv
-        return np.concatenate((y[nv:], self.acceleration(t, y[:nv], y[nv:])))
+        """The state's rate (q̇, q̈) at (t, y = (q, q̇)) with the torque held by :meth:`step`,
+        shape (2 nv,) (a tangent vector: with continuous joints q has nq > nv entries)."""
+        nq = self._nq
+        return np.concatenate((y[nq:], self.acceleration(t, y[:nq], y[nq:])))
 
     def step(self, t: float, y: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
         """State after ``dt`` [s] with τ [N·m] held constant (zero-order hold), by RK4.
@@ -139,12 +144,18 @@ class Plant:
         The classic RK4 of :func:`~impedance_lab.simulation.integrators.rk4_step` on
         y = (q, q̇), written out on q and q̇ so that no stage builds a stacked vector (the same
         arithmetic, to the last bit; a test checks it).
+
+        With continuous joints (nq > nv) every stage moves q on the configuration manifold,
+        q_i = q ⊕ c·h·v_j, and the update is q ← q ⊕ h/6 (v₁ + 2v₂ + 2v₃ + v₄) (Pinocchio's
+        ``integrate``); for revolute/prismatic arms ⊕ is the plain addition above.
         """
         self._tau = tau
-        nv = self._nv
-        q, v = y[:nv], y[nv:]
+        nq = self._nq
+        q, v = y[:nq], y[nq:]
         h = dt / self.substeps
         acc = self.acceleration
+        if not self.robot.vector_space:
+            return self._step_manifold(t, q, v, h)
         for i in range(self.substeps):
             ti = t + i * h
             a1 = acc(ti, q, v)
@@ -155,6 +166,22 @@ class Plant:
             q4, v4 = q + h * v3, v + h * a3
             a4 = acc(ti + h, q4, v4)
             q = q + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4)
+            v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        return np.concatenate((q, v))
+
+    def _step_manifold(self, t: float, q: np.ndarray, v: np.ndarray, h: float) -> np.ndarray:
+        """:meth:`step`'s RK4 with q ⊕ δ = ``pin.integrate(model, q, δ)`` (continuous joints)."""
+        acc, model, integrate = self.acceleration, self._model, pin.integrate
+        for i in range(self.substeps):
+            ti = t + i * h
+            a1 = acc(ti, q, v)
+            q2, v2 = integrate(model, q, 0.5 * h * v), v + 0.5 * h * a1
+            a2 = acc(ti + 0.5 * h, q2, v2)
+            q3, v3 = integrate(model, q, 0.5 * h * v2), v + 0.5 * h * a2
+            a3 = acc(ti + 0.5 * h, q3, v3)
+            q4, v4 = integrate(model, q, h * v3), v + h * a3
+            a4 = acc(ti + h, q4, v4)
+            q = integrate(model, q, (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4))
             v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
         return np.concatenate((q, v))
 

@@ -52,7 +52,7 @@ def simulate(
     """
     plant, robot, ctrl, outer = exp.plant, exp.controller_robot, exp.controller, exp.outer_loop
     N, dt = exp.steps, exp.dt
-    nv, n = robot.nv, robot.n_task
+    nv, nq, n = robot.nv, robot.nq, robot.n_task
     lin = robot.translational_rows
     nl = len(lin)
     d = np.asarray(exp.push_direction, float)
@@ -66,8 +66,8 @@ def simulate(
     wall = plant.wall
     rough = wall is not None and not wall.plain
     normal = wall.normal if wall is not None else np.zeros(3)
-    lower, upper = plant.robot.position_limits
-    limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
+    lower, upper = plant.robot.position_limits  # per coordinate of q, (nq,)
+    limited = plant.robot.bounded_coordinates  # continuous joints never bind
     check_limits = limits.joint_limits and bool(limited.any())
 
     # One list per signal, appended each sample (cheap) and stacked once at the end.
@@ -87,7 +87,7 @@ def simulate(
     wall_start = perf()
     for k in range(N + 1):
         t = k * dt
-        q, dq = y[:nv], y[nv:]
+        q, dq = y[:nq], y[nq:]
         contact = plant.contact(t, q, dq)
         f_meas_world = exp.sensor.measure(contact.force_on_environment)
         f_task = np.zeros(n)
@@ -141,21 +141,22 @@ def simulate(
                 stop = Stop(StopKind.torque_bound, t, j, float(tau[j]))
             break
         y = plant.step(t, y, tau_applied, dt)
-        speed = float(np.abs(y).max() if not np.isfinite(y[:nv].sum()) else np.abs(y[nv:]).max())
+        speed = float(np.abs(y).max() if not np.isfinite(y[:nq].sum()) else np.abs(y[nq:]).max())
         if not speed <= limits.max_joint_speed:
             last = k
             if not np.all(np.isfinite(y)):
                 stop = Stop(StopKind.state_nonfinite, t)
             else:
-                j = int(np.argmax(np.abs(y[nv:])))
-                stop = Stop(StopKind.speed_bound, t, j, float(y[nv + j]))
+                j = int(np.argmax(np.abs(y[nq:])))
+                stop = Stop(StopKind.speed_bound, t, j, float(y[nq + j]))
             break
         if check_limits:
-            q_next = y[:nv]
+            q_next = y[:nq]
             out = limited & ((q_next < lower - 1e-9) | (q_next > upper + 1e-9))
             if out.any():
-                j = int(np.argmax(out))
-                stop, last = Stop(StopKind.joint_limit, t, j, float(q_next[j]), q_next.copy()), k
+                i = int(np.argmax(out))  # a coordinate of q; the stop names its joint
+                j = plant.robot.joint_of_coordinate(i)
+                stop, last = Stop(StopKind.joint_limit, t, j, float(q_next[i]), q_next.copy()), k
                 break
     sim_wall = perf() - wall_start
 
@@ -164,12 +165,14 @@ def simulate(
     def stack(values: list, width: int) -> np.ndarray:
         return np.array(values[:K], dtype=float).reshape(K, width)
 
-    widths = {"q": nv, "dq": nv, "tau": nv, "f_measured": n}
+    widths = {"q": nq, "dq": nv, "tau": nv, "f_measured": n}
     state_names = list(state_log[0]) if state_log else []
     meta = run_meta(exp)
     return Result(
         t=np.arange(K) * dt,
-        **{key: stack(log[key], widths.get(key, n)) for key in keys},
+        **{key: stack(log[key], widths.get(key, n)) for key in keys if key != "q"},
+        # The log holds Pinocchio's q (nq); the result the joint angles θ (nv, see RobotModel).
+        q=plant.robot.joint_path(stack(log["q"], nq)),
         f_e=np.array(f_e_log[:K], dtype=float),
         f_d=np.array(f_d_log[:K], dtype=float),
         stiffness=np.array(k_log[:K], dtype=float),

@@ -48,7 +48,8 @@ class Stop:
             time for a singular Jacobian; the state checks look at t_k + T_s).
         joint: The joint at fault, 0-based (None: none, or a non-finite value).
         value: The torque [N·m], speed [rad/s], σ_min [m/rad] or position [rad] at fault.
-        q: Joint positions [rad] when it stopped (the state not logged), or None.
+        q: Joint configuration when it stopped (the state not logged; Pinocchio's q, nq
+            entries: a continuous joint is (cos θ, sin θ)), or None.
     """
 
     kind: StopKind = StopKind.ok
@@ -98,12 +99,14 @@ def stop_reason(stop: Stop, exp: Any) -> str:
         robot = exp.plant.robot
         lower, upper = robot.position_limits
         q_next = np.asarray(stop.q, float)
-        side = "lower" if q_next[j] < lower[j] else "upper"
-        bound = lower[j] if side == "lower" else upper[j]
-        qs = ", ".join(f"{v:+.4f}" for v in q_next)
+        theta = robot.joint_angles(q_next)  # the user's joint angles (nv)
+        i = int(robot.model.joints[robot.model.getJointId(robot.joint_names[j])].idx_q)
+        side = "lower" if q_next[i] < lower[i] else "upper"
+        bound = lower[i] if side == "lower" else upper[i]
+        qs = ", ".join(f"{v:+.4f}" for v in theta)
         return (
             f"joint {robot.joint_names[j]} crossed its {side} limit {bound:+.4f} at "
-            f"t = {t + dt:.4f} s (q_{j + 1} = {q_next[j]:+.4f}; q = [{qs}]); "
+            f"t = {t + dt:.4f} s (q_{j + 1} = {theta[j]:+.4f}; q = [{qs}]); "
             "simulation.joint_limits: ignore lets it pass"
         )
     return f"stopped at t = {t:.4f} s ({kind.value})"

@@ -38,7 +38,7 @@ class RunData:
         robot: The simulated robot.
         wall: The wall.
         t: Sample times [s], (N,).
-        q: Joint positions [rad], (N, nq).
+        q: Joint angles θ [rad], (N, nv) (a continuous joint's angle, as in trajectory.csv).
         force: Normal contact force [N], (N,).
         tool_path: Tool origin in the world [m], (N, 3).
         desired_path: Desired tool position in the world [m], (N, 3).
@@ -168,7 +168,7 @@ def load_run(run_dir: str | Path) -> RunData:
     setup = build_plant(cfg, str(config_path))  # no controller needed to draw
     robot = setup.plant_robot
     cols = _read_csv(run_dir / "trajectory.csv")
-    nq = robot.nq
+    nq = robot.nv  # the csv holds one angle θ per joint (a continuous joint's too)
     try:
         t = cols["t"]
         q = np.column_stack([cols[f"q{j + 1}"] for j in range(nq)])
@@ -178,7 +178,7 @@ def load_run(run_dir: str | Path) -> RunData:
     _check_samples(
         run_dir / "trajectory.csv", t, {**{f"q{j + 1}": q[:, j] for j in range(nq)}, "f_e": force}
     )
-    tool = np.array([robot.tool_pose(qk).position_tool_in_world for qk in q])
+    tool = np.array([robot.tool_pose(robot.configuration(qk)).position_tool_in_world for qk in q])
     desired = tool.copy()
     for axis_i, axis in enumerate("xyz"):
         key = f"{axis}_d"

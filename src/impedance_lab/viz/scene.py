@@ -335,9 +335,19 @@ class MeshcatScene:
             R = R @ np.diag([1.0, -1.0, -1.0])
         return _homogeneous(R, tool), length
 
+    def _configuration(self, q: np.ndarray) -> np.ndarray:
+        """Pinocchio's q from joint angles θ (nv, as logged) or from q itself (nq)."""
+        q = np.asarray(q, float)
+        robot = self.robot
+        if not robot.vector_space and q.shape == (robot.nv,):
+            return robot.configuration(q)
+        return q
+
     def visual_transforms(self, q: np.ndarray) -> dict[str, np.ndarray]:
-        """Homogeneous transform of each robot visual at ``q``, by viewer node name."""
+        """Homogeneous transform of each robot visual at ``q`` (joint angles θ, nv, or a
+        configuration, nq), by viewer node name."""
         model, data = self.robot.model, self._data
+        q = self._configuration(q)
         pin.forwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, self.visual_model, self._visual_data)
         out = {}
@@ -350,8 +360,10 @@ class MeshcatScene:
         return out
 
     def show(self, q: np.ndarray, force: float = 0.0) -> None:
-        """Place the robot at ``q`` [rad] and the force arrow for ``force`` [N]."""
-        self.viz.display(np.asarray(q, float))
+        """Place the robot at ``q`` [rad] (joint angles θ, nv, or a configuration, nq) and the
+        force arrow for ``force`` [N]."""
+        q = self._configuration(q)
+        self.viz.display(q)
         tool = self.robot.tool_pose(q).position_tool_in_world
         T, length = self._force_transform(tool, force)
         self.root["force"].set_transform(T)
@@ -370,7 +382,8 @@ class MeshcatScene:
 
         Args:
             t: Sample times [s], (N,).
-            q: Joint positions [rad], (N, nq).
+            q: Joint angles θ [rad], (N, nv), as logged (interpolated in θ, so a continuous
+                joint turns along its circle).
             force: Normal contact force [N], (N,).
             fps: Frames per second.
             repetitions: How many times the browser plays it.
@@ -390,7 +403,7 @@ class MeshcatScene:
             with anim.at_frame(self.root, k) as frame:
                 for node, T in self.visual_transforms(qk).items():
                     frame[node].set_transform(T)
-                tool = self.robot.tool_pose(qk).position_tool_in_world
+                tool = self.robot.tool_pose(self._configuration(qk)).position_tool_in_world
                 T, length = self._force_transform(tool, fk)
                 frame["force"].set_transform(T)
                 self._place_arrow(frame, length)

@@ -25,7 +25,7 @@ bool may_be_singular(const Mat& J, double bound) {
 
 void check(const Loop& L) {
   require(L.plant && L.robot && L.outer && L.controller, "the loop lacks a part");
-  const int nv = L.robot->nv(), n = L.robot->n();
+  const int nv = L.robot->nv(), nq = L.robot->nq(), n = L.robot->n();
   const Eigen::Index N = L.steps;
   require(L.plant->robot().nv() == nv, "plant and controller robots have different joints");
   require(N >= 0 && L.dt > 0.0, "steps or dt out of range");
@@ -42,8 +42,8 @@ void check(const Loop& L) {
   for (const auto& stage : L.actuator) require(stage != nullptr, "a missing actuator stage");
   const Limits& lim = L.limits;
   require(!lim.check_joint_limits ||
-              (lim.lower.size() == nv && lim.upper.size() == nv && lim.limited.size() == nv),
-          "joint limits need one entry per joint");
+              (lim.lower.size() == nq && lim.upper.size() == nq && lim.limited.size() == nq),
+          "joint limits need one entry per coordinate of q");
 }
 
 // The state of one run: the loop's parts, its log and the signals of the current period.
@@ -62,7 +62,8 @@ struct Run {
       : L(loop), N(loop.steps), nv(loop.robot->nv()), n(loop.robot->n()), q(loop.q0),
         dq(loop.dq0) {
     const Eigen::Index rows = N + 1;
-    for (RowMat* a : {&log.q, &log.dq, &log.tau}) a->resize(rows, nv);
+    log.q.resize(rows, loop.robot->nq());  // Pinocchio's configuration (cos, sin: continuous)
+    for (RowMat* a : {&log.dq, &log.tau}) a->resize(rows, nv);
     for (RowMat* a : {&log.x, &log.dx, &log.x_t, &log.dx_t, &log.f_measured}) a->resize(rows, n);
     log.tau_applied.resize(L.actuator.empty() ? 0 : rows, nv);
     log.f_e.resize(rows);
@@ -178,7 +179,9 @@ struct Run {
       return false;
     }
     if (!lim.check_joint_limits) return true;
-    for (int j = 0; j < nv; ++j) {
+    // Over the coordinates of q (a continuous joint's cos, sin are never limited); the stop
+    // names the coordinate, which compiled.py maps to its joint.
+    for (int j = 0; j < static_cast<int>(q.size()); ++j) {
       if (lim.limited[j] && (q[j] < lim.lower[j] - 1e-9 || q[j] > lim.upper[j] + 1e-9)) {
         stop(StopKind::joint_limit, k, t, k, j, q[j], true);
         return false;

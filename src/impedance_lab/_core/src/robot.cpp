@@ -122,4 +122,9 @@ Vec Robot::integrate(const Vec& q, const Vec& v) const {
   return pin::integrate(impl_->model, CRef(q), CRef(v));
 }
 
+Vec Robot::configuration_difference(const Vec& q0, const Vec& q1) const {
+  if (nq_ == nv_) return q1 - q0;
+  return pin::difference(impl_->model, CRef(q0), CRef(q1));
+}
+
 }  // namespace impedance_lab

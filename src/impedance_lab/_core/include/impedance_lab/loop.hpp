@@ -27,8 +27,8 @@ struct Tables {
 struct Limits {
   double max_joint_speed = 50.0, max_torque = 1e5, min_singular_value = 1e-3;
   bool check_joint_limits = false;
-  Vec lower, upper;  // joint ranges [rad], (nv,)
-  IVec limited;      // 1 where a joint has a usable range, (nv,)
+  Vec lower, upper;  // ranges of the coordinates of q [rad | m], (nq,)
+  IVec limited;      // 1 where a coordinate has a range that binds (never a continuous joint's), (nq,)
 };
 
 struct Loop {

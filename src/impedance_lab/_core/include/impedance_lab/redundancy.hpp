@@ -2,18 +2,23 @@
 // posture task (signals.py NullSpaceTask).
 #pragma once
 
+#include "impedance_lab/robot.hpp"
 #include "impedance_lab/types.hpp"
 
 namespace impedance_lab {
 
-// The posture a redundant arm holds in its null space: τ₀ = K_n (q₀ − q) − D_n q̇.
+// The posture a redundant arm holds in its null space: τ₀ = K_n (q₀ ⊖ q) − D_n q̇.
 struct NullSpace {
   bool active = false;
-  Vec posture;    // q₀ [rad], (nv,)
+  Vec posture;    // q₀, a configuration [rad], (nq,)
   Vec stiffness;  // K_n [N·m/rad], (nv,)
   Vec damping;    // D_n [N·m·s/rad], (nv,)
-  Vec torque(const Vec& q, const Vec& dq) const {  // τ₀ [N·m]
-    return stiffness.cwiseProduct(posture - q) - damping.cwiseProduct(dq);
+  // q₀ ⊖ q [rad], (nv,): q₀ − q for revolute/prismatic arms, pinocchio::difference otherwise.
+  Vec offset(const Robot& robot, const Vec& q) const {
+    return robot.configuration_difference(q, posture);
+  }
+  Vec torque(const Robot& robot, const Vec& q, const Vec& dq) const {  // τ₀ [N·m]
+    return stiffness.cwiseProduct(offset(robot, q)) - damping.cwiseProduct(dq);
   }
 };
 

@@ -51,6 +51,8 @@ class Robot {
   void tool_point(const Vec& q, Vec3& p, Mat3X& J_lin);
   // q ⊕ v·1: pinocchio::integrate (q + v for nq == nv joints).
   Vec integrate(const Vec& q, const Vec& v) const;
+  // q1 ⊖ q0 (nv): pinocchio::difference (q1 − q0 for nq == nv joints; RobotModel.difference).
+  Vec configuration_difference(const Vec& q0, const Vec& q1) const;
 
   struct Impl;  // Pinocchio's model and data (robot.cpp)
 

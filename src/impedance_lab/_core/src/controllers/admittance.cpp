@@ -30,9 +30,10 @@ Vec Admittance::compute(const Sample& s, const Target& t) {
   robot_->kinematics(q_r_, Vec::Zero(nv), x_qr, J_r, dJ_r);
   const Vec correction = o_.ik_gain * robot_->difference(x_r, x_qr);
   const Vec dq_r = J_r.partialPivLu().solve(Vec(dx_r + correction));  // [rad/s]
-  Vec tau = Kp_.cwiseProduct(q_r_ - s.q) + Kv_.cwiseProduct(dq_r - s.dq);
+  Vec tau = Kp_.cwiseProduct(robot_->configuration_difference(s.q, q_r_)) +
+            Kv_.cwiseProduct(dq_r - s.dq);
   tau = tau + robot_->gravity_torque(s.q);
-  q_r_ = q_r_ + dt_ * dq_r;
+  q_r_ = robot_->integrate(q_r_, dt_ * dq_r);  // q_r ⊕ T_s q̇_r (q_r + T_s q̇_r on R^n)
   const Vec force_error = t.f_d - s.force;  // held over the period
   for (int i = 0; i < n; ++i) {  // z⁺ = Φ z + Γ u, exact for u held
     const auto z = o_.zoh.row(i);

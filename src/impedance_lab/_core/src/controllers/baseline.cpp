@@ -25,7 +25,7 @@ Vec Baseline::compute(const Sample& s, const Target& t) {
     const Projection P = dynamically_consistent(s.J, M, nullptr, nullptr, o_.damping);
     ddq = P.inverse * (a - s.dJ * s.dq);
     if (o_.null_space.active) {
-      ddq = ddq + P.null * M.partialPivLu().solve(o_.null_space.torque(s.q, s.dq));
+      ddq = ddq + P.null * M.partialPivLu().solve(o_.null_space.torque(*robot_, s.q, s.dq));
     }
   }
   return robot_->rnea(s.q, s.dq, ddq) + s.J.transpose() * s.force;

@@ -43,7 +43,7 @@ Vec DAC::compute(const Sample& s, const Target& t) {
   const Vec f_c = A_ * ddx_r + B_ * dx_r + f_a_ + s.force + (K1_ + K_a_) * sigma;  // eq. 10 [N]
   Vec tau = s.J.transpose() * f_c;  // [N·m]
   if (o_.null_space.active) {  // τ += Nᵀ τ₀, N from the Moore–Penrose inverse (no model)
-    tau = tau + moore_penrose_null(s.J, o_.damping).transpose() * o_.null_space.torque(s.q, s.dq);
+    tau = tau + moore_penrose_null(s.J, o_.damping).transpose() * o_.null_space.torque(*robot_, s.q, s.dq);
   }
   double keep[4];
   if (alpha_constant_) {

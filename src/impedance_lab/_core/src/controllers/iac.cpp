@@ -43,7 +43,7 @@ void IAC::joint_reference(const Sample& s, const Vec& dx_r, const Vec& ddx_r, Ve
   if (!o_.null_space.active) return;
   const NullSpace& ns = o_.null_space;
   const Vec rate = ns.stiffness.cwiseQuotient(ns.damping);  // K_n / D_n [1/s]
-  const Vec dq_n = rate.cwiseProduct(ns.posture - s.q);     // [rad/s]
+  const Vec dq_n = rate.cwiseProduct(ns.offset(*robot_, s.q));  // [rad/s]
   const Vec ddq_n = -rate.cwiseProduct(s.dq);               // [rad/s²]
   dq_r = dq_r + P.null * dq_n;
   ddq_r = ddq_r + P.null_dot * dq_n + P.null * ddq_n;
