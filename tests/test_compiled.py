@@ -139,7 +139,13 @@ def test_a_part_without_to_compiled_runs_on_python_and_says_which():
 
 @pytest.mark.parametrize(
     ("name", "joints"),
-    [("paper/iac_1ms", 2), ("planar3/iac", 3), ("ur5/iac", 6), ("double_pendulum/iac", 2)],
+    [
+        ("paper/iac_1ms", 2),
+        ("planar3/iac", 3),
+        ("ur5/iac", 6),
+        ("double_pendulum/iac", 2),
+        ("kinova/iac", 6),  # continuous joints 1, 4, 6: nq = 9
+    ],
 )
 def test_the_compiled_robot_is_the_python_robot(name, joints, rng):
     """Rebuilt in C++ from Pinocchio's own serialization, each robot gives Pinocchio's own
@@ -154,7 +160,7 @@ def _assert_compiled_robot_matches(robot, rng, q_range: float = 2.0) -> None:
     compiled = ENGINE.robot.Robot(robot_spec(robot))
     nv = robot.nv
     for _ in range(10):
-        q = rng.uniform(-q_range, q_range, nv)
+        q = robot.configuration(rng.uniform(-q_range, q_range, nv))  # (cos, sin): continuous
         dq, tau = rng.normal(0, 2, nv), rng.normal(0, 5, nv)
         kin = robot.kinematics(q, dq)
         x, J, dJ = compiled.kinematics(q, dq)
@@ -370,6 +376,17 @@ K, P, F = (
     "impedance_lab.force_profiles:",
 )
 PANDA_Q9 = "initial_state.q=[0.0,-0.7853981633974483,0.0,-2.356194490192345,0.0,1.5707963267948966,0.7853981633974483,0.02,0.02]"
+# The Jaco2 with a 3-D task (x, y, z): three spare joints hold a posture (continuous joints
+# 1, 4, 6 among them) in the null space.
+KINOVA_XYZ = [
+    "robot.task_axes=[x, y, z]",
+    "initial_state.ik.position=[0.0, -0.45, 0.1]",
+    "task.position.start=[0.0, -0.45, 0.1]",
+    "task.position.goal=[0.3, -0.45, 0.1]",
+    "impedance.M_d=[2.5, 2.5, 2.5]",
+    "impedance.K_d=[250.0, 250.0, 250.0]",
+    "task.null_space={stiffness: 2.0, damping: 0.2}",
+]
 WALL_BANDS = (
     "environment.wall.features=[{along: [0.0, 1.0, 0.0], start: -0.44, end: -0.4315, "
     "depth: 0.001}, {along: [0.0, 1.0, 0.0], start: -0.4315, end: -0.40}]"
@@ -567,6 +584,18 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         {"simulation.singularity=damped"},
     ),
     "engine_python": ("paper/dac_1ms", ["simulation.engine=python"], {"simulation.engine=python"}),
+    # Continuous joints (nq ≠ nv): the Jaco2's joints 1, 4, 6 integrate on the manifold.
+    "kinova_iac": ("kinova/iac", [], set()),
+    "kinova_baseline": ("kinova/baseline", [], set()),
+    "kinova_admittance": (  # q_r ⊕ T_s q̇_r and q_r ⊖ q in the joint PD
+        "kinova/baseline",
+        [
+            "controller={kind: admittance, M: [2.5, 2.5, 2.5, 0.1, 0.1, 0.1], "
+            "D: [50.0, 50.0, 50.0, 2.0, 2.0, 2.0], K: [250.0, 250.0, 0.0, 10.0, 10.0, 10.0]}"
+        ],
+        set(),
+    ),
+    "kinova_null_space_baseline": ("kinova/baseline", KINOVA_XYZ, set()),  # q₀ ⊖ q
 }
 
 
@@ -795,3 +824,15 @@ def test_compiled_and_simulator_do_not_import_each_other():
     assert not {m for m in imports("simulator") if m.endswith("compiled")}
     concrete = ("controllers", "environment", "actuators", "trajectories", "robot.parameters")
     assert not {m for m in imports("compiled") if any(c in m for c in concrete)}
+
+
+# ------------------------------------------------------------------ continuous joints (nq ≠ nv)
+@pytest.mark.parametrize("name", ["kinova/iac", "kinova/baseline"])
+def test_the_kinova_runs_compiled_and_equals_python(name):
+    """The Jaco2 (continuous joints, nq = 9 ≠ nv = 6) runs its whole 3 s on the compiled
+    engine (no fallback), status ok, and every signal equals the Python engine's to 1e-9."""
+    exp = _experiment(name)
+    assert exp.plant.robot.nq == 9 and unsupported_reason(exp) is None
+    result = exp.run()
+    assert result.meta["engine"] == "compiled" and result.status == "ok", result.reason
+    _assert_same_run(simulate(_experiment(name)), result)

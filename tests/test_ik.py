@@ -39,3 +39,28 @@ def test_numerical_ik_agrees_with_closed_form(paper_robot, rng):
         p = paper_robot.task_position(q_true)
         sol = solve_ik(paper_robot, p, q_true + rng.normal(0, 0.1, 2))
         np.testing.assert_allclose(sol.q, q_true, atol=1e-7)
+
+
+# ------------------------------------------------------------------ continuous joints (nq ≠ nv)
+def test_ik_on_the_kinova_reaches_its_target(rng):
+    """On the kinova (continuous joints 1, 4, 6): from a seed 0.3 rad off per joint, solve_ik
+    reaches a 6-D target pose (position [m] and rotation vector [rad]) to 1e-9, and every
+    continuous joint's (cos θ, sin θ) stays on the unit circle to 1e-12."""
+    from impedance_lab.robot import RobotModel
+
+    robot = RobotModel.from_example_robot_data(
+        "kinova", "j2s6s200_end_effector", ["x", "y", "z", "rx", "ry", "rz"]
+    )
+    robot.set_rotation_reference(np.diag([1.0, -1.0, -1.0]))  # tool pointing down
+    theta_home = np.array([0.549, 4.444, 1.720, 2.081, 1.357, 2.780])  # configs/kinova start
+    for _ in range(10):
+        theta = theta_home + rng.uniform(-0.3, 0.3, 6)
+        target = robot.task_position(robot.configuration(theta))
+        seed = robot.configuration(theta + rng.choice([-0.3, 0.3], 6))
+        sol = solve_ik(robot, target, seed)
+        assert sol.residual < 1e-9
+        err = robot.task_difference(target, robot.task_position(sol.q))
+        assert np.linalg.norm(err) < 1e-9
+        c = [robot.model.joints[robot.model.getJointId(n)].idx_q for n in robot.continuous_joints]
+        radius = sol.q[c] ** 2 + sol.q[np.add(c, 1)] ** 2
+        np.testing.assert_allclose(radius, 1.0, rtol=0, atol=1e-12)

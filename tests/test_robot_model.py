@@ -238,3 +238,68 @@ def test_bad_task_axes_list_the_valid_ones():
     """Task axes outside x y z rx ry rz raise TaskSpaceError listing the valid names."""
     with pytest.raises(TaskSpaceError, match="rz"):
         RobotModel.from_urdf(PAPER_URDF, "tool", ("x", "w"))
+
+
+# ------------------------------------------------------------------ continuous joints (nq ≠ nv)
+def _kinova():
+    return RobotModel.from_example_robot_data(
+        "kinova", "j2s6s200_end_effector", ["x", "y", "z", "rx", "ry", "rz"]
+    )
+
+
+def test_integrate_and_difference_are_inverse_on_a_continuous_arm(rng):
+    """On the kinova (nq = 9, nv = 6): difference(q, integrate(q, v)) = v for |v| < π and
+    integrate(q0, difference(q0, q1)) = q1, both to 1e-12; integrate keeps (cos, sin) unit."""
+    robot = _kinova()
+    assert (robot.nq, robot.nv) == (9, 6) and not robot.vector_space
+    for _ in range(50):
+        q0 = robot.configuration(rng.uniform(-np.pi, np.pi, 6))
+        q1 = robot.configuration(rng.uniform(-np.pi, np.pi, 6))
+        v = rng.uniform(-3.0, 3.0, 6)
+        np.testing.assert_allclose(robot.difference(q0, robot.integrate(q0, v)), v, atol=1e-12)
+        np.testing.assert_allclose(robot.integrate(q0, robot.difference(q0, q1)), q1, atol=1e-12)
+        q = robot.integrate(q0, v)
+        for name in robot.continuous_joints:
+            i = robot.model.joints[robot.model.getJointId(name)].idx_q
+            assert abs(q[i] ** 2 + q[i + 1] ** 2 - 1.0) <= 1e-12
+
+
+def test_integrate_is_plain_addition_on_revolute_arms(paper_robot, rng):
+    """For an arm of revolute joints (nq = nv) pin.integrate is q + v and pin.difference
+    q1 − q0 bit for bit, and RobotModel.integrate/difference are exactly those."""
+    import pinocchio as pin
+
+    ur5 = RobotModel.from_example_robot_data("ur5", "tool0", ["x", "y", "z"])
+    for robot in (paper_robot, ur5):
+        assert robot.vector_space
+        for _ in range(20):
+            q, v = rng.uniform(-3, 3, robot.nv), rng.normal(0, 2, robot.nv)
+            np.testing.assert_array_equal(pin.integrate(robot.model, q, v), q + v)
+            np.testing.assert_array_equal(robot.integrate(q, v), q + v)
+            np.testing.assert_array_equal(pin.difference(robot.model, q, v), v - q)
+            np.testing.assert_array_equal(robot.difference(q, v), v - q)
+
+
+def test_joint_angles_and_configuration_are_inverse(rng):
+    """θ ∈ (−π, π] → configuration → joint_angles gives θ back to 1e-15 on the kinova, a
+    continuous joint's q is (cos θ, sin θ), and joint_path unwraps a turning angle."""
+    robot = _kinova()
+    theta = rng.uniform(-np.pi, np.pi, (20, 6))
+    q = robot.configuration(theta)
+    assert q.shape == (20, 9)
+    np.testing.assert_allclose(robot.joint_angles(q), theta, rtol=0, atol=1e-15)
+    i = robot.model.joints[robot.model.getJointId("j2s6s200_joint_1")].idx_q
+    np.testing.assert_array_equal(q[:, i : i + 2], np.c_[np.cos(theta[:, 0]), np.sin(theta[:, 0])])
+    turn = np.zeros((400, 6))
+    turn[:, 0] = np.linspace(0.0, 5 * np.pi, 400)  # two and a half turns of joint 1
+    np.testing.assert_allclose(robot.joint_path(robot.configuration(turn)), turn, atol=1e-12)
+
+
+def test_only_revolute_prismatic_and_continuous_joints_load():
+    """A URDF with a planar joint (nq = 4 ≠ nv = 3, not continuous) is refused, naming it."""
+    xml = """<robot name="p"><link name="base"/><link name="l1"><inertial><mass value="1"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+    <joint name="slide" type="planar"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/></joint></robot>"""
+    with pytest.raises(URDFError, match="slide.*revolute, prismatic and continuous"):
+        RobotModel.from_urdf_string(xml, "l1")

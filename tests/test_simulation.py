@@ -94,3 +94,163 @@ def test_raise_for_status_carries_the_partial_log():
     assert 1 < bad.steps < 751 and np.all(np.isfinite(bad.q))
     ok = run_config(CONFIGS / "paper" / "iac_4ms.yaml").result
     assert ok.raise_for_status() is ok
+
+
+# ------------------------------------------------------------------ continuous joints (nq ≠ nv)
+def _twin_config(tmp_path, kind: str, engine: str):
+    """The planar 2-link twin (tests/data/urdf/planar2_<kind>.urdf) sliding 0.3 m along a
+    wall at x = −0.75 m while pressing 5 N: joint 1 turns through θ₁ = π on the way."""
+    from impedance_lab.config import load_config
+    from impedance_lab.config.build import build_experiment
+
+    from .conftest import ROOT
+
+    urdf = ROOT / "tests" / "data" / "urdf" / f"planar2_{kind}.urdf"
+    cfg = tmp_path / f"{kind}_{engine}.yaml"
+    cfg.write_text(
+        f"name: planar2_{kind}\n"
+        f"robot: {{urdf: {urdf}, tool_frame: tool_link, task_axes: [x, y], gravity: [0.0, -9.81, 0.0]}}\n"
+        "initial_state: {ik: {position: [-0.75, 0.15], seed: [2.94, -1.15]}}\n"
+        "environment:\n"
+        "  wall: {point: [-0.75, 0.0, 0.0], normal: [1.0, 0.0, 0.0]}\n"
+        "  stiffness: {kind: constant, value: 10000.0}\n"
+        "  damping: 5.0\n"
+        "task:\n  duration: 1.0\n"
+        "  position: {kind: cycloidal, start: [-0.75, 0.15], goal: [-0.75, -0.15]}\n"
+        "  force: {kind: cycloidal, magnitude: 5.0}\n"
+        "impedance: {M_d: [2.5, 2.5], K_d: [250.0, 250.0], B_d: critical}\n"
+        "controller: {kind: baseline, Kp: 900.0, Kv: 60.0}\n"
+        f"simulation: {{dt: 0.001, engine: {engine}}}\n"
+    )
+    return build_experiment(load_config(cfg), str(cfg))
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_a_continuous_joint_moves_as_a_revolute_joint_without_limits(tmp_path, engine):
+    """The same arm with continuous joints (q = (cos θ, sin θ), nq = 4) and with revolute
+    joints of ±1e6 rad limits (nq = 2) moves alike: θ(t) [rad], θ̇(t) [rad/s] and the tool
+    path [m] agree to 1e-12 (τ and f_e to 1e-12 of their scale) over a 1 s closed-loop run in
+    which θ₁ passes through π (the logged angle is unwrapped)."""
+    cont = _twin_config(tmp_path, "continuous", engine)
+    rev = _twin_config(tmp_path, "revolute", engine)
+    assert (cont.plant.robot.nq, rev.plant.robot.nq) == (4, 2)
+    a, b = cont.run(), rev.run()
+    assert a.meta.get("engine", "python") == b.meta.get("engine", "python") == engine
+    assert a.status == b.status == "ok", (a.reason, b.reason)
+    assert a.q.shape == b.q.shape == (1001, 2)
+    assert a.q[:, 0].min() < np.pi < a.q[:, 0].max()  # through the cut of atan2
+    for key in ("q", "dq", "x"):
+        np.testing.assert_allclose(getattr(a, key), getattr(b, key), rtol=0, atol=1e-12)
+    for key in ("tau", "f_e"):
+        scale = float(np.abs(getattr(b, key)).max())
+        np.testing.assert_allclose(getattr(a, key), getattr(b, key), rtol=0, atol=1e-12 * scale)
+
+
+def test_the_unit_circle_holds_after_ten_thousand_steps():
+    """A free, swinging planar arm with continuous joints (τ = 0, 10⁴ RK4 steps of 1 ms, both
+    joints turning): every joint's (cos θ, sin θ) stays on the unit circle to 1e-12."""
+    from impedance_lab.robot import RobotModel
+
+    from .conftest import ROOT
+
+    robot = RobotModel.from_urdf(
+        ROOT / "tests" / "data" / "urdf" / "planar2_continuous.urdf",
+        "tool_link",
+        ["x", "y"],
+        (0.0, -9.81, 0.0),
+    )
+    plant = Plant(robot, None)
+    y = np.concatenate([robot.configuration([0.3, 0.5]), [4.0, -3.0]])
+    turned = np.zeros(2)
+    for k in range(10_000):
+        y_next = plant.step(k * 1e-3, y, np.zeros(2), 1e-3)
+        turned += np.abs(robot.difference(y[:4], y_next[:4]))
+        y = y_next
+    radius = y[[0, 2]] ** 2 + y[[1, 3]] ** 2
+    np.testing.assert_allclose(radius, 1.0, rtol=0, atol=1e-12)
+    assert np.all(turned > 2 * np.pi)  # each joint went round at least once
+
+
+def test_plant_step_on_the_manifold_is_rk4_with_integrate(rng):
+    """With continuous joints, Plant.step equals RK4 written with q_i = q ⊕ c·h·v_j and
+    q ← q ⊕ h/6 (v₁ + 2v₂ + 2v₃ + v₄) (pin.integrate) to the last bit."""
+    import pinocchio as pin
+
+    from impedance_lab.robot import RobotModel
+
+    from .conftest import ROOT
+
+    robot = RobotModel.from_urdf(
+        ROOT / "tests" / "data" / "urdf" / "planar2_continuous.urdf",
+        "tool_link",
+        ["x", "y"],
+        (0.0, -9.81, 0.0),
+    )
+    plant = Plant(robot, Wall([-0.75, 0, 0], [1, 0, 0], ConstantStiffness(1e4), 5.0))
+    for _ in range(5):
+        q, v = robot.configuration(rng.uniform(-np.pi, np.pi, 2)), rng.normal(0, 1, 2)
+        tau, h = rng.normal(0, 5, 2), 1e-3
+        plant._tau = tau
+        acc, m = plant.acceleration, robot.model
+        a1 = acc(0.0, q, v)
+        v2 = v + 0.5 * h * a1
+        a2 = acc(0.5 * h, pin.integrate(m, q, 0.5 * h * v), v2)
+        v3 = v + 0.5 * h * a2
+        a3 = acc(0.5 * h, pin.integrate(m, q, 0.5 * h * v2), v3)
+        v4 = v + h * a3
+        a4 = acc(h, pin.integrate(m, q, h * v3), v4)
+        expected = np.concatenate(
+            [
+                pin.integrate(m, q, (h / 6) * (v + 2 * v2 + 2 * v3 + v4)),
+                v + (h / 6) * (a1 + 2 * a2 + 2 * a3 + a4),
+            ]
+        )
+        np.testing.assert_array_equal(plant.step(0.0, np.concatenate([q, v]), tau, h), expected)
+
+
+def test_joint_limits_skip_continuous_joints(tmp_path):
+    """The kinova's limit check binds only its revolute joints 2, 3, 5 (never the (cos, sin)
+    of the continuous joints 1, 4, 6), and a run whose continuous joint 1 turns past 2π
+    (beyond the URDF's nominal ±6.28 rad) ends ok with joint_limits: stop, on both engines."""
+    from impedance_lab.robot import RobotModel
+
+    robot = RobotModel.from_example_robot_data("kinova", "j2s6s200_end_effector", ["x", "y", "z"])
+    bounded = robot.bounded_coordinates
+    coords = {n: robot.model.joints[robot.model.getJointId(n)].idx_q for n in robot.joint_names}
+    assert robot.continuous_joints == [robot.joint_names[i] for i in (0, 3, 5)]
+    for name, i in coords.items():
+        expected = name not in robot.continuous_joints
+        assert bounded[i] == expected, name
+        if not expected:
+            assert not bounded[i + 1]
+    # The planar twin turned by a steady shoulder torque: θ₁ passes 2π, the run is ok.
+    for engine in ("python", "compiled"):
+        exp = _twin_config(tmp_path, "continuous", engine)
+        assert exp.limits.joint_limits
+        exp.plant.wall = None  # free motion: the controller's torque alone spins the arm
+        exp.controller = _Spin(exp.controller_robot, exp.dt)
+        result = exp.run()
+        assert result.meta.get("engine", "python") == engine
+        assert result.status == "ok", result.reason
+        assert result.q[-1, 0] - result.q[0, 0] > 2 * np.pi
+
+
+def _spin_class():
+    from impedance_lab.controllers.controller import Controller
+
+    class Spin(Controller):
+        """Gravity compensation, 3 N·m·s/rad towards 12 rad/s on joint 1, joint 2 damped."""
+
+        name = "spin"
+
+        def compute(self, sample, target):
+            tau = self.robot.gravity_torque(sample.q)
+            tau[0] += 3.0 * (12.0 - sample.dq[0])
+            tau[1] -= 5.0 * sample.dq[1]
+            return tau
+
+    return Spin
+
+
+def _Spin(robot, dt):
+    return _spin_class()(robot, dt)
