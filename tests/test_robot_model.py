@@ -301,5 +301,5 @@ def test_only_revolute_prismatic_and_continuous_joints_load():
     <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
     <joint name="slide" type="planar"><parent link="base"/><child link="l1"/>
     <axis xyz="0 0 1"/></joint></robot>"""
-    with pytest.raises(URDFError, match="slide.*revolute, prismatic and continuous"):
+    with pytest.raises(URDFError, match=r"slide.*revolute, prismatic and continuous"):
         RobotModel.from_urdf_string(xml, "l1")

@@ -310,7 +310,9 @@ def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     joints = "one per joint in rad"
     posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else None
     # The posture in joint angles θ becomes a configuration (cos θ, sin θ: continuous joints).
-    posture = q0 if ns_posture is None else None if posture is None else robot.configuration(posture)
+    posture = (
+        q0 if ns_posture is None else None if posture is None else robot.configuration(posture)
+    )
     K = at.vector("stiffness", ns_k, robot.nv, "one per joint in N·m/rad")
     D = at.vector("damping", ns_d, robot.nv, "one per joint in N·m·s/rad")
     ctx.check()

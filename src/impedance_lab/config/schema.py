@@ -54,13 +54,19 @@ class IKStart(_Strict):
 
     position: Vector = Field(description="tool target in task coordinates [m | rad]")
     elbow: Literal[1, -1] = Field(1, description="planar 2R branch: sign of q2 [-]")
-    seed: Vector | None = Field(None, description="numerical IK seed, non-2R arms, one angle per joint (a continuous joint's θ) [rad]")
+    seed: Vector | None = Field(
+        None,
+        description="numerical IK seed, non-2R arms, one angle per joint (a continuous joint's θ) [rad]",
+    )
 
 
 class InitialState(_Strict):
     """Initial state of the plant: give q or ik."""
 
-    q: Vector | None = Field(None, description="joint positions, one per joint (a continuous joint's angle θ, not its cos/sin) [rad | m]")
+    q: Vector | None = Field(
+        None,
+        description="joint positions, one per joint (a continuous joint's angle θ, not its cos/sin) [rad | m]",
+    )
     ik: IKStart | None = None
     dq: Vector | None = Field(None, description="joint velocities; default zero [rad/s]")
     on_wall: bool = Field(
@@ -189,7 +195,9 @@ class EnvironmentConfig(_Strict):
 class NullSpaceConfig(_Strict):
     """The joint posture a redundant arm holds in the null space of its task."""
 
-    posture: Vector | None = Field(None, description="q₀, one angle per joint; default the initial joints [rad]")
+    posture: Vector | None = Field(
+        None, description="q₀, one angle per joint; default the initial joints [rad]"
+    )
     stiffness: PositiveFloat | list[PositiveFloat] = Field(
         20.0, description="K_n, scalar or per joint [N·m/rad]"
     )
