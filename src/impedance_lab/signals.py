@@ -20,7 +20,8 @@ class Sample(NamedTuple):
 
     Attributes:
         t: Time [s].
-        q: Joint positions [rad], shape (nq,).
+        q: Joint configuration [rad | m], Pinocchio's q, shape (nq,) (a continuous joint as
+            (cos θ, sin θ); ``robot.joint_angles(q)`` gives θ).
         dq: Joint velocities [rad/s], shape (nv,).
         x: Task position [m | rad], shape (n,).
         dx: Task velocity [m/s | rad/s], shape (n,).

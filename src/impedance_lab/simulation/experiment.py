@@ -57,7 +57,8 @@ class Experiment:
         force_profile: f_d(t) [N].
         push_direction: d, direction of f_e in task coordinates, shape (n,).
         sensor: Force sensor.
-        q0: Initial joint positions [rad], shape (nq,).
+        q0: Initial configuration [rad | m], Pinocchio's q, shape (nq,) (a continuous joint
+            as (cos θ, sin θ); equal to the joint angles for revolute/prismatic arms).
         dq0: Initial joint velocities [rad/s], shape (nv,).
         dt: Control period T_s [s].
         duration: Length of the run T [s].

@@ -21,7 +21,9 @@ class Result:
 
     Attributes:
         t: Sample times, shape (K+1,).
-        q, dq, tau: Joint positions, velocities, torques, shape (K+1, nv).
+        q, dq, tau: Joint positions [rad | m], velocities, torques, shape (K+1, nv); q holds
+            one angle θ per joint (a continuous joint's unwrapped angle, not its cos/sin: see
+            :meth:`~impedance_lab.robot.RobotModel.joint_path`).
         x, dx: Task position and velocity, shape (K+1, n).
         x_d, dx_d: Desired task position and velocity, shape (K+1, n).
         x_t, dx_t: Target (outer loop) position and velocity, shape (K+1, n).
