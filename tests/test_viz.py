@@ -359,3 +359,24 @@ def test_cli_run_view_exit_after_simulates_writes_and_ends(tmp_path, capsys):
     assert "no browser connected: simulating anyway" in text
     assert (out / "metrics.json").is_file()
     assert _meshcat_pids() <= before
+
+
+# ------------------------------------------------------------------ continuous joints (nq ≠ nv)
+def test_a_kinova_run_replays_from_its_joint_angles(tmp_path):
+    """A Jaco2 run's trajectory.csv holds one angle θ per joint (6 columns for nq = 9): the
+    viewer rebuilds (cos θ, sin θ) from them, and its tool path equals the logged tool
+    position x, y, z to 1e-9 m; the scene draws the same visuals from θ as from q."""
+    out = tmp_path / "kinova"
+    run = run_config(CONFIGS / "kinova" / "baseline.yaml", ["task.duration=0.2"], out_dir=out)
+    data = load_run(out)
+    robot = data.robot
+    assert (robot.nq, robot.nv) == (9, 6) and data.q.shape == (201, 6)
+    np.testing.assert_allclose(data.q, run.result.q, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(data.tool_path, run.result.x[:, :3], rtol=0, atol=1e-9)
+    with MeshcatScene(robot, data.wall) as scene:
+        by_angles = scene.visual_transforms(data.q[-1])
+        by_q = scene.visual_transforms(robot.configuration(data.q[-1]))
+        assert by_angles.keys() == by_q.keys() and len(by_q) >= 6
+        for node, T in by_q.items():
+            np.testing.assert_array_equal(by_angles[node], T)
+        scene.show(data.q[0])
