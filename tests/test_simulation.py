@@ -97,15 +97,15 @@ def test_raise_for_status_carries_the_partial_log():
 
 
 # ------------------------------------------------------------------ continuous joints (nq ≠ nv)
-def _twin_config(tmp_path, kind: str, engine: str):
-    """The planar 2-link twin (tests/data/urdf/planar2_<kind>.urdf) sliding 0.3 m along a
-    wall at x = −0.75 m while pressing 5 N: joint 1 turns through θ₁ = π on the way."""
+def _twin_config(tmp_path, kind: str, engine: str, urdf=None):
+    """The planar 2-link twin (tests/data/urdf/planar2_<kind>.urdf, or ``urdf``) sliding 0.3 m
+    along a wall at x = −0.75 m while pressing 5 N: joint 1 turns through θ₁ = π on the way."""
     from impedance_lab.config import load_config
     from impedance_lab.config.build import build_experiment
 
     from .conftest import ROOT
 
-    urdf = ROOT / "tests" / "data" / "urdf" / f"planar2_{kind}.urdf"
+    urdf = urdf or ROOT / "tests" / "data" / "urdf" / f"planar2_{kind}.urdf"
     cfg = tmp_path / f"{kind}_{engine}.yaml"
     cfg.write_text(
         f"name: planar2_{kind}\n"
@@ -254,3 +254,27 @@ def _spin_class():
 
 def _Spin(robot, dt):
     return _spin_class()(robot, dt)
+
+
+def test_a_revolute_joint_after_a_continuous_one_stops_at_its_limit_on_both_engines(tmp_path):
+    """Joint 1 continuous (q coordinates 0, 1), joint 2 revolute limited to [−1.16, −1.10]
+    rad (coordinate 2): the run stops at joint 2's limit, naming joint2 and q_2 (the angle θ),
+    with the same stop, step and reason on both engines."""
+    from .conftest import ROOT
+
+    xml = (ROOT / "tests" / "data" / "urdf" / "planar2_continuous.urdf").read_text()
+    head, tail = xml.split('<joint name="joint2" type="continuous">')
+    tail = tail.replace(
+        '<limit effort="1000" velocity="100"/>',
+        '<limit lower="-1.16" upper="-1.10" effort="1000" velocity="100"/>',
+        1,
+    )
+    urdf = tmp_path / "mixed.urdf"
+    urdf.write_text(head + '<joint name="joint2" type="revolute">' + tail)
+    runs = [_twin_config(tmp_path, "mixed", e, urdf).run() for e in ("python", "compiled")]
+    assert runs[1].meta["engine"] == "compiled"
+    for r in runs:
+        assert r.status == "stopped" and r.stop.kind.value == "joint_limit", r.reason
+        assert r.stop.joint == 1 and "joint joint2 crossed its" in r.reason and "q_2 = " in r.reason
+    assert (runs[0].reason, runs[0].steps) == (runs[1].reason, runs[1].steps)
+    assert runs[0].stop.value == pytest.approx(runs[1].stop.value, abs=1e-12)
