@@ -839,6 +839,19 @@ CASES += [
      "is not a tune folder"),
 ]  # fmt: skip
 
+# Continuous joints (nq ≠ nv): the user writes one angle per joint; other nq ≠ nv joints are
+# refused at load.
+CASES += [
+    ("kinova-q-as-cos-sin", lambda d, w, g: ["run", _config(
+        d, "initial_state: {q: [1.0, 0.0, 4.4, 1.7, 1.0, 0.0, 1.3, 1.0, 0.0], ik: null}\n",
+        str(CONFIGS / "kinova" / "baseline.yaml"))],
+     "initial_state.q: expected 6 numbers (one angle per joint in rad: a continuous joint's θ"),
+    ("urdf-planar-joint", lambda d, w, g: ["run", _urdf(
+        d, lambda t: t.replace('type="revolute"', 'type="planar"', 1))],
+     "joint 'joint1' is a JointModelPlanar (nq=4, nv=3); supported joints are revolute, "
+     "prismatic and continuous"),
+]  # fmt: skip
+
 
 def _snapshot(folder: Path) -> dict[str, str]:
     out = {}

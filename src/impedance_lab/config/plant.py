@@ -202,7 +202,10 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
 
     q0 = None
     if ist.q is not None:
-        theta0 = at.vector("q", ist.q, nv, "joint positions in rad")
+        what = "joint positions in rad"
+        if not plant_robot.vector_space:
+            what = "one angle per joint in rad: a continuous joint's θ, not its cos and sin"
+        theta0 = at.vector("q", ist.q, nv, what)
         # The user writes joint angles θ (one per joint); the state holds Pinocchio's q.
         q0 = None if theta0 is None else plant_robot.configuration(theta0)
     elif ist.ik is not None:
