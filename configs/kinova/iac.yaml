@@ -1,4 +1,4 @@
-# IAC on the Jaco2's base parameters (identified from Pinocchio's regressor), 20 % low at start.
+# IAC on the Jaco2's 38 base parameters (identified from Pinocchio's regressor), 20 % low at start.
 extends: _base.yaml
 name: kinova_table_iac
 controller:
