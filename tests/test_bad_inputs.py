@@ -846,6 +846,11 @@ CASES += [
         d, "initial_state: {q: [1.0, 0.0, 4.4, 1.7, 1.0, 0.0, 1.3, 1.0, 0.0], ik: null}\n",
         str(CONFIGS / "kinova" / "baseline.yaml"))],
      "initial_state.q: expected 6 numbers (one angle per joint in rad: a continuous joint's θ"),
+    ("controller-urdf-continuous-where-plant-revolute", lambda d, w, g: ["run", _config(
+        d, "robot: {controller_urdf: " + _file(d, "c.urdf", PAPER_URDF.read_text().replace(
+            'type="revolute"', 'type="continuous"')) + "}\n")],
+     "robot.controller_urdf: has nq = 4, nv = 2 (continuous: joint1, joint2) where the plant "
+     "has nq = 2, nv = 2 (continuous: none)"),
     ("urdf-planar-joint", lambda d, w, g: ["run", _urdf(
         d, lambda t: t.replace('type="revolute"', 'type="planar"', 1))],
      "joint 'joint1' is a JointModelPlanar (nq=4, nv=3); supported joints are revolute, "

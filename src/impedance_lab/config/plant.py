@@ -66,6 +66,18 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
     plant_robot = load(rc.urdf)
     controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
     _check_mimic_and_locks(cfg, ctx, plant_robot, controller_robot)
+    shapes = [(r.nq, r.nv, r.continuous_joints) for r in (plant_robot, controller_robot)]
+    if rc.controller_urdf and shapes[0] != shapes[1]:
+        (nq, nv, cont), (cnq, cnv, ccont) = shapes
+        ctx.problems.append(
+            (
+                "robot.controller_urdf",
+                f"has nq = {cnq}, nv = {cnv} (continuous: {', '.join(ccont) or 'none'}) where the "
+                f"plant has nq = {nq}, nv = {nv} (continuous: {', '.join(cont) or 'none'}): the "
+                "controller's model needs the same joints, continuous where the plant's are",
+            )
+        )
+        ctx.check()
     if rc.locked_joints:
         names, values = list(rc.locked_joints), list(rc.locked_joints.values())
         try:

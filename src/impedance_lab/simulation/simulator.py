@@ -52,7 +52,7 @@ def simulate(
     """
     plant, robot, ctrl, outer = exp.plant, exp.controller_robot, exp.controller, exp.outer_loop
     N, dt = exp.steps, exp.dt
-    nv, nq, n = robot.nv, robot.nq, robot.n_task
+    nv, nq, n = robot.nv, plant.robot.nq, robot.n_task  # the state is the plant's (q, q̇)
     lin = robot.translational_rows
     nl = len(lin)
     d = np.asarray(exp.push_direction, float)
