@@ -74,6 +74,18 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
     plant_robot = load(rc.urdf)
     controller_robot = load(rc.controller_urdf) if rc.controller_urdf else plant_robot.copy()
     _check_mimic_and_locks(cfg, ctx, plant_robot, controller_robot)
+    shapes = [(r.nq, r.nv, r.continuous_joints) for r in (plant_robot, controller_robot)]
+    if rc.controller_urdf and shapes[0] != shapes[1]:
+        (nq, nv, cont), (cnq, cnv, ccont) = shapes
+        ctx.problems.append(
+            (
+                "robot.controller_urdf",
+                f"has nq = {cnq}, nv = {cnv} (continuous: {', '.join(ccont) or 'none'}) where the "
+                f"plant has nq = {nq}, nv = {nv} (continuous: {', '.join(cont) or 'none'}): the "
+                "controller's model needs the same joints, continuous where the plant's are",
+            )
+        )
+        ctx.check()
     if rc.locked_joints:
         names, values = list(rc.locked_joints), list(rc.locked_joints.values())
         try:
@@ -190,11 +202,15 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
     if ist.ik is not None:
         seed_value = ist.ik.seed if ist.ik.seed is not None else np.zeros(nv)
         seed = at.vector("ik.seed", seed_value, nv, "joint positions in rad")
+        if seed is not None:  # joint angles θ → Pinocchio's q (cos θ, sin θ: continuous)
+            seed = plant_robot.configuration(seed)
     if ref == "identity":
         R_ref = np.eye(3)
     elif ref == "initial":
         q_ref = ist.q if ist.q is not None else seed
         R_ref = None
+        if ist.q is not None and len(ist.q) == nv:
+            q_ref = plant_robot.configuration(ist.q)
         if q_ref is not None and len(q_ref) == plant_robot.nq:
             R_ref = plant_robot.tool_pose(q_ref).rotation_tool_in_world
     else:
@@ -206,7 +222,12 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
 
     q0 = None
     if ist.q is not None:
-        q0 = at.vector("q", ist.q, plant_robot.nq, "joint positions in rad")
+        what = "joint positions in rad"
+        if not plant_robot.vector_space:
+            what = "one angle per joint in rad: a continuous joint's θ, not its cos and sin"
+        theta0 = at.vector("q", ist.q, nv, what)
+        # The user writes joint angles θ (one per joint); the state holds Pinocchio's q.
+        q0 = None if theta0 is None else plant_robot.configuration(theta0)
     elif ist.ik is not None:
         axes = ", ".join(plant_robot.task_axes)
         target = at.vector("ik.position", ist.ik.position, n, f"one per task axis {axes}")
@@ -341,7 +362,11 @@ def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     ns_d: Any = 5.0 if ns is None else ns.damping
     at = ctx.at("task.null_space")
     joints = "one per joint in rad"
-    posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else q0
+    posture = at.vector("posture", ns_posture, robot.nv, joints) if ns_posture is not None else None
+    # The posture in joint angles θ becomes a configuration (cos θ, sin θ: continuous joints).
+    posture = (
+        q0 if ns_posture is None else None if posture is None else robot.configuration(posture)
+    )
     K = at.vector("stiffness", ns_k, robot.nv, "one per joint in N·m/rad")
     D = at.vector("damping", ns_d, robot.nv, "one per joint in N·m·s/rad")
     ctx.check()
