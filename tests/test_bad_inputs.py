@@ -839,6 +839,58 @@ CASES += [
      "is not a tune folder"),
 ]  # fmt: skip
 
+# Curved surfaces (environment.surface) and the arc position profile (issue 20, part 3).
+CYLINDER = str(CONFIGS / "surface" / "cylinder_dac.yaml")
+SPHERE = str(CONFIGS / "surface" / "sphere_iac.yaml")
+CASES += [
+    ("surface-sphere-radius-zero",
+     lambda d, w, g: ["run", SPHERE, "--set", "environment.surface.radius=0.0"],
+     "environment.surface.radius: must be positive"),
+    ("surface-sphere-radius-negative",
+     lambda d, w, g: ["run", SPHERE, "--set", "environment.surface.radius=-0.2"],
+     "environment.surface.radius: must be positive"),
+    ("surface-cylinder-zero-axis",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.axis=[0.0, 0.0, 0.0]"],
+     "environment.surface.axis: must be non-zero"),
+    ("surface-cylinder-radius-zero",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.radius=0.0"],
+     "environment.surface.radius: must be positive"),
+    ("surface-start-inside-cylinder",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.radius=0.16"],
+     "mm inside the cylinder"),
+    ("surface-start-inside-sphere",
+     lambda d, w, g: ["run", SPHERE, "--set", "environment.surface.center=[0.5, 0.0, 0.11]"],
+     "mm inside the sphere"),
+    ("surface-and-wall-together",
+     lambda d, w, g: ["run", DAC, "--set",
+                      "environment.surface={kind: sphere, center: [1.0, 0.0, 0.0], radius: 0.5}"],
+     "not both"),
+    ("surface-unknown-kind",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.kind=torus"],
+     "environment.surface"),
+    ("surface-plane-zero-normal",
+     lambda d, w, g: ["run", DAC, "--set", "environment.wall=null", "--set",
+                      "environment.surface={kind: plane, point: [0.432, 0.0, 0.0], "
+                      "normal: [0.0, 0.0, 0.0]}"],
+     "environment.surface.normal: must be non-zero"),
+    ("surface-cylinder-unknown-key",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.height=1.0"],
+     "environment.surface"),
+    ("surface-normal-outside-task",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.axis=[0.0, 1.0, 0.0]",
+                      "--set", "environment.surface.point=[0.4261996577635483, 0.0, 0.15]"],
+     "environment.surface"),
+    ("arc-plane-not-a-task-axis",
+     lambda d, w, g: ["run", CYLINDER, "--set", "task.position.plane=[x, z]"],
+     "task.position.plane: 'z' is not a task axis"),
+    ("arc-radius-zero",
+     lambda d, w, g: ["run", CYLINDER, "--set", "task.position.radius=0.0"],
+     "task.position.radius"),
+    ("arc-negative-ramp",
+     lambda d, w, g: ["run", CYLINDER, "--set", "task.position.ramp=-1.0"],
+     "task.position.ramp"),
+]  # fmt: skip
+
 
 def _snapshot(folder: Path) -> dict[str, str]:
     out = {}

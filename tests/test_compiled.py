@@ -567,6 +567,41 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         {"simulation.singularity=damped"},
     ),
     "engine_python": ("paper/dac_1ms", ["simulation.engine=python"], {"simulation.engine=python"}),
+    # Curved surfaces (environment.surface, issue 20 part 3): the turning S on both engines.
+    "surface_cylinder_dac": (
+        "surface/cylinder_dac",
+        [],
+        {
+            "environment.surface",
+            "impedance_lab.surfaces:cylinder",
+            P + "arc",
+            P + "arc.plane=x",
+            P + "arc.plane=y",
+            P + "arc.start_angle!=0",
+            P + "arc.ramp!=0",
+        },
+    ),
+    "surface_cylinder_iac": ("surface/cylinder_iac", [], set()),
+    "surface_cylinder_baseline": ("surface/cylinder_baseline", [], set()),
+    "surface_cylinder_no_ramp": ("surface/cylinder_dac", ["task.position.ramp=0.0"], set()),
+    "surface_cylinder_friction": (
+        "surface/cylinder_iac",
+        ["environment.friction={mu: 0.3, slip_speed: 0.001}"],
+        set(),
+    ),
+    "surface_sphere_iac": (
+        "surface/sphere_iac",
+        [],
+        {"impedance_lab.surfaces:sphere", P + "arc.plane=z"},
+    ),
+    "surface_plane": (
+        "paper/dac_1ms",
+        [
+            "environment.wall=null",
+            "environment.surface={kind: plane, point: [0.432, 0.0, 0.0], normal: [-1.0, 0.0, 0.0]}",
+        ],
+        {"impedance_lab.surfaces:plane", "environment.wall"},
+    ),
 }
 
 
@@ -619,6 +654,7 @@ def all_options() -> set[str]:
         plugins.STIFFNESS_PROFILES,
         plugins.POSITION_PROFILES,
         plugins.FORCE_PROFILES,
+        plugins.SURFACES,
     ):
         for kind in registry.builtin_kinds():
             prefix = f"{registry.group}:{kind}"

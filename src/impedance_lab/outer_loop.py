@@ -9,6 +9,21 @@ and an impedance-controlled one (I − S). With diagonal M_d, B_d, K_d:
 
 and the target trajectory is integrated once per control period by semi-implicit Euler,
 ẋ_t ← ẋ_t + T_s ẍ_t, then x_t ← x_t + T_s ẋ_t, from x_t(0) = x(0), ẋ_t(0) = ẋ(0).
+
+**A turning S (curved surfaces).** The paper takes S constant (a plane). On a sphere or a
+cylinder (:meth:`HybridImpedance.turn_with`), S_k = d_k d_kᵀ is recomputed every control
+period k from the outward normal n_k at the surface point nearest the tool (the plant's exact
+tool position, as the force sensor is exact): d_k = −n_k on the translational rows. Then
+
+* eq. 5 and eq. 7 are evaluated unchanged, with f_d = f_d(t) d_k (the push turns with n);
+* ẍ_t = S_k ẍ_tf + (I − S_k) ẍ_ti, with S_k held over the period (zero-order hold);
+* one target state (x_t, ẋ_t) is integrated in task coordinates (semi-implicit Euler, as
+  above), not one state per subspace. Whatever the target accumulated along the old normal is
+  carried, unchanged, into the coordinates of the new one: as S turns, the subspaces mix.
+* Neglected: the Ṡ terms. Writing x_t = S x_tf + (I − S) x_ti and differentiating twice gives
+  ẍ_t = S ẍ_tf + (I − S) ẍ_ti + 2 Ṡ (ẋ_tf − ẋ_ti) + S̈ (x_tf − x_ti); the last two terms
+  (of order |ẋ| |ẋ_tf − ẋ_ti| / R and (|ẋ|/R)² |x_tf − x_ti| for a tool sliding at |ẋ| on a
+  radius R) are dropped. They vanish for a plane, where this is eqs. 4–7 exactly.
 """
 
 from __future__ import annotations
@@ -86,6 +101,35 @@ class HybridImpedance:
         self._difference = difference if difference is not None else np.subtract
         self.x_t = np.zeros(n)
         self.dx_t = np.zeros(n)
+        #: Translational task rows when S turns with the surface normal (None: S fixed).
+        self.turning_rows: np.ndarray | None = None
+
+    def turn_with(self, translational_rows) -> None:
+        """Let S turn: :meth:`turn` then sets S = d dᵀ from a surface normal each period.
+
+        Args:
+            translational_rows: World axes (0, 1, 2 for x, y, z) of the task's translational
+                rows, in task order (the robot's ``translational_rows``).
+        """
+        self.turning_rows = np.asarray(translational_rows, dtype=int)
+
+    def turn(self, normal) -> np.ndarray:
+        """S ← d dᵀ with d the unit push direction −n on the translational rows (0 if n has
+        no component there), for the outward normal n in the world; returns d, shape (n,).
+        The turning S is described in this module's docstring."""
+        rows = self.turning_rows
+        assert rows is not None
+        n = len(self.M_d)
+        d = np.zeros(n)
+        d[: len(rows)] = -np.asarray(normal, float)[rows]
+        norm = float(np.sqrt(d @ d))
+        if norm > 1e-12:
+            d = d / norm
+        else:
+            d = np.zeros(n)
+        self.S = np.outer(d, d)
+        self.I_minus_S = np.eye(n) - self.S
+        return d
 
     def reset(self, x0, dx0) -> None:
         """Start the target at the measured x(0) [m], ẋ(0) [m/s]."""
@@ -123,4 +167,6 @@ class HybridImpedance:
         """The compiled outer loop (eqs. 4–7) on the experiment's controller robot."""
         o = ctx.engine.loop.OuterLoopOptions()
         o.M_d, o.B_d, o.K_d, o.selection = self.M_d, self.B_d, self.K_d, self.S
+        if self.turning_rows is not None:
+            o.turning = True
         return ctx.engine.loop.OuterLoop(ctx.robot(ctx.experiment.controller_robot), self.dt, o)

@@ -51,6 +51,7 @@ __all__ = [
     "REGISTRIES",
     "SENSORS",
     "STIFFNESS_PROFILES",
+    "SURFACES",
     "BuildContext",
     "PluginConfig",
     "Registry",
@@ -523,6 +524,9 @@ SENSORS = Registry(
 ACTUATORS = Registry(
     "actuator model", "impedance_lab.actuators", "impedance_lab.actuators.actuator:ActuatorModel"
 )
+SURFACES = Registry(
+    "surface", "impedance_lab.surfaces", "impedance_lab.environment.surfaces.surface:Surface"
+)
 
 #: Registries whose config section is a list of plug-ins (applied in order).
 LIST_REGISTRIES: dict[str, Registry] = {
@@ -537,4 +541,5 @@ REGISTRIES: dict[str, Registry] = {
     "environment.sensor": SENSORS,
     "task.position": POSITION_PROFILES,
     "task.force": FORCE_PROFILES,
+    "environment.surface": SURFACES,
 }

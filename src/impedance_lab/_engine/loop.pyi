@@ -53,6 +53,12 @@ class OuterLoopOptions:
     @selection.setter
     def selection(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
+    @property
+    def turning(self) -> bool: ...
+
+    @turning.setter
+    def turning(self, arg: bool, /) -> None: ...
+
 class OuterLoop:
     """outer_loop.py HybridImpedance, eqs. 4–7."""
 

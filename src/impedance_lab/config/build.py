@@ -96,11 +96,19 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     ctx.check()
     check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 
+    turning = bool(getattr(wall, "turning", False))
+    # A curved surface: S of the normal where the tool starts (the loop turns it every period).
+    normal = (
+        wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world) if turning else wall.normal
+    )
     try:
-        S, push = selection_from_normal(controller_robot, wall.normal)
+        S, push = selection_from_normal(controller_robot, normal)
     except ValueError as exc:
-        raise ConfigError([("environment.wall.normal", str(exc))], source) from None
+        key = "environment.surface" if turning else "environment.wall.normal"
+        raise ConfigError([(key, str(exc))], source) from None
     outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
+    if turning:
+        outer.turn_with(controller_robot.translational_rows)
     controller = plugin(ctx, "controller", cfg.controller)
     ctx.check()
     assert q0 is not None and dq0 is not None  # else a problem was recorded and raised

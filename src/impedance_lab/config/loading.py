@@ -58,9 +58,20 @@ def _read_yaml(path: Path) -> dict:
 
 
 def _deep_merge(base: dict, over: dict) -> dict:
+    """``over`` merged into ``base``; a plug-in section that names another ``kind`` replaces
+    the base's section whole (the old kind's keys mean nothing to the new one)."""
     out = copy.deepcopy(base)
     for key, value in over.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
+        old = out.get(key)
+        if (
+            isinstance(value, dict)
+            and isinstance(old, dict)
+            and "kind" in value
+            and "kind" in old
+            and value["kind"] != old["kind"]
+        ):
+            out[key] = copy.deepcopy(value)
+        elif isinstance(value, dict) and isinstance(old, dict):
             out[key] = _deep_merge(out[key], value)
         else:
             out[key] = copy.deepcopy(value)

@@ -220,6 +220,11 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     from ..environment.wall import SurfaceFeature
 
     ec = cfg.environment
+    if ec.surface is not None:
+        return _surface(cfg, ctx)
+    if ec.wall is None:
+        ctx.problems.append(("environment", "give environment.wall or environment.surface"))
+        ctx.check()
     at = ctx.at("environment.wall")
     point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
     normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")
@@ -261,6 +266,22 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
         retreat_times=retreat.times if retreat is not None else None,
         retreat_values=retreat.values if retreat is not None else None,
         features=features,
+    )
+
+
+def _surface(cfg: ExperimentConfig, ctx: BuildContext):
+    """The ``environment.surface`` plug-in with the environment's contact law attached."""
+    ec = cfg.environment
+    surface = plugin(ctx, "environment.surface", ec.surface)
+    stiffness = plugin(ctx, "environment.stiffness", ec.stiffness)
+    if surface is None or stiffness is None:
+        return None
+    friction = ec.friction
+    return surface.with_contact(
+        stiffness,
+        ec.damping,
+        friction.mu if friction is not None else 0.0,
+        friction.slip_speed if friction is not None else 1e-3,
     )
 
 
@@ -327,6 +348,12 @@ def _fmt(v: np.ndarray) -> str:
     return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
 
 
+def _surface_name(cfg) -> str:
+    """'wall', or the surface's kind ('sphere', 'cylinder', 'plane'), for messages."""
+    surface = cfg.environment.surface
+    return "wall" if surface is None else str(getattr(surface, "kind", "surface"))
+
+
 def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> None:
     """The initial tool is at task.position's start and on the wall (not inside it), within
     ``initial_state.tolerance``: a moved wall or start must not silently begin deep in it."""
@@ -354,7 +381,8 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
             ctx.problems.append(
                 (
                     "initial_state",
-                    f"the initial tool {_fmt(p0)} m starts {depth * 1e3:.3g} mm inside the wall "
+                    f"the initial tool {_fmt(p0)} m starts {depth * 1e3:.3g} mm inside the "
+                    f"{_surface_name(cfg)} "
                     f"(about {force:.3g} N at t = 0; tolerance {tol * 1e3:g} mm)",
                 )
             )
@@ -362,7 +390,8 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
             ctx.problems.append(
                 (
                     "initial_state",
-                    f"the initial tool {_fmt(p0)} m is {-depth * 1e3:.3g} mm off the wall "
+                    f"the initial tool {_fmt(p0)} m is {-depth * 1e3:.3g} mm off the "
+                    f"{_surface_name(cfg)} "
                     f"through {_fmt(wall.point)} m (tolerance {tol * 1e3:g} mm); set "
                     "initial_state.on_wall: false for a start in free space",
                 )

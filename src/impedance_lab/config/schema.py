@@ -22,6 +22,7 @@ from ..plugins import (
     POSITION_PROFILES,
     SENSORS,
     STIFFNESS_PROFILES,
+    SURFACES,
     schema_version,
 )
 
@@ -173,9 +174,14 @@ class FrictionConfig(_Strict):
 
 
 class EnvironmentConfig(_Strict):
-    """The wall, its stiffness profile K_e(t) and the force sensor."""
+    """The wall (or a curved surface), its stiffness profile K_e(t) and the force sensor."""
 
-    wall: WallConfig
+    wall: WallConfig | None = Field(None, description="the plane wall of eq. 3")
+    surface: Any = Field(
+        None,
+        description="a surface plug-in (plane, sphere, cylinder): contact along the local "
+        "normal; instead of wall",
+    )
     stiffness: Any = Field(description="a stiffness-profile plug-in: kind and its keys")
     damping: NonNegativeFloat = Field(description="B_e [N·s/m]")
     friction: FrictionConfig | None = Field(None, description="Coulomb friction; default none")
@@ -183,6 +189,14 @@ class EnvironmentConfig(_Strict):
     sensor_faults: Any = Field(
         None, description="sensor-model plug-ins applied after the sensor, in order"
     )
+
+    def model_post_init(self, __context: Any) -> None:
+        if self.wall is not None and self.surface is not None:
+            raise ValueError(
+                "give environment.wall or environment.surface, not both (surface kind "
+                "plane is the same wall; the wall's retreat and features are plane-only: "
+                "use environment.wall for them)"
+            )
 
 
 # --------------------------------------------------------------------------- task
@@ -305,6 +319,10 @@ def experiment_model() -> type[ExperimentConfig]:
             stiffness=(
                 STIFFNESS_PROFILES.union(),
                 Field(description=EnvironmentConfig.model_fields["stiffness"].description),
+            ),
+            surface=(
+                SURFACES.union() | None,
+                Field(None, description=EnvironmentConfig.model_fields["surface"].description),
             ),
             sensor=(
                 SENSORS.union(),

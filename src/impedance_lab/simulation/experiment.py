@@ -130,7 +130,9 @@ def run_meta(exp: Experiment) -> dict:
             f"joint friction: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
             f"{jf.coulomb.tolist()} N·m"
         )
-    if wall is not None and not wall.plain:
+    if wall is not None and getattr(wall, "turning", False):
+        meta["surface"] = f"{type(wall).__name__}: friction mu {wall.friction:g}, S turning"
+    elif wall is not None and not wall.plain:
         faults.append(
             f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
             f"{'moving' if wall._times is not None else 'fixed'}"

@@ -91,7 +91,9 @@ class Plant:
         self._fid = robot.tool_frame_id
         self._nv = robot.nv
         self._tau = np.zeros(robot.nv)
-        self._normal = wall.normal if wall is not None else np.zeros(3)
+        # A curved surface (sphere, cylinder) has a normal per point: no fixed one.
+        self._turning = bool(getattr(wall, "turning", False))
+        self._normal = np.zeros(3) if wall is None or self._turning else wall.normal
 
     def contact(self, t: float, q: np.ndarray, dq: np.ndarray) -> Contact:
         """True tool pose, velocity and contact force at (t [s], q [rad], q̇ [rad/s])."""
@@ -103,6 +105,10 @@ class Plant:
         fn = self.wall.normal_force(t, p, v)
         if self.wall.plain:
             return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
+        if self._turning:  # the local normal n(p) and friction in its tangent plane
+            n = self.wall.normal_at(p)
+            f_env = -(fn * n + self.wall.friction_on_robot(fn, v, n)) if fn > 0.0 else np.zeros(3)
+            return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
         f_env = -(fn * self._normal + self.wall.friction_on_robot(fn, v))
         return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
 
@@ -121,7 +127,7 @@ class Plant:
                     fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]
                     if fn > 0.0:  # unilateral: the wall only pushes
                         tau = tau + fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
-            else:  # moving, stepped or with friction: the general law
+            else:  # moving, stepped, with friction or curved: the general law
                 p = self._data.oMf[self._fid].translation
                 force = wall.force_on_robot(t, p, J6[:3] @ v)  # f_n n + f_t [N], (3,)
                 if force.any():

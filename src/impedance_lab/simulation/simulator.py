@@ -65,7 +65,8 @@ def simulate(
     friction_log: list[float] = []
     wall = plant.wall
     rough = wall is not None and not wall.plain
-    normal = wall.normal if wall is not None else np.zeros(3)
+    normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
+    turning = outer.turning_rows is not None
     lower, upper = plant.robot.position_limits
     limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
     check_limits = limits.joint_limits and bool(limited.any())
@@ -101,6 +102,8 @@ def simulate(
         sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
         desired = exp.position_profile(t)
         f_d = exp.force_profile(t)
+        if turning:  # a curved surface: S and the push direction from the local normal
+            d = outer.turn(wall.normal_at(contact.position_tool_in_world))
         if k == 0:
             outer.reset(kin.position, kin.velocity)
         target: Target = outer.step(sample, desired, f_d * d)
@@ -113,6 +116,8 @@ def simulate(
         applied_log.append(tau_applied)
         if rough:
             f_env = contact.force_on_environment
+            if turning:
+                normal = wall.normal_at(contact.position_tool_in_world)
             friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
 
         append["q"](q), append["dq"](dq), append["tau"](tau)

@@ -6,6 +6,7 @@ desired normal force f_d [N] (pushing into the wall). Profiles are plug-ins regi
 ``impedance_lab.force_profiles``).
 """
 
+from .arc_position import ArcPosition
 from .constant_force import ConstantForce
 from .constant_position import ConstantPosition
 from .cycloidal_force import CycloidalForce
@@ -13,6 +14,7 @@ from .cycloidal_position import CycloidalPosition
 from .profile import DesiredMotion, ForceProfile, PositionProfile, cycloid
 
 __all__ = [
+    "ArcPosition",
     "ConstantForce",
     "ConstantPosition",
     "CycloidalForce",

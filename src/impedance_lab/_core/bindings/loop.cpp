@@ -34,7 +34,7 @@ void init_parts(nb::module_& m) {
            nb::arg("options"));
   nb::class_<OuterLoopOptions>(m, "OuterLoopOptions").def(nb::init<>())
       IL_RW(OuterLoopOptions, M_d) IL_RW(OuterLoopOptions, B_d) IL_RW(OuterLoopOptions, K_d)
-      IL_RW(OuterLoopOptions, selection);
+      IL_RW(OuterLoopOptions, selection) IL_RW(OuterLoopOptions, turning);
   nb::class_<OuterLoop>(m, "OuterLoop", "outer_loop.py HybridImpedance, eqs. 4–7.")
       .def(nb::init<std::shared_ptr<Robot>, double, const OuterLoopOptions&>(), nb::arg("robot"),
            nb::arg("dt"), nb::arg("options"));

@@ -3,7 +3,9 @@
 #include "impedance_lab/actuators/delay.hpp"
 #include "impedance_lab/actuators/rate_limit.hpp"
 #include "impedance_lab/actuators/saturation.hpp"
+#include "impedance_lab/contact/cylinder_contact.hpp"
 #include "impedance_lab/contact/plane_wall.hpp"
+#include "impedance_lab/contact/sphere_contact.hpp"
 #include "impedance_lab/plant/joint_friction.hpp"
 #include "impedance_lab/sensors/bias.hpp"
 #include "impedance_lab/sensors/delay.hpp"
@@ -76,7 +78,9 @@ void init_stages(nb::module_& m) {
       IL_RW(ContactForce, normal) IL_RW(ContactForce, on_robot) IL_RW(ContactForce, friction);
   nb::class_<ContactLaw>(m, "ContactLaw", "The force between the tool and the environment.")
       .def("at_sample", &ContactLaw::at_sample, nb::arg("k"))
-      .def("force", &ContactLaw::force, nb::arg("p"), nb::arg("v"));
+      .def("force", &ContactLaw::force, nb::arg("p"), nb::arg("v"))
+      .def("normal_at", &ContactLaw::normal_at, nb::arg("p"))
+      .def("turning", &ContactLaw::turning);
   nb::class_<PlaneWallOptions>(m, "PlaneWallOptions").def(nb::init<>())
       IL_RW(PlaneWallOptions, normal) IL_RW(PlaneWallOptions, offset)
       IL_RW(PlaneWallOptions, damping) IL_RW(PlaneWallOptions, stiffness_sample)
@@ -87,6 +91,23 @@ void init_stages(nb::module_& m) {
       IL_RW(PlaneWallOptions, feature_depth) IL_RW(PlaneWallOptions, retreat_sample)
       IL_RW(PlaneWallOptions, retreat_stage);
   bind_stage<PlaneWall, ContactLaw, PlaneWallOptions>(m, "PlaneWall", "environment/wall.py");
+  // Curved surfaces (environment/surfaces/): eq. 3 along the local normal.
+  nb::class_<CurvedContactOptions>(m, "CurvedContactOptions")
+      IL_RW(CurvedContactOptions, damping) IL_RW(CurvedContactOptions, stiffness_sample)
+      IL_RW(CurvedContactOptions, stiffness_stage) IL_RW(CurvedContactOptions, friction)
+      IL_RW(CurvedContactOptions, slip_speed);
+  nb::class_<CurvedContact, ContactLaw>(m, "CurvedContact", "A contact law along n(p).")
+      .def("signed_distance", &CurvedContact::signed_distance, nb::arg("p"));
+  nb::class_<SphereContactOptions, CurvedContactOptions>(m, "SphereContactOptions")
+      .def(nb::init<>()) IL_RW(SphereContactOptions, center)
+      IL_RW(SphereContactOptions, radius);
+  bind_stage<SphereContact, CurvedContact, SphereContactOptions>(
+      m, "SphereContact", "environment/surfaces/sphere.py");
+  nb::class_<CylinderContactOptions, CurvedContactOptions>(m, "CylinderContactOptions")
+      .def(nb::init<>()) IL_RW(CylinderContactOptions, point) IL_RW(CylinderContactOptions, axis)
+      IL_RW(CylinderContactOptions, radius) IL_RW(CylinderContactOptions, side);
+  bind_stage<CylinderContact, CurvedContact, CylinderContactOptions>(
+      m, "CylinderContact", "environment/surfaces/cylinder.py");
   nb::class_<JointForce>(m, "JointForce", "A joint torque besides the command.");
   nb::class_<JointFrictionOptions>(m, "JointFrictionOptions").def(nb::init<>())
       IL_RW(JointFrictionOptions, viscous) IL_RW(JointFrictionOptions, coulomb)

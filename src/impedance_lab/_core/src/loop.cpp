@@ -120,8 +120,16 @@ struct Run {
   void control(int k) {
     const Tables& T = L.tables;
     if (k == 0) L.outer->reset(sample.x, sample.dx);
-    L.outer->step(sample, T.x_d.row(k).transpose(), T.dx_d.row(k).transpose(),
-                  T.ddx_d.row(k).transpose(), T.f_d[k] * T.push_direction, target);
+    if (L.outer->turning()) {  // a curved surface: S and the push from the local normal
+      const ContactLaw* law = L.plant->contact();
+      require(law != nullptr, "a turning selection needs a contact law");
+      const Vec& d = L.outer->turn(law->normal_at(L.plant->tool_position()));
+      L.outer->step(sample, T.x_d.row(k).transpose(), T.dx_d.row(k).transpose(),
+                    T.ddx_d.row(k).transpose(), T.f_d[k] * d, target);
+    } else {
+      L.outer->step(sample, T.x_d.row(k).transpose(), T.dx_d.row(k).transpose(),
+                    T.ddx_d.row(k).transpose(), T.f_d[k] * T.push_direction, target);
+    }
     if (k == 0) L.controller->reset(sample, target);
     const auto c0 = clock::now();
     tau = L.controller->compute(sample, target);

@@ -1,6 +1,8 @@
 // outer_loop.py HybridImpedance, eqs. 4–7.
 #include "impedance_lab/outer_loop.hpp"
 
+#include <cmath>
+
 namespace impedance_lab {
 
 OuterLoop::OuterLoop(std::shared_ptr<Robot> robot, double dt, const OuterLoopOptions& options)
@@ -15,6 +17,23 @@ OuterLoop::OuterLoop(std::shared_ptr<Robot> robot, double dt, const OuterLoopOpt
   K_d_ = options.K_d;
   S_ = options.selection;
   I_minus_S_ = Mat::Identity(n, n) - S_;
+  turning_ = options.turning;
+  d_ = Vec::Zero(n);
+}
+
+const Vec& OuterLoop::turn(const Vec3& normal) {
+  const int n = robot_->n();
+  d_.setZero();
+  for (int i = 0; i < robot_->nl(); ++i) d_[i] = -normal[robot_->lin_rows()[i]];
+  const double norm = std::sqrt(d_.dot(d_));
+  if (norm > 1e-12) {
+    d_ /= norm;
+  } else {
+    d_.setZero();
+  }
+  S_ = d_ * d_.transpose();
+  I_minus_S_ = Mat::Identity(n, n) - S_;
+  return d_;
 }
 
 void OuterLoop::reset(const Vec& x, const Vec& dx) {
@@ -36,7 +55,7 @@ void OuterLoop::step(const Sample& s, const Vec& x_d, const Vec& dx_d, const Vec
   target.dx_d = dx_d;
   target.ddx_d = ddx_d;
   target.f_d = f_d;
-  if (target.selection.size() == 0) target.selection = S_;
+  if (target.selection.size() == 0 || turning_) target.selection = S_;
   dx_t_ = dx_t_ + dt_ * target.ddx;  // eq. 4, forward Euler
   x_t_ = x_t_ + dt_ * dx_t_;
 }

@@ -25,6 +25,11 @@ class ContactLaw {
   virtual ContactForce force(const Vec3& p, const Vec3& v) const = 0;
   // Whether the law has a tangential part to log (f_friction).
   virtual bool logs_friction() const { return false; }
+  // Whether the normal depends on the contact point (a curved surface): the outer loop then
+  // takes S from normal_at(p) every period (outer_loop.py HybridImpedance.turn).
+  virtual bool turning() const { return false; }
+  // Outward unit normal at the surface point nearest p [m] (a plane: its constant normal).
+  virtual Vec3 normal_at(const Vec3& /*p*/) const { return Vec3::Zero(); }
 };
 
 }  // namespace impedance_lab

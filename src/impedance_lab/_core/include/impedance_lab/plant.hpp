@@ -20,6 +20,8 @@ class Plant {
         std::vector<std::shared_ptr<JointForce>> joint_forces, const PlantOptions& options);
   const Robot& robot() const { return *robot_; }
   const ContactLaw* contact() const { return contact_.get(); }
+  // The tool origin [m] at the last sample (set by sample()).
+  const Vec3& tool_position() const { return p_; }
   // The contact force at sample k and state (q, q̇) (Plant.contact).
   ContactForce sample(int k, const Vec& q, const Vec& dq);
   // `substeps` classic RK4 steps over dt [s] from period k with τ held (Plant.step).

@@ -1,0 +1,142 @@
+"""The surface concept: the geometry a contact law acts on (a plane, a sphere, a cylinder).
+
+A surface plug-in gives the signed distance s(p) [m] of a tool point p (positive outside the
+material, on the robot's side) and the outward unit normal n(p) at the surface point nearest
+p (the gradient of s). The contact law is eq. 3 along that local normal:
+
+    δ = −s(p),   δ̇ = −n(p)·ṗ,   f_n = max(0, K_e(t) δ + B_e δ̇) for δ > 0, else 0
+
+(δ̇ = −∇s·ṗ holds exactly since n = ∇s), with regularized Coulomb friction in the tangent
+plane at p, f_t = −μ f_n v_t / sqrt(|v_t|² + v_s²), v_t = ṗ − (n·ṗ) n, as on the plane wall.
+The robot feels f_n n + f_t; the environment −(f_n n + f_t).
+
+A plug-in's ``from_config`` returns the bare geometry; :meth:`Surface.with_contact` attaches
+the environment's K_e(t), B_e and friction (``environment.stiffness``, ``damping``,
+``friction``), and the result is what the plant simulates.
+"""
+
+from __future__ import annotations
+
+import abc
+import copy
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel
+
+from ...plugins import BuildContext, PluginConfig
+from ..stiffness.profile import StiffnessProfile
+
+__all__ = ["Surface"]
+
+
+class Surface(abc.ABC):
+    """A rigid surface with a unilateral spring–damper contact along its local normal (eq. 3).
+
+    Attributes:
+        stiffness: K_e(t) [N/m] (None until :meth:`with_contact`).
+        damping: B_e [N·s/m].
+        friction: Coulomb coefficient μ [-].
+        slip_speed: Regularization speed v_s of the friction law [m/s].
+        plain: False: the plant takes the general path (local normal, friction).
+        turning: True when the normal depends on the contact point (the outer loop then
+            recomputes S every control period).
+    """
+
+    Config: ClassVar[type[BaseModel]] = PluginConfig
+    plain: ClassVar[bool] = False
+    turning: ClassVar[bool] = True
+
+    stiffness: StiffnessProfile | None = None
+    damping: float = 0.0
+    friction: float = 0.0
+    slip_speed: float = 1e-3
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> Surface:
+        """The bare geometry from a validated config (``kind`` excluded)."""
+        return cls(**config.model_dump(exclude={"kind"}))
+
+    def with_contact(
+        self,
+        stiffness: StiffnessProfile,
+        damping: float,
+        friction: float = 0.0,
+        slip_speed: float = 1e-3,
+    ) -> Any:
+        """A copy of this surface with the contact law's K_e(t) [N/m], B_e [N·s/m], μ [-] and
+        v_s [m/s] attached."""
+        out = copy.copy(self)
+        out.stiffness = stiffness
+        out.damping = float(damping)
+        out.friction = float(friction)
+        out.slip_speed = float(slip_speed)
+        return out
+
+    # ---------------------------------------------------------------- geometry
+    @property
+    @abc.abstractmethod
+    def point(self) -> np.ndarray:
+        """A point of the surface [m], shape (3,) (for messages)."""
+
+    @abc.abstractmethod
+    def signed_distance(self, position) -> float:
+        """s(p) [m]: positive outside the material (the robot's side), negative inside."""
+
+    @abc.abstractmethod
+    def normal_at(self, position) -> np.ndarray:
+        """Outward unit normal n(p) at the surface point nearest ``position`` [m], shape (3,)."""
+
+    def penetration(self, position, t: float = 0.0) -> float:
+        """δ = −s(p) [m]; positive when the tool is inside the material."""
+        return -self.signed_distance(position)
+
+    # ---------------------------------------------------------------- forces
+    def normal_force(self, t: float, position, velocity) -> float:
+        """f_n [N] along −n(p) on the environment (eq. 3 along the local normal, unilateral),
+        for the tool position [m] and velocity [m/s] at time t [s]."""
+        delta = -self.signed_distance(position)
+        if delta <= 0.0:
+            return 0.0
+        assert self.stiffness is not None
+        n = self.normal_at(position)
+        delta_dot = -(n[0] * velocity[0] + n[1] * velocity[1] + n[2] * velocity[2])  # [m/s]
+        force = self.stiffness(t) * delta + self.damping * delta_dot
+        return force if force > 0.0 else 0.0
+
+    def friction_on_robot(self, normal_force: float, velocity, normal=None) -> np.ndarray:
+        """f_t [N], world axes, shape (3,): regularized Coulomb friction against the slip
+        velocity in the tangent plane of ``normal`` (the local n(p))."""
+        if self.friction == 0.0 or normal_force <= 0.0:
+            return np.zeros(3)
+        n = np.asarray(normal, float)
+        v = np.asarray(velocity, float)
+        v_t = v - float(n @ v) * n  # slip velocity [m/s]
+        scale = self.friction * normal_force / np.sqrt(float(v_t @ v_t) + self.slip_speed**2)
+        return -scale * v_t
+
+    def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
+        """f_n n(p) + f_t, what the surface applies to the robot, world axes [N], shape (3,)."""
+        fn = self.normal_force(t, position, velocity)
+        if fn == 0.0:
+            return np.zeros(3)
+        n = self.normal_at(position)
+        return fn * n + self.friction_on_robot(fn, velocity, n)
+
+    def force_on_environment(self, t: float, position, velocity) -> np.ndarray:
+        """f_e = −(f_n n + f_t), the force the tool exerts on the surface [N], shape (3,)."""
+        return -self.force_on_robot(t, position, velocity)
+
+    # ---------------------------------------------------------------- compiled
+    def _contact_options(self, options: Any, ctx: Any) -> Any:
+        """Fill the contact-law fields every curved law shares (K_e tables, B_e, μ, v_s)."""
+        options.stiffness_sample, options.stiffness_stage = ctx.compile(
+            self.stiffness, "stiffness profile"
+        )
+        options.damping, options.friction = self.damping, self.friction
+        options.slip_speed = self.slip_speed
+        return options
+
+    @abc.abstractmethod
+    def to_compiled(self, ctx: Any) -> Any:
+        """This surface's compiled contact law."""
