@@ -89,12 +89,20 @@ def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     and the rotational rows of x_d − x, (K+1, n_rot) [rad]."""
     n = len(result.task_axes)
     nl = sum(1 for a in result.task_axes if a in ("x", "y", "z"))
+    eo = (result.x_d - result.x)[:, nl:]
+    if result.push is not None:  # S_k = d_k d_kᵀ turned with the surface: P_k = I − S_k
+        e, de = (result.x_d - result.x).copy(), (result.dx_d - result.dx).copy()
+        e[:, nl:] = 0.0
+        de[:, nl:] = 0.0
+        d = result.push
+        e -= np.sum(e * d, axis=1, keepdims=True) * d
+        de -= np.sum(de * d, axis=1, keepdims=True) * d
+        return e, de, eo
     P = np.eye(n) - result.selection
     P[nl:, :] = 0.0
     P[:, nl:] = 0.0
     e = (result.x_d - result.x) @ P.T
     de = (result.dx_d - result.dx) @ P.T
-    eo = (result.x_d - result.x)[:, nl:]
     return e, de, eo
 
 

@@ -94,6 +94,8 @@ class HybridImpedance:
         self.B_d = np.asarray(B_d, float)
         self.K_d = np.asarray(K_d, float)
         self.S = np.asarray(selection, float)
+        #: S as built (a turning S starts from it; results report it as ``selection``).
+        self.initial_selection = self.S
         n = len(self.M_d)
         self.I_minus_S = np.eye(n) - self.S
         self.dt = float(dt)

@@ -26,7 +26,7 @@ def _tangent_error_mm(result: Result) -> np.ndarray:
     nl = sum(1 for a in result.task_axes if a in ("x", "y", "z"))
     P = np.eye(n) - result.selection
     tangent = [i for i in range(nl) if abs(P[i, i]) > 0.5]
-    if len(tangent) == 1:
+    if len(tangent) == 1 and result.push is None:
         return e[:, tangent[0]] * 1e3
     return np.linalg.norm(e, axis=1) * 1e3
 
@@ -48,7 +48,10 @@ def plot_run(result: Result, path: str | Path) -> Figure:
     axes[0].set_ylabel("tangent error x_d − x [mm]")
     axes[1].plot(t, result.f_d, "k--", label="f_d")
     axes[1].plot(t, result.f_e, color="C1", label="f_e (true)")
-    measured = result.f_measured @ result.push_direction  # [N], along the push direction
+    if result.push is not None:  # along each sample's push direction d_k (a curved surface)
+        measured = np.sum(result.f_measured * result.push, axis=1)
+    else:
+        measured = result.f_measured @ result.push_direction  # [N], along the push direction
     if not np.allclose(measured, result.f_e, rtol=1e-9, atol=1e-9):
         axes[1].plot(t, measured, color="C2", lw=0.8, alpha=0.8, label="f_e measured")
     axes[1].set_ylabel("normal force [N]")

@@ -316,4 +316,5 @@ def _result(ctx: CompileContext, loop: Any, log: Any, sim_wall: float) -> Result
         meta=meta,
         tau_applied=np.array(log.tau_applied[:K]) if exp.actuator is not None else None,
         f_friction=np.array(log.f_friction[:K]) if len(log.f_friction) else None,
+        push=np.array(log.push[:K]) if len(log.push) else None,
     )

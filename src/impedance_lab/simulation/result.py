@@ -43,6 +43,8 @@ class Result:
         meta: ``name`` and, when any, ``faults`` (one line per sensor, actuator, friction model).
         tau_applied: Torque the actuators applied [N·m], (K+1, nv); None when ideal (= tau).
         f_friction: Magnitude of the wall's friction force [N], (K+1,); None on a plain wall.
+        push: d_k, the push direction of each sample when S turns with a curved surface's
+            normal, (K+1, n) [-]; None when S is fixed (then ``push_direction`` holds).
     """
 
     t: np.ndarray
@@ -72,6 +74,7 @@ class Result:
     meta: dict = field(default_factory=dict)
     tau_applied: np.ndarray | None = None
     f_friction: np.ndarray | None = None
+    push: np.ndarray | None = None
 
     def __repr__(self) -> str:
         """One line: controller, status, samples, duration and size (not the arrays)."""
@@ -133,6 +136,9 @@ class Result:
             cols["f_friction"] = self.f_friction
         for i, a in enumerate(names):
             cols[f"f_meas_{a}"] = self.f_measured[:, i]
+        if self.push is not None:
+            for i, a in enumerate(names):
+                cols[f"push_{a}"] = self.push[:, i]
         cols["K_e"] = self.stiffness
         cols.update(self.states)
         cols["controller_us"] = self.controller_seconds * 1e6

@@ -67,6 +67,7 @@ def simulate(
     rough = wall is not None and not wall.plain
     normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
     turning = outer.turning_rows is not None
+    push_log: list[np.ndarray] = []
     lower, upper = plant.robot.position_limits
     limited = np.isfinite(lower) & np.isfinite(upper) & (upper > lower)
     check_limits = limits.joint_limits and bool(limited.any())
@@ -104,6 +105,7 @@ def simulate(
         f_d = exp.force_profile(t)
         if turning:  # a curved surface: S and the push direction from the local normal
             d = outer.turn(wall.normal_at(contact.position_tool_in_world))
+            push_log.append(d)
         if k == 0:
             outer.reset(kin.position, kin.velocity)
         target: Target = outer.step(sample, desired, f_d * d)
@@ -185,10 +187,11 @@ def simulate(
         dt=dt,
         controller=ctrl.name,
         task_axes=robot.task_axes,
-        push_direction=d,
-        selection=outer.S,
+        push_direction=np.asarray(exp.push_direction, float),
+        selection=outer.initial_selection if turning else outer.S,
         sim_wall_s=sim_wall,
         meta=meta,
         tau_applied=stack(applied_log, nv) if actuator is not None else None,
         f_friction=np.array(friction_log[:K], dtype=float) if rough else None,
+        push=stack(push_log, n) if turning else None,
     )

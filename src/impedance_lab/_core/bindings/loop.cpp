@@ -67,7 +67,7 @@ void init_loop(nb::module_& m) {
   nb::class_<Log>(m, "Log", "The log of one run, one row per sample, and its stop.")
       IL_RW(Log, q) IL_RW(Log, dq) IL_RW(Log, tau) IL_RW(Log, tau_applied) IL_RW(Log, x)
       IL_RW(Log, dx) IL_RW(Log, x_t) IL_RW(Log, dx_t) IL_RW(Log, f_measured) IL_RW(Log, f_e)
-      IL_RW(Log, f_friction) IL_RW(Log, states) IL_RW(Log, controller_seconds)
+      IL_RW(Log, f_friction) IL_RW(Log, push) IL_RW(Log, states) IL_RW(Log, controller_seconds)
       IL_RW(Log, last) IL_RW(Log, stop) IL_RW(Log, loop_seconds);
   m.def("simulate", &run, nb::arg("loop"),
         "Run the closed loop. A signal handler that raises (KeyboardInterrupt, SystemExit) "

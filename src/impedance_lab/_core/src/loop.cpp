@@ -69,6 +69,7 @@ struct Run {
     const ContactLaw* contact_law = L.plant->contact();
     logs_friction = contact_law != nullptr && contact_law->logs_friction();
     log.f_friction.resize(logs_friction ? rows : 0);
+    log.push.resize(L.outer->turning() ? rows : 0, n);
     log.controller_seconds.resize(rows);
     log.last = N;
     full_view = L.controller->needs_gil();
@@ -124,6 +125,7 @@ struct Run {
       const ContactLaw* law = L.plant->contact();
       require(law != nullptr, "a turning selection needs a contact law");
       const Vec& d = L.outer->turn(law->normal_at(L.plant->tool_position()));
+      log.push.row(k) = d.transpose();
       L.outer->step(sample, T.x_d.row(k).transpose(), T.dx_d.row(k).transpose(),
                     T.ddx_d.row(k).transpose(), T.f_d[k] * d, target);
     } else {

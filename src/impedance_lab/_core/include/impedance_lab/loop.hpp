@@ -50,6 +50,7 @@ struct Log {
   RowMat q, dq, tau, tau_applied;             // (N + 1, nv); tau_applied 0 rows when ideal
   RowMat x, dx, x_t, dx_t, f_measured;        // (N + 1, n)
   Vec f_e, f_friction;                        // [N], (N + 1,); f_friction 0 when none
+  RowMat push;                                // d_k when S turns (curved surface), (N + 1, n); else 0 rows
   RowMat states;                              // the controller's states, (N + 1, n_states)
   Vec controller_seconds;                     // wall time of each controller call [s]
   int last = 0;                               // index of the last sample kept
