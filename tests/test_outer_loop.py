@@ -123,3 +123,42 @@ def test_target_starts_at_the_measurement_and_integrates_semi_implicitly():
     assert target.ddx[0] == pytest.approx(3.0)
     np.testing.assert_allclose(loop.dx_t, [dt * 3.0, 0.0])
     np.testing.assert_allclose(loop.x_t, [1.0 + dt * dt * 3.0, 2.0])
+
+
+# --------------------------------------------------------------------------- turning S
+def test_turning_selection_is_the_projector_on_the_local_push_direction():
+    """turn(n) sets S = d dᵀ with d = −n on the translational rows (normalized): S is a
+    symmetric rank-1 projector (S² = S), d is returned, I − S its complement; a normal with no
+    component on the task rows gives S = 0."""
+    loop = HybridImpedance([2.5, 2.5], [50.0, 50.0], [250.0, 250.0], np.diag([1.0, 0.0]), 1e-3)
+    loop.turn_with([0, 1])
+    angle = 0.7
+    n = np.array([math.cos(angle), math.sin(angle), 0.0])
+    d = loop.turn(n)
+    np.testing.assert_allclose(d, -n[:2], atol=1e-15)
+    np.testing.assert_allclose(loop.S, np.outer(n[:2], n[:2]), atol=1e-15)
+    np.testing.assert_allclose(loop.S @ loop.S, loop.S, atol=1e-15)
+    np.testing.assert_allclose(loop.S + loop.I_minus_S, np.eye(2), atol=1e-15)
+    assert not loop.turn([0.0, 0.0, 1.0]).any() and not loop.S.any()
+    np.testing.assert_array_equal(loop.initial_selection, np.diag([1.0, 0.0]))
+
+
+def test_turned_selection_splits_eq5_and_eq7_along_the_new_normal():
+    """With S turned to d = (cos a, sin a), ẍ_t·d is eq. 5's value along d and ẍ_t ⟂ d is eq.
+    7's value across d (the law of the paper in the rotated frame)."""
+    M, B, K = 2.0, 10.0, 100.0
+    loop = HybridImpedance([M, M], [B, B], [K, K], np.diag([1.0, 0.0]), 1e-3)
+    loop.turn_with([0, 1])
+    a = 0.4
+    d = loop.turn([-math.cos(a), -math.sin(a), 0.0])
+    t = np.array([-d[1], d[0]])
+    x, dx, fe = np.array([0.5, 0.1]), np.array([0.2, -0.3]), 7.0 * d
+    desired = DesiredMotion(np.array([0.6, 0.3]), np.array([0.1, 0.1]), np.array([0.5, 2.0]))
+    fd = 12.0 * d
+    acc = loop.target_acceleration(x, dx, fe, desired, fd)
+    ddx_tf = (-B * dx + fd - fe) / M
+    ddx_ti = (
+        desired.acceleration + (B * (desired.velocity - dx) + K * (desired.position - x) - fe) / M
+    )
+    assert acc @ d == pytest.approx(ddx_tf @ d, abs=1e-12)
+    assert acc @ t == pytest.approx(ddx_ti @ t, abs=1e-12)

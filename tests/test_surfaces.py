@@ -88,7 +88,9 @@ def test_plane_signed_distance_closed_form():
     k=st.floats(100.0, 1e5),
     b=st.floats(0.0, 50.0),
 )
-def test_sphere_force_is_along_the_normal_everywhere(center, radius, direction, depth, velocity, k, b):
+def test_sphere_force_is_along_the_normal_everywhere(
+    center, radius, direction, depth, velocity, k, b
+):
     """For every point δ inside a frictionless sphere and any velocity, the force on the
     robot is f_n n(p) with n(p) = (p − c)/|p − c| and f_n = max(0, K δ − B n·ṗ) (eq. 3 along
     the local normal): no tangential part (|f × n| ≤ 1e-12 |f|)."""
@@ -149,7 +151,10 @@ def test_compiled_contact_laws_equal_the_python_ones(kind, direction, depth, vel
         opts.center, opts.radius = surf.center, surf.radius
     else:
         opts.point, opts.axis, opts.radius, opts.side = (
-            surf.axis_point, surf.axis, surf.radius, surf._side
+            surf.axis_point,
+            surf.axis,
+            surf.radius,
+            surf._side,
         )
     compiled = getattr(ENGINE.stages, f"{kind.capitalize()}Contact")(opts)
     compiled.at_sample(0)

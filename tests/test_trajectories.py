@@ -43,3 +43,27 @@ def test_paper_position_and_force_profiles():
     np.testing.assert_allclose(pos(3.0).position, [0.432, 0.432])
     assert pos(1.0).velocity[0] == 0.0
     assert force(0.0) == 0.0 and force(1.5) == pytest.approx(25.0) and force(3.0) == 50.0
+
+
+def test_arc_stays_on_its_circle_and_its_rates_are_consistent():
+    """The arc profile stays at distance R from its center, its velocity is tangent (x·ẋ = 0
+    about the center), |ẋ| = ω R after the ramp, and ẋ, ẍ equal central differences of x, ẋ
+    (ramp included: θ̇ and θ̈ are continuous at T_r)."""
+    from impedance_lab.trajectories import ArcPosition
+
+    arc = ArcPosition([0.55, 0.0], 0.15, (0, 1), 2.5, 0.4, ramp=1.0)
+    times = np.linspace(0.0, 3.0, 301)
+    m = arc.sample(times)
+    r = m.position - np.array([0.55, 0.0])
+    np.testing.assert_allclose(np.linalg.norm(r, axis=1), 0.15, atol=1e-15)
+    np.testing.assert_allclose(np.sum(r * m.velocity, axis=1), 0.0, atol=1e-15)
+    after = times >= 1.0
+    np.testing.assert_allclose(np.linalg.norm(m.velocity[after], axis=1), 0.4 * 0.15, rtol=1e-12)
+    np.testing.assert_array_equal(m.velocity[0], [0.0, 0.0])
+    h = 1e-6
+    for t in (0.3, 0.999, 1.0, 1.7):
+        p, mm = arc(t + h), arc(t - h)
+        np.testing.assert_allclose(arc(t).velocity, (p.position - mm.position) / (2 * h), atol=1e-8)
+        np.testing.assert_allclose(
+            arc(t).acceleration, (p.velocity - mm.velocity) / (2 * h), atol=1e-6
+        )

@@ -105,7 +105,8 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         S, push = selection_from_normal(controller_robot, normal)
     except ValueError as exc:
         key = "environment.surface" if turning else "environment.wall.normal"
-        raise ConfigError([(key, str(exc))], source) from None
+        message = str(exc).replace("the wall normal", "the surface normal at the initial tool")
+        raise ConfigError([(key, message if turning else str(exc))], source) from None
     outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
     if turning:
         outer.turn_with(controller_robot.translational_rows)

@@ -225,6 +225,7 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     if ec.wall is None:
         ctx.problems.append(("environment", "give environment.wall or environment.surface"))
         ctx.check()
+        return None
     at = ctx.at("environment.wall")
     point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
     normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")

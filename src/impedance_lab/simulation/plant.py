@@ -106,9 +106,10 @@ class Plant:
         if self.wall.plain:
             return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
         if self._turning:  # the local normal n(p) and friction in its tangent plane
-            n = self.wall.normal_at(p)
-            f_env = -(fn * n + self.wall.friction_on_robot(fn, v, n)) if fn > 0.0 else np.zeros(3)
-            return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
+            surface: Any = self.wall  # a curved Surface (environment/surfaces)
+            n = surface.normal_at(p)
+            f_env = -(fn * n + surface.friction_on_robot(fn, v, n)) if fn > 0.0 else np.zeros(3)
+            return Contact(p, v, fn, f_env, surface.penetration(p, t))
         f_env = -(fn * self._normal + self.wall.friction_on_robot(fn, v))
         return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
 

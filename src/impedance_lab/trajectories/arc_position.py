@@ -85,8 +85,12 @@ class ArcPosition(PositionProfile):
             ctx.problem("plane", "needs two different axes")
         ctx.check()
         return cls(
-            center, config.radius, (rows[0], rows[1]), config.start_angle,
-            config.angular_speed, config.ramp,
+            center,
+            config.radius,
+            (rows[0], rows[1]),
+            config.start_angle,
+            config.angular_speed,
+            config.ramp,
         )
 
     def _phase(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -97,7 +101,9 @@ class ArcPosition(PositionProfile):
             return t, np.ones(t.shape), np.zeros(t.shape)
         w = 2.0 * math.pi / Tr
         inside = t < Tr
-        phi = np.where(inside, t * t / (2 * Tr) + Tr * (np.cos(w * t) - 1) / (4 * math.pi**2), t - Tr / 2)
+        phi = np.where(
+            inside, t * t / (2 * Tr) + Tr * (np.cos(w * t) - 1) / (4 * math.pi**2), t - Tr / 2
+        )
         dphi = np.where(inside, t / Tr - np.sin(w * t) / (2 * math.pi), 1.0)
         ddphi = np.where(inside, (1.0 - np.cos(w * t)) / Tr, 0.0)
         return phi, dphi, ddphi
