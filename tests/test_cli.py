@@ -239,8 +239,8 @@ def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(c
     assert "paper/_base" in fragments and "paper/dac_1ms" not in fragments
 
 
-def test_list_help_names_all_seven_sections_it_accepts(capsys):
-    """`list --help` names every section that `list SECTION` accepts (the 5 single plug-in
+def test_list_help_names_all_eight_sections_it_accepts(capsys):
+    """`list --help` names every section that `list SECTION` accepts (the 6 single plug-in
     sections and the 2 list sections)."""
     from impedance_lab.plugins import LIST_REGISTRIES, REGISTRIES
 
@@ -248,7 +248,7 @@ def test_list_help_names_all_seven_sections_it_accepts(capsys):
         main(["list", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     sections = [*REGISTRIES, *LIST_REGISTRIES]
-    assert len(sections) == 7
+    assert len(sections) == 8
     for section in sections:
         assert section in text, section
         assert main(["list", section]) == 0

@@ -142,8 +142,8 @@ def _parser() -> argparse.ArgumentParser:
         "section",
         nargs="?",
         help="only this config section: controller, task.position, task.force, "
-        "environment.stiffness, environment.sensor, environment.sensor_faults, "
-        "simulation.actuator_faults",
+        "environment.stiffness, environment.sensor, environment.surface, "
+        "environment.sensor_faults, simulation.actuator_faults",
     )
     sub.add_parser(
         "configs",
