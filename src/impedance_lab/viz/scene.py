@@ -22,6 +22,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+from typing import Any
 import time
 from dataclasses import dataclass
 
@@ -228,8 +229,11 @@ class MeshcatScene:
         if self.wall is None:
             return
         g, s = self._g, self.style
-        n = self.wall.normal
         size = s.wall_size if size is None else size
+        if getattr(self.wall, "turning", False):
+            self._draw_curved(size, centre)
+            return
+        n = self.wall.normal
         on_plane = (
             self.wall.point
             if centre is None
@@ -241,6 +245,31 @@ class MeshcatScene:
             g.MeshLambertMaterial(color=s.wall_rgb, opacity=s.wall_opacity, transparent=True),
         )
         self.root["wall"].set_transform(_homogeneous(R, on_plane - n * (s.wall_thickness / 2)))
+
+    def _draw_curved(self, size: float, centre: np.ndarray | None) -> None:
+        """A sphere or a cylinder (``size`` [m] long, centred at ``centre``'s foot on the
+        axis) as a translucent solid."""
+        g, s = self._g, self.style
+        material = g.MeshLambertMaterial(color=s.wall_rgb, opacity=s.wall_opacity, transparent=True)
+        wall: Any = self.wall
+        if hasattr(wall, "center"):  # a sphere
+            self.root["wall"].set_object(g.Sphere(wall.radius), material)
+            self.root["wall"].set_transform(_homogeneous(np.eye(3), wall.center))
+            return
+        u = wall.axis
+        foot = wall.axis_point
+        if centre is not None:
+            foot = foot + u * float(u @ (np.asarray(centre, float) - foot))
+        R = _rotation_taking(np.array([0.0, 1.0, 0.0]), u)  # meshcat cylinders are along y
+        self.root["wall"].set_object(g.Cylinder(size, wall.radius), material)
+        self.root["wall"].set_transform(_homogeneous(R, foot))
+
+    def _normal(self, point: np.ndarray) -> np.ndarray:
+        """The wall's normal, or a curved surface's at the point nearest ``point`` [m]."""
+        wall: Any = self.wall
+        if getattr(wall, "turning", False):
+            return np.asarray(wall.normal_at(point), float)
+        return np.asarray(wall.normal, float)
 
     def fit_wall_to(self, points: np.ndarray) -> None:
         """Centre and size the wall slab on the tool's path (world points [m], (N, 3)), so that
@@ -311,7 +340,7 @@ class MeshcatScene:
             # Slightly from above, and from the robot's side of the wall to see its face.
             side = np.zeros(3)
             if self.wall is not None:
-                side = self.R_view @ self.wall.normal
+                side = self.R_view @ self._normal(self.wall.point)
                 side = side - (side @ direction) * direction
             direction = direction + 0.5 * side + np.array([0.0, 0.0, 0.25])
         else:
@@ -328,7 +357,7 @@ class MeshcatScene:
     # ------------------------------------------------------------------ moving parts
     def _force_transform(self, tool: np.ndarray, force: float) -> tuple[np.ndarray, float]:
         """Arrow pose (world, before R_view) and its length [m]: the wall's push on the robot."""
-        n = self.wall.normal if self.wall is not None else np.array([1.0, 0.0, 0.0])
+        n = self._normal(tool) if self.wall is not None else np.array([1.0, 0.0, 0.0])
         R = _rotation_taking(np.array([0.0, 1.0, 0.0]), n)
         length = max(abs(force) * self.style.force_scale, 1e-6)
         if force < 0:
