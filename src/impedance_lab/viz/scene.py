@@ -22,9 +22,9 @@ import subprocess
 import sys
 import tempfile
 import threading
-from typing import Any
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
