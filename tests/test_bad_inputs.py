@@ -889,6 +889,22 @@ CASES += [
     ("arc-negative-ramp",
      lambda d, w, g: ["run", CYLINDER, "--set", "task.position.ramp=-1.0"],
      "task.position.ramp"),
+    ("surface-sphere-center-two-numbers",
+     lambda d, w, g: ["run", SPHERE, "--set", "environment.surface.center=[0.5, 0.0]"],
+     "environment.surface.center"),
+    ("surface-cylinder-point-not-numbers",
+     lambda d, w, g: ["run", CYLINDER, "--set", "environment.surface.point=[a, b, c]"],
+     "environment.surface.point"),
+    ("arc-center-wrong-length",
+     lambda d, w, g: ["run", CYLINDER, "--set", "task.position.center=[0.55, 0.0, 0.0]"],
+     "task.position.center"),
+    ("arc-angular-speed-missing",
+     lambda d, w, g: ["run", CYLINDER, "--set", "task.position={kind: arc, center: [0.55, 0.0], "
+                      "radius: 0.15}"],
+     "task.position.angular_speed"),
+    ("arc-start-angle-not-a-number",
+     lambda d, w, g: ["run", CYLINDER, "--set", "task.position.start_angle=half"],
+     "task.position.start_angle"),
 ]  # fmt: skip
 
 

@@ -66,8 +66,8 @@ class InitialState(_Strict):
     dq: Vector | None = Field(None, description="joint velocities; default zero [rad/s]")
     on_wall: bool = Field(
         True,
-        description="the tool starts on the wall surface; false allows a free-space start "
-        "(never inside the wall) [-]",
+        description="the tool starts on the wall (or environment.surface); false allows a "
+        "free-space start (never inside it) [-]",
     )
     tolerance: PositiveFloat = Field(
         1.0e-3,
