@@ -12,8 +12,10 @@ and the target trajectory is integrated once per control period by semi-implicit
 
 **A turning S (curved surfaces).** The paper takes S constant (a plane). On a sphere or a
 cylinder (:meth:`HybridImpedance.turn_with`), S_k = d_k d_kᵀ is recomputed every control
-period k from the outward normal n_k at the surface point nearest the tool (the plant's exact
-tool position, as the force sensor is exact): d_k = −n_k on the translational rows. Then
+period k from the outward normal n_k at the surface point nearest the tool (the true tool
+position of the plant at the sample: the surface's geometry and where the tool is on it are
+taken as known exactly; the controller's own model does not enter), d_k = −n_k on the
+translational rows (renormalized; S_k = 0 if n_k has no component there). Then
 
 * eq. 5 and eq. 7 are evaluated unchanged, with f_d = f_d(t) d_k (the push turns with n);
 * ẍ_t = S_k ẍ_tf + (I − S_k) ẍ_ti, with S_k held over the period (zero-order hold);
@@ -22,8 +24,11 @@ tool position, as the force sensor is exact): d_k = −n_k on the translational 
   carried, unchanged, into the coordinates of the new one: as S turns, the subspaces mix.
 * Neglected: the Ṡ terms. Writing x_t = S x_tf + (I − S) x_ti and differentiating twice gives
   ẍ_t = S ẍ_tf + (I − S) ẍ_ti + 2 Ṡ (ẋ_tf − ẋ_ti) + S̈ (x_tf − x_ti); the last two terms
-  (of order |ẋ| |ẋ_tf − ẋ_ti| / R and (|ẋ|/R)² |x_tf − x_ti| for a tool sliding at |ẋ| on a
-  radius R) are dropped. They vanish for a plane, where this is eqs. 4–7 exactly.
+  (of order 2 |ẋ| |ẋ_tf − ẋ_ti| / R and (|ẋ|/R)² |x_tf − x_ti| for a tool sliding at |ẋ| on
+  a radius R) are dropped. They vanish for a plane, where this is eqs. 4–7 exactly.
+* A consequence: a target sliding at ω around a radius R accelerates by ω² R along d, and in
+  the force subspace only eq. 5 can supply it, so steady sliding settles at
+  f_e = f_d − M_d ω² R (0.06 N on configs/surface/cylinder_*.yaml; tests/test_surfaces.py).
 """
 
 from __future__ import annotations
