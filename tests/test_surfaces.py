@@ -130,13 +130,15 @@ def test_friction_lies_in_the_local_tangent_plane(direction, depth, velocity):
 @given(
     kind=st.sampled_from(["sphere", "cylinder"]),
     direction=unit,
-    depth=st.floats(-0.01, 0.01),
+    depth=st.floats(-0.01, 0.01).filter(lambda x: abs(x) > 1e-9),
     velocity=st.tuples(*[st.floats(-1, 1)] * 3),
     mu=st.sampled_from([0.0, 0.3]),
 )
 def test_compiled_contact_laws_equal_the_python_ones(kind, direction, depth, velocity, mu):
     """SphereContact and CylinderContact (C++) give the Python law's f_n, force on the robot
-    and normal at any point inside or outside, to 1e-12 relative."""
+    and normal at any point inside or outside, to 1e-12 relative. Points within 1 nm of the
+    surface are left out: there eq. 3 with damping jumps from 0 to B_e δ̇ and the engines'
+    last-bit rounding of s(p) may pick different sides."""
     k, b = 1.2e4, 4.0
     if kind == "sphere":
         surf = SphereSurface([0.5, 0.0, 0.1], 0.2)
