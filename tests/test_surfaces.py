@@ -135,8 +135,9 @@ def test_friction_lies_in_the_local_tangent_plane(direction, depth, velocity):
     mu=st.sampled_from([0.0, 0.3]),
 )
 def test_compiled_contact_laws_equal_the_python_ones(kind, direction, depth, velocity, mu):
-    """SphereContact and CylinderContact (C++) give the Python law's f_n, force on the robot
-    and normal at any point inside or outside, to 1e-12 relative. Points within 1 nm of the
+    """SphereContact and CylinderContact (C++) give the Python law's f_n (1e-12 relative),
+    force on the robot (1e-9 of its norm: the regularized friction multiplies the round-off
+    of a near-zero slip by μ f_n / v_s) and normal at any point inside or outside. Points within 1 nm of the
     surface are left out: there eq. 3 with damping jumps from 0 to B_e δ̇ and the engines'
     last-bit rounding of s(p) may pick different sides."""
     k, b = 1.2e4, 4.0
@@ -172,7 +173,9 @@ def test_compiled_contact_laws_equal_the_python_ones(kind, direction, depth, vel
     v = np.asarray(velocity)
     got = compiled.force(p, v)
     assert got.normal == pytest.approx(law.normal_force(0.0, p, v), rel=1e-12, abs=1e-12)
-    np.testing.assert_allclose(got.on_robot, law.force_on_robot(0.0, p, v), rtol=1e-12, atol=1e-12)
+    expected = law.force_on_robot(0.0, p, v)
+    scale = max(1.0, float(np.linalg.norm(expected)))
+    np.testing.assert_allclose(got.on_robot, expected, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(compiled.normal_at(p), law.normal_at(p), rtol=0, atol=1e-14)
     assert compiled.turning()
 
