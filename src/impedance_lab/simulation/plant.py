@@ -102,14 +102,15 @@ class Plant:
         v = J6[:3] @ dq
         if self.wall is None:
             return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
+        if self._turning:  # one pass for s(p) and the local normal n(p)
+            surface: Any = self.wall  # a curved Surface (environment/surfaces)
+            s, n = surface.distance_and_normal(p)
+            fn = surface._normal_force(t, s, n, v)
+            f_env = -(fn * n + surface.friction_on_robot(fn, v, n)) if fn > 0.0 else np.zeros(3)
+            return Contact(p, v, fn, f_env, -s)
         fn = self.wall.normal_force(t, p, v)
         if self.wall.plain:
             return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
-        if self._turning:  # the local normal n(p) and friction in its tangent plane
-            surface: Any = self.wall  # a curved Surface (environment/surfaces)
-            n = surface.normal_at(p)
-            f_env = -(fn * n + surface.friction_on_robot(fn, v, n)) if fn > 0.0 else np.zeros(3)
-            return Contact(p, v, fn, f_env, surface.penetration(p, t))
         f_env = -(fn * self._normal + self.wall.friction_on_robot(fn, v))
         return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
 

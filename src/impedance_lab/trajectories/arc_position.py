@@ -127,5 +127,28 @@ class ArcPosition(PositionProfile):
         return DesiredMotion(x, dx, ddx)
 
     def __call__(self, t: float) -> DesiredMotion:
-        m = self.sample(np.array([t], float))
-        return DesiredMotion(m.position[0], m.velocity[0], m.acceleration[0])
+        # The scalar twin of :meth:`sample` (the Python engine calls it every period).
+        t = max(float(t), 0.0)
+        Tr, w, R = self.ramp, self.angular_speed, self.radius
+        if Tr == 0.0:
+            phi, dphi, ddphi = t, 1.0, 0.0
+        elif t < Tr:
+            k = 2.0 * math.pi / Tr
+            phi = t * t / (2 * Tr) + Tr * (math.cos(k * t) - 1) / (4 * math.pi**2)
+            dphi = t / Tr - math.sin(k * t) / (2 * math.pi)
+            ddphi = (1.0 - math.cos(k * t)) / Tr
+        else:
+            phi, dphi, ddphi = t - Tr / 2, 1.0, 0.0
+        theta, dtheta, ddtheta = self.start_angle + w * phi, w * dphi, w * ddphi
+        c, s = math.cos(theta), math.sin(theta)
+        x = self.center.copy()
+        dx = np.zeros_like(x)
+        ddx = np.zeros_like(x)
+        i, j = self.axes
+        x[i] += R * c
+        x[j] += R * s
+        dx[i] = -R * dtheta * s
+        dx[j] = R * dtheta * c
+        ddx[i] = -R * ddtheta * s - R * dtheta**2 * c
+        ddx[j] = R * ddtheta * c - R * dtheta**2 * s
+        return DesiredMotion(x, dx, ddx)

@@ -74,6 +74,11 @@ class CylinderSurface(Surface):
             return self._side
         return r / norm
 
+    def distance_and_normal(self, position) -> tuple[float, np.ndarray]:
+        r = self._radial(position)
+        norm = float(np.sqrt(r @ r))
+        return norm - self.radius, (r / norm if norm != 0.0 else self._side)
+
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled ``CylinderContact`` law (K_e(t) tabulated at samples and stages)."""
         o = self._contact_options(ctx.engine.stages.CylinderContactOptions(), ctx)

@@ -61,6 +61,11 @@ class SphereSurface(Surface):
             return np.array([0.0, 0.0, 1.0])
         return r / norm
 
+    def distance_and_normal(self, position) -> tuple[float, np.ndarray]:
+        r = np.asarray(position, float) - self.center
+        norm = float(np.sqrt(r @ r))
+        return norm - self.radius, (r / norm if norm != 0.0 else np.array([0.0, 0.0, 1.0]))
+
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled ``SphereContact`` law (K_e(t) tabulated at samples and stages)."""
         o = self._contact_options(ctx.engine.stages.SphereContactOptions(), ctx)

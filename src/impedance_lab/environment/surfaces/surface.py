@@ -87,6 +87,10 @@ class Surface(abc.ABC):
     def normal_at(self, position) -> np.ndarray:
         """Outward unit normal n(p) at the surface point nearest ``position`` [m], shape (3,)."""
 
+    def distance_and_normal(self, position) -> tuple[float, np.ndarray]:
+        """(s(p) [m], n(p)) at once; a kind may override it to share the work."""
+        return self.signed_distance(position), self.normal_at(position)
+
     def penetration(self, position, t: float = 0.0) -> float:
         """δ = −s(p) [m]; positive when the tool is inside the material."""
         return -self.signed_distance(position)
@@ -95,11 +99,15 @@ class Surface(abc.ABC):
     def normal_force(self, t: float, position, velocity) -> float:
         """f_n [N] along −n(p) on the environment (eq. 3 along the local normal, unilateral),
         for the tool position [m] and velocity [m/s] at time t [s]."""
-        delta = -self.signed_distance(position)
+        s, n = self.distance_and_normal(position)
+        return self._normal_force(t, s, n, velocity)
+
+    def _normal_force(self, t: float, s: float, n: np.ndarray, velocity) -> float:
+        """f_n [N] from s(p) [m] and n(p) already known (see :meth:`normal_force`)."""
+        delta = -s
         if delta <= 0.0:
             return 0.0
         assert self.stiffness is not None
-        n = self.normal_at(position)
         delta_dot = -(n[0] * velocity[0] + n[1] * velocity[1] + n[2] * velocity[2])  # [m/s]
         force = self.stiffness(t) * delta + self.damping * delta_dot
         return force if force > 0.0 else 0.0
@@ -117,10 +125,10 @@ class Surface(abc.ABC):
 
     def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
         """f_n n(p) + f_t, what the surface applies to the robot, world axes [N], shape (3,)."""
-        fn = self.normal_force(t, position, velocity)
+        s, n = self.distance_and_normal(position)
+        fn = self._normal_force(t, s, n, velocity)
         if fn == 0.0:
             return np.zeros(3)
-        n = self.normal_at(position)
         return fn * n + self.friction_on_robot(fn, velocity, n)
 
     def force_on_environment(self, t: float, position, velocity) -> np.ndarray:
