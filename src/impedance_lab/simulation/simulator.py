@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -65,7 +66,10 @@ def simulate(
     friction_log: list[float] = []
     wall = plant.wall
     rough = wall is not None and not wall.plain
-    normal = wall.normal if wall is not None else np.zeros(3)
+    normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
+    turning = outer.turning_rows is not None
+    surface: Any = wall  # with a turning S, a curved Surface (environment/surfaces)
+    push_log: list[np.ndarray] = []
     lower, upper = plant.robot.position_limits  # per coordinate of q, (nq,)
     limited = plant.robot.bounded_coordinates  # continuous joints never bind
     check_limits = limits.joint_limits and bool(limited.any())
@@ -101,6 +105,9 @@ def simulate(
         sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
         desired = exp.position_profile(t)
         f_d = exp.force_profile(t)
+        if turning:  # a curved surface: S and the push direction from the local normal
+            d = outer.turn(surface.normal_at(contact.position_tool_in_world))
+            push_log.append(d)
         if k == 0:
             outer.reset(kin.position, kin.velocity)
         target: Target = outer.step(sample, desired, f_d * d)
@@ -113,6 +120,8 @@ def simulate(
         applied_log.append(tau_applied)
         if rough:
             f_env = contact.force_on_environment
+            if turning:
+                normal = surface.normal_at(contact.position_tool_in_world)
             friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
 
         append["q"](q), append["dq"](dq), append["tau"](tau)
@@ -183,10 +192,11 @@ def simulate(
         dt=dt,
         controller=ctrl.name,
         task_axes=robot.task_axes,
-        push_direction=d,
-        selection=outer.S,
+        push_direction=np.asarray(exp.push_direction, float),
+        selection=outer.initial_selection if turning else outer.S,
         sim_wall_s=sim_wall,
         meta=meta,
         tau_applied=stack(applied_log, nv) if actuator is not None else None,
         f_friction=np.array(friction_log[:K], dtype=float) if rough else None,
+        push=stack(push_log, n) if turning else None,
     )

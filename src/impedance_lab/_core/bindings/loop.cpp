@@ -34,7 +34,7 @@ void init_parts(nb::module_& m) {
            nb::arg("options"));
   nb::class_<OuterLoopOptions>(m, "OuterLoopOptions").def(nb::init<>())
       IL_RW(OuterLoopOptions, M_d) IL_RW(OuterLoopOptions, B_d) IL_RW(OuterLoopOptions, K_d)
-      IL_RW(OuterLoopOptions, selection);
+      IL_RW(OuterLoopOptions, selection) IL_RW(OuterLoopOptions, turning);
   nb::class_<OuterLoop>(m, "OuterLoop", "outer_loop.py HybridImpedance, eqs. 4–7.")
       .def(nb::init<std::shared_ptr<Robot>, double, const OuterLoopOptions&>(), nb::arg("robot"),
            nb::arg("dt"), nb::arg("options"));
@@ -67,7 +67,7 @@ void init_loop(nb::module_& m) {
   nb::class_<Log>(m, "Log", "The log of one run, one row per sample, and its stop.")
       IL_RW(Log, q) IL_RW(Log, dq) IL_RW(Log, tau) IL_RW(Log, tau_applied) IL_RW(Log, x)
       IL_RW(Log, dx) IL_RW(Log, x_t) IL_RW(Log, dx_t) IL_RW(Log, f_measured) IL_RW(Log, f_e)
-      IL_RW(Log, f_friction) IL_RW(Log, states) IL_RW(Log, controller_seconds)
+      IL_RW(Log, f_friction) IL_RW(Log, push) IL_RW(Log, states) IL_RW(Log, controller_seconds)
       IL_RW(Log, last) IL_RW(Log, stop) IL_RW(Log, loop_seconds);
   m.def("simulate", &run, nb::arg("loop"),
         "Run the closed loop. A signal handler that raises (KeyboardInterrupt, SystemExit) "
