@@ -35,7 +35,7 @@ def golden(root: Path) -> dict:
     out = {}
     for path in shipped_configs(root):
         m = run_config(path, ["simulation.engine=python"]).metrics.as_dict()
-        out[config_name(path, root)] = {k: m[k] for k in FIELDS}
+        out[config_name(path, root)] = {k: m[k] for k in FIELDS if k in m}  # free space: no force
     return out
 
 

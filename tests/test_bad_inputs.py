@@ -839,6 +839,43 @@ CASES += [
      "is not a tune folder"),
 ]  # fmt: skip
 
+# ---- free space and disturbances on the plant (issue 20, parts 1 and 2)
+_FREE = str(CONFIGS / "free" / "paper_iac.yaml")
+_PUSH = "environment.disturbances=[{kind: wrench, frame: %s, force: %s}]"
+CASES += [
+    ("disturbance-frame-missing", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
+        "nope", "{kind: constant, value: [1.0, 0.0, 0.0]}")],
+     "environment.disturbances[0].frame: no frame 'nope' in the plant's model; its frames: "
+     "'base_link'"),
+    ("disturbance-sine-negative-frequency", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
+        "tool", "{kind: sine, amplitude: [1.0, 0.0, 0.0], frequency: -1.0}")],
+     "environment.disturbances[0].force.frequency: Input should be greater than or equal to 0"),
+    ("disturbance-table-not-increasing", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
+        "tool", "{kind: table, times: [0.0, 1.0, 1.0], values: [[0, 0, 0], [1, 0, 0], [2, 0, 0]]}")],
+     "environment.disturbances[0].force: times must be strictly increasing"),
+    ("disturbance-profile-unknown-kind", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
+        "tool", "{kind: tabel, times: [0.0]}")],
+     "environment.disturbances[0].force: unknown disturbance profile kind 'tabel'"),
+    ("disturbance-unknown-kind", lambda d, w, g: ["run", DAC, "--set",
+     "environment.disturbances=[{kind: push, frame: tool}]"],
+     "environment.disturbances[0].kind: Input should be 'wrench'"),
+    ("disturbance-vector-of-two", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
+        "tool", "{kind: constant, value: [1.0, 0.0]}")],
+     "environment.disturbances[0].force.value"),
+    ("free-space-with-task-force", lambda d, w, g: ["run", _FREE, "--set",
+     "task.force={kind: constant, value: 10.0}"],
+     "task.force: is given in free space (no environment.wall)"),
+    ("free-space-with-stiffness", lambda d, w, g: ["run", _FREE, "--set",
+     "environment.stiffness={kind: constant, value: 10000.0}"],
+     "environment.stiffness: K_e is given but there is no environment.wall"),
+    ("free-space-on-wall-true", lambda d, w, g: ["run", _FREE, "--set", "initial_state.on_wall=true"],
+     "initial_state.on_wall: is true but there is no environment.wall"),
+    ("wall-without-damping", lambda d, w, g: ["run", DAC, "--set", "environment.damping=null"],
+     "environment.damping: is required with environment.wall"),
+    ("wall-without-task-force", lambda d, w, g: ["run", DAC, "--set", "task.force=null"],
+     "task.force: is required with environment.wall"),
+]  # fmt: skip
+
 
 def _snapshot(folder: Path) -> dict[str, str]:
     out = {}

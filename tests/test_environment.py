@@ -119,3 +119,91 @@ def test_contact_law_for_any_wall(normal, depth, slide, velocity, k, b):
         expected = max(0.0, k * depth + b * float(-(n @ v))) * -n
         np.testing.assert_allclose(f, expected, rtol=1e-9, atol=1e-9 * (k + b + 1))
     np.testing.assert_allclose(f - (f @ n) * n, 0.0, atol=1e-9 * (k + b + 1))
+
+
+# ------------------------------------------------------------------ free space (no wall)
+FREE = [
+    "environment.wall=null",
+    "environment.stiffness=null",
+    "environment.damping=null",
+    "task.force=null",
+]
+FREE_CONTROLLERS = [
+    "paper/baseline_1ms",
+    "paper/dac_1ms",
+    "paper/iac_1ms",
+    "zoo/impedance",
+    "zoo/admittance",
+    "zoo/hybrid",
+    "zoo/parallel",
+    "zoo/seraji_colbert",
+]
+
+
+def _free_experiment(name: str, overrides=()):
+    from impedance_lab.config import build_experiment, load_config
+
+    from .conftest import CONFIGS
+
+    path = CONFIGS / f"{name}.yaml"
+    return build_experiment(load_config(path, [*FREE, *overrides]), str(path))
+
+
+@pytest.mark.parametrize("name", FREE_CONTROLLERS)
+def test_every_controller_runs_in_free_space_on_both_engines_alike(name):
+    """With no wall, every controller runs 0.3 s with S = 0 and no push direction; the true
+    and measured forces are exactly zero throughout; both engines agree to 1e-9 on every
+    signal."""
+    from impedance_lab.simulation.compiled import engine_module
+    from impedance_lab.simulation.simulator import simulate
+
+    reference = simulate(_free_experiment(name, ["task.duration=0.3"]))
+    assert reference.ok, reference.reason
+    assert not reference.selection.any() and not reference.push_direction.any()
+    assert not reference.f_e.any() and not reference.f_measured.any() and reference.free_space
+    if engine_module() is None:
+        pytest.skip("the compiled engine is not built")
+    exp = _free_experiment(name, ["task.duration=0.3"])
+    result = exp.run()
+    assert result.meta["engine"] == "compiled"
+    for key in ("q", "dq", "tau", "x", "dx", "x_t", "dx_t", "f_measured", "f_e"):
+        a, b = getattr(reference, key), getattr(result, key)
+        scale = max(float(np.abs(a).max()), 1e-300)
+        assert float(np.abs(a - b).max()) <= 1e-9 * scale, key
+
+
+def test_the_exact_model_baseline_tracks_exactly_in_free_space():
+    """Free space, exact model, tool starting on x_d: inverse dynamics makes the task error
+    obey ë + K_v ė + K_p e = 0 from e(0) = ė(0) = 0, so the tool follows the paper's path to
+    round-off (1e-9 m), with no wall to push on."""
+    result = _free_experiment("paper/baseline_1ms").run()
+    assert result.ok
+    assert float(np.abs(result.x - result.x_d).max()) <= 1e-9
+
+
+def test_free_space_metrics_have_no_force_keys_and_the_run_folder_is_complete(tmp_path):
+    """The shipped free-space config (free/paper_iac): metrics.json has no force metric (not
+    zero, not null), has a deflection max and RMS per task axis equal to |x_d − x| of
+    trajectory.csv; the plot is written."""
+    import csv
+    import json
+
+    from impedance_lab.metrics import FORCE_METRICS
+    from impedance_lab.runner import run_config
+
+    from .conftest import CONFIGS
+
+    run = run_config(CONFIGS / "free" / "paper_iac.yaml", out_dir=tmp_path / "run", write=True)
+    data = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    assert not set(FORCE_METRICS) & set(data)
+    assert data["free_space"] is True
+    with open(tmp_path / "run" / "trajectory.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    for axis in ("x", "y"):
+        dev = np.array([abs(float(r[f"{axis}_d"]) - float(r[axis])) for r in rows])
+        assert math.isclose(data[f"deflection_max_{axis} [m]"], dev.max(), rel_tol=1e-6)
+        rms = float(np.sqrt(np.mean(dev**2)))
+        assert math.isclose(data[f"deflection_rms_{axis} [m]"], rms, rel_tol=1e-6)
+    assert all(float(r["f_e"]) == 0.0 for r in rows)
+    assert (tmp_path / "run" / "plot.png").is_file()
+    assert run.metrics.free_space

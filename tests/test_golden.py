@@ -36,7 +36,8 @@ def test_shipped_config_reproduces_its_golden_metrics(name):
     # The Python engine is the specification; the compiled one is held to it in test_compiled.
     m = run_config(CONFIGS / f"{name}.yaml", ["simulation.engine=python"]).metrics.as_dict()
     want = GOLDEN["configs"][name]
-    for key in FIELDS:
+    assert set(want) == {key for key in FIELDS if key in m}, name  # free space: no force keys
+    for key in want:
         got, expected = m[key], want[key]
         if isinstance(expected, float) and not SAME_LIBRARIES:
             assert math.isclose(got, expected, rel_tol=1e-12, abs_tol=1e-300), key

@@ -5,17 +5,32 @@ Over the samples k = 0 … N at t_k = k·T_s:
     SSE(y)   = Σ ‖(I − S)(x_d − x)‖²   over translational rows (paper: Σ (y_d − y)²)   [m²]
     SSE(ẏ)   = Σ ‖(I − S)(ẋ_d − ẋ)‖²                                               [m²/s²]
     SSE(f_e) = Σ (f_d − f_e)²          normal force                                 [N²]
+
+and, on every task axis a (for every run, on a wall as in free space), the deflection
+|x_d − x|: its largest value ``deflection_max_<a> [m | rad]`` and its RMS over the samples
+``deflection_rms_<a> [m | rad]`` (the quantity impedance benchmarks report under a push). In
+free space (no wall) the force metrics are left out of :meth:`Metrics.as_dict`, not zero.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
 from .simulation.result import Result
 
-__all__ = ["Metrics", "compute_metrics", "contact_events", "tangent_errors"]
+__all__ = ["FORCE_METRICS", "Metrics", "compute_metrics", "contact_events", "deflections", "tangent_errors"]
+
+#: The keys of :class:`Metrics` about the contact force: absent from ``as_dict()`` in free space.
+FORCE_METRICS = (
+    "sse_force",
+    "max_abs_force_error",
+    "peak_force",
+    "first_contact_t",
+    "contact_losses",
+    "settling_time",
+)
 
 
 @dataclass(frozen=True)
@@ -44,6 +59,10 @@ class Metrics:
         contact_losses: Times contact was lost after the first touch (bounces, gaps) [-].
         settling_time: From the first contact to the last sample with |f_d − f_e| above
             max(1 N, 5 % of max |f_d|) [s]; 0 when it never leaves that band.
+        deflection: ``deflection_max_<axis> [m | rad]`` and ``deflection_rms_<axis> [m | rad]``
+            of |x_d − x| per task axis (see :func:`deflections`).
+        free_space: No wall: the force metrics above are meaningless and left out of
+            :meth:`as_dict`.
     """
 
     status: str
@@ -66,16 +85,26 @@ class Metrics:
     first_contact_t: float = float("nan")
     contact_losses: int = 0
     settling_time: float = float("nan")
+    deflection: dict[str, float] = field(default_factory=dict)
+    free_space: bool = False
 
     def as_dict(self) -> dict:
-        """Plain dict for JSON."""
-        return asdict(self)
+        """Plain dict for JSON: the deflections flattened into their own keys; in free space
+        without the force metrics (:data:`FORCE_METRICS`)."""
+        data = asdict(self)
+        data.update(data.pop("deflection"))
+        if self.free_space:
+            for key in FORCE_METRICS:
+                del data[key]
+        return data
 
     def __repr__(self) -> str:
         """One line: status, controller, T_s and Table 1's numbers (``as_dict()`` has all)."""
         head = f"Metrics({self.controller}, {self.status}, dt={self.dt:g} s, steps={self.steps}"
         if self.status != "ok":
             return f"{head}, t_end={self.t_end:g} s, reason={self.reason!r})"
+        if self.free_space:
+            return f"{head}, free space, sse_position={self.sse_position:.4g} m²)"
         return (
             f"{head}, sse_position={self.sse_position:.4g} m², "
             f"sse_force={self.sse_force:.4g} N², "
@@ -96,6 +125,21 @@ def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     de = (result.dx_d - result.dx) @ P.T
     eo = (result.x_d - result.x)[:, nl:]
     return e, de, eo
+
+
+def deflections(result: Result) -> dict[str, float]:
+    """max and RMS over the samples of |x_d − x| on each task axis (the task coordinates'
+    difference, as the SSEs take it): ``deflection_max_<axis> [m | rad]``,
+    ``deflection_rms_<axis> [m | rad]``; empty when nothing was logged."""
+    if result.steps == 0:
+        return {}
+    e = np.abs(result.x_d - result.x)  # [m | rad], (K+1, n)
+    out: dict[str, float] = {}
+    for i, axis in enumerate(result.task_axes):
+        unit = "m" if axis in ("x", "y", "z") else "rad"
+        out[f"deflection_max_{axis} [{unit}]"] = float(np.max(e[:, i]))
+        out[f"deflection_rms_{axis} [{unit}]"] = float(np.sqrt(np.mean(e[:, i] ** 2)))
+    return out
 
 
 def contact_events(result: Result) -> tuple[float, float, int, float]:
@@ -148,4 +192,6 @@ def compute_metrics(result: Result) -> Metrics:
         first_contact_t=first_contact,
         contact_losses=losses,
         settling_time=settle,
+        deflection=deflections(result),
+        free_space=result.free_space,
     )

@@ -45,7 +45,9 @@ from .exceptions import ConfigError, PluginConflict, PluginError
 __all__ = [
     "ACTUATORS",
     "CONTROLLERS",
+    "DISTURBANCE_PROFILES",
     "FORCE_PROFILES",
+    "ITEM_REGISTRIES",
     "LIST_REGISTRIES",
     "POSITION_PROFILES",
     "REGISTRIES",
@@ -513,6 +515,11 @@ FORCE_PROFILES = Registry(
     "impedance_lab.force_profiles",
     "impedance_lab.trajectories.profile:ForceProfile",
 )
+DISTURBANCE_PROFILES = Registry(
+    "disturbance profile",
+    "impedance_lab.disturbance_profiles",
+    "impedance_lab.environment.disturbances.profile:WrenchProfile",
+)
 SENSORS = Registry(
     "sensor model",
     "impedance_lab.sensors",
@@ -537,4 +544,12 @@ REGISTRIES: dict[str, Registry] = {
     "environment.sensor": SENSORS,
     "task.position": POSITION_PROFILES,
     "task.force": FORCE_PROFILES,
+    "environment.disturbances.force": DISTURBANCE_PROFILES,
+    "environment.disturbances.torque": DISTURBANCE_PROFILES,
 }
+
+#: Plug-in sections inside the items of a list of mappings: (list key, item key, registry).
+ITEM_REGISTRIES: tuple[tuple[str, str, Registry], ...] = (
+    ("environment.disturbances", "force", DISTURBANCE_PROFILES),
+    ("environment.disturbances", "torque", DISTURBANCE_PROFILES),
+)

@@ -7,10 +7,20 @@ sections are built by their own ``from_config``; nothing here depends on which k
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..exceptions import ConfigError
 from ..plugin_guard import build_plugin
 from ..plugins import BuildContext
-from .plant import PlantSetup, build_plant, check_start, joint_friction, plugin, setup
+from .plant import (
+    PlantSetup,
+    build_plant,
+    check_start,
+    disturbances,
+    joint_friction,
+    plugin,
+    setup,
+)
 from .schema import ExperimentConfig
 
 __all__ = ["PlantSetup", "build_experiment", "build_plant"]
@@ -50,6 +60,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     """
     from ..outer_loop import HybridImpedance, critical_damping, selection_from_normal
     from ..simulation import DivergenceLimits, Experiment, Plant
+    from ..trajectories.constant_force import ConstantForce
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source)
     tc, sim = cfg.task, cfg.simulation
@@ -57,7 +68,26 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     from ..environment import SensorChain
 
     position_profile = plugin(ctx, "task.position", tc.position)
-    force_profile = plugin(ctx, "task.force", tc.force)
+    free_space = cfg.environment.wall is None
+    if free_space and tc.force is not None:
+        ctx.problems.append(
+            (
+                "task.force",
+                "is given in free space (no environment.wall): there is no contact force to "
+                "control; remove task.force, or add environment.wall",
+            )
+        )
+    elif not free_space and tc.force is None:
+        ctx.problems.append(
+            (
+                "task.force",
+                "is required with environment.wall: expected a force-profile plug-in, e.g. "
+                "{kind: constant, value: 20.0} [N]",
+            )
+        )
+    force_profile = (
+        plugin(ctx, "task.force", tc.force) if tc.force is not None else ConstantForce(0.0)
+    )
     sensor = plugin(ctx, "environment.sensor", cfg.environment.sensor)
     faults = _chain(ctx, "environment.sensor_faults", cfg.environment.sensor_faults)
     if faults:
@@ -65,6 +95,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     actuators = _chain(ctx, "simulation.actuator_faults", sim.actuator_faults)
     actuator = ActuatorChain(actuators) if actuators else None
     friction = joint_friction(cfg, ctx, plant_robot)
+    pushes = disturbances(cfg, ctx, plant_robot)
 
     ic = ctx.at("impedance")
     M_d = ic.per_axis("M_d", cfg.impedance.M_d)
@@ -96,10 +127,14 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
     ctx.check()
     check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 
-    try:
-        S, push = selection_from_normal(controller_robot, wall.normal)
-    except ValueError as exc:
-        raise ConfigError([("environment.wall.normal", str(exc))], source) from None
+    if free_space:  # no contact: S = 0, every axis impedance-controlled, no push direction
+        n = controller_robot.n_task
+        S, push = np.zeros((n, n)), np.zeros(n)
+    else:
+        try:
+            S, push = selection_from_normal(controller_robot, wall.normal)
+        except ValueError as exc:
+            raise ConfigError([("environment.wall.normal", str(exc))], source) from None
     outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
     controller = plugin(ctx, "controller", cfg.controller)
     ctx.check()
@@ -112,7 +147,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None):
         sim.joint_limits == "stop",
     )
     exp = Experiment(
-        plant=Plant(plant_robot, wall, sim.substeps, friction),
+        plant=Plant(plant_robot, wall, sim.substeps, friction, pushes),
         controller_robot=controller_robot,
         controller=controller,
         outer_loop=outer,

@@ -19,7 +19,7 @@ import yaml
 from pydantic import ValidationError
 
 from ..exceptions import ConfigError
-from ..plugins import LIST_REGISTRIES, REGISTRIES
+from ..plugins import ITEM_REGISTRIES, LIST_REGISTRIES, REGISTRIES
 from .errors import format_errors, short_repr
 from .schema import ExperimentConfig, experiment_model
 from .yaml_io import MAX_YAML_VALUES, read_yaml_text
@@ -100,6 +100,12 @@ def _absolutize(data: dict, base_dir: Path) -> dict:
         for item in items if isinstance(items, list) else []:
             if isinstance(item, dict) and "kind" in item:
                 item["kind"] = _absolute_plugin_path(item["kind"], base_dir)
+    for dotted, key, _registry in ITEM_REGISTRIES:
+        items = _section(data, dotted)
+        for item in items if isinstance(items, list) else []:
+            node = item.get(key) if isinstance(item, dict) else None
+            if isinstance(node, dict) and "kind" in node:
+                node["kind"] = _absolute_plugin_path(node["kind"], base_dir)
     return data
 
 
@@ -232,6 +238,11 @@ def _check_kinds(raw: dict, source: str | None) -> None:
         items = _section(raw, dotted)
         for i, item in enumerate(items if isinstance(items, list) else []):
             sections.append((f"{dotted}[{i}]", registry, item))
+    for dotted, key, registry in ITEM_REGISTRIES:
+        items = _section(raw, dotted)
+        for i, item in enumerate(items if isinstance(items, list) else []):
+            if isinstance(item, dict):
+                sections.append((f"{dotted}[{i}].{key}", registry, item.get(key)))
     for dotted, registry, node in sections:
         if not isinstance(node, dict):
             continue  # missing or not a mapping: the schema says so

@@ -17,7 +17,15 @@ from ..plugin_guard import build_plugin
 from ..plugins import REGISTRIES, BuildContext
 from .schema import ExperimentConfig
 
-__all__ = ["PlantSetup", "build_plant", "check_start", "joint_friction", "plugin", "setup"]
+__all__ = [
+    "PlantSetup",
+    "build_plant",
+    "check_start",
+    "disturbances",
+    "joint_friction",
+    "plugin",
+    "setup",
+]
 
 
 def plugin(ctx: BuildContext, section: str, config: Any) -> Any:
@@ -220,6 +228,39 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     from ..environment.wall import SurfaceFeature
 
     ec = cfg.environment
+    if ec.wall is None:  # free space: nothing of a wall may be given
+        for key, what in (
+            ("stiffness", "K_e"),
+            ("damping", "B_e"),
+            ("friction", "the wall's friction"),
+        ):
+            if getattr(ec, key) is not None:
+                ctx.problems.append(
+                    (
+                        f"environment.{key}",
+                        f"{what} is given but there is no environment.wall (free space, no "
+                        "contact): remove it, or add environment.wall",
+                    )
+                )
+        if cfg.initial_state.on_wall:
+            ctx.problems.append(
+                (
+                    "initial_state.on_wall",
+                    "is true but there is no environment.wall (free space): remove it or set "
+                    "it false",
+                )
+            )
+        return None
+    for key, what in (
+        ("stiffness", "a stiffness-profile plug-in, e.g. {kind: constant, value: 10000.0} [N/m]"),
+        ("damping", "B_e, a number >= 0 [N·s/m]"),
+    ):
+        if getattr(ec, key) is None:
+            ctx.problems.append(
+                (f"environment.{key}", f"is required with environment.wall: expected {what}")
+            )
+    if ec.stiffness is None or ec.damping is None:
+        return None
     at = ctx.at("environment.wall")
     point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
     normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")
@@ -279,6 +320,32 @@ def joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
     ctx.check()
     assert viscous is not None and coulomb is not None
     return JointFriction(viscous, coulomb, jf.slip_speed)
+
+
+def disturbances(cfg: ExperimentConfig, ctx: BuildContext, robot) -> list:
+    """The wrenches of ``environment.disturbances`` on the plant ``robot`` (its frames)."""
+    from ..environment.disturbances import WrenchDisturbance
+    from ..plugins import DISTURBANCE_PROFILES
+
+    out = []
+    model = robot.model
+    for i, dc in enumerate(cfg.environment.disturbances):
+        where = f"environment.disturbances[{i}]"
+        if not model.existFrame(dc.frame):
+            names = ", ".join(repr(f.name) for f in model.frames if f.name != "universe")
+            ctx.problems.append(
+                (f"{where}.frame", f"no frame {dc.frame!r} in the plant's model; its frames: {names}")
+            )
+            continue
+        profiles = []
+        for key in ("force", "torque"):
+            config = getattr(dc, key)
+            at = f"{where}.{key}"
+            profiles.append(
+                None if config is None else build_plugin(DISTURBANCE_PROFILES, config, at, ctx.at(at))
+            )
+        out.append(WrenchDisturbance(dc.frame, model.getFrameId(dc.frame), *profiles))
+    return out
 
 
 def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
@@ -358,7 +425,7 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
                     f"(about {force:.3g} N at t = 0; tolerance {tol * 1e3:g} mm)",
                 )
             )
-        elif cfg.initial_state.on_wall and depth < -tol:
+        elif cfg.initial_state.on_wall is not False and depth < -tol:
             ctx.problems.append(
                 (
                     "initial_state",

@@ -18,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
 from ..plugins import (
     ACTUATORS,
     CONTROLLERS,
+    DISTURBANCE_PROFILES,
     FORCE_PROFILES,
     POSITION_PROFILES,
     SENSORS,
@@ -26,6 +27,7 @@ from ..plugins import (
 )
 
 __all__ = [
+    "DisturbanceConfig",
     "EnvironmentConfig",
     "ExperimentConfig",
     "IKStart",
@@ -63,10 +65,10 @@ class InitialState(_Strict):
     q: Vector | None = Field(None, description="joint positions [rad]")
     ik: IKStart | None = None
     dq: Vector | None = Field(None, description="joint velocities; default zero [rad/s]")
-    on_wall: bool = Field(
-        True,
+    on_wall: bool | None = Field(
+        None,
         description="the tool starts on the wall surface; false allows a free-space start "
-        "(never inside the wall) [-]",
+        "(never inside the wall); default true with a wall, and never true without one [-]",
     )
     tolerance: PositiveFloat = Field(
         1.0e-3,
@@ -172,13 +174,32 @@ class FrictionConfig(_Strict):
     slip_speed: PositiveFloat = Field(1.0e-3, description="v_s of the regularization [m/s]")
 
 
-class EnvironmentConfig(_Strict):
-    """The wall, its stiffness profile K_e(t) and the force sensor."""
+class DisturbanceConfig(_Strict):
+    """An external wrench on a frame of the plant, in world axes (the sensor does not see it)."""
 
-    wall: WallConfig
-    stiffness: Any = Field(description="a stiffness-profile plug-in: kind and its keys")
-    damping: NonNegativeFloat = Field(description="B_e [N·s/m]")
-    friction: FrictionConfig | None = Field(None, description="Coulomb friction; default none")
+    kind: Literal["wrench"] = Field(description="the disturbance's kind [-]")
+    frame: str = Field(description="a frame of the plant's URDF; the force acts at its origin")
+    force: Any = Field(None, description="a disturbance-profile plug-in, world axes; none: 0 [N]")
+    torque: Any = Field(
+        None, description="a disturbance-profile plug-in, world axes; none: 0 [N·m]"
+    )
+
+
+class EnvironmentConfig(_Strict):
+    """The wall (none: free space), its stiffness profile K_e(t), the force sensor and the
+    external disturbances on the plant."""
+
+    wall: WallConfig | None = Field(None, description="the contact surface; null: free space")
+    stiffness: Any = Field(
+        None, description="a stiffness-profile plug-in: kind and its keys; with a wall only"
+    )
+    damping: NonNegativeFloat | None = Field(None, description="B_e, with a wall only [N·s/m]")
+    friction: FrictionConfig | None = Field(
+        None, description="Coulomb friction, with a wall only; default none"
+    )
+    disturbances: list[DisturbanceConfig] = Field(
+        default_factory=list, description="wrenches on the plant only, summed; default none"
+    )
     sensor: Any = Field(None, description="a sensor-model plug-in; default exact readings")
     sensor_faults: Any = Field(
         None, description="sensor-model plug-ins applied after the sensor, in order"
@@ -206,7 +227,9 @@ class TaskConfig(_Strict):
         None, description="posture task when the arm has more joints than task axes"
     )
     position: Any = Field(description="a position-profile plug-in: kind and its keys")
-    force: Any = Field(description="a force-profile plug-in: kind and its keys")
+    force: Any = Field(
+        None, description="a force-profile plug-in: kind and its keys; with a wall only"
+    )
 
 
 class ImpedanceConfig(_Strict):
@@ -299,12 +322,29 @@ def experiment_model() -> type[ExperimentConfig]:
     model = _cache.get(version)
     if model is None:
         sensor_default = SENSORS.default_kind or "gaussian"
+        profile = typing.cast(Any, DISTURBANCE_PROFILES.union() | None)
+        disturbance = create_model(
+            "DisturbanceConfig",
+            __base__=DisturbanceConfig,
+            force=(profile, Field(None, description=DisturbanceConfig.model_fields["force"].description)),
+            torque=(
+                profile,
+                Field(None, description=DisturbanceConfig.model_fields["torque"].description),
+            ),
+        )
         environment = create_model(
             "EnvironmentConfig",
             __base__=EnvironmentConfig,
             stiffness=(
-                STIFFNESS_PROFILES.union(),
-                Field(description=EnvironmentConfig.model_fields["stiffness"].description),
+                typing.cast(Any, STIFFNESS_PROFILES.union() | None),
+                Field(None, description=EnvironmentConfig.model_fields["stiffness"].description),
+            ),
+            disturbances=(
+                list[disturbance],  # type: ignore[valid-type]
+                Field(
+                    default_factory=list,
+                    description=EnvironmentConfig.model_fields["disturbances"].description,
+                ),
             ),
             sensor=(
                 SENSORS.union(),
@@ -326,8 +366,8 @@ def experiment_model() -> type[ExperimentConfig]:
                 Field(description=TaskConfig.model_fields["position"].description),
             ),
             force=(
-                FORCE_PROFILES.union(),
-                Field(description=TaskConfig.model_fields["force"].description),
+                typing.cast(Any, FORCE_PROFILES.union() | None),
+                Field(None, description=TaskConfig.model_fields["force"].description),
             ),
         )
         model = create_model(

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..exceptions import EngineInputError, NotCompilable
 from ..robot.model import RobotModel
-from .experiment import Experiment, run_meta
+from .experiment import Experiment, disturbance_columns, run_meta
 from .result import Result
 from .stop import Stop, StopKind, stop_reason
 
@@ -316,4 +316,6 @@ def _result(ctx: CompileContext, loop: Any, log: Any, sim_wall: float) -> Result
         meta=meta,
         tau_applied=np.array(log.tau_applied[:K]) if exp.actuator is not None else None,
         f_friction=np.array(log.f_friction[:K]) if len(log.f_friction) else None,
+        free_space=wall is None,
+        disturbances=disturbance_columns(exp, np.arange(K) * dt),
     )

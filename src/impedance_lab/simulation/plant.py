@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from ..environment import Wall
 from ..robot.model import RobotModel
+
+if TYPE_CHECKING:
+    from ..environment.disturbances import WrenchDisturbance
 
 __all__ = ["Contact", "JointFriction", "Plant"]
 
@@ -73,6 +77,8 @@ class Plant:
         wall: The environment, or None for free motion.
         substeps: RK4 steps per control period (1 reproduces the paper).
         joint_friction: Friction in the joints (None: frictionless, the paper's arm).
+        disturbances: External wrenches on frames of the arm, τ += J_linᵀ f(t) + J_angᵀ m(t)
+            at every RK4 stage (the sensor does not see them); none by default.
     """
 
     def __init__(
@@ -81,11 +87,13 @@ class Plant:
         wall: Wall | None,
         substeps: int = 1,
         joint_friction: JointFriction | None = None,
+        disturbances: Sequence[WrenchDisturbance] = (),
     ) -> None:
         self.robot = robot
         self.wall = wall
         self.substeps = int(substeps)
         self.joint_friction = joint_friction
+        self.disturbances = tuple(disturbances)
         self._model = robot.model
         self._data = robot.model.createData()
         self._fid = robot.tool_frame_id
@@ -126,6 +134,8 @@ class Plant:
                 force = wall.force_on_robot(t, p, J6[:3] @ v)  # f_n n + f_t [N], (3,)
                 if force.any():
                     tau = tau + J6[:3].T @ force  # [N·m], (nv,)
+        for push in self.disturbances:  # J_linᵀ f(t) + J_angᵀ m(t) at this stage [N·m]
+            tau = tau + push.joint_torque(self._model, self._data, t, q)
         return pin.aba(self._model, self._data, q, v, tau)
 
     def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
@@ -159,7 +169,8 @@ class Plant:
         return np.concatenate((q, v))
 
     def to_compiled(self, ctx: Any) -> Any:
-        """The compiled plant: this robot, the wall's contact law and the joint friction."""
+        """The compiled plant: this robot, the wall's contact law, the joint friction and the
+        external wrenches."""
         contact = None if self.wall is None else ctx.compile(self.wall, "wall")
         forces = (
             []
@@ -168,4 +179,5 @@ class Plant:
         )
         options = ctx.engine.loop.PlantOptions()
         options.substeps = self.substeps
-        return ctx.engine.loop.Plant(ctx.robot(self.robot), contact, forces, options)
+        wrenches = [ctx.compile(push, "disturbance") for push in self.disturbances]
+        return ctx.engine.loop.Plant(ctx.robot(self.robot), contact, forces, options, wrenches)

@@ -43,6 +43,10 @@ class Result:
         meta: ``name`` and, when any, ``faults`` (one line per sensor, actuator, friction model).
         tau_applied: Torque the actuators applied [N·m], (K+1, nv); None when ideal (= tau).
         f_friction: Magnitude of the wall's friction force [N], (K+1,); None on a plain wall.
+        free_space: True when there is no wall (no contact: force metrics are left out).
+        disturbances: The external wrenches applied at the samples, by column name
+            (``dist1_<frame>_fx [N]`` … ``dist1_<frame>_mz [N·m]``), each (K+1,); empty when
+            there are none.
     """
 
     t: np.ndarray
@@ -72,6 +76,8 @@ class Result:
     meta: dict = field(default_factory=dict)
     tau_applied: np.ndarray | None = None
     f_friction: np.ndarray | None = None
+    free_space: bool = False
+    disturbances: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __repr__(self) -> str:
         """One line: controller, status, samples, duration and size (not the arrays)."""
@@ -134,6 +140,7 @@ class Result:
         for i, a in enumerate(names):
             cols[f"f_meas_{a}"] = self.f_measured[:, i]
         cols["K_e"] = self.stiffness
+        cols.update(self.disturbances)
         cols.update(self.states)
         cols["controller_us"] = self.controller_seconds * 1e6
         return cols

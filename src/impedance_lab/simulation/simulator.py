@@ -21,7 +21,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..signals import Sample, Target
-from .experiment import DivergenceLimits, Experiment, run_meta
+from .experiment import DivergenceLimits, Experiment, disturbance_columns, run_meta
 from .result import Result
 from .stop import Stop, StopKind, stop_reason
 
@@ -167,8 +167,9 @@ def simulate(
     widths = {"q": nv, "dq": nv, "tau": nv, "f_measured": n}
     state_names = list(state_log[0]) if state_log else []
     meta = run_meta(exp)
+    t_samples = np.arange(K) * dt
     return Result(
-        t=np.arange(K) * dt,
+        t=t_samples,
         **{key: stack(log[key], widths.get(key, n)) for key in keys},
         f_e=np.array(f_e_log[:K], dtype=float),
         f_d=np.array(f_d_log[:K], dtype=float),
@@ -186,4 +187,6 @@ def simulate(
         meta=meta,
         tau_applied=stack(applied_log, nv) if actuator is not None else None,
         f_friction=np.array(friction_log[:K], dtype=float) if rough else None,
+        free_space=wall is None,
+        disturbances=disturbance_columns(exp, t_samples),
     )

@@ -29,9 +29,10 @@ void init_parts(nb::module_& m) {
   nb::class_<PlantOptions>(m, "PlantOptions").def(nb::init<>()) IL_RW(PlantOptions, substeps);
   nb::class_<Plant>(m, "Plant", "simulation/plant.py: the arm, its contact law, RK4.")
       .def(nb::init<std::shared_ptr<Robot>, std::shared_ptr<ContactLaw>,
-                    std::vector<std::shared_ptr<JointForce>>, const PlantOptions&>(),
+                    std::vector<std::shared_ptr<JointForce>>, const PlantOptions&,
+                    std::vector<std::shared_ptr<ExternalWrench>>>(),
            nb::arg("robot"), nb::arg("contact").none(), nb::arg("joint_forces"),
-           nb::arg("options"));
+           nb::arg("options"), nb::arg("wrenches") = std::vector<std::shared_ptr<ExternalWrench>>());
   nb::class_<OuterLoopOptions>(m, "OuterLoopOptions").def(nb::init<>())
       IL_RW(OuterLoopOptions, M_d) IL_RW(OuterLoopOptions, B_d) IL_RW(OuterLoopOptions, K_d)
       IL_RW(OuterLoopOptions, selection);

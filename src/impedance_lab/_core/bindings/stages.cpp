@@ -4,6 +4,7 @@
 #include "impedance_lab/actuators/rate_limit.hpp"
 #include "impedance_lab/actuators/saturation.hpp"
 #include "impedance_lab/contact/plane_wall.hpp"
+#include "impedance_lab/plant/frame_wrench.hpp"
 #include "impedance_lab/plant/joint_friction.hpp"
 #include "impedance_lab/sensors/bias.hpp"
 #include "impedance_lab/sensors/delay.hpp"
@@ -93,6 +94,12 @@ void init_stages(nb::module_& m) {
       IL_RW(JointFrictionOptions, slip_speed);
   bind_stage<JointFriction, JointForce, JointFrictionOptions>(m, "JointFriction",
                                                                "simulation/plant.py");
+  nb::class_<ExternalWrench>(m, "ExternalWrench", "A wrench on the plant besides the contact.");
+  nb::class_<FrameWrenchOptions>(m, "FrameWrenchOptions").def(nb::init<>())
+      IL_RW(FrameWrenchOptions, frame) IL_RW(FrameWrenchOptions, force_stage)
+      IL_RW(FrameWrenchOptions, torque_stage);
+  bind_stage<FrameWrench, ExternalWrench, FrameWrenchOptions>(m, "FrameWrench",
+                                                               "environment/disturbances/wrench.py");
 }
 
 }  // namespace impedance_lab

@@ -117,6 +117,18 @@ void Robot::tool_point(const Vec& q, Vec3& p, Mat3X& J_lin) {
   J_lin = r.J6.topRows(3);
 }
 
+void Robot::frame_jacobian(const Vec& q, int frame, Mat& J6) {
+  Impl& r = *impl_;
+  require(has_frame(frame), "frame index out of range");
+  pin::Data::Matrix6x J = pin::Data::Matrix6x::Zero(6, nv_);
+  pin::computeFrameJacobian(r.model, r.data, q, static_cast<pin::FrameIndex>(frame), kLWA, J);
+  J6 = J;
+}
+
+bool Robot::has_frame(int frame) const {
+  return frame >= 0 && static_cast<std::size_t>(frame) < impl_->model.frames.size();
+}
+
 Vec Robot::integrate(const Vec& q, const Vec& v) const {
   if (nq_ == nv_) return q + v;
   return pin::integrate(impl_->model, CRef(q), CRef(v));

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "impedance_lab/contact_law.hpp"
+#include "impedance_lab/external_wrench.hpp"
 #include "impedance_lab/joint_force.hpp"
 #include "impedance_lab/robot.hpp"
 
@@ -17,7 +18,8 @@ struct PlantOptions {
 class Plant {
  public:
   Plant(std::shared_ptr<Robot> robot, std::shared_ptr<ContactLaw> contact,
-        std::vector<std::shared_ptr<JointForce>> joint_forces, const PlantOptions& options);
+        std::vector<std::shared_ptr<JointForce>> joint_forces, const PlantOptions& options,
+        std::vector<std::shared_ptr<ExternalWrench>> wrenches = {});
   const Robot& robot() const { return *robot_; }
   const ContactLaw* contact() const { return contact_.get(); }
   // The contact force at sample k and state (q, q̇) (Plant.contact).
@@ -26,11 +28,14 @@ class Plant {
   void step(int k, double dt, Vec& q, Vec& v, const Vec& tau);
   // q̈ [rad/s²] at (q, q̇) with τ held, the contact law at its selected instant.
   Vec acceleration(const Vec& q, const Vec& v, const Vec& tau_held);
+  // Select RK4 stage j of substep `row` in the contact law and every external wrench.
+  void at_stage(Eigen::Index row, int j);
 
  private:
   std::shared_ptr<Robot> robot_;
   std::shared_ptr<ContactLaw> contact_;
   std::vector<std::shared_ptr<JointForce>> joint_forces_;
+  std::vector<std::shared_ptr<ExternalWrench>> wrenches_;  // none: no cost in the loop
   int substeps_;
   Vec3 p_;
   Mat3X J_lin_;

@@ -49,6 +49,10 @@ class Robot {
   Vec aba(const Vec& q, const Vec& v, const Vec& tau);    // q̈ [rad/s²]
   // Tool origin p [m] and the linear rows of its world-aligned Jacobian [m/rad], (3, nv).
   void tool_point(const Vec& q, Vec3& p, Mat3X& J_lin);
+  // The 6-D LOCAL_WORLD_ALIGNED Jacobian of frame `frame` at q [m/rad; rad/rad], (6, nv),
+  // into J6 (resized); forward kinematics of the frame done on the way.
+  void frame_jacobian(const Vec& q, int frame, Mat& J6);
+  bool has_frame(int frame) const;
   // q ⊕ v·1: pinocchio::integrate (q + v for nq == nv joints).
   Vec integrate(const Vec& q, const Vec& v) const;
 

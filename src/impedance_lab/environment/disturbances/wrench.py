@@ -1,0 +1,77 @@
+"""An external wrench on a frame of the plant (a push, a pull, a shove): environment.disturbances.
+
+The plant alone feels it: the force sensor keeps measuring the contact force, and the
+controller learns of the disturbance only through the motion it causes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from .profile import WrenchProfile
+
+__all__ = ["WrenchDisturbance"]
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class WrenchDisturbance:
+    """A force f(t) [N] and a torque m(t) [N·m], both in world axes, applied at the origin of
+    a frame of the simulated robot. At (t, q) the joints feel
+
+        τ_w = J_linᵀ f(t) + J_angᵀ m(t)      [N·m]
+
+    with J the frame's 6-D Jacobian in LOCAL_WORLD_ALIGNED axes (Pinocchio), evaluated by the
+    plant at every RK4 stage at that stage's time and configuration.
+
+    Args:
+        frame: Name of the frame (any URDF frame).
+        frame_id: Its index in the plant's model.
+        force: f(t) [N].
+        torque: m(t) [N·m]; None: zero.
+    """
+
+    def __init__(
+        self, frame: str, frame_id: int, force: WrenchProfile | None, torque: WrenchProfile | None
+    ) -> None:
+        self.frame = frame
+        self.frame_id = int(frame_id)
+        self.force = force
+        self.torque = torque
+
+    def wrench(self, t: float) -> np.ndarray:
+        """(f, m) at ``t`` [s], shape (6,) [N, N·m]."""
+        out = np.zeros(6)
+        if self.force is not None:
+            out[:3] = self.force(t)
+        if self.torque is not None:
+            out[3:] = self.torque(t)
+        return out
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        """(f, m) at many times [s], shape (len(times), 6) [N, N·m]."""
+        t = np.asarray(times, float)
+        out = np.zeros((len(t), 6))
+        if self.force is not None:
+            out[:, :3] = self.force.sample(t)
+        if self.torque is not None:
+            out[:, 3:] = self.torque.sample(t)
+        return out
+
+    def joint_torque(self, model: Any, data: Any, t: float, q: np.ndarray) -> np.ndarray:
+        """τ_w = J_linᵀ f + J_angᵀ m at (t [s], q [rad]) [N·m], shape (nv,)."""
+        J6 = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)  # (6, nv)
+        return J6.T @ self.wrench(t)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The compiled ``FrameWrench`` law: f and m tabulated at the RK4 stage times."""
+        rows = len(ctx.stage_times)
+        zero = np.zeros((rows, 9))
+        o = ctx.engine.stages.FrameWrenchOptions()
+        o.frame = self.frame_id
+        o.force_stage = zero if self.force is None else self.force.to_compiled(ctx)
+        o.torque_stage = zero if self.torque is None else self.torque.to_compiled(ctx)
+        return ctx.engine.stages.FrameWrench(o)
