@@ -86,7 +86,10 @@ def test_both_engines_agree_on_every_shipped_config(name):
     for key, values in reference.states.items():
         assert _close(values, result.states[key]) <= 1e-9, key
     m_ref, m = compute_metrics(reference).as_dict(), compute_metrics(result).as_dict()
+    assert m_ref.keys() == m.keys()  # free space: no force metrics, on either engine
     for key in SSES:
+        if key not in m_ref:
+            continue
         if m_ref[key] is None:
             assert m[key] is None, key
         else:
@@ -364,6 +367,7 @@ def test_a_profile_plugin_returning_nan_is_one_line_from_the_cli(tmp_path):
 # switched on, and each built-in kind. CASES says which 0.2 s case covers each; a new option
 # without a case fails test_every_option_has_an_equivalence_case.
 C, S, A = "impedance_lab.controllers:", "impedance_lab.sensors:", "impedance_lab.actuators:"
+W = "impedance_lab.disturbance_profiles:"
 K, P, F = (
     "impedance_lab.stiffness_profiles:",
     "impedance_lab.position_profiles:",
@@ -567,6 +571,44 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         {"simulation.singularity=damped"},
     ),
     "engine_python": ("paper/dac_1ms", ["simulation.engine=python"], {"simulation.engine=python"}),
+    # ---- free space and disturbances on the plant (issue 20, parts 1 and 2). The wall, its
+    # K_e and B_e are optional now: every wall case covers them on, this one off.
+    "free_space": (
+        "free/paper_iac",
+        [],
+        {"environment.wall", "environment.stiffness", "environment.damping"},
+    ),
+    "push_sine_free_space": (
+        "push/ur5_impedance",
+        [],
+        {
+            "environment.disturbances",
+            "environment.disturbances.kind=wrench",
+            "environment.disturbances.force",
+            "environment.disturbances.torque",
+            f"{W}sine",
+            f"{W}constant",
+        },
+    ),
+    "push_phase_and_pulse_on_the_wall": (
+        "paper/dac_1ms",
+        [
+            "environment.disturbances=[{kind: wrench, frame: link2, force: {kind: sine, "
+            "amplitude: [30.0, -20.0, 0.0], frequency: 7.0, phase: 0.4, start: 0.05}, torque: "
+            "{kind: step, value: [0.0, 0.0, 3.0], start: 0.03, end: 0.12}}]",
+        ],
+        {f"{W}sine.phase!=0", f"{W}sine.start!=0", f"{W}step", f"{W}step.start!=0", f"{W}step.end"},
+    ),
+    "push_table_substeps": (
+        "paper/iac_1ms",
+        [
+            "simulation.substeps=3",
+            "environment.disturbances=[{kind: wrench, frame: tool, force: {kind: table, times: "
+            "[0.0, 0.05, 0.1], values: [[0.0, 0.0, 0.0], [10.0, -25.0, 0.0], [0.0, 5.0, 0.0]]}}, "
+            "{kind: wrench, frame: link1, torque: {kind: constant, value: [0.0, 0.0, -2.0]}}]",
+        ],
+        {f"{W}table"},
+    ),
 }
 
 
@@ -619,6 +661,7 @@ def all_options() -> set[str]:
         plugins.STIFFNESS_PROFILES,
         plugins.POSITION_PROFILES,
         plugins.FORCE_PROFILES,
+        plugins.DISTURBANCE_PROFILES,
     ):
         for kind in registry.builtin_kinds():
             prefix = f"{registry.group}:{kind}"

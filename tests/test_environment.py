@@ -151,19 +151,19 @@ def _free_experiment(name: str, overrides=()):
 
 @pytest.mark.parametrize("name", FREE_CONTROLLERS)
 def test_every_controller_runs_in_free_space_on_both_engines_alike(name):
-    """With no wall, every controller runs 0.3 s with S = 0 and no push direction; the true
+    """With no wall, every controller runs the paper's 3 s path with S = 0 and no push direction; the true
     and measured forces are exactly zero throughout; both engines agree to 1e-9 on every
     signal."""
     from impedance_lab.simulation.compiled import engine_module
     from impedance_lab.simulation.simulator import simulate
 
-    reference = simulate(_free_experiment(name, ["task.duration=0.3"]))
+    reference = simulate(_free_experiment(name))
     assert reference.ok, reference.reason
     assert not reference.selection.any() and not reference.push_direction.any()
     assert not reference.f_e.any() and not reference.f_measured.any() and reference.free_space
     if engine_module() is None:
         pytest.skip("the compiled engine is not built")
-    exp = _free_experiment(name, ["task.duration=0.3"])
+    exp = _free_experiment(name)
     result = exp.run()
     assert result.meta["engine"] == "compiled"
     for key in ("q", "dq", "tau", "x", "dx", "x_t", "dx_t", "f_measured", "f_e"):
@@ -172,19 +172,25 @@ def test_every_controller_runs_in_free_space_on_both_engines_alike(name):
         assert float(np.abs(a - b).max()) <= 1e-9 * scale, key
 
 
-def test_the_exact_model_baseline_tracks_exactly_in_free_space():
-    """Free space, exact model, tool starting on x_d: inverse dynamics makes the task error
-    obey ë + K_v ė + K_p e = 0 from e(0) = ė(0) = 0, so the tool follows the paper's path to
-    round-off (1e-9 m), with no wall to push on."""
-    result = _free_experiment("paper/baseline_1ms").run()
-    assert result.ok
-    assert float(np.abs(result.x - result.x_d).max()) <= 1e-9
+def test_the_exact_model_baseline_tracks_the_path_in_free_space_to_first_order_in_T_s():
+    """Free space, exact model, tool starting on x_d: inverse dynamics would make the task
+    error vanish in continuous time; with τ held over each period the largest |x_d − x| is
+    the sampling's alone, first order in T_s: it halves (ratio 2 ± 3 %) with each halving of
+    T_s, and is below 3 µm at 2 ms on the paper's 0.86 m path."""
+    errors = []
+    for dt in (0.002, 0.001, 0.0005):
+        result = _free_experiment("paper/baseline_1ms", [f"simulation.dt={dt}"]).run()
+        assert result.ok
+        errors.append(float(np.abs(result.x - result.x_d).max()))
+    assert errors[0] < 3e-6
+    for coarse, fine in zip(errors, errors[1:], strict=False):
+        assert abs(coarse / fine - 2.0) < 0.06, errors
 
 
 def test_free_space_metrics_have_no_force_keys_and_the_run_folder_is_complete(tmp_path):
     """The shipped free-space config (free/paper_iac): metrics.json has no force metric (not
     zero, not null), has a deflection max and RMS per task axis equal to |x_d − x| of
-    trajectory.csv; the plot is written."""
+    trajectory.csv (to its 10 significant digits: 1e-9 m); the plot is written."""
     import csv
     import json
 
@@ -201,9 +207,9 @@ def test_free_space_metrics_have_no_force_keys_and_the_run_folder_is_complete(tm
         rows = list(csv.DictReader(fh))
     for axis in ("x", "y"):
         dev = np.array([abs(float(r[f"{axis}_d"]) - float(r[axis])) for r in rows])
-        assert math.isclose(data[f"deflection_max_{axis} [m]"], dev.max(), rel_tol=1e-6)
+        assert math.isclose(data[f"deflection_max_{axis} [m]"], dev.max(), abs_tol=1e-9)
         rms = float(np.sqrt(np.mean(dev**2)))
-        assert math.isclose(data[f"deflection_rms_{axis} [m]"], rms, rel_tol=1e-6)
+        assert math.isclose(data[f"deflection_rms_{axis} [m]"], rms, abs_tol=1e-9)
     assert all(float(r["f_e"]) == 0.0 for r in rows)
     assert (tmp_path / "run" / "plot.png").is_file()
     assert run.metrics.free_space

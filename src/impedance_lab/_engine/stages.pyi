@@ -336,3 +336,32 @@ class JointFriction(JointForce):
     """simulation/plant.py"""
 
     def __init__(self, options: JointFrictionOptions) -> None: ...
+
+class ExternalWrench:
+    """A wrench on the plant besides the contact."""
+
+class FrameWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def frame(self) -> int: ...
+
+    @frame.setter
+    def frame(self, arg: int, /) -> None: ...
+
+    @property
+    def force_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @force_stage.setter
+    def force_stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def torque_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @torque_stage.setter
+    def torque_stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+class FrameWrench(ExternalWrench):
+    """environment/disturbances/wrench.py"""
+
+    def __init__(self, options: FrameWrenchOptions) -> None: ...
