@@ -239,16 +239,16 @@ def test_configs_lists_every_shipped_file_in_its_section_with_a_whole_sentence(c
     assert "paper/_base" in fragments and "paper/dac_1ms" not in fragments
 
 
-def test_list_help_names_all_seven_sections_it_accepts(capsys):
+def test_list_help_names_all_nine_sections_it_accepts(capsys):
     """`list --help` names every section that `list SECTION` accepts (the 5 single plug-in
-    sections and the 2 list sections)."""
+    sections, the 2 list sections and the 2 profiles of a disturbance)."""
     from impedance_lab.plugins import LIST_REGISTRIES, REGISTRIES
 
     with pytest.raises(SystemExit):
         main(["list", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     sections = [*REGISTRIES, *LIST_REGISTRIES]
-    assert len(sections) == 7
+    assert len(sections) == 9
     for section in sections:
         assert section in text, section
         assert main(["list", section]) == 0

@@ -188,7 +188,9 @@ def test_the_work_of_the_push_is_the_change_of_kinetic_energy():
     power = []
     for k in range(steps + 1):
         t = k * h
-        J6 = pin.computeFrameJacobian(model, data, y[:nv], fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        J6 = pin.computeFrameJacobian(
+            model, data, y[:nv], fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        )
         power.append(float(push.wrench(t) @ (J6 @ y[nv:])))  # [W]
         if k < steps:
             y = plant.step(t, y, np.zeros(nv), h)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -183,7 +184,7 @@ def test_the_exact_model_baseline_tracks_the_path_in_free_space_to_first_order_i
         assert result.ok
         errors.append(float(np.abs(result.x - result.x_d).max()))
     assert errors[0] < 3e-6
-    for coarse, fine in zip(errors, errors[1:], strict=False):
+    for coarse, fine in itertools.pairwise(errors):
         assert abs(coarse / fine - 2.0) < 0.06, errors
 
 

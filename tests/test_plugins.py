@@ -202,7 +202,11 @@ def test_schema_union_is_generated_from_the_registry():
         "task.position": model.model_fields["task"].annotation.model_fields["position"],
     }
     for dotted, field in sections.items():
-        members = typing.get_args(field.annotation) or (field.annotation,)
+        annotation = field.annotation
+        if type(None) in typing.get_args(annotation):  # optional (stiffness: free space)
+            (annotation,) = [a for a in typing.get_args(annotation) if a is not type(None)]
+            annotation = typing.get_args(annotation)[0]  # inside its Annotated
+        members = typing.get_args(annotation) or (annotation,)
         kinds = sorted(typing.get_args(m.model_fields["kind"].annotation)[0] for m in members)
         assert kinds == REGISTRIES[dotted].kinds()  # import paths resolved so far included
 

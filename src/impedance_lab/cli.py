@@ -143,7 +143,8 @@ def _parser() -> argparse.ArgumentParser:
         nargs="?",
         help="only this config section: controller, task.position, task.force, "
         "environment.stiffness, environment.sensor, environment.sensor_faults, "
-        "simulation.actuator_faults",
+        "simulation.actuator_faults, environment.disturbances.force, "
+        "environment.disturbances.torque",
     )
     sub.add_parser(
         "configs",

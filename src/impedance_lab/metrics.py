@@ -20,7 +20,14 @@ import numpy as np
 
 from .simulation.result import Result
 
-__all__ = ["FORCE_METRICS", "Metrics", "compute_metrics", "contact_events", "deflections", "tangent_errors"]
+__all__ = [
+    "FORCE_METRICS",
+    "Metrics",
+    "compute_metrics",
+    "contact_events",
+    "deflections",
+    "tangent_errors",
+]
 
 #: The keys of :class:`Metrics` about the contact force: absent from ``as_dict()`` in free space.
 FORCE_METRICS = (

@@ -334,7 +334,10 @@ def disturbances(cfg: ExperimentConfig, ctx: BuildContext, robot) -> list:
         if not model.existFrame(dc.frame):
             names = ", ".join(repr(f.name) for f in model.frames if f.name != "universe")
             ctx.problems.append(
-                (f"{where}.frame", f"no frame {dc.frame!r} in the plant's model; its frames: {names}")
+                (
+                    f"{where}.frame",
+                    f"no frame {dc.frame!r} in the plant's model; its frames: {names}",
+                )
             )
             continue
         profiles = []
@@ -342,7 +345,9 @@ def disturbances(cfg: ExperimentConfig, ctx: BuildContext, robot) -> list:
             config = getattr(dc, key)
             at = f"{where}.{key}"
             profiles.append(
-                None if config is None else build_plugin(DISTURBANCE_PROFILES, config, at, ctx.at(at))
+                None
+                if config is None
+                else build_plugin(DISTURBANCE_PROFILES, config, at, ctx.at(at))
             )
         out.append(WrenchDisturbance(dc.frame, model.getFrameId(dc.frame), *profiles))
     return out

@@ -326,7 +326,10 @@ def experiment_model() -> type[ExperimentConfig]:
         disturbance = create_model(
             "DisturbanceConfig",
             __base__=DisturbanceConfig,
-            force=(profile, Field(None, description=DisturbanceConfig.model_fields["force"].description)),
+            force=(
+                profile,
+                Field(None, description=DisturbanceConfig.model_fields["force"].description),
+            ),
             torque=(
                 profile,
                 Field(None, description=DisturbanceConfig.model_fields["torque"].description),
