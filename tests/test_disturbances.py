@@ -265,3 +265,78 @@ def test_the_applied_wrench_is_logged_in_the_trajectory(engine):
     assert np.allclose(cols["dist1_tool0_fx [N]"], want, rtol=0, atol=1e-12)
     for axis, unit in (("fy", "N"), ("fz", "N"), ("mx", "N·m"), ("my", "N·m"), ("mz", "N·m")):
         assert not cols[f"dist1_tool0_{axis} [{unit}]"].any()
+
+
+# ------------------------------------------------------------------ the compiled profiles
+def _engine():
+    from impedance_lab.simulation.compiled import engine_module
+
+    engine = engine_module()
+    if engine is None:
+        pytest.skip("the compiled engine is not built")
+    return engine
+
+
+class _Ctx:
+    """The part of a CompileContext a profile's ``to_compiled`` uses."""
+
+    def __init__(self, engine, stage_times=None):
+        self.engine = engine
+        self.stage_times = stage_times
+
+    def finite(self, values, shape, what):
+        return np.ascontiguousarray(np.asarray(values, float).reshape(shape))
+
+
+def test_each_compiled_profile_law_equals_its_python_profile():
+    """The C++ law of each built-in kind (constant, sine, step, table: ``to_compiled``) gives
+    the Python profile's value at every sampled time (before, at and after start, end and
+    the table's knots), to 1e-15 relative."""
+    engine = _engine()
+    a = [-49.03325, 2.0, 0.5]
+    profiles = [
+        ConstantWrench(a),
+        SineWrench(a, 0.477465, 0.3, 0.01),
+        StepWrench(a, 0.3, 2.5),
+        StepWrench(a, 0.3),
+        TabulatedWrench([0.0, 1.0, 2.0], [[0, 0, 0], [10.0, -4.0, 2.0], [10.0, 6.0, 0.0]]),
+    ]
+    times = [*TIMES.tolist(), 0.3, 2.5, 1.0, 1.5, 2.0, 1e-12]
+    for profile in profiles:
+        law = profile.to_compiled(_Ctx(engine))
+        assert type(law).__name__ == type(profile).__name__.replace("Tabulated", "Table")
+        for t in times:
+            want = np.asarray(profile(t), float)
+            got = np.asarray(law.value(t, 0, 0))
+            assert np.allclose(got, want, rtol=1e-15, atol=0), (profile, t, got, want)
+
+
+def test_a_user_profile_compiles_tabulated_and_both_engines_agree():
+    """A profile the compiled engine has no law for (a user's quadratic ramp, Python only)
+    compiles through the base class as its table at the RK4 stage times; the run agrees with
+    the Python engine to 1e-9 on every signal, substeps 2 included."""
+    from impedance_lab.environment.disturbances import WrenchProfile
+    from impedance_lab.simulation.compiled import unsupported_reason
+    from impedance_lab.simulation.simulator import simulate
+
+    _engine()
+
+    class Ramp(WrenchProfile):
+        def __call__(self, t):
+            return np.array([-200.0 * t * t, 30.0 * t, 0.0])
+
+    def experiment():
+        exp = _experiment(PUSH, ["task.duration=0.3", "simulation.substeps=2"])
+        push = exp.plant.disturbances[0]
+        exp.plant.disturbances = (WrenchDisturbance(push.frame, push.frame_id, Ramp(), None),)
+        return exp
+
+    exp = experiment()
+    assert unsupported_reason(exp) is None
+    result = exp.run()
+    reference = simulate(experiment())
+    assert result.meta["engine"] == "compiled"
+    for key in ("q", "dq", "tau", "x", "dx"):
+        a, b = getattr(reference, key), getattr(result, key)
+        assert float(np.abs(a - b).max()) <= 1e-9 * float(np.abs(a).max()), key
+    assert np.abs(reference.x - reference.x_d).max() > 1e-4  # the ramp did push

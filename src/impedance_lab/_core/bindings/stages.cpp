@@ -6,6 +6,11 @@
 #include "impedance_lab/contact/plane_wall.hpp"
 #include "impedance_lab/plant/frame_wrench.hpp"
 #include "impedance_lab/plant/joint_friction.hpp"
+#include "impedance_lab/profiles/constant_wrench.hpp"
+#include "impedance_lab/profiles/sine_wrench.hpp"
+#include "impedance_lab/profiles/step_wrench.hpp"
+#include "impedance_lab/profiles/table_wrench.hpp"
+#include "impedance_lab/profiles/tabulated_wrench.hpp"
 #include "impedance_lab/sensors/bias.hpp"
 #include "impedance_lab/sensors/delay.hpp"
 #include "impedance_lab/sensors/dropout.hpp"
@@ -68,6 +73,33 @@ void init_actuators(nb::module_& m) {
                                                                 "actuators/delay.py");
 }
 
+void init_wrench_profiles(nb::module_& m) {
+  nb::class_<WrenchProfile>(m, "WrenchProfile", "A force or torque of time, world axes.")
+      .def("value", &WrenchProfile::value, nb::arg("t"), nb::arg("row"), nb::arg("j"));
+  nb::class_<ConstantWrenchOptions>(m, "ConstantWrenchOptions").def(nb::init<>())
+      IL_RW(ConstantWrenchOptions, value);
+  bind_stage<ConstantWrench, WrenchProfile, ConstantWrenchOptions>(
+      m, "ConstantWrench", "environment/disturbances/constant.py");
+  nb::class_<SineWrenchOptions>(m, "SineWrenchOptions").def(nb::init<>())
+      IL_RW(SineWrenchOptions, amplitude) IL_RW(SineWrenchOptions, omega)
+      IL_RW(SineWrenchOptions, phase) IL_RW(SineWrenchOptions, start);
+  bind_stage<SineWrench, WrenchProfile, SineWrenchOptions>(m, "SineWrench",
+                                                            "environment/disturbances/sine.py");
+  nb::class_<StepWrenchOptions>(m, "StepWrenchOptions").def(nb::init<>())
+      IL_RW(StepWrenchOptions, value) IL_RW(StepWrenchOptions, start)
+      IL_RW(StepWrenchOptions, end);
+  bind_stage<StepWrench, WrenchProfile, StepWrenchOptions>(m, "StepWrench",
+                                                            "environment/disturbances/step.py");
+  nb::class_<TableWrenchOptions>(m, "TableWrenchOptions").def(nb::init<>())
+      IL_RW(TableWrenchOptions, times) IL_RW(TableWrenchOptions, values);
+  bind_stage<TableWrench, WrenchProfile, TableWrenchOptions>(m, "TableWrench",
+                                                              "environment/disturbances/table.py");
+  nb::class_<TabulatedWrenchOptions>(m, "TabulatedWrenchOptions").def(nb::init<>())
+      IL_RW(TabulatedWrenchOptions, stage);
+  bind_stage<TabulatedWrench, WrenchProfile, TabulatedWrenchOptions>(
+      m, "TabulatedWrench", "environment/disturbances/profile.py");
+}
+
 }  // namespace
 
 void init_stages(nb::module_& m) {
@@ -94,10 +126,11 @@ void init_stages(nb::module_& m) {
       IL_RW(JointFrictionOptions, slip_speed);
   bind_stage<JointFriction, JointForce, JointFrictionOptions>(m, "JointFriction",
                                                                "simulation/plant.py");
+  init_wrench_profiles(m);
   nb::class_<ExternalWrench>(m, "ExternalWrench", "A wrench on the plant besides the contact.");
   nb::class_<FrameWrenchOptions>(m, "FrameWrenchOptions").def(nb::init<>())
-      IL_RW(FrameWrenchOptions, frame) IL_RW(FrameWrenchOptions, force_stage)
-      IL_RW(FrameWrenchOptions, torque_stage);
+      IL_RW(FrameWrenchOptions, frame) IL_RW(FrameWrenchOptions, force)
+      IL_RW(FrameWrenchOptions, torque);
   bind_stage<FrameWrench, ExternalWrench, FrameWrenchOptions>(m, "FrameWrench",
                                                                "environment/disturbances/wrench.py");
 }

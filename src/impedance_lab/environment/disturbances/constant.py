@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -37,3 +39,9 @@ class ConstantWrench(WrenchProfile):
     def sample(self, times: np.ndarray) -> np.ndarray:
         t = np.asarray(times, float)
         return np.broadcast_to(self.value, t.shape + (3,)).copy()
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/profiles/constant_wrench.cpp``)."""
+        o = ctx.engine.stages.ConstantWrenchOptions()
+        o.value = self.value
+        return ctx.engine.stages.ConstantWrench(o)

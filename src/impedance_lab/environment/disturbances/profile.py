@@ -1,9 +1,11 @@
 """The wrench-profile concept: a 3-vector of time, w(t) [N or N·m], in world axes.
 
 A disturbance's force and torque (:class:`~.wrench.WrenchDisturbance`) are each one such
-profile. A plug-in subclass sets ``Config`` (its keys) and implements :meth:`__call__`; the
-compiled engine gets the profile tabulated at the RK4 stage times (:meth:`to_compiled`), as
-K_e(t) is, so any profile (a user's included) compiles.
+profile. A plug-in subclass sets ``Config`` (its keys) and implements :meth:`__call__`. For the
+compiled engine, each built-in profile overrides :meth:`to_compiled` with its C++ law
+(``_core/src/profiles/``), evaluated at every RK4 stage's time; any other profile (a user's)
+compiles through this base class's :meth:`to_compiled`, tabulated at the RK4 stage times, as
+K_e(t) is.
 """
 
 from __future__ import annotations
@@ -43,9 +45,12 @@ class WrenchProfile(abc.ABC):
         rows = [np.asarray(self(v), float) for v in t.ravel().tolist()]
         return np.array(rows, dtype=float).reshape(t.shape + (3,))
 
-    def to_compiled(self, ctx: Any) -> np.ndarray:
-        """w at the RK4 stage times t_i, t_i + h/2, t_i + h for the compiled engine,
-        shape (N·substeps, 9): the three stages' x, y, z side by side."""
+    def to_compiled(self, ctx: Any) -> Any:
+        """The compiled ``TabulatedWrench``: w at the RK4 stage times t_i, t_i + h/2, t_i + h,
+        shape (N·substeps, 9) (the three stages' x, y, z side by side), through
+        :meth:`sample` (so any profile compiles)."""
         times = ctx.stage_times
         values = self.sample(times).reshape(len(times), 9)
-        return ctx.finite(values, (len(times), 9), "environment.disturbances")
+        o = ctx.engine.stages.TabulatedWrenchOptions()
+        o.stage = ctx.finite(values, (len(times), 9), "environment.disturbances")
+        return ctx.engine.stages.TabulatedWrench(o)

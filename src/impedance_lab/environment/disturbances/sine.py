@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from pydantic import Field
@@ -55,3 +56,9 @@ class SineWrench(WrenchProfile):
         t = np.asarray(times, float)
         s = np.where(t >= self.start, np.sin(self._omega * t + self.phase), 0.0)
         return s[..., None] * self.amplitude
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/profiles/sine_wrench.cpp``), with this ω = 2πf."""
+        o = ctx.engine.stages.SineWrenchOptions()
+        o.amplitude, o.omega, o.phase, o.start = self.amplitude, self._omega, self.phase, self.start
+        return ctx.engine.stages.SineWrench(o)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import Field
 
@@ -49,3 +51,9 @@ class StepWrench(WrenchProfile):
         t = np.asarray(times, float)
         on = (t >= self.start) & (t < self.end)
         return np.where(on[..., None], self.value, 0.0)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/profiles/step_wrench.cpp``)."""
+        o = ctx.engine.stages.StepWrenchOptions()
+        o.value, o.start, o.end = self.value, self.start, self.end
+        return ctx.engine.stages.StepWrench(o)

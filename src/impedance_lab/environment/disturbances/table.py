@@ -60,3 +60,10 @@ class TabulatedWrench(WrenchProfile):
     def sample(self, times: np.ndarray) -> np.ndarray:
         t = np.asarray(times, float)
         return np.stack([np.interp(t, self.times, self.values[:, i]) for i in range(3)], axis=-1)
+
+    def to_compiled(self, ctx: Any) -> Any:
+        """The C++ law (``_core/src/profiles/table_wrench.cpp``: numpy.interp per axis)."""
+        o = ctx.engine.stages.TableWrenchOptions()
+        o.times = self.times
+        o.values = np.ascontiguousarray(self.values)
+        return ctx.engine.stages.TableWrench(o)

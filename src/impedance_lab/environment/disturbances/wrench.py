@@ -67,11 +67,11 @@ class WrenchDisturbance:
         return J6.T @ self.wrench(t)
 
     def to_compiled(self, ctx: Any) -> Any:
-        """The compiled ``FrameWrench`` law: f and m tabulated at the RK4 stage times."""
-        rows = len(ctx.stage_times)
-        zero = np.zeros((rows, 9))
+        """The compiled ``FrameWrench`` law with the compiled f(t) and m(t) profiles."""
         o = ctx.engine.stages.FrameWrenchOptions()
         o.frame = self.frame_id
-        o.force_stage = zero if self.force is None else self.force.to_compiled(ctx)
-        o.torque_stage = zero if self.torque is None else self.torque.to_compiled(ctx)
+        if self.force is not None:
+            o.force = ctx.compile(self.force, "disturbance force profile")
+        if self.torque is not None:
+            o.torque = ctx.compile(self.torque, "disturbance torque profile")
         return ctx.engine.stages.FrameWrench(o)

@@ -28,8 +28,9 @@ class Plant {
   void step(int k, double dt, Vec& q, Vec& v, const Vec& tau);
   // q̈ [rad/s²] at (q, q̇) with τ held, the contact law at its selected instant.
   Vec acceleration(const Vec& q, const Vec& v, const Vec& tau_held);
-  // Select RK4 stage j of substep `row` in the contact law and every external wrench.
-  void at_stage(Eigen::Index row, int j);
+  // Select RK4 stage j of substep `row`, at time t [s], in the contact law and every
+  // external wrench.
+  void at_stage(Eigen::Index row, int j, double t);
 
  private:
   std::shared_ptr<Robot> robot_;
