@@ -35,3 +35,24 @@ def test_plot_run_returns_its_figure_with_the_force_error(tmp_path):
     ).result
     fig = plot_run(result, tmp_path / "plot.png")
     np.testing.assert_array_equal(fig.axes[2].get_lines()[0].get_ydata(), result.f_d - result.f_e)
+
+
+def test_a_free_space_plot_shows_the_push_and_the_deflection_per_axis(tmp_path):
+    """In free space the force panels give way to the disturbance force applied [N] (the
+    logged column, line for line) and x_d − x per translational axis [mm]."""
+    import numpy as np
+
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.plotting import plot_run
+
+    from .conftest import CONFIGS
+
+    path = CONFIGS / "push" / "ur5_impedance.yaml"
+    result = build_experiment(load_config(path, ["task.duration=0.5"]), str(path)).run()
+    fig = plot_run(result, tmp_path / "plot.png")
+    forces, deflection = fig.axes[1], fig.axes[2]
+    (line,) = forces.lines
+    assert np.array_equal(line.get_ydata(), result.disturbances["dist1_tool0_fx [N]"])
+    assert [ln.get_label() for ln in deflection.lines] == ["x", "y", "z"]
+    assert np.allclose(deflection.lines[0].get_ydata(), (result.x_d[:, 0] - result.x[:, 0]) * 1e3)
+    assert (tmp_path / "plot.png").stat().st_size > 0

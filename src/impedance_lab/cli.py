@@ -265,9 +265,13 @@ def _report_run(run) -> int:
     print(
         f"{run.config.name}: {m.status}  SSE(position)={_fmt(m.sse_position, '.4e', ok)} m²  "
         f"SSE(velocity)={_fmt(m.sse_velocity, '.4e', ok)} m²/s²  "
-        f"SSE(force)={_fmt(m.sse_force, '.4f', ok)} N²  "
-        f"max|e_pos|={_fmt(m.max_abs_position_error_mm, '.4f', ok)} mm  "
-        f"max|e_f|={_fmt(m.max_abs_force_error, '.4f', ok)} N"
+        + (f"SSE(force)={_fmt(m.sse_force, '.4f', ok)} N²  " if not m.free_space else "")
+        + f"max|e_pos|={_fmt(m.max_abs_position_error_mm, '.4f', ok)} mm  "
+        + (
+            f"max|e_f|={_fmt(m.max_abs_force_error, '.4f', ok)} N"
+            if not m.free_space
+            else "free space (no force metrics)"
+        )
     )
     print(f"written to {run.out_dir}")
     if not ok:

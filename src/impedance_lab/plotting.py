@@ -36,7 +36,9 @@ def _label(result: Result) -> str:
 
 
 def plot_run(result: Result, path: str | Path) -> Figure:
-    """Tangent position error [mm], contact force vs desired [N] and force error [N] vs t [s].
+    """Tangent position error [mm], contact force vs desired [N] and force error [N] vs t [s]
+    (in free space, instead of the forces: the disturbance forces applied [N] and x_d − x on
+    each translational axis [mm]).
 
     Returns:
         The figure, already saved to ``path``.
@@ -46,6 +48,10 @@ def plot_run(result: Result, path: str | Path) -> Figure:
     t = result.t
     axes[0].plot(t, _tangent_error_mm(result), color="C0")
     axes[0].set_ylabel("tangent error x_d − x [mm]")
+    if result.free_space:  # no contact: the pushes applied and the deflection per axis
+        _plot_free_space(result, axes[1], axes[2])
+        axes[2].set_xlabel("t [s]")
+        return _finish_run_figure(fig, axes, result, path)
     axes[1].plot(t, result.f_d, "k--", label="f_d")
     axes[1].plot(t, result.f_e, color="C1", label="f_e (true)")
     measured = result.f_measured @ result.push_direction  # [N], along the push direction
@@ -56,6 +62,32 @@ def plot_run(result: Result, path: str | Path) -> Figure:
     axes[2].plot(t, result.f_d - result.f_e, color="C3")
     axes[2].set_ylabel("force error f_d − f_e [N]")
     axes[2].set_xlabel("t [s]")
+    return _finish_run_figure(fig, axes, result, path)
+
+
+def _plot_free_space(result: Result, forces, deflection) -> None:
+    """Free space: the disturbance forces applied [N] (or a note) and x_d − x on each
+    translational task axis [mm]."""
+    t = result.t
+    pushed = {k: v for k, v in result.disturbances.items() if k.endswith(" [N]")}  # forces
+    for name, values in pushed.items():
+        if values.any():
+            forces.plot(t, values, lw=1.0, label=name)
+    if forces.lines:
+        forces.legend(loc="best", fontsize=7)
+    else:
+        forces.text(
+            0.5, 0.5, "free space: no contact, no push", ha="center", transform=forces.transAxes
+        )
+    forces.set_ylabel("disturbance force [N]")
+    for i, axis in enumerate(result.task_axes):
+        if axis in ("x", "y", "z"):
+            deflection.plot(t, (result.x_d[:, i] - result.x[:, i]) * 1e3, lw=1.0, label=axis)
+    deflection.legend(loc="best", fontsize=8)
+    deflection.set_ylabel("x_d − x per axis [mm]")
+
+
+def _finish_run_figure(fig: Figure, axes, result: Result, path: str | Path) -> Figure:
     status = "" if result.ok else f" — {result.status}: {result.reason}"
     if result.meta.get("faults"):
         status += "\n" + "; ".join(result.meta["faults"])[:200]
