@@ -7,7 +7,7 @@ Over the samples k = 0 … N at t_k = k·T_s:
     SSE(f_e) = Σ (f_d − f_e)²          normal force                                 [N²]
 
 and, on every task axis a (for every run, on a wall as in free space), the deflection
-|x_d − x|: its largest value ``deflection_max_<a> [m | rad]`` and its RMS over the samples
+abs(x_d − x): its largest value ``deflection_max_<a> [m | rad]`` and its RMS over the samples
 ``deflection_rms_<a> [m | rad]`` (the quantity impedance benchmarks report under a push). In
 free space (no wall) the force metrics are left out of :meth:`Metrics.as_dict`, not zero.
 """
@@ -67,7 +67,7 @@ class Metrics:
         settling_time: From the first contact to the last sample with |f_d − f_e| above
             max(1 N, 5 % of max |f_d|) [s]; 0 when it never leaves that band.
         deflection: ``deflection_max_<axis> [m | rad]`` and ``deflection_rms_<axis> [m | rad]``
-            of |x_d − x| per task axis (see :func:`deflections`).
+            of abs(x_d − x) per task axis (see :func:`deflections`).
         free_space: No wall: the force metrics above are meaningless and left out of
             :meth:`as_dict`.
     """
@@ -135,7 +135,7 @@ def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def deflections(result: Result) -> dict[str, float]:
-    """max and RMS over the samples of |x_d − x| on each task axis (the task coordinates'
+    """max and RMS over the samples of abs(x_d − x) on each task axis (the task coordinates'
     difference, as the SSEs take it): ``deflection_max_<axis> [m | rad]``,
     ``deflection_rms_<axis> [m | rad]``; empty when nothing was logged."""
     if result.steps == 0:
