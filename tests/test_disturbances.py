@@ -130,6 +130,26 @@ def test_a_disturbance_is_not_seen_by_the_sensor():
     assert result.disturbances["dist1_tool0_fx [N]"].min() < -40.0
 
 
+def test_on_a_wall_the_sensor_reads_the_contact_law_alone_under_a_push():
+    """The paper's DAC on its wall with a 40 N sine push at the tool along the wall normal and
+    the tangent: at every sample the reading is f_e = max(0, K_e(t) δ + B_e δ̇) of the logged
+    tool state (eq. 3: δ = x − 0.432 m, δ̇ = ẋ), to 1e-9 N, with nothing of the push in it;
+    the push does change the run."""
+    base = CONFIGS / "paper" / "dac_1ms.yaml"
+    push = (
+        "environment.disturbances=[{kind: wrench, frame: tool, force: {kind: sine, "
+        "amplitude: [40.0, 40.0, 0.0], frequency: 5.0}}]"
+    )
+    result = _experiment(base, [push, "task.duration=1.0"]).run()
+    calm = _experiment(base, ["task.duration=1.0"]).run()
+    assert result.ok and np.abs(result.f_e - calm.f_e).max() > 1.0  # [N]
+    delta, delta_dot = result.x[:, 0] - 0.432, result.dx[:, 0]  # [m], [m/s]
+    law = np.where(delta > 0, np.maximum(0.0, result.stiffness * delta + 5.0 * delta_dot), 0.0)
+    assert np.abs(result.f_e - law).max() <= 1e-9
+    assert np.abs(result.f_measured[:, 0] - law).max() <= 1e-9
+    assert not result.f_measured[:, 1].any()
+
+
 def test_a_sine_push_is_evaluated_at_every_rk4_stage():
     """One RK4 step of the plant with a sine push equals an RK4 written out with the force
     evaluated at t, t + h/2 and t + h (that stage's time and configuration), to 1e-12; holding
