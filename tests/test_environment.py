@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -119,3 +120,97 @@ def test_contact_law_for_any_wall(normal, depth, slide, velocity, k, b):
         expected = max(0.0, k * depth + b * float(-(n @ v))) * -n
         np.testing.assert_allclose(f, expected, rtol=1e-9, atol=1e-9 * (k + b + 1))
     np.testing.assert_allclose(f - (f @ n) * n, 0.0, atol=1e-9 * (k + b + 1))
+
+
+# ------------------------------------------------------------------ free space (no wall)
+FREE = [
+    "environment.wall=null",
+    "environment.stiffness=null",
+    "environment.damping=null",
+    "task.force=null",
+]
+FREE_CONTROLLERS = [
+    "paper/baseline_1ms",
+    "paper/dac_1ms",
+    "paper/iac_1ms",
+    "zoo/impedance",
+    "zoo/admittance",
+    "zoo/hybrid",
+    "zoo/parallel",
+    "zoo/seraji_colbert",
+]
+
+
+def _free_experiment(name: str, overrides=()):
+    from impedance_lab.config import build_experiment, load_config
+
+    from .conftest import CONFIGS
+
+    path = CONFIGS / f"{name}.yaml"
+    return build_experiment(load_config(path, [*FREE, *overrides]), str(path))
+
+
+@pytest.mark.parametrize("name", FREE_CONTROLLERS)
+def test_every_controller_runs_in_free_space_on_both_engines_alike(name):
+    """With no wall, every controller runs the paper's 3 s path with S = 0 and no push direction; the true
+    and measured forces are exactly zero throughout; both engines agree to 1e-9 on every
+    signal."""
+    from impedance_lab.simulation.compiled import engine_module
+    from impedance_lab.simulation.simulator import simulate
+
+    reference = simulate(_free_experiment(name))
+    assert reference.ok, reference.reason
+    assert not reference.selection.any() and not reference.push_direction.any()
+    assert not reference.f_e.any() and not reference.f_measured.any() and reference.free_space
+    if engine_module() is None:
+        pytest.skip("the compiled engine is not built")
+    exp = _free_experiment(name)
+    result = exp.run()
+    assert result.meta["engine"] == "compiled"
+    for key in ("q", "dq", "tau", "x", "dx", "x_t", "dx_t", "f_measured", "f_e"):
+        a, b = getattr(reference, key), getattr(result, key)
+        scale = max(float(np.abs(a).max()), 1e-300)
+        assert float(np.abs(a - b).max()) <= 1e-9 * scale, key
+
+
+def test_the_exact_model_baseline_tracks_the_path_in_free_space_to_first_order_in_T_s():
+    """Free space, exact model, tool starting on x_d: inverse dynamics would make the task
+    error vanish in continuous time; with τ held over each period the largest |x_d − x| is
+    the sampling's alone, first order in T_s: it halves (ratio 2 ± 3 %) with each halving of
+    T_s, and is below 3 µm at 2 ms on the paper's 0.86 m path."""
+    errors = []
+    for dt in (0.002, 0.001, 0.0005):
+        result = _free_experiment("paper/baseline_1ms", [f"simulation.dt={dt}"]).run()
+        assert result.ok
+        errors.append(float(np.abs(result.x - result.x_d).max()))
+    assert errors[0] < 3e-6
+    for coarse, fine in itertools.pairwise(errors):
+        assert abs(coarse / fine - 2.0) < 0.06, errors
+
+
+def test_free_space_metrics_have_no_force_keys_and_the_run_folder_is_complete(tmp_path):
+    """The shipped free-space config (free/paper_iac): metrics.json has no force metric (not
+    zero, not null), has a deflection max and RMS per task axis equal to |x_d − x| of
+    trajectory.csv (to its 10 significant digits: 1e-9 m); the plot is written."""
+    import csv
+    import json
+
+    from impedance_lab.metrics import FORCE_METRICS
+    from impedance_lab.runner import run_config
+
+    from .conftest import CONFIGS
+
+    run = run_config(CONFIGS / "free" / "paper_iac.yaml", out_dir=tmp_path / "run", write=True)
+    data = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    assert not set(FORCE_METRICS) & set(data)
+    assert data["free_space"] is True
+    with open(tmp_path / "run" / "trajectory.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    for axis in ("x", "y"):
+        dev = np.array([abs(float(r[f"{axis}_d"]) - float(r[axis])) for r in rows])
+        assert math.isclose(data[f"deflection_max_{axis} [m]"], dev.max(), abs_tol=1e-9)
+        rms = float(np.sqrt(np.mean(dev**2)))
+        assert math.isclose(data[f"deflection_rms_{axis} [m]"], rms, abs_tol=1e-9)
+    assert all(float(r["f_e"]) == 0.0 for r in rows)
+    assert (tmp_path / "run" / "plot.png").is_file()
+    assert run.metrics.free_space

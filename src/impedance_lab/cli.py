@@ -143,7 +143,8 @@ def _parser() -> argparse.ArgumentParser:
         nargs="?",
         help="only this config section: controller, task.position, task.force, "
         "environment.stiffness, environment.sensor, environment.surface, "
-        "environment.sensor_faults, simulation.actuator_faults",
+        "environment.sensor_faults, simulation.actuator_faults, "
+        "environment.disturbances.force, environment.disturbances.torque",
     )
     sub.add_parser(
         "configs",
@@ -264,9 +265,13 @@ def _report_run(run) -> int:
     print(
         f"{run.config.name}: {m.status}  SSE(position)={_fmt(m.sse_position, '.4e', ok)} m²  "
         f"SSE(velocity)={_fmt(m.sse_velocity, '.4e', ok)} m²/s²  "
-        f"SSE(force)={_fmt(m.sse_force, '.4f', ok)} N²  "
-        f"max|e_pos|={_fmt(m.max_abs_position_error_mm, '.4f', ok)} mm  "
-        f"max|e_f|={_fmt(m.max_abs_force_error, '.4f', ok)} N"
+        + (f"SSE(force)={_fmt(m.sse_force, '.4f', ok)} N²  " if not m.free_space else "")
+        + f"max|e_pos|={_fmt(m.max_abs_position_error_mm, '.4f', ok)} mm  "
+        + (
+            f"max|e_f|={_fmt(m.max_abs_force_error, '.4f', ok)} N"
+            if not m.free_space
+            else "free space (no force metrics)"
+        )
     )
     print(f"written to {run.out_dir}")
     if not ok:

@@ -428,3 +428,143 @@ class JointFriction(JointForce):
     """simulation/plant.py"""
 
     def __init__(self, options: JointFrictionOptions) -> None: ...
+
+class WrenchProfile:
+    """A force or torque of time, world axes."""
+
+    def value(self, t: float, row: int, j: int) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+
+class ConstantWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+
+    @value.setter
+    def value(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
+
+class ConstantWrench(WrenchProfile):
+    """environment/disturbances/constant.py"""
+
+    def __init__(self, options: ConstantWrenchOptions) -> None: ...
+
+class SineWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def amplitude(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+
+    @amplitude.setter
+    def amplitude(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
+
+    @property
+    def omega(self) -> float: ...
+
+    @omega.setter
+    def omega(self, arg: float, /) -> None: ...
+
+    @property
+    def phase(self) -> float: ...
+
+    @phase.setter
+    def phase(self, arg: float, /) -> None: ...
+
+    @property
+    def start(self) -> float: ...
+
+    @start.setter
+    def start(self, arg: float, /) -> None: ...
+
+class SineWrench(WrenchProfile):
+    """environment/disturbances/sine.py"""
+
+    def __init__(self, options: SineWrenchOptions) -> None: ...
+
+class StepWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+
+    @value.setter
+    def value(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
+
+    @property
+    def start(self) -> float: ...
+
+    @start.setter
+    def start(self, arg: float, /) -> None: ...
+
+    @property
+    def end(self) -> float: ...
+
+    @end.setter
+    def end(self, arg: float, /) -> None: ...
+
+class StepWrench(WrenchProfile):
+    """environment/disturbances/step.py"""
+
+    def __init__(self, options: StepWrenchOptions) -> None: ...
+
+class TableWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def times(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @times.setter
+    def times(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def values(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @values.setter
+    def values(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+class TableWrench(WrenchProfile):
+    """environment/disturbances/table.py"""
+
+    def __init__(self, options: TableWrenchOptions) -> None: ...
+
+class TabulatedWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @stage.setter
+    def stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+class TabulatedWrench(WrenchProfile):
+    """environment/disturbances/profile.py"""
+
+    def __init__(self, options: TabulatedWrenchOptions) -> None: ...
+
+class ExternalWrench:
+    """A wrench on the plant besides the contact."""
+
+class FrameWrenchOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def frame(self) -> int: ...
+
+    @frame.setter
+    def frame(self, arg: int, /) -> None: ...
+
+    @property
+    def force(self) -> WrenchProfile: ...
+
+    @force.setter
+    def force(self, arg: WrenchProfile, /) -> None: ...
+
+    @property
+    def torque(self) -> WrenchProfile: ...
+
+    @torque.setter
+    def torque(self, arg: WrenchProfile, /) -> None: ...
+
+class FrameWrench(ExternalWrench):
+    """environment/disturbances/wrench.py"""
+
+    def __init__(self, options: FrameWrenchOptions) -> None: ...

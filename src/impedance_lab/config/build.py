@@ -7,10 +7,20 @@ sections are built by their own ``from_config``; nothing here depends on which k
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..exceptions import ConfigError
 from ..plugin_guard import build_plugin
 from ..plugins import BuildContext
-from .plant import PlantSetup, build_plant, check_start, joint_friction, plugin, setup
+from .plant import (
+    PlantSetup,
+    build_plant,
+    check_start,
+    disturbances,
+    joint_friction,
+    plugin,
+    setup,
+)
 from .schema import ExperimentConfig
 
 __all__ = ["PlantSetup", "build_experiment", "build_plant"]
@@ -57,6 +67,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     """
     from ..outer_loop import HybridImpedance, critical_damping, selection_from_normal
     from ..simulation import DivergenceLimits, Experiment, Plant
+    from ..trajectories.constant_force import ConstantForce
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source, robot_cache)
     tc, sim = cfg.task, cfg.simulation
@@ -64,7 +75,26 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     from ..environment import SensorChain
 
     position_profile = plugin(ctx, "task.position", tc.position)
-    force_profile = plugin(ctx, "task.force", tc.force)
+    free_space = cfg.environment.wall is None and cfg.environment.surface is None
+    if free_space and tc.force is not None:
+        ctx.problems.append(
+            (
+                "task.force",
+                "is given in free space (no environment.wall or environment.surface): there is "
+                "no contact force to control; remove task.force, or add a wall or a surface",
+            )
+        )
+    elif not free_space and tc.force is None:
+        ctx.problems.append(
+            (
+                "task.force",
+                "is required with a wall or a surface: expected a force-profile plug-in, e.g. "
+                "{kind: constant, value: 20.0} [N]",
+            )
+        )
+    force_profile = (
+        plugin(ctx, "task.force", tc.force) if tc.force is not None else ConstantForce(0.0)
+    )
     sensor = plugin(ctx, "environment.sensor", cfg.environment.sensor)
     faults = _chain(ctx, "environment.sensor_faults", cfg.environment.sensor_faults)
     if faults:
@@ -72,6 +102,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     actuators = _chain(ctx, "simulation.actuator_faults", sim.actuator_faults)
     actuator = ActuatorChain(actuators) if actuators else None
     friction = joint_friction(cfg, ctx, plant_robot)
+    pushes = disturbances(cfg, ctx, plant_robot)
 
     ic = ctx.at("impedance")
     M_d = ic.per_axis("M_d", cfg.impedance.M_d)
@@ -104,16 +135,23 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 
     turning = bool(getattr(wall, "turning", False))
-    # A curved surface: S of the normal where the tool starts (the loop turns it every period).
-    normal = (
-        wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world) if turning else wall.normal
-    )
-    try:
-        S, push = selection_from_normal(controller_robot, normal)
-    except ValueError as exc:
-        key = "environment.surface" if turning else "environment.wall.normal"
-        message = str(exc).replace("the wall normal", "the surface normal at the initial tool")
-        raise ConfigError([(key, message if turning else str(exc))], source) from None
+    if free_space:  # no contact: S = 0, every axis impedance-controlled, no push direction
+        n = controller_robot.n_task
+        S, push = np.zeros((n, n)), np.zeros(n)
+    else:
+        # A curved surface: S of the normal where the tool starts (the loop turns it every
+        # period).
+        normal = (
+            wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world)
+            if turning
+            else wall.normal
+        )
+        try:
+            S, push = selection_from_normal(controller_robot, normal)
+        except ValueError as exc:
+            key = "environment.surface" if turning else "environment.wall.normal"
+            message = str(exc).replace("the wall normal", "the surface normal at the initial tool")
+            raise ConfigError([(key, message if turning else str(exc))], source) from None
     outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
     if turning:
         outer.turn_with(controller_robot.translational_rows)
@@ -128,7 +166,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         sim.joint_limits == "stop",
     )
     exp = Experiment(
-        plant=Plant(plant_robot, wall, sim.substeps, friction),
+        plant=Plant(plant_robot, wall, sim.substeps, friction, pushes),
         controller_robot=controller_robot,
         controller=controller,
         outer_loop=outer,

@@ -17,7 +17,15 @@ from ..plugin_guard import build_plugin
 from ..plugins import REGISTRIES, BuildContext
 from .schema import ExperimentConfig
 
-__all__ = ["PlantSetup", "build_plant", "check_start", "joint_friction", "plugin", "setup"]
+__all__ = [
+    "PlantSetup",
+    "build_plant",
+    "check_start",
+    "disturbances",
+    "joint_friction",
+    "plugin",
+    "setup",
+]
 
 
 def plugin(ctx: BuildContext, section: str, config: Any) -> Any:
@@ -249,12 +257,43 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     from ..environment.wall import SurfaceFeature
 
     ec = cfg.environment
+    if ec.wall is None and ec.surface is None:  # free space: nothing of a wall may be given
+        for key, what in (
+            ("stiffness", "K_e"),
+            ("damping", "B_e"),
+            ("friction", "the wall's friction"),
+        ):
+            if getattr(ec, key) is not None:
+                ctx.problems.append(
+                    (
+                        f"environment.{key}",
+                        f"{what} is given but there is no environment.wall or "
+                        "environment.surface (free space, no contact): remove it, or add a "
+                        "wall or a surface",
+                    )
+                )
+        if cfg.initial_state.on_wall:
+            ctx.problems.append(
+                (
+                    "initial_state.on_wall",
+                    "is true but there is no environment.wall or environment.surface (free "
+                    "space): remove it or set it false",
+                )
+            )
+        return None
+    for key, what in (
+        ("stiffness", "a stiffness-profile plug-in, e.g. {kind: constant, value: 10000.0} [N/m]"),
+        ("damping", "B_e, a number >= 0 [N·s/m]"),
+    ):
+        if getattr(ec, key) is None:
+            ctx.problems.append(
+                (f"environment.{key}", f"is required with a wall or a surface: expected {what}")
+            )
+    if ec.stiffness is None or ec.damping is None:
+        return None
     if ec.surface is not None:
         return _surface(cfg, ctx)
-    if ec.wall is None:
-        ctx.problems.append(("environment", "give environment.wall or environment.surface"))
-        ctx.check()
-        return None
+    assert ec.wall is not None  # neither wall nor surface returned above (free space)
     at = ctx.at("environment.wall")
     point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
     normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")
@@ -363,6 +402,37 @@ def joint_friction(cfg: ExperimentConfig, ctx: BuildContext, robot):
     return JointFriction(viscous, coulomb, float(slip_speed), sources)
 
 
+def disturbances(cfg: ExperimentConfig, ctx: BuildContext, robot) -> list:
+    """The wrenches of ``environment.disturbances`` on the plant ``robot`` (its frames)."""
+    from ..environment.disturbances import WrenchDisturbance
+    from ..plugins import DISTURBANCE_PROFILES
+
+    out = []
+    model = robot.model
+    for i, dc in enumerate(cfg.environment.disturbances):
+        where = f"environment.disturbances[{i}]"
+        if not model.existFrame(dc.frame):
+            names = ", ".join(repr(f.name) for f in model.frames if f.name != "universe")
+            ctx.problems.append(
+                (
+                    f"{where}.frame",
+                    f"no frame {dc.frame!r} in the plant's model; its frames: {names}",
+                )
+            )
+            continue
+        profiles = []
+        for key in ("force", "torque"):
+            config = getattr(dc, key)
+            at = f"{where}.{key}"
+            profiles.append(
+                None
+                if config is None
+                else build_plugin(DISTURBANCE_PROFILES, config, at, ctx.at(at))
+            )
+        out.append(WrenchDisturbance(dc.frame, model.getFrameId(dc.frame), *profiles))
+    return out
+
+
 def _null_space(cfg: ExperimentConfig, ctx: BuildContext, robot, q0):
     """The posture task of a redundant arm (None for a square task)."""
     from ..signals import NullSpaceTask
@@ -460,7 +530,7 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
                     f"(about {force:.3g} N at t = 0; tolerance {tol * 1e3:g} mm)",
                 )
             )
-        elif cfg.initial_state.on_wall and depth < -tol:
+        elif cfg.initial_state.on_wall is not False and depth < -tol:
             ctx.problems.append(
                 (
                     "initial_state",

@@ -18,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
 from ..plugins import (
     ACTUATORS,
     CONTROLLERS,
+    DISTURBANCE_PROFILES,
     FORCE_PROFILES,
     POSITION_PROFILES,
     SENSORS,
@@ -27,6 +28,7 @@ from ..plugins import (
 )
 
 __all__ = [
+    "DisturbanceConfig",
     "EnvironmentConfig",
     "ExperimentConfig",
     "IKStart",
@@ -70,10 +72,11 @@ class InitialState(_Strict):
     )
     ik: IKStart | None = None
     dq: Vector | None = Field(None, description="joint velocities; default zero [rad/s]")
-    on_wall: bool = Field(
-        True,
+    on_wall: bool | None = Field(
+        None,
         description="the tool starts on the wall (or environment.surface); false allows a "
-        "free-space start (never inside it) [-]",
+        "free-space start (never inside it); default true with a wall or a surface, and never "
+        "true without one [-]",
     )
     tolerance: PositiveFloat = Field(
         1.0e-3,
@@ -189,18 +192,39 @@ class FrictionConfig(_Strict):
     slip_speed: PositiveFloat = Field(1.0e-3, description="v_s of the regularization [m/s]")
 
 
-class EnvironmentConfig(_Strict):
-    """The wall (or a curved surface), its stiffness profile K_e(t) and the force sensor."""
+class DisturbanceConfig(_Strict):
+    """An external wrench on a frame of the plant, in world axes (the sensor does not see it)."""
 
-    wall: WallConfig | None = Field(None, description="the plane wall of eq. 3")
+    kind: Literal["wrench"] = Field(description="the disturbance's kind [-]")
+    frame: str = Field(description="a frame of the plant's URDF; the force acts at its origin")
+    force: Any = Field(None, description="a disturbance-profile plug-in, world axes; none: 0 [N]")
+    torque: Any = Field(
+        None, description="a disturbance-profile plug-in, world axes; none: 0 [N·m]"
+    )
+
+
+class EnvironmentConfig(_Strict):
+    """The wall or a curved surface (neither: free space), its stiffness profile K_e(t), the
+    force sensor and the external disturbances on the plant."""
+
+    wall: WallConfig | None = Field(
+        None, description="the plane wall of eq. 3; null (and no surface): free space"
+    )
     surface: Any = Field(
         None,
         description="a surface plug-in (plane, sphere, cylinder): contact along the local "
         "normal; instead of wall",
     )
-    stiffness: Any = Field(description="a stiffness-profile plug-in: kind and its keys")
-    damping: NonNegativeFloat = Field(description="B_e [N·s/m]")
-    friction: FrictionConfig | None = Field(None, description="Coulomb friction; default none")
+    stiffness: Any = Field(
+        None, description="a stiffness-profile plug-in: kind and its keys; with a wall or surface only"
+    )
+    damping: NonNegativeFloat | None = Field(None, description="B_e, with a wall or surface only [N·s/m]")
+    friction: FrictionConfig | None = Field(
+        None, description="Coulomb friction, with a wall or surface only; default none"
+    )
+    disturbances: list[DisturbanceConfig] = Field(
+        default_factory=list, description="wrenches on the plant only, summed; default none"
+    )
     sensor: Any = Field(None, description="a sensor-model plug-in; default exact readings")
     sensor_faults: Any = Field(
         None, description="sensor-model plug-ins applied after the sensor, in order"
@@ -238,7 +262,9 @@ class TaskConfig(_Strict):
         None, description="posture task when the arm has more joints than task axes"
     )
     position: Any = Field(description="a position-profile plug-in: kind and its keys")
-    force: Any = Field(description="a force-profile plug-in: kind and its keys")
+    force: Any = Field(
+        None, description="a force-profile plug-in: kind and its keys; with a wall only"
+    )
 
 
 class ImpedanceConfig(_Strict):
@@ -331,12 +357,32 @@ def experiment_model() -> type[ExperimentConfig]:
     model = _cache.get(version)
     if model is None:
         sensor_default = SENSORS.default_kind or "gaussian"
+        profile = typing.cast(Any, DISTURBANCE_PROFILES.union() | None)
+        disturbance = create_model(
+            "DisturbanceConfig",
+            __base__=DisturbanceConfig,
+            force=(
+                profile,
+                Field(None, description=DisturbanceConfig.model_fields["force"].description),
+            ),
+            torque=(
+                profile,
+                Field(None, description=DisturbanceConfig.model_fields["torque"].description),
+            ),
+        )
         environment = create_model(
             "EnvironmentConfig",
             __base__=EnvironmentConfig,
             stiffness=(
-                STIFFNESS_PROFILES.union(),
-                Field(description=EnvironmentConfig.model_fields["stiffness"].description),
+                typing.cast(Any, STIFFNESS_PROFILES.union() | None),
+                Field(None, description=EnvironmentConfig.model_fields["stiffness"].description),
+            ),
+            disturbances=(
+                list[disturbance],  # type: ignore[valid-type]
+                Field(
+                    default_factory=list,
+                    description=EnvironmentConfig.model_fields["disturbances"].description,
+                ),
             ),
             surface=(
                 SURFACES.union() | None,
@@ -362,8 +408,8 @@ def experiment_model() -> type[ExperimentConfig]:
                 Field(description=TaskConfig.model_fields["position"].description),
             ),
             force=(
-                FORCE_PROFILES.union(),
-                Field(description=TaskConfig.model_fields["force"].description),
+                typing.cast(Any, FORCE_PROFILES.union() | None),
+                Field(None, description=TaskConfig.model_fields["force"].description),
             ),
         )
         model = create_model(

@@ -47,6 +47,10 @@ class Result:
         f_friction: Magnitude of the wall's friction force [N], (K+1,); None on a plain wall.
         push: d_k, the push direction of each sample when S turns with a curved surface's
             normal, (K+1, n) [-]; None when S is fixed (then ``push_direction`` holds).
+        free_space: True when there is no wall (no contact: force metrics are left out).
+        disturbances: The external wrenches applied at the samples, by column name
+            (``dist1_<frame>_fx [N]`` … ``dist1_<frame>_mz [N·m]``), each (K+1,); empty when
+            there are none.
     """
 
     t: np.ndarray
@@ -77,6 +81,8 @@ class Result:
     tau_applied: np.ndarray | None = None
     f_friction: np.ndarray | None = None
     push: np.ndarray | None = None
+    free_space: bool = False
+    disturbances: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __repr__(self) -> str:
         """One line: controller, status, samples, duration and size (not the arrays)."""
@@ -142,6 +148,7 @@ class Result:
             for i, a in enumerate(names):
                 cols[f"push_{a}"] = self.push[:, i]
         cols["K_e"] = self.stiffness
+        cols.update(self.disturbances)
         cols.update(self.states)
         cols["controller_us"] = self.controller_seconds * 1e6
         return cols

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..signals import Sample, Target
-from .experiment import DivergenceLimits, Experiment, run_meta
+from .experiment import DivergenceLimits, Experiment, disturbance_columns, run_meta
 from .result import Result
 from .stop import Stop, StopKind, stop_reason
 
@@ -177,8 +177,9 @@ def simulate(
     widths = {"q": nq, "dq": nv, "tau": nv, "f_measured": n}
     state_names = list(state_log[0]) if state_log else []
     meta = run_meta(exp)
+    t_samples = np.arange(K) * dt
     return Result(
-        t=np.arange(K) * dt,
+        t=t_samples,
         **{key: stack(log[key], widths.get(key, n)) for key in keys if key != "q"},
         # The log holds Pinocchio's q (nq); the result the joint angles θ (nv, see RobotModel).
         q=plant.robot.joint_path(stack(log["q"], nq)),
@@ -199,4 +200,6 @@ def simulate(
         tau_applied=stack(applied_log, nv) if actuator is not None else None,
         f_friction=np.array(friction_log[:K], dtype=float) if rough else None,
         push=stack(push_log, n) if turning else None,
+        free_space=wall is None,
+        disturbances=disturbance_columns(exp, t_samples),
     )
