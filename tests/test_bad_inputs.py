@@ -855,7 +855,7 @@ CASES += [
         d, lambda t: t.replace('type="revolute"', 'type="planar"', 1))],
      "joint 'joint1' is a JointModelPlanar (nq=4, nv=3); supported joints are revolute, "
      "prismatic and continuous"),
-]
+]  # fmt: skip
 # Curved surfaces (environment.surface) and the arc position profile (issue 20, part 3).
 CYLINDER = str(CONFIGS / "surface" / "cylinder_dac.yaml")
 SPHERE = str(CONFIGS / "surface" / "sphere_iac.yaml")

@@ -270,7 +270,7 @@ def test_the_shipped_push_deflects_the_tool_as_the_impedance_it_imposes():
     amplitude = 0.5 * (dev.max() - dev.min())  # [m]
     assert math.isclose(amplitude, abs(X[0]), rel_tol=1e-3), (amplitude, abs(X[0]))
     m = compute_metrics(result).as_dict()
-    assert math.isclose(m["deflection_max_x [m]"], abs(X[0]), rel_tol=3e-2)
+    assert math.isclose(m["deflection_max_x"], abs(X[0]), rel_tol=3e-2)
 
 
 @pytest.mark.parametrize("engine", ["python", "compiled"])

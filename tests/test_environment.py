@@ -208,9 +208,9 @@ def test_free_space_metrics_have_no_force_keys_and_the_run_folder_is_complete(tm
         rows = list(csv.DictReader(fh))
     for axis in ("x", "y"):
         dev = np.array([abs(float(r[f"{axis}_d"]) - float(r[axis])) for r in rows])
-        assert math.isclose(data[f"deflection_max_{axis} [m]"], dev.max(), abs_tol=1e-9)
+        assert math.isclose(data[f"deflection_max_{axis}"], dev.max(), abs_tol=1e-9)
         rms = float(np.sqrt(np.mean(dev**2)))
-        assert math.isclose(data[f"deflection_rms_{axis} [m]"], rms, abs_tol=1e-9)
+        assert math.isclose(data[f"deflection_rms_{axis}"], rms, abs_tol=1e-9)
     assert all(float(r["f_e"]) == 0.0 for r in rows)
     assert (tmp_path / "run" / "plot.png").is_file()
     assert run.metrics.free_space

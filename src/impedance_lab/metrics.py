@@ -7,8 +7,9 @@ Over the samples k = 0 … N at t_k = k·T_s:
     SSE(f_e) = Σ (f_d − f_e)²          normal force                                 [N²]
 
 and, on every task axis a (for every run, on a wall as in free space), the deflection
-abs(x_d − x): its largest value ``deflection_max_<a> [m | rad]`` and its RMS over the samples
-``deflection_rms_<a> [m | rad]`` (the quantity impedance benchmarks report under a push). In
+abs(x_d − x): its largest value ``deflection_max_<a>`` and its RMS over the samples
+``deflection_rms_<a>`` (in m on x, y, z and rad on rx, ry, rz; the quantity impedance benchmarks
+report under a push). In
 free space (no wall) the force metrics are left out of :meth:`Metrics.as_dict`, not zero.
 """
 
@@ -66,7 +67,7 @@ class Metrics:
         contact_losses: Times contact was lost after the first touch (bounces, gaps) [-].
         settling_time: From the first contact to the last sample with |f_d − f_e| above
             max(1 N, 5 % of max |f_d|) [s]; 0 when it never leaves that band.
-        deflection: ``deflection_max_<axis> [m | rad]`` and ``deflection_rms_<axis> [m | rad]``
+        deflection: ``deflection_max_<axis>`` and ``deflection_rms_<axis>``
             of abs(x_d − x) per task axis (see :func:`deflections`).
         free_space: No wall: the force metrics above are meaningless and left out of
             :meth:`as_dict`.
@@ -144,16 +145,16 @@ def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def deflections(result: Result) -> dict[str, float]:
     """max and RMS over the samples of abs(x_d − x) on each task axis (the task coordinates'
-    difference, as the SSEs take it): ``deflection_max_<axis> [m | rad]``,
-    ``deflection_rms_<axis> [m | rad]``; empty when nothing was logged."""
+    difference, as the SSEs take it), in m on x, y, z and rad on rx, ry, rz:
+    ``deflection_max_<axis>``,
+    ``deflection_rms_<axis>``; empty when nothing was logged."""
     if result.steps == 0:
         return {}
     e = np.abs(result.x_d - result.x)  # [m | rad], (K+1, n)
     out: dict[str, float] = {}
-    for i, axis in enumerate(result.task_axes):
-        unit = "m" if axis in ("x", "y", "z") else "rad"
-        out[f"deflection_max_{axis} [{unit}]"] = float(np.max(e[:, i]))
-        out[f"deflection_rms_{axis} [{unit}]"] = float(np.sqrt(np.mean(e[:, i] ** 2)))
+    for i, axis in enumerate(result.task_axes):  # [m] on x, y, z; [rad] on rx, ry, rz
+        out[f"deflection_max_{axis}"] = float(np.max(e[:, i]))
+        out[f"deflection_rms_{axis}"] = float(np.sqrt(np.mean(e[:, i] ** 2)))
     return out
 
 

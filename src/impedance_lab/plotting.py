@@ -49,6 +49,7 @@ def plot_run(result: Result, path: str | Path) -> Figure:
     axes[0].plot(t, _tangent_error_mm(result), color="C0")
     axes[0].set_ylabel("tangent error x_d − x [mm]")
     if result.free_space:  # no contact: the pushes applied and the deflection per axis
+        axes[0].set_ylabel("position error |x_d − x| [mm]")  # S = 0: the norm over x, y, z
         _plot_free_space(result, axes[1], axes[2])
         axes[2].set_xlabel("t [s]")
         return _finish_run_figure(fig, axes, result, path)

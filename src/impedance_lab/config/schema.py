@@ -216,9 +216,12 @@ class EnvironmentConfig(_Strict):
         "normal; instead of wall",
     )
     stiffness: Any = Field(
-        None, description="a stiffness-profile plug-in: kind and its keys; with a wall or surface only"
+        None,
+        description="a stiffness-profile plug-in: kind and its keys; with a wall or surface only",
     )
-    damping: NonNegativeFloat | None = Field(None, description="B_e, with a wall or surface only [N·s/m]")
+    damping: NonNegativeFloat | None = Field(
+        None, description="B_e, with a wall or surface only [N·s/m]"
+    )
     friction: FrictionConfig | None = Field(
         None, description="Coulomb friction, with a wall or surface only; default none"
     )

@@ -142,6 +142,8 @@ def applied_joint_friction(robot: RobotModel, friction: Any) -> dict[str, dict]:
             "source": src[0] if one else src,
         }
     return out
+
+
 def disturbance_columns(exp: Experiment, t: np.ndarray) -> dict[str, np.ndarray]:
     """The external wrenches of ``exp``'s plant at the sample times ``t`` [s], one column per
     disturbance, frame and axis: ``dist<i>_<frame>_f{x,y,z} [N]``, ``…_m{x,y,z} [N·m]``
