@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import yaml
 
@@ -139,3 +140,23 @@ def test_the_readme_snippet_config_extends_a_shipped_name_and_names_its_run(tmp_
     path.write_text("extends: paper/_base\nname: task_pd\ncontroller: {kind: baseline}\n")
     cfg = load_config(path)
     assert cfg.name == "task_pd" and cfg.controller.kind == "baseline"
+
+
+def test_a_config_without_an_environment_section_is_free_space():
+    """Leaving out `environment` altogether validates as free space (no wall, no surface, no
+    disturbances, the exact sensor): the same experiment, bit for bit, as `wall: null`."""
+    from impedance_lab.config.build import build_experiment
+    from impedance_lab.config.loading import load_raw, validate_config
+
+    path = CONFIGS / "free" / "paper_iac.yaml"
+    raw = load_raw(path)
+    raw = raw[0] if isinstance(raw, tuple) else raw
+    assert raw["environment"]["wall"] is None
+    bare = {k: v for k, v in raw.items() if k != "environment"}
+    cfg = validate_config(bare)
+    env = cfg.environment
+    assert env.wall is None and env.surface is None and env.disturbances == []
+    a = build_experiment(validate_config(raw), str(path)).run()
+    b = build_experiment(cfg, str(path)).run()
+    assert a.free_space and b.free_space
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.tau, b.tau)

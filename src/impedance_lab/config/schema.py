@@ -325,7 +325,11 @@ class ExperimentConfig(_Strict):
     description: str = ""
     robot: RobotConfig
     initial_state: InitialState
-    environment: EnvironmentConfig
+    environment: EnvironmentConfig = Field(
+        default_factory=EnvironmentConfig,
+        description="the wall or surface, sensor and disturbances; left out: free space with "
+        "an exact sensor",
+    )
     task: TaskConfig
     impedance: ImpedanceConfig
     controller: Any = Field(description="a controller plug-in: kind and its keys")
@@ -418,7 +422,13 @@ def experiment_model() -> type[ExperimentConfig]:
         model = create_model(
             "ExperimentConfig",
             __base__=ExperimentConfig,
-            environment=(environment, ...),
+            environment=(
+                environment,
+                Field(
+                    default_factory=environment,
+                    description=ExperimentConfig.model_fields["environment"].description,
+                ),
+            ),
             task=(task, ...),
             simulation=(simulation, ...),
             controller=(
