@@ -134,6 +134,16 @@ def test_judge_names_the_failing_scenario():
     assert judge(spec, [rows[0], {**rows[0], "scenario": 1}]).values == (3.0,)
 
 
+def test_judge_names_a_metric_the_run_does_not_have():
+    """A row without an objective's metric (a free-space run has no force metrics) makes the
+    trial infeasible with a reason naming the metric, never a KeyError or a value of 0."""
+    spec = load_tune("tuned_comparison/dac").spec
+    row = {"scenario": 0, "status": "ok", "max_abs_position_error_mm": 2.0}
+    verdict = judge(spec, [row])
+    assert verdict.values is None
+    assert "max_abs_force_error is not among this run's metrics" in verdict.reason
+
+
 def test_sigterm_then_rerun_counts_every_trial_once(tmp_path):
     """SIGTERM part way through a 10-trial study (one worker), then a rerun into the same
     folder: the study ends with exactly 10 finished trials, no (trial, scenario) row twice,

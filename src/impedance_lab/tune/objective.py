@@ -50,6 +50,12 @@ def judge(spec: TuneSpec, rows: list[dict]) -> Judgement:
             total = 0.0
             for name, weight in obj.weights().items():
                 value = row.get(name)
+                if value is None:  # e.g. a force metric of a free-space run
+                    return Judgement(
+                        None,
+                        f"scenario {row['scenario']}: {name} is not among this run's metrics "
+                        "(free space has no force metrics)",
+                    )
                 if not isinstance(value, (int, float)) or not math.isfinite(value):
                     return Judgement(
                         None, f"scenario {row['scenario']}: {name} is {value} (not finite)"
