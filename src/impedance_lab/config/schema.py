@@ -326,7 +326,7 @@ class ExperimentConfig(_Strict):
     robot: RobotConfig
     initial_state: InitialState
     environment: EnvironmentConfig = Field(
-        default_factory=EnvironmentConfig,
+        default_factory=lambda: EnvironmentConfig.model_validate({}),
         description="the wall or surface, sensor and disturbances; left out: free space with "
         "an exact sensor",
     )
