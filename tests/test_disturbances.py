@@ -360,3 +360,48 @@ def test_a_user_profile_compiles_tabulated_and_both_engines_agree():
         a, b = getattr(reference, key), getattr(result, key)
         assert float(np.abs(a - b).max()) <= 1e-9 * float(np.abs(a).max()), key
     assert np.abs(reference.x - reference.x_d).max() > 1e-4  # the ramp did push
+
+
+_USER_PROFILE = """
+import numpy as np
+from impedance_lab.environment.disturbances.profile import WrenchProfile
+from impedance_lab.plugins import PluginConfig
+
+
+class ChirpConfig(PluginConfig):
+    amplitude: float = 10.0
+
+
+class Chirp(WrenchProfile):
+    Config = ChirpConfig
+
+    def __init__(self, amplitude):
+        self.a = amplitude
+
+    def __call__(self, t):
+        return np.array([self.a * np.sin(2 * np.pi * (0.5 + 2 * t) * t), 0.0, 0.0])
+"""
+
+
+def test_a_users_profile_named_in_a_config_runs_on_both_engines_alike(tmp_path):
+    """A disturbance profile given in a config as ``./file.py:Class`` builds (inside the
+    plug-in guard), runs on the compiled engine, logs its own f(t) and equals the Python
+    engine to 1e-9."""
+    from impedance_lab.runner import run_config
+
+    (tmp_path / "mypush.py").write_text(_USER_PROFILE)
+    cfg = tmp_path / "user_push.yaml"
+    cfg.write_text(
+        f"extends: {CONFIGS / 'push' / 'ur5_impedance.yaml'}\n"
+        "task: {duration: 0.2}\n"
+        "environment:\n  disturbances:\n"
+        f"    - {{kind: wrench, frame: tool0, force: {{kind: {tmp_path / 'mypush.py'}:Chirp, "
+        "amplitude: 20.0}}\n"
+    )
+    fast = run_config(cfg, plot=False).result
+    slow = run_config(cfg, ["simulation.engine=python"], plot=False).result
+    assert fast.meta["engine"] == "compiled" and fast.status == "ok"
+    t = fast.t
+    logged = fast.disturbances["dist1_tool0_fx [N]"]
+    assert np.allclose(logged, 20.0 * np.sin(2 * np.pi * (0.5 + 2 * t) * t), atol=1e-12)
+    assert np.max(np.abs(fast.q - slow.q)) < 1e-9

@@ -268,3 +268,26 @@ def test_steady_force_on_the_cylinder_matches_f_d(name):
     offset = M_d * arc.angular_speed**2 * arc.radius  # [N]
     assert float(np.max(np.abs(err + offset))) < 5e-3
     assert float(np.max(np.abs(err))) < 0.1
+
+
+def test_a_users_surface_runs_compiled_unless_it_changes_the_geometry(tmp_path):
+    """A user's subclass of a shipped surface named in a config runs: compiled when it keeps
+    the built-in geometry (equal to the shipped one bit for bit), on the Python engine with the
+    reason when it overrides ``signed_distance`` (the C++ law would not be its geometry)."""
+    from impedance_lab.runner import run_config
+
+    (tmp_path / "mysurf.py").write_text(
+        "from impedance_lab.environment.surfaces.sphere import SphereSurface\n\n\n"
+        "class Same(SphereSurface):\n    pass\n\n\n"
+        "class Own(SphereSurface):\n"
+        "    def signed_distance(self, position):\n"
+        "        return super().signed_distance(position)\n"
+    )
+    base = CONFIGS / "surface" / "sphere_iac.yaml"
+    shipped = run_config(base, ["task.duration=0.1"], plot=False).result
+    kinds = {k: f"environment.surface.kind={tmp_path / 'mysurf.py'}:{k}" for k in ("Same", "Own")}
+    same = run_config(base, ["task.duration=0.1", kinds["Same"]], plot=False).result
+    own = run_config(base, ["task.duration=0.1", kinds["Own"]], plot=False).result
+    assert same.meta["engine"] == "compiled" and np.array_equal(same.q, shipped.q)
+    assert own.meta["engine"].startswith("python") and "signed_distance" in own.meta["engine"]
+    assert own.status == "ok"

@@ -668,3 +668,32 @@ def test_load_results_of_a_folder_without_results_is_one_line(tmp_path):
         load_results(tmp_path)
     with pytest.raises(ImpedanceLabError, match="is not a folder"):
         load_results(tmp_path / "nothing")
+
+
+def test_the_tables_have_the_deflection_of_each_task_axis_as_a_numeric_column(tmp_path):
+    """A sweep over a push on the UR5 and a free-space run of the planar arm: results.parquet
+    has deflection_max_<a> / deflection_rms_<a> as float columns equal to each cell's
+    metrics, null where a cell's task lacks the axis (rz on the planar arm), and no column
+    for an axis no cell has; `sweep-plot --metric deflection_max_x` accepts it."""
+    sweep = tmp_path / "push.yaml"
+    sweep.write_text(
+        "configs: [push/ur5_impedance, free/paper_iac]\n"
+        "set:\n  - task.duration=0.05\n"
+        "grid:\n  simulation.engine: [compiled]\n"
+    )
+    run_sweep(sweep, tmp_path / "out", workers=1, progress=False)
+    table = pq.read_table(tmp_path / "out" / "results.parquet")
+    assert str(table.schema.field("deflection_max_x").type) == "double"
+    rows = table.to_pylist()
+    for row in rows:
+        single = run_config(
+            CONFIGS / f"{row['config']}.yaml", ["task.duration=0.05"], plot=False
+        ).metrics.as_dict()
+        for key in ("deflection_max_x", "deflection_rms_y", "deflection_max_rz"):
+            assert row[key] == single.get(key), (row["config"], key)
+    assert {r["config"]: r["deflection_max_rz"] is None for r in rows} == {
+        "push/ur5_impedance": False,
+        "free/paper_iac": True,
+    }
+    assert main(["sweep-plot", str(tmp_path / "out"), "--x", "config", "--metric",
+                 "deflection_max_x"]) == 0  # fmt: skip

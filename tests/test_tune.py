@@ -464,3 +464,17 @@ def test_listing_of_a_tune_file_names_every_tuned_key():
             assert dim.key.rsplit(".", 1)[-1] in text, (name, dim.key, text)
         assert f"{setup.spec.trials} trials x {len(setup.spec.scenarios)} scenarios" in text
         assert yaml.safe_load(path.read_text())["config"] in text
+
+
+def test_the_deflection_of_each_axis_is_an_objective_metric():
+    """A tune objective or constraint may name deflection_max_<a> / deflection_rms_<a> of any
+    task axis (the keys metrics.json has), not the grouping field ``deflection``; the tune
+    table has one column for each."""
+    from impedance_lab.tune.spec import OBJECTIVE_METRICS
+    from impedance_lab.tune.tables import _columns
+
+    for axis in ("x", "y", "z", "rx", "ry", "rz"):
+        assert {f"deflection_max_{axis}", f"deflection_rms_{axis}"} <= set(OBJECTIVE_METRICS)
+    assert "deflection" not in OBJECTIVE_METRICS
+    columns = _columns(load_tune("tuned_comparison/dac"))
+    assert "deflection_max_x" in columns and "deflection" not in columns

@@ -15,20 +15,30 @@ free space (no wall) the force metrics are left out of :meth:`Metrics.as_dict`, 
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
 from .simulation.result import Result
 
 __all__ = [
+    "DEFLECTION_METRICS",
     "FORCE_METRICS",
     "Metrics",
     "compute_metrics",
     "contact_events",
     "deflections",
+    "metric_names",
     "tangent_errors",
 ]
+
+#: Every key ``as_dict()`` may give the deflection: max and RMS on each task axis a task can
+#: have ([m] on x, y, z; [rad] on rx, ry, rz); a run has those of its own task axes.
+DEFLECTION_METRICS = tuple(
+    f"deflection_{stat}_{axis}"
+    for axis in ("x", "y", "z", "rx", "ry", "rz")
+    for stat in ("max", "rms")
+)
 
 #: The keys of :class:`Metrics` about the contact force: absent from ``as_dict()`` in free space.
 FORCE_METRICS = (
@@ -119,6 +129,15 @@ class Metrics:
             f"max_abs_position_error_mm={self.max_abs_position_error_mm:.4g}, "
             f"max_abs_force_error={self.max_abs_force_error:.4g} N)"
         )
+
+
+def metric_names() -> list[str]:
+    """The keys of ``Metrics.as_dict()`` in order, with ``deflection`` spelled out as its
+    :data:`DEFLECTION_METRICS` (the columns of sweep and tune tables)."""
+    names: list[str] = []
+    for f in fields(Metrics):
+        names.extend(DEFLECTION_METRICS if f.name == "deflection" else [f.name])
+    return names
 
 
 def tangent_errors(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -39,7 +39,7 @@ import numpy as np
 
 from .exceptions import ImpedanceLabError, PluginFailure
 
-__all__ = ["EXIT_PLUGIN", "GuardInfo", "build_plugin", "is_user_class", "user_frames"]
+__all__ = ["EXIT_PLUGIN", "GUARDED", "GuardInfo", "build_plugin", "is_user_class", "user_frames"]
 
 #: Exit code of the CLI when a user's plug-in fails (documented in README's exit-code table).
 EXIT_PLUGIN = 4
@@ -53,6 +53,10 @@ _LIBRARY_ROOTS = tuple(
         if (p := sysconfig.get_paths().get(key))
     }
 )
+
+
+#: Set in the namespace of the guard's subclass of a user's plug-in class.
+GUARDED = "_impedance_lab_guarded"
 
 
 def is_user_class(cls: type) -> bool:
@@ -189,6 +193,24 @@ _HOOKS: dict[str, dict[str, tuple[str, Check | None]]] = {
             lambda i, v, a: _vector_problem(v, _times(a)),
         ),
     },
+    "disturbance profile": {
+        "__call__": (
+            f"a force [N] or torque [N·m] in world axes: {_VECTOR}",
+            lambda i, v, a: _vector_problem(v, (3,)),
+        ),
+        "sample": (
+            "a float array of shape (len(times), 3) [N | N·m], finite",
+            lambda i, v, a: _vector_problem(v, (*_times(a), 3)),
+        ),
+    },
+    "surface": {
+        "signed_distance": ("s(p) [m]: one finite real number", lambda i, v, a: _number_problem(v)),
+        "normal_at": (
+            f"the unit outward normal n(p) [-]: {_VECTOR}",
+            lambda i, v, a: _vector_problem(v, (3,)),
+        ),
+        "distance_and_normal": ("(s(p) [m], n(p) [-])", None),
+    },
 }
 
 
@@ -319,6 +341,7 @@ def _guard_object(obj: Any, info: GuardInfo, base: type | None = None) -> Any:
         "__module__": cls.__module__,
         "__qualname__": cls.__qualname__,
         "__doc__": cls.__doc__,
+        GUARDED: True,  # marks the guard's own subclass (its hooks wrap the user's class's)
     }
     for hook, (expected, check) in _HOOKS[info.concept].items():
         if callable(getattr(cls, hook, None)):

@@ -12,16 +12,15 @@ import csv
 import io
 import json
 import os
-from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from ..metrics import Metrics
+from ..metrics import DEFLECTION_METRICS, metric_names
 from ..outputs import write_text_atomic
 
 __all__ = ["COLUMNS_AFTER_KEYS", "read_rows", "read_stored", "write_tables"]
 
-_METRICS = [f.name for f in fields(Metrics) if f.name not in ("status", "reason", "t_end")]
+_METRICS = [name for name in metric_names() if name not in ("status", "reason", "t_end")]
 #: Columns after ``config`` and the swept keys, in order.
 COLUMNS_AFTER_KEYS = [
     "repeat",
@@ -103,6 +102,10 @@ def write_tables(out: Path, cells: list, spec) -> list[dict]:
     rows = read_rows(out / "cells", cells)
     keys = [*spec.grid, *spec.zip, *spec.random.keys]
     columns = ["config", *keys, *COLUMNS_AFTER_KEYS]
+    # A deflection column of a task axis no cell has (rx on a planar arm) is left out.
+    columns = [
+        c for c in columns if c not in DEFLECTION_METRICS or any(r.get(c) is not None for r in rows)
+    ]
     rows = [{c: r.get(c) for c in columns} for r in rows]
     for c in columns:
         _uniform(rows, c)

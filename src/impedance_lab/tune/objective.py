@@ -54,7 +54,8 @@ def judge(spec: TuneSpec, rows: list[dict]) -> Judgement:
                     return Judgement(
                         None,
                         f"scenario {row['scenario']}: {name} is not among this run's metrics "
-                        "(free space has no force metrics)",
+                        "(free space has no force metrics; a deflection only those of the "
+                        "task's axes)",
                     )
                 if not isinstance(value, (int, float)) or not math.isfinite(value):
                     return Judgement(

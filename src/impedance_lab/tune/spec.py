@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -32,7 +32,7 @@ from ..config.build import build_experiment
 from ..config.errors import format_errors, short_repr
 from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
 from ..exceptions import ConfigError, ImpedanceLabError
-from ..metrics import Metrics
+from ..metrics import metric_names
 from ..resources import config_beside
 
 __all__ = [
@@ -58,7 +58,7 @@ _NOT_OBJECTIVES = {
     "real_time_factor",
 }
 #: Metrics an objective or a constraint may name (deterministic numbers of the run).
-OBJECTIVE_METRICS = tuple(f.name for f in fields(Metrics) if f.name not in _NOT_OBJECTIVES)
+OBJECTIVE_METRICS = tuple(name for name in metric_names() if name not in _NOT_OBJECTIVES)
 
 
 class TuneError(ImpedanceLabError):

@@ -12,17 +12,16 @@ from __future__ import annotations
 
 import csv
 import io
-from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from ..metrics import Metrics
+from ..metrics import metric_names
 from ..outputs import write_bytes_atomic, write_text_atomic
 from .spec import TuneSetup
 
 __all__ = ["trial_rows", "write_tables"]
 
-_METRICS = [f.name for f in fields(Metrics) if f.name not in ("status", "reason")]
+_METRICS = [name for name in metric_names() if name not in ("status", "reason")]
 
 
 def _columns(setup: TuneSetup) -> list[str]:

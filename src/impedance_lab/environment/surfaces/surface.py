@@ -137,7 +137,24 @@ class Surface(abc.ABC):
 
     # ---------------------------------------------------------------- compiled
     def _contact_options(self, options: Any, ctx: Any) -> Any:
-        """Fill the contact-law fields every curved law shares (K_e tables, B_e, μ, v_s)."""
+        """Fill the contact-law fields every curved law shares (K_e tables, B_e, μ, v_s).
+
+        Raises:
+            NotCompilable: A user's subclass changes the geometry (``signed_distance``,
+                ``normal_at`` or ``distance_and_normal``): the built-in C++ law would not be
+                its geometry, so the run takes the Python engine.
+        """
+        from ...exceptions import NotCompilable
+        from ...plugin_guard import GUARDED, is_user_class
+
+        mro = [c for c in type(self).__mro__ if GUARDED not in vars(c)]
+        for name in ("signed_distance", "normal_at", "distance_and_normal"):
+            owner = next((c for c in mro if name in vars(c)), None)
+            if owner is not None and is_user_class(owner):
+                raise NotCompilable(
+                    f"surface {type(self).__name__}",
+                    f"its own {name} has no C++ law (the built-in one would differ)",
+                )
         options.stiffness_sample, options.stiffness_stage = ctx.compile(
             self.stiffness, "stiffness profile"
         )
