@@ -931,6 +931,10 @@ CASES += [
         "nope", "{kind: constant, value: [1.0, 0.0, 0.0]}")],
      "environment.disturbances[0].frame: no frame 'nope' in the plant's model; its frames: "
      "'base_link'"),
+    ("disturbance-frame-fixed-to-the-world", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
+        "base_link", "{kind: constant, value: [1.0, 0.0, 0.0]}")],
+     "environment.disturbances[0].frame: 'base_link' is fixed to the world (no joint moves "
+     "it): a wrench there moves nothing; one of the moving frames: 'joint1'"),
     ("disturbance-sine-negative-frequency", lambda d, w, g: ["run", DAC, "--set", _PUSH % (
         "tool", "{kind: sine, amplitude: [1.0, 0.0, 0.0], frequency: -1.0}")],
      "environment.disturbances[0].force.frequency: Input should be greater than or equal to 0"),

@@ -127,7 +127,7 @@ def test_a_disturbance_is_not_seen_by_the_sensor():
     assert result.ok
     assert not result.f_e.any() and not result.f_measured.any()
     assert np.abs(result.x[:, 0] - result.x_d[:, 0]).max() > 5e-3  # [m]
-    assert result.disturbances["dist1_tool0_fx [N]"].min() < -40.0
+    assert result.disturbances["dist1_tool0_fx"].min() < -40.0
 
 
 def test_on_a_wall_the_sensor_reads_the_contact_law_alone_under_a_push():
@@ -282,9 +282,9 @@ def test_the_applied_wrench_is_logged_in_the_trajectory(engine):
     cols = result.columns()
     t = result.t
     want = np.where(t >= 0.01, -49.03325 * np.sin(2 * math.pi * 0.477465 * t), 0.0)
-    assert np.allclose(cols["dist1_tool0_fx [N]"], want, rtol=0, atol=1e-12)
-    for axis, unit in (("fy", "N"), ("fz", "N"), ("mx", "N·m"), ("my", "N·m"), ("mz", "N·m")):
-        assert not cols[f"dist1_tool0_{axis} [{unit}]"].any()
+    assert np.allclose(cols["dist1_tool0_fx"], want, rtol=0, atol=1e-12)
+    for axis in ("fy", "fz", "mx", "my", "mz"):
+        assert not cols[f"dist1_tool0_{axis}"].any()
 
 
 # ------------------------------------------------------------------ the compiled profiles
@@ -402,6 +402,19 @@ def test_a_users_profile_named_in_a_config_runs_on_both_engines_alike(tmp_path):
     slow = run_config(cfg, ["simulation.engine=python"], plot=False).result
     assert fast.meta["engine"] == "compiled" and fast.status == "ok"
     t = fast.t
-    logged = fast.disturbances["dist1_tool0_fx [N]"]
+    logged = fast.disturbances["dist1_tool0_fx"]
     assert np.allclose(logged, 20.0 * np.sin(2 * np.pi * (0.5 + 2 * t) * t), atol=1e-12)
     assert np.max(np.abs(fast.q - slow.q)) < 1e-9
+
+
+def test_metrics_json_lists_the_disturbances_apart_from_the_faults(tmp_path):
+    """A run with a push writes one line per disturbance under `disturbances` in
+    metrics.json (frame and profile kinds), and none of them under `faults`."""
+    import json
+
+    from impedance_lab.runner import run_config
+
+    run = run_config(PUSH, ["task.duration=0.05"], out_dir=tmp_path / "out", write=True, plot=False)
+    data = json.loads((run.out_dir / "metrics.json").read_text())
+    assert data["disturbances"] == ["wrench at 'tool0', force SineWrench, torque ConstantWrench"]
+    assert not any("wrench" in line for line in data["faults"])

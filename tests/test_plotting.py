@@ -52,7 +52,7 @@ def test_a_free_space_plot_shows_the_push_and_the_deflection_per_axis(tmp_path):
     fig = plot_run(result, tmp_path / "plot.png")
     forces, deflection = fig.axes[1], fig.axes[2]
     (line,) = forces.lines
-    assert np.array_equal(line.get_ydata(), result.disturbances["dist1_tool0_fx [N]"])
+    assert np.array_equal(line.get_ydata(), result.disturbances["dist1_tool0_fx"])
     assert [ln.get_label() for ln in deflection.lines] == ["x", "y", "z"]
     assert np.allclose(deflection.lines[0].get_ydata(), (result.x_d[:, 0] - result.x[:, 0]) * 1e3)
     assert (tmp_path / "plot.png").stat().st_size > 0

@@ -194,6 +194,8 @@ def write_run(
         data["name"] = result.meta.get("name", "")
         data["task_axes"] = list(result.task_axes)
         data["faults"] = list(result.meta.get("faults", []))
+        if result.meta.get("disturbances"):
+            data["disturbances"] = list(result.meta["disturbances"])
         if result.meta.get("controller_info"):
             data["controller_info"] = result.meta["controller_info"]
         if "joint_friction" in result.meta:

@@ -73,7 +73,9 @@ def _plot_free_space(result: Result, forces, deflection) -> None:
     """Free space: the disturbance forces applied [N] (or a note) and x_d − x on each
     translational task axis [mm]."""
     t = result.t
-    pushed = {k: v for k, v in result.disturbances.items() if k.endswith(" [N]")}  # forces
+    pushed = {  # the forces [N] (columns ..._fx, _fy, _fz), not the torques
+        k: v for k, v in result.disturbances.items() if k.rsplit("_", 1)[-1] in ("fx", "fy", "fz")
+    }
     for name, values in pushed.items():
         if values.any():
             forces.plot(t, values, lw=1.0, label=name)
@@ -93,8 +95,9 @@ def _plot_free_space(result: Result, forces, deflection) -> None:
 
 def _finish_run_figure(fig: Figure, axes, result: Result, path: str | Path) -> Figure:
     status = "" if result.ok else f" — {result.status}: {result.reason}"
-    if result.meta.get("faults"):
-        status += "\n" + "; ".join(result.meta["faults"])[:200]
+    notes = [*result.meta.get("faults", []), *result.meta.get("disturbances", [])]
+    if notes:
+        status += "\n" + "; ".join(notes)[:200]
     fig.suptitle(_label(result) + status, fontsize=9)
     for ax in axes:
         ax.grid(True, alpha=0.3)

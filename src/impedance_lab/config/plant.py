@@ -420,6 +420,18 @@ def disturbances(cfg: ExperimentConfig, ctx: BuildContext, robot) -> list:
                 )
             )
             continue
+        if model.frames[model.getFrameId(dc.frame)].parentJoint == 0:
+            moving = ", ".join(
+                repr(f.name) for f in model.frames if f.parentJoint != 0 and f.name != "universe"
+            )
+            ctx.problems.append(
+                (
+                    f"{where}.frame",
+                    f"{dc.frame!r} is fixed to the world (no joint moves it): a wrench there "
+                    f"moves nothing; one of the moving frames: {moving}",
+                )
+            )
+            continue
         profiles = []
         for key in ("force", "torque"):
             config = getattr(dc, key)
@@ -535,8 +547,9 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
                 (
                     "initial_state",
                     f"the initial tool {_fmt(p0)} m is {-depth * 1e3:.3g} mm off the "
-                    f"{_surface_name(cfg)} "
-                    f"through {_fmt(wall.point)} m (tolerance {tol * 1e3:g} mm); set "
+                    f"{_surface_name(cfg)}"
+                    + ("" if getattr(wall, "turning", False) else f" through {_fmt(wall.point)} m")
+                    + f" (tolerance {tol * 1e3:g} mm); set "
                     "initial_state.on_wall: false for a start in free space",
                 )
             )

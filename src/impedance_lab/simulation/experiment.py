@@ -146,20 +146,20 @@ def applied_joint_friction(robot: RobotModel, friction: Any) -> dict[str, dict]:
 
 def disturbance_columns(exp: Experiment, t: np.ndarray) -> dict[str, np.ndarray]:
     """The external wrenches of ``exp``'s plant at the sample times ``t`` [s], one column per
-    disturbance, frame and axis: ``dist<i>_<frame>_f{x,y,z} [N]``, ``…_m{x,y,z} [N·m]``
+    disturbance, frame and axis: ``dist<i>_<frame>_f{x,y,z}`` [N], ``…_m{x,y,z}`` [N·m]
     (the same for both engines: f(t), m(t) depend on time alone)."""
     cols: dict[str, np.ndarray] = {}
     for i, push in enumerate(exp.plant.disturbances):
         w = push.sample(t)  # [N, N·m], (K+1, 6)
-        for j, axis in enumerate(("fx", "fy", "fz", "mx", "my", "mz")):
-            unit = "N" if j < 3 else "N·m"
-            cols[f"dist{i + 1}_{push.frame}_{axis} [{unit}]"] = w[:, j]
+        for j, axis in enumerate(("fx", "fy", "fz", "mx", "my", "mz")):  # [N] then [N·m]
+            cols[f"dist{i + 1}_{push.frame}_{axis}"] = w[:, j]
     return cols
 
 
 def run_meta(exp: Experiment) -> dict:
     """The Result's ``meta`` of a run of ``exp``: its name, the faults and friction models in
-    it (one line each) and the controller's facts; the same whichever engine runs it."""
+    it (one line each), the disturbances on the plant (one line each), the joint friction
+    applied and the controller's facts; the same whichever engine runs it."""
     plant, wall = exp.plant, exp.plant.wall
     meta: dict = {"name": exp.name}
     faults = []
@@ -181,14 +181,15 @@ def run_meta(exp: Experiment) -> dict:
             f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
             f"{'moving' if wall._times is not None else 'fixed'}"
         )
-    for push in plant.disturbances:
-        faults.append(
-            f"disturbance: wrench at {push.frame!r}, force "
-            f"{type(push.force).__name__ if push.force is not None else 'none'}, torque "
-            f"{type(push.torque).__name__ if push.torque is not None else 'none'}"
-        )
     if faults:
         meta["faults"] = faults
+    if plant.disturbances:  # pushes on the plant: not faults, listed apart
+        meta["disturbances"] = [
+            f"wrench at {push.frame!r}, force "
+            f"{type(push.force).__name__ if push.force is not None else 'none'}, torque "
+            f"{type(push.torque).__name__ if push.torque is not None else 'none'}"
+            for push in plant.disturbances
+        ]
     meta["joint_friction"] = applied_joint_friction(plant.robot, plant.joint_friction)
     info = exp.controller.info()
     if info:

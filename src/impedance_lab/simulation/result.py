@@ -49,7 +49,7 @@ class Result:
             normal, (K+1, n) [-]; None when S is fixed (then ``push_direction`` holds).
         free_space: True when there is no wall (no contact: force metrics are left out).
         disturbances: The external wrenches applied at the samples, by column name
-            (``dist1_<frame>_fx [N]`` … ``dist1_<frame>_mz [N·m]``), each (K+1,); empty when
+            (``dist1_<frame>_fx`` … ``dist1_<frame>_mz``, in N and N·m), each (K+1,); empty when
             there are none.
     """
 
