@@ -26,6 +26,14 @@ FIELDS = (
 )
 
 
+def recorded(metrics: dict) -> dict:
+    """The recorded keys of one run's metrics.json: FIELDS (free space: without the force
+    ones) and the max deflection of each task axis."""
+    keys = [k for k in FIELDS if k in metrics]
+    keys += sorted(k for k in metrics if k.startswith("deflection_max_"))
+    return {k: metrics[k] for k in keys}
+
+
 def shipped_configs(root: Path) -> list[Path]:
     """Every runnable shipped config, in any subfolder (files starting with '_' are fragments)."""
     return [p for p in config_files(root) if not p.name.startswith("_")]
@@ -35,7 +43,7 @@ def golden(root: Path) -> dict:
     out = {}
     for path in shipped_configs(root):
         m = run_config(path, ["simulation.engine=python"]).metrics.as_dict()
-        out[config_name(path, root)] = {k: m[k] for k in FIELDS if k in m}  # free space: no force
+        out[config_name(path, root)] = recorded(m)
     return out
 
 

@@ -13,7 +13,7 @@ import pytest
 from impedance_lab.resources import config_name
 
 from .conftest import CONFIGS
-from .make_golden import FIELDS, shipped_configs
+from .make_golden import recorded, shipped_configs
 
 GOLDEN = json.loads((Path(__file__).parent / "data" / "golden_metrics.json").read_text())
 SAME_LIBRARIES = GOLDEN["versions"] == {"numpy": numpy.__version__, "pin": pinocchio.__version__}
@@ -27,7 +27,8 @@ def test_golden_table_covers_every_shipped_config():
 
 @pytest.mark.parametrize("name", sorted(GOLDEN["configs"]))
 def test_shipped_config_reproduces_its_golden_metrics(name):
-    """Status, reason, steps and every SSE and max error of the Python engine equal the recorded
+    """Status, reason, steps, every SSE and max error and the max deflection per task axis of
+    the Python engine equal the recorded
     ones bit for bit
     (with the recorded numpy and pin; other library versions may move the last bits, so there
     they must agree to 1e-12 relative)."""
@@ -36,7 +37,7 @@ def test_shipped_config_reproduces_its_golden_metrics(name):
     # The Python engine is the specification; the compiled one is held to it in test_compiled.
     m = run_config(CONFIGS / f"{name}.yaml", ["simulation.engine=python"]).metrics.as_dict()
     want = GOLDEN["configs"][name]
-    assert set(want) == {key for key in FIELDS if key in m}, name  # free space: no force keys
+    assert set(want) == set(recorded(m)), name  # free space: no force keys
     for key in want:
         got, expected = m[key], want[key]
         if isinstance(expected, float) and not SAME_LIBRARIES:
