@@ -160,3 +160,18 @@ def test_a_config_without_an_environment_section_is_free_space():
     b = build_experiment(cfg, str(path)).run()
     assert a.free_space and b.free_space
     assert np.array_equal(a.q, b.q) and np.array_equal(a.tau, b.tau)
+
+
+def test_null_environment_and_null_disturbances_mean_none():
+    """`environment: null` validates as the empty section (free space) and
+    `environment.disturbances: null` as no disturbances, as `wall: null` means no wall."""
+    from impedance_lab.config.loading import validate_config
+
+    raw = load_raw(CONFIGS / "free" / "paper_iac.yaml")
+    raw = raw[0] if isinstance(raw, tuple) else raw
+    cfg = validate_config({**raw, "environment": None})
+    assert cfg.environment.wall is None and cfg.environment.disturbances == []
+    push = load_raw(CONFIGS / "push" / "ur5_impedance.yaml")
+    push = push[0] if isinstance(push, tuple) else push
+    cfg = validate_config({**push, "environment": {**push["environment"], "disturbances": None}})
+    assert cfg.environment.disturbances == []

@@ -233,6 +233,12 @@ class EnvironmentConfig(_Strict):
         None, description="sensor-model plug-ins applied after the sensor, in order"
     )
 
+    @field_validator("disturbances", mode="before")
+    @classmethod
+    def _no_disturbances(cls, value: Any) -> Any:
+        """``disturbances: null`` is the empty list (as ``wall: null`` is no wall)."""
+        return [] if value is None else value
+
     def model_post_init(self, __context: Any) -> None:
         if self.wall is not None and self.surface is not None:
             raise ValueError(
@@ -334,6 +340,12 @@ class ExperimentConfig(_Strict):
     impedance: ImpedanceConfig
     controller: Any = Field(description="a controller plug-in: kind and its keys")
     simulation: SimulationConfig
+
+    @field_validator("environment", mode="before")
+    @classmethod
+    def _free_space(cls, value: Any) -> Any:
+        """``environment: null`` is the empty section: free space, the exact sensor."""
+        return {} if value is None else value
 
     @field_validator("name")
     @classmethod
