@@ -365,11 +365,13 @@ def test_a_user_profile_compiles_tabulated_and_both_engines_agree():
 _USER_PROFILE = """
 import numpy as np
 from impedance_lab.environment.disturbances.profile import WrenchProfile
+from pydantic import Field
+
 from impedance_lab.plugins import PluginConfig
 
 
 class ChirpConfig(PluginConfig):
-    amplitude: float = 10.0
+    amplitude: float = Field(10.0, description="peak force [N]")
 
 
 class Chirp(WrenchProfile):
