@@ -33,7 +33,31 @@ import numpy as np
 from ..exceptions import ShapeError
 from .stiffness.profile import StiffnessProfile
 
-__all__ = ["SurfaceFeature", "Wall"]
+__all__ = ["SurfaceFeature", "Wall", "regularized_friction"]
+
+
+def regularized_friction(
+    mu: float, slip_speed: float, normal_force: float, velocity, normal
+) -> np.ndarray:
+    """Regularized Coulomb friction on the robot, f_t = −μ f_n v_t / sqrt(|v_t|² + v_s²) with
+    the slip velocity v_t = v − (n·v) n in the tangent plane of the unit normal n [N], world
+    axes, shape (3,); zero without friction or contact. The law of the plane wall and of every
+    curved surface.
+
+    Args:
+        mu: Coulomb coefficient μ [-].
+        slip_speed: v_s [m/s].
+        normal_force: f_n [N].
+        velocity: Tool velocity v [m/s], shape (3,).
+        normal: Unit normal n [-], shape (3,).
+    """
+    if mu == 0.0 or normal_force <= 0.0:
+        return np.zeros(3)
+    n = np.asarray(normal, float)
+    v = np.asarray(velocity, float)
+    v_t = v - float(n @ v) * n  # slip velocity [m/s]
+    scale = mu * normal_force / np.sqrt(float(v_t @ v_t) + slip_speed**2)
+    return -scale * v_t
 
 
 @dataclass(frozen=True)
@@ -171,12 +195,9 @@ class Wall:
 
     def friction_on_robot(self, normal_force: float, velocity) -> np.ndarray:
         """f_t, the friction force the wall applies to the robot, world axes [N], shape (3,)."""
-        if self.friction == 0.0 or normal_force <= 0.0:
-            return np.zeros(3)
-        v = np.asarray(velocity, float)
-        v_t = v - float(self.normal @ v) * self.normal  # slip velocity [m/s]
-        scale = self.friction * normal_force / np.sqrt(float(v_t @ v_t) + self.slip_speed**2)
-        return -scale * v_t
+        return regularized_friction(
+            self.friction, self.slip_speed, normal_force, velocity, self.normal
+        )
 
     def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
         """The wall's push and friction on the robot, f_n n + f_t, world axes [N], shape (3,)."""

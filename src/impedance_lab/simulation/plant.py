@@ -28,6 +28,8 @@ class Contact(NamedTuple):
         normal_force: |f_e| along the push direction −n [N] (eq. 3).
         force_on_environment: f_e in world axes [N], shape (3,) (friction included).
         penetration: δ [m] (see :class:`~impedance_lab.environment.Wall`).
+        normal: The surface's outward unit normal at the contact point [-], shape (3,), on a
+            curved surface (where it turns); None on a wall or in free space.
     """
 
     position_tool_in_world: np.ndarray
@@ -35,6 +37,7 @@ class Contact(NamedTuple):
     normal_force: float
     force_on_environment: np.ndarray
     penetration: float
+    normal: np.ndarray | None = None
 
 
 class JointFriction(NamedTuple):
@@ -121,10 +124,8 @@ class Plant:
             return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
         if self._turning:  # one pass for s(p) and the local normal n(p)
             surface: Any = self.wall  # a curved Surface (environment/surfaces)
-            s, n = surface.distance_and_normal(p)
-            fn = surface._normal_force(t, s, n, v)
-            f_env = -(fn * n + surface.friction_on_robot(fn, v, n)) if fn > 0.0 else np.zeros(3)
-            return Contact(p, v, fn, f_env, -s)
+            s, fn, force, n = surface.contact(t, p, v)
+            return Contact(p, v, fn, -force if fn > 0.0 else force, -s, n)
         fn = self.wall.normal_force(t, p, v)
         if self.wall.plain:
             return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))

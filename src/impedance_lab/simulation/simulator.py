@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
@@ -68,7 +67,6 @@ def simulate(
     rough = wall is not None and not wall.plain
     normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
     turning = outer.turning_rows is not None
-    surface: Any = wall  # with a turning S, a curved Surface (environment/surfaces)
     push_log: list[np.ndarray] = []
     lower, upper = plant.robot.position_limits  # per coordinate of q, (nq,)
     limited = plant.robot.bounded_coordinates  # continuous joints never bind
@@ -106,7 +104,7 @@ def simulate(
         desired = exp.position_profile(t)
         f_d = exp.force_profile(t)
         if turning:  # a curved surface: S and the push direction from the local normal
-            d = outer.turn(surface.normal_at(contact.position_tool_in_world))
+            d = outer.turn(contact.normal)  # n(p) at the tool, from the plant's contact
             push_log.append(d)
         if k == 0:
             outer.reset(kin.position, kin.velocity)
@@ -121,7 +119,7 @@ def simulate(
         if rough:
             f_env = contact.force_on_environment
             if turning:
-                normal = surface.normal_at(contact.position_tool_in_world)
+                normal = contact.normal
             friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
 
         append["q"](q), append["dq"](dq), append["tau"](tau)

@@ -26,6 +26,7 @@ from pydantic import BaseModel
 
 from ...plugins import BuildContext, PluginConfig
 from ..stiffness.profile import StiffnessProfile
+from ..wall import regularized_friction
 
 __all__ = ["Surface"]
 
@@ -115,21 +116,20 @@ class Surface(abc.ABC):
     def friction_on_robot(self, normal_force: float, velocity, normal=None) -> np.ndarray:
         """f_t [N], world axes, shape (3,): regularized Coulomb friction against the slip
         velocity in the tangent plane of ``normal`` (the local n(p))."""
-        if self.friction == 0.0 or normal_force <= 0.0:
-            return np.zeros(3)
-        n = np.asarray(normal, float)
-        v = np.asarray(velocity, float)
-        v_t = v - float(n @ v) * n  # slip velocity [m/s]
-        scale = self.friction * normal_force / np.sqrt(float(v_t @ v_t) + self.slip_speed**2)
-        return -scale * v_t
+        return regularized_friction(self.friction, self.slip_speed, normal_force, velocity, normal)
 
-    def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
-        """f_n n(p) + f_t, what the surface applies to the robot, world axes [N], shape (3,)."""
+    def contact(self, t: float, position, velocity) -> tuple[float, float, np.ndarray, np.ndarray]:
+        """The contact at the tool position [m] and velocity [m/s] at time t [s], in one pass:
+        (s(p) [m], f_n [N], f_n n(p) + f_t on the robot [N] (3,), n(p) [-] (3,))."""
         s, n = self.distance_and_normal(position)
         fn = self._normal_force(t, s, n, velocity)
         if fn == 0.0:
-            return np.zeros(3)
-        return fn * n + self.friction_on_robot(fn, velocity, n)
+            return s, fn, np.zeros(3), n
+        return s, fn, fn * n + self.friction_on_robot(fn, velocity, n), n
+
+    def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
+        """f_n n(p) + f_t, what the surface applies to the robot, world axes [N], shape (3,)."""
+        return self.contact(t, position, velocity)[2]
 
     def force_on_environment(self, t: float, position, velocity) -> np.ndarray:
         """f_e = −(f_n n + f_t), the force the tool exerts on the surface [N], shape (3,)."""
