@@ -175,3 +175,47 @@ def test_null_environment_and_null_disturbances_mean_none():
     push = push[0] if isinstance(push, tuple) else push
     cfg = validate_config({**push, "environment": {**push["environment"], "disturbances": None}})
     assert cfg.environment.disturbances == []
+
+
+def test_libyaml_and_pure_python_loaders_read_every_shipped_config_alike():
+    """The loader (libyaml's parser where PyYAML has it) gives the same tree as PyYAML's pure
+    Python parser with the same YAML 1.2 float rule, on every shipped config file."""
+    import re
+
+    from impedance_lab.config.yaml_io import read_yaml_text
+    from impedance_lab.resources import config_files
+
+    class PurePython(yaml.SafeLoader):
+        pass
+
+    PurePython.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(
+            r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+            |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+            |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+            |[-+]?\.(?:inf|Inf|INF)
+            |\.(?:nan|NaN|NAN))$""",
+            re.X,
+        ),
+        list("-+0123456789."),
+    )
+    files = config_files(CONFIGS)
+    assert len(files) > 40
+    for path in files:
+        data = path.read_bytes()
+        assert read_yaml_text(data, str(path)) == yaml.load(data.decode(), Loader=PurePython), path
+    assert read_yaml_text(b"a: 1e-9", "x")["a"] == 1e-9  # a number, as YAML 1.2 reads it
+
+
+def test_an_edited_config_file_is_read_again(tmp_path):
+    """Parsed files are reused per file version only: after an edit (new size or time) the
+    next load sees the new value, and a caller mutating its mapping never changes the next."""
+    cfg = tmp_path / "mine.yaml"
+    cfg.write_text("extends: paper/iac_1ms\ncontroller:\n  lambda1: 20.0\n")
+    first = load_raw(cfg)
+    first["controller"]["lambda1"] = -1.0  # the caller's own copy
+    assert load_raw(cfg)["controller"]["lambda1"] == 20.0
+    cfg.write_text("extends: paper/iac_1ms\ncontroller:\n  lambda1: 25.0\n")
+    assert load_raw(cfg)["controller"]["lambda1"] == 25.0
+    assert load_config(cfg).controller.lambda1 == 25.0

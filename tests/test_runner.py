@@ -41,3 +41,32 @@ def test_run_result_and_metrics_print_as_one_short_line():
         assert "ok" in text and f"steps={run.metrics.steps}" in text
     assert repr(run).startswith("Run('iac_4ms', iac, ok")
     assert "array(" not in repr(run.result)
+
+
+def test_run_config_reloads_an_edited_urdf(tmp_path):
+    """Robots are reused across run_config calls only per URDF version: after the second link's
+    mass is doubled in the file, the next run moves differently (the cache never serves the old
+    model), and a third run of the edited file equals the second bit for bit."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from impedance_lab.resources import resolve_config
+    from impedance_lab.runner import run_config
+
+    src = Path(resolve_config("paper/iac_1ms")).parents[2] / "urdf" / "puma560_planar.urdf"
+    if not src.is_file():
+        from impedance_lab.resources import data_root
+
+        src = Path(data_root()) / "urdf" / "puma560_planar.urdf"
+    urdf = tmp_path / "arm.urdf"
+    text = src.read_text()
+    urdf.write_text(text)
+    sets = [f"robot.urdf={urdf}", "task.duration=0.01"]
+    first = run_config("paper/iac_1ms", sets).result
+    assert 'value="11.36"' in text
+    urdf.write_text(text.replace('value="11.36"', 'value="22.72"'))
+    second = run_config("paper/iac_1ms", sets).result
+    again = run_config("paper/iac_1ms", sets).result
+    assert np.max(np.abs(first.q - second.q)) > 1e-9  # [rad]
+    np.testing.assert_array_equal(second.q, again.q)

@@ -24,6 +24,7 @@ from .outputs import (
 )
 from .paper import PAPER_RUNS, TABLE1
 from .resources import configs_dir, resolve_config
+from .robot.cache import process_robot_cache
 from .simulation.result import Result
 
 __all__ = ["Run", "find_configs_dir", "format_table1", "reproduce", "run_config"]
@@ -83,7 +84,7 @@ def run_config(
     """
     path = resolve_config(path)
     cfg = load_config(path, overrides)
-    exp = build_experiment(cfg, str(path))
+    exp = build_experiment(cfg, str(path), robot_cache=process_robot_cache())
     result = exp.run(observer)
     metrics = compute_metrics(result)
     run = Run(cfg, result, metrics)

@@ -11,7 +11,6 @@ more than :data:`MAX_YAML_VALUES` values (a "billion laughs" document is refused
 
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +37,23 @@ __all__ = [
 _PATH_KEYS = (("robot", "urdf"), ("robot", "controller_urdf"))
 
 
+#: Parsed config files of this process by (resolved path, size, modification time): a sweep, a
+#: tune or a loop of ``run_config`` reads the same few files over and over. Each use gets its
+#: own copy; an edited file has a new size or time and is parsed again.
+_PARSED: dict[tuple[str, int, int], dict] = {}
+_PARSED_LIMIT = 512
+
+
+def _tree_copy(node: Any) -> Any:
+    """A copy of a parsed YAML tree (dicts, lists and immutable scalars): ``deepcopy`` without
+    its memo, several times faster on configs."""
+    if isinstance(node, dict):
+        return {k: _tree_copy(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_tree_copy(v) for v in node]
+    return node
+
+
 def _read_yaml(path: Path) -> dict:
     if not path.exists():
         raise ConfigError([("", f"config file {path} does not exist")])
@@ -57,10 +73,27 @@ def _read_yaml(path: Path) -> dict:
     return data
 
 
+def _read_config_file(path: Path) -> dict:
+    """``path``'s mapping with its paths made absolute, parsed once per file version."""
+    try:
+        st = path.stat()
+        key: tuple[str, int, int] | None = (str(path), st.st_size, st.st_mtime_ns)
+    except OSError:
+        key = None  # let _read_yaml report it
+    if key is not None and key in _PARSED:
+        return _tree_copy(_PARSED[key])
+    data = _absolutize(_read_yaml(path), path.parent)
+    if key is not None:
+        if len(_PARSED) >= _PARSED_LIMIT:
+            _PARSED.clear()
+        _PARSED[key] = _tree_copy(data)
+    return data
+
+
 def _deep_merge(base: dict, over: dict) -> dict:
     """``over`` merged into ``base``; a plug-in section that names another ``kind`` replaces
     the base's section whole (the old kind's keys mean nothing to the new one)."""
-    out = copy.deepcopy(base)
+    out = _tree_copy(base)
     for key, value in over.items():
         old = out.get(key)
         if (
@@ -70,11 +103,11 @@ def _deep_merge(base: dict, over: dict) -> dict:
             and "kind" in old
             and value["kind"] != old["kind"]
         ):
-            out[key] = copy.deepcopy(value)
+            out[key] = _tree_copy(value)
         elif isinstance(value, dict) and isinstance(old, dict):
             out[key] = _deep_merge(out[key], value)
         else:
-            out[key] = copy.deepcopy(value)
+            out[key] = _tree_copy(value)
     return out
 
 
@@ -96,7 +129,7 @@ def _absolute_plugin_path(kind: Any, base_dir: Path) -> Any:
 
 def _absolutize(data: dict, base_dir: Path) -> dict:
     """Resolve this file's relative paths against its folder."""
-    data = copy.deepcopy(data)
+    data = _tree_copy(data)
     for section, key in _PATH_KEYS:
         node = data.get(section)
         if isinstance(node, dict) and isinstance(node.get(key), str):
@@ -132,7 +165,7 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
         raise ConfigError([("extends", f"cycle: {chain}")], str(path))
     if len(_seen) > 32:
         raise ConfigError([("extends", "more than 32 levels of extends")], str(path))
-    data = _absolutize(_read_yaml(path), path.parent)
+    data = _read_config_file(path)
     parents = data.pop("extends", [])
     if isinstance(parents, str):
         parents = [parents]
@@ -219,7 +252,7 @@ def _absolute_paths_in(parts: list[str], value: Any, base: Path) -> Any:
 
 def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) -> dict:
     """Apply ``KEY=VALUE`` overrides (VALUE parsed as YAML) to a raw mapping."""
-    out = copy.deepcopy(raw)
+    out = _tree_copy(raw)
     base = cwd or Path.cwd()
     for item in overrides:
         parts, value = parse_override(item)

@@ -16,7 +16,12 @@ __all__ = ["MAX_YAML_VALUES", "read_yaml_text"]
 MAX_YAML_VALUES = 200_000
 
 
-class _SafeLoader(yaml.SafeLoader):
+#: libyaml's parser where PyYAML was built with it (its wheels are): the same safe constructor
+#: and resolver as ``yaml.SafeLoader``, about 10× faster on the shipped configs.
+_Base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _SafeLoader(_Base):  # type: ignore[valid-type,misc]
     """``safe_load``'s loader, with YAML 1.2's floats: ``1e-9`` is a number, not a string."""
 
 

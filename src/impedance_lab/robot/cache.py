@@ -20,7 +20,7 @@ from typing import Any
 from .model import RobotModel
 from .parameters import BaseParameterization
 
-__all__ = ["RobotCache"]
+__all__ = ["RobotCache", "process_robot_cache"]
 
 
 class RobotCache:
@@ -110,3 +110,14 @@ class RobotCache:
         """Hits and misses so far."""
         with self._lock:
             return dict(self._stats)
+
+
+_PROCESS_CACHE = RobotCache()
+
+
+def process_robot_cache() -> RobotCache:
+    """This process's :class:`RobotCache`, used by :func:`~impedance_lab.runner.run_config`
+    and by a sweep's or tune's cells: a loop of runs, a sweep worker or a tune worker builds
+    each robot (and the IAC's base parameters) once. Entries are keyed by the URDF file's
+    path, size and modification time, so an edited file is loaded again."""
+    return _PROCESS_CACHE

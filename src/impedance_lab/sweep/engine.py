@@ -125,16 +125,18 @@ def run_cells(cells: list[dict], data_root: str, keep_dir: str | None = None) ->
     from ..metrics import compute_metrics
     from ..outputs import write_run
     from ..resources import data_root as local_root
+    from ..robot.cache import process_robot_cache
 
     roots = (data_root, str(local_root()))
     worker = f"{socket.gethostname()}:{os.getpid()}"
+    robots = process_robot_cache()  # a worker builds each robot once
     rows = []
     for cell in cells:
         start = time.perf_counter()
         row: dict[str, Any] = {"cell": cell["index"], "key": cell["key"]}
         try:
             cfg = validate_config(_translate(cell["raw"], roots), cell["name"])
-            result = build_experiment(cfg, cell["name"]).run()
+            result = build_experiment(cfg, cell["name"], robot_cache=robots).run()
             metrics = compute_metrics(result)
             row.update(metrics.as_dict())
             if keep_dir is not None:
