@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import platform
 import sys
 from pathlib import Path
 
@@ -24,6 +25,19 @@ FIELDS = (
     "max_abs_force_error",
     "sse_orientation",
 )
+
+
+def platform_key() -> dict:
+    """What besides the library versions moves the last bits of a float: the CPU's architecture
+    and the SIMD kernels numpy dispatches to on it (its sums and transcendental functions round
+    differently with AVX-512 than with AVX2, and the bundled OpenBLAS picks its kernels alike)."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:  # another numpy layout: the architecture alone
+        found: list[str] = []
+    else:
+        found = sorted(k for k in __cpu_dispatch__ if __cpu_features__.get(k))
+    return {"machine": platform.machine(), "numpy_simd": found}
 
 
 def recorded(metrics: dict) -> dict:
@@ -51,6 +65,7 @@ if __name__ == "__main__":
     here = Path(__file__).resolve().parent
     data = {
         "versions": {"numpy": numpy.__version__, "pin": pinocchio.__version__},
+        "platform": platform_key(),
         "configs": golden(here.parent / "configs"),
     }
     (here / "data" / "golden_metrics.json").write_text(json.dumps(data, indent=1) + "\n")
