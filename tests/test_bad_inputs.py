@@ -2082,3 +2082,46 @@ def test_captured_stderr_takes_what_native_code_writes_to_descriptor_2(capfd):
     assert capfd.readouterr().err == ""
     os.write(2, b"after\n")
     assert capfd.readouterr().err == "after\n"
+
+
+# =========================================================================== issue 32: a sweep
+# or a tune from a plain script without ``if __name__ == "__main__":``. Dask's spawned worker
+# processes import the script again, so the call is refused before anything starts: one line
+# saying what to add, exit code 2, no folder made.
+_SWEEP_CALL = "run_sweep('payload_robustness', out='out', workers=1, progress=False)"
+_TUNE_CALL = "run_tune('tuned_comparison/dac', out='out', trials=1, workers=1, progress=False)"
+SCRIPT_CASES = [
+    ("script-sweep-top-level",
+     f"from impedance_lab.sweep import run_sweep\n{_SWEEP_CALL}\n", "run_sweep() at the top level"),
+    ("script-tune-top-level",
+     f"from impedance_lab.tune import run_tune\n{_TUNE_CALL}\n", "run_tune() at the top level"),
+    ("script-tune-in-unguarded-main",
+     f"from impedance_lab.tune import run_tune\ndef main():\n    {_TUNE_CALL}\nmain()\n",
+     "line 4"),
+    ("script-sweep-under-other-if",
+     f"import sys\nfrom impedance_lab.sweep import run_sweep\nif sys.argv:\n    {_SWEEP_CALL}\n",
+     "run_sweep() at the top level"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("case", "source", "expected"), SCRIPT_CASES,
+                         ids=[c[0] for c in SCRIPT_CASES])  # fmt: skip
+def test_script_without_main_guard_is_one_line_exit_2_and_leaves_nothing(
+    case, source, expected, tmp_path
+):
+    """``python script.py`` calling run_sweep/run_tune unguarded: exit code 2, exactly one
+    stderr line naming the script and the guard to add, no traceback, nothing written (the
+    script's folder holds only the script), no worker process started (within 60 s)."""
+    script = tmp_path / "script.py"
+    script.write_text(source)
+    env = {k: v for k, v in os.environ.items() if k != "DASK_SCHEDULER_ADDRESS"}
+    proc = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path,
+        timeout=60, env=env,
+    )  # fmt: skip
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2, proc.stderr[-2000:]
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("impedance-lab: error:") and expected in lines[0], lines[0]
+    assert "if __name__ == \"__main__\":" in lines[0] and str(script) in lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["script.py"], "something was written"

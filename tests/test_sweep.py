@@ -697,3 +697,41 @@ def test_the_tables_have_the_deflection_of_each_task_axis_as_a_numeric_column(tm
     }
     assert main(["sweep-plot", str(tmp_path / "out"), "--x", "config", "--metric",
                  "deflection_max_x"]) == 0  # fmt: skip
+
+
+def test_main_guard_check_reads_the_script_as_a_spawned_worker_would():
+    """``unguarded(source, line)`` is True exactly where a spawned worker's re-import of the
+    script would execute the statement: top level, under another ``if``, inside a ``try`` or
+    ``with`` or a class body; False under ``if __name__ == "__main__":`` (either way round,
+    with ``and``), in the ``else`` of ``!=``, and inside a function's body."""
+    from impedance_lab.sweep.engine import unguarded
+
+    src = (
+        "import sys\n"                                  # 1
+        "run()\n"                                       # 2
+        "if sys.argv:\n"                                # 3
+        "    run()\n"                                   # 4
+        "if __name__ == '__main__':\n"                  # 5
+        "    run()\n"                                   # 6
+        "if '__main__' == __name__ and sys.argv:\n"     # 7
+        "    run()\n"                                   # 8
+        "if __name__ != '__main__':\n"                  # 9
+        "    pass\n"                                    # 10
+        "else:\n"                                       # 11
+        "    run()\n"                                   # 12
+        "def main():\n"                                 # 13
+        "    run()\n"                                   # 14
+        "try:\n"                                        # 15
+        "    run()\n"                                   # 16
+        "finally:\n"                                    # 17
+        "    pass\n"                                    # 18
+        "if __name__ == '__main__':\n"                  # 19
+        "    with open('x') as f:\n"                    # 20
+        "        run()\n"                               # 21
+        "class A:\n"                                    # 22
+        "    x = run()\n"                               # 23
+    )  # fmt: skip
+    expected = {2: True, 4: True, 6: False, 8: False, 10: True, 12: False, 14: False,
+                16: True, 21: False, 23: True}  # fmt: skip
+    assert {line: unguarded(src, line) for line in expected} == expected
+    assert unguarded("this is not python(", 1) is False

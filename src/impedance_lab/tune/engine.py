@@ -210,6 +210,9 @@ def run_tune(
     Raises:
         TuneError: An invalid tune file, option or folder (nothing has been written).
     """
+    from ..sweep.engine import require_main_guard
+
+    require_main_guard("run_tune()", scheduler)  # before the folder is made
     say = announce or (
         (lambda m: print(m, file=sys.stderr, flush=True)) if progress else (lambda m: None)
     )
