@@ -2,7 +2,7 @@
 <!--
   2-DOF planar PUMA 560 of Baptista & Sa da Costa, Section 5 / Figure 3.
   Links 2 and 3 of the Unimation PUMA 560: m1 = 15.91 kg, m2 = 11.36 kg, l1 = l2 = 0.432 m (paper).
-  Mass distribution (reconstruction, ../shared/spec/paper-experiment.md): uniform slender rods,
+  Mass distribution (reconstruction; see the docs page "The paper's experiment"): uniform slender rods,
   centre of mass at l/2 on the link axis, Izz = m l^2/12 about the centre of mass.
   Both joints rotate about world +z; the arm moves in the vertical x-y plane (gravity along -y is
   set by the experiment, not by this file). Frame "tool" is at the tip of link 2.

@@ -1,5 +1,5 @@
-# The paper's experiment (Baptista & Sa da Costa, Section 5), fully specified by
-# shared/spec/paper-experiment.md. Values marked "reconstruction" are not stated in the paper.
+# The paper's experiment (Baptista & Sa da Costa, Section 5), as specified on the docs page
+# "The paper's experiment" (docs/experiment.md). Values marked "reconstruction" are not stated in the paper.
 name: paper
 description: 2-DOF planar PUMA 560 pressing on a wall of time-varying stiffness (eq. 24)
 
@@ -21,7 +21,7 @@ environment:
     kind: paper                          # eq. 24: 10000 + 1000 sin(pi t/2) for t < 2 s, then 10000 e^(-0.25 (t-2)) N/m
   damping: 5.0                           # B_e [N s/m] (paper)
   sensor:
-    noise_std: 0.0                       # exact measurements (spec)
+    noise_std: 0.0                       # exact measurements (reconstruction)
 
 task:
   duration: 3.0                          # T [s] (reconstruction)

@@ -1,4 +1,4 @@
-"""Table 1's error measures and the run's cost (spec "Metrics").
+"""Table 1's error measures and the run's cost (docs/experiment.md, "The metrics").
 
 Over the samples k = 0 … N at t_k = k·T_s:
 

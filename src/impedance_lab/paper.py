@@ -1,7 +1,7 @@
 """Reference numbers of the paper (Baptista & Sa da Costa, Table 1 and Section 5 text).
 
 Table 1's columns are read as T_s = 1 ms (DAC, IAC) and T_s = 2 ms (DAC, IAC): the FLOPS row
-(1.55, 2.93, 0.77, 1.46 ×10⁶) only fits that reading (spec, "Metrics").
+(1.55, 2.93, 0.77, 1.46 ×10⁶) only fits that reading (docs/experiment.md, "The metrics").
 """
 
 from __future__ import annotations

@@ -49,7 +49,7 @@ class Parameterization(abc.ABC):
 
 
 class PaperParameterization(Parameterization):
-    """Spong & Vidyasagar's parameter set of a planar 2R arm (paper, Section 5; spec order):
+    """Spong & Vidyasagar's parameter set of a planar 2R arm (paper, Section 5; our order):
 
     p = [m₁l_c1² + m₂(l₁² + l_c2²) + I₁ + I₂,  m₂l₁l_c2,  m₂l_c2² + I₂,
          (m₁l_c1 + m₂l₁)·g,  m₂l_c2·g]

@@ -1,4 +1,4 @@
-"""The fixed-step loop of the paper's experiment (spec "Timing").
+"""The fixed-step loop of the paper's experiment (docs/experiment.md, "Timing").
 
 Every control period T_s:
 

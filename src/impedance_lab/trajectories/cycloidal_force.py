@@ -1,4 +1,4 @@
-"""The paper's cycloidal force profile (Section 5; magnitude reconstructed, spec F = 50 N)."""
+"""The paper's cycloidal force profile (Section 5; F = 50 N reconstructed: docs/experiment.md)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ class CycloidalForceConfig(PluginConfig):
 
 
 class CycloidalForce(ForceProfile):
-    """f_d(t) = F·s(t − t₀), from 0 to F [N] over ``duration`` [s] (spec: F = 50 N, T = 3 s).
+    """f_d(t) = F·s(t − t₀), from 0 to F [N] over ``duration`` [s] (F = 50 N, T = 3 s).
 
     Args:
         magnitude: F [N].

@@ -1,4 +1,4 @@
-"""The paper's cycloidal position profile (Section 5, spec reconstruction)."""
+"""The paper's cycloidal position profile (Section 5; the law reconstructed: docs/experiment.md)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """The profile concepts (x_d(t), f_d(t)) and the paper's cycloidal law.
 
-The paper uses a cycloidal law (Section 5), spec reconstruction:
+The paper uses a cycloidal law (Section 5); the law is our reconstruction (docs/experiment.md):
 
     s(t) = t/T − sin(2πt/T)/(2π),  clipped to [0, 1]
     ṡ(t) = (1 − cos(2πt/T))/T,     s̈(t) = 2π sin(2πt/T)/T²

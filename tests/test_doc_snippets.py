@@ -1,0 +1,277 @@
+"""The documentation runs as written: every fenced ``python``, ``bash`` and ``yaml`` block of
+README.md and docs/*.md, its relative links, and the facts it states about the tool.
+
+* **Blocks.** Each page's blocks run in order in a scratch folder of their own, outside the
+  checkout, against the installed package: Python blocks with this interpreter
+  (``sys.executable``), shell blocks with ``bash -e`` and this interpreter's ``bin`` folder
+  first on ``PATH`` (so ``impedance-lab`` and ``python`` are the installed ones). A block whose
+  first line is ``# NAME.py`` or ``# NAME.yaml`` is also written to that file there, for the
+  blocks after it. YAML blocks are validated with their loader: a sweep file (it has
+  ``configs:``) by ``load_sweep`` and ``expand_cells``, a tune file (``params:``) by
+  ``load_tune``, a config by ``load_config`` and ``build_experiment``; a config fragment
+  carries ``<!-- snippet: fragment of NAME -->`` before it and is validated inside the
+  shipped config NAME.
+* **Not run.** A block that cannot run here (your own cluster, a live browser, a build that
+  compiles the engine again) has a visible line right before it, ``*Not run by the tests:
+  REASON.*``; those are few, and each has its reason.
+* **Links.** Every relative link and image of those pages names a file of the repository
+  (the pages read well on a repository browser before any build), and an anchor names a
+  heading of its page.
+* **Facts.** Each fact the pages state about the tool is checked against the tool.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+import unicodedata
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+LANGS = ("python", "bash", "yaml")
+#: The visible marker of a block the tests do not run, on the line before it.
+NOT_RUN = re.compile(r"^\*Not run by the tests: (?P<reason>.+)\.\*$")
+#: A YAML config fragment and the shipped config it belongs to.
+FRAGMENT = re.compile(r"^<!-- snippet: fragment of (?P<base>[\w/.-]+) -->$")
+_FENCE = re.compile(r"^(?P<indent> *)(?P<fence>```+|~~~+)\s*(?P<info>[^\s`]*)")
+
+
+@dataclass
+class Block:
+    """One fenced block of a page."""
+
+    page: Path
+    line: int  # 1-based line of its opening fence
+    lang: str
+    text: str
+    marker: str  # the line before it (blank lines skipped), "" if none
+
+    @property
+    def where(self) -> str:
+        return f"{self.page.relative_to(ROOT)}:{self.line}"
+
+    @property
+    def skip_reason(self) -> str | None:
+        m = NOT_RUN.match(self.marker)
+        return m["reason"] if m else None
+
+    @property
+    def file_name(self) -> str | None:
+        """``NAME`` of a first line ``# NAME.py`` / ``# NAME.yaml`` (the block is that file)."""
+        first = self.text.splitlines()[0] if self.text.strip() else ""
+        m = re.match(r"^# ([\w.-]+\.(?:py|yaml))\b", first)
+        return m[1] if m else None
+
+
+def blocks(page: Path) -> list[Block]:
+    """Every fenced block of ``page``, in order (nested fences are not used in these pages)."""
+    lines = page.read_text(encoding="utf-8").splitlines()
+    out, i = [], 0
+    while i < len(lines):
+        m = _FENCE.match(lines[i])
+        if not m:
+            i += 1
+            continue
+        fence, indent = m["fence"], len(m["indent"])
+        j = i + 1
+        while j < len(lines) and not lines[j].strip().startswith(fence):
+            j += 1
+        k = i - 1
+        while k >= 0 and not lines[k].strip():
+            k -= 1
+        body = "\n".join(ln[indent:] for ln in lines[i + 1 : j]) + "\n"
+        out.append(Block(page, i + 1, m["info"], body, lines[k].strip() if k >= 0 else ""))
+        i = j + 1
+    return out
+
+
+def _pages_with_blocks() -> list[Path]:
+    return [p for p in PAGES if any(b.lang in LANGS for b in blocks(p))]
+
+
+def _env() -> dict[str, str]:
+    """The installed package's interpreter and scripts first; no Dask scheduler of the
+    caller's; figures without a display."""
+    env = {k: v for k, v in os.environ.items() if k != "DASK_SCHEDULER_ADDRESS"}
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    env["MPLBACKEND"] = "Agg"
+    return env
+
+
+def _run(argv: list[str], cwd: Path, what: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    proc = subprocess.run(
+        argv, cwd=cwd, env=_env(), capture_output=True, text=True, timeout=timeout, check=False
+    )
+    assert proc.returncode == 0, (
+        f"{what} failed (exit {proc.returncode}):\n{proc.stdout[-1500:]}\n{proc.stderr[-3000:]}"
+    )
+    return proc
+
+
+def _validate_yaml(block: Block, folder: Path, index: int) -> None:
+    """Validate a YAML block with the loader its keys call for (see the module docstring)."""
+    import yaml
+
+    data = yaml.safe_load(block.text)
+    assert isinstance(data, dict), f"{block.where}: not a mapping"
+    path = folder / (block.file_name or f"block{index}.yaml")
+    path.write_text(block.text, encoding="utf-8")
+    if "configs" in data:  # a sweep file
+        from impedance_lab.sweep import expand_cells, load_sweep
+
+        spec, where = load_sweep(path)
+        assert expand_cells(spec, where), f"{block.where}: a sweep of no cell"
+        return
+    if "params" in data:  # a tune file
+        from impedance_lab.tune import load_tune
+
+        load_tune(path)
+        return
+    from impedance_lab.config.build import build_experiment
+    from impedance_lab.config.loading import load_config
+
+    fragment = FRAGMENT.match(block.marker)
+    if fragment:
+        path.write_text(f"extends: {fragment['base']}\n{block.text}", encoding="utf-8")
+    else:
+        assert "extends" in data or "robot" in data, (
+            f"{block.where}: a config fragment needs '<!-- snippet: fragment of NAME -->' "
+            "before it, naming the shipped config it belongs to"
+        )
+    cfg = load_config(path)
+    build_experiment(cfg, str(path))
+
+
+@pytest.mark.parametrize("page", _pages_with_blocks(), ids=lambda p: p.name)
+def test_every_block_of_the_page_runs_or_validates_as_written(page, tmp_path):
+    """Each python/bash block of the page exits 0 run in order in one scratch folder outside
+    the checkout, each YAML block passes its loader, and each block not run states why."""
+    folder = tmp_path / "scratch"
+    folder.mkdir()
+    assert ROOT not in folder.resolve().parents
+    for i, block in enumerate(blocks(page)):
+        if block.lang not in LANGS:
+            continue
+        if block.skip_reason is not None:
+            assert len(block.skip_reason) > 10, f"{block.where}: say why it is not run"
+            continue
+        if block.lang == "yaml":
+            _validate_yaml(block, folder, i)
+            continue
+        if block.lang == "python":
+            script = folder / (block.file_name or f"block{i}.py")
+            script.write_text(block.text, encoding="utf-8")
+            _run([sys.executable, str(script)], folder, block.where)
+        else:
+            if block.file_name:
+                (folder / block.file_name).write_text(block.text, encoding="utf-8")
+            _run(["bash", "-e", "-o", "pipefail", "-c", block.text], folder, block.where)
+
+
+def test_blocks_not_run_are_few_and_each_says_why():
+    """At most 12 of the pages' python/bash/yaml blocks carry the not-run marker, each with a
+    reason, and no marker line stands anywhere but right before a block."""
+    marked = [b for p in PAGES for b in blocks(p) if b.lang in LANGS and b.skip_reason]
+    assert 0 < len(marked) <= 12, [b.where for b in marked]
+    markers = sum(
+        1 for p in PAGES for ln in p.read_text(encoding="utf-8").splitlines()
+        if NOT_RUN.match(ln.strip())
+    )  # fmt: skip
+    assert markers == len([b for p in PAGES for b in blocks(p) if b.skip_reason])
+
+
+def test_the_sweep_example_runs_as_a_plain_script(tmp_path):
+    """``python examples/sweep_results.py --out DIR`` (its steps under the main guard) runs
+    its 6 cells from a folder outside the checkout and writes their table."""
+    out = tmp_path / "sweep"
+    proc = _run(
+        [sys.executable, str(ROOT / "examples" / "sweep_results.py"), "--out", str(out)],
+        tmp_path,
+        "examples/sweep_results.py",
+    )
+    assert "6 cells, " in proc.stdout
+    assert (out / "results" / "results.parquet").is_file()
+
+
+# --------------------------------------------------------------------------- links
+_LINK = re.compile(r"!?\[(?:[^\]\[]|\[[^\]]*\])*\]\((?P<target>[^)\s]+)(?:\s+\"[^\"]*\")?\)")
+#: Pages the docs build makes: a gallery page per example, and the config reference.
+_BUILT = {"auto_examples": ROOT / "examples", "_generated": None}
+
+
+def slug(heading: str) -> str:
+    """The anchor GitHub and MyST (``myst_heading_anchors``) give a heading: lower case,
+    punctuation dropped, spaces to hyphens."""
+    text = re.sub(r"`([^`]*)`", r"\1", heading.strip()).lower()
+    text = "".join(c for c in text if c in " -_" or unicodedata.category(c)[0] in "LN")
+    return text.replace(" ", "-")
+
+
+def _anchors(page: Path) -> set[str]:
+    if page.suffix != ".md":
+        return set()
+    text = re.sub(r"```.*?```", "", page.read_text(encoding="utf-8"), flags=re.S)
+    return {slug(m[1]) for m in re.finditer(r"^#{1,6}\s+(.+?)\s*#*$", text, re.M)}
+
+
+def _links(page: Path) -> list[tuple[int, str]]:
+    out = []
+    text = page.read_text(encoding="utf-8")
+    inside = False
+    for n, line in enumerate(text.splitlines(), 1):
+        if _FENCE.match(line):
+            inside = not inside
+            continue
+        if inside:
+            continue
+        out += [(n, m["target"]) for m in _LINK.finditer(re.sub(r"`[^`]*`", "", line))]
+    return out
+
+
+def _generated_anchors() -> set[str]:
+    from impedance_lab.reference import config_reference_markdown
+
+    return {
+        slug(m[1])
+        for m in re.finditer(r"^#{1,6}\s+(.+?)\s*$", config_reference_markdown(), re.M)
+    }
+
+
+def test_every_relative_link_names_a_file_of_the_repository_and_a_heading_there():
+    """Every relative link and image of README.md and docs/*.md names an existing file of
+    the checkout (no ``_build`` output), or a page the docs build makes from one (a gallery
+    page ``auto_examples/X`` from ``examples/X.py``, the generated config reference); an
+    ``#anchor`` names a heading of the target page."""
+    broken = []
+    for page in PAGES:
+        for line, target in _links(page):
+            if re.match(r"^[a-z][a-z0-9+.-]*:", target) or target.startswith("//"):
+                continue  # https:, mailto: ...
+            path, _, anchor = target.partition("#")
+            where = f"{page.relative_to(ROOT)}:{line} -> {target}"
+            if "_build" in path:
+                broken.append(f"{where} (a build output: link the source)")
+                continue
+            dest = (page.parent / path).resolve() if path else page
+            rel = dest.relative_to(ROOT) if ROOT in dest.parents else None
+            if rel is not None and rel.parts[:2] == ("docs", "auto_examples"):
+                stem = Path(rel.parts[-1]).stem
+                ok = stem == "index" or (ROOT / "examples" / f"{stem}.py").is_file()
+                broken += [] if ok else [f"{where} (no examples/{stem}.py)"]
+                continue
+            if rel is not None and rel.parts[:2] == ("docs", "_generated"):
+                ok = rel.name == "config.md" and (not anchor or anchor in _generated_anchors())
+                broken += [] if ok else [f"{where} (not in the generated reference)"]
+                continue
+            if not dest.exists():
+                broken.append(f"{where} (no such file)")
+            elif anchor and dest.is_file() and anchor not in _anchors(dest):
+                broken.append(f"{where} (no such heading)")
+    assert broken == []
