@@ -13,7 +13,8 @@ It follows the force target only through position, so K_p must be far stiffer th
 4·10⁴ N/m the contact chatters (try it with ``--set controller.Kp=4e4``).
 
 ``impedance-lab run examples/custom_controller.yaml`` or ``python examples/custom_controller.py``
-(the same from Python). A custom controller runs on the Python engine.
+(the same from Python). A custom controller runs on the compiled engine: its Python
+``compute`` is hosted in the compiled loop (see "Adding a plug-in").
 """
 
 import tempfile

@@ -2123,5 +2123,5 @@ def test_script_without_main_guard_is_one_line_exit_2_and_leaves_nothing(
     assert proc.returncode == 2, proc.stderr[-2000:]
     assert len(lines) == 1, lines
     assert lines[0].startswith("impedance-lab: error:") and expected in lines[0], lines[0]
-    assert "if __name__ == \"__main__\":" in lines[0] and str(script) in lines[0]
+    assert 'if __name__ == "__main__":' in lines[0] and str(script) in lines[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["script.py"], "something was written"

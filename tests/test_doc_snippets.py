@@ -22,7 +22,6 @@ README.md and docs/*.md, its relative links, and the facts it states about the t
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import subprocess
@@ -105,7 +104,9 @@ def _env() -> dict[str, str]:
     return env
 
 
-def _run(argv: list[str], cwd: Path, what: str, timeout: float = 300) -> subprocess.CompletedProcess:
+def _run(
+    argv: list[str], cwd: Path, what: str, timeout: float = 300
+) -> subprocess.CompletedProcess:
     proc = subprocess.run(
         argv, cwd=cwd, env=_env(), capture_output=True, text=True, timeout=timeout, check=False
     )
@@ -239,8 +240,7 @@ def _generated_anchors() -> set[str]:
     from impedance_lab.reference import config_reference_markdown
 
     return {
-        slug(m[1])
-        for m in re.finditer(r"^#{1,6}\s+(.+?)\s*$", config_reference_markdown(), re.M)
+        slug(m[1]) for m in re.finditer(r"^#{1,6}\s+(.+?)\s*$", config_reference_markdown(), re.M)
     }
 
 
@@ -275,3 +275,105 @@ def test_every_relative_link_names_a_file_of_the_repository_and_a_heading_there(
             elif anchor and dest.is_file() and anchor not in _anchors(dest):
                 broken.append(f"{where} (no such heading)")
     assert broken == []
+
+
+# --------------------------------------------------------------------------- facts
+def _text(*names: str) -> str:
+    return "\n".join((ROOT / n).read_text(encoding="utf-8") for n in names)
+
+
+def _all_text() -> str:
+    return "\n".join(
+        p.read_text(encoding="utf-8")
+        for p in [*PAGES, *sorted((ROOT / "examples").glob("*.py")), ROOT / "examples/README.rst"]
+    )
+
+
+def test_the_custom_controller_runs_compiled_as_the_docs_say():
+    """The one-file controller of examples/custom_controller.py runs on the compiled engine
+    (its Python compute hosted in the C++ loop), which is what the example and the plug-in
+    page say; no page or example says it runs on the Python engine."""
+    from impedance_lab.runner import run_config
+
+    run = run_config(ROOT / "examples" / "custom_controller.yaml", overrides=["task.duration=0.2"])
+    assert str(run.result.meta["engine"]).startswith("compiled"), run.result.meta["engine"]
+    assert "A custom controller runs on the compiled engine" in _text(
+        "examples/custom_controller.py"
+    )
+    assert "It already runs inside the compiled loop" in _text("docs/plugins.md")
+    assert "custom controller runs on the Python engine" not in _all_text()
+
+
+_NUMBERS = {"seven": 7, "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12}
+
+
+def test_the_list_sections_the_docs_name_are_the_ones_list_takes():
+    """docs/plugins.md names the sections of ``impedance-lab list`` by number and by name,
+    and both equal the plug-in registries that ``list`` reads."""
+    from impedance_lab.plugins import LIST_REGISTRIES, REGISTRIES
+
+    text = " ".join(_text("docs/plugins.md").split())
+    m = re.search(r"for the (\w+) sections (.+?`)\.", text)
+    assert m, "docs/plugins.md no longer names the list sections"
+    named = re.findall(r"`([\w.]+)`", m[2])
+    known = [*REGISTRIES, *LIST_REGISTRIES]
+    assert sorted(named) == sorted(known)
+    assert _NUMBERS[m[1]] == len(known)
+
+
+def test_tune_files_live_where_the_docs_say():
+    """Shipped tune files are ``impedance_lab/studies/<study>/<file>.yaml``, named
+    ``<study>/<file>`` (tuned_comparison/dac), as docs/configs.md says; no page names another
+    folder for them."""
+    from impedance_lab.resources import data_root, shipped_tunes, tunes_dir
+
+    assert tunes_dir().resolve() == (data_root() / "studies").resolve() or (
+        tunes_dir().name == "studies" and tunes_dir().parent.name == "impedance_lab"
+    )
+    names = {name: path for name, path, _ in shipped_tunes()}
+    assert names["tuned_comparison/dac"] == tunes_dir() / "tuned_comparison" / "dac.yaml"
+    assert all(p.parent.parent == tunes_dir() for p in names.values())
+    text = " ".join(_text("docs/configs.md").split())
+    assert "subfolders of the package's `impedance_lab/studies/` folder" in text
+    assert "impedance_lab/tunes" not in _all_text()
+
+
+def test_run_folder_names_with_set_are_the_ones_the_docs_show(tmp_path, monkeypatch):
+    """``run paper/dac_2ms --set controller.K1=3000`` writes ``runs/dac_2ms-set-<hash>-<time>``
+    (the form README and getting-started show, and ``runs/<name>[-set-<hash>]-<time>`` of the
+    run-folder rule); without ``--set`` the folder is ``runs/dac_2ms-<time>``."""
+    from impedance_lab.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "paper/dac_2ms", "--set", "controller.K1=3000", "--no-plot"]) == 0
+    (tagged,) = [p.name for p in (tmp_path / "runs").iterdir()]
+    assert re.fullmatch(r"dac_2ms-set-[0-9a-f]{6}-\d{8}-\d{6}", tagged), tagged
+    for page in ("README.md", "docs/getting-started.md"):
+        assert "writes `runs/dac_2ms-set-<hash>-<time>/`" in _text(page), page
+    rule = "`runs/<name>[-set-<hash>]-<time>[-k]`"
+    assert rule in _text("docs/getting-started.md") and rule in _text("docs/configs.md")
+    from impedance_lab.outputs import default_out_dir
+
+    plain = default_out_dir("dac_2ms", root=tmp_path / "plain")
+    assert re.fullmatch(r"dac_2ms-\d{8}-\d{6}", plain.name), plain.name
+
+
+def test_the_scalar_gain_example_sets_every_axis():
+    """``--set controller.K1=3000``, the example every page uses, runs exactly the run of
+    ``[3000, 3000]`` (every logged joint, force and adaptive state equal): one number means
+    that value on each task axis."""
+    import numpy as np
+
+    from impedance_lab.runner import run_config
+
+    scalar = run_config("paper/dac_2ms", overrides=["controller.K1=3000"]).result
+    vector = run_config("paper/dac_2ms", overrides=["controller.K1=[3000, 3000]"]).result
+    assert scalar.status == vector.status == "ok"
+    for name in ("q", "dq", "tau", "f_e"):
+        assert np.array_equal(getattr(scalar, name), getattr(vector, name)), name
+    assert scalar.states.keys() == vector.states.keys()
+    for name, values in scalar.states.items():
+        assert np.array_equal(values, vector.states[name]), name
+    for page in ("README.md", "docs/getting-started.md", "docs/configs.md"):
+        assert "--set controller.K1=3000" in _text(page), page
+    assert "controller.K1=[3000,3000]" not in _all_text()
