@@ -377,3 +377,68 @@ def test_the_scalar_gain_example_sets_every_axis():
     for page in ("README.md", "docs/getting-started.md", "docs/configs.md"):
         assert "--set controller.K1=3000" in _text(page), page
     assert "controller.K1=[3000,3000]" not in _all_text()
+
+
+_SUPERSCRIPT = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
+
+
+def _number(cell: str) -> float:
+    """``5.45×10⁻⁶`` -> 5.45e-6; ``0.0028`` -> 0.0028."""
+    mantissa, _, exponent = cell.strip().partition("×10")
+    return float(f"{mantissa}e{exponent.translate(_SUPERSCRIPT) or 0}")
+
+
+def test_the_experiment_page_prints_table1_and_the_gains_the_code_runs():
+    """docs/experiment.md's Table 1 (columns read DAC 1 ms, IAC 1 ms, DAC 2 ms, IAC 2 ms)
+    equals ``impedance_lab.paper.TABLE1`` cell for cell, FLOPS included, and the gains it
+    states are those of the shipped paper configs."""
+    from impedance_lab.config.loading import load_config
+    from impedance_lab.paper import TABLE1
+
+    text = _text("docs/experiment.md")
+    rows = {"SSE(y)": "sse_position", "SSE(ẏ)": "sse_velocity", "SSE(f_e)": "sse_force"}
+    rows["# FLOPS"] = "flops"
+    columns = [("dac", 0.001), ("iac", 0.001), ("dac", 0.002), ("iac", 0.002)]
+    for label, key in rows.items():
+        (line,) = [ln for ln in text.splitlines() if ln.startswith(f"| {label} |")]
+        cells = [c for c in line.strip("|").split("|")][1:]
+        assert [_number(c) for c in cells] == [TABLE1[col][key] for col in columns], label
+    dac = load_config("paper/dac_1ms")
+    iac = load_config("paper/iac_1ms")
+    assert list(dac.controller.K1) == [3500.0] * 2 and dac.controller.Lambda == 30.0
+    assert (dac.controller.alpha0, dac.controller.alpha1, dac.controller.beta) == (0.001, 0, 1)
+    assert "K₁ = diag(3500, 3500) N·s/m, Λ = 30 1/s, α_i0 = 0.001, β_i = 1" in text
+    assert list(iac.controller.K_D) == [1500.0] * 2
+    assert list(iac.controller.gamma) == [0.02, 0.02, 0.02, 0.002, 0.002]
+    assert list(iac.controller.p0) == [3.0, 1.6, 0.4, 70.0, 12.0]
+    assert (iac.controller.lambda1, iac.controller.lambda2) == (30.0, 0.15)
+    for stated in ("λ₁ = 30 1/s, λ₂ = 0.15 m/(N·s), K_D = diag(1500, 1500) N·s/m",
+                   "Γ = diag(0.02, 0.02, 0.02, 0.002, 0.002), p̂(0) = [3.0, 1.6, 0.4, 70.0, 12.0]",
+                   "M_d = diag(2.5, 2.5) kg, K_d = diag(250, 250) N/m", "F = 50 N",
+                   "Duration T = 3 s", "B_e = 5 N·s/m"):  # fmt: skip
+        assert stated in text, stated
+    assert (list(dac.impedance.M_d), list(dac.impedance.K_d)) == ([2.5] * 2, [250.0] * 2)
+    assert (dac.task.duration, dac.task.force.magnitude, dac.environment.damping) == (3, 50, 5)
+
+
+def test_the_experiment_is_cited_by_its_page_never_by_a_file_users_lack():
+    """No page, config, URDF, example or source file cites a specification outside the
+    repository; ``impedance-lab configs`` describes paper/_base by the experiment page, which
+    the toctree and the reproduction page include."""
+    from impedance_lab.resources import configs_dir, describe_file
+
+    roots = ["README.md", "docs", "configs", "urdf", "examples", "src/impedance_lab"]
+    cited = []
+    for root in roots:
+        path = ROOT / root
+        files = [path] if path.is_file() else [p for p in path.rglob("*") if p.is_file()]
+        for f in files:
+            if f.suffix in {".so", ".png", ".parquet", ".db", ".pyc"} or "_build" in f.parts:
+                continue
+            text = f.read_text(encoding="utf-8", errors="replace")
+            if "shared/spec" in text or "../shared" in text or "paper-experiment" in text:
+                cited.append(str(f.relative_to(ROOT)))
+    assert cited == []
+    assert "docs/experiment.md" in describe_file(configs_dir() / "paper" / "_base.yaml")
+    assert "\nexperiment\n" in _text("docs/index.md")
+    assert "(experiment.md)" in _text("docs/reproduction.md")
