@@ -150,10 +150,17 @@ def _validate_yaml(block: Block, folder: Path, index: int) -> None:
     build_experiment(cfg, str(path))
 
 
+#: (language, text) of the python/bash blocks that already ran, each in its own page's folder:
+#: a block repeated word for word on another page (README's and getting started's first
+#: steps) is the same program and is not run twice.
+_RAN: set[tuple[str, str]] = set()
+
+
 @pytest.mark.parametrize("page", _pages_with_blocks(), ids=lambda p: p.name)
 def test_every_block_of_the_page_runs_or_validates_as_written(page, tmp_path):
     """Each python/bash block of the page exits 0 run in order in one scratch folder outside
-    the checkout, each YAML block passes its loader, and each block not run states why."""
+    the checkout (a block that already ran word for word on another page excepted), each
+    YAML block passes its loader, and each block not run states why."""
     folder = tmp_path / "scratch"
     folder.mkdir()
     assert ROOT not in folder.resolve().parents
@@ -166,6 +173,8 @@ def test_every_block_of_the_page_runs_or_validates_as_written(page, tmp_path):
         if block.lang == "yaml":
             _validate_yaml(block, folder, i)
             continue
+        if (block.lang, block.text) in _RAN and not block.file_name:
+            continue
         if block.lang == "python":
             script = folder / (block.file_name or f"block{i}.py")
             script.write_text(block.text, encoding="utf-8")
@@ -174,6 +183,7 @@ def test_every_block_of_the_page_runs_or_validates_as_written(page, tmp_path):
             if block.file_name:
                 (folder / block.file_name).write_text(block.text, encoding="utf-8")
             _run(["bash", "-e", "-o", "pipefail", "-c", block.text], folder, block.where)
+        _RAN.add((block.lang, block.text))
 
 
 def test_blocks_not_run_are_few_and_each_says_why():
