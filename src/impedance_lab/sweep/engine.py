@@ -39,6 +39,7 @@ import socket
 import sys
 import threading
 import time
+import types
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -380,7 +381,7 @@ def require_main_guard(caller: str, scheduler: str | None = None) -> None:
         return
     if name is None and not getattr(main, "__file__", None):
         return
-    frame = sys._getframe(1)
+    frame: types.FrameType | None = sys._getframe(1)
     while frame is not None and not (
         frame.f_globals is vars(main) and frame.f_code.co_name == "<module>"
     ):
