@@ -764,7 +764,7 @@ def _tune(
 
 
 def _taken_by_another_tune(d: Path, w: Path) -> list[str]:
-    """A tune folder whose tune.yaml records another sampler seed."""
+    """A tune folder whose tune.yaml records another tune, and whose study.db is gone."""
     out = d / "taken"
     out.mkdir()
     (out / "tune.yaml").write_text(
@@ -834,7 +834,7 @@ CASES += [
     ("tune-workers-zero", lambda d, w, g: ["tune", _tune(d), "--out", str(w / "t"),
      "--workers", "0"], "--workers: must be at least 1"),
     ("tune-folder-of-another-tune", lambda d, w, g: _taken_by_another_tune(d, w),
-     "holds another tune (its tune.yaml differs at config)"),
+     "study.db is missing beside the tune's tune.yaml"),
     ("tune-folder-not-a-tune", lambda d, w, g: ["tune", _tune(d), "--out", str(g)],
      "is not a tune folder"),
 ]  # fmt: skip
@@ -2082,3 +2082,276 @@ def test_captured_stderr_takes_what_native_code_writes_to_descriptor_2(capfd):
     assert capfd.readouterr().err == ""
     os.write(2, b"after\n")
     assert capfd.readouterr().err == "after\n"
+
+
+# =========================================================================== tune folders
+# (issue 27, items 1, 3, 4) A damaged tune folder, a study of another experiment, a folder in
+# use: one line naming the file (or the key that changed), exit 2, nothing written or
+# overwritten in the folder, never "internal error", never a study rebuilt silently.
+_TUNE_BODY = (
+    f"config: {DAC}\nset: [task.duration=0.2]\ntrials: 2\nparams:\n"
+    "  controller.Lambda: {low: 10, high: 60}\nscenarios: [{}]\n"
+    "objective: {metric: max_abs_force_error}\n"
+)
+
+
+@pytest.fixture(scope="module")
+def good_study(tmp_path_factory) -> Path:
+    """A real study.db (Optuna's SQLite storage) of the ``_TUNE_BODY`` tune, seed 0, with its
+    fingerprint and two finished trials, as ``impedance-lab tune`` leaves it."""
+    import optuna
+
+    from impedance_lab.tune import load_tune
+    from impedance_lab.tune import folder as tf
+
+    d = tmp_path_factory.mktemp("study")
+    setup = load_tune(_file(d, "tune.yaml", _TUNE_BODY))
+    db = d / "study.db"
+    study = optuna.create_study(
+        storage=f"sqlite:///{db}", study_name="tune", directions=["minimize"]
+    )
+    study.set_user_attr(tf.IN_FLIGHT_KEY, 1)
+    study.set_user_attr(tf.FINGERPRINT_KEY, tf.fingerprint(setup, 0))
+    for value in (1.0, 2.0):
+        trial = study.ask()
+        trial.suggest_float("controller.Lambda", 10, 60)
+        study.tell(trial, value)
+    del study
+    return db
+
+
+def _tune_dir(d: Path, db: Path | None = None, *, db_bytes: bytes | None = None,
+              files: dict[str, str] | None = None) -> Path:
+    """A tune folder ``d/t`` holding a copy of ``db`` (or ``db_bytes``) and ``files``."""
+    out = d / "t"
+    out.mkdir()
+    if db is not None:
+        shutil.copy(db, out / "study.db")
+    if db_bytes is not None:
+        (out / "study.db").write_bytes(db_bytes)
+    for name, text in (files or {}).items():
+        (out / name).write_text(text)
+    return out
+
+
+def _tune_argv(d: Path, out: Path, *extra: str) -> list[str]:
+    return ["tune", _file(d, "tune.yaml", _TUNE_BODY), "--out", str(out), *extra]
+
+
+def _edited_fingerprint(d: Path, db: Path, edit) -> Path:
+    """A copy of ``db`` whose stored fingerprint went through ``edit`` (another experiment)."""
+    import json
+    import sqlite3
+
+    out = _tune_dir(d, db)
+    with sqlite3.connect(out / "study.db") as con:
+        (text,) = con.execute(
+            "SELECT value_json FROM study_user_attributes WHERE key = ?",
+            ("impedance_lab_fingerprint",),
+        ).fetchone()
+        fp = json.loads(text)
+        edit(fp)
+        con.execute(
+            "UPDATE study_user_attributes SET value_json = ? WHERE key = ?",
+            (json.dumps(fp), "impedance_lab_fingerprint"),
+        )
+    con.close()
+    return out
+
+
+def _truncated(d: Path, db: Path) -> Path:
+    data = db.read_bytes()
+    return _tune_dir(d, db_bytes=data[: len(data) // 3])
+
+
+def _overwritten(d: Path, db: Path) -> Path:
+    """The database with its second page and beyond replaced by a repeating pattern."""
+    data = bytearray(db.read_bytes())
+    page = int.from_bytes(data[16:18], "big")
+    data[page:] = (b"\xde\xad\xbe\xef" * len(data))[: len(data) - page]
+    return _tune_dir(d, db_bytes=bytes(data))
+
+
+def _sqlite_of(d: Path, sql: str) -> Path:
+    import sqlite3
+
+    out = d / "t"
+    out.mkdir()
+    con = sqlite3.connect(out / "study.db")
+    con.executescript(sql)
+    con.commit()
+    con.close()
+    return out
+
+
+def _db_with(d: Path, db: Path, sql: str) -> Path:
+    import sqlite3
+
+    out = _tune_dir(d, db)
+    con = sqlite3.connect(out / "study.db")
+    con.executescript(sql)
+    con.commit()
+    con.close()
+    return out
+
+
+def _read_only(path: Path, mode: int) -> Path:
+    path.chmod(mode)
+    return path
+
+
+def _linked(d: Path, target: Path, name: str = "study.db") -> Path:
+    out = _tune_dir(d)
+    os.symlink(target, out / name)
+    return out
+
+
+def _locked_tune(d: Path, db: Path) -> Path:
+    import fcntl
+
+    out = _tune_dir(d, db, files={".lock": "4242\n"})
+    fh = open(out / ".lock")
+    fcntl.flock(fh, fcntl.LOCK_EX)
+    _HELD.append(fh)
+    return out
+
+
+_CSV = "trial,scenario,value\n0,0,1.0\n"
+_TUNE_YAML = "tune: {sampler: {kind: tpe, seed: 0}}\n"
+
+TUNE_FOLDER_CASES = [
+    ("tune-db-random-bytes",
+     lambda d, s: _tune_argv(d, _tune_dir(d, db_bytes=bytes(range(256)) * 64)),
+     "study.db is not an SQLite database"),
+    ("tune-db-truncated", lambda d, s: _tune_argv(d, _truncated(d, s)),
+     "study.db is a damaged SQLite database"),
+    ("tune-db-pages-overwritten", lambda d, s: _tune_argv(d, _overwritten(d, s)),
+     "study.db is a damaged SQLite database"),
+    ("tune-db-empty-beside-tables",
+     lambda d, s: _tune_argv(d, _tune_dir(d, db_bytes=b"", files={"trials.csv": _CSV})),
+     "study.db is empty (0 bytes)"),
+    ("tune-db-missing-beside-tables",
+     lambda d, s: _tune_argv(d, _tune_dir(d, files={"trials.csv": _CSV, "tune.yaml": _TUNE_YAML})),
+     "study.db is missing beside the tune's trials.csv"),
+    ("tune-db-is-a-folder",
+     lambda d, s: _tune_argv(d, (lambda o: ((o / "study.db").mkdir(), o)[1])(_tune_dir(d))),
+     "study.db is a folder, not a file"),
+    ("tune-db-dangling-link",
+     lambda d, s: _tune_argv(d, _linked(d, d / "nowhere.db")),
+     "study.db is a dangling symbolic link"),
+    ("tune-db-link-out-of-folder",
+     lambda d, s: _tune_argv(d, _linked(d, s)),
+     "study.db is a symbolic link"),
+    ("tune-lock-link-out-of-folder",
+     lambda d, s: _tune_argv(d, (lambda o: (os.symlink(d / "elsewhere", o / ".lock"), o)[1])(
+         _tune_dir(d, s))),
+     ".lock is a dangling symbolic link"),
+    ("tune-db-read-only",
+     lambda d, s: _tune_argv(d, (lambda o: (_read_only(o / "study.db", 0o444), o)[1])(
+         _tune_dir(d, s))),
+     "study.db is read-only"),
+    ("tune-folder-read-only",
+     lambda d, s: _tune_argv(d, _read_only(_tune_dir(d, s), 0o555)),
+     "is read-only (the tune folder must be writable"),
+    ("tune-db-not-optuna",
+     lambda d, s: _tune_argv(d, _sqlite_of(d, "CREATE TABLE notes (x TEXT);")),
+     "study.db is an SQLite database but not an Optuna study"),
+    ("tune-db-other-study-name",
+     lambda d, s: _tune_argv(d, _db_with(d, s, "UPDATE studies SET study_name = 'other';")),
+     "holds no study named 'tune' (its studies: 'other')"),
+    ("tune-db-without-fingerprint",
+     lambda d, s: _tune_argv(d, _db_with(d, s, "DELETE FROM study_user_attributes;")),
+     "holds 2 trials but no fingerprint"),
+    ("tune-yaml-corrupt",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s, files={"tune.yaml": "tune: [\n"})),
+     "tune.yaml is damaged (not readable YAML"),
+    ("tune-yaml-a-list",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s, files={"tune.yaml": "- 1\n- 2\n"})),
+     "tune.yaml is damaged (expected a mapping with 'tune:' and 'fingerprint:', got a list)"),
+    ("tune-foreign-file-in-folder",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s, files={"notes.txt": "mine"})),
+     "notes.txt is not a file a tune writes"),
+    ("tune-fingerprint-base-config-edited",
+     lambda d, s: _tune_argv(d, _edited_fingerprint(
+         d, s, lambda fp: fp["config"]["task"].update(duration=0.3))),
+     "is another experiment: config.task.duration differs (0.3 there, 0.2 now)"),
+    ("tune-fingerprint-space-edited",
+     lambda d, s: _tune_argv(d, _edited_fingerprint(
+         d, s, lambda fp: fp["tune"]["params"]["controller.Lambda"].update(high=80.0))),
+     "tune.params.controller.Lambda.high differs (80.0 there, 60.0 now)"),
+    ("tune-fingerprint-other-seed",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s), "--seed", "7"),
+     "tune.sampler.seed differs (0 there, 7 now)"),
+    ("tune-fingerprint-other-version",
+     lambda d, s: _tune_argv(d, _edited_fingerprint(
+         d, s, lambda fp: fp.update(impedance_lab="0.0.1"))),
+     "impedance_lab differs (\"0.0.1\" there"),
+    ("tune-fingerprint-other-scenarios",
+     lambda d, s: _tune_argv(d, _edited_fingerprint(
+         d, s, lambda fp: fp["tune"]["scenarios"].append({"simulation.dt": 0.002}))),
+     "tune.scenarios differs"),
+    ("tune-other-in-flight",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s), "--in-flight", "3"),
+     "in_flight differs (1 there, --in-flight 3 now"),
+    ("tune-in-flight-zero",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s), "--in-flight", "0"),
+     "--in-flight: must be at least 1"),
+    ("tune-folder-in-use",
+     lambda d, s: _tune_argv(d, _locked_tune(d, s)),
+     "is in use by another tune (process 4242)"),
+]  # fmt: skip
+
+
+def test_tune_folder_corpus_is_large():
+    """At least 15 distinct damaged-folder, fingerprint and busy cases."""
+    ids = [c[0] for c in TUNE_FOLDER_CASES]
+    assert len(ids) >= 15 and len(set(ids)) == len(ids)
+
+
+@pytest.mark.parametrize(
+    ("case", "make", "expected"), TUNE_FOLDER_CASES, ids=[c[0] for c in TUNE_FOLDER_CASES]
+)
+def test_damaged_tune_folder_is_one_line_exit_2_and_untouched(
+    case, make, expected, tmp_path, good_study, monkeypatch, capsys
+):
+    """Exit code 2; exactly one stderr line naming the file (or the key that changed); no
+    traceback, never "internal error"; the tune folder and every input byte for byte as they
+    were (nothing written, moved or rebuilt); the working folder empty; within 10 s."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    monkeypatch.delenv("DASK_SCHEDULER_ADDRESS", raising=False)
+    try:
+        argv = make(inputs, good_study)
+        before = _snapshot(inputs)
+        modes = {p: p.lstat().st_mode for p in inputs.rglob("*")}
+        monkeypatch.chdir(work)
+        previous = signal.signal(signal.SIGALRM, _alarm)
+        signal.alarm(10)
+        start = time.monotonic()
+        try:
+            try:
+                code = main(argv)
+            except SystemExit as exc:  # argparse usage errors
+                code = exc.code
+        finally:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, previous)
+        elapsed = time.monotonic() - start
+    finally:
+        while _HELD:
+            _HELD.pop().close()
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert code == 2, err
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("impedance-lab: error:") and "Traceback" not in err
+    assert "internal error" not in err
+    assert expected in lines[0], lines[0]
+    assert elapsed < 10
+    assert _snapshot(work) == {}, "something was written"
+    assert _snapshot(inputs) == before
+    assert {p: p.lstat().st_mode for p in inputs.rglob("*")} == modes
+    for p in inputs.rglob("*"):  # let pytest clean up the read-only cases
+        if not p.is_symlink():
+            p.chmod(p.stat().st_mode | 0o700)

@@ -395,23 +395,38 @@ def _holder(lock: Path) -> int | None:
 
 
 @contextlib.contextmanager
-def _locked(out: Path):
+def _locked(out: Path, busy=None, stale=None):
     """Hold ``out/.lock`` (an advisory lock the system releases when this process ends, even
-    killed): a second sweep into ``out`` at once is refused."""
+    killed): a second sweep into ``out`` at once is refused.
+
+    The file holds the holder's process id while it runs and is emptied when it ends, so a
+    process id found in a lock this process could take is one a killed process left:
+    ``stale(pid)`` is called with it. ``busy(pid)`` makes the error for a lock in use
+    (default :class:`SweepBusy`). The lock file is never followed through a symbolic link.
+    """
     import fcntl
 
     out.mkdir(parents=True, exist_ok=True)
-    fd = os.open(out / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+    fd = os.open(out / ".lock", os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+    held = False
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             text = os.read(fd, 32).decode("ascii", "replace").strip()
-            raise SweepBusy(str(out), int(text) if text.isdigit() else None) from None
+            pid = int(text) if text.isdigit() else None
+            raise (busy(pid) if busy else SweepBusy(str(out), pid)) from None
+        held = True
+        text = os.read(fd, 32).decode("ascii", "replace").strip()
+        if text.isdigit() and stale is not None:
+            stale(int(text))
         os.ftruncate(fd, 0)
-        os.write(fd, f"{os.getpid()}\n".encode("ascii"))
+        os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
         yield
     finally:
+        if held:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, 0)  # ended, not killed: no stale process id left behind
         os.close(fd)
 
 

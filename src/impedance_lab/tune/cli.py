@@ -21,6 +21,17 @@ def add_parser(sub) -> None:
         "(default $DASK_SCHEDULER_ADDRESS, else a local cluster)",
     )
     tu.add_argument("--seed", type=int, help="the sampler's seed (default: the file's)")
+    tu.add_argument(
+        "--in-flight",
+        type=int,
+        help="trials in flight at once (default: one per worker; a resumed study keeps its "
+        "own); a seeded study is repeatable for a given value",
+    )
+    tu.add_argument(
+        "--restart",
+        action="store_true",
+        help="move the study in --out aside (into DIR/previous-<time>/) and start a new one",
+    )
     tu.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
 
 
@@ -36,6 +47,8 @@ def command(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
         seed=args.seed,
         progress=not args.no_progress,
+        in_flight=args.in_flight,
+        restart=args.restart,
     )
     print(
         f"tune: {result.total} trials ({result.ran} run now), {result.infeasible} infeasible; "

@@ -21,8 +21,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
+import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,15 +32,18 @@ from typing import Any
 
 import yaml
 
+from ..exceptions import PluginFailure
 from ..outputs import write_text_atomic
 from ..progress import Progress
 from .objective import judge
 from .spec import TuneError, TuneSetup, TuneSpec, load_tune, prepare
 
-__all__ = ["STUDY_NAME", "TuneResult", "is_feasible", "run_tune"]
+__all__ = ["PLUGIN_STOP_TRIALS", "STUDY_NAME", "TuneResult", "is_feasible", "run_tune"]
 
 #: The study's name inside ``study.db``.
 STUDY_NAME = "tune"
+#: A study stops when a user's plug-in failed in every one of its first this many trials.
+PLUGIN_STOP_TRIALS = 5
 
 
 @dataclass
@@ -66,55 +71,75 @@ class TuneResult:
     written: list[Path]
 
 
-def _identity(spec: TuneSpec, seed: int) -> dict:
-    """What makes two runs the same study (everything but the trial budget)."""
-    data = spec.model_dump(mode="json", by_alias=True)
-    data.pop("trials")
-    data["sampler"]["seed"] = seed
-    return data
+def _derive(seed: int, number: int, what: str) -> int:
+    """A seed in 0…2³²−1 for one draw of one trial: a function of (seed, trial number, what)
+    only, so that a trial draws the same numbers whichever process asks it, first or after
+    a resume."""
+    import numpy as np
+
+    entropy = [seed & 0xFFFFFFFFFFFFFFFF, number, zlib.crc32(what.encode("utf-8"))]
+    return int(np.random.SeedSequence(entropy).generate_state(1)[0])
 
 
-def _difference(old: Any, new: Any, where: str = "") -> str | None:
-    if isinstance(old, dict) and isinstance(new, dict):
-        for key in [*old, *(k for k in new if k not in old)]:
-            sub = f"{where}.{key}" if where else str(key)
-            if key not in old or key not in new:
-                return sub
-            found = _difference(old[key], new[key], sub)
-            if found:
-                return found
-        return None
-    if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
-        for i, (a, b) in enumerate(zip(old, new, strict=True)):
-            found = _difference(a, b, f"{where}[{i}]")
-            if found:
-                return found
-        return None
-    return None if old == new else (where or "(top level)")
+def _make_sampler(kind: str, seed: int, constant_liar: bool):
+    import warnings
+
+    import optuna
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # Optuna's experimental-feature notices
+        if kind == "random":
+            return optuna.samplers.RandomSampler(seed=seed)
+        if kind == "cmaes":
+            return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
+        return optuna.samplers.TPESampler(seed=seed, constant_liar=constant_liar)
 
 
-def _check_folder(out: Path, identity: dict) -> None:
-    existing = out / "tune.yaml"
-    if existing.is_file():
-        old = (yaml.safe_load(existing.read_text(encoding="utf-8")) or {}).get("tune")
-        diff = _difference(old, identity)
-        if diff is not None:
-            raise TuneError(
-                f"{out} holds another tune (its tune.yaml differs at {diff}); choose another --out"
-            )
-    elif out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise TuneError(f"{out} exists and is not a tune folder; choose another --out")
+def _sampler(spec: TuneSpec, seed: int, in_flight: int):
+    """The study's sampler: the tune file's kind, its randomness derived per trial.
 
-
-def _sampler(spec: TuneSpec, seed: int):
+    Each draw (a trial's joint "relative" sample, or one parameter's independent sample) is
+    made by a fresh sampler of the file's kind seeded by :func:`_derive` from (seed, trial
+    number, what is drawn); everything else it uses is the study's history, which
+    the loop makes the same in every run (trials are told in trial order, see
+    :func:`_loop`). So a resumed study asks the very trials an uninterrupted one would,
+    instead of starting the seeded sequence again. TPE runs with the constant liar
+    (running trials count as the worst) when several trials are in flight.
+    """
     import optuna
 
     kind = spec.sampler.kind
-    if kind == "random":
-        return optuna.samplers.RandomSampler(seed=seed)
-    if kind == "cmaes":
-        return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
-    return optuna.samplers.TPESampler(seed=seed)
+    liar = in_flight > 1
+
+    class TrialSeeded(optuna.samplers.BaseSampler):
+        def __init__(self) -> None:
+            self._base = _make_sampler(kind, seed, liar)
+
+        def _at(self, trial, what: str):
+            return _make_sampler(kind, _derive(seed, trial.number, what), liar)
+
+        def infer_relative_search_space(self, study, trial):
+            return self._at(trial, "relative").infer_relative_search_space(study, trial)
+
+        def sample_relative(self, study, trial, search_space):
+            inner = self._at(trial, "relative")
+            inner.infer_relative_search_space(study, trial)  # TPE keeps its groups from it
+            return inner.sample_relative(study, trial, search_space)
+
+        def sample_independent(self, study, trial, param_name, param_distribution):
+            inner = self._at(trial, f"param:{param_name}")
+            return inner.sample_independent(study, trial, param_name, param_distribution)
+
+        def before_trial(self, study, trial) -> None:
+            self._base.before_trial(study, trial)
+
+        def after_trial(self, study, trial, state, values) -> None:
+            self._base.after_trial(study, trial, state, values)
+
+        def reseed_rng(self) -> None:  # the seeds are derived per trial: nothing to reseed
+            pass
+
+    return TrialSeeded()
 
 
 def _suggest(trial, setup: TuneSetup) -> dict[str, float]:
@@ -128,7 +153,6 @@ def _suggest(trial, setup: TuneSetup) -> dict[str, float]:
         else:
             values[d.name] = trial.suggest_float(d.name, p.low, p.high, log=p.log)
     return values
-
 
 class _Bar(Progress):
     """The tune's progress: trials, with the best value so far and the infeasible count."""
@@ -191,6 +215,8 @@ def run_tune(
     progress: bool = True,
     base_dir: str | Path | None = None,
     announce: Callable[[str], None] | None = None,
+    in_flight: int | None = None,
+    restart: bool = False,
 ) -> TuneResult:
     """Tune a config's gains: run trials until ``trials`` have finished in ``out``'s study.
 
@@ -205,18 +231,33 @@ def run_tune(
         seed: The sampler's seed (default: the tune file's ``sampler.seed``).
         progress: Show progress on stderr.
         base_dir: Folder relative paths are resolved against (for a TuneSpec).
-        announce: Called with one-line messages (default print to stderr when ``progress``).
+        announce: Called with one-line messages and warnings (default: stderr; progress
+            lines only when ``progress``).
+        in_flight: Trials in flight at once (default: one per worker; a resumed study keeps
+            the number it was started with). A seeded study is repeatable for a given value.
+        restart: Move a study already in ``out`` aside (into ``out/previous-<UTC time>/``)
+            and start a new one.
 
     Raises:
-        TuneError: An invalid tune file, option or folder (nothing has been written).
+        TuneError: An invalid tune file, option or folder, a damaged folder, a folder in use
+            by another tune, or a study of another experiment (nothing has been written).
+        PluginFailure: A user's plug-in failed in every one of the first
+            :data:`PLUGIN_STOP_TRIALS` trials this run told (the study keeps them).
     """
-    say = announce or (
-        (lambda m: print(m, file=sys.stderr, flush=True)) if progress else (lambda m: None)
-    )
+    from ..sweep.engine import _client, _holder, _locked
+    from . import folder as tf
+
+    def _stderr(m: str) -> None:
+        print(m, file=sys.stderr, flush=True)
+
+    warn = announce or _stderr
+    say = announce or (_stderr if progress else (lambda m: None))
     if trials is not None and trials < 1:
         raise TuneError(f"--trials: must be at least 1 (got {trials})")
     if workers is not None and workers < 1:
         raise TuneError(f"--workers: must be at least 1 (got {workers})")
+    if in_flight is not None and in_flight < 1:
+        raise TuneError(f"--in-flight: must be at least 1 (got {in_flight})")
     setup = (
         prepare(tune, base_dir or ".", "<TuneSpec>")
         if isinstance(tune, TuneSpec)
@@ -226,39 +267,94 @@ def run_tune(
     target = trials if trials is not None else spec.trials
     seed = spec.sampler.seed if seed is None else seed
     out = Path(out)
-    identity = _identity(spec, seed)
-    _check_folder(out, identity)
     try:
         import optuna
     except ImportError:
         raise TuneError(
             "impedance-lab tune needs Optuna: pip install 'impedance_lab[tune]'"
         ) from None
-    from optuna.trial import TrialState
 
+    # Everything below, up to the lock, only reads.
+    fingerprint = tf.fingerprint(setup, seed)
+    db_path = out / "study.db"
+    if restart:
+        tf._check_entries(out)  # a damaged study may be moved aside, but never through a link
+        state = tf.FolderState()
+    else:
+        state = tf.inspect_folder(out, fingerprint)
+        tf.check_in_flight(db_path, state.in_flight, in_flight)
+    pid = _holder(out / ".lock") if out.is_dir() else None
+    if pid is not None:
+        raise tf.TuneBusy(out, pid if pid > 0 else None)
+    needs_cluster = restart or state.deferred or state.complete < target
+    cluster = _client(workers, scheduler) if needs_cluster else None
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    out.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(
-        out / "tune.yaml",
-        yaml.safe_dump(
-            {"tune": identity, "source": str(setup.path or "<TuneSpec>")}, sort_keys=False
-        ),
-    )
+    with cluster or contextlib.nullcontext() as client:
+        n_workers = (
+            max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1) if client else 1
+        )
+
+        def busy(holder: int | None) -> Exception:
+            return tf.TuneBusy(out, holder)
+
+        def stale(holder: int) -> None:
+            warn(
+                f"tune: warning: {out}/.lock was left by process {holder}, which is no longer "
+                "running (killed?); taking the folder over"
+            )
+
+        with _locked(out, busy=busy, stale=stale):
+            if restart:
+                aside = tf.move_aside(out)
+                if aside is not None:
+                    say(f"tune: --restart: the previous study of {out} is now in {aside}")
+            # Under the lock: the folder may have changed since it was read.
+            state = tf.inspect_folder(out, fingerprint)
+            if state.deferred:
+                state = tf.read_study(db_path, "rw")
+                if state.fingerprint is not None and tf.difference(state.fingerprint, fingerprint):
+                    raise tf.TuneMismatch(
+                        db_path, *tf.difference(state.fingerprint, fingerprint)
+                    )
+            tf.check_in_flight(db_path, state.in_flight, in_flight)
+            flight = state.in_flight or in_flight or (workers or n_workers)
+            return _run_locked(
+                out, setup, fingerprint, seed, target, flight, client, progress, say
+            )
+
+
+def _run_locked(out, setup, fingerprint, seed, target, flight, client, progress, say):
+    """The tune in its locked folder: open (or create) the study, run, write the outputs."""
+    import optuna
+
+    from . import folder as tf
+
+    spec = setup.spec
     storage = _storage(out)
     n_obj = len(spec.objectives())
     study = optuna.create_study(
         storage=storage,
         study_name=STUDY_NAME,
         directions=["minimize"] * n_obj,
-        sampler=_sampler(spec, seed),
+        sampler=_sampler(spec, seed, flight),
         load_if_exists=True,
     )
-    study_id = storage.get_study_id_from_name(STUDY_NAME)
-    for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING, TrialState.WAITING)):
-        trial_id = storage.get_trial_id_from_study_id_trial_number(study_id, t.number)
-        storage.set_trial_user_attr(trial_id, "interrupted", True)
-        storage.set_trial_state_values(trial_id, TrialState.FAIL)
-    counted, infeasible = _finished(study)
+    if tf.FINGERPRINT_KEY not in study.user_attrs:  # a new study (or one created, then killed)
+        study.set_user_attr(tf.IN_FLIGHT_KEY, flight)
+        study.set_user_attr(tf.FINGERPRINT_KEY, fingerprint)
+    write_text_atomic(
+        out / "tune.yaml",
+        yaml.safe_dump(
+            {
+                "tune": fingerprint["tune"],
+                "in_flight": flight,
+                "source": str(setup.path or "<TuneSpec>"),
+                "fingerprint": fingerprint,
+            },
+            sort_keys=False,
+        ),
+    )
+    counted, _ = _finished(study)
     before = len(counted)
     if before:
         say(f"tune: {before} of {target} trials already done in {out}")
@@ -266,7 +362,7 @@ def run_tune(
     ran = 0
     try:
         if before < target:
-            ran = _loop(study, setup, target - before, workers, scheduler, bar, n_obj, storage)
+            ran = _loop(study, setup, target, flight, client, bar, n_obj, storage, out)
     finally:
         bar.close()
         from .tables import write_tables
@@ -289,82 +385,155 @@ def run_tune(
     )
 
 
-def _loop(study, setup: TuneSetup, n_new: int, workers, scheduler, bar, n_obj, storage) -> int:
+class _StudyStopped(PluginFailure):
+    """A user's plug-in that failed in every one of the first trials: the study stops."""
+
+    def __init__(self, message: str, plugin: str, hook: str, frames_text: str = "") -> None:
+        super().__init__(message, plugin, hook)
+        self.frames_text = frames_text
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.plugin, self.hook, self.frames_text))
+
+    def format_frames(self) -> str:
+        return self.frames_text
+
+
+def _plugin_failure(rows: list[dict]) -> dict | None:
+    """The first plug-in failure among a trial's rows (None if no cell failed in a plug-in)."""
+    for row in rows:
+        failure = row.get("plugin_failure")
+        if isinstance(failure, dict):
+            return failure
+    return None
+
+
+def _loop(study, setup: TuneSetup, target: int, flight: int, client, bar, n_obj, storage, out):
+    """Ask, run and tell until ``target`` trials are finished; returns how many were told.
+
+    * **Window.** At most ``flight`` trials are open (asked, not yet told). Trials are told in
+      trial order: trial n is told when it and every earlier trial have finished, and trial
+      n + ``flight`` is asked right after. So the sampler sees the same history at every ask
+      (trials 0…n told, the rest of the window running) whatever the workers' timing, and a
+      seeded study is repeatable for a given ``flight``.
+    * **Durability.** A trial's rows are stored with it (a user attribute) the moment its last
+      cell returns, told or not: an interruption loses no finished trial. Trials still open
+      are left RUNNING with their parameters in ``study.db``.
+    * **Resume.** A RUNNING trial found at the start is taken back into the window, in trial
+      order, with its stored parameters (a parameter its asking process did not store yet is
+      drawn again from the same derived seed, so it is the same): its stored rows are used,
+      or its cells run again. No trial is asked twice and none is added.
+    * **A failing plug-in.** When each of the first :data:`PLUGIN_STOP_TRIALS` trials told
+      here has a cell whose user plug-in failed, the study stops with that plug-in's error.
+    """
     from dask.distributed import as_completed
+    from optuna.trial import TrialState
 
     from ..resources import data_root
-    from ..sweep.engine import _client
     from .worker import run_trial_cell
 
     root = str(data_root())
     source = str(setup.config_path)
     n_scen = len(setup.scenario_sets)
     study_id = storage.get_study_id_from_name(STUDY_NAME)
-    asked = told = 0
+    complete = len(_finished(study)[0])
     infeasible = len(_finished(study)[1])
-    with _client(workers, scheduler) as client:
-        n_workers = max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1)
-        in_flight = max(1, min(workers or n_workers, n_workers))
-        queue = as_completed()
-        open_trials: dict[int, tuple[Any, dict[int, dict]]] = {}
-        futures = []
+    stop_after = min(PLUGIN_STOP_TRIALS, target - complete)
+    plugin_flags: list[dict | None] = []
+    queue = as_completed()
+    window: dict[int, dict[int, dict]] = {}  # trial number -> scenario -> row
+    futures: list = []
+    told = 0
 
-        def ask() -> None:
-            nonlocal asked
-            trial = study.ask()
-            values = _suggest(trial, setup)
-            open_trials[trial.number] = (trial, {})
-            asked += 1
-            for s in range(n_scen):
+    def trial_id(number: int) -> int:
+        return storage.get_trial_id_from_study_id_trial_number(study_id, number)
+
+    def submit(number: int, values: dict[str, float]) -> None:
+        window[number] = {}
+        for s in range(n_scen):
+            try:
+                raw = setup.trial_raw(values, s)
+            except Exception as exc:  # cannot even form the config: an infeasible cell
+                row = {"trial": number, "scenario": s, "status": "error"}
+                row["reason"] = " ".join(str(exc).split())
+                window[number][s] = row
+                continue
+            f = client.submit(run_trial_cell, number, s, raw, source, root, pure=False, retries=2)
+            f.cell = (number, s)
+            futures.append(f)
+            queue.add(f)
+        if len(window[number]) == n_scen:
+            store(number)
+
+    def store(number: int) -> None:
+        rows = [window[number][s] for s in range(n_scen)]
+        storage.set_trial_user_attr(trial_id(number), "rows", rows)
+
+    # Trials a previous run left open, taken back in trial order.
+    for t in sorted(
+        study.get_trials(deepcopy=False, states=(TrialState.RUNNING, TrialState.WAITING)),
+        key=lambda t: t.number,
+    ):
+        if complete + len(window) >= target:
+            break  # beyond this run's budget: left as they are for a later, larger one
+        values = dict(t.params)
+        if any(d.name not in values for d in setup.dimensions):
+            import optuna
+
+            study._thread_local.cached_all_trials = None
+            values = _suggest(optuna.trial.Trial(study, t._trial_id), setup)
+        rows = t.user_attrs.get("rows")
+        if isinstance(rows, list) and len(rows) == n_scen:
+            window[t.number] = {s: rows[s] for s in range(n_scen)}
+        else:
+            submit(t.number, {d.name: values[d.name] for d in setup.dimensions})
+
+    try:
+        while complete < target:
+            while len(window) < flight and complete + len(window) < target:
+                trial = study.ask()
+                submit(trial.number, _suggest(trial, setup))
+            head = min(window)
+            if len(window[head]) < n_scen:
+                future = next(queue)
+                number, s = future.cell
                 try:
-                    raw = setup.trial_raw(values, s)
-                except Exception as exc:  # cannot even form the config: an infeasible cell
-                    row = {"trial": trial.number, "scenario": s, "status": "error"}
-                    row["reason"] = " ".join(str(exc).split())
-                    open_trials[trial.number][1][s] = row
-                    continue
-                f = client.submit(
-                    run_trial_cell, trial.number, s, raw, source, root, pure=False, retries=2
-                )
-                f.cell = (trial.number, s)
-                futures.append(f)
-                queue.add(f)
-
-        try:
-            while asked < min(in_flight, n_new):
-                ask()
-            # A trial whose every cell failed before submission is complete already.
-            while told < n_new:
-                ready = [n for n, (_, rows) in open_trials.items() if len(rows) == n_scen]
-                if not ready:
-                    future = next(queue)
-                    number, s = future.cell
-                    try:
-                        row = future.result()
-                    except Exception as exc:  # the task failed even after retries
-                        row = {"trial": number, "scenario": s, "status": "error"}
-                        row["reason"] = (
-                            f"task failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
-                        )
-                    open_trials[number][1][s] = row
-                    continue
-                for number in ready:
-                    trial, rows = open_trials.pop(number)
-                    ordered = [rows[s] for s in range(n_scen)]
-                    verdict = judge(setup.spec, ordered)
-                    trial_id = storage.get_trial_id_from_study_id_trial_number(study_id, number)
-                    storage.set_trial_user_attr(trial_id, "rows", ordered)
-                    if verdict.values is None:
-                        storage.set_trial_user_attr(trial_id, "reason", verdict.reason)
-                        study.tell(trial, [math.inf] * n_obj)
-                        infeasible += 1
-                    else:
-                        study.tell(trial, list(verdict.values))
-                    told += 1
-                    bar.update(_best_text(study, n_obj), infeasible)
-                    if asked < n_new:
-                        ask()
-        finally:
-            for f in futures:
-                f.cancel()
+                    row = future.result()
+                except Exception as exc:  # the task failed even after retries
+                    row = {"trial": number, "scenario": s, "status": "error"}
+                    row["reason"] = (
+                        f"task failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
+                    )
+                if number in window:
+                    window[number][s] = row
+                    if len(window[number]) == n_scen:
+                        store(number)
+                continue
+            got = window.pop(head)
+            rows = [got[s] for s in range(n_scen)]
+            verdict = judge(setup.spec, rows)
+            if verdict.values is None:
+                storage.set_trial_user_attr(trial_id(head), "reason", verdict.reason)
+                study.tell(head, [math.inf] * n_obj)
+                infeasible += 1
+            else:
+                study.tell(head, list(verdict.values))
+            complete += 1
+            told += 1
+            bar.update(_best_text(study, n_obj), infeasible)
+            if len(plugin_flags) < stop_after:
+                plugin_flags.append(_plugin_failure(rows))
+                if len(plugin_flags) == stop_after and all(plugin_flags):
+                    first = plugin_flags[0]
+                    raise _StudyStopped(
+                        f"tune stopped: a user's plug-in failed in every one of the first "
+                        f"{stop_after} trials (they are kept in {out / 'study.db'}): "
+                        f"{first['message']}",
+                        first.get("plugin", ""),
+                        first.get("hook", ""),
+                        first.get("frames", ""),
+                    )
+    finally:
+        for f in futures:
+            f.cancel()
     return told

@@ -29,10 +29,12 @@ def run_trial_cell(
 
     Returns:
         ``trial``, ``scenario``, every metric of :class:`~impedance_lab.metrics.Metrics`,
-        ``wall_s`` (the cell's wall time [s]) and ``worker`` (host:pid).
+        ``wall_s`` (the cell's wall time [s]) and ``worker`` (host:pid); a cell whose user
+        plug-in failed also has ``plugin_failure`` (its message, plug-in, hook and the
+        user's own traceback frames as text).
     """
     from ..config import build_experiment
-    from ..exceptions import ImpedanceLabError
+    from ..exceptions import ImpedanceLabError, PluginFailure
     from ..metrics import compute_metrics
     from ..resources import data_root as local_root
     from ..sweep.engine import _translate
@@ -45,6 +47,14 @@ def run_trial_cell(
         cfg = cached_config(raw, source)
         experiment = build_experiment(cfg, source, robot_cache=worker_robot_cache())
         row.update(compute_metrics(experiment.run()).as_dict())
+    except PluginFailure as exc:  # the user's plug-in: the driver may stop the study
+        row.update(status="error", reason=" ".join(str(exc).split()))
+        row["plugin_failure"] = {
+            "message": " ".join(str(exc).split()),
+            "plugin": exc.plugin,
+            "hook": exc.hook,
+            "frames": exc.format_frames(),
+        }
     except ImpedanceLabError as exc:
         row.update(status="error", reason=" ".join(str(exc).split()))
     except Exception as exc:  # a bug or a plug-in's own failure: the study goes on
