@@ -2101,8 +2101,8 @@ def good_study(tmp_path_factory) -> Path:
     fingerprint and two finished trials, as ``impedance-lab tune`` leaves it."""
     import optuna
 
-    from impedance_lab.tune import load_tune
     from impedance_lab.tune import folder as tf
+    from impedance_lab.tune import load_tune
 
     d = tmp_path_factory.mktemp("study")
     setup = load_tune(_file(d, "tune.yaml", _TUNE_BODY))
@@ -2120,8 +2120,13 @@ def good_study(tmp_path_factory) -> Path:
     return db
 
 
-def _tune_dir(d: Path, db: Path | None = None, *, db_bytes: bytes | None = None,
-              files: dict[str, str] | None = None) -> Path:
+def _tune_dir(
+    d: Path,
+    db: Path | None = None,
+    *,
+    db_bytes: bytes | None = None,
+    files: dict[str, str] | None = None,
+) -> Path:
     """A tune folder ``d/t`` holding a copy of ``db`` (or ``db_bytes``) and ``files``."""
     out = d / "t"
     out.mkdir()
@@ -2296,6 +2301,13 @@ TUNE_FOLDER_CASES = [
     ("tune-in-flight-zero",
      lambda d, s: _tune_argv(d, _tune_dir(d, s), "--in-flight", "0"),
      "--in-flight: must be at least 1"),
+    ("tune-restart-through-a-linked-lock",
+     lambda d, s: _tune_argv(d, (lambda o: (os.symlink(d / "elsewhere", o / ".lock"), o)[1])(
+         _tune_dir(d, s)), "--restart"),
+     ".lock is a dangling symbolic link"),
+    ("tune-restart-of-a-foreign-folder",
+     lambda d, s: _tune_argv(d, _tune_dir(d, s, files={"notes.txt": "mine"}), "--restart"),
+     "notes.txt is not a file a tune writes"),
     ("tune-folder-in-use",
      lambda d, s: _tune_argv(d, _locked_tune(d, s)),
      "is in use by another tune (process 4242)"),

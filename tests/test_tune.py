@@ -478,3 +478,229 @@ def test_the_deflection_of_each_axis_is_an_objective_metric():
     assert "deflection" not in OBJECTIVE_METRICS
     columns = _columns(load_tune("tuned_comparison/dac"))
     assert "deflection_max_x" in columns and "deflection" not in columns
+
+
+# --------------------------------------------------------------------------- issue 27 / 28:
+# one study per folder, resumes that replay nothing, trials in flight. These share one real
+# cluster (`dask scheduler` + two `dask worker`s on 127.0.0.1), kept warm for the module.
+_COLS = ("trial", "scenario", "value", "controller.K1", "controller.Lambda", "status")
+_CHAIN_TRIALS = 14  # past TPE's 10 random start-up trials: the model and the liar both act
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    """A real two-worker Dask cluster on 127.0.0.1 (its address), ended by PID afterwards."""
+    with _real_cluster(tmp_path_factory.mktemp("cluster")) as (address, _):
+        yield address
+
+
+def _chain_file(tmp_path: Path) -> Path:
+    """The small DAC tune, TPE, 14 trials, two scenarios."""
+    return _small(tmp_path, trials=_CHAIN_TRIALS, sampler="tpe")
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory, cluster):
+    """The chain tune run once, uninterrupted, on the cluster with two trials in flight:
+    its table's rows (trial, scenario, value, parameters, status)."""
+    d = tmp_path_factory.mktemp("reference")
+    run_tune(_chain_file(d), d / "out", scheduler=cluster, in_flight=2, progress=False)
+    _REFERENCE_DB.append(d / "out" / "study.db")
+    return _key_rows(d / "out")
+
+
+_REFERENCE_DB: list[Path] = []  # the reference study's database (set by the fixture)
+
+
+def _key_rows(out: Path) -> list[tuple]:
+    return [tuple(r[c] for c in _COLS) for r in _rows(out)]
+
+
+def _complete(out: Path) -> int:
+    try:
+        with sqlite3.connect(f"file:{out / 'study.db'}?mode=ro", uri=True, timeout=1) as db:
+            return db.execute("SELECT count(*) FROM trials WHERE state = 'COMPLETE'").fetchone()[0]
+    except sqlite3.Error:
+        return 0
+
+
+def _tune_proc(path: Path, out: Path, address: str, *extra: str) -> subprocess.Popen:
+    cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
+    return subprocess.Popen(
+        [*cmd, "--scheduler", address, "--no-progress", *extra],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _interrupt_at(proc: subprocess.Popen, out: Path, done: int, signum: int) -> str:
+    """Send ``signum`` once ``done`` trials are finished in ``out``; the process's stderr."""
+    deadline = time.monotonic() + 300
+    while proc.poll() is None and _complete(out) < done and time.monotonic() < deadline:
+        time.sleep(0.05)
+    if proc.poll() is None:
+        proc.send_signal(signum)
+    _, err = proc.communicate(timeout=120)
+    return err
+
+
+def test_interrupted_and_resumed_study_equals_the_uninterrupted_one(tmp_path, cluster, reference):
+    """Two trials in flight on a real two-worker cluster, interrupted four times (Ctrl-C
+    after 2 finished trials, kill -9 after 5, SIGTERM after 8, kill -9 after 10) and resumed
+    each time: the final study equals, trial for trial, the same study run uninterrupted
+    (same parameters, same values, same statuses); every trial is one row per scenario,
+    numbered 0…13 with no gap (no trial added, none replayed); each resume after a kill -9
+    warns that it takes over the dead process's lock, the others do not."""
+    path, out = _chain_file(tmp_path), tmp_path / "out"
+    errs = []
+    for done, signum, code in ((2, 2, 130), (5, 9, -9), (8, 15, 143), (10, 9, -9)):
+        proc = _tune_proc(path, out, cluster)
+        errs.append(_interrupt_at(proc, out, done, signum))
+        assert proc.returncode == code, errs[-1]
+        assert "Traceback" not in errs[-1]
+    last = _tune_proc(path, out, cluster)
+    _, err = last.communicate(timeout=300)
+    errs.append(err)
+    assert last.returncode == 0, err
+    assert _key_rows(out) == reference
+    with sqlite3.connect(out / "study.db") as db:
+        states = db.execute("SELECT number, state FROM trials ORDER BY number").fetchall()
+    assert states == [(n, "COMPLETE") for n in range(_CHAIN_TRIALS)]
+    taken_over = ["taking the folder over" in e for e in errs]
+    assert taken_over == [False, False, True, False, True]
+
+
+def _reset_trial(db_path: Path, number: int, drop_param: str | None, keep_rows: bool) -> None:
+    """Make trial ``number`` (and every later one) of a finished study look as a kill -9 left
+    it: RUNNING, untold; optionally one parameter not stored yet, optionally its rows not."""
+    with sqlite3.connect(db_path) as db:
+        ids = [i for (i,) in db.execute("SELECT trial_id FROM trials WHERE number >= ?", (number,))]
+        head = db.execute("SELECT trial_id FROM trials WHERE number = ?", (number,)).fetchone()[0]
+        later = [i for i in ids if i != head]
+        marks = ",".join("?" * len(later))
+        for table in ("trial_values", "trial_params", "trial_user_attributes",
+                      "trial_system_attributes", "trial_intermediate_values"):  # fmt: skip
+            db.execute(f"DELETE FROM {table} WHERE trial_id IN ({marks})", later)
+        db.execute(f"DELETE FROM trials WHERE trial_id IN ({marks})", later)
+        db.execute("DELETE FROM trial_values WHERE trial_id = ?", (head,))
+        db.execute(
+            "UPDATE trials SET state = 'RUNNING', datetime_complete = NULL WHERE trial_id = ?",
+            (head,),
+        )
+        db.execute("DELETE FROM trial_user_attributes WHERE trial_id = ? AND key = 'reason'",
+                   (head,))  # fmt: skip
+        if not keep_rows:
+            db.execute("DELETE FROM trial_user_attributes WHERE trial_id = ?", (head,))
+        if drop_param:
+            db.execute(
+                "DELETE FROM trial_params WHERE trial_id = ? AND param_name = ?",
+                (head, drop_param),
+            )
+
+
+@pytest.mark.parametrize(
+    ("number", "drop_param", "keep_rows"),
+    [(12, "controller.Lambda", False), (11, None, True), (3, None, False)],
+    ids=["killed-between-two-parameters", "killed-between-rows-and-tell", "killed-in-startup"],
+)
+def test_kill_points_inside_a_trial_resume_to_the_same_study(
+    tmp_path, cluster, reference, number, drop_param, keep_rows
+):
+    """A study cut as a kill -9 would leave it at a point inside one trial (asked, one of
+    its two parameters not yet stored; all its rows stored but not yet told; asked, nothing
+    run), then resumed: the resume re-draws the missing parameter from the same derived
+    seed, tells stored rows without running them again, and ends equal, trial for trial, to
+    the uninterrupted study."""
+    import shutil
+
+    out = tmp_path / "out"
+    out.mkdir()
+    shutil.copy(_REFERENCE_DB[0], out / "study.db")
+    _reset_trial(out / "study.db", number, drop_param, keep_rows)
+    result = run_tune(_chain_file(tmp_path), out, scheduler=cluster, progress=False)
+    assert result.ran == _CHAIN_TRIALS - number
+    assert _key_rows(out) == reference
+
+
+def test_a_second_tune_into_a_running_ones_folder_is_refused(tmp_path, cluster, reference):
+    """While a tune runs into DIR, a second `tune` into DIR is refused with one line naming
+    the first one's process (exit 2), and writes nothing; the first finishes with all its
+    trials, each once, equal to the same study run alone."""
+    path, out = _chain_file(tmp_path), tmp_path / "out"
+    first = _tune_proc(path, out, cluster)
+    deadline = time.monotonic() + 300
+    while first.poll() is None and _complete(out) < 1 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert first.poll() is None
+    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name != "study.db"}
+    second = subprocess.run(
+        [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out),
+         "--scheduler", cluster, "--no-progress"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    lines = second.stderr.strip().splitlines()
+    assert second.returncode == 2 and len(lines) == 1, second.stderr
+    assert f"is in use by another tune (process {first.pid})" in lines[0]
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name in before} == before
+    _, err = first.communicate(timeout=300)
+    assert first.returncode == 0, err
+    assert _key_rows(out) == reference
+
+
+def test_restart_moves_the_old_study_aside(tmp_path, cluster):
+    """A resume with another seed is refused (exit 2, naming tune.sampler.seed); with
+    --restart the old study, tables and best.yaml move, byte for byte, into
+    DIR/previous-<time>/, and a new study of the new seed starts in DIR."""
+    path, out = _small(tmp_path, trials=2), tmp_path / "out"
+    run_tune(path, out, scheduler=cluster, progress=False)
+    old = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file() and p.name != ".lock"}
+    with pytest.raises(Exception, match=r"tune\.sampler\.seed differs \(3 there, 4 now\)"):
+        run_tune(path, out, scheduler=cluster, seed=4, progress=False)
+    result = run_tune(path, out, scheduler=cluster, seed=4, restart=True, progress=False)
+    assert result.total == 2 == result.ran
+    (aside,) = [p for p in out.iterdir() if p.name.startswith("previous-")]
+    assert {p.name: p.read_bytes() for p in aside.iterdir()} == old
+    new = yaml.safe_load((out / "tune.yaml").read_text())
+    assert new["fingerprint"]["tune"]["sampler"]["seed"] == 4
+
+
+_FAILING_CONTROLLER = """
+from impedance_lab.controllers import Controller
+
+
+class Bad(Controller):
+    name = "bad"
+
+    def compute(self, sample, target):
+        raise RuntimeError("bad gain table")
+"""
+
+
+def test_a_plugin_failing_in_every_first_trial_stops_the_study(tmp_path, cluster):
+    """A user's controller that raises in compute() on every trial: the study stops after
+    the first PLUGIN_STOP_TRIALS trials (of a 40-trial budget) with exit 4 and one line
+    naming the plug-in's error; those trials are kept, infeasible, in study.db."""
+    from impedance_lab.tune.engine import PLUGIN_STOP_TRIALS
+
+    (tmp_path / "plug.py").write_text(_FAILING_CONTROLLER)
+    (tmp_path / "exp.yaml").write_text(
+        f"extends: {CONFIGS / 'paper' / '_base.yaml'}\ncontroller: {{kind: './plug.py:Bad'}}\n"
+        "task: {duration: 0.05, position: {duration: 3.0}, force: {duration: 3.0}}\n"
+    )
+    path = _tune_file(
+        tmp_path,
+        "config: exp.yaml\ntrials: 40\nparams:\n  task.force.magnitude: {low: 10, high: 50}\n"
+        "scenarios: [{}]\nobjective: {metric: max_abs_force_error}\nsampler: {kind: random}\n",
+    )
+    out = tmp_path / "out"
+    proc = subprocess.run(
+        [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out),
+         "--scheduler", cluster, "--no-progress", "--in-flight", "1"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 4, proc.stderr
+    assert "a user's plug-in failed in every one of the first 5 trials" in lines[0]
+    assert "bad gain table" in lines[0] and "Traceback" not in proc.stderr
+    assert _complete(out) == PLUGIN_STOP_TRIALS == 5

@@ -3,15 +3,18 @@
 * **Cluster.** The sweep's (:func:`impedance_lab.sweep.engine._client`): an embedded
   LocalCluster on 127.0.0.1 (one single-threaded worker process per core, ended by their ids),
   or ``scheduler="tcp://host:8786"`` / ``DASK_SCHEDULER_ADDRESS``.
-* **In flight.** As many trials as workers are asked at once; each trial's scenarios are one
-  Dask task each. With one worker, trials run one after another, so a seeded study is
-  repeatable.
+* **In flight.** ``in_flight`` trials are open at once (default: one per worker), each
+  trial's scenarios one Dask task each; they are told in trial order (:func:`_loop`), and
+  each trial's randomness is derived from (seed, trial number) (:func:`_sampler`), so a
+  seeded study is repeatable for a given ``in_flight``, whatever the workers' timing.
 * **Storage.** The study is Optuna's RDB storage on SQLite, ``DIR/study.db``. A trial's rows
-  (one per scenario, every metric) are stored with it as user attributes before it is told:
-  the database alone holds everything, and the tables are rebuilt from it.
+  (one per scenario, every metric) are stored with it as user attributes as soon as its last
+  cell returns, before it is told: the database alone holds everything, and the tables are
+  rebuilt from it. ``study.db`` also holds the study's fingerprint and ``in_flight``
+  (:mod:`.folder`); ``DIR`` is locked while a tune runs into it.
 * **Resume.** Rerunning into ``DIR`` continues until ``trials`` trials have finished in total.
-  A trial left running by an interrupted run (Ctrl-C, SIGTERM, a killed driver) is closed as
-  failed with ``interrupted`` set and is not counted; finished trials are never rerun.
+  Trials an interrupted run (Ctrl-C, SIGTERM, kill -9) left open are taken back with their
+  parameters, so nothing is replayed: the resumed study equals an uninterrupted one.
 * **Infeasible.** A trial any of whose scenarios does not end ``ok`` (or breaks a
   ``constraints.max`` bound) is stored with its ``reason`` (a user attribute) and told
   +∞ for every objective: the sampler learns to avoid its region (TPE ranks it among the
@@ -28,7 +31,6 @@ import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import yaml
 
@@ -154,6 +156,7 @@ def _suggest(trial, setup: TuneSetup) -> dict[str, float]:
             values[d.name] = trial.suggest_float(d.name, p.low, p.high, log=p.log)
     return values
 
+
 class _Bar(Progress):
     """The tune's progress: trials, with the best value so far and the infeasible count."""
 
@@ -278,7 +281,7 @@ def run_tune(
     fingerprint = tf.fingerprint(setup, seed)
     db_path = out / "study.db"
     if restart:
-        tf._check_entries(out)  # a damaged study may be moved aside, but never through a link
+        tf.check_entries(out, restart=True)  # a damaged study may be moved aside
         state = tf.FolderState()
     else:
         state = tf.inspect_folder(out, fingerprint)
@@ -310,17 +313,14 @@ def run_tune(
                     say(f"tune: --restart: the previous study of {out} is now in {aside}")
             # Under the lock: the folder may have changed since it was read.
             state = tf.inspect_folder(out, fingerprint)
-            if state.deferred:
+            if state.deferred:  # a hot journal: read again by a writer, which rolls it back
                 state = tf.read_study(db_path, "rw")
-                if state.fingerprint is not None and tf.difference(state.fingerprint, fingerprint):
-                    raise tf.TuneMismatch(
-                        db_path, *tf.difference(state.fingerprint, fingerprint)
-                    )
+                diff = tf.difference(state.fingerprint, fingerprint) if state.fingerprint else None
+                if diff is not None:
+                    raise tf.TuneMismatch(db_path, *diff)
             tf.check_in_flight(db_path, state.in_flight, in_flight)
             flight = state.in_flight or in_flight or (workers or n_workers)
-            return _run_locked(
-                out, setup, fingerprint, seed, target, flight, client, progress, say
-            )
+            return _run_locked(out, setup, fingerprint, seed, target, flight, client, progress, say)
 
 
 def _run_locked(out, setup, fingerprint, seed, target, flight, client, progress, say):

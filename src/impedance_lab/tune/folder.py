@@ -38,10 +38,13 @@ __all__ = [
     "TuneBusy",
     "TuneFolderDamaged",
     "TuneMismatch",
+    "check_entries",
+    "check_in_flight",
     "difference",
     "fingerprint",
     "inspect_folder",
     "move_aside",
+    "read_study",
 ]
 
 #: The study user attribute holding the fingerprint.
@@ -139,7 +142,12 @@ def fingerprint(setup: TuneSetup, seed: int) -> dict:
     spec["sampler"]["seed"] = seed
     tune = {k: spec[k] for k in ("params", "scenarios", "objective", "constraints", "sampler")}
     return _json(
-        {"config": resolved, "tune": tune, "impedance_lab": __version__, "optuna": optuna.__version__}
+        {
+            "config": resolved,
+            "tune": tune,
+            "impedance_lab": __version__,
+            "optuna": optuna.__version__,
+        }
     )
 
 
@@ -203,8 +211,10 @@ def _read_only(path: Path, st: os.stat_result) -> bool:
     )
 
 
-def _check_entries(out: Path) -> None:
-    """DIR is a folder holding only a tune's files, none of them a link or of the wrong type."""
+def check_entries(out: Path, restart: bool = False) -> None:
+    """DIR is a folder holding only a tune's files, none of them a link or of the wrong type
+    (for ``restart``, which moves them aside by renames that never follow a link, only the
+    lock file is checked so: a damaged study can always be moved aside)."""
     st = _lstat(out)
     if st is None:
         return
@@ -229,7 +239,7 @@ def _check_entries(out: Path) -> None:
         raise TuneFolderDamaged(
             out / foreign[0], "is not a file a tune writes", "move it out of the tune folder"
         )
-    for name in [*TUNE_FILES, *_SQLITE_SIDE, ".lock"]:
+    for name in [".lock"] if restart else [*TUNE_FILES, *_SQLITE_SIDE, ".lock"]:
         path = out / name
         st = _lstat(path)
         if st is None:
@@ -352,7 +362,7 @@ def inspect_folder(out: Path, new: dict) -> FolderState:
         TuneFolderDamaged: A damaged, missing, empty, linked or read-only file of a tune.
         TuneMismatch: Its study is another experiment (the first differing key named).
     """
-    _check_entries(out)
+    check_entries(out)
     state = FolderState()
     if not out.exists():
         return state
@@ -409,4 +419,3 @@ def check_in_flight(db: Path, stored: int | None, given: int | None) -> None:
             "in_flight",
             f"{stored} there, --in-flight {given} now: the sampler's sequence depends on it",
         )
-
