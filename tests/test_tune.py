@@ -651,7 +651,8 @@ def test_a_second_tune_into_a_running_ones_folder_is_refused(tmp_path, cluster, 
 def test_restart_moves_the_old_study_aside(tmp_path, cluster):
     """A resume with another seed is refused (exit 2, naming tune.sampler.seed); with
     --restart the old study, tables and best.yaml move, byte for byte, into
-    DIR/previous-<time>/, and a new study of the new seed starts in DIR."""
+    DIR/previous-<time>/, and a new study of the new seed starts in DIR. A damaged study.db
+    is refused, and --restart moves it aside too (kept, never deleted)."""
     path, out = _small(tmp_path, trials=2), tmp_path / "out"
     run_tune(path, out, scheduler=cluster, progress=False)
     old = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file() and p.name != ".lock"}
@@ -663,6 +664,12 @@ def test_restart_moves_the_old_study_aside(tmp_path, cluster):
     assert {p.name: p.read_bytes() for p in aside.iterdir()} == old
     new = yaml.safe_load((out / "tune.yaml").read_text())
     assert new["fingerprint"]["tune"]["sampler"]["seed"] == 4
+    (out / "study.db").write_bytes(b"\x00garbage" * 100)  # a damaged study: refused, then
+    with pytest.raises(Exception, match=r"study\.db is not an SQLite database"):
+        run_tune(path, out, scheduler=cluster, seed=4, progress=False)
+    run_tune(path, out, scheduler=cluster, seed=4, restart=True, progress=False)  # moved aside
+    damaged = [p / "study.db" for p in out.iterdir() if p.name.startswith("previous-")]
+    assert sorted(p.read_bytes()[:8] for p in damaged) == sorted([b"SQLite f", b"\x00garbage"])
 
 
 _FAILING_CONTROLLER = """
