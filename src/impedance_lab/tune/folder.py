@@ -3,8 +3,9 @@ touched.
 
 * **Files.** ``DIR`` holds ``study.db`` (the Optuna study, the one source of truth),
   ``tune.yaml`` (the fingerprint, for people), the tables, ``best.yaml``, the figures, the
-  lock file ``.lock`` and the studies a ``--restart`` moved aside (``previous-<UTC time>/``).
-  Anything else makes ``DIR`` "not a tune folder". None of these may be a symbolic link: a
+  lock file ``.lock`` and the studies a ``--restart`` moved aside (``previous-<UTC time>/``);
+  hidden files (an atomic write's temporary file, a desktop's) are let be. Anything else
+  makes ``DIR`` "not a tune folder". None of these may be a symbolic link: a
   tune never follows a link out of ``DIR``.
 * **Fingerprint.** What makes a study one experiment: the resolved base config (its package
   data paths written as ``<package data>``), the tune spec (params, scenarios, objective,
@@ -226,9 +227,7 @@ def check_entries(out: Path, restart: bool = False) -> None:
         raise TuneFolderDamaged(out, f"cannot be listed ({exc.strerror or exc})") from None
     ours = set(TUNE_FILES) | set(_SQLITE_SIDE) | {".lock"}
     foreign = [
-        n
-        for n in names
-        if n not in ours and not n.startswith(_ASIDE) and not (n.startswith(".") and ".tmp-" in n)
+        n for n in names if n not in ours and not n.startswith(_ASIDE) and not n.startswith(".")
     ]
     if foreign:
         if "study.db" not in names and "tune.yaml" not in names:
