@@ -48,6 +48,25 @@ def bare(s: SweepSpec) -> float:
     return time.perf_counter() - start
 
 
+def loop_alone(s: SweepSpec) -> float:
+    """Seconds of the compiled loop alone over every cell (each cell built and compiled first,
+    untimed): the limit a sweep's cells could reach on one core."""
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.simulation.compiled import prepare
+
+    cells = expand_cells(s, Path("."), check=False)
+    prepared = []
+    for c in cells:
+        overrides = [*SET, *(f"{k}={v}" for k, v in c.values.items())]
+        p = prepare(build_experiment(load_config(c.config, overrides)))
+        assert not isinstance(p, str), p
+        prepared.append(p)
+    start = time.perf_counter()
+    for p in prepared:
+        p.ctx.engine.loop.simulate(p.loop)
+    return time.perf_counter() - start
+
+
 def swept(s: SweepSpec, workers: int) -> float:
     """Seconds of a fresh sweep, everything included (cluster start, validation, tables)."""
     with tempfile.TemporaryDirectory() as out:
@@ -125,11 +144,16 @@ def main() -> None:
         for w in (1, 2)
     }
     bare_cell = (bare_large - bare_small) / extra
+    loop_cell = med(loop_alone(large) for _ in range(args.repeats)) / n_large
     print(f"the paper's task, 1 s at T_s = 1 ms, DAC and IAC over K_d; medians of {args.repeats}")
     print(f"{'':34s}{n_small:>4d} cells {n_large:>5d} cells   marginal s/cell   cells/s (marginal)")
     print(
         f"{'bare run_config, 1 process':34s}{bare_small:9.2f} s {bare_large:9.2f} s   {bare_cell:12.4f}   {1 / bare_cell:8.2f}"
     )
+    print(
+        f"{'the compiled loop alone':34s}{'':>9s}   {'':>9s}     {loop_cell:12.4f}   {1 / loop_cell:8.2f}"
+    )
+    print(f"bare run_config cell / its loop: {bare_cell / loop_cell:.2f} x")
     marginal = {}
     for w in (1, 2):
         t_s, t_l = total[w][n_small], total[w][n_large]
@@ -144,6 +168,10 @@ def main() -> None:
     print(
         f"speed-up, 2 workers / 1 worker: {total[1][n_large] / total[2][n_large]:.2f} x on {n_large} cells, "
         f"{marginal[1] / marginal[2]:.2f} x per marginal cell"
+    )
+    print(
+        f"sweep on 2 workers / the loop limit of 2 cores ({2 / loop_cell:.0f} cells/s): "
+        f"{(1 / marginal[2]) / (2 / loop_cell):.2f}"
     )
     print(
         f"per-cell overhead of a sweep vs bare run_config (marginal, 1 worker): "
