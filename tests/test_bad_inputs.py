@@ -804,7 +804,8 @@ CASES += [
         d, objective="{metric: max_force}"), "--out", str(w / "t")],
      "objective.metric: unknown metric 'max_force'"),
     ("tune-timing-metric", lambda d, w, g: ["tune", _tune(
-        d, objective="{metric: sim_wall_s}"), "--out", str(w / "t")], "unknown metric"),
+        d, objective="{metric: sim_wall_s}"), "--out", str(w / "t")],
+     "objective.metric: 'sim_wall_s' is a wall-clock cost"),
     ("tune-bad-aggregate", lambda d, w, g: ["tune", _tune(
         d, objective="{metric: sse_force, aggregate: median}"), "--out", str(w / "t")],
      "objective"),

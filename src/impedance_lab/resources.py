@@ -27,13 +27,18 @@ __all__ = [
     "resolve_config",
     "resolve_study",
     "resolve_tune",
+    "shipped_config",
+    "shipped_config_name",
     "shipped_configs",
     "shipped_studies",
     "shipped_tunes",
+    "shipped_urdf",
+    "shipped_urdf_name",
     "studies_dir",
     "study_description",
     "tune_description",
     "tunes_dir",
+    "urdf_dir",
 ]
 
 
@@ -110,6 +115,63 @@ def config_name(path: Path, root: Path | None = None) -> str:
     return path.relative_to(root).with_suffix("").as_posix()
 
 
+def shipped_config(name: str) -> Path | None:
+    """The shipped config named ``name`` (``paper/iac_1ms``, ``.yaml`` optional), or None."""
+    name = name[: -len(".yaml")] if name.endswith(".yaml") else name
+    try:
+        root = configs_dir().resolve()
+        candidate = (root / f"{name}.yaml").resolve()
+        if candidate.is_file() and candidate.is_relative_to(root):
+            return candidate
+    except (ImpedanceLabError, OSError, ValueError):
+        pass
+    return None
+
+
+def shipped_config_name(path: str | Path) -> str | None:
+    """``paper/dac_1ms`` for a file of the shipped ``configs/`` folder, else None."""
+    try:
+        root = configs_dir().resolve()
+        resolved = Path(path).resolve()
+    except (ImpedanceLabError, OSError, ValueError):
+        return None
+    if resolved.suffix != ".yaml" or not resolved.is_relative_to(root) or not resolved.is_file():
+        return None
+    return config_name(resolved, root)
+
+
+def urdf_dir() -> Path:
+    """The shipped URDFs' folder, ``urdf/`` beside ``configs/``."""
+    return data_root() / "urdf"
+
+
+def shipped_urdf(name: str) -> Path | None:
+    """The shipped URDF of that file name (``puma560_planar.urdf``), or None.
+
+    A config's ``robot.urdf`` that is not a file beside the config falls back to it, so a
+    config naming a shipped URDF by its name runs from any folder and in any install.
+    """
+    if not name.endswith(".urdf") or "/" in name or "\\" in name or name.startswith("."):
+        return None
+    try:
+        candidate = urdf_dir() / name
+    except ImpedanceLabError:
+        return None
+    return candidate if candidate.is_file() else None
+
+
+def shipped_urdf_name(path: str | Path) -> str | None:
+    """``puma560_planar.urdf`` for a file of the shipped ``urdf/`` folder, else None."""
+    try:
+        folder = urdf_dir().resolve()
+        resolved = Path(path).resolve()
+    except (ImpedanceLabError, OSError, ValueError):
+        return None
+    if resolved.parent != folder or shipped_urdf(resolved.name) is None:
+        return None
+    return resolved.name
+
+
 def resolve_config(name_or_path: str | Path) -> Path:
     """A config file: ``name_or_path`` itself if it exists, else the shipped config of that name.
 
@@ -120,14 +182,9 @@ def resolve_config(name_or_path: str | Path) -> Path:
     if path.exists():
         return path
     text = str(name_or_path)
-    name = text[: -len(".yaml")] if text.endswith(".yaml") else text
-    try:
-        root = configs_dir().resolve()
-        candidate = (root / f"{name}.yaml").resolve()
-        if candidate.is_file() and candidate.is_relative_to(root):
-            return candidate
-    except (ImpedanceLabError, OSError, ValueError):
-        pass
+    shipped = shipped_config(text)
+    if shipped is not None:
+        return shipped
     raise ConfigError(
         [
             (
@@ -143,10 +200,11 @@ def config_beside(
     config: str, base_dir: str | Path, beside: str, fail: Callable[[str], Exception]
 ) -> Path:
     """The ``config`` entry of a sweep or tune file: the file ``base_dir / config`` if there is
-    one, else the shipped config of that name.
+    one, else the shipped config of that name. Never a file of the working folder: a relative
+    entry means the spec file's folder, whatever folder the command runs in.
 
     Args:
-        config: The entry, a path relative to the spec file or a shipped name.
+        config: The entry, a path relative to the spec file (or absolute) or a shipped name.
         base_dir: The spec file's folder.
         beside: What the spec file is, for the message (e.g. ``the sweep``).
         fail: Makes the caller's error from the one-line message.
@@ -157,10 +215,10 @@ def config_beside(
     candidate = Path(base_dir) / config
     if candidate.is_file():
         return candidate
-    try:
-        return resolve_config(config)
-    except ConfigError:
-        raise fail(f"{config!r} is neither a file beside {beside} nor a shipped config") from None
+    shipped = shipped_config(config) if not Path(config).is_absolute() else None
+    if shipped is not None:
+        return shipped
+    raise fail(f"{config!r} is neither a file beside {beside} nor a shipped config")
 
 
 def studies_dir() -> Path:

@@ -3,7 +3,8 @@
 A config file is a mapping; ``extends: other.yaml`` (or a list) deep-merges this file over the
 named ones (paths relative to this file). ``--set a.b=VALUE`` overrides parse VALUE as YAML.
 Relative paths (URDF files, ``./plugin.py:Class`` kinds) are resolved against the folder of
-the file that set them (the working folder for ``--set``).
+the file that set them (the working folder for ``--set``); a URDF that is not there but names a
+shipped one (``robot.urdf: puma560_planar.urdf``) is the shipped one.
 
 YAML is read with a ``SafeLoader`` only (no Python objects), must be UTF-8, and may not expand through aliases to
 more than :data:`MAX_YAML_VALUES` values (a "billion laughs" document is refused at once).
@@ -94,6 +95,20 @@ def _absolute_plugin_path(kind: Any, base_dir: Path) -> Any:
     return kind
 
 
+def _urdf_path(value: str, base_dir: Path) -> str:
+    """A relative ``robot.urdf``: the file beside the config, else the shipped URDF of that
+    name (``puma560_planar.urdf``: what a tune's ``best.yaml`` writes, portable between
+    installs), else the path beside the config (which the robot loader then reports missing)."""
+    beside = (base_dir / value).resolve()
+    if not beside.exists():
+        from ..resources import shipped_urdf
+
+        shipped = shipped_urdf(value)
+        if shipped is not None:
+            return str(shipped.resolve())
+    return str(beside)
+
+
 def _absolutize(data: dict, base_dir: Path) -> dict:
     """Resolve this file's relative paths against its folder."""
     data = copy.deepcopy(data)
@@ -101,7 +116,7 @@ def _absolutize(data: dict, base_dir: Path) -> dict:
         node = data.get(section)
         if isinstance(node, dict) and isinstance(node.get(key), str):
             if not Path(node[key]).is_absolute():
-                node[key] = str((base_dir / node[key]).resolve())
+                node[key] = _urdf_path(node[key], base_dir)
     for dotted in REGISTRIES:
         node = _section(data, dotted)
         if isinstance(node, dict) and "kind" in node:

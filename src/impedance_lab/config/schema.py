@@ -103,7 +103,11 @@ class JointFrictionConfig(_Strict):
 class RobotConfig(_Strict):
     """The simulated robot and the one the controller believes."""
 
-    urdf: str | None = Field(None, description="URDF path, relative to the config file")
+    urdf: str | None = Field(
+        None,
+        description="URDF path, relative to the config file; else a shipped URDF's file name "
+        "(puma560_planar.urdf, planar3.urdf)",
+    )
     stock: str | None = Field(None, description="example-robot-data robot name, e.g. ur5")
     tool_frame: str = Field("tool", description="end-effector frame name")
     task_axes: list[Literal["x", "y", "z", "rx", "ry", "rz"]] = Field(

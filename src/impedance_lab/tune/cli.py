@@ -8,20 +8,57 @@ from pathlib import Path
 __all__ = ["add_parser", "command"]
 
 
+_EPILOG = """\
+example:
+  impedance-lab tune tuned_comparison/dac --trials 60 --workers 2
+
+exit codes:
+  0    the trials ran (or were already done); best.yaml is the best feasible one
+  2    a user mistake, before anything is written: the tune file (a key, a bound, a
+       scenario, an objective or constraint no run can use, cmaes with two objectives),
+       an option (--trials, --workers, --seed), --scheduler, --out, a plug-in refused
+       by --safe; one line naming it
+  1    an internal error (a bug; IMPEDANCE_LAB_DEBUG=1 shows the traceback)
+  130  Ctrl-C; 143 SIGTERM: finished trials are kept, rerun into the folder to resume
+
+docs: docs/tuning.md (impedance-lab tune), docs/configs.md (exit codes)
+"""
+
+
 def add_parser(sub) -> None:
     """Add ``tune`` to the ``impedance-lab`` subcommands."""
-    tu = sub.add_parser("tune", help="tune a config's gains with Optuna, trials on Dask")
+    import argparse
+
+    from ..cli import _add_safe
+
+    tu = sub.add_parser(
+        "tune",
+        help="tune a config's gains with Optuna, trials on Dask",
+        description="Tune a config's gains with Optuna: each trial's scenarios run as Dask "
+        "tasks; the study is DIR/study.db, the best trial DIR/best.yaml.",
+        epilog=_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     tu.add_argument("tune", help="tune YAML, or a shipped tune file (tuned_comparison/dac)")
-    tu.add_argument("--out", type=Path, required=True, help="the tune's folder (reused to resume)")
-    tu.add_argument("--trials", type=int, help="total trials (default: the file's trials)")
+    tu.add_argument(
+        "--out",
+        type=Path,
+        help="the tune's folder, reused to resume (default a new runs/<tune>-<time>)",
+    )
+    tu.add_argument(
+        "--trials", type=int, help="total trials, 1 to 1000000 (default: the file's trials)"
+    )
     tu.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
     tu.add_argument(
         "--scheduler",
         help="address of an existing Dask scheduler, e.g. tcp://host:8786 "
         "(default $DASK_SCHEDULER_ADDRESS, else a local cluster)",
     )
-    tu.add_argument("--seed", type=int, help="the sampler's seed (default: the file's)")
+    tu.add_argument(
+        "--seed", type=int, help="the sampler's seed, 0 to 2**32-1 (default: the file's)"
+    )
     tu.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
+    _add_safe(tu)
 
 
 def command(args: argparse.Namespace) -> int:

@@ -33,7 +33,15 @@ import yaml
 from ..outputs import write_text_atomic
 from ..progress import Progress
 from .objective import judge
-from .spec import TuneError, TuneSetup, TuneSpec, load_tune, prepare
+from .spec import (
+    TuneError,
+    TuneSetup,
+    TuneSpec,
+    check_options,
+    check_scheduler,
+    load_tune,
+    prepare,
+)
 
 __all__ = ["STUDY_NAME", "TuneResult", "is_feasible", "run_tune"]
 
@@ -104,6 +112,15 @@ def _check_folder(out: Path, identity: dict) -> None:
             )
     elif out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise TuneError(f"{out} exists and is not a tune folder; choose another --out")
+
+
+def _stem(tune: str | Path | TuneSpec) -> str:
+    """The default folder's name: the tune file's stem (``dac`` for ``tuned_comparison/dac``),
+    ``tune`` for a TuneSpec (as a sweep's, :func:`impedance_lab.sweep.engine._stem`)."""
+    if isinstance(tune, TuneSpec):
+        return "tune"
+    name = Path(str(tune)).name
+    return name.rsplit(".", 1)[0] if name.endswith((".yaml", ".yml")) else name
 
 
 def _sampler(spec: TuneSpec, seed: int):
@@ -183,7 +200,7 @@ def _best_text(study, n_obj: int) -> str:
 
 def run_tune(
     tune: str | Path | TuneSpec,
-    out: str | Path,
+    out: str | Path | None = None,
     trials: int | None = None,
     workers: int | None = None,
     scheduler: str | None = None,
@@ -197,7 +214,8 @@ def run_tune(
     Args:
         tune: A tune file, a shipped tune file's name (``tuned_comparison/dac``) or a
             :class:`TuneSpec`.
-        out: The tune's folder (created; rerun into it to resume the same tune).
+        out: The tune's folder (created; rerun into it to resume the same tune). Default: a
+            new ``runs/<tune>-<time>``, as a sweep's.
         trials: Total trials (default: the tune file's ``trials``).
         workers: Worker processes of the local cluster (default: one per core).
         scheduler: Address of an existing Dask scheduler (default ``DASK_SCHEDULER_ADDRESS``,
@@ -209,14 +227,13 @@ def run_tune(
 
     Raises:
         TuneError: An invalid tune file, option or folder (nothing has been written).
+        SchedulerError: A malformed scheduler address, or one that does not answer (nothing
+            has been written).
     """
     say = announce or (
         (lambda m: print(m, file=sys.stderr, flush=True)) if progress else (lambda m: None)
     )
-    if trials is not None and trials < 1:
-        raise TuneError(f"--trials: must be at least 1 (got {trials})")
-    if workers is not None and workers < 1:
-        raise TuneError(f"--workers: must be at least 1 (got {workers})")
+    check_options(trials, workers, seed)
     setup = (
         prepare(tune, base_dir or ".", "<TuneSpec>")
         if isinstance(tune, TuneSpec)
@@ -225,9 +242,10 @@ def run_tune(
     spec = setup.spec
     target = trials if trials is not None else spec.trials
     seed = spec.sampler.seed if seed is None else seed
-    out = Path(out)
     identity = _identity(spec, seed)
-    _check_folder(out, identity)
+    if out is not None:
+        out = Path(out)
+        _check_folder(out, identity)
     try:
         import optuna
     except ImportError:
@@ -235,6 +253,12 @@ def run_tune(
             "impedance-lab tune needs Optuna: pip install 'impedance_lab[tune]'"
         ) from None
     from optuna.trial import TrialState
+
+    check_scheduler(scheduler)
+    if out is None:  # reserved only now, when every check has passed
+        from ..outputs import default_out_dir
+
+        out = default_out_dir(_stem(tune))
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     out.mkdir(parents=True, exist_ok=True)

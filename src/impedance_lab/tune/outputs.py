@@ -1,7 +1,8 @@
 """A tune's results beside its database: ``best.yaml`` and the figures.
 
 * ``best.yaml``: the best trial's nominal scenario (the first) as a complete, runnable config;
-  ``impedance-lab run DIR/best.yaml`` gives that trial's nominal metrics exactly. For a Pareto
+  ``impedance-lab run DIR/best.yaml`` gives that trial's nominal metrics exactly, from any
+  folder and in any install (shipped URDFs and configs are named by their shipped names). For a Pareto
   study it is the front's trial with the smallest first objective.
 * ``history.png``: every feasible trial's value and the best so far against the trial number
   (infeasible trials as red ticks on the top edge), one panel per objective.
@@ -68,13 +69,33 @@ def _front(done: list) -> list:
 
 
 def best_config_yaml(setup: TuneSetup, params: dict[str, float], header: str = "") -> str:
-    """The nominal scenario's config of ``params`` as YAML (what best.yaml holds)."""
+    """The nominal scenario's config of ``params`` as YAML (what best.yaml holds).
+
+    Portable: a shipped URDF is named by its file name (``robot.urdf: puma560_planar.urdf``,
+    which the loader finds in any install), never by this install's absolute path.
+    """
     from ..config import config_to_yaml, validate_config
+    from ..resources import shipped_urdf_name
 
     raw = setup.trial_raw(params, 0)
     raw["name"] = f"{raw.get('name', 'run')}_tuned"[:100]
     cfg = validate_config(raw, str(setup.config_path))
+    names = {
+        key: shipped_urdf_name(value)
+        for key in ("urdf", "controller_urdf")
+        if isinstance(value := getattr(cfg.robot, key), str)
+    }
+    shipped = {key: name for key, name in names.items() if name is not None}
+    if shipped:
+        cfg = cfg.model_copy(update={"robot": cfg.robot.model_copy(update=shipped)})
     return header + config_to_yaml(cfg)
+
+
+def _config_label(setup: TuneSetup) -> str:
+    """The tune's base config as the header names it: a shipped one by its name."""
+    from ..resources import shipped_config_name
+
+    return shipped_config_name(setup.config_path) or setup.spec.config
 
 
 def write_best(out: Path, study, setup: TuneSetup) -> Best | None:
@@ -85,7 +106,7 @@ def write_best(out: Path, study, setup: TuneSetup) -> Best | None:
     values = tuple(float(v) for v in t.values)
     shown = ", ".join(f"{k} = {v:.6g}" for k, v in t.params.items())
     header = (
-        f"# Best trial {t.number} of a tune of {setup.spec.config}: objective "
+        f"# Best trial {t.number} of a tune of {_config_label(setup)}: objective "
         f"{', '.join(f'{v:.6g}' for v in values)}; {shown}.\n"
         "# Its nominal scenario (the tune file's first), complete: run it with "
         "'impedance-lab run best.yaml'.\n"
@@ -147,7 +168,9 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
         ax.set_ylabel(_label(setup, i), fontsize=8)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle(f"tune of {setup.spec.config}: {len(done)} feasible of {len(done) + len(failed)}")
+    fig.suptitle(
+        f"tune of {_config_label(setup)}: {len(done)} feasible of {len(done) + len(failed)}"
+    )
     fig.tight_layout()
     written.append(_save(fig, out / "history.png"))
 

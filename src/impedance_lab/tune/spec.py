@@ -14,8 +14,13 @@
     sampler: {kind: tpe, seed: 0}
 
 A trial's config is the base config, then ``set``, then the trial's parameter values, then the
-scenario's overrides. Everything is checked before anything runs (:func:`load_tune`): every
-scenario validates and builds, and so does every parameter at each of its bounds.
+scenario's overrides. ``config:`` (and every relative path in ``set`` and the scenarios) is
+resolved beside the tune file, never in the working folder. Everything is checked before
+anything runs or is written (:func:`load_tune`, :func:`check_options`, :func:`check_scheduler`):
+every scenario validates and builds, and so does every parameter at each of its bounds; every
+objective and constraint names a number that each scenario's runs produce and that the gains
+can change (:func:`metric_problem`), with positive weights and a bound some run can meet
+(:data:`LEAST`); the sampler can handle the objectives; the options and the scheduler answer.
 """
 
 from __future__ import annotations
@@ -31,11 +36,14 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from ..config.build import build_experiment
 from ..config.errors import format_errors, short_repr
 from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
-from ..exceptions import ConfigError, ImpedanceLabError
+from ..exceptions import ConfigError, ImpedanceLabError, PluginFailure
 from ..metrics import metric_names
 from ..resources import config_beside
 
 __all__ = [
+    "LEAST",
+    "MAX_SEED",
+    "MAX_TRIALS",
     "OBJECTIVE_METRICS",
     "Dimension",
     "ObjectiveSpec",
@@ -43,22 +51,57 @@ __all__ = [
     "TuneError",
     "TuneSetup",
     "TuneSpec",
+    "check_options",
+    "check_scheduler",
     "load_tune",
+    "metric_problem",
     "prepare",
 ]
 
-#: Metrics that are not numbers of the motion (text, or wall-clock costs that vary run to run).
-_NOT_OBJECTIVES = {
-    "status",
-    "reason",
-    "controller",
-    "controller_us_per_step",
-    "controller_us_mean",
-    "sim_wall_s",
-    "real_time_factor",
+#: Metrics that are text, not numbers.
+_TEXT_METRICS = ("status", "reason", "controller")
+#: Wall-clock costs: they differ from one run of the same config to the next.
+_TIMING_METRICS = ("controller_us_per_step", "controller_us_mean", "sim_wall_s", "real_time_factor")
+#: Booleans of the config (the same in every trial).
+_BOOLEAN_METRICS = ("free_space",)
+#: Fixed by ``simulation.dt`` and ``task.duration`` in every run that ends ok (a trial is
+#: feasible only if all its runs end ok): metric -> the tuned keys that make it vary.
+_FIXED_BY = {
+    "dt": ("simulation.dt",),
+    "steps": ("simulation.dt", "task.duration"),
+    "t_end": ("simulation.dt", "task.duration"),
 }
 #: Metrics an objective or a constraint may name (deterministic numbers of the run).
-OBJECTIVE_METRICS = tuple(name for name in metric_names() if name not in _NOT_OBJECTIVES)
+OBJECTIVE_METRICS = tuple(
+    name
+    for name in metric_names()
+    if name not in (*_TEXT_METRICS, *_TIMING_METRICS, *_BOOLEAN_METRICS)
+)
+#: The least value each objective metric takes in any run: a ``constraints.max`` bound below it
+#: (for ``dt``, at or below it) can never be met. Sums of squares, magnitudes, counts and times
+#: are at least 0 (``peak_force`` is the true normal force, unilateral: f_n ≥ 0, eq. 3); a run
+#: logs at least one sample.
+LEAST = {name: 0.0 for name in OBJECTIVE_METRICS} | {"steps": 1.0}
+#: The largest sampler seed (NumPy's seeds, which Optuna's samplers use, are 32-bit).
+MAX_SEED = 2**32 - 1
+#: The largest trial budget, of a tune file's ``trials`` and of ``--trials``.
+MAX_TRIALS = 1_000_000
+
+
+def metric_problem(name: str) -> str | None:
+    """Why ``name`` cannot be an objective or a constraint whatever the config (None: it can)."""
+    if name in _TEXT_METRICS:
+        return f"{name!r} is text (the run's {name}), not a number"
+    if name in _TIMING_METRICS:
+        return (
+            f"{name!r} is a wall-clock cost: it differs from one run of the same trial to the "
+            "next, so a study on it repeats nothing"
+        )
+    if name in _BOOLEAN_METRICS:
+        return f"{name!r} is a boolean of the config (the same in every trial), not a number"
+    if name not in OBJECTIVE_METRICS:
+        return f"unknown metric {name!r}; one of {', '.join(OBJECTIVE_METRICS)}"
+    return None
 
 
 class TuneError(ImpedanceLabError):
@@ -108,7 +151,7 @@ class SamplerSpec(_Strict):
     """Optuna's sampler, seeded."""
 
     kind: Literal["tpe", "cmaes", "random"] = Field("tpe", description="the sampler [-]")
-    seed: int = Field(0, description="its seed [-]")
+    seed: int = Field(0, ge=0, le=MAX_SEED, description="its seed, 0 to 2³²−1 [-]")
 
 
 class TuneSpec(_Strict):
@@ -117,7 +160,7 @@ class TuneSpec(_Strict):
     description: str = ""
     config: str = Field(description="the base config: a file or a shipped name")
     set: list[str] = Field(default_factory=list, description="fixed KEY=VALUE overrides")
-    trials: Annotated[int, Field(ge=1, le=1_000_000)] = Field(100, description="trial budget [-]")
+    trials: Annotated[int, Field(ge=1, le=MAX_TRIALS)] = Field(100, description="trial budget [-]")
     params: dict[str, ParamSpec] = Field(min_length=1, description="dotted key -> range")
     scenarios: list[dict[str, Any]] = Field(
         min_length=1, description="override sets (dotted key -> value); the first is nominal"
@@ -222,9 +265,10 @@ def load_tune(path: str | Path) -> TuneSetup:
     from ..resources import resolve_tune
 
     path = resolve_tune(path)
-    data = read_yaml_text(path.read_bytes(), str(path))
+    where = _label(path)
+    data = read_yaml_text(path.read_bytes(), where)
     if not isinstance(data, dict):
-        raise TuneError(f"tune file {path}: top level must be a mapping")
+        raise TuneError(f"tune file {where}: top level must be a mapping")
     params = data.get("params")
     for key, bounds in params.items() if isinstance(params, dict) else ():
         try:  # each entry alone, so that its own keys are named (params.K1.hi)
@@ -232,13 +276,69 @@ def load_tune(path: str | Path) -> TuneSetup:
         except ValidationError as exc:
             problems = sorted(format_errors(exc, ParamSpec), key=lambda p: "unknown" not in p[1])
             sub, msg = problems[0]
-            raise _fail(str(path), f"params.{key}" + (f".{sub}" if sub else ""), msg) from None
+            raise _fail(where, f"params.{key}" + (f".{sub}" if sub else ""), msg) from None
+    objective = data.get("objective")
+    entries = (
+        [(f"objective[{i}]", o) for i, o in enumerate(objective)]
+        if isinstance(objective, list)
+        else [("objective", objective)]
+    )
+    for at, entry in entries if objective is not None else ():
+        _check_objective_raw(entry, at, where)
+    constraints = data.get("constraints")
+    bounds = constraints.get("max") if isinstance(constraints, dict) else None
+    for name, bound in bounds.items() if isinstance(bounds, dict) else ():
+        if (
+            isinstance(bound, bool)
+            or not isinstance(bound, (int, float))
+            or not math.isfinite(bound)
+        ):
+            raise _fail(
+                where,
+                f"constraints.max.{name}",
+                f"expected a finite number, the largest value allowed (got {short_repr(bound)})",
+            )
     try:
         spec = TuneSpec.model_validate(data)
     except ValidationError as exc:
         key, msg = format_errors(exc, TuneSpec)[0]
-        raise _fail(str(path), key, msg) from None
-    return prepare(spec, path.parent, str(path), path)
+        raise _fail(where, key, msg) from None
+    return prepare(spec, path.parent, where, path)
+
+
+def _check_objective_raw(entry: Any, at: str, where: str) -> None:
+    """One objective of the file alone, so that its own keys (and each weight) are named."""
+    metric = entry.get("metric") if isinstance(entry, dict) else None
+    for name, weight in metric.items() if isinstance(metric, dict) else ():
+        number = isinstance(weight, (int, float)) and not isinstance(weight, bool)
+        if not number or not math.isfinite(weight) or not weight > 0:
+            raise _fail(
+                where,
+                f"{at}.metric.{name}",
+                f"weight {short_repr(weight)}: a weight must be a finite positive number "
+                "(every objective is minimized: 0 would drop the metric, a negative weight "
+                "maximize it)",
+            )
+    try:
+        ObjectiveSpec.model_validate(entry)
+    except ValidationError as exc:
+        problems = sorted(format_errors(exc, ObjectiveSpec), key=lambda p: "unknown" not in p[1])
+        sub, msg = problems[0]
+        raise _fail(where, f"{at}.{sub}" if sub else at, msg) from None
+
+
+def _label(path: Path) -> str:
+    """How messages name a tune file: a shipped one by its name (``tuned_comparison/dac``),
+    never by the install's path; any other as given."""
+    from ..resources import tunes_dir
+
+    try:
+        resolved = path.resolve()
+        if resolved.suffix == ".yaml" and resolved.parent.parent == tunes_dir().resolve():
+            return f"{resolved.parent.name}/{resolved.stem}"
+    except OSError:
+        pass
+    return str(path)
 
 
 def _lookup(tree: Any, key: str) -> tuple[bool, Any, list[str]]:
@@ -265,6 +365,8 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
         base = apply_overrides(load_raw(config_path), spec.set, cwd=base_dir)
         cfg = validate_config(base, str(config_path))
         build_experiment(cfg, str(config_path))
+    except PluginFailure:
+        raise  # the user's plug-in failed: its own error (exit 4), not the tune file's
     except ImpedanceLabError as exc:
         raise _fail(where, "set" if spec.set else "config", _first(exc)) from None
     resolved = cfg.model_dump(mode="json")
@@ -319,40 +421,138 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
             items.append(f"{key}={json.dumps(value)}")
         scenario_sets.append(tuple(items))
 
-    for o, obj in enumerate(spec.objectives()):
-        at = "objective" if not isinstance(spec.objective, list) else f"objective[{o}]"
-        weights = obj.weights()
-        if not weights:
-            raise _fail(where, f"{at}.metric", "needs at least one metric")
-        for name in weights:
-            if name not in OBJECTIVE_METRICS:
-                raise _fail(
-                    where,
-                    f"{at}.metric",
-                    f"unknown metric {name!r}; one of {', '.join(OBJECTIVE_METRICS)}",
-                )
-    if isinstance(spec.objective, list) and not 1 <= len(spec.objective) <= 2:
-        raise _fail(
-            where, "objective", f"one objective or a list of two (got {len(spec.objective)})"
-        )
-    for name in spec.constraints.max:
-        if name not in OBJECTIVE_METRICS:
-            raise _fail(
-                where,
-                f"constraints.max.{name}",
-                f"unknown metric; one of {', '.join(OBJECTIVE_METRICS)}",
-            )
+    _check_objectives(spec, where)
+    _check_sampler(spec, dims, where)
 
     setup_ = TuneSetup(spec, path, config_path, base, tuple(dims), tuple(scenario_sets), base_dir)
     nominal = {d.name: _start(d, resolved) for d in dims}
-    for i in range(len(scenario_sets)):
-        _check(setup_, nominal, i, f"scenarios[{i}]", where)
+    scenario_cfgs = [
+        _check(setup_, nominal, i, f"scenarios[{i}]", where) for i in range(len(scenario_sets))
+    ]
     for d in dims:
         for bound in ("low", "high"):
             values = dict(nominal)
             values[d.name] = getattr(d.spec, bound)
             _check(setup_, values, 0, f"params.{d.key}", where, f" at its {bound} bound")
+    _check_metrics(spec, scenario_cfgs, where)
     return setup_
+
+
+def _objective_at(spec: TuneSpec, o: int) -> str:
+    return "objective" if not isinstance(spec.objective, list) else f"objective[{o}]"
+
+
+def _check_objectives(spec: TuneSpec, where: str) -> None:
+    """Names, weights and count of the objectives, and the constraints' names and bounds, as
+    far as they can be judged without the config."""
+    if isinstance(spec.objective, list) and not 1 <= len(spec.objective) <= 2:
+        raise _fail(
+            where, "objective", f"one objective or a list of two (got {len(spec.objective)})"
+        )
+    for o, obj in enumerate(spec.objectives()):
+        at = f"{_objective_at(spec, o)}.metric"
+        weights = obj.weights()
+        if not weights:
+            raise _fail(where, at, "needs at least one metric")
+        for name, weight in weights.items():
+            key = at if isinstance(obj.metric, str) else f"{at}.{name}"
+            problem = metric_problem(name)
+            if problem:
+                raise _fail(where, key, problem)
+            if not (math.isfinite(weight) and weight > 0):  # a TuneSpec made in Python
+                raise _fail(
+                    where,
+                    key,
+                    f"weight {weight:g}: a weight must be a finite positive number (every "
+                    "objective is minimized: 0 would drop the metric, a negative weight "
+                    "maximize it)",
+                )
+    for name, bound in spec.constraints.max.items():
+        at = f"constraints.max.{name}"
+        problem = metric_problem(name)
+        if problem:
+            raise _fail(where, at, problem)
+        least = LEAST[name]
+        if bound < least or (name == "dt" and bound <= least):
+            op = "above" if name == "dt" else "at least"
+            raise _fail(
+                where,
+                at,
+                f"no run can meet {name} <= {bound:g}: it is {op} {least:g} in every run",
+            )
+
+
+def _check_sampler(spec: TuneSpec, dims: list[Dimension], where: str) -> None:
+    if spec.sampler.kind != "cmaes":
+        return
+    if len(spec.objectives()) > 1:
+        raise _fail(
+            where,
+            "sampler.kind",
+            "cmaes optimizes one objective; a list of two objectives (a Pareto study) needs "
+            "tpe or random",
+        )
+    if len(dims) < 2:
+        raise _fail(
+            where,
+            "sampler.kind",
+            "cmaes needs at least two tuned parameters (Optuna samples a single one at "
+            "random instead); use tpe or random, or tune more",
+        )
+
+
+def _produced(cfg) -> tuple[bool, tuple[str, ...]]:
+    """(the config is in free space, its task axes): what decides which metrics a run has."""
+    env = cfg.environment
+    return env.wall is None and env.surface is None, tuple(cfg.robot.task_axes)
+
+
+def _check_metrics(spec: TuneSpec, scenario_cfgs: list, where: str) -> None:
+    """Every metric an objective or a constraint names is produced by every scenario's runs,
+    and can change with the tuned parameters."""
+    from ..metrics import DEFLECTION_METRICS, FORCE_METRICS
+
+    named: list[tuple[str, str]] = []
+    for o, obj in enumerate(spec.objectives()):
+        at = f"{_objective_at(spec, o)}.metric"
+        named += [(at if isinstance(obj.metric, str) else f"{at}.{m}", m) for m in obj.weights()]
+    named += [(f"constraints.max.{m}", m) for m in spec.constraints.max]
+    tuned = set(spec.params)
+    produced = [_produced(cfg) for cfg in scenario_cfgs]
+    for at, name in named:
+        for i, (free, axes) in enumerate(produced):
+            if free and name in FORCE_METRICS:
+                raise _fail(
+                    where,
+                    at,
+                    f"{name} is not a metric of scenarios[{i}]: it is in free space (no "
+                    "environment.wall or environment.surface), which has no force metrics",
+                )
+            if name in DEFLECTION_METRICS and name.rsplit("_", 1)[1] not in axes:
+                raise _fail(
+                    where,
+                    at,
+                    f"{name} is not a metric of scenarios[{i}]: its task axes are "
+                    f"{', '.join(axes)} (robot.task_axes), so it has deflection_max_ and "
+                    f"deflection_rms_ of {', '.join(axes)} only",
+                )
+        varying = _FIXED_BY.get(name)
+        if varying is not None and not tuned & set(varying):
+            raise _fail(
+                where,
+                at,
+                f"{name} is the same in every trial (fixed by simulation.dt and task.duration "
+                f"in every run that ends ok): tune {' or '.join(varying)} to make it vary",
+            )
+        if name == "sse_orientation" and not any(
+            a in ("rx", "ry", "rz") for _, axes in produced for a in axes
+        ):
+            raise _fail(
+                where,
+                at,
+                "sse_orientation is 0 in every run: no scenario's task has a rotational axis "
+                f"(robot.task_axes: {', '.join(produced[0][1])})",
+            )
 
 
 def _start(d: Dimension, resolved: dict) -> float:
@@ -364,9 +564,59 @@ def _start(d: Dimension, resolved: dict) -> float:
 
 
 def _check(setup_: TuneSetup, values: dict, scenario: int, at: str, where: str, what: str = ""):
+    """The validated config of one trial's scenario, which builds (else one line at ``at``)."""
     try:
         raw = setup_.trial_raw(values, scenario)
         cfg = validate_config(raw, str(setup_.config_path))
         build_experiment(cfg, str(setup_.config_path))
+    except PluginFailure:
+        raise
     except ImpedanceLabError as exc:
         raise _fail(where, at, f"the config refuses it{what}: {_first(exc)}") from None
+    return cfg
+
+
+def check_options(
+    trials: int | None = None, workers: int | None = None, seed: int | None = None
+) -> None:
+    """``--trials`` (1 to :data:`MAX_TRIALS`), ``--workers`` (at least 1) and ``--seed``
+    (0 to :data:`MAX_SEED`), before anything is read or written.
+
+    Raises:
+        TuneError: One line naming the option.
+    """
+    for option, value in (("--trials", trials), ("--workers", workers), ("--seed", seed)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+            raise TuneError(f"{option}: must be an integer (got {short_repr(value)})")
+    if trials is not None and trials < 1:
+        raise TuneError(f"--trials: must be at least 1 (got {trials})")
+    if trials is not None and trials > MAX_TRIALS:
+        raise TuneError(
+            f"--trials: at most {MAX_TRIALS} (got {trials}), the cap of a tune file's trials"
+        )
+    if workers is not None and workers < 1:
+        raise TuneError(f"--workers: must be at least 1 (got {workers})")
+    if seed is not None and not 0 <= seed <= MAX_SEED:
+        raise TuneError(
+            f"--seed: must be in 0..{MAX_SEED} (a 32-bit seed, as Optuna's samplers take; "
+            f"got {seed})"
+        )
+
+
+def check_scheduler(scheduler: str | None, timeout: float | None = None) -> None:
+    """The scheduler in force (``scheduler``, else ``DASK_SCHEDULER_ADDRESS``; none: a local
+    cluster) is a well-formed address that answers as a Dask scheduler within ``timeout`` [s]
+    (default the sweep's 20 s), before anything is written.
+
+    Raises:
+        SchedulerError: One line naming ``--scheduler`` or ``DASK_SCHEDULER_ADDRESS``.
+    """
+    from ..sweep.engine import CONNECT_TIMEOUT, _probe, _scheduler_address, check_address
+
+    given = _scheduler_address(scheduler)
+    if given is None:
+        return
+    address, source = given
+    scheme, host, port = check_address(address, source)
+    if scheme == "tcp":
+        _probe(address, source, host, port, CONNECT_TIMEOUT if timeout is None else timeout)
