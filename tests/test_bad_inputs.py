@@ -1242,6 +1242,197 @@ def test_sweep_mistake_is_one_line_exit_2_and_leaves_nothing(
     assert _snapshot(inputs) == before
 
 
+# =========================================================================== issue 27, item 5:
+# everything a tune checks before anything is written — seeds, the sampler, --trials, the
+# scheduler, objectives and constraints no run can use, --safe. Same rules as above: one line,
+# exit 2, nothing written (the cases without --out check that no runs/<tune>-<time> is
+# reserved either).
+_TWO = "  controller.Lambda: {low: 10, high: 60}\n  controller.alpha0: {low: 0.5, high: 2.0}\n"
+_FREE_SPACE = ("{environment.wall: null, environment.stiffness: null, environment.damping: null, "
+               "task.force: null}")  # fmt: skip
+
+
+def _tune27(
+    d: Path,
+    objective: str = "{metric: max_abs_force_error}",
+    extra: str = "",
+    config: str = DAC,
+    params: str = "  controller.Lambda: {low: 10, high: 60}\n",
+    scenarios: str = "[{}]",
+    sets: str = "[task.duration=0.2]",
+) -> str:
+    """A tune file (valid when every argument is left out) of ``config``, cut to 0.2 s."""
+    return _file(
+        d,
+        "tune27.yaml",
+        f"config: {config}\nset: {sets}\ntrials: 2\nparams:\n{params}scenarios: {scenarios}\n"
+        f"objective: {objective}\n{extra}",
+    )
+
+
+def _free_tune(d: Path, objective: str, extra: str = "") -> str:
+    """A tune of the paper's IAC in free space (no wall: no force metrics)."""
+    return _tune27(d, objective, extra, _FREE, "  impedance.K_d: {low: 100, high: 600, axes: tied}\n")
+
+
+TUNE_CASES = [
+    # ---- seeds: 0 … 2³²−1, in the file and on the command line
+    ("tune-seed-file-negative", lambda d, w: ["tune", _tune27(d, extra="sampler: {seed: -1}\n"),
+     "--out", str(w / "t")], "sampler.seed: Input should be greater than or equal to 0", {}),
+    ("tune-seed-file-2-to-the-32", lambda d, w: ["tune", _tune27(
+        d, extra="sampler: {seed: 4294967296}\n"), "--out", str(w / "t")],
+     "sampler.seed: Input should be less than or equal to 4294967295", {}),
+    ("tune-seed-file-boolean", lambda d, w: ["tune", _tune27(d, extra="sampler: {seed: true}\n"),
+     "--out", str(w / "t")], "sampler.seed", {}),
+    ("tune-seed-cli-negative", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t"), "--seed",
+     "-1"], "--seed: must be in 0..4294967295", {}),
+    ("tune-seed-cli-2-to-the-32", lambda d, w: ["tune", _tune27(d), "--seed", "4294967296"],
+     "--seed: must be in 0..4294967295", {}),
+    ("tune-seed-cli-text", lambda d, w: ["tune", _tune27(d), "--seed", "abc"],
+     "argument --seed: invalid int value: 'abc'", {}),
+    # ---- the sampler and the budget
+    ("tune-cmaes-two-objectives", lambda d, w: ["tune", _tune27(
+        d, "[{metric: sse_force}, {metric: sse_position}]", "sampler: {kind: cmaes}\n",
+        params=_TWO), "--out", str(w / "t")], "sampler.kind: cmaes optimizes one objective", {}),
+    ("tune-cmaes-one-param", lambda d, w: ["tune", _tune27(d, extra="sampler: {kind: cmaes}\n"),
+     "--out", str(w / "t")], "sampler.kind: cmaes needs at least two tuned parameters", {}),
+    ("tune-trials-beyond-cap", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t"),
+     "--trials", "1000001"], "--trials: at most 1000000 (got 1000001)", {}),
+    ("tune-file-trials-beyond-cap", lambda d, w: ["tune", _file(d, "cap.yaml", Path(_tune27(
+        d)).read_text().replace("trials: 2", "trials: 1000001")), "--out", str(w / "t")],
+     "trials: Input should be less than or equal to 1000000", {}),
+    ("tune-trials-negative", lambda d, w: ["tune", _tune27(d), "--trials", "-3"],
+     "--trials: must be at least 1 (got -3)", {}),
+    # ---- the scheduler: malformed or closed, refused before the folder exists
+    ("tune-scheduler-garbage", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t"),
+     "--scheduler", "garbage"], "--scheduler 'garbage': not a scheduler address", {}),
+    ("tune-scheduler-scheme", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t"),
+     "--scheduler", "foo://127.0.0.1:8786"], "unknown scheme 'foo'", {}),
+    ("tune-scheduler-port", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t"),
+     "--scheduler", "tcp://127.0.0.1:99999"], "port 99999 is not in 1..65535", {}),
+    ("tune-scheduler-closed", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t"),
+     "--scheduler", f"tcp://127.0.0.1:{_closed_port()}"], "cannot connect", {}),
+    ("tune-scheduler-closed-default-out", lambda d, w: ["tune", _tune27(d), "--scheduler",
+     f"127.0.0.1:{_closed_port()}"], "cannot connect", {}),
+    ("tune-env-scheduler-garbage", lambda d, w: ["tune", _tune27(d), "--out", str(w / "t")],
+     "DASK_SCHEDULER_ADDRESS 'not an address'", {"DASK_SCHEDULER_ADDRESS": "not an address"}),
+    # ---- a metric the config never produces
+    ("tune-force-objective-in-free-space", lambda d, w: ["tune", _free_tune(
+        d, "{metric: max_abs_force_error}"), "--out", str(w / "t")],
+     "objective.metric: max_abs_force_error is not a metric of scenarios[0]: it is in free "
+     "space", {}),
+    ("tune-force-constraint-in-free-space", lambda d, w: ["tune", _free_tune(
+        d, "{metric: sse_position}", "constraints: {max: {contact_losses: 0}}\n")],
+     "constraints.max.contact_losses: contact_losses is not a metric of scenarios[0]", {}),
+    ("tune-force-objective-free-space-scenario", lambda d, w: ["tune", _tune27(
+        d, "{metric: {sse_force: 1.0, sse_position: 1.0}}", scenarios=f"[{{}}, {_FREE_SPACE}]"),
+     "--out", str(w / "t")],
+     "objective.metric.sse_force: sse_force is not a metric of scenarios[1]: it is in free "
+     "space", {}),
+    ("tune-deflection-z-on-xy-task", lambda d, w: ["tune", _tune27(
+        d, "{metric: deflection_max_z}"), "--out", str(w / "t")],
+     "objective.metric: deflection_max_z is not a metric of scenarios[0]: its task axes are "
+     "x, y", {}),
+    ("tune-deflection-rz-in-a-sum", lambda d, w: ["tune", _tune27(
+        d, "{metric: {sse_force: 1.0, deflection_rms_rz: 2.0}}"), "--out", str(w / "t")],
+     "objective.metric.deflection_rms_rz: deflection_rms_rz is not a metric", {}),
+    ("tune-deflection-z-constraint", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {deflection_max_z: 0.01}}\n"), "--out", str(w / "t")],
+     "constraints.max.deflection_max_z: deflection_max_z is not a metric", {}),
+    ("tune-second-objective-not-produced", lambda d, w: ["tune", _free_tune(
+        d, "[{metric: sse_position}, {metric: peak_force}]")],
+     "objective[1].metric: peak_force is not a metric of scenarios[0]", {}),
+    # ---- a text, boolean, timing or constant metric
+    ("tune-text-metric", lambda d, w: ["tune", _tune27(d, "{metric: status}"), "--out",
+     str(w / "t")], "objective.metric: 'status' is text", {}),
+    ("tune-text-constraint", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {reason: 1}}\n"), "--out", str(w / "t")],
+     "constraints.max.reason: 'reason' is text", {}),
+    ("tune-boolean-metric", lambda d, w: ["tune", _tune27(d, "{metric: free_space}"), "--out",
+     str(w / "t")], "objective.metric: 'free_space' is a boolean", {}),
+    ("tune-timing-metric-in-a-sum", lambda d, w: ["tune", _tune27(
+        d, "{metric: {sse_force: 1.0, controller_us_mean: 1.0}}"), "--out", str(w / "t")],
+     "objective.metric.controller_us_mean: 'controller_us_mean' is a wall-clock cost", {}),
+    ("tune-constant-steps", lambda d, w: ["tune", _tune27(d, "{metric: steps}"), "--out",
+     str(w / "t")], "objective.metric: steps is the same in every trial", {}),
+    ("tune-constant-dt", lambda d, w: ["tune", _tune27(d, "{metric: {sse_force: 1.0, dt: 1.0}}"),
+     "--out", str(w / "t")], "objective.metric.dt: dt is the same in every trial", {}),
+    ("tune-constant-t-end-constraint", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {t_end: 0.1}}\n"), "--out", str(w / "t")],
+     "constraints.max.t_end: t_end is the same in every trial", {}),
+    ("tune-sse-orientation-without-rotation", lambda d, w: ["tune", _tune27(
+        d, "{metric: sse_orientation}"), "--out", str(w / "t")],
+     "objective.metric: sse_orientation is 0 in every run", {}),
+    # ---- weights: finite and positive
+    ("tune-weight-zero", lambda d, w: ["tune", _tune27(
+        d, "{metric: {sse_force: 0, sse_position: 1}}"), "--out", str(w / "t")],
+     "objective.metric.sse_force: weight 0: a weight must be a finite positive number", {}),
+    ("tune-weight-negative", lambda d, w: ["tune", _tune27(d, "{metric: {sse_force: -1.5}}"),
+     "--out", str(w / "t")], "objective.metric.sse_force: weight -1.5", {}),
+    ("tune-weight-nan", lambda d, w: ["tune", _tune27(d, "{metric: {sse_force: .nan}}"), "--out",
+     str(w / "t")], "objective.metric.sse_force: weight nan", {}),
+    ("tune-weight-inf", lambda d, w: ["tune", _tune27(d, "{metric: {sse_force: .inf}}"), "--out",
+     str(w / "t")], "objective.metric.sse_force: weight inf", {}),
+    ("tune-weight-boolean", lambda d, w: ["tune", _tune27(d, "{metric: {sse_force: true}}"),
+     "--out", str(w / "t")], "objective.metric.sse_force: weight True", {}),
+    ("tune-weight-text", lambda d, w: ["tune", _tune27(d, "{metric: {sse_force: heavy}}")],
+     "objective.metric.sse_force: weight 'heavy'", {}),
+    ("tune-weight-zero-second-objective", lambda d, w: ["tune", _tune27(
+        d, "[{metric: sse_force}, {metric: {sse_position: 0.0}}]"), "--out", str(w / "t")],
+     "objective[1].metric.sse_position: weight 0", {}),
+    ("tune-objective-unknown-key", lambda d, w: ["tune", _tune27(d, "{metrc: sse_force}"),
+     "--out", str(w / "t")], "objective.metrc: unknown key", {}),
+    # ---- a constraint no run can meet (a bound below the metric's least possible value)
+    ("tune-constraint-negative-count", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {contact_losses: -1}}\n"), "--out", str(w / "t")],
+     "constraints.max.contact_losses: no run can meet contact_losses <= -1: it is at least 0", {}),
+    ("tune-constraint-negative-error", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {max_abs_position_error_mm: -0.5}}\n"), "--out", str(w / "t")],
+     "constraints.max.max_abs_position_error_mm: no run can meet", {}),
+    ("tune-constraint-dt-zero-while-tuned", lambda d, w: ["tune", _tune27(
+        d, "{metric: sse_force}", "constraints: {max: {dt: 0.0}}\n",
+        params="  simulation.dt: {low: 0.0005, high: 0.001}\n"), "--out", str(w / "t")],
+     "constraints.max.dt: no run can meet dt <= 0: it is above 0", {}),
+    ("tune-constraint-nan", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {sse_force: .nan}}\n"), "--out", str(w / "t")],
+     "constraints.max.sse_force: expected a finite number", {}),
+    ("tune-constraint-inf", lambda d, w: ["tune", _tune27(
+        d, extra="constraints: {max: {sse_force: .inf}}\n"), "--out", str(w / "t")],
+     "constraints.max.sse_force: expected a finite number", {}),
+    # ---- --safe, as on run, sweep and view
+    ("tune-safe-refuses-file-plugin", lambda d, w: ["tune", "--safe", _tune27(d, config=(
+        _plugin_config(d, "controller", "Anything", _SYS_EXIT_AT_IMPORT)),
+        params="  controller.K: {low: 100, high: 200, axes: tied}\n", sets="[]")],
+     "safe mode", {}),
+    ("tune-safe-refuses-import-path-in-set", lambda d, w: ["tune", "--safe", _tune27(
+        d, sets="[controller.kind=pathlib:Path]"), "--out", str(w / "t")],
+     "'pathlib:Path' names code by file or import path", {}),
+]  # fmt: skip
+
+
+def test_tune_checks_block_is_large():
+    """At least 30 distinct tune inputs refused before anything is written, with ids distinct
+    from each other and from every other table here."""
+    ids = [c[0] for c in TUNE_CASES]
+    assert len(ids) >= 30 and len(set(ids)) == len(ids)
+    assert not set(ids) & {c[0] for c in [*CASES, *SWEEP_CASES]}
+
+
+@pytest.mark.parametrize(
+    ("case", "make", "expected", "env"), TUNE_CASES, ids=[c[0] for c in TUNE_CASES]
+)
+def test_tune_mistake_is_one_line_exit_2_and_leaves_nothing(
+    case, make, expected, env, tmp_path, monkeypatch, capsys
+):
+    """The sweep table's property for a tune: exit 2, one stderr line naming the mistake, no
+    traceback, nothing written (no --out folder, no default runs/ folder, inputs untouched),
+    within 10 s."""
+    monkeypatch.setattr(sys, "dont_write_bytecode", True)  # no __pycache__ beside a plug-in
+    test_sweep_mistake_is_one_line_exit_2_and_leaves_nothing(
+        case, make, expected, env, tmp_path, monkeypatch, capsys
+    )
+
+
 # =========================================================================== issue 21: single
 # runs — user plug-ins failing (exit 4), nonsense refused, negative seeds, the trust model
 # (--safe). Same rules as above: one line (a plug-in failure: one line, then only the user's
