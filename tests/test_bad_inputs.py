@@ -1272,7 +1272,9 @@ def _tune27(
 
 def _free_tune(d: Path, objective: str, extra: str = "") -> str:
     """A tune of the paper's IAC in free space (no wall: no force metrics)."""
-    return _tune27(d, objective, extra, _FREE, "  impedance.K_d: {low: 100, high: 600, axes: tied}\n")
+    return _tune27(
+        d, objective, extra, _FREE, "  impedance.K_d: {low: 100, high: 600, axes: tied}\n"
+    )
 
 
 TUNE_CASES = [
