@@ -222,6 +222,140 @@ def test_best_yaml_reproduces_its_trial_bit_for_bit(tmp_path):
     assert {k: got[k] for k in EXACT} == {k: nominal[k] for k in EXACT}
 
 
+def _beside(folder: Path, name: str, duration: float) -> Path:
+    """A config ``name`` in ``folder``: the paper's DAC, cut to ``duration`` seconds."""
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "exp.yaml"
+    path.write_text(
+        f"extends: {CONFIGS / 'paper' / 'dac_1ms.yaml'}\nname: {name}\n"
+        f"task: {{duration: {duration}, position: {{duration: 3.0}}, force: {{duration: 3.0}}}}\n"
+    )
+    return path
+
+
+def test_config_resolves_beside_the_tune_file_never_the_cwd(tmp_path, monkeypatch):
+    """A tune file's relative ``config:`` and the relative paths of its ``set`` are its own
+    folder's, whatever the working folder holds: with an exp.yaml in both, the tune file's is
+    taken; with one in the working folder only, the tune file is refused; a shipped name is
+    the shipped config even when the working folder has a file of that path."""
+    from impedance_lab.resources import configs_dir
+    from impedance_lab.tune import TuneError
+
+    from .conftest import PAPER_URDF
+
+    tunes, cwd = tmp_path / "tunes", tmp_path / "cwd"
+    _beside(tunes, "beside", 0.2)
+    _beside(cwd, "in_cwd", 0.3)
+    (tunes / "arm.urdf").write_text(PAPER_URDF.read_text())
+    tune = _tune_file(
+        tunes,
+        "config: exp.yaml\nset: [robot.controller_urdf=arm.urdf]\ntrials: 2\n"
+        "params:\n  controller.Lambda: {low: 10, high: 60}\nscenarios: [{}]\n"
+        "objective: {metric: max_abs_force_error}\n",
+    )
+    monkeypatch.chdir(cwd)
+    setup = load_tune(tune)
+    assert setup.config_path.resolve() == (tunes / "exp.yaml").resolve()
+    assert setup.base["name"] == "beside" and setup.base["task"]["duration"] == 0.2
+    assert setup.base["robot"]["controller_urdf"] == str((tunes / "arm.urdf").resolve())
+
+    (tunes / "exp.yaml").unlink()
+    with pytest.raises(TuneError, match=r"'exp\.yaml' is neither a file beside the tune file"):
+        load_tune(tune)
+
+    (cwd / "paper").mkdir()
+    (cwd / "exp.yaml").rename(cwd / "paper" / "dac_1ms.yaml")
+    tune.write_text(tune.read_text().replace("config: exp.yaml", "config: paper/dac_1ms"))
+    shipped = load_tune(tune)
+    assert shipped.config_path == (configs_dir() / "paper" / "dac_1ms.yaml").resolve()
+    assert shipped.base["name"] == "dac_1ms"
+
+
+@pytest.fixture(scope="module")
+def default_out_tune(tmp_path_factory):
+    """`impedance-lab tune FILE` without --out, run in a fresh working folder (2 trials, one
+    worker): (the working folder, the CLI's exit code and stdout, the tune file)."""
+    import contextlib
+    import io
+    import os
+
+    base = tmp_path_factory.mktemp("default_out")
+    path = _small(base, trials=2)
+    work = base / "work"
+    work.mkdir()
+    stdout = io.StringIO()
+    previous = os.getcwd()
+    os.chdir(work)
+    try:
+        with contextlib.redirect_stdout(stdout):
+            code = main(["tune", str(path), "--workers", "1", "--no-progress"])
+    finally:
+        os.chdir(previous)
+    return work, code, stdout.getvalue(), path
+
+
+def test_tune_without_out_writes_a_new_runs_folder(default_out_tune):
+    """Without --out a tune writes, as a sweep does, into one new folder
+    runs/<tune file's stem>-<YYYYmmdd-HHMMSS> of the working folder (nothing else there), and
+    says so; the folder holds the study and its tables."""
+    import re
+
+    work, code, out, path = default_out_tune
+    assert code == 0, out
+    folders = list((work / "runs").iterdir())
+    assert [p.name for p in work.iterdir()] == ["runs"] and len(folders) == 1
+    assert re.fullmatch(rf"{path.stem}-\d{{8}}-\d{{6}}", folders[0].name), folders[0].name
+    assert f"written to {Path('runs') / folders[0].name}" in out
+    assert {"study.db", "tune.yaml", "trials.parquet", "best.yaml"} <= {
+        p.name for p in folders[0].iterdir()
+    }
+    assert len(_by_trial(_rows(folders[0]))) == 2
+
+
+def test_best_yaml_is_portable(default_out_tune, tmp_path, monkeypatch):
+    """best.yaml names the shipped URDF by its shipped name, never by this install's path (no
+    absolute path of the package's data in it); copied alone into another folder it runs
+    there (`impedance-lab run best.yaml` from that folder, a fresh process) with the best
+    trial's nominal metrics exactly; and another install's data (a copy of configs/ and urdf/
+    elsewhere) is where it then finds that URDF."""
+    import json
+    import os
+    import shutil
+
+    from impedance_lab import resources
+    from impedance_lab.config import load_config
+
+    work, _, _, _ = default_out_tune
+    folder = next((work / "runs").iterdir())
+    text = (folder / "best.yaml").read_text()
+    root = str(resources.data_root())
+    assert root not in text and "site-packages" not in text
+    assert yaml.safe_load(text)["robot"]["urdf"] == "puma560_planar.urdf"
+    assert "a tune of paper/dac_1ms" in text  # the header names the shipped config
+
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    shutil.copy(folder / "best.yaml", elsewhere / "best.yaml")
+    proc = subprocess.run(
+        [sys.executable, "-m", "impedance_lab.cli", "run", "best.yaml", "--out", "r",
+         "--no-plot"], cwd=elsewhere, capture_output=True, text=True, timeout=300,
+        env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"},
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    got = json.loads((elsewhere / "r" / "metrics.json").read_text())
+    rows = _rows(folder)
+    best = min((r for r in rows if r["value"] is not None), key=lambda r: (r["value"], r["trial"]))
+    nominal = next(r for r in rows if r["trial"] == best["trial"] and r["scenario"] == 0)
+    assert {k: got[k] for k in EXACT} == {k: nominal[k] for k in EXACT}
+
+    other = tmp_path / "other_install"
+    for sub in ("configs", "urdf"):
+        shutil.copytree(Path(root) / sub, other / sub)
+    monkeypatch.setattr(resources, "data_root", lambda: other)
+    cfg = load_config(elsewhere / "best.yaml")
+    assert cfg.robot.urdf == str((other / "urdf" / "puma560_planar.urdf").resolve())
+
+
 def test_the_study_is_a_sqlite_database(tmp_path):
     """DIR/study.db opens with sqlite3: it holds every trial as COMPLETE, each one's
     objective value and parameters exactly as in the table (feasible trials here)."""
