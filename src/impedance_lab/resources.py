@@ -249,13 +249,15 @@ def tunes_dir() -> Path:
     return studies_dir()
 
 
+def _tune_names() -> dict[str, Path]:
+    """Name -> path of every shipped tune file (``studies/<study>/<name>.yaml``), sorted."""
+    return {f"{p.parent.name}/{p.stem}": p for p in sorted(tunes_dir().glob("*/*.yaml"))}
+
+
 def shipped_tunes() -> list[tuple[str, Path, str]]:
     """(name, path, description) of every shipped tune file (``studies/<study>/<name>.yaml``),
     sorted."""
-    return [
-        (f"{p.parent.name}/{p.stem}", p, tune_description(p))
-        for p in sorted(tunes_dir().glob("*/*.yaml"))
-    ]
+    return [(name, p, tune_description(p)) for name, p in _tune_names().items()]
 
 
 def tune_description(path: Path) -> str:
@@ -317,10 +319,10 @@ def resolve_tune(name_or_path: str | Path) -> Path:
     if path.is_dir():
         raise ConfigError([("", f"{path} is a folder, not a tune file")])
     name = str(name_or_path).removesuffix(".yaml")
-    for tune, tune_path, _ in shipped_tunes():
-        if tune == name:
-            return tune_path
-    listed = ", ".join(t for t, _, _ in shipped_tunes())
+    names = _tune_names()  # names only: reading every file's description is what is slow
+    if name in names:
+        return names[name]
+    listed = ", ".join(names)
     raise ConfigError(
         [("", f"tune file {name_or_path} does not exist and is not a shipped tune file ({listed})")]
     )

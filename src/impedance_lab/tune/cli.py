@@ -63,8 +63,10 @@ def add_parser(sub) -> None:
 
 def command(args: argparse.Namespace) -> int:
     """Run ``impedance-lab tune``; prints the best trial and the files written."""
+    from ..cli import _warn_workers
     from .engine import run_tune
 
+    _warn_workers(args.workers)
     result = run_tune(
         args.tune,
         args.out,

@@ -39,6 +39,7 @@ from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate
 from ..exceptions import ConfigError, ImpedanceLabError, PluginFailure
 from ..metrics import metric_names
 from ..resources import config_beside
+from ..robot.cache import RobotCache
 
 __all__ = [
     "LEAST",
@@ -358,13 +359,14 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
         TuneError: The first problem, one line with its dotted key.
     """
     base_dir = Path(base_dir).resolve()
+    cache = RobotCache()  # one robot model per URDF for all the builds below, not one each
     config_path = config_beside(
         spec.config, base_dir, "the tune file", lambda m: _fail(where, "config", m)
     )
     try:
         base = apply_overrides(load_raw(config_path), spec.set, cwd=base_dir)
         cfg = validate_config(base, str(config_path))
-        build_experiment(cfg, str(config_path))
+        build_experiment(cfg, str(config_path), robot_cache=cache)
     except PluginFailure:
         raise  # the user's plug-in failed: its own error (exit 4), not the tune file's
     except ImpedanceLabError as exc:
@@ -427,13 +429,14 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
     setup_ = TuneSetup(spec, path, config_path, base, tuple(dims), tuple(scenario_sets), base_dir)
     nominal = {d.name: _start(d, resolved) for d in dims}
     scenario_cfgs = [
-        _check(setup_, nominal, i, f"scenarios[{i}]", where) for i in range(len(scenario_sets))
+        _check(setup_, nominal, i, f"scenarios[{i}]", where, cache=cache)
+        for i in range(len(scenario_sets))
     ]
     for d in dims:
         for bound in ("low", "high"):
             values = dict(nominal)
             values[d.name] = getattr(d.spec, bound)
-            _check(setup_, values, 0, f"params.{d.key}", where, f" at its {bound} bound")
+            _check(setup_, values, 0, f"params.{d.key}", where, f" at its {bound} bound", cache)
     _check_metrics(spec, scenario_cfgs, where)
     return setup_
 
@@ -563,12 +566,20 @@ def _start(d: Dimension, resolved: dict) -> float:
     return float(value)
 
 
-def _check(setup_: TuneSetup, values: dict, scenario: int, at: str, where: str, what: str = ""):
+def _check(
+    setup_: TuneSetup,
+    values: dict,
+    scenario: int,
+    at: str,
+    where: str,
+    what: str = "",
+    cache: RobotCache | None = None,
+):
     """The validated config of one trial's scenario, which builds (else one line at ``at``)."""
     try:
         raw = setup_.trial_raw(values, scenario)
         cfg = validate_config(raw, str(setup_.config_path))
-        build_experiment(cfg, str(setup_.config_path))
+        build_experiment(cfg, str(setup_.config_path), robot_cache=cache)
     except PluginFailure:
         raise
     except ImpedanceLabError as exc:
