@@ -2276,3 +2276,52 @@ def test_captured_stderr_takes_what_native_code_writes_to_descriptor_2(capfd):
     assert capfd.readouterr().err == ""
     os.write(2, b"after\n")
     assert capfd.readouterr().err == "after\n"
+
+
+_CONTROLLER_INIT_RAISES = """
+from pydantic import Field
+from impedance_lab.controllers import Controller
+from impedance_lab.plugins import PluginConfig
+
+
+class BadConfig(PluginConfig):
+    gain: float = Field(1.0, description="[-]")
+
+
+class Bad(Controller):
+    name = "bad"
+    Config = BadConfig
+
+    def __init__(self, robot, dt, gain=1.0):
+        super().__init__(robot, dt)
+        self.gain = gain / (gain - gain)
+
+    def compute(self, sample, target):
+        return self.robot.gravity_torque(sample.q)
+"""
+
+
+def test_tune_plugin_failing_while_checked_is_exit_4(tmp_path, monkeypatch, capsys):
+    """A user's controller whose ``__init__`` raises while the tune checks its configs is the
+    plug-in's error, as on ``run``: exit 4, a first line naming the plug-in and the exception,
+    then only the user's own frames; nothing written (no --out folder, no default one)."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    config = _plugin_config(inputs, "controller", "Bad", _CONTROLLER_INIT_RAISES, ", gain: 2.0")
+    tune = _tune27(
+        inputs, config=config, params="  controller.gain: {low: 1.0, high: 3.0}\n", sets="[]"
+    )
+    before = _snapshot(inputs)
+    monkeypatch.chdir(work)
+    monkeypatch.setattr(sys, "dont_write_bytecode", True)
+    for argv in (["tune", tune, "--out", str(work / "t")], ["tune", tune]):
+        code = main(argv)
+        lines = capsys.readouterr().err.rstrip("\n").splitlines()
+        assert code == 4, lines
+        assert lines[0].startswith("impedance-lab: error: ") and "plug.py:Bad" in lines[0]
+        assert "ZeroDivisionError" in lines[0], lines[0]
+        user_file = f'  File "{(inputs / "plug.py").resolve()}", line '
+        assert lines[1].startswith(user_file), lines
+        assert all(x.startswith(user_file) or x.startswith("    ") for x in lines[1:]), lines
+        assert _snapshot(work) == {} and _snapshot(inputs) == before
