@@ -38,7 +38,15 @@ from ..exceptions import PluginFailure
 from ..outputs import write_text_atomic
 from ..progress import Progress
 from .objective import judge
-from .spec import TuneError, TuneSetup, TuneSpec, load_tune, prepare
+from .spec import (
+    TuneError,
+    TuneSetup,
+    TuneSpec,
+    check_options,
+    check_scheduler,
+    load_tune,
+    prepare,
+)
 
 __all__ = ["PLUGIN_STOP_TRIALS", "STUDY_NAME", "TuneResult", "is_feasible", "run_tune"]
 
@@ -95,6 +103,15 @@ def _make_sampler(kind: str, seed: int, constant_liar: bool):
         if kind == "cmaes":
             return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
         return optuna.samplers.TPESampler(seed=seed, constant_liar=constant_liar)
+
+
+def _stem(tune: str | Path | TuneSpec) -> str:
+    """The default folder's name: the tune file's stem (``dac`` for ``tuned_comparison/dac``),
+    ``tune`` for a TuneSpec (as a sweep's, :func:`impedance_lab.sweep.engine._stem`)."""
+    if isinstance(tune, TuneSpec):
+        return "tune"
+    name = Path(str(tune)).name
+    return name.rsplit(".", 1)[0] if name.endswith((".yaml", ".yml")) else name
 
 
 def _sampler(spec: TuneSpec, seed: int, in_flight: int):
@@ -210,7 +227,7 @@ def _best_text(study, n_obj: int) -> str:
 
 def run_tune(
     tune: str | Path | TuneSpec,
-    out: str | Path,
+    out: str | Path | None = None,
     trials: int | None = None,
     workers: int | None = None,
     scheduler: str | None = None,
@@ -226,7 +243,8 @@ def run_tune(
     Args:
         tune: A tune file, a shipped tune file's name (``tuned_comparison/dac``) or a
             :class:`TuneSpec`.
-        out: The tune's folder (created; rerun into it to resume the same tune).
+        out: The tune's folder (created; rerun into it to resume the same tune). Default: a
+            new ``runs/<tune>-<time>``, as a sweep's.
         trials: Total trials (default: the tune file's ``trials``).
         workers: Worker processes of the local cluster (default: one per core).
         scheduler: Address of an existing Dask scheduler (default ``DASK_SCHEDULER_ADDRESS``,
@@ -246,6 +264,8 @@ def run_tune(
             by another tune, or a study of another experiment (nothing has been written).
         PluginFailure: A user's plug-in failed in every one of the first
             :data:`PLUGIN_STOP_TRIALS` trials this run told (the study keeps them).
+        SchedulerError: A malformed scheduler address, or one that does not answer (nothing
+            has been written).
     """
     from ..sweep.engine import _client, _holder, _locked, require_main_guard
     from . import folder as tf
@@ -257,10 +277,7 @@ def run_tune(
 
     warn = announce or _stderr
     say = announce or (_stderr if progress else (lambda m: None))
-    if trials is not None and trials < 1:
-        raise TuneError(f"--trials: must be at least 1 (got {trials})")
-    if workers is not None and workers < 1:
-        raise TuneError(f"--workers: must be at least 1 (got {workers})")
+    check_options(trials, workers, seed)
     if in_flight is not None and in_flight < 1:
         raise TuneError(f"--in-flight: must be at least 1 (got {in_flight})")
     setup = (
@@ -271,13 +288,19 @@ def run_tune(
     spec = setup.spec
     target = trials if trials is not None else spec.trials
     seed = spec.sampler.seed if seed is None else seed
-    out = Path(out)
     try:
         import optuna
     except ImportError:
         raise TuneError(
             "impedance-lab tune needs Optuna: pip install 'impedance_lab[tune]'"
         ) from None
+
+    check_scheduler(scheduler)
+    if out is None:  # reserved only now, when every check has passed
+        from ..outputs import default_out_dir
+
+        out = default_out_dir(_stem(tune))
+    out = Path(out)
 
     # Everything below, up to the lock, only reads.
     fingerprint = tf.fingerprint(setup, seed)
