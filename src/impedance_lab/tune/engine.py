@@ -548,8 +548,8 @@ def _loop(study, setup: TuneSetup, target: int, flight: int, client, bar, n_obj,
             bar.update(_best_text(study, n_obj), infeasible)
             if len(plugin_flags) < stop_after:
                 plugin_flags.append(_plugin_failure(rows))
-                if len(plugin_flags) == stop_after and all(plugin_flags):
-                    first = plugin_flags[0]
+                first = plugin_flags[0]
+                if len(plugin_flags) == stop_after and all(plugin_flags) and first is not None:
                     raise _StudyStopped(
                         f"tune stopped: a user's plug-in failed in every one of the first "
                         f"{stop_after} trials (they are kept in {out / 'study.db'}): "
