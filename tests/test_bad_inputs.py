@@ -583,6 +583,40 @@ CASES = [
         lambda d, w, g: ["run", str(CONFIGS / "zoo" / "hybrid.yaml"), "--set", "controller.Kv=-40"],
         "controller.Kv",
     ),
+    # ---- discretization rules (controllers/rules.py): an unknown rule names its key
+    (
+        "iac-integral-rule-unknown",
+        lambda d, w, g: ["run", IAC, "--set", "controller.integral_rule=midpoint"],
+        "controller.integral_rule",
+    ),
+    (
+        "iac-adaptation-rule-unknown",
+        lambda d, w, g: ["run", IAC, "--set", "controller.adaptation_rule=euler"],
+        "controller.adaptation_rule",
+    ),
+    (
+        "dac-adaptation-rule-unknown",
+        lambda d, w, g: ["run", DAC, "--set", "controller.adaptation_rule=Backward"],
+        "controller.adaptation_rule",
+    ),
+    (
+        "dac-integral-rule-not-a-key",
+        lambda d, w, g: ["run", DAC, "--set", "controller.integral_rule=forward"],
+        "controller.integral_rule",
+    ),
+    *(
+        (
+            f"{name}-integral-rule-unknown",
+            lambda d, w, g, name=name: [
+                "run",
+                str(CONFIGS / "zoo" / f"{name}.yaml"),
+                "--set",
+                "controller.integral_rule=5",
+            ],
+            "controller.integral_rule",
+        )
+        for name in ("parallel", "hybrid", "seraji_colbert", "admittance")
+    ),
     (
         "null-posture-length",
         lambda d, w, g: [

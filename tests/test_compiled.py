@@ -401,6 +401,7 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         [],
         {
             C + "dac",
+            C + "dac.adaptation_rule=forward",
             S + "gaussian",
             K + "paper",
             P + "cycloidal",
@@ -426,6 +427,8 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             C + "iac.kd_space=task",
             C + "iac.adapt=true",
             C + "iac.p0",
+            C + "iac.integral_rule=forward",
+            C + "iac.adaptation_rule=forward",
         },
     ),
     "iac_base": (
@@ -462,14 +465,60 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         ["controller.coriolis=false", "controller.force_feedforward=false"],
         {C + "impedance.coriolis=false", C + "impedance.force_feedforward=false"},
     ),
-    "admittance": ("zoo/admittance", [], {C + "admittance"}),
-    "parallel": ("zoo/parallel", ["controller.KF=0.0001"], {C + "parallel", C + "parallel.KF!=0"}),
-    "hybrid": ("zoo/hybrid", [], {C + "hybrid"}),
+    "admittance": (
+        "zoo/admittance",
+        [],
+        {C + "admittance", C + "admittance.integral_rule=forward"},
+    ),
+    "parallel": (
+        "zoo/parallel",
+        ["controller.KF=0.0001"],
+        {C + "parallel", C + "parallel.KF!=0", C + "parallel.integral_rule=forward"},
+    ),
+    "hybrid": ("zoo/hybrid", [], {C + "hybrid", C + "hybrid.integral_rule=forward"}),
     "seraji_colbert": (
         "zoo/seraji_colbert",
         ["controller.kp=0.0002"],
-        {C + "seraji_colbert", C + "seraji_colbert.kp!=0"},
+        {
+            C + "seraji_colbert",
+            C + "seraji_colbert.kp!=0",
+            C + "seraji_colbert.integral_rule=forward",
+        },
     ),
+    # ---- the discretization rules (controllers/rules.py), each law, each non-default rule;
+    # with a leak and with conditional integration for the IAC's ∫Δf, α_i1 ≠ 0 for the DAC's
+    **{
+        f"{law}_integral_{rule}": (
+            f"zoo/{law}",
+            [f"controller.integral_rule={rule}"],
+            {f"{C}{law}.integral_rule={rule}"},
+        )
+        for law in ("parallel", "hybrid", "seraji_colbert", "admittance")
+        for rule in ("backward", "trapezoid")
+    },
+    **{
+        f"iac_integral_{rule}{name}": (
+            "paper/iac_1ms",
+            [f"controller.integral_rule={rule}", *extra],
+            {f"{C}iac.integral_rule={rule}"},
+        )
+        for rule in ("backward", "trapezoid")
+        for name, extra in (
+            ("", []),
+            ("_leak", ["controller.integral_leak=20.0"]),
+            ("_hold", ["controller.integral_hold_below=0.02"]),  # f_e crosses it at ~0.12 s
+        )
+    },
+    **{
+        f"{law}_adaptation_{rule}{name}": (
+            f"paper/{law}_1ms",
+            [f"controller.adaptation_rule={rule}", *extra],
+            {f"{C}{law}.adaptation_rule={rule}"},
+        )
+        for law in ("iac", "dac")
+        for rule in ("backward", "trapezoid")
+        for name, extra in (("", []), *((("_alpha1", ["controller.alpha1=0.5"]),) * (law == "dac")))
+    },
     "noise": (
         "paper/iac_1ms",
         ["environment.sensor.noise_std=0.3", "environment.sensor.seed=3"],

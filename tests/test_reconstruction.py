@@ -136,3 +136,61 @@ def test_command_refuses_a_foreign_folder(tmp_path, capsys):
     assert len(err) == 1 and str(foreign) in err[0] and "choose another --out" in err[0]
     assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [rec.STUDIES[0]]
+
+
+# The listed choices that no axis of the study varies, each with its reason in the table; a
+# choice newly listed without an axis fails test_every_listed_choice_has_a_study_axis until it
+# gets one (or is added here, with its reason in the table).
+UNSWEPT = {
+    "robot.urdf (inertia, tool frame)",
+    "robot.joint_friction",
+    "target integration",
+    "controller.parameters",
+    "Δf subspace",
+    "Table 1's columns",
+}
+DERIVED = {"noise_density"}  # a pairing of the noise sweep's cells, not a key of its own
+
+
+def test_every_listed_choice_has_a_study_axis():
+    """Each choice of studies/reconstruction_choices.py has an axis that a sweep of the
+    reconstruction study varies, except the pinned UNSWEPT ones, each of which says why."""
+    from impedance_lab.studies.reconstruction_choices import CHOICES
+
+    swept = {k for name in rec.STUDIES for k in rec._swept(name)}
+    for choice in CHOICES:
+        if choice.key in UNSWEPT:
+            assert not choice.axes and choice.not_swept, choice.key
+            continue
+        assert choice.axes, f"{choice.key}: listed, but no axis of the study varies it"
+        for axis in choice.axes:
+            assert axis.parameter in swept | DERIVED, f"{choice.key}: {axis.parameter} not swept"
+    assert UNSWEPT <= {c.key for c in CHOICES}
+
+
+def test_every_study_axis_is_a_listed_choice():
+    """Every key a sweep of the reconstruction study varies is an axis of a listed choice, and
+    the study's labels and units (rec.PARAMETERS) are the table's."""
+    from impedance_lab.studies.reconstruction_choices import CHOICES, axes
+
+    listed = {a.parameter for c in CHOICES for a in c.axes}
+    for name in rec.STUDIES:
+        for key in rec._swept(name):
+            assert key in listed, f"{name} sweeps {key}, which the table of choices does not list"
+    assert rec.PARAMETERS == axes()
+
+
+def test_the_docs_list_of_choices_is_generated_from_the_table():
+    """docs/reproduction.md includes the generated list (no hand-written copy), and the
+    generated Markdown has one row per choice naming its key and its axis or reason."""
+    from impedance_lab.studies.reconstruction_choices import CHOICES, markdown
+
+    page = (README.parent / "reproduction.md").read_text(encoding="utf-8")
+    assert "```{include} _generated/reconstruction_choices.inc" in page
+    text = markdown()
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
+    assert len(rows) == len(CHOICES) + 2  # two header rows
+    for choice in CHOICES:
+        assert choice.key.split(" ")[0] in text
+        for axis in choice.axes:
+            assert f"`{axis.parameter}`" in text

@@ -248,15 +248,20 @@ def test_plane_kind_equals_the_wall_bit_for_bit():
         np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
 
 
+TOL = 5e-3  # [N]
+
+
 @pytest.mark.parametrize("name", ["cylinder_dac", "cylinder_iac", "cylinder_baseline"])
 def test_steady_force_on_the_cylinder_matches_f_d(name):
-    """On the shipped cylinder configs, once f_d = 20 N is held and the tool slides at the
-    full ω R (t ≥ 2 s), f_e = f_d − M_d ω² R to 5 mN and |f_e − f_d| < 0.1 N.
+    """On the shipped cylinder configs, once f_d = 20 N is held and the tool slides at full
+    speed ω (t ≥ 2 s), f_e = f_d − M_d ω² r to TOL and |f_e − f_d| < 0.1 N, with r = R − δ the
+    tool's radius (δ = f_e/K_e its penetration).
 
-    The offset is what the turning S predicts: the target must follow the circle, so its
-    acceleration along the push direction d is the centripetal ω² R, and in the force subspace
-    eq. 5 gives M_d ω² R = f_d − f_e (here 2.5 kg · 0.4² s⁻² · 0.15 m = 0.06 N). The 5 mN
-    allows for the joint-space transients of each controller."""
+    The offset is what the turning S predicts: the tool runs on the circle of radius r, so the
+    target's acceleration along the push direction d is the centripetal ω² r, and in the force
+    subspace eq. 5 gives M_d ω² r = f_d − f_e (here 2.5 kg · 0.4² s⁻² · 0.148 m = 0.0592 N;
+    with R instead of r the prediction is 0.8 mN off). TOL allows for the joint-space
+    transients of each controller."""
     path = CONFIGS / "surface" / f"{name}.yaml"
     cfg = load_config(path)
     result = build_experiment(cfg, str(path)).run()
@@ -265,8 +270,10 @@ def test_steady_force_on_the_cylinder_matches_f_d(name):
     err = result.f_e[late] - result.f_d[late]
     arc = cfg.task.position
     M_d = cfg.impedance.M_d[0]
-    offset = M_d * arc.angular_speed**2 * arc.radius  # [N]
-    assert float(np.max(np.abs(err + offset))) < 5e-3
+    K_e = cfg.environment.stiffness.value  # [N/m]
+    r = arc.radius - cfg.task.force.magnitude / K_e  # R − δ, δ = f_e/K_e ≈ f_d/K_e [m]
+    offset = M_d * arc.angular_speed**2 * r  # [N]
+    assert float(np.max(np.abs(err + offset))) < TOL
     assert float(np.max(np.abs(err))) < 0.1
 
 

@@ -26,9 +26,11 @@ translational rows (renormalized; S_k = 0 if n_k has no component there). Then
   ẍ_t = S ẍ_tf + (I − S) ẍ_ti + 2 Ṡ (ẋ_tf − ẋ_ti) + S̈ (x_tf − x_ti); the last two terms
   (of order 2 |ẋ| |ẋ_tf − ẋ_ti| / R and (|ẋ|/R)² |x_tf − x_ti| for a tool sliding at |ẋ| on
   a radius R) are dropped. They vanish for a plane, where this is eqs. 4–7 exactly.
-* A consequence: a target sliding at ω around a radius R accelerates by ω² R along d, and in
-  the force subspace only eq. 5 can supply it, so steady sliding settles at
-  f_e = f_d − M_d ω² R (0.06 N on configs/surface/cylinder_*.yaml; tests/test_surfaces.py).
+* A consequence: a tool sliding at ω on a surface of radius R runs on the circle of radius
+  r = R − δ (δ = f_e/K_e its penetration), so the target accelerates by ω² r along d, and in
+  the force subspace only eq. 5 can supply it: steady sliding settles at
+  f_e = f_d − M_d ω² r (2.5 kg · 0.4² s⁻² · 0.148 m = 0.059 N on
+  configs/surface/cylinder_*.yaml, where δ = 20 N / 10⁴ N/m = 2 mm; tests/test_surfaces.py).
 """
 
 from __future__ import annotations

@@ -193,6 +193,17 @@ class Controller:
     @property
     def dt(self) -> float: ...
 
+class Rule(enum.Enum):
+    """
+    The discretization rule of a discrete integral or adaptation law (controllers/rules.py).
+    """
+
+    forward = 0
+
+    backward = 1
+
+    trapezoid = 2
+
 class DACOptions:
     def __init__(self) -> None: ...
 
@@ -261,6 +272,12 @@ class DACOptions:
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
+
+    @property
+    def adaptation_rule(self) -> Rule: ...
+
+    @adaptation_rule.setter
+    def adaptation_rule(self, arg: Rule, /) -> None: ...
 
 class DAC(Controller):
     """controllers/dac.py, eqs. 8–14."""
@@ -344,6 +361,18 @@ class IACOptions:
 
     @integral_hold_below.setter
     def integral_hold_below(self, arg: float, /) -> None: ...
+
+    @property
+    def integral_rule(self) -> Rule: ...
+
+    @integral_rule.setter
+    def integral_rule(self, arg: Rule, /) -> None: ...
+
+    @property
+    def adaptation_rule(self) -> Rule: ...
+
+    @adaptation_rule.setter
+    def adaptation_rule(self, arg: Rule, /) -> None: ...
 
     @property
     def null_space(self) -> NullSpace: ...
@@ -447,6 +476,12 @@ class AdmittanceOptions:
     @ik_gain.setter
     def ik_gain(self, arg: float, /) -> None: ...
 
+    @property
+    def integral_rule(self) -> Rule: ...
+
+    @integral_rule.setter
+    def integral_rule(self, arg: Rule, /) -> None: ...
+
 class Admittance(Controller):
     """controllers/admittance.py."""
 
@@ -478,6 +513,12 @@ class ParallelOptions:
 
     @KI.setter
     def KI(self, arg: float, /) -> None: ...
+
+    @property
+    def integral_rule(self) -> Rule: ...
+
+    @integral_rule.setter
+    def integral_rule(self, arg: Rule, /) -> None: ...
 
 class Parallel(Controller):
     """controllers/parallel.py."""
@@ -517,6 +558,12 @@ class HybridOptions:
     @Kv.setter
     def Kv(self, arg: float, /) -> None: ...
 
+    @property
+    def integral_rule(self) -> Rule: ...
+
+    @integral_rule.setter
+    def integral_rule(self, arg: Rule, /) -> None: ...
+
 class Hybrid(Controller):
     """controllers/hybrid.py."""
 
@@ -548,6 +595,12 @@ class SerajiColbertOptions:
 
     @ki.setter
     def ki(self, arg: float, /) -> None: ...
+
+    @property
+    def integral_rule(self) -> Rule: ...
+
+    @integral_rule.setter
+    def integral_rule(self, arg: Rule, /) -> None: ...
 
 class SerajiColbert(Controller):
     """controllers/seraji_colbert.py."""

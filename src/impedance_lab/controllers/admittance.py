@@ -11,6 +11,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller
+from .rules import RULES, Rule
 
 __all__ = ["AdmittanceController"]
 
@@ -34,6 +35,15 @@ class AdmittanceConfig(PluginConfig):
         100.0, description="ω_i of the joint PD: K_p = M_jj ω_i², K_v = 2 M_jj ω_i at q(0) [rad/s]"
     )
     ik_gain: Positive = Field(50.0, description="closed-loop IK gain pulling q_r onto x_r [1/s]")
+    integral_rule: Rule = Field(
+        "forward",
+        description="which force error the exact step z_k = Φ z_{k−1} + Γ u of the admittance "
+        "holds over the period before sample k, u = f_d − f_e: forward u_{k−1} (z used at sample "
+        "k holds the samples before k; updated after τ_k), backward u_k (updated before τ_k, "
+        "sample k included), trapezoid (u_{k−1} + u_k)/2 (updated before τ_k; none at k = 0); "
+        "for a pure integrator (Φ = 1, Γ = T_s) these are the sums Σ_{j<k} T_s u_j, "
+        "Σ_{j≤k} T_s u_j and Σ_{j<k} T_s (u_j + u_{j+1})/2 [-]",
+    )
 
 
 def _zoh(M: float, D: float, K: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -54,7 +64,10 @@ class AdmittanceController(Controller):
                                                      on the robot F_ext = −f_e, F_ref = −f_d)
         x_r = x_d + x_a
 
-    integrated exactly for a force held over each period; a closed-loop IK follows it in joint
+    integrated exactly for a force held over each period (which one: ``integral_rule`` —
+    forward holds f_d − f_e of sample k over the period after it, the default; backward over
+    the period before it, so x_a at sample k includes sample k; trapezoid holds the mean of
+    samples k − 1 and k over the period between them); a closed-loop IK follows it in joint
     space, q̇_r = J(q_r)⁻¹ (ẋ_r + k_ik (x_r − x(q_r))), q_r ← q_r + T_s q̇_r; and a high-gain
     joint PD with gravity compensation tracks q_r::
 
@@ -70,13 +83,28 @@ class AdmittanceController(Controller):
         inner_bandwidth: ω_i [rad/s].
         ik_gain: k_ik [1/s].
         q0: Joint positions the inner gains are computed at [rad].
+        integral_rule: ``forward`` | ``backward`` | ``trapezoid`` (see above).
     """
 
     name = "admittance"
     Config = AdmittanceConfig
 
-    def __init__(self, robot: RobotModel, dt: float, M, D, K, inner_bandwidth, ik_gain, q0):
+    def __init__(
+        self,
+        robot: RobotModel,
+        dt: float,
+        M,
+        D,
+        K,
+        inner_bandwidth,
+        ik_gain,
+        q0,
+        integral_rule: str = "forward",
+    ):
         super().__init__(robot, dt)
+        if integral_rule not in RULES:
+            raise ValueError(f"unknown integral_rule {integral_rule!r}")
+        self.integral_rule = integral_rule
         self.M, self.D, self.K = (np.asarray(v, float) for v in (M, D, K))
         self.steps = [
             _zoh(m, d, k, self.dt) for m, d, k in zip(self.M, self.D, self.K, strict=True)
@@ -94,7 +122,17 @@ class AdmittanceController(Controller):
         M, D, K = (ctx.per_axis(k, getattr(config, k)) for k in ("M", "D", "K"))
         ctx.check()
         q0 = ctx.robot.neutral()
-        return cls(ctx.robot, ctx.dt, M, D, K, config.inner_bandwidth, config.ik_gain, q0)
+        return cls(
+            ctx.robot,
+            ctx.dt,
+            M,
+            D,
+            K,
+            config.inner_bandwidth,
+            config.ik_gain,
+            q0,
+            config.integral_rule,
+        )
 
     def to_compiled(self, ctx: Any) -> Any:
         """The C++ law (``_core/src/controllers/admittance.cpp``): the exact ZOH of each axis'
@@ -102,6 +140,7 @@ class AdmittanceController(Controller):
         eng, n = ctx.engine.controllers, self.robot.n_task
         o = eng.AdmittanceOptions()
         o.inner_bandwidth, o.ik_gain = self.inner_bandwidth, self.ik_gain
+        o.integral_rule = eng.Rule.__members__[self.integral_rule]
         o.zoh = np.array(
             [np.concatenate([Phi.ravel(), Gamma]) for Phi, Gamma in self.steps], float
         ).reshape(n, 6)
@@ -111,6 +150,7 @@ class AdmittanceController(Controller):
         n = self.robot.n_task
         self.x_a = np.zeros(n)  # [m | rad]
         self.dx_a = np.zeros(n)  # [m/s | rad/s]
+        self._prev_error: np.ndarray | None = None  # f_d − f_e of the previous sample (trapezoid)
         self.q_r = None if sample is None else np.array(sample.q, float)
         if sample is not None:
             m_jj = np.diag(self.robot.mass_matrix(sample.q))  # gains at the run's start
@@ -126,6 +166,13 @@ class AdmittanceController(Controller):
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         if self.q_r is None:
             self.q_r = np.array(sample.q, float)
+        force_error = target.f_d - sample.force  # [N]
+        if self.integral_rule == "backward":
+            self.admittance_step(force_error)
+        elif self.integral_rule == "trapezoid":
+            if self._prev_error is not None:
+                self.admittance_step(0.5 * (self._prev_error + force_error))
+            self._prev_error = force_error
         x_r = target.x_d + self.x_a  # [m | rad]
         dx_r = target.dx_d + self.dx_a
         kin_r = self.robot.kinematics(self.q_r, np.zeros(self.robot.nv))
@@ -134,7 +181,8 @@ class AdmittanceController(Controller):
         tau = self.Kp * self.robot.difference(sample.q, self.q_r) + self.Kv * (dq_r - sample.dq)
         tau = tau + self.robot.gravity_torque(sample.q)
         self.q_r = self.robot.integrate(self.q_r, self.dt * dq_r)  # q_r ⊕ T_s q̇_r
-        self.admittance_step(target.f_d - sample.force)
+        if self.integral_rule == "forward":
+            self.admittance_step(force_error)
         return tau
 
     def info(self) -> dict[str, float | list[float]]:

@@ -13,6 +13,7 @@ from ..robot.model import RobotModel
 from ..robot.redundancy import moore_penrose
 from ..signals import Sample, Target
 from .controller import Controller, compiled_null_space
+from .rules import ADAPTATION_RULE_DESCRIPTION, RULES, Rule
 
 __all__ = ["DirectAdaptiveController"]
 
@@ -45,6 +46,11 @@ class DACConfig(PluginConfig):
     beta: Positive | list[Positive] = Field(
         1.0, description="β_i of eqs. 11–14, scalar or 4 [units make each update consistent]"
     )
+    adaptation_rule: Rule = Field(
+        "forward",
+        description="f_a, A, B, K_a of eqs. 11–14 (r = −α_i X + β_i u): "
+        + ADAPTATION_RULE_DESCRIPTION,
+    )
 
 
 class DirectAdaptiveController(Controller):
@@ -60,7 +66,13 @@ class DirectAdaptiveController(Controller):
         Ḃ  = −α₃ B + β₃ σ ẋ_rᵀ                                       (eq. 13)
         K̇_a = −α₄ K_a + β₄ σ σᵀ                                      (eq. 14)
 
-    with α_i = α_i0 + α_i1 ‖ẋ‖, integrated by forward Euler at T_s after f_c is computed.
+    with α_i = α_i0 + α_i1 ‖ẋ‖ (of the sample), sampled by ``adaptation_rule``
+    (:mod:`.rules`), for each gain X with rate r_k = −α_k X + β u_k (u: σ, σ ẍ_rᵀ, σ ẋ_rᵀ, σ σᵀ):
+
+        forward    X_{k+1} = (1 − T_s α_k) X_k + T_s β u_k, after τ_k (the default)
+        backward   X_k = (X_{k−1} + T_s β u_k) / (1 + T_s α_k), before τ_k
+        trapezoid  X_k = ((1 − T_s α_{k−1}/2) X_{k−1} + T_s β (u_{k−1} + u_k)/2)
+                         / (1 + T_s α_k/2), before τ_k (k ≥ 1; X_0 the initial gain)
 
     For a redundant arm, τ = Jᵀ f_c + Nᵀ τ₀ with the posture torque τ₀ = K_n (q₀ − q) − D_n q̇
     and N = I − J⁺ J from the Moore–Penrose inverse J⁺ = Jᵀ(J Jᵀ)⁻¹: the DAC has no model, so
@@ -77,6 +89,7 @@ class DirectAdaptiveController(Controller):
         alpha1: α_i1 [1/m], scalar or (4,).
         beta: β_i, scalar or (4,) (units make each update consistent).
         f_a0, A0, B0, K_a0: Initial adaptive gains (default zero).
+        adaptation_rule: ``forward`` | ``backward`` | ``trapezoid``.
     """
 
     name = "dac"
@@ -97,8 +110,12 @@ class DirectAdaptiveController(Controller):
         K_a0=None,
         null_space=None,
         damping: float = 0.0,
+        adaptation_rule: str = "forward",
     ) -> None:
         super().__init__(robot, dt)
+        if adaptation_rule not in RULES:
+            raise ValueError(f"unknown adaptation_rule {adaptation_rule!r}")
+        self.adaptation_rule = adaptation_rule
         self.null_space = null_space  # NullSpaceTask, for a redundant arm
         self.damping = float(damping)  # λ of damped least squares [m]
         n = robot.n_task
@@ -137,6 +154,7 @@ class DirectAdaptiveController(Controller):
             config.beta,
             null_space=ctx.null_space,
             damping=ctx.singularity_damping,
+            adaptation_rule=config.adaptation_rule,
         )
 
     def to_compiled(self, ctx: Any) -> Any:
@@ -152,10 +170,43 @@ class DirectAdaptiveController(Controller):
         )
         o.null_space = compiled_null_space(ctx, self.null_space, self.robot.nv)
         o.damping = self.damping
+        o.adaptation_rule = eng.Rule.__members__[self.adaptation_rule]
         return eng.DAC(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)
+        self._prev: tuple | None = None  # σ, ẋ_r, ẍ_r, α of the previous sample (trapezoid)
+
+    def _alphas(self, sample: Sample) -> list[float]:
+        """α_i = α_i0 + α_i1 ‖ẋ‖ of this sample [1/s], (f_a, A, B, K_a)."""
+        if self._alpha_constant:
+            return [a0 for a0, _ in self._alpha_pairs]
+        speed = float(np.sqrt(sample.dx @ sample.dx))  # ‖ẋ‖ [m/s]
+        return [a0 + a1 * speed for a0, a1 in self._alpha_pairs]
+
+    def _adapt_before(self, sample: Sample, sigma, dx_r, ddx_r) -> None:
+        """Eqs. 11–14 by the backward or trapezoid rule: the gains include sample k."""
+        alpha = self._alphas(sample)
+        g = self._dt_beta
+        col = sigma[:, None]
+        if self.adaptation_rule == "backward":
+            inv = [1.0 / (1.0 + self.dt * a) for a in alpha]
+            self.f_a = inv[0] * (self.f_a + g[0] * sigma)
+            self.A = inv[1] * (self.A + g[1] * (col * ddx_r))
+            self.B = inv[2] * (self.B + g[2] * (col * dx_r))
+            self.K_a = inv[3] * (self.K_a + g[3] * (col * sigma))
+            return
+        if self._prev is not None:
+            ps, pdx, pddx, palpha = self._prev
+            pcol = ps[:, None]
+            a = [1.0 - 0.5 * self.dt * x for x in palpha]
+            b = [1.0 / (1.0 + 0.5 * self.dt * x) for x in alpha]
+            h = [0.5 * x for x in g]
+            self.f_a = b[0] * (a[0] * self.f_a + h[0] * (ps + sigma))
+            self.A = b[1] * (a[1] * self.A + h[1] * (pcol * pddx + col * ddx_r))
+            self.B = b[2] * (a[2] * self.B + h[2] * (pcol * pdx + col * dx_r))
+            self.K_a = b[3] * (a[3] * self.K_a + h[3] * (pcol * ps + col * sigma))
+        self._prev = (sigma, dx_r, ddx_r, alpha)
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         lam = self.Lambda
@@ -164,6 +215,8 @@ class DirectAdaptiveController(Controller):
         sigma = de + lam * e  # eq. 8 [m/s]
         dx_r = target.dx + lam * e  # eq. 9 [m/s]
         ddx_r = target.ddx + lam * de  # [m/s²]
+        if self.adaptation_rule != "forward":
+            self._adapt_before(sample, sigma, dx_r, ddx_r)
         f_c = (
             self.A @ ddx_r + self.B @ dx_r + self.f_a + sample.force + (self.K1 + self.K_a) @ sigma
         )  # eq. 10 [N], (n,)
@@ -172,6 +225,8 @@ class DirectAdaptiveController(Controller):
         if self.null_space is not None:
             N = moore_penrose(J, self.damping).null
             tau = tau + N.T @ self.null_space.torque(sample.q, sample.dq, self.robot)
+        if self.adaptation_rule != "forward":
+            return tau
         # Adaptation, eqs. 11–14 (forward Euler at T_s): X ← (1 − T_s α) X + T_s β (…).
         if self._alpha_constant:
             keep = self._keep

@@ -11,6 +11,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller, per_axis
+from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
 
 __all__ = ["HybridForcePositionController"]
 
@@ -26,6 +27,9 @@ class HybridConfig(PluginConfig):
     KF: NonNegative = Field(description="proportional force gain K_F [-]")
     KI: NonNegative = Field(description="integral force gain K_I [1/s]")
     Kv: Positive = Field(description="active damping along the force direction [1/s]")
+    integral_rule: Rule = Field(
+        "forward", description="∫Δf of f_c (Δf along S): " + INTEGRAL_RULE_DESCRIPTION
+    )
 
 
 class HybridForcePositionController(Controller):
@@ -44,13 +48,18 @@ class HybridForcePositionController(Controller):
         dt: Control period [s].
         Kp, Kd: Position gains per task axis [1/s², 1/s].
         KF: K_F [-].  KI: K_I [1/s].  Kv: K_v [1/s].
+        integral_rule: How ∫S Δf is summed (:mod:`.rules`; forward: Σ_{j<k} T_s S Δf_j).
     """
 
     name = "hybrid"
     Config = HybridConfig
 
-    def __init__(self, robot: RobotModel, dt: float, Kp, Kd, KF, KI, Kv) -> None:
+    def __init__(
+        self, robot: RobotModel, dt: float, Kp, Kd, KF, KI, Kv, integral_rule="forward"
+    ) -> None:
         super().__init__(robot, dt)
+        self.integral_rule = integral_rule
+        self._integral = DiscreteIntegral(integral_rule, self.dt, robot.n_task)
         self.Kp, self.Kd = np.asarray(Kp, float), np.asarray(Kd, float)
         self.KF, self.KI, self.Kv = float(KF), float(KI), float(Kv)
         self.reset(None, None)
@@ -60,7 +69,7 @@ class HybridForcePositionController(Controller):
         ctx.require_square(cls.name)
         Kp, Kd = ctx.per_axis("Kp", config.Kp), ctx.per_axis("Kd", config.Kd)
         ctx.check()
-        return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI, config.Kv)
+        return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI, config.Kv, config.integral_rule)
 
     def to_compiled(self, ctx: Any) -> Any:
         """The C++ law (``_core/src/controllers/hybrid.cpp``) with these gains."""
@@ -68,10 +77,16 @@ class HybridForcePositionController(Controller):
         o = eng.HybridOptions()
         o.Kp, o.Kd = per_axis(self.Kp, n), per_axis(self.Kd, n)
         o.KF, o.KI, o.Kv = self.KF, self.KI, self.Kv
+        o.integral_rule = eng.Rule.__members__[self.integral_rule]
         return eng.Hybrid(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
-        self.force_integral = np.zeros(self.robot.n_task)  # [N·s]
+        self._integral.reset()
+
+    @property
+    def force_integral(self) -> np.ndarray:
+        """∫S Δf dt as used at the current sample [N·s]."""
+        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics
@@ -80,13 +95,15 @@ class HybridForcePositionController(Controller):
         e = self.robot.task_difference(target.x_d, sample.x)
         a_p = P @ (target.ddx_d + self.Kd * (target.dx_d - sample.dx) + self.Kp * e)
         df = target.f_d - sample.force  # [N]
+        sdf = S @ df
+        self._integral.before(sdf)  # backward, trapezoid
         f_c = S @ (target.f_d + self.KF * df + self.KI * self.force_integral)
         M = self.robot.mass_matrix(sample.q)
         Lam = np.linalg.inv(J @ np.linalg.solve(M, J.T))  # Λ [kg]
         a = a_p - self.Kv * (S @ sample.dx) - kin.jacobian_dot_times_dq
         tau = J.T @ (Lam @ a + f_c)
         tau = tau + self.robot.coriolis_matrix(sample.q, sample.dq) @ sample.dq
-        self.force_integral = self.force_integral + self.dt * (S @ df)
+        self._integral.after(sdf)  # forward
         return tau + self.robot.gravity_torque(sample.q)
 
     def state_norms(self) -> dict[str, float]:

@@ -14,6 +14,13 @@ from ..robot.parameters import BaseParameterization, PaperParameterization, Para
 from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
 from .controller import Controller, compiled_null_space
+from .rules import (
+    ADAPTATION_RULE_DESCRIPTION,
+    INTEGRAL_RULE_DESCRIPTION,
+    RULES,
+    DiscreteIntegral,
+    Rule,
+)
 
 __all__ = ["PassivityAdaptiveController"]
 
@@ -39,7 +46,7 @@ class IACConfig(PluginConfig):
         None, description="p̂(0) = scale · p_true instead of p0 [-]"
     )
     lambda1: Positive = Field(description="λ₁ (eqs. 20, 21) [1/s]")
-    lambda2: float = Field(ge=0, description="λ₂ (eqs. 20, 21) [m/(N·s)]")
+    lambda2: float = Field(ge=0, description="λ₂ (eqs. 20, 21) [m/(N·s²) = 1/kg]")
     adapt: bool = Field(True, description="false freezes p̂ (eq. 23 off) [-]")
     kd_space: Literal["task", "paper", "joint"] = Field(
         "task",
@@ -64,6 +71,13 @@ class IACConfig(PluginConfig):
         description="leak of ∫Δf, d/dt ∫ = Δf − leak·∫ (anti-wind-up when contact is lost; "
         "0: the paper's pure integral) [1/s]",
     )
+    integral_rule: Rule = Field(
+        "forward", description="∫Δf of eq. 20 (Δf = S(f_d − f_e)): " + INTEGRAL_RULE_DESCRIPTION
+    )
+    adaptation_rule: Rule = Field(
+        "forward",
+        description="p̂ of eq. 23 (r = Γ⁻¹ Wᵀ (q̇_r − q̇), no leak): " + ADAPTATION_RULE_DESCRIPTION,
+    )
 
     def model_post_init(self, __context: Any) -> None:
         if (self.p0 is None) == (self.p0_scale is None):
@@ -82,7 +96,11 @@ class PassivityAdaptiveController(Controller):
         dp̂/dt = Γ⁻¹ Wᵀ (q̇_r − q̇)                                      (eq. 23)
 
     K_D is placed between Jᵀ and J so that it is a task-space gain [N·s/m] (the printed eq. 22
-    has K_D Jᵀ J, whose units do not work). ∫Δf and p̂ are integrated by forward Euler at T_s.
+    has K_D Jᵀ J, whose units do not work). ∫Δf and p̂ are sampled by ``integral_rule`` and
+    ``adaptation_rule`` (:mod:`.rules`): forward (the default) uses at sample k the sums over the
+    samples before k, I_k = Σ_{j<k} T_s Δf_j and p̂_k = p̂(0) + Σ_{j<k} T_s Γ⁻¹ Wⱼᵀ sⱼ (updated
+    after τ_k); backward includes sample k (Σ_{j≤k}, updated before τ_k); trapezoid uses
+    Σ_{j<k} T_s (u_j + u_{j+1})/2 (updated before τ_k).
 
     **Redundant arms.** With fewer task axes than joints, J⁻¹ becomes the dynamically
     consistent J⁺ᴹ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁻¹ of the believed model, N = I − J⁺ᴹ J, and a posture
@@ -106,7 +124,7 @@ class PassivityAdaptiveController(Controller):
         gamma: Diagonal of Γ, shape (m,) or scalar (units: those of p² per (N·m·rad/s·s)).
         p0: Initial estimate p̂(0), shape (m,).
         lambda1: λ₁ [1/s].
-        lambda2: λ₂ [m/(N·s)].
+        lambda2: λ₂ [m/(N·s²) = 1/kg]: λ₂ Δf is an acceleration in eq. 21.
         adapt: False freezes p̂ (a non-adaptive passivity-based controller).
         kd_space: ``task`` (Jᵀ K_D J, the default), ``paper`` (K_D Jᵀ J as printed in eq. 22) or
             ``joint`` (K_D on q̇_r − q̇).
@@ -117,6 +135,8 @@ class PassivityAdaptiveController(Controller):
             f_d/leak and forgets it with time constant 1/leak.
         integral_hold_below: Conditional integration [N]: ∫Δf is held while the measured force
             along S is at or below this, i.e. while contact is lost (0: never held).
+        integral_rule: ``forward`` | ``backward`` | ``trapezoid``, the sum giving ∫Δf.
+        adaptation_rule: ``forward`` | ``backward`` | ``trapezoid``, the sum giving p̂.
     """
 
     name = "iac"
@@ -137,6 +157,8 @@ class PassivityAdaptiveController(Controller):
         integral_scale: float = 1.0,
         integral_leak: float = 0.0,
         integral_hold_below: float = 0.0,
+        integral_rule: str = "forward",
+        adaptation_rule: str = "forward",
         null_space=None,
         damping: float = 0.0,
     ) -> None:
@@ -161,8 +183,11 @@ class PassivityAdaptiveController(Controller):
         self.integral_scale = float(integral_scale)
         self._lambda2_integral = self.lambda2 * self.integral_scale
         self.integral_leak = float(integral_leak)
-        self._keep_integral = 1.0 - self.dt * self.integral_leak
         self.integral_hold_below = float(integral_hold_below)
+        self.integral_rule, self.adaptation_rule = integral_rule, adaptation_rule
+        self._integral = DiscreteIntegral(integral_rule, self.dt, robot.n_task, self.integral_leak)
+        if adaptation_rule not in RULES:
+            raise ControllerError(f"unknown adaptation_rule {adaptation_rule!r}")
         self.null_space = null_space  # NullSpaceTask, for a redundant arm
         self.damping = float(damping)  # λ of damped least squares [m]
         self.reset(None, None)
@@ -207,6 +232,8 @@ class PassivityAdaptiveController(Controller):
             integral_scale=config.integral_scale,
             integral_leak=config.integral_leak,
             integral_hold_below=config.integral_hold_below,
+            integral_rule=config.integral_rule,
+            adaptation_rule=config.adaptation_rule,
             null_space=ctx.null_space,
             damping=ctx.singularity_damping,
         )
@@ -227,13 +254,21 @@ class PassivityAdaptiveController(Controller):
         o.integral_scale = self.integral_scale
         o.integral_leak = self.integral_leak
         o.integral_hold_below = self.integral_hold_below
+        o.integral_rule = eng.Rule.__members__[self.integral_rule]
+        o.adaptation_rule = eng.Rule.__members__[self.adaptation_rule]
         o.null_space = compiled_null_space(ctx, self.null_space, self.robot.nv)
         o.damping = self.damping
         return eng.IAC(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.p_hat = self.p0.copy()
-        self.force_integral = np.zeros(self.robot.n_task)  # ∫Δf dt [N·s]
+        self._integral.reset()
+        self._prev_rate: np.ndarray | None = None  # Γ⁻¹ Wᵀ s of the previous sample
+
+    @property
+    def force_integral(self) -> np.ndarray:
+        """∫Δf dt as used at the current sample [N·s], (n,)."""
+        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics
@@ -241,6 +276,11 @@ class PassivityAdaptiveController(Controller):
         dx_err = self.robot.task_difference(target.x, sample.x)  # Δx [m | rad]
         ddx_err = target.dx - sample.dx  # Δẋ [m/s]
         df = target.selection @ (target.f_d - sample.force)  # Δf [N]
+        held = (
+            self.integral_hold_below > 0.0
+            and float(np.linalg.norm(target.selection @ sample.force)) <= self.integral_hold_below
+        )  # no contact measured: hold ∫Δf (conditional integration)
+        self._integral.before(df, held)  # backward, trapezoid: sample k included
         dx_r = (
             target.dx + self.lambda1 * dx_err + self._lambda2_integral * self.force_integral
         )  # eq. 20
@@ -277,18 +317,20 @@ class PassivityAdaptiveController(Controller):
             damping = self.K_D @ s  # K_D (q̇_r − q̇), K_D per joint
         if null_damping is not None:
             damping = damping + null_damping  # Nᵀ D_n N (q̇_r − q̇) [N·m]
+        if self.adapt and self.adaptation_rule != "forward":  # eq. 23, sample k included
+            rate = self.gamma_inv * (W.T @ s)
+            if self.adaptation_rule == "backward":
+                self.p_hat = self.p_hat + self.dt * rate
+            else:
+                if self._prev_rate is not None:
+                    self.p_hat = self.p_hat + (0.5 * self.dt) * (self._prev_rate + rate)
+                self._prev_rate = rate
         tau = W @ self.p_hat + damping + J.T @ sample.force  # eq. 22
-        if self.adapt:
+        if self.adapt and self.adaptation_rule == "forward":
             self.p_hat = self.p_hat + self.dt * self.gamma_inv * (W.T @ s)  # eq. 23
-        if (
-            self.integral_hold_below > 0.0
-            and float(np.linalg.norm(target.selection @ sample.force)) <= self.integral_hold_below
-        ):
-            pass  # no contact measured: hold ∫Δf (conditional integration)
-        elif self.integral_leak == 0.0:
-            self.force_integral = self.force_integral + self.dt * df
-        else:  # leaky: bounded by |Δf|/leak while contact is lost (f_e = 0, Δf = f_d)
-            self.force_integral = self._keep_integral * self.force_integral + self.dt * df
+        # Forward: ∫Δf of the samples up to k for sample k + 1. A leak bounds it by |Δf|/leak
+        # while contact is lost (f_e = 0, Δf = f_d).
+        self._integral.after(df, held)
         return tau
 
     def state_norms(self) -> dict[str, float]:

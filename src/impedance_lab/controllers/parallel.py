@@ -11,6 +11,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller, per_axis
+from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
 
 __all__ = ["ParallelForcePositionController"]
 
@@ -29,6 +30,7 @@ class ParallelConfig(PluginConfig):
     )
     KF: NonNegative = Field(0.0, description="proportional force compliance K_F [m/N]")
     KI: Positive = Field(description="integral force compliance K_I [m/(N·s)]")
+    integral_rule: Rule = Field("forward", description="∫Δf of x_F: " + INTEGRAL_RULE_DESCRIPTION)
 
 
 class ParallelForcePositionController(Controller):
@@ -50,13 +52,18 @@ class ParallelForcePositionController(Controller):
         Kp, Kd: Position gains per task axis [1/s², 1/s].
         KF: K_F [m/N].
         KI: K_I [m/(N·s)].
+        integral_rule: How ∫Δf is summed (:mod:`.rules`; forward: Σ_{j<k} T_s Δf_j).
     """
 
     name = "parallel"
     Config = ParallelConfig
 
-    def __init__(self, robot: RobotModel, dt: float, Kp, Kd, KF: float, KI: float) -> None:
+    def __init__(
+        self, robot: RobotModel, dt: float, Kp, Kd, KF: float, KI: float, integral_rule="forward"
+    ) -> None:
         super().__init__(robot, dt)
+        self.integral_rule = integral_rule
+        self._integral = DiscreteIntegral(integral_rule, self.dt, robot.n_task)
         self.Kp, self.Kd = np.asarray(Kp, float), np.asarray(Kd, float)
         self.KF, self.KI = float(KF), float(KI)
         self.reset(None, None)
@@ -66,7 +73,7 @@ class ParallelForcePositionController(Controller):
         ctx.require_square(cls.name)
         Kp, Kd = ctx.per_axis("Kp", config.Kp), ctx.per_axis("Kd", config.Kd)
         ctx.check()
-        return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI)
+        return cls(ctx.robot, ctx.dt, Kp, Kd, config.KF, config.KI, config.integral_rule)
 
     def to_compiled(self, ctx: Any) -> Any:
         """The C++ law (``_core/src/controllers/parallel.cpp``) with these gains."""
@@ -74,19 +81,26 @@ class ParallelForcePositionController(Controller):
         o = eng.ParallelOptions()
         o.Kp, o.Kd = per_axis(self.Kp, n), per_axis(self.Kd, n)
         o.KF, o.KI = self.KF, self.KI
+        o.integral_rule = eng.Rule.__members__[self.integral_rule]
         return eng.Parallel(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
-        self.force_integral = np.zeros(self.robot.n_task)  # ∫Δf dt [N·s]
+        self._integral.reset()
+
+    @property
+    def force_integral(self) -> np.ndarray:
+        """∫Δf dt as used at the current sample [N·s]."""
+        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics
         df = target.f_d - sample.force  # Δf [N]
+        self._integral.before(df)  # backward, trapezoid
         x_F = self.KF * df + self.KI * self.force_integral  # [m]
         e = self.robot.task_difference(target.x_d, sample.x) + x_F
         a = target.ddx_d + self.Kd * (target.dx_d - sample.dx) + self.Kp * e
         ddq = np.linalg.solve(kin.jacobian, a - kin.jacobian_dot_times_dq)  # [rad/s²]
-        self.force_integral = self.force_integral + self.dt * df
+        self._integral.after(df)  # forward
         return self.robot.rnea(sample.q, sample.dq, ddq) + kin.jacobian.T @ sample.force
 
     def state_norms(self) -> dict[str, float]:

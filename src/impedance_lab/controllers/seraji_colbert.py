@@ -12,6 +12,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller, per_axis
+from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
 
 __all__ = ["AdaptiveForceTrackingImpedance"]
 
@@ -30,6 +31,9 @@ class SerajiColbertConfig(PluginConfig):
     )
     kp: NonNegative = Field(0.0, description="proportional reference gain k_p [m/N]")
     ki: Positive = Field(description="adaptation rate of the reference k_i [m/(N·s)]")
+    integral_rule: Rule = Field(
+        "forward", description="∫Δf of the reference (Δf along S): " + INTEGRAL_RULE_DESCRIPTION
+    )
 
 
 class AdaptiveForceTrackingImpedance(Controller):
@@ -51,13 +55,18 @@ class AdaptiveForceTrackingImpedance(Controller):
         dt: Control period [s].
         K, D: Impedance per task axis.
         kp: k_p [m/N].  ki: k_i [m/(N·s)].
+        integral_rule: How ∫Δf is summed (:mod:`.rules`; forward: Σ_{j<k} T_s Δf_j).
     """
 
     name = "seraji_colbert"
     Config = SerajiColbertConfig
 
-    def __init__(self, robot: RobotModel, dt: float, K, D, kp: float, ki: float) -> None:
+    def __init__(
+        self, robot: RobotModel, dt: float, K, D, kp: float, ki: float, integral_rule="forward"
+    ) -> None:
         super().__init__(robot, dt)
+        self.integral_rule = integral_rule
+        self._integral = DiscreteIntegral(integral_rule, self.dt, robot.n_task)
         self.K, self.D = np.asarray(K, float), np.asarray(D, float)
         self.kp, self.ki = float(kp), float(ki)
         self.reset(None, None)
@@ -67,7 +76,7 @@ class AdaptiveForceTrackingImpedance(Controller):
         ctx.require_square(cls.name)
         K, D = ctx.per_axis("K", config.K), ctx.per_axis("D", config.D)
         ctx.check()
-        return cls(ctx.robot, ctx.dt, K, D, config.kp, config.ki)
+        return cls(ctx.robot, ctx.dt, K, D, config.kp, config.ki, config.integral_rule)
 
     def to_compiled(self, ctx: Any) -> Any:
         """The C++ law (``_core/src/controllers/seraji_colbert.cpp``) with these gains."""
@@ -75,21 +84,28 @@ class AdaptiveForceTrackingImpedance(Controller):
         o = eng.SerajiColbertOptions()
         o.K, o.D = per_axis(self.K, n), per_axis(self.D, n)
         o.kp, o.ki = self.kp, self.ki
+        o.integral_rule = eng.Rule.__members__[self.integral_rule]
         return eng.SerajiColbert(ctx.robot(self.robot), self.dt, o)
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
-        self.force_integral = np.zeros(self.robot.n_task)  # ∫Δf dt [N·s]
+        self._integral.reset()
+
+    @property
+    def force_integral(self) -> np.ndarray:
+        """∫Δf dt as used at the current sample [N·s]."""
+        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         S = target.selection
         df = S @ (target.f_d - sample.force)  # [N]
+        self._integral.before(df)  # backward, trapezoid
         shift = self.kp * df + self.ki * self.force_integral  # r − x_d [m]
         e = self.robot.task_difference(target.x_d, sample.x) + shift
         f = self.K * e + self.D * (target.dx_d - sample.dx)  # [N]
         J = sample.kinematics.jacobian
         tau = self.robot.gravity_torque(sample.q) + J.T @ f
         tau = tau + self.robot.coriolis_matrix(sample.q, sample.dq) @ sample.dq
-        self.force_integral = self.force_integral + self.dt * df
+        self._integral.after(df)  # forward
         return tau
 
     def state_norms(self) -> dict[str, float]:

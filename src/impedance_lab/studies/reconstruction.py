@@ -41,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from ..paper import TABLE1
+from .reconstruction_choices import axes as reconstruction_axes
 
 __all__ = [
     "DEFAULT_STUDY",
@@ -75,6 +76,8 @@ STUDIES = (
     "reconstruction_sensitivity_dac",
     "reconstruction_sensitivity_noise",
     "reconstruction_sensitivity_lowpass",
+    "reconstruction_sensitivity_rules_iac",
+    "reconstruction_sensitivity_rules_dac",
 )
 DEFAULT_STUDY = STUDIES[0]
 #: The two sample periods of Table 1 [s].
@@ -85,25 +88,9 @@ RATIO_BAND = 0.05
 POSITION_FACTOR = 1.3
 #: Accepted SSE(f_e, 1 ms) / SSE(f_e, 2 ms) for each controller (1/T_s scaling: 2) [-].
 SCALING_RANGE = (1.8, 2.2)
-#: Swept key -> (label, unit, how a value becomes the plotted x).
-PARAMETERS: dict[str, tuple[str, str]] = {
-    "task.force.magnitude": ("force magnitude F", "N"),
-    "task.duration": ("duration T", "s"),
-    "initial_state.q": ("elbow branch q0", "rad"),
-    "controller.lambda2": ("IAC λ₂", "m/(N·s)"),
-    "controller.lambda1": ("IAC λ₁", "1/s"),
-    "controller.gamma": ("IAC Γ × (paper's)", "-"),
-    "controller.integral_scale": ("IAC weight of ∫Δf in eq. 20", "-"),
-    "controller.kd_space": ("IAC K_D placement in eq. 22", "-"),
-    "controller.Lambda": ("DAC Λ", "1/s"),
-    "controller.K1": ("DAC K₁", "N·s/m"),
-    "controller.alpha0": ("DAC α_i0", "1/s"),
-    "controller.alpha1": ("DAC α_i1", "1/m"),
-    "controller.beta": ("DAC β_i", "-"),
-    "environment.sensor.noise_std": ("sensor noise σ per sample", "N"),
-    "noise_density": ("sensor noise of fixed density σ·√T_s", "N·√s"),
-    "environment.sensor_faults": ("low-pass sensor cutoff", "Hz"),
-}
+#: Swept key -> (label, unit): the axes of the table of reconstruction choices
+#: (:data:`.reconstruction_choices.CHOICES`), which lists every choice and every axis.
+PARAMETERS: dict[str, tuple[str, str]] = reconstruction_axes()
 _PAPER_GAMMA0 = 0.02  # Γ₁₁ of the paper, to express a swept Γ as a factor
 
 

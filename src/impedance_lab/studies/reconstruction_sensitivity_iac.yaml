@@ -3,7 +3,7 @@
 # paper's values; every other row changes one key). Pair each cell with the DAC's default cell
 # of `reconstruction_sensitivity` at the same T_s for the IAC/DAC ratio
 # (`python -m impedance_lab.studies.reconstruction`).
-#   controller.lambda2: 0.15 x 10^(k/4), k = -12..8 (1.5e-4 .. 15 m/(N s), 21 values, 5 decades)
+#   controller.lambda2: 0.15 x 10^(k/4), k = -12..8 (1.5e-4 .. 15 m/(N s^2) = 1/kg, 21 values, 5 decades)
 #   controller.lambda1: 30 x 10^(k/4), k = -8..6 (0.3 .. 949 1/s, 15 values, 3.5 decades)
 #   controller.gamma: the paper's diag x 10^(k/2), k = -4..4 (x0.01 .. x100)
 #   controller.integral_scale: weight of the integral of the force error in eq. 20: 0 .. 30

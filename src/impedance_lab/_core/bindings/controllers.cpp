@@ -91,13 +91,18 @@ void init_controllers(nb::module_& m) {
       .def("states", &Controller::states)
       .def_prop_ro("robot", &Controller::robot)
       .def_prop_ro("dt", &Controller::dt);
+  nb::enum_<Rule>(m, "Rule", "The discretization rule of a discrete integral or adaptation "
+                 "law (controllers/rules.py).")
+      .value("forward", Rule::forward).value("backward", Rule::backward)
+      .value("trapezoid", Rule::trapezoid);
   using D = DACOptions;
   bind_law<DAC, D>(m, "DAC", "controllers/dac.py, eqs. 8–14.", option("K1", &D::K1),
                    option("Lambda", &D::Lambda), option("alpha0", &D::alpha0),
                    option("alpha1", &D::alpha1), option("beta", &D::beta),
                    option("f_a0", &D::f_a0), option("A0", &D::A0), option("B0", &D::B0),
                    option("K_a0", &D::K_a0), option("null_space", &D::null_space),
-                   option("damping", &D::damping));
+                   option("damping", &D::damping),
+                   option("adaptation_rule", &D::adaptation_rule));
   nb::enum_<DampingSpace>(m, "DampingSpace", "Where K_D acts in eq. 22.")
       .value("task", DampingSpace::task).value("paper", DampingSpace::paper)
       .value("joint", DampingSpace::joint);
@@ -110,6 +115,8 @@ void init_controllers(nb::module_& m) {
                    option("integral_scale", &I::integral_scale),
                    option("integral_leak", &I::integral_leak),
                    option("integral_hold_below", &I::integral_hold_below),
+                   option("integral_rule", &I::integral_rule),
+                   option("adaptation_rule", &I::adaptation_rule),
                    option("null_space", &I::null_space), option("damping", &I::damping));
   using B = BaselineOptions;
   bind_law<Baseline, B>(m, "Baseline", "controllers/baseline.py.", option("Kp", &B::Kp),
@@ -122,18 +129,21 @@ void init_controllers(nb::module_& m) {
   using Ad = AdmittanceOptions;
   bind_law<Admittance, Ad>(m, "Admittance", "controllers/admittance.py.",
                            option("inner_bandwidth", &Ad::inner_bandwidth),
-                           option("zoh", &Ad::zoh), option("ik_gain", &Ad::ik_gain));
+                           option("zoh", &Ad::zoh), option("ik_gain", &Ad::ik_gain),
+                           option("integral_rule", &Ad::integral_rule));
   using Pa = ParallelOptions;
   bind_law<Parallel, Pa>(m, "Parallel", "controllers/parallel.py.", option("Kp", &Pa::Kp),
-                         option("Kd", &Pa::Kd), option("KF", &Pa::KF), option("KI", &Pa::KI));
+                         option("Kd", &Pa::Kd), option("KF", &Pa::KF), option("KI", &Pa::KI),
+                         option("integral_rule", &Pa::integral_rule));
   using Hy = HybridOptions;
   bind_law<Hybrid, Hy>(m, "Hybrid", "controllers/hybrid.py.", option("Kp", &Hy::Kp),
                        option("Kd", &Hy::Kd), option("KF", &Hy::KF), option("KI", &Hy::KI),
-                       option("Kv", &Hy::Kv));
+                       option("Kv", &Hy::Kv), option("integral_rule", &Hy::integral_rule));
   using SC = SerajiColbertOptions;
   bind_law<SerajiColbert, SC>(m, "SerajiColbert", "controllers/seraji_colbert.py.",
                               option("K", &SC::K), option("D", &SC::D), option("kp", &SC::kp),
-                              option("ki", &SC::ki));
+                              option("ki", &SC::ki),
+                              option("integral_rule", &SC::integral_rule));
 }
 
 }  // namespace impedance_lab

@@ -20,10 +20,29 @@ void Admittance::reset(const Sample& s, const Target&) {
   q_r_ = s.q;
   x_a_ = Vec::Zero(robot_->n());
   dx_a_ = Vec::Zero(robot_->n());
+  have_prev_ = false;
+}
+
+void Admittance::advance(const Vec& u) {
+  for (int i = 0; i < robot_->n(); ++i) {  // z⁺ = Φ z + Γ u, exact for u held
+    const auto z = o_.zoh.row(i);
+    const double xa = z[0] * x_a_[i] + z[1] * dx_a_[i] + z[4] * u[i];
+    const double dxa = z[2] * x_a_[i] + z[3] * dx_a_[i] + z[5] * u[i];
+    x_a_[i] = xa;
+    dx_a_[i] = dxa;
+  }
 }
 
 Vec Admittance::compute(const Sample& s, const Target& t) {
   const int n = robot_->n(), nv = robot_->nv();
+  const Vec force_error = t.f_d - s.force;
+  if (o_.integral_rule == Rule::backward) {  // u_k held over the period before sample k
+    advance(force_error);
+  } else if (o_.integral_rule == Rule::trapezoid) {  // (u_{k−1} + u_k)/2 held over it
+    if (have_prev_) advance(Vec(0.5 * (prev_error_ + force_error)));
+    prev_error_ = force_error;
+    have_prev_ = true;
+  }
   const Vec x_r = t.x_d + x_a_, dx_r = t.dx_d + dx_a_;
   Vec x_qr(n);
   Mat J_r(n, nv), dJ_r(n, nv);
@@ -34,14 +53,7 @@ Vec Admittance::compute(const Sample& s, const Target& t) {
             Kv_.cwiseProduct(dq_r - s.dq);
   tau = tau + robot_->gravity_torque(s.q);
   q_r_ = robot_->integrate(q_r_, dt_ * dq_r);  // q_r ⊕ T_s q̇_r (q_r + T_s q̇_r on R^n)
-  const Vec force_error = t.f_d - s.force;  // held over the period
-  for (int i = 0; i < n; ++i) {  // z⁺ = Φ z + Γ u, exact for u held
-    const auto z = o_.zoh.row(i);
-    const double xa = z[0] * x_a_[i] + z[1] * dx_a_[i] + z[4] * force_error[i];
-    const double dxa = z[2] * x_a_[i] + z[3] * dx_a_[i] + z[5] * force_error[i];
-    x_a_[i] = xa;
-    dx_a_[i] = dxa;
-  }
+  if (o_.integral_rule == Rule::forward) advance(force_error);  // u_k held over the next period
   return tau;
 }
 

@@ -31,6 +31,16 @@ void DAC::reset(const Sample&, const Target&) {
   A_ = o_.A0.size() ? o_.A0 : Mat::Zero(n, n);
   B_ = o_.B0.size() ? o_.B0 : Mat::Zero(n, n);
   K_a_ = o_.K_a0.size() ? o_.K_a0 : Mat::Zero(n, n);
+  have_prev_ = false;
+}
+
+void DAC::alphas(const Sample& s, double alpha[4]) const {
+  if (alpha_constant_) {
+    for (int i = 0; i < 4; ++i) alpha[i] = o_.alpha0[i];
+    return;
+  }
+  const double speed = std::sqrt(s.dx.dot(s.dx));  // ‖ẋ‖ [m/s]
+  for (int i = 0; i < 4; ++i) alpha[i] = o_.alpha0[i] + o_.alpha1[i] * speed;
 }
 
 Vec DAC::compute(const Sample& s, const Target& t) {
@@ -40,12 +50,46 @@ Vec DAC::compute(const Sample& s, const Target& t) {
   const Vec sigma = de + lam * e;      // eq. 8 [m/s]
   const Vec dx_r = t.dx + lam * e;     // eq. 9 [m/s]
   const Vec ddx_r = t.ddx + lam * de;  // [m/s²]
+  if (o_.adaptation_rule == Rule::backward) {  // X_k = (X_{k−1} + T_s β u_k)/(1 + T_s α_k)
+    double alpha[4], inv[4];
+    alphas(s, alpha);
+    for (int i = 0; i < 4; ++i) inv[i] = 1.0 / (1.0 + dt_ * alpha[i]);
+    f_a_ = inv[0] * (f_a_ + dt_beta_[0] * sigma);                                  // eq. 11
+    A_ = inv[1] * (A_ + dt_beta_[1] * (sigma * ddx_r.transpose()));                // eq. 12
+    B_ = inv[2] * (B_ + dt_beta_[2] * (sigma * dx_r.transpose()));                 // eq. 13
+    K_a_ = inv[3] * (K_a_ + dt_beta_[3] * (sigma * sigma.transpose()));            // eq. 14
+  } else if (o_.adaptation_rule == Rule::trapezoid) {
+    // X_k = ((1 − T_s α_{k−1}/2) X_{k−1} + T_s β (u_{k−1} + u_k)/2) / (1 + T_s α_k/2)
+    double alpha[4];
+    alphas(s, alpha);
+    if (have_prev_) {
+      double a[4], b[4], h[4];
+      for (int i = 0; i < 4; ++i) {
+        a[i] = 1.0 - 0.5 * dt_ * prev_alpha_[i];
+        b[i] = 1.0 / (1.0 + 0.5 * dt_ * alpha[i]);
+        h[i] = 0.5 * dt_beta_[i];
+      }
+      f_a_ = b[0] * (a[0] * f_a_ + h[0] * (prev_sigma_ + sigma));
+      A_ = b[1] * (a[1] * A_ + h[1] * (prev_sigma_ * prev_ddx_r_.transpose() +
+                                       sigma * ddx_r.transpose()));
+      B_ = b[2] * (a[2] * B_ + h[2] * (prev_sigma_ * prev_dx_r_.transpose() +
+                                       sigma * dx_r.transpose()));
+      K_a_ = b[3] * (a[3] * K_a_ + h[3] * (prev_sigma_ * prev_sigma_.transpose() +
+                                           sigma * sigma.transpose()));
+    }
+    prev_sigma_ = sigma;
+    prev_dx_r_ = dx_r;
+    prev_ddx_r_ = ddx_r;
+    for (int i = 0; i < 4; ++i) prev_alpha_[i] = alpha[i];
+    have_prev_ = true;
+  }
   const Vec f_c = A_ * ddx_r + B_ * dx_r + f_a_ + s.force + (K1_ + K_a_) * sigma;  // eq. 10 [N]
   Vec tau = s.J.transpose() * f_c;  // [N·m]
   if (o_.null_space.active) {  // τ += Nᵀ τ₀, N from the Moore–Penrose inverse (no model)
     tau = tau + moore_penrose_null(s.J, o_.damping).transpose() * o_.null_space.torque(*robot_, s.q, s.dq);
   }
-  double keep[4];
+  if (o_.adaptation_rule != Rule::forward) return tau;
+  double keep[4];  // forward: X_{k+1} = (1 − T_s α_k) X_k + T_s β u_k, after τ_k
   if (alpha_constant_) {
     for (int i = 0; i < 4; ++i) keep[i] = keep_[i];
   } else {

@@ -16,13 +16,14 @@ IAC::IAC(std::shared_ptr<Robot> robot, double dt, const IACOptions& options)
           "IAC needs a square task Jacobian without a null-space task");
   K_D_ = o_.K_D.asDiagonal();
   lambda2_integral_ = o_.lambda2 * o_.integral_scale;
-  keep_integral_ = 1.0 - dt * o_.integral_leak;
+  force_integral_.configure(o_.integral_rule, dt, o_.integral_leak);
   reset(Sample(), Target());
 }
 
 void IAC::reset(const Sample&, const Target&) {
   p_hat_ = o_.p0;
-  force_integral_ = Vec::Zero(robot_->n());
+  force_integral_.reset(robot_->n());
+  have_prev_rate_ = false;
 }
 
 void IAC::joint_reference(const Sample& s, const Vec& dx_r, const Vec& ddx_r, Vec& dq_r,
@@ -54,7 +55,10 @@ Vec IAC::compute(const Sample& s, const Target& t) {
   const Vec dx_err = robot_->difference(t.x, s.x);
   const Vec ddx_err = t.dx - s.dx;
   const Vec df = t.selection * (t.f_d - s.force);  // Δf [N]
-  const Vec dx_r = t.dx + o_.lambda1 * dx_err + lambda2_integral_ * force_integral_;  // eq. 20
+  const bool hold = held(s, t);
+  force_integral_.before(df, hold);  // backward, trapezoid: ∫Δf includes sample k
+  const Vec dx_r =
+      t.dx + o_.lambda1 * dx_err + lambda2_integral_ * force_integral_.value();  // eq. 20
   const Vec ddx_r = t.ddx + o_.lambda1 * ddx_err + o_.lambda2 * df;                  // eq. 21
   Vec dq_r, ddq_r, null_damping;
   joint_reference(s, dx_r, ddx_r, dq_r, ddq_r, null_damping);
@@ -65,28 +69,34 @@ Vec IAC::compute(const Sample& s, const Target& t) {
   else if (o_.kd_space == DampingSpace::paper) damping = K_D_ * (s.J.transpose() * (s.J * sv));
   else damping = K_D_ * sv;  // per joint
   if (null_damping.size() > 0) damping = damping + null_damping;  // Nᵀ D_n N (q̇_r − q̇)
+  if (o_.adapt && o_.adaptation_rule != Rule::forward) {  // eq. 23, p̂ includes sample k
+    const Vec rate = o_.gamma_inv.cwiseProduct(W.transpose() * sv);
+    if (o_.adaptation_rule == Rule::backward) {
+      p_hat_ = p_hat_ + dt_ * rate;
+    } else {
+      if (have_prev_rate_) p_hat_ = p_hat_ + (0.5 * dt_) * (prev_rate_ + rate);
+      prev_rate_ = rate;
+      have_prev_rate_ = true;
+    }
+  }
   const Vec tau = W * p_hat_ + damping + s.J.transpose() * s.force;  // eq. 22
-  if (o_.adapt) p_hat_ = p_hat_ + dt_ * o_.gamma_inv.cwiseProduct(W.transpose() * sv);  // eq. 23
-  integrate_force(s, t, df);
+  if (o_.adapt && o_.adaptation_rule == Rule::forward) {
+    p_hat_ = p_hat_ + dt_ * o_.gamma_inv.cwiseProduct(W.transpose() * sv);  // eq. 23
+  }
+  force_integral_.after(df, hold);  // forward: ∫Δf of the samples before k + 1
   return tau;
 }
 
-void IAC::integrate_force(const Sample& s, const Target& t, const Vec& df) {
-  if (o_.integral_hold_below > 0.0 && (t.selection * s.force).norm() <= o_.integral_hold_below) {
-    return;  // no contact measured: hold ∫Δf
-  }
-  if (o_.integral_leak == 0.0) {
-    force_integral_ = force_integral_ + dt_ * df;
-  } else {
-    force_integral_ = keep_integral_ * force_integral_ + dt_ * df;
-  }
+bool IAC::held(const Sample& s, const Target& t) const {  // no contact measured: hold ∫Δf
+  return o_.integral_hold_below > 0.0 &&
+         (t.selection * s.force).norm() <= o_.integral_hold_below;
 }
 
 Vec IAC::states() const {
   const auto m = p_hat_.size();
   Vec out(2 + m);
   out[0] = (p_hat_ - o_.p0).norm();
-  out[1] = force_integral_.norm();
+  out[1] = force_integral_.value().norm();
   out.tail(m) = p_hat_;
   return out;
 }

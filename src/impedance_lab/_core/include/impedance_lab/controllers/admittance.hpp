@@ -2,6 +2,7 @@
 #pragma once
 
 #include "impedance_lab/controller.hpp"
+#include "impedance_lab/controllers/rule.hpp"
 
 namespace impedance_lab {
 
@@ -9,6 +10,7 @@ struct AdmittanceOptions {
   double inner_bandwidth = 0.0;  // ω of the inner joint PD [rad/s]
   RowMat zoh;                    // per axis (Φ₀₀, Φ₀₁, Φ₁₀, Φ₁₁, Γ₀, Γ₁), (n, 6)
   double ik_gain = 0.0;          // k_ik [1/s]
+  Rule integral_rule = Rule::forward;  // the force held over each period (rule.hpp)
 };
 
 class Admittance : public Controller {
@@ -20,7 +22,9 @@ class Admittance : public Controller {
 
  private:
   AdmittanceOptions o_;
-  Vec Kp_, Kv_, q_r_, x_a_, dx_a_;
+  void advance(const Vec& u);  // z ← Φ z + Γ u, per axis
+  Vec Kp_, Kv_, q_r_, x_a_, dx_a_, prev_error_;
+  bool have_prev_ = false;
 };
 
 }  // namespace impedance_lab

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "impedance_lab/controller.hpp"
+#include "impedance_lab/controllers/rule.hpp"
 #include "impedance_lab/redundancy.hpp"
 
 namespace impedance_lab {
@@ -14,6 +15,7 @@ struct DACOptions {
   Mat A0, B0, K_a0;          // initial A, B, K_a, (n, n) each (empty: zero)
   NullSpace null_space;      // the posture task of a redundant arm
   double damping = 0.0;      // λ of damped least squares [m]
+  Rule adaptation_rule = Rule::forward;  // eqs. 11–14 (rule.hpp)
 };
 
 class DAC : public Controller {
@@ -26,10 +28,16 @@ class DAC : public Controller {
  private:
   DACOptions o_;
   Mat K1_;
+  // α_i of this sample [1/s] (α_i0 + α_i1 ‖ẋ‖).
+  void alphas(const Sample& s, double alpha[4]) const;
   bool alpha_constant_;
   double keep_[4], dt_beta_[4];
   Vec f_a_;
   Mat A_, B_, K_a_;
+  // The previous sample's σ, ẋ_r, ẍ_r and α_i (trapezoid).
+  Vec prev_sigma_, prev_dx_r_, prev_ddx_r_;
+  double prev_alpha_[4];
+  bool have_prev_ = false;
 };
 
 }  // namespace impedance_lab

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "impedance_lab/controller.hpp"
+#include "impedance_lab/controllers/rule.hpp"
 
 namespace impedance_lab {
 
@@ -9,6 +10,7 @@ struct HybridOptions {
   Vec Kp, Kd;                 // [1/s²], [1/s], (n,)
   double KF = 0.0, KI = 0.0;  // K_F [-], K_I [1/s]
   double Kv = 0.0;            // K_v on the force axes [1/s]
+  Rule integral_rule = Rule::forward;  // ∫Δf (rule.hpp)
 };
 
 class Hybrid : public Controller {
@@ -20,7 +22,7 @@ class Hybrid : public Controller {
 
  private:
   HybridOptions o_;
-  Vec integral_;
+  DiscreteIntegral integral_;
 };
 
 }  // namespace impedance_lab

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "impedance_lab/controller.hpp"
+#include "impedance_lab/controllers/rule.hpp"
 #include "impedance_lab/parameterization.hpp"
 #include "impedance_lab/redundancy.hpp"
 
@@ -15,12 +16,14 @@ struct IACOptions {
   Vec gamma_inv;             // Γ⁻¹ diagonal, (m,)
   Vec p0;                    // p̂(0), (m,)
   double lambda1 = 0.0;      // λ₁ [1/s]
-  double lambda2 = 0.0;      // λ₂ [m/(N·s)]
+  double lambda2 = 0.0;      // λ₂ [m/(N·s²)] = [1/kg]
   bool adapt = true;         // false freezes p̂
   DampingSpace kd_space = DampingSpace::task;
   double integral_scale = 1.0;       // multiplies λ₂ on ∫Δf in eq. 20 [-]
   double integral_leak = 0.0;        // leak of ∫Δf [1/s]
   double integral_hold_below = 0.0;  // hold ∫Δf while |S f| ≤ this [N]
+  Rule integral_rule = Rule::forward;    // ∫Δf of eq. 20 (rule.hpp)
+  Rule adaptation_rule = Rule::forward;  // p̂ of eq. 23 (rule.hpp)
   NullSpace null_space;
   double damping = 0.0;      // λ of damped least squares [m]
 };
@@ -36,12 +39,14 @@ class IAC : public Controller {
   // q̇_r, q̈_r and the null-space damping from ẋ_r, ẍ_r (J⁻¹, or J⁺ᴹ for redundant arms).
   void joint_reference(const Sample& s, const Vec& dx_r, const Vec& ddx_r, Vec& dq_r,
                        Vec& ddq_r, Vec& null_damping) const;
-  void integrate_force(const Sample& s, const Target& t, const Vec& df);
+  bool held(const Sample& s, const Target& t) const;
   IACOptions o_;
   Mat K_D_;
-  double lambda2_integral_, keep_integral_;
+  double lambda2_integral_;
   bool general_;
-  Vec p_hat_, force_integral_;
+  DiscreteIntegral force_integral_;
+  Vec p_hat_, prev_rate_;  // p̂; Γ⁻¹ Wᵀ (q̇_r − q̇) of the previous sample (trapezoid)
+  bool have_prev_rate_ = false;
 };
 
 }  // namespace impedance_lab

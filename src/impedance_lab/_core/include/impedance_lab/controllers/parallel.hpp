@@ -2,12 +2,14 @@
 #pragma once
 
 #include "impedance_lab/controller.hpp"
+#include "impedance_lab/controllers/rule.hpp"
 
 namespace impedance_lab {
 
 struct ParallelOptions {
   Vec Kp, Kd;             // [1/s²], [1/s], (n,)
   double KF = 0.0, KI = 0.0;  // K_F [m/N], K_I [m/(N·s)]
+  Rule integral_rule = Rule::forward;  // ∫Δf (rule.hpp)
 };
 
 class Parallel : public Controller {
@@ -19,7 +21,7 @@ class Parallel : public Controller {
 
  private:
   ParallelOptions o_;
-  Vec integral_;
+  DiscreteIntegral integral_;
 };
 
 }  // namespace impedance_lab

@@ -2,12 +2,14 @@
 #pragma once
 
 #include "impedance_lab/controller.hpp"
+#include "impedance_lab/controllers/rule.hpp"
 
 namespace impedance_lab {
 
 struct SerajiColbertOptions {
   Vec K, D;                   // [N/m], [N·s/m], (n,)
   double kp = 0.0, ki = 0.0;  // [m/N], [m/(N·s)]
+  Rule integral_rule = Rule::forward;  // ∫Δf (rule.hpp)
 };
 
 class SerajiColbert : public Controller {
@@ -19,7 +21,7 @@ class SerajiColbert : public Controller {
 
  private:
   SerajiColbertOptions o_;
-  Vec integral_;
+  DiscreteIntegral integral_;
 };
 
 }  // namespace impedance_lab
