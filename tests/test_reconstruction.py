@@ -145,6 +145,7 @@ UNSWEPT = {
     "robot.urdf (inertia, tool frame)",
     "robot.joint_friction",
     "target integration",
+    "simulation.substeps",
     "controller.parameters",
     "Δf subspace",
     "Table 1's columns",

@@ -101,6 +101,13 @@ CHOICES: tuple[Choice, ...] = (
         not_swept="no config key selects another integrator",
     ),
     Choice(
+        "simulation.substeps",
+        "RK4 steps of the plant per control period",
+        "1 (one RK4 step of T_s, torque held)",
+        "the paper says RK4 in SIMULINK without its step",
+        not_swept="no study axis yet (the key exists: `simulation.substeps`)",
+    ),
+    Choice(
         "controller.alpha1",
         "α_i1 ≥ 0 in α_i = α_i0 + α_i1 ‖ẋ‖ (eqs. 11–14)",
         "α_i1 = 0",
