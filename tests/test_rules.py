@@ -176,16 +176,17 @@ def _run(config: str, overrides: list[str]):
      ("dac_1ms.yaml", "adaptation_rule")],
 )  # fmt: skip
 def test_the_rules_converge_to_one_run_as_the_sample_period_shrinks(config, key):
-    """The paper's run (0.5 s, λ₂ = 1.5 to make ∫Δf matter) at T_s = 2, 1, 0.5 ms: the
-    largest |f_e| difference between backward and forward, and between trapezoid and forward,
-    on the common 2 ms grid, falls at least 1.6× per halving of T_s (first order: 2×)."""
-    base = ["task.duration=0.5"] + (["controller.lambda2=1.5"] if "iac" in config else [])
+    """The paper's run (0.5 s; λ₂ = 0.5 for the IAC, to make ∫Δf matter) at T_s = 1, 0.5,
+    0.25 ms: the largest |f_e| difference between backward and forward, and between trapezoid
+    and forward, on the common 1 ms grid, falls at least 1.6× per halving of T_s (first
+    order: 2×)."""
+    base = ["task.duration=0.5"] + (["controller.lambda2=0.5"] if "iac" in config else [])
     gaps = {r: [] for r in RULES[1:]}
-    for dt in (0.002, 0.001, 0.0005):
+    for dt in (0.001, 0.0005, 0.00025):
         runs = {
             r: _run(config, [*base, f"simulation.dt={dt}", f"controller.{key}={r}"]) for r in RULES
         }
-        stride = round(0.002 / dt)
+        stride = round(0.001 / dt)
         ref = runs["forward"].f_e[::stride]
         for r in RULES[1:]:
             gaps[r].append(float(np.max(np.abs(runs[r].f_e[::stride] - ref))))

@@ -248,7 +248,7 @@ def test_plane_kind_equals_the_wall_bit_for_bit():
         np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
 
 
-TOL = 5e-3  # [N]
+TOL = 5e-4  # [N]: the residual is 0.26 mN (DAC), 0.07 (IAC), 0.02 (baseline); with R: 0.8 mN
 
 
 @pytest.mark.parametrize("name", ["cylinder_dac", "cylinder_iac", "cylinder_baseline"])
@@ -260,8 +260,8 @@ def test_steady_force_on_the_cylinder_matches_f_d(name):
     The offset is what the turning S predicts: the tool runs on the circle of radius r, so the
     target's acceleration along the push direction d is the centripetal ω² r, and in the force
     subspace eq. 5 gives M_d ω² r = f_d − f_e (here 2.5 kg · 0.4² s⁻² · 0.148 m = 0.0592 N;
-    with R instead of r the prediction is 0.8 mN off). TOL allows for the joint-space
-    transients of each controller."""
+    with R instead of r the prediction is 0.8 mN off, beyond TOL = 0.5 mN). TOL allows for
+    the joint-space transients of each controller."""
     path = CONFIGS / "surface" / f"{name}.yaml"
     cfg = load_config(path)
     result = build_experiment(cfg, str(path)).run()
