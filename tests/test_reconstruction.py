@@ -195,3 +195,46 @@ def test_the_docs_list_of_choices_is_generated_from_the_table():
         assert choice.key.split(" ")[0] in text
         for axis in choice.axes:
             assert f"`{axis.parameter}`" in text
+
+
+def _rate_pair(dt: float, iac_overrides: list[str]) -> rec.RatePair:
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.metrics import compute_metrics
+
+    from .conftest import CONFIGS
+
+    out = {}
+    for ctrl, extra in (("dac", []), ("iac", iac_overrides)):
+        path = CONFIGS / "paper" / f"{ctrl}_1ms.yaml"
+        res = build_experiment(load_config(path, [f"simulation.dt={dt}", *extra]), str(path)).run()
+        assert res.status == "ok"
+        out[ctrl] = compute_metrics(res)
+    d, i = out["dac"], out["iac"]
+    return rec.RatePair(
+        dt, True, i.sse_force / d.sse_force, 0.0, 1, (d.sse_force, i.sse_force),
+        (d.sse_position, i.sse_position),
+    )  # fmt: skip
+
+
+@pytest.mark.slow
+def test_a_backward_force_integral_with_lambda2_4_5_passes_at_both_rates():
+    """Crossed with λ₂, the ∫Δf rule decides: with integral_rule backward and λ₂ = 4.5
+    m/(N·s²) the IAC/DAC SSE(f_e) ratio is 0.834 at 1 ms and at 2 ms (Table 1: 0.813, 0.821)
+    and the criterion passes at both rates; with the forward rule the same λ₂ passes at 1 ms
+    only (the 2 ms loop rings: ratio > 5)."""
+    ours = rec.Explanation(
+        "default", None, "ours", tuple(_rate_pair(dt, []) for dt in rec.RATES), (None, None)
+    )
+    lam = ["controller.lambda2=4.5"]
+    backward = rec.Explanation(
+        "cross", "b", "b",
+        tuple(_rate_pair(dt, [*lam, "controller.integral_rule=backward"]) for dt in rec.RATES),
+        ("b", "b"),
+    )  # fmt: skip
+    assert backward.failures(ours) == []
+    assert [round(p.ratio, 3) for p in backward.rates] == [0.834, 0.834]
+    forward = rec.Explanation(
+        "cross", "f", "f", tuple(_rate_pair(dt, lam) for dt in rec.RATES), ("f", "f")
+    )
+    assert forward.passes_at(0, ours) and not forward.passes_at(1, ours)
+    assert forward.rates[1].ratio > 5
