@@ -29,7 +29,9 @@ class Controller(abc.ABC):
 
     Args:
         robot: The model the controller believes (kinematics, and dynamics if it uses them).
-        dt: Control period T_s [s]; adaptation laws are integrated by forward Euler at T_s.
+        dt: Control period T_s [s]; adaptation laws and integrals are sampled by forward Euler
+            at T_s unless a law's ``integral_rule`` / ``adaptation_rule`` says otherwise
+            (:mod:`.rules`).
     """
 
     #: Short name used in tables and logs.
