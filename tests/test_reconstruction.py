@@ -136,3 +136,105 @@ def test_command_refuses_a_foreign_folder(tmp_path, capsys):
     assert len(err) == 1 and str(foreign) in err[0] and "choose another --out" in err[0]
     assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [rec.STUDIES[0]]
+
+
+# The listed choices that no axis of the study varies, each with its reason in the table; a
+# choice newly listed without an axis fails test_every_listed_choice_has_a_study_axis until it
+# gets one (or is added here, with its reason in the table).
+UNSWEPT = {
+    "robot.urdf (inertia, tool frame)",
+    "robot.joint_friction",
+    "target integration",
+    "simulation.substeps",
+    "controller.parameters",
+    "Δf subspace",
+    "Table 1's columns",
+}
+DERIVED = {"noise_density"}  # a pairing of the noise sweep's cells, not a key of its own
+
+
+def test_every_listed_choice_has_a_study_axis():
+    """Each choice of studies/reconstruction_choices.py has an axis that a sweep of the
+    reconstruction study varies, except the pinned UNSWEPT ones, each of which says why."""
+    from impedance_lab.studies.reconstruction_choices import CHOICES
+
+    swept = {k for name in rec.STUDIES for k in rec._swept(name)}
+    for choice in CHOICES:
+        if choice.key in UNSWEPT:
+            assert not choice.axes and choice.not_swept, choice.key
+            continue
+        assert choice.axes, f"{choice.key}: listed, but no axis of the study varies it"
+        for axis in choice.axes:
+            assert axis.parameter in swept | DERIVED, f"{choice.key}: {axis.parameter} not swept"
+    assert UNSWEPT <= {c.key for c in CHOICES}
+
+
+def test_every_study_axis_is_a_listed_choice():
+    """Every key a sweep of the reconstruction study varies is an axis of a listed choice, and
+    the study's labels and units (rec.PARAMETERS) are the table's."""
+    from impedance_lab.studies.reconstruction_choices import CHOICES, axes
+
+    listed = {a.parameter for c in CHOICES for a in c.axes}
+    for name in rec.STUDIES:
+        for key in rec._swept(name):
+            assert key in listed, f"{name} sweeps {key}, which the table of choices does not list"
+    assert rec.PARAMETERS == axes()
+
+
+def test_the_docs_list_of_choices_is_generated_from_the_table():
+    """docs/reproduction.md includes the generated list (no hand-written copy), and the
+    generated Markdown has one row per choice naming its key and its axis or reason."""
+    from impedance_lab.studies.reconstruction_choices import CHOICES, markdown
+
+    page = (README.parent / "reproduction.md").read_text(encoding="utf-8")
+    assert "```{include} _generated/reconstruction_choices.inc" in page
+    text = markdown()
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
+    assert len(rows) == len(CHOICES) + 2  # two header rows
+    for choice in CHOICES:
+        assert choice.key.split(" ")[0] in text
+        for axis in choice.axes:
+            assert f"`{axis.parameter}`" in text
+
+
+def _rate_pair(dt: float, iac_overrides: list[str]) -> rec.RatePair:
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.metrics import compute_metrics
+
+    from .conftest import CONFIGS
+
+    out = {}
+    for ctrl, extra in (("dac", []), ("iac", iac_overrides)):
+        path = CONFIGS / "paper" / f"{ctrl}_1ms.yaml"
+        res = build_experiment(load_config(path, [f"simulation.dt={dt}", *extra]), str(path)).run()
+        assert res.status == "ok"
+        out[ctrl] = compute_metrics(res)
+    d, i = out["dac"], out["iac"]
+    return rec.RatePair(
+        dt, True, i.sse_force / d.sse_force, 0.0, 1, (d.sse_force, i.sse_force),
+        (d.sse_position, i.sse_position),
+    )  # fmt: skip
+
+
+@pytest.mark.slow
+def test_a_backward_force_integral_with_lambda2_4_5_passes_at_both_rates():
+    """Crossed with λ₂, the ∫Δf rule decides: with integral_rule backward and λ₂ = 4.5
+    m/(N·s²) the IAC/DAC SSE(f_e) ratio is 0.834 at 1 ms and at 2 ms (Table 1: 0.813, 0.821)
+    and the criterion passes at both rates; with the forward rule the same λ₂ passes at 1 ms
+    only (the 2 ms loop rings: ratio > 5)."""
+    ours = rec.Explanation(
+        "default", None, "ours", tuple(_rate_pair(dt, []) for dt in rec.RATES), (None, None)
+    )
+    lam = ["controller.lambda2=4.5"]
+    backward = rec.Explanation(
+        "cross", "b", "b",
+        tuple(_rate_pair(dt, [*lam, "controller.integral_rule=backward"]) for dt in rec.RATES),
+        ("b", "b"),
+    )  # fmt: skip
+    assert backward.failures(ours) == []
+    assert [round(p.ratio, 3) for p in backward.rates] == [0.834, 0.834]
+    forward = rec.Explanation(
+        "cross", "f", "f", tuple(_rate_pair(dt, lam) for dt in rec.RATES), ("f", "f")
+    )
+    assert forward.passes_at(0, ours) and not forward.passes_at(1, ours)
+    assert forward.rates[1].ratio > 5
