@@ -22,7 +22,7 @@ import sys
 from pathlib import Path
 from typing import NoReturn
 
-from .exceptions import ImpedanceLabError, PluginFailure
+from .exceptions import ImpedanceLabError, PluginFailure, Terminated
 
 __all__ = ["main"]
 
@@ -467,7 +467,9 @@ def _cmd_tune(args) -> int:
 
 
 def _terminate(signum, frame) -> NoReturn:
-    raise SystemExit(128 + signum)  # unwinds: half-written outputs are removed
+    # Unwinds (half-written outputs are removed); Terminated, not a bare SystemExit, so that
+    # the plug-in guard does not take the CLI's own exit for a plug-in calling sys.exit.
+    raise Terminated(128 + signum)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -32,6 +32,7 @@ __all__ = [
     "SweepFolderDamaged",
     "SweepTooLarge",
     "TaskSpaceError",
+    "Terminated",
     "URDFError",
     "ViewerError",
     "VizUnavailable",
@@ -375,3 +376,13 @@ def _duration(seconds: float) -> str:
     if seconds < 2 * 86400:
         return f"{seconds / 3600:.1f} h"
     return f"{seconds / 86400:,.0f} days"
+
+
+class Terminated(SystemExit):
+    """The CLI's own exit on a signal (SIGTERM): raised by its signal handler with code
+    128 + signum, wherever the program is at that moment, a user's plug-in's code included.
+
+    Not an :class:`ImpedanceLabError` and never a plug-in's failure: the plug-in guard lets it
+    through, so the run unwinds (half-written outputs removed) and the CLI exits 143 with one
+    line.
+    """

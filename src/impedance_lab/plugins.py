@@ -40,7 +40,7 @@ from typing import Annotated, Any, Literal, Union
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
-from .exceptions import ConfigError, PluginConflict, PluginError
+from .exceptions import ConfigError, PluginConflict, PluginError, Terminated
 
 __all__ = [
     "ACTUATORS",
@@ -230,6 +230,9 @@ class Registry:
                 module, _, attr = value.partition(":")
                 try:
                     cls = getattr(importlib.import_module(module), attr)
+                except Terminated:
+                    self._plugins = None
+                    raise  # the CLI's own exit on SIGTERM while the module imported
                 except (Exception, SystemExit) as exc:
                     self._plugins = None
                     raise PluginError(
@@ -356,6 +359,9 @@ class Registry:
             else:
                 module = importlib.import_module(module_name)
             cls = getattr(module, attr)
+        except Terminated:
+            sys.modules.pop(mod_name, None)
+            raise  # the CLI's own exit on SIGTERM while the module imported: not the module's
         except SystemExit as exc:  # would end the program with its code: refused instead
             sys.modules.pop(mod_name, None)
             raise ConfigError(
