@@ -9,7 +9,7 @@ subclass of its own class (same name, same attributes, ``isinstance`` unchanged;
 
 * turn anything the user's code raises (``sys.exit`` included) into :class:`PluginFailure`,
 * check what the hook returned: a controller's or an actuator's τ a float array of shape
-  (nv,), a sensor's reading one of shape (3,), a position profile's ``DesiredMotion`` three of
+  (nv,), a controller's ``state_norms()`` a dict of finite real numbers, a sensor's reading one of shape (3,), a position profile's ``DesiredMotion`` three of
   shape (n,), a force or stiffness profile's value one real number, all finite.
 
 :class:`PluginFailure` names the plug-in (``file:Class``), the hook, the control step and time
@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import ImpedanceLabError, PluginFailure
+from .exceptions import ImpedanceLabError, PluginFailure, Terminated
 
 __all__ = ["EXIT_PLUGIN", "GUARDED", "GuardInfo", "build_plugin", "is_user_class", "user_frames"]
 
@@ -134,6 +134,19 @@ def _number_problem(value: Any) -> str:
     return ""
 
 
+def _norms_problem(value: Any) -> str:
+    """'' when ``value`` is a dict of names to finite real numbers (``state_norms()``)."""
+    if not isinstance(value, dict):
+        return f"got {_got(value)}"
+    for name, number in value.items():
+        if not isinstance(name, str):
+            return f"got the name {name!r}, not a string"
+        problem = _number_problem(number)
+        if problem:
+            return f"{name!r}: {problem}"
+    return ""
+
+
 def _motion_problem(value: Any, shape: tuple[int, ...]) -> str:
     parts = []
     for name in ("position", "velocity", "acceleration"):
@@ -157,7 +170,10 @@ _HOOKS: dict[str, dict[str, tuple[str, Check | None]]] = {
         "compute": (f"τ [N·m]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (i.size,))),
         "reset": ("", None),
         "info": ("", None),
-        "state_norms": ("", None),
+        "state_norms": (
+            "a dict {{name: one finite real number}} (norms of the adaptive states, logged)",
+            lambda i, v, a: _norms_problem(v),
+        ),
     },
     "actuator model": {
         "apply": (f"applied τ [N·m]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (i.size,))),
@@ -295,10 +311,22 @@ def _wrap(cls: type, hook: str, expected: str, check: Check | None, info: GuardI
             out = original(self, *args, **kwargs)
         except PluginFailure:
             raise  # a guarded hook called by another (sample() calling __call__): named once
+        except Terminated:
+            raise  # the CLI's own exit on SIGTERM, arriving while the plug-in ran: not its fault
         except (Exception, SystemExit) as exc:
             frames = user_frames(exc.__traceback__) or _definition(cls, hook)
             when = _when(info, hook, args)
-            raise _failure(info, hook, when, _exception_text(exc), expected, frames) from None
+            detail = _exception_text(exc)
+            if (
+                info.concept == "controller"
+                and isinstance(exc, ValueError)
+                and "read-only" in detail
+            ):
+                detail += (
+                    " (the sample and target a controller receives are read-only, on both "
+                    "engines: copy an array first, e.g. np.array(sample.q), to change it)"
+                )
+            raise _failure(info, hook, when, detail, expected, frames) from None
         if check is not None:
             problem = check(info, out, args)
             if problem:
@@ -398,8 +426,8 @@ def build_plugin(registry: Any, config: Any, key: str, ctx: Any) -> Any:
     )
     try:
         obj = cls.from_config(config, ctx)
-    except ImpedanceLabError:
-        raise  # the plug-in refusing its config (ctx.check()): a config error, exit 2
+    except (ImpedanceLabError, Terminated):
+        raise  # the plug-in refusing its config (exit 2), or the CLI's own SIGTERM exit
     except (Exception, SystemExit) as exc:
         keys = [k for k in type(config).model_fields if k != "kind"]
         expected = (

@@ -6,7 +6,8 @@ compiled loop calls (holding the interpreter lock) at every period, with the pla
 sensor, outer loop and actuators all in C++. The controller sees the same
 :class:`~impedance_lab.signals.Sample` and :class:`~impedance_lab.signals.Target` as on the
 Python engine, with the same :class:`~impedance_lab.robot.model.TaskKinematics`; the arrays
-are fresh copies each period, so a controller may keep them.
+are fresh copies each period, so a controller may keep them, and read-only, as on the Python
+engine: writing into one raises the same error on both engines.
 """
 
 from __future__ import annotations
@@ -58,6 +59,8 @@ def _host_class(engine: Any) -> type:
                 np.array(t.f_d),
                 np.array(t.selection),
             )
+            for a in (*kin, sample.q, sample.dq, sample.force, *target):
+                a.setflags(write=False)  # read-only, as on the Python engine
             return sample, target
 
         def reset(self, s: Any, t: Any) -> None:
