@@ -135,12 +135,21 @@ def _robots(cfg: ExperimentConfig, ctx: BuildContext) -> tuple[Any, Any]:
 
 
 def arm_reach(robot) -> float:
-    """An upper bound of how far any point of the arm gets from its base [m]: the sum of the
-    distances between consecutive joints and from the tool's joint to the tool frame."""
+    """An upper bound of how far any point of the arm gets from its base (the world origin)
+    [m]: the sum of the distances between consecutive joints and from the tool's joint to the
+    tool frame, plus each prismatic joint's largest travel (inf when one has no limit)."""
     model = robot.model
     reach = sum(
         float(np.linalg.norm(model.jointPlacements[j].translation)) for j in range(1, model.njoints)
     )
+    lower, upper = robot.position_limits
+    for j in range(1, model.njoints):
+        kind = model.joints[j].shortname()
+        if kind in ("JointModelPX", "JointModelPY", "JointModelPZ") or "Prismatic" in kind:
+            i = model.joints[j].idx_q
+            if not robot.bounded_coordinates[i]:
+                return float("inf")  # no range that binds: no bound on the reach
+            reach += max(abs(float(lower[i])), abs(float(upper[i])))
     return reach + float(np.linalg.norm(model.frames[robot.tool_frame_id].placement.translation))
 
 
@@ -254,7 +263,7 @@ def _initial_state(cfg: ExperimentConfig, ctx: BuildContext, plant_robot, contro
 
 def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     from ..environment import Wall
-    from ..environment.wall import SurfaceFeature
+    from ..environment.wall import SurfaceFeature, unit_direction
 
     ec = cfg.environment
     if ec.wall is None and ec.surface is None:  # free space: nothing of a wall may be given
@@ -297,7 +306,7 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
     at = ctx.at("environment.wall")
     point = at.vector("point", ec.wall.point, 3, "x, y, z in m")
     normal = at.vector("normal", ec.wall.normal, 3, "x, y, z")
-    if normal is not None and np.linalg.norm(normal) == 0:
+    if normal is not None and not np.any(normal):
         at.problem("normal", "must be non-zero")
         normal = None
     features = []
@@ -305,7 +314,7 @@ def _wall(cfg: ExperimentConfig, ctx: BuildContext):
         along = at.vector(f"features[{i}].along", f.along, 3, "x, y, z")
         if along is None or normal is None:
             continue
-        n = np.asarray(normal, float) / np.linalg.norm(normal)
+        n = unit_direction(normal)
         a = np.asarray(along, float)
         length = float(np.linalg.norm(a))
         if abs(length - 1.0) > 1e-6:
@@ -344,6 +353,20 @@ def _surface(cfg: ExperimentConfig, ctx: BuildContext):
     surface = plugin(ctx, "environment.surface", ec.surface)
     stiffness = plugin(ctx, "environment.stiffness", ec.stiffness)
     if surface is None or stiffness is None:
+        return None
+    # s is a distance (|∇s| = 1): every point p within the arm's reach ρ of the base has
+    # s(p) >= s(base) − ρ, so a surface with s(base) > ρ is never touched.
+    reach, gap = arm_reach(ctx.plant_robot), surface.signed_distance(np.zeros(3))
+    if gap > reach:
+        ctx.problems.append(
+            (
+                "environment.surface",
+                f"the {getattr(ec.surface, 'kind', 'surface')}'s nearest point is {gap:.4g} m "
+                f"from the robot's base, beyond the arm's reach {reach:.4g} m (the sum of its "
+                "joint-to-joint and joint-to-tool distances): the tool can never touch it; move "
+                "it closer or make it larger",
+            )
+        )
         return None
     friction = ec.friction
     return surface.with_contact(
@@ -429,6 +452,16 @@ def disturbances(cfg: ExperimentConfig, ctx: BuildContext, robot) -> list:
                     f"{where}.frame",
                     f"{dc.frame!r} is fixed to the world (no joint moves it): a wrench there "
                     f"moves nothing; one of the moving frames: {moving}",
+                )
+            )
+            continue
+        if dc.force is None and dc.torque is None:
+            ctx.problems.append(
+                (
+                    where,
+                    f"a wrench at {dc.frame!r} with neither force nor torque pushes nothing: "
+                    "give force, torque or both (disturbance-profile plug-ins, e.g. force: "
+                    "{kind: constant, value: [0, 0, -10]} [N]), or remove it",
                 )
             )
             continue

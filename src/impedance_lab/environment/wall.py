@@ -33,7 +33,28 @@ import numpy as np
 from ..exceptions import ShapeError
 from .stiffness.profile import StiffnessProfile
 
-__all__ = ["SurfaceFeature", "Wall", "regularized_friction"]
+__all__ = ["SurfaceFeature", "Wall", "regularized_friction", "unit_direction"]
+
+
+def unit_direction(vector) -> np.ndarray:
+    """``vector / |vector|``, shape (3,) [-], computed safely.
+
+    When |v| would overflow or underflow (a normal or axis like [0, 0, 1e300] or [0, 0, 1e-300]),
+    v is first divided by its largest |component|, so the direction comes out right instead
+    of as zeros or NaN; for |v| within [1e-150, 1e150] the result is ``v / |v|`` bit for bit
+    (every shipped config).
+
+    Raises:
+        ValueError: ``vector`` is zero or not finite.
+    """
+    v = np.asarray(vector, dtype=float)
+    if not np.all(np.isfinite(v)) or not np.any(v):
+        raise ValueError(f"a direction must be finite and non-zero, got {v.tolist()}")
+    norm = float(np.linalg.norm(v))
+    if not 1e-150 <= norm <= 1e150:
+        v = v / float(np.max(np.abs(v)))  # largest component ±1: |v| in [1, sqrt(3)]
+        norm = float(np.linalg.norm(v))
+    return v / norm
 
 
 def regularized_friction(
@@ -112,11 +133,10 @@ class Wall:
             raise ShapeError("wall.point", (3,), point.shape)
         if normal.shape != (3,):
             raise ShapeError("wall.normal", (3,), normal.shape)
-        norm = float(np.linalg.norm(normal))
-        if norm == 0.0:
+        if not np.any(normal):
             raise ValueError("wall normal must be non-zero")
         self.point = point
-        self.normal = normal / norm
+        self.normal = unit_direction(normal)
         self.stiffness = stiffness
         self.damping = float(damping)
         self.friction = float(friction)

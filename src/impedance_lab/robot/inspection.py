@@ -158,8 +158,12 @@ def _numbers(text: str | None, default: str) -> list[float] | None:
 
 def check_joints(xml: str, source: str) -> None:
     """Refuse a joint that cannot be simulated as written, naming it: a moving joint whose
-    ``<axis>`` is (0, 0, 0) or not finite, or an ``<origin>`` (of a joint, or a link's
-    inertial, visual or collision element) whose numbers are not finite.
+    ``<axis>`` is (0, 0, 0) or not finite; a joint with two ``<limit>`` or two ``<dynamics>``
+    elements (the parser would keep the first and ignore the rest, a negative damping
+    included); a revolute or prismatic joint whose lower limit is above its upper (it would
+    have no limit at all; lower = upper, as some URDFs write for "none", stays allowed); or an
+    ``<origin>`` (of a joint, or a link's inertial, visual or collision element) whose numbers
+    are not finite.
 
     Raises:
         URDFError: The first such joint or link.
@@ -178,6 +182,32 @@ def check_joints(xml: str, source: str) -> None:
                 raise URDFError(
                     source, f"joint {name!r} has axis (0, 0, 0): a moving joint needs a direction"
                 )
+        for tag in ("limit", "dynamics"):
+            found = joint.findall(tag)
+            if len(found) > 1:
+                said = "; ".join(
+                    " ".join(f'{k}="{v}"' for k, v in element.attrib.items()) or "(empty)"
+                    for element in found
+                )
+                raise URDFError(
+                    source,
+                    f"joint {name!r} has {len(found)} <{tag}> elements ({said}): the URDF parser "
+                    "reads the first and silently ignores the others; keep one",
+                )
+        limit = joint.find("limit")
+        if joint.get("type") in ("revolute", "prismatic") and limit is not None:
+            bounds = [_numbers(limit.get(k), "0") for k in ("lower", "upper")]
+            if all(b is not None and len(b) == 1 for b in bounds):
+                lower, upper = bounds[0][0], bounds[1][0]  # type: ignore[index]
+                if lower > upper:
+                    unit = "rad" if joint.get("type") == "revolute" else "m"
+                    raise URDFError(
+                        source,
+                        f'joint {name!r}: <limit lower="{limit.get("lower", "0")}" upper='
+                        f'"{limit.get("upper", "0")}"> has its lower limit above its upper '
+                        f"({lower:g} > {upper:g} {unit}; an absent one is 0): the joint would "
+                        "have no range at all; swap them",
+                    )
     for parent in root.iter():
         origin = parent.find("origin")
         if origin is None or parent.tag not in ("joint", "inertial", "visual", "collision"):

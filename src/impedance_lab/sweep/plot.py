@@ -124,8 +124,25 @@ def _number(value: Any) -> float | None:
     return float(value)
 
 
+def _short_list(value: Any) -> str:
+    text = json_key(list(value))
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _matches(cell: Any, wanted: str) -> bool:
-    """``--where`` equality: numbers as numbers (1 finds 1.0), anything else as text."""
+    """``--where`` equality: numbers as numbers (1 finds 1.0), a list as a YAML list of the
+    same length whose items match (``[4000, 4000]``), anything else as text."""
+    if isinstance(cell, (list, tuple)):
+        import yaml
+
+        try:
+            items = yaml.safe_load(wanted)
+        except yaml.YAMLError:
+            return False
+        if not isinstance(items, list) or len(items) != len(cell):
+            return False
+        return all(_matches(c, json_key(w) if not isinstance(w, str) else w)
+                   for c, w in zip(cell, items, strict=True))  # fmt: skip
     number = _number(cell)
     if number is not None:
         try:
@@ -195,6 +212,14 @@ def plot_sweep(
         for n2, w2 in named[:i]:
             if n == n2:
                 raise SweepError(f"{w2} and {w} are both {n!r}: choose two different columns")
+    for name_, what in ((x, "--x"), (y, "--y"), (by, "--by")):
+        listed = next((r[name_] for r in rows if isinstance(r.get(name_), (list, tuple))), None)
+        if name_ is not None and listed is not None:
+            raise SweepError(
+                f"{what} {name_!r} holds lists (e.g. {_short_list(listed)}): an axis or a line "
+                "needs one number or name per cell; pin it with --where "
+                f"{name_}=[...], or combine over it with --agg mean|max|min"
+            )
     if agg is not None and agg not in _AGG:
         raise SweepError(f"--agg {agg!r}: choose one of {', '.join(_AGG)}")
     numeric = [

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from ...plugins import PluginConfig
+from ...plugins import BuildContext, PluginConfig
 from .profile import WrenchProfile
 
 __all__ = ["SineWrench"]
@@ -46,6 +46,22 @@ class SineWrench(WrenchProfile):
             raise ValueError("frequency must be >= 0")
         self._omega = 2.0 * math.pi * self.frequency  # [rad/s]
         self._zero = np.zeros(3)
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> SineWrench:
+        """Build it; a frequency above the Nyquist frequency 1/(2 T_s) of the control period
+        is refused: sampled every T_s (the log, the loop) it would alias to a slower sine
+        (1 GHz at T_s = 1 ms shows as about 0 Hz)."""
+        nyquist = 0.5 / ctx.dt  # [Hz]
+        if config.frequency > nyquist:
+            ctx.problem(
+                "frequency",
+                f"{config.frequency:g} Hz is above the Nyquist frequency 1/(2 T_s) = "
+                f"{nyquist:g} Hz of simulation.dt = {ctx.dt:g} s: sampled every period it would "
+                "alias to a slower sine; use a lower frequency or a smaller simulation.dt",
+            )
+            ctx.check()
+        return cls(**config.model_dump(exclude={"kind"}))
 
     def __call__(self, t: float) -> np.ndarray:
         if t < self.start:

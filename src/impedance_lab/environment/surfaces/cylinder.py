@@ -8,6 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
+from ..wall import unit_direction
 from .surface import Surface
 
 __all__ = ["CylinderSurface"]
@@ -17,7 +18,9 @@ class CylinderSurfaceConfig(PluginConfig):
     """A solid cylinder of ``radius`` about the line through ``point`` along ``axis``."""
 
     point: list[float] = Field(description="a point a of the axis, 3 numbers [m]")
-    axis: list[float] = Field(description="axis direction u, nonzero, normalized here [-]")
+    axis: list[float] = Field(
+        description="axis direction u, nonzero, normalized here (any finite length) [-]"
+    )
     radius: float = Field(description="R > 0 [m]")
 
 
@@ -37,8 +40,7 @@ class CylinderSurface(Surface):
 
     def __init__(self, point, axis, radius: float) -> None:
         self.axis_point = np.asarray(point, float)
-        u = np.asarray(axis, float)
-        self.axis = u / np.linalg.norm(u)
+        self.axis = unit_direction(axis)  # safe for an axis like [0, 0, 1e300]
         self.radius = float(radius)
         helper = np.eye(3)[int(np.argmin(np.abs(self.axis)))]
         side = helper - float(helper @ self.axis) * self.axis
@@ -48,7 +50,7 @@ class CylinderSurface(Surface):
     def from_config(cls, config: Any, ctx: BuildContext) -> CylinderSurface:
         point = ctx.vector("point", config.point, 3, "x, y, z in m")
         axis = ctx.vector("axis", config.axis, 3, "x, y, z")
-        if axis is not None and not float(np.linalg.norm(axis)) > 1e-12:
+        if axis is not None and not np.any(axis):
             ctx.problem("axis", f"must be non-zero (got {axis.tolist()}): the cylinder's direction")
         if not config.radius > 0.0:
             ctx.problem("radius", f"must be positive (a cylinder of radius {config.radius:g} m)")

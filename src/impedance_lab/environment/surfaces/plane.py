@@ -8,7 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
-from ..wall import Wall
+from ..wall import Wall, unit_direction
 from .surface import Surface
 
 __all__ = ["PlaneSurface"]
@@ -36,14 +36,13 @@ class PlaneSurface(Surface):
 
     def __init__(self, point, normal) -> None:
         self._point = np.asarray(point, float)
-        n = np.asarray(normal, float)
-        self.normal = n / np.linalg.norm(n)
+        self.normal = unit_direction(normal)  # safe for a normal like [0, 0, 1e300]
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> PlaneSurface:
         point = ctx.vector("point", config.point, 3, "x, y, z in m")
         normal = ctx.vector("normal", config.normal, 3, "x, y, z")
-        if normal is not None and np.linalg.norm(normal) == 0:
+        if normal is not None and not np.any(normal):
             ctx.problem("normal", "must be non-zero")
         ctx.check()
         return cls(point, normal)
