@@ -51,6 +51,30 @@ def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     return stages
 
 
+def run_size_problem(steps: int, sim, robot) -> tuple[str, str] | None:
+    """``(key, message)`` when a run of ``steps`` control periods is refused before it starts
+    (None: it may run): more periods than ``simulation.max_steps`` (the documented step cap,
+    10⁷ by default), or a log that needs more memory than this process may still use (the
+    estimate of :mod:`impedance_lab.simulation.budget`). Both messages give the step count
+    and the memory estimate."""
+    from ..simulation.budget import log_bytes, memory_problem
+    from ..simulation.compiled import engine_module
+
+    engine = "compiled" if sim.engine == "compiled" and engine_module() is not None else "python"
+    need = log_bytes(steps + 1, robot.nv, robot.n_task, engine, sim.substeps)  # [B]
+    periods = f"task.duration / simulation.dt = {steps:.4g} control periods"
+    if steps > sim.max_steps:
+        return (
+            "simulation.max_steps",
+            f"{periods} exceeds max_steps {sim.max_steps:.4g} (the log alone would need about "
+            f"{need / 1e9:.2g} GB on the {engine} engine); raise max_steps to run it anyway",
+        )
+    problem = memory_problem(steps, robot.nv, robot.n_task, engine, sim.substeps)
+    if problem is not None:
+        return ("simulation.dt", problem)
+    return None
+
+
 def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cache=None):
     """Build the :class:`~impedance_lab.simulation.Experiment` of a validated config.
 
@@ -120,17 +144,10 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
                 f"{sim.dt} s does not divide task.duration {tc.duration} s into whole steps",
             )
         )
-    elif round(steps) > sim.max_steps:
-        nv, n = plant_robot.nv, plant_robot.n_task
-        per_sample = 8 * (3 * nv + 7 * n + 4) + 1500  # final arrays + list entries [bytes]
-        ctx.problems.append(
-            (
-                "simulation.max_steps",
-                f"task.duration / simulation.dt = {round(steps):.4g} control periods exceeds "
-                f"max_steps {sim.max_steps:.4g} (the log alone would need about "
-                f"{round(steps) * per_sample / 1e9:.2g} GB); raise max_steps to run it anyway",
-            )
-        )
+    else:
+        problem = run_size_problem(round(steps), sim, plant_robot)
+        if problem is not None:
+            ctx.problems.append(problem)
     ctx.check()
     check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 

@@ -113,12 +113,24 @@ class Experiment:
             prepared = prepare(self, observer)
             if not isinstance(prepared, str):
                 return prepared.run()
+            self._check_memory("python")  # the Python loop's log needs more than the compiled
             result = simulate(self, observer)
             result.meta["engine"] = f"python ({prepared})"
             return result
         result = simulate(self, observer)
         result.meta["engine"] = "python"
         return result
+
+    def _check_memory(self, engine: str) -> None:
+        """Refuse (ConfigError on ``simulation.dt``) a run whose log cannot fit in memory on
+        ``engine`` (see :mod:`.budget`)."""
+        from ..exceptions import ConfigError
+        from .budget import memory_problem
+
+        robot = self.plant.robot
+        problem = memory_problem(self.steps, robot.nv, robot.n_task, engine, self.plant.substeps)
+        if problem is not None:
+            raise ConfigError([("simulation.dt", problem)])
 
 
 def applied_joint_friction(robot: RobotModel, friction: Any) -> dict[str, dict]:
