@@ -2082,3 +2082,319 @@ def test_captured_stderr_takes_what_native_code_writes_to_descriptor_2(capfd):
     assert capfd.readouterr().err == ""
     os.write(2, b"after\n")
     assert capfd.readouterr().err == "after\n"
+
+
+# =========================================================================== issue 27: signals,
+# read-only controller inputs, nonsense refused, runs too big for memory. Same rules: one line,
+# the documented exit code (2, or 4 for a user's plug-in), nothing written.
+def _limit(lower: str | None, upper: str | None):
+    attrs = "".join(f' {k}="{v}"' for k, v in (("lower", lower), ("upper", upper)) if v)
+    return _edit_joint(
+        "joint2",
+        '<limit lower="-3.14159265" upper="3.14159265" effort="200" velocity="5"/>',
+        f'<limit{attrs} effort="200" velocity="5"/>',
+    )
+
+
+def _list_results(d: Path) -> str:
+    """A sweep folder whose swept ``controller.K1`` holds lists (one per cell)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    cells = [([4000.0, 4000.0], 0.001), ([5000.0, 5000.0], 0.001), ([4000.0, 4000.0], 0.002)]
+    rows = [
+        {"config": "paper/dac_1ms", "controller.K1": k, "simulation.dt": dt, "repeat": 0,
+         "status": "ok", "reason": "", "sse_force": dt * k[0], "cell": i, "key": f"k{i}"}
+        for i, (k, dt) in enumerate(cells)
+    ]  # fmt: skip
+    folder = d / "sw"
+    folder.mkdir()
+    pq.write_table(pa.Table.from_pylist(rows), folder / "results.parquet")
+    return str(folder)
+
+
+_SINE = "{kind: sine, amplitude: [1.0, 0.0, 0.0], frequency: %s}"
+_TWO_DYNAMICS = '<dynamics damping="0.1"/><dynamics damping="-0.5"/><axis'
+_BIG = ["--set", "simulation.dt=1e-9", "--set", "simulation.max_steps=1000000000000"]
+_OFF = ["--set", "initial_state.on_wall=false"]
+
+CASES_27 = [
+    # ---- 8: URDF joints: an inverted range, a second <dynamics> or <limit>
+    ("urdf-limit-lower-above-upper", lambda d, w, g: ["run", _urdf(d, _limit("1.0", "-1.0"))],
+     "joint 'joint2': <limit lower=\"1.0\" upper=\"-1.0\"> has its lower limit above its upper "
+     "(1 > -1 rad"),
+    ("urdf-limit-lower-above-absent-upper", lambda d, w, g: ["run", _urdf(d, _limit("0.5", None))],
+     "(0.5 > 0 rad; an absent one is 0)"),
+    ("urdf-limit-absent-lower-above-upper",
+     lambda d, w, g: ["run", _urdf(d, _limit(None, "-0.5"))], "lower limit above its upper"),
+    ("urdf-second-negative-dynamics",
+     lambda d, w, g: ["run", _urdf(d, _edit_joint("joint2", "<axis", _TWO_DYNAMICS))],
+     "joint 'joint2' has 2 <dynamics> elements (damping=\"0.1\"; damping=\"-0.5\"): the URDF "
+     "parser reads the first and silently ignores the others"),
+    ("urdf-two-equal-dynamics", lambda d, w, g: ["run", _urdf(d, _edit_joint(
+        "joint1", "<axis", '<dynamics damping="0.1"/><dynamics damping="0.1"/><axis'))],
+     "joint 'joint1' has 2 <dynamics> elements"),
+    ("urdf-two-limits", lambda d, w, g: ["run", _urdf(d, _edit_joint(
+        "joint1", "<axis", '<limit lower="-1" upper="1" effort="1" velocity="1"/><axis'))],
+     "joint 'joint1' has 2 <limit> elements"),
+    # ---- 8: disturbances: a wrench of nothing, a sine above Nyquist
+    ("disturbance-neither-force-nor-torque", lambda d, w, g: ["run", DAC, "--set",
+     "environment.disturbances=[{kind: wrench, frame: tool}]"],
+     "environment.disturbances[0]: a wrench at 'tool' with neither force nor torque pushes "
+     "nothing"),
+    ("disturbance-force-and-torque-null", lambda d, w, g: ["run", DAC, "--set",
+     "environment.disturbances=[{kind: wrench, frame: tool, force: null, torque: null}]"],
+     "neither force nor torque"),
+    ("disturbance-second-of-two-empty", lambda d, w, g: ["run", DAC, "--set",
+     "environment.disturbances=[{kind: wrench, frame: tool, force: {kind: constant, value: "
+     "[1, 0, 0]}}, {kind: wrench, frame: link2}]"],
+     "environment.disturbances[1]: a wrench at 'link2' with neither"),
+    ("disturbance-sine-1ghz", lambda d, w, g: ["run", DAC, "--set", _PUSH % ("tool", _SINE % "1e9")],
+     "environment.disturbances[0].force.frequency: 1e+09 Hz is above the Nyquist frequency "
+     "1/(2 T_s) = 500 Hz of simulation.dt = 0.001 s"),
+    ("disturbance-sine-just-above-nyquist",
+     lambda d, w, g: ["run", DAC, "--set", _PUSH % ("tool", _SINE % "500.5")],
+     "500.5 Hz is above the Nyquist frequency"),
+    ("disturbance-sine-torque-above-nyquist", lambda d, w, g: ["run", DAC, "--set",
+     "environment.disturbances=[{kind: wrench, frame: tool, torque: " + _SINE % "2000" + "}]"],
+     "environment.disturbances[0].torque.frequency: 2000 Hz"),
+    ("disturbance-sine-nyquist-of-a-slower-loop", lambda d, w, g: [
+        "run", DAC, "--set", "simulation.dt=0.002", "--set", _PUSH % ("tool", _SINE % "300")],
+     "1/(2 T_s) = 250 Hz of simulation.dt = 0.002 s"),
+    # ---- 8: surfaces the tool can never touch (beyond the arm's reach)
+    ("surface-sphere-beyond-reach", lambda d, w, g: [
+        "run", SPHERE, *_OFF, "--set", "environment.surface.center=[5.0, 0.0, 0.1]"],
+     "environment.surface: the sphere's nearest point is 4.801 m from the robot's base, beyond "
+     "the arm's reach"),
+    ("surface-sphere-tiny-out-of-reach", lambda d, w, g: [
+        "run", SPHERE, *_OFF, "--set", "environment.surface.center=[1.5, 0.0, 0.3]",
+        "--set", "environment.surface.radius=1e-9"],
+     "the tool can never touch it"),
+    ("surface-cylinder-beyond-reach", lambda d, w, g: [
+        "run", CYLINDER, *_OFF, "--set", "environment.surface.point=[3.0, 0.0, 0.0]"],
+     "environment.surface: the cylinder's nearest point is 2.85 m"),
+    ("surface-plane-beyond-reach", lambda d, w, g: [
+        "run", DAC, *_OFF, "--set", "environment.wall=null", "--set",
+        "environment.surface={kind: plane, point: [3.0, 0.0, 0.0], normal: [-1.0, 0.0, 0.0]}"],
+     "environment.surface: the plane's nearest point is 3 m"),
+    ("surface-cylinder-axis-not-finite", lambda d, w, g: [
+        "run", CYLINDER, "--set", "environment.surface.axis=[0.0, 0.0, .inf]"],
+     "environment.surface.axis[2]: Input should be a finite number (got inf)"),
+    # ---- 9: a run too big for memory, refused before anything is allocated
+    ("run-too-big-for-memory-compiled", lambda d, w, g: ["run", DAC, *_BIG],
+     "simulation.dt: task.duration / simulation.dt = 3e+09 control periods: the log would need "
+     "about"),
+    ("run-too-big-for-memory-python",
+     lambda d, w, g: ["run", DAC, *_BIG, "--set", "simulation.engine=python"],
+     "GB on the python engine, more than the"),
+    ("run-too-big-with-substeps", lambda d, w, g: [
+        "run", DAC, "--set", "simulation.dt=1e-6", "--set", "simulation.substeps=1000", "--set",
+        "simulation.max_steps=1000000000000"],
+     "3e+06 control periods: the log would need about 195 GB on the compiled engine"),
+    ("run-too-big-redundant-arm", lambda d, w, g: ["run", PLANAR3, *_BIG],
+     "control periods: the log would need"),
+    ("run-too-long-for-max-steps-says-estimate", lambda d, w, g: [
+        "run", DAC, "--set", "simulation.dt=1e-8"],
+     "simulation.max_steps: task.duration / simulation.dt = 3e+08 control periods exceeds "
+     "max_steps 1e+07 (the log alone would need about"),
+    # ---- 8: sweep-plot of a list-valued swept key
+    ("sweep-plot-x-list", lambda d, w, g: [
+        "sweep-plot", _list_results(d), "--x", "controller.K1", "--where", "simulation.dt=0.001"],
+     "--x 'controller.K1' holds lists (e.g. [4000.0, 4000.0]): an axis or a line needs one "
+     "number or name per cell"),
+    ("sweep-plot-y-list", lambda d, w, g: [
+        "sweep-plot", _list_results(d), "--x", "simulation.dt", "--y", "controller.K1"],
+     "--y 'controller.K1' holds lists"),
+    ("sweep-plot-by-list", lambda d, w, g: [
+        "sweep-plot", _list_results(d), "--x", "simulation.dt", "--by", "controller.K1"],
+     "--by 'controller.K1' holds lists"),
+    ("sweep-plot-where-list-other-value", lambda d, w, g: [
+        "sweep-plot", _list_results(d), "--x", "simulation.dt", "--where",
+        "controller.K1=[4000, 4001]"],
+     "--where 'controller.K1=[4000, 4001]' leaves no rows"),
+    ("sweep-plot-where-list-shorter", lambda d, w, g: [
+        "sweep-plot", _list_results(d), "--x", "simulation.dt", "--where", "controller.K1=[4000]"],
+     "leaves no rows"),
+]  # fmt: skip
+
+
+def test_issue27_corpus_block_is_large():
+    """At least 25 new exit-2 inputs (with the exit-4 block below, at least 30 new cases), ids
+    distinct from each other and from the earlier corpora."""
+    ids = [c[0] for c in CASES_27]
+    assert len(ids) >= 25 and len(set(ids)) == len(ids)
+    assert not set(ids) & {c[0] for c in [*CASES, *CASES_21B]}
+    assert len(ids) + len(PLUGIN_CASES_27) >= 30
+
+
+@pytest.mark.parametrize(("case", "make", "expected"), CASES_27, ids=[c[0] for c in CASES_27])
+def test_issue27_nonsense_is_one_line_exit_2_and_leaves_nothing(
+    case, make, expected, tmp_path, good_run, monkeypatch, capsys
+):
+    """The same property as the corpus above: exit 2, one stderr line saying what was wrong
+    (naming the key), no traceback, nothing written, inputs untouched, within 10 s."""
+    test_malformed_input_is_one_line_exit_2_and_leaves_nothing(
+        case, make, expected, tmp_path, good_run, monkeypatch, capsys
+    )
+
+
+_CONTROLLER_WRITES = """
+import numpy as np
+from impedance_lab.controllers import Controller
+
+
+class Bad(Controller):
+    name = "bad"
+
+    def compute(self, sample, target):
+        tau = self.robot.gravity_torque(sample.q)
+        if sample.t > 0.0025:
+            {write}
+        return tau
+"""
+
+_CONTROLLER_NORMS = """
+import math
+from impedance_lab.controllers import Controller
+
+
+class Bad(Controller):
+    name = "bad"
+
+    def compute(self, sample, target):
+        self.t = sample.t
+        return self.robot.gravity_torque(sample.q)
+
+    def state_norms(self):
+        return {result} if getattr(self, "t", 0.0) > 0.0025 else {{"p": 1.0}}
+"""
+
+_READ_ONLY = "is read-only (the sample and target a controller receives are read-only, on both"
+
+
+def _writes(write: str, engine: str) -> tuple:
+    when = "at step 3 (t = 0.0030 s)" if engine == "python" else "at t = 0.0030 s (step 3)"
+    return ("controller", _CONTROLLER_WRITES.format(write=write), "", engine,
+            [f"failed {when} in compute()", _READ_ONLY, "np.array(sample.q)"], True)  # fmt: skip
+
+
+# (id, then the fields of PLUGIN_CASES): a controller writing into its inputs is refused the
+# same way on both engines; a state_norms() that is not finite numbers is the plug-in's error.
+PLUGIN_CASES_27 = [
+    ("controller-writes-sample-q-python", *_writes("sample.q[0] += 0.5", "python")),
+    ("controller-writes-sample-q-compiled", *_writes("sample.q[0] += 0.5", "compiled")),
+    ("controller-writes-sample-dq-python", *_writes("sample.dq[:] = 0.0", "python")),
+    ("controller-writes-sample-dq-compiled", *_writes("sample.dq[:] = 0.0", "compiled")),
+    ("controller-writes-jacobian-python",
+     *_writes("sample.kinematics.jacobian[0, 0] = 1.0", "python")),
+    ("controller-writes-jacobian-compiled",
+     *_writes("sample.kinematics.jacobian[0, 0] = 1.0", "compiled")),
+    ("controller-writes-force-in-place-python",
+     *_writes("np.multiply(sample.force, 2.0, out=sample.force)", "python")),
+    ("controller-writes-target-x-python", *_writes("target.x[1] = 0.0", "python")),
+    ("controller-writes-target-x-compiled", *_writes("target.x[1] = 0.0", "compiled")),
+    ("controller-writes-selection-python", *_writes("target.selection[0, 0] = 1.0", "python")),
+    ("controller-writes-desired-python", *_writes("target.x_d[0] = 0.0", "python")),
+    ("controller-state-norms-nan-python", "controller",
+     _CONTROLLER_NORMS.format(result='{"p": math.nan}'), "", "python",
+     ["in state_norms()", "'p': got nan", "a dict {name: one finite real number}"], True),
+    ("controller-state-norms-nan-compiled", "controller",
+     _CONTROLLER_NORMS.format(result='{"p": math.nan}'), "", "compiled",
+     ["in state_norms()", "'p': got nan"], True),
+    ("controller-state-norms-list", "controller",
+     _CONTROLLER_NORMS.format(result="[1.0]"), "", "python",
+     ["in state_norms()", "got a list [1.0]"], True),
+    ("controller-state-norms-text", "controller",
+     _CONTROLLER_NORMS.format(result='{"p": "big"}'), "", "python",
+     ["'p': got a str 'big'"], True),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("case", "section", "source", "extra", "engine", "expected", "frame"),
+    PLUGIN_CASES_27,
+    ids=[c[0] for c in PLUGIN_CASES_27],
+)
+def test_issue27_controller_input_writes_and_bad_norms_exit_4(
+    case, section, source, extra, engine, expected, frame, tmp_path, monkeypatch, capsys
+):
+    """The property of the plug-in failures above: exit 4, one line naming the plug-in, the
+    step and what was wrong, then only the user's own frames; nothing written."""
+    test_user_plugin_failure_is_its_own_error_exit_4(
+        case, section, source, extra, engine, expected, frame, tmp_path, monkeypatch, capsys
+    )
+
+
+_SLOW_CONTROLLER = """
+import sys, time
+from pathlib import Path
+from impedance_lab.controllers import Controller
+
+
+class Slow(Controller):
+    name = "slow"
+
+    def compute(self, sample, target):
+        marker = Path(__file__).with_name("computing")
+        if not marker.exists():  # who called: the Python loop, or the compiled loop's host
+            marker.write_text(sys._getframe(2).f_code.co_qualname)
+        time.sleep(0.05)
+        return self.robot.gravity_torque(sample.q)
+"""
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_sigterm_inside_a_user_controller_is_143_not_the_plugins_fault(tmp_path, engine):
+    """SIGTERM while a user's controller runs compute() (on the Python engine, or hosted in the
+    compiled loop) ends the run with exit 143 and the one line 'impedance-lab: terminated',
+    as anywhere else (not exit 4 blaming the plug-in); as for any run a signal stops, nothing
+    is kept (no run or staging folder)."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    _file(inputs, "plug.py", _SLOW_CONTROLLER)
+    cfg = _file(
+        inputs,
+        "exp.yaml",
+        f"extends: {CONFIGS / 'paper' / '_base.yaml'}\n"
+        f"controller: {{kind: '{inputs / 'plug.py'}:Slow'}}\n"
+        "task: {duration: 5.0, position: {duration: 3.0}, force: {duration: 3.0}}\n"
+        f"simulation: {{engine: {engine}}}\n",
+    )
+    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
+    args = [sys.executable, "-m", "impedance_lab.cli", "run", cfg]
+    proc = subprocess.Popen(args, cwd=work, stderr=subprocess.PIPE, text=True, env=env)
+    marker = inputs / "computing"
+    deadline = time.monotonic() + 120
+    while not marker.exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    time.sleep(0.3)  # a few periods in: inside compute() (asleep) nearly all the time
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    caller = marker.read_text()
+    assert caller == ("simulate" if engine == "python" else "_host_class.<locals>.Hosted.compute")
+    assert proc.returncode == 143, err
+    assert err.strip().splitlines() == ["impedance-lab: terminated"], err
+    assert list(work.rglob("*")) == []
+
+
+def test_terminated_passes_through_the_plugin_guard():
+    """The CLI's own exit (Terminated) raised inside a guarded hook reaches the caller as
+    itself, while a plug-in's own sys.exit is still its failure (PluginFailure)."""
+    from impedance_lab.exceptions import PluginFailure, Terminated
+    from impedance_lab.plugin_guard import GuardInfo, _guard_object
+
+    class User:
+        def __init__(self, exc):
+            self.exc = exc
+
+        def compute(self, sample, target):
+            raise self.exc
+
+    User.__module__ = "users_module"
+    info = GuardInfo("plug.py:User", "controller", "controller", 1e-3, 2)
+    with pytest.raises(Terminated) as caught:
+        _guard_object(User(Terminated(143)), info).compute(None, None)
+    assert caught.value.code == 143
+    with pytest.raises(PluginFailure, match=r"it called sys.exit\(143\)"):
+        _guard_object(User(SystemExit(143)), info).compute(None, None)
