@@ -278,3 +278,93 @@ def test_a_revolute_joint_after_a_continuous_one_stops_at_its_limit_on_both_engi
         assert r.stop.joint == 1 and "joint joint2 crossed its" in r.reason and "q_2 = " in r.reason
     assert (runs[0].reason, runs[0].steps) == (runs[1].reason, runs[1].steps)
     assert runs[0].stop.value == pytest.approx(runs[1].stop.value, abs=1e-12)
+
+
+class _Recorder:
+    """A controller (wrapping the built one) that records, at every period, whether each
+    array it receives can be written."""
+
+    def __init__(self, inner):
+        self.inner, self.writable = inner, []
+        self.robot, self.dt, self.name = inner.robot, inner.dt, inner.name
+
+    @staticmethod
+    def _arrays(sample, target):
+        return [sample.q, sample.dq, sample.x, sample.dx, sample.force, *sample.kinematics,
+                *target]  # fmt: skip
+
+    def reset(self, sample, target):
+        self.inner.reset(sample, target)
+
+    def compute(self, sample, target):
+        self.writable.append([a.flags.writeable for a in self._arrays(sample, target)])
+        return self.inner.compute(sample, target)
+
+    def state_norms(self):
+        return self.inner.state_norms()
+
+    def info(self):
+        return {}
+
+    def to_compiled(self, ctx):
+        from impedance_lab.controllers.hosted import hosted
+
+        return hosted(self, ctx)
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+def test_every_array_a_controller_receives_is_read_only_on_both_engines(engine):
+    """On both engines (the compiled one hosting the Python controller), each of the 22
+    arrays of the Sample (q, q̇, x, ẋ, force, the 9 of its TaskKinematics) and of the Target
+    is read-only at every period, and the run is the same as without the recorder."""
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.simulation.compiled import engine_module
+
+    if engine == "compiled" and engine_module() is None:
+        pytest.skip("the compiled engine is not built")
+    path = CONFIGS / "paper" / "dac_1ms.yaml"
+    sets = ["task.duration=0.05", "task.position.duration=3.0", "task.force.duration=3.0"]
+    sets.append(f"simulation.engine={engine}")
+    plain = build_experiment(load_config(path, sets), str(path)).run()
+    exp = build_experiment(load_config(path, sets), str(path))
+    exp.controller = recorder = _Recorder(exp.controller)
+    result = exp.run()
+    assert result.meta["engine"] == engine
+    assert len(recorder.writable) == 51 and all(len(row) == 22 for row in recorder.writable)
+    assert not any(any(row) for row in recorder.writable)
+    np.testing.assert_allclose(result.tau, plain.tau, rtol=0, atol=1e-9)
+
+
+def test_memory_estimate_refuses_only_a_log_that_does_not_fit(monkeypatch):
+    """memory_problem is None when the estimated log (samples × bytes per sample, the
+    documented formula) fits the memory available, else one phrase with the step count and
+    both sizes; the Python engine's estimate is the larger."""
+    from impedance_lab.simulation import budget
+
+    per_c = budget.log_bytes_per_sample(2, 2, "compiled")
+    per_p = budget.log_bytes_per_sample(2, 2, "python")
+    assert per_c == 40 * (3 * 2 + 7 * 2 + 4) + 64 and per_p == 2500 + 40 * 24 > per_c
+    assert budget.log_bytes_per_sample(2, 2, "compiled", substeps=10) == per_c + 9 * 64
+    monkeypatch.setattr(budget, "available_memory", lambda: 10**9)
+    fits = 10**9 // per_c - 2  # steps; steps + 1 samples
+    assert budget.memory_problem(fits, 2, 2, "compiled") is None
+    text = budget.memory_problem(fits + 2, 2, 2, "compiled")
+    assert text is not None and f"{fits + 2:.4g} control periods" in text and "1 GB" in text
+    assert budget.memory_problem(fits, 2, 2, "python") is not None
+    monkeypatch.setattr(budget, "available_memory", lambda: None)  # nothing readable: allowed
+    assert budget.memory_problem(10**15, 2, 2, "python") is None
+
+
+def test_available_memory_is_below_the_address_space_limit():
+    """The memory a process may use is bounded by its RLIMIT_AS (ulimit -v) less what it maps:
+    a child process limited to 3 GB reports less than 3 GB."""
+    import subprocess
+    import sys
+
+    code = (
+        "import resource; resource.setrlimit(resource.RLIMIT_AS, (3 * 2**30, 3 * 2**30)); "
+        "from impedance_lab.simulation.budget import available_memory; print(available_memory())"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert 0 < int(out.stdout) < 3 * 2**30

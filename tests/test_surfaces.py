@@ -291,3 +291,41 @@ def test_a_users_surface_runs_compiled_unless_it_changes_the_geometry(tmp_path):
     assert same.meta["engine"] == "compiled" and np.array_equal(same.q, shipped.q)
     assert own.meta["engine"].startswith("python") and "signed_distance" in own.meta["engine"]
     assert own.status == "ok"
+
+
+@pytest.mark.parametrize("engine", ["python", "compiled"])
+@pytest.mark.parametrize("axis", ["[0.0, 0.0, 1.0e300]", "[0.0, 0.0, 3.0e-300]", "[0.0, 0.0, 7.5]"])
+def test_a_huge_or_tiny_cylinder_axis_runs_as_the_unit_axis_bit_for_bit(engine, axis):
+    """An axis of any finite length ([0, 0, 1e300], whose norm overflows; [0, 0, 3e-300],
+    whose norm underflows) is normalized to the very unit axis: the run equals the shipped
+    [0, 0, 1] one in every logged signal, bit for bit, on the engine asked for (no fall-back
+    to the Python engine)."""
+    if engine == "compiled" and ENGINE is None:
+        pytest.skip("the compiled engine is not built")
+    path = CONFIGS / "surface" / "cylinder_dac.yaml"
+    short = ["task.duration=0.1", f"simulation.engine={engine}"]
+    a = build_experiment(load_config(path, short), str(path)).run()
+    b = build_experiment(
+        load_config(path, [*short, f"environment.surface.axis={axis}"]), str(path)
+    ).run()
+    assert a.meta["engine"] == b.meta["engine"] == engine
+    for key in ("q", "dq", "tau", "x_t", "dx_t", "f_e", "f_measured", "push"):
+        np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    v=st.tuples(*[st.floats(-1e3, 1e3)] * 3).map(np.array).filter(lambda v: np.abs(v).max() > 1e-3),
+    exponent=st.integers(-300, 300),
+)
+def test_unit_direction_is_v_over_its_norm_and_safe_at_any_scale(v, exponent):
+    """unit_direction(v) is v/|v| bit for bit where |v| is an ordinary number, and for v scaled
+    by 10^e (|e| ≤ 300, where |v| over- or underflows) still a unit vector along v (to 1e-15)."""
+    from impedance_lab.environment.wall import unit_direction
+
+    norm = float(np.linalg.norm(v))
+    if 1e-150 <= norm <= 1e150:
+        np.testing.assert_array_equal(unit_direction(v), v / norm)
+    u = unit_direction(v * 10.0**exponent)
+    assert abs(float(np.linalg.norm(u)) - 1.0) < 1e-15
+    np.testing.assert_allclose(u, v / norm, rtol=0, atol=1e-15)

@@ -50,7 +50,8 @@ def unit_direction(vector) -> np.ndarray:
     v = np.asarray(vector, dtype=float)
     if not np.all(np.isfinite(v)) or not np.any(v):
         raise ValueError(f"a direction must be finite and non-zero, got {v.tolist()}")
-    norm = float(np.linalg.norm(v))
+    with np.errstate(over="ignore", under="ignore"):  # |v| may overflow: handled below
+        norm = float(np.linalg.norm(v))
     if not 1e-150 <= norm <= 1e150:
         v = v / float(np.max(np.abs(v)))  # largest component ±1: |v| in [1, sqrt(3)]
         norm = float(np.linalg.norm(v))
