@@ -368,3 +368,44 @@ def test_available_memory_is_below_the_address_space_limit():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert 0 < int(out.stdout) < 3 * 2**30
+
+
+def _one_config_per_controller_kind() -> list:
+    from impedance_lab.config import load_config
+
+    from .make_golden import shipped_configs
+
+    chosen: dict = {}
+    for path in shipped_configs(CONFIGS):
+        kind = load_config(path).controller.kind
+        chosen.setdefault(kind, path)
+    # and the redundant arm's null-space branches, and a turning S on a curved surface
+    for name in ("panda/dac", "panda/iac", "panda/baseline", "surface/cylinder_iac"):
+        chosen[name] = CONFIGS / f"{name}.yaml"
+    return sorted(chosen.items())
+
+
+_KINDS = _one_config_per_controller_kind()
+
+
+@pytest.mark.parametrize(("kind", "path"), _KINDS, ids=[k for k, _ in _KINDS])
+def test_no_builtin_controller_writes_into_its_inputs(kind, path, monkeypatch):
+    """Every built-in controller kind (one shipped config each, 20 periods, Python engine) runs
+    with read-only inputs as a user's controller does, and gives the very same run as with
+    the writable inputs the Python loop gives built-ins (bit for bit): none writes into them."""
+    from impedance_lab.config import build_experiment, load_config
+    from impedance_lab.simulation import simulator
+
+    def run():
+        cfg = load_config(path, ["simulation.engine=python"])
+        cfg = load_config(
+            path, ["simulation.engine=python", f"task.duration={20 * cfg.simulation.dt!r}"]
+        )
+        return simulator.simulate(build_experiment(cfg, str(path)))
+
+    plain = run()
+    monkeypatch.setattr(simulator, "READ_ONLY_BUILTINS", True)
+    frozen = run()
+    assert len(plain.t) == len(frozen.t) > 1
+    for key in ("q", "dq", "tau", "x", "x_t", "f_e"):
+        np.testing.assert_array_equal(getattr(plain, key), getattr(frozen, key), err_msg=key)

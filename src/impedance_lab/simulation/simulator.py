@@ -8,11 +8,12 @@ Every control period T_s:
 3. inner controller: τ (DAC eqs. 8–14, IAC eqs. 15–23, baseline);
 4. plant: RK4 over T_s with τ held (zero-order hold), ``substeps`` RK4 steps per period.
 
-A controller receives its inputs read-only, on both engines: every array of the
+A user's controller receives its inputs read-only, on both engines: every array of the
 :class:`~impedance_lab.signals.Sample` (q and q̇ are views of the plant's state) and of the
 :class:`~impedance_lab.signals.Target`; writing into one raises numpy's "assignment destination
-is read-only" (a user's controller: exit 4, naming it). A controller that needs to change one
-copies it first (``np.array(sample.q)``).
+is read-only" (exit 4, naming it). A controller that needs to change one copies it first
+(``np.array(sample.q)``). The built-in controllers are trusted not to write (a test runs each
+with read-only inputs, :data:`READ_ONLY_BUILTINS`), so the paper's runs pay nothing for it.
 
 A run stops early with status ``diverged`` — keeping everything logged so far — when the state
 is not finite, a joint speed or torque exceeds its bound, or the task Jacobian's smallest
@@ -26,13 +27,17 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..plugin_guard import is_user_class
 from ..signals import Sample, Target
 from ..trajectories import DesiredMotion
 from .experiment import DivergenceLimits, Experiment, disturbance_columns, run_meta
 from .result import Result
 from .stop import Stop, StopKind, stop_reason
 
-__all__ = ["DivergenceLimits", "Experiment", "simulate"]
+__all__ = ["READ_ONLY_BUILTINS", "DivergenceLimits", "Experiment", "simulate"]
+
+#: Give a built-in controller read-only inputs too (a user's always gets them); for tests.
+READ_ONLY_BUILTINS = False
 
 
 def _may_be_singular(J: np.ndarray, limits: DivergenceLimits) -> bool:
@@ -91,22 +96,24 @@ def simulate(
 
     y = np.concatenate([np.asarray(exp.q0, float), np.asarray(exp.dq0, float)])
     freeze = np.ndarray.setflags  # freeze(a, write=False): a controller's input is read-only
+    read_only = READ_ONLY_BUILTINS or is_user_class(type(ctrl))  # ~2 % of a period: users only
     stop, last = Stop(), N
     stiffness = plant.wall.stiffness if plant.wall is not None else None
     perf = time.perf_counter
     wall_start = perf()
     for k in range(N + 1):
         t = k * dt
-        freeze(y, write=False)  # the plant's state: q and q̇ below are read-only views of it
+        if read_only:
+            freeze(y, write=False)  # the plant's state: q and q̇ below are read-only views
         q, dq = y[:nq], y[nq:]
         contact = plant.contact(t, q, dq)
         f_meas_world = exp.sensor.measure(contact.force_on_environment)
         f_task = np.zeros(n)
         f_task[:nl] = f_meas_world[lin]  # [N], (n,)
         kin = robot.kinematics(q, dq)
-        for a in kin:  # fresh arrays: read-only for the controller (and for the log)
-            freeze(a, write=False)
-        freeze(f_task, write=False)
+        if read_only:
+            for a in (*kin, f_task):  # fresh arrays: read-only for the controller and the log
+                freeze(a, write=False)
         if limits.min_singular_value > 0.0 and _may_be_singular(kin.jacobian, limits):
             sigma_min = float(np.linalg.svd(kin.jacobian, compute_uv=False)[-1])
             if sigma_min < limits.min_singular_value:
@@ -114,10 +121,10 @@ def simulate(
                 break
         sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
         desired = exp.position_profile(t)
-        # Read-only views for the controller: the profile's own arrays stay as they are.
-        desired = DesiredMotion(
-            desired.position.view(), desired.velocity.view(), desired.acceleration.view()
-        )
+        if read_only:  # read-only views: the profile's own arrays stay as they are
+            desired = DesiredMotion(
+                desired.position.view(), desired.velocity.view(), desired.acceleration.view()
+            )
         f_d = exp.force_profile(t)
         if turning:  # a curved surface: S and the push direction from the local normal
             d = outer.turn(contact.normal)  # n(p) at the tool, from the plant's contact
@@ -125,8 +132,9 @@ def simulate(
         if k == 0:
             outer.reset(kin.position, kin.velocity)
         target: Target = outer.step(sample, desired, f_d * d)
-        for a in target:  # x_t, ẋ_t, S: the outer loop's, never written in place; x_d …: views
-            freeze(a, write=False)
+        if read_only:  # x_t, ẋ_t, S: the outer loop's, never written in place; x_d …: views
+            for a in target:
+                freeze(a, write=False)
         if k == 0:
             ctrl.reset(sample, target)
         c0 = perf()
