@@ -2433,7 +2433,7 @@ def _edited_fingerprint(d: Path, db: Path, edit) -> Path:
     return out
 
 
-def _truncated(d: Path, db: Path) -> Path:
+def _truncated_db(d: Path, db: Path) -> Path:
     data = db.read_bytes()
     return _tune_dir(d, db_bytes=data[: len(data) // 3])
 
@@ -2497,7 +2497,7 @@ TUNE_FOLDER_CASES = [
     ("tune-db-random-bytes",
      lambda d, s: _tune_argv(d, _tune_dir(d, db_bytes=bytes(range(256)) * 64)),
      "study.db is not an SQLite database"),
-    ("tune-db-truncated", lambda d, s: _tune_argv(d, _truncated(d, s)),
+    ("tune-db-truncated", lambda d, s: _tune_argv(d, _truncated_db(d, s)),
      "study.db is a damaged SQLite database"),
     ("tune-db-pages-overwritten", lambda d, s: _tune_argv(d, _overwritten(d, s)),
      "study.db is a damaged SQLite database"),
@@ -2644,6 +2644,49 @@ from impedance_lab.plugins import PluginConfig
 
 class BadConfig(PluginConfig):
     gain: float = Field(1.0, description="[-]")
+
+
+class Bad(Controller):
+    name = "bad"
+    Config = BadConfig
+
+    def __init__(self, robot, dt, gain=1.0):
+        super().__init__(robot, dt)
+        self.gain = gain / (gain - gain)
+
+    def compute(self, sample, target):
+        return self.robot.gravity_torque(sample.q)
+"""
+
+
+def test_tune_plugin_failing_while_checked_is_exit_4(tmp_path, monkeypatch, capsys):
+    """A user's controller whose ``__init__`` raises while the tune checks its configs is the
+    plug-in's error, as on ``run``: exit 4, a first line naming the plug-in and the exception,
+    then only the user's own frames; nothing written (no --out folder, no default one)."""
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    config = _plugin_config(inputs, "controller", "Bad", _CONTROLLER_INIT_RAISES, ", gain: 2.0")
+    tune = _tune27(
+        inputs, config=config, params="  controller.gain: {low: 1.0, high: 3.0}\n", sets="[]"
+    )
+    before = _snapshot(inputs)
+    monkeypatch.chdir(work)
+    monkeypatch.setattr(sys, "dont_write_bytecode", True)
+    for argv in (["tune", tune, "--out", str(work / "t")], ["tune", tune]):
+        code = main(argv)
+        lines = capsys.readouterr().err.rstrip("\n").splitlines()
+        assert code == 4, lines
+        assert lines[0].startswith("impedance-lab: error: ") and "plug.py:Bad" in lines[0]
+        assert "ZeroDivisionError" in lines[0], lines[0]
+        user_file = f'  File "{(inputs / "plug.py").resolve()}", line '
+        assert lines[1].startswith(user_file), lines
+        assert all(x.startswith(user_file) or x.startswith("    ") for x in lines[1:]), lines
+        assert _snapshot(work) == {} and _snapshot(inputs) == before
+
+
+
+
 # =========================================================================== issue 27: signals,
 # read-only controller inputs, nonsense refused, runs too big for memory. Same rules: one line,
 # the documented exit code (2, or 4 for a user's plug-in), nothing written.
@@ -2805,13 +2848,6 @@ from impedance_lab.controllers import Controller
 
 class Bad(Controller):
     name = "bad"
-    Config = BadConfig
-
-    def __init__(self, robot, dt, gain=1.0):
-        super().__init__(robot, dt)
-        self.gain = gain / (gain - gain)
-
-    def compute(self, sample, target):
 
     def compute(self, sample, target):
         tau = self.robot.gravity_torque(sample.q)
@@ -2910,30 +2946,6 @@ class Slow(Controller):
 """
 
 
-def test_tune_plugin_failing_while_checked_is_exit_4(tmp_path, monkeypatch, capsys):
-    """A user's controller whose ``__init__`` raises while the tune checks its configs is the
-    plug-in's error, as on ``run``: exit 4, a first line naming the plug-in and the exception,
-    then only the user's own frames; nothing written (no --out folder, no default one)."""
-    inputs, work = tmp_path / "inputs", tmp_path / "work"
-    inputs.mkdir()
-    work.mkdir()
-    config = _plugin_config(inputs, "controller", "Bad", _CONTROLLER_INIT_RAISES, ", gain: 2.0")
-    tune = _tune27(
-        inputs, config=config, params="  controller.gain: {low: 1.0, high: 3.0}\n", sets="[]"
-    )
-    before = _snapshot(inputs)
-    monkeypatch.chdir(work)
-    monkeypatch.setattr(sys, "dont_write_bytecode", True)
-    for argv in (["tune", tune, "--out", str(work / "t")], ["tune", tune]):
-        code = main(argv)
-        lines = capsys.readouterr().err.rstrip("\n").splitlines()
-        assert code == 4, lines
-        assert lines[0].startswith("impedance-lab: error: ") and "plug.py:Bad" in lines[0]
-        assert "ZeroDivisionError" in lines[0], lines[0]
-        user_file = f'  File "{(inputs / "plug.py").resolve()}", line '
-        assert lines[1].startswith(user_file), lines
-        assert all(x.startswith(user_file) or x.startswith("    ") for x in lines[1:]), lines
-        assert _snapshot(work) == {} and _snapshot(inputs) == before
 @pytest.mark.parametrize("engine", ["python", "compiled"])
 def test_sigterm_inside_a_user_controller_is_143_not_the_plugins_fault(tmp_path, engine):
     """SIGTERM while a user's controller runs compute() (on the Python engine, or hosted in the
