@@ -6,7 +6,7 @@ parameters by QR over random states) cost several times the run itself on small 
 worker process keeps:
 
 * validated configs, keyed by the hash of their raw mapping and the config's source;
-* one :class:`~impedance_lab.robot.cache.RobotCache` (robot models and base
+* the process's :class:`~impedance_lab.robot.cache.RobotCache` (robot models and base
   parameterizations), handed explicitly to
   :func:`~impedance_lab.config.build_experiment` by the trial cell.
 
@@ -22,7 +22,7 @@ import threading
 from collections import OrderedDict
 from typing import Any
 
-from ..robot.cache import RobotCache
+from ..robot.cache import RobotCache, process_robot_cache
 
 __all__ = ["cache_stats", "cached_config", "worker_robot_cache"]
 
@@ -30,7 +30,7 @@ _LIMIT = 256
 _configs: OrderedDict[str, Any] = OrderedDict()
 _lock = threading.Lock()
 _stats = {"config_hits": 0, "config_misses": 0}
-_robot_cache = RobotCache(_LIMIT)
+_robot_cache = process_robot_cache()  # shared with run_config and a sweep's cells
 
 
 def raw_hash(raw: dict) -> str:
