@@ -16,6 +16,10 @@ sys.path.insert(0, str(HERE / "_ext"))
 
 import impedance_lab  # noqa: E402
 
+# Dask's INFO lines (scheduler, nanny, worker start and stop) stay out of the build's console:
+# the gallery's sweep runs on a local cluster, whose processes read this at import.
+os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "warning")
+
 project = "impedance_lab"
 author = "impedance_lab contributors"
 copyright = "impedance_lab contributors, BSD-3-Clause"
@@ -57,12 +61,16 @@ def _absolute_values(app, what, name, obj, options, lines) -> None:
 
 
 def setup(app) -> None:
+    import figure_scraper
+
     app.connect("autodoc-process-docstring", _absolute_values)
+    app.connect("source-read", figure_scraper.relative_outputs)
 
 
 html_theme = "furo"
 html_title = f"impedance_lab {release}"
-html_static_path: list[str] = []
+html_static_path = ["_static"]
+html_css_files = ["reference.css"]  # the config reference's key blocks
 html_show_sourcelink = False
 
 sphinx_gallery_conf = {

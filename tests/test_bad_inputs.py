@@ -175,6 +175,27 @@ CASES = [
     ("extends-not-names", lambda d, w, g: ["run", _file(d, "a.yaml", "extends: 5\n")], "extends"),
     ("shipped-name-unknown", lambda d, w, g: ["run", "paper/no_such_run"], "shipped config"),
     ("shipped-name-traversal", lambda d, w, g: ["run", "../../../etc/passwd"], "does not exist"),
+    (
+        "shipped-name-typo",
+        lambda d, w, g: ["run", "paper/dac_2m"],
+        "did you mean 'paper/dac_2ms'",
+    ),
+    (
+        "shipped-path-outside-the-clone",
+        lambda d, w, g: ["run", "configs/paper/dac_2ms.yaml"],
+        "did you mean 'paper/dac_2ms'?",
+    ),
+    (
+        "shipped-fragment-run",
+        lambda d, w, g: ["run", "paper/_base"],
+        "paper/_base is a fragment that other configs extend, not a run; run one of the "
+        "configs that extend it: paper/baseline_1ms, paper/dac_1ms",
+    ),
+    (
+        "shipped-config-quoted-by-name",
+        lambda d, w, g: ["run", "paper/dac_2ms", "--set", "controller.K9=1"],
+        "invalid configuration in paper/dac_2ms: controller.K9: unknown key",
+    ),
     # ---- keys, types, values
     ("unknown-top-key", lambda d, w, g: ["run", DAC, "--set", "colour=red"], "colour: unknown key"),
     (

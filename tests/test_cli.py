@@ -285,3 +285,76 @@ def test_a_scalar_per_axis_gain_means_every_axis(config, key, vector):
     scalar = run_config(config, [*short, f"{key}={value}"]).metrics
     listed = run_config(config, [*short, f"{key}={vector}"]).metrics
     assert scalar.sse_force == listed.sse_force and scalar.sse_position == listed.sse_position
+
+
+def _subcommands() -> dict:
+    import argparse
+
+    from impedance_lab.cli import _parser
+
+    sub = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return dict(sub.choices)
+
+
+def test_every_subcommand_help_has_a_description_an_example_exit_codes_and_docs(capsys):
+    """`impedance-lab COMMAND --help`, for every subcommand: a description line after the
+    usage, an `examples:` section whose lines run that very subcommand, an `exit codes:`
+    section listing 0 and 2 (1 too: an internal error is always possible), and a `docs:` line
+    naming pages that exist in docs/."""
+    from pathlib import Path
+
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    commands = _subcommands()
+    assert set(commands) >= {"run", "reproduce", "view", "list", "configs", "sweep", "tune"}
+    for name in commands:
+        with pytest.raises(SystemExit) as stop:
+            main([name, "--help"])
+        assert stop.value.code == 0
+        text = capsys.readouterr().out
+        blocks = text.split("\n\n")
+        assert blocks[0].startswith(f"usage: impedance-lab {name}"), name
+        assert blocks[1].strip() and not blocks[1].startswith(("positional", "options")), name
+        examples = text.split("\nexamples:\n", 1)[1].split("\n\n", 1)[0].splitlines()
+        assert examples and all(
+            e.startswith(f"  impedance-lab {name} ") or e == f"  impedance-lab {name}"
+            for e in examples
+        ), name
+        codes = text.split("\nexit codes:\n", 1)[1].split("\n\n", 1)[0].splitlines()
+        numbers = {int(line.split()[0]) for line in codes}
+        assert {0, 1, 2} <= numbers, name
+        (docs_line,) = [ln for ln in text.splitlines() if ln.startswith("docs: ")]
+        pages = [w.rstrip(",") for w in docs_line.split() if w.rstrip(",").endswith(".md")]
+        assert pages and all((docs.parent / p).is_file() for p in pages), (name, pages)
+
+
+def test_sweep_via_the_cli_prints_no_dask_info_lines_unless_verbose(tmp_path):
+    """A two-cell sweep run by the CLI prints no `distributed.` INFO line on stdout or
+    stderr; with --verbose, Dask's own INFO lines (its workers starting) are there."""
+    import os
+
+    sweep = tmp_path / "tiny.yaml"
+    sweep.write_text(
+        "configs: [paper/iac_4ms]\n"
+        "set: [task.duration=0.2, task.position.duration=3.0, task.force.duration=3.0]\n"
+        "grid: {environment.stiffness.scale: [1, 2]}\n"
+    )
+    env = {k: v for k, v in os.environ.items() if not k.startswith("DASK_")}
+
+    def sweep_output(*extra: str) -> str:
+        proc = subprocess.run(
+            [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--workers", "1"]
+            + ["--no-progress", *extra],
+            capture_output=True,
+            text=True,
+            timeout=600,
+            env=env,
+            cwd=tmp_path,
+        )
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return proc.stdout + proc.stderr
+
+    quiet = sweep_output("--out", str(tmp_path / "a"))
+    assert "sweep: 2 cells" in quiet
+    assert [ln for ln in quiet.splitlines() if "distributed." in ln and "INFO" in ln] == []
+    loud = sweep_output("--out", str(tmp_path / "b"), "--verbose")
+    assert any("distributed." in ln and "INFO" in ln for ln in loud.splitlines())

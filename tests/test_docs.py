@@ -72,7 +72,7 @@ def test_reference_lists_every_registered_kind_with_all_its_keys():
             assert heading in text, heading
             block = text.split(heading, 1)[1].split("\n#### ", 1)[0]
             for key in registry.get(kind).Config.model_fields:
-                assert f"| `{key}` |" in block, (section, kind, key)
+                assert f"\n`{key}`\n: type " in block, (section, kind, key)
 
 
 def test_reference_units_come_from_the_descriptions():
@@ -80,6 +80,28 @@ def test_reference_units_come_from_the_descriptions():
     by_key = {k.key: k for k in config_keys()}
     assert by_key["environment.damping"].unit == "N·s/m"
     assert "[" not in by_key["environment.damping"].description
+
+
+def test_reference_lists_only_registered_kinds_whatever_the_process_loaded():
+    """A kind named by a file path that this process loaded (the gallery runs
+    examples/custom_controller.py while the docs build) appears nowhere in the reference: not
+    as a kind, not in a section's list of kinds, and no absolute path of this machine."""
+    from impedance_lab.plugins import REGISTRIES
+
+    registry = REGISTRIES["controller"]
+    path = f"{ROOT / 'examples' / 'custom_controller.py'}:TaskPD"
+    registry.get(path)  # loaded, as a config naming ./custom_controller.py:TaskPD would
+    try:
+        assert path in registry.kinds()
+        text = config_reference_markdown()
+        from impedance_lab.reference import plugin_kinds_markdown
+
+        for part in (text, plugin_kinds_markdown("controller", level=3)):
+            assert str(ROOT) not in part and "TaskPD" not in part
+        for kind in registry.builtin_kinds():
+            assert f"#### `controller` kind `{kind}`" in text
+    finally:
+        registry.reload()
 
 
 # --------------------------------------------------------------------------- the build
@@ -116,7 +138,12 @@ def built_docs(tmp_path_factory) -> Path:
     shutil.copytree(ROOT / "examples", work / "examples")
     (work / "src").symlink_to(ROOT / "src")  # the README figures the pages show
     html = work / "html"
-    env = {**os.environ, "IMPEDANCE_LAB_DOCS_EXAMPLES": r"run_paper_config\.py$"}
+    # custom_controller loads a controller by file path into the building process: the
+    # reference must still list only registered kinds.
+    env = {
+        **os.environ,
+        "IMPEDANCE_LAB_DOCS_EXAMPLES": r"(run_paper_config|custom_controller)\.py$",
+    }
     proc = subprocess.run(
         [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", str(src), str(html)],
         capture_output=True,
@@ -154,6 +181,33 @@ def test_build_writes_every_page_and_the_generated_reference(built_docs):
     assert "simulation.dt" in reference and "seraji_colbert" in reference
     for script in (ROOT / "examples").glob("*.py"):
         assert (built_docs / "auto_examples" / f"{script.stem}.html").is_file(), script.name
+
+
+def _machine_paths(built: Path) -> list[str]:
+    """Absolute paths of the machine that built the docs: the build's source tree, this
+    checkout, the interpreter's prefix and the gallery's temporary output folders."""
+    import tempfile
+
+    roots = {str(ROOT), sys.prefix, str(Path(sys.prefix).resolve())}
+    source = built.parent / "docs"
+    if source.is_dir():  # this file's own build: the copied tree beside the html folder
+        roots.add(str(built.parent))
+    return sorted(roots) + [str(Path(tempfile.gettempdir()) / "impedance-lab-docs-")]
+
+
+def test_built_pages_name_no_path_of_the_building_machine(built_docs):
+    """No built page (the config reference, the controllers page, the gallery's captured
+    output) contains an absolute path of the machine that built it, and the reference and the
+    controllers page list no kind named by a file (the gallery's custom controller)."""
+    hits = []
+    needles = _machine_paths(built_docs)
+    for page in built_docs.rglob("*.html"):
+        text = page.read_text(encoding="utf-8", errors="replace")
+        hits += [f"{page.relative_to(built_docs)}: {n}" for n in needles if n in text]
+    assert hits == []
+    for name in ("_generated/config.html", "controllers.html"):
+        text = (built_docs / name).read_text(encoding="utf-8")
+        assert "custom_controller.py" not in text and "TaskPD" not in text, name
 
 
 def _chromium() -> str | None:
@@ -245,3 +299,86 @@ def test_every_internal_link_and_image_of_the_built_pages_resolves(built_docs):
             if not (page.parent / target).exists():
                 broken.append(f"{page.relative_to(built_docs)} -> {target}")
     assert broken == []
+
+
+# Injected at the top of a copy of the reference page: after load, every key block (dt, dd)
+# and every literal inside one is measured against its column and the window.
+_MEASURE = """<script>
+window.addEventListener('load', () => {
+  const bad = [];
+  const blocks = Array.from(document.querySelectorAll('.config-keys dt, .config-keys dd'));
+  const width = document.documentElement.clientWidth;
+  let tallest = 0;
+  for (const b of blocks) {
+    const r = b.getBoundingClientRect();
+    tallest = Math.max(tallest, r.height);
+    const column = b.parentElement.getBoundingClientRect();
+    const name = b.tagName + ' ' + b.textContent.trim().slice(0, 60);
+    if (b.scrollWidth > b.clientWidth + 1) bad.push('overflows: ' + name);
+    if (r.right > column.right + 1 || r.right > width) bad.push('past the column: ' + name);
+    for (const c of b.querySelectorAll('code')) {
+      const cr = c.getBoundingClientRect();
+      if (cr.right > r.right + 1 || cr.left < r.left - 1) bad.push('literal sticks out: ' + name);
+    }
+  }
+  if (document.documentElement.scrollWidth > width + 1) bad.push('the page scrolls sideways');
+  const out = document.createElement('pre');
+  out.id = '__measure';
+  out.textContent = 'BLOCKS=' + blocks.length + ' TALLEST=' + Math.round(tallest) + '\\n' + bad.join('\\n');
+  document.body.appendChild(out);
+});
+</script>"""
+
+
+def _measure(browser: str, page: Path, profile: Path, width: int) -> tuple[int, int, list[str]]:
+    """(key blocks, tallest block [px], problems) of ``page`` laid out ``width`` px wide."""
+    html = page.read_text(encoding="utf-8")
+    probe_page = page.with_name(f".measure-{page.name}")
+    probe_page.write_text(html.replace("<head>", "<head>" + _MEASURE, 1), encoding="utf-8")
+    try:
+        proc = subprocess.run(
+            [
+                browser,
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--no-first-run",
+                f"--user-data-dir={profile}",
+                f"--window-size={width},900",
+                "--virtual-time-budget=5000",
+                "--dump-dom",
+                probe_page.as_uri(),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
+    finally:
+        probe_page.unlink()
+    match = re.search(
+        r'<pre id="__measure">BLOCKS=(\d+) TALLEST=(\d+)\n?(.*?)</pre>', proc.stdout, re.S
+    )
+    assert match, f"the measurement did not run in {page.name}: {proc.stderr[-500:]}"
+    problems = [p for p in match.group(3).split("\n") if p.strip()]
+    return int(match.group(1)), int(match.group(2)), problems
+
+
+@pytest.mark.browser
+@pytest.mark.parametrize("page", ["_generated/config.html", "controllers.html"])
+def test_every_key_block_of_the_reference_fits_at_1280_px(built_docs, tmp_path, page):
+    """At 1280 px in headless Chromium each key of the reference is a block (key, then type,
+    default and unit, then meaning) that stays inside its column: no block or literal
+    overflows, the page never scrolls sideways, and no block is taller than 160 px."""
+    browser = _chromium()
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("CI must run the browser test: .ci/run installs Debian's chromium")
+        pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
+    n, tallest, problems = _measure(browser, built_docs / page, tmp_path / "m", 1280)
+    assert problems == []
+    assert n >= (2 * len(config_keys()) if page.startswith("_generated") else 20)
+    assert tallest <= 160, tallest

@@ -167,18 +167,28 @@ def test_cli_view_exit_after_ends_a_looping_replay(run_dir):
 
 
 def test_view_of_a_folder_of_runs_lists_them(run_dir, tmp_path, capsys):
-    """`view` of a folder holding run folders (a reproduction's) names the runs inside."""
+    """`view` of a folder holding run folders (a reproduction's) lists the runs inside, one
+    `impedance-lab view RUN` line each, and exits 0 (nothing to replay is no mistake); with
+    --html, which must write one file, it is a one-line error (exit 2) naming them."""
     import shutil as _sh
 
     parent = tmp_path / "reproduce-x"
     parent.mkdir()
     for name in ("dac_1ms", "iac_1ms"):
         _sh.copytree(run_dir, parent / name)
-    assert main(["view", str(parent)]) == 2
+    (parent / "table1.md").write_text("| table |\n")
+    assert main(["view", str(parent)]) == 0
+    out, err = capsys.readouterr()
+    assert err == ""
+    assert out.splitlines() == [
+        f"{parent} holds 2 runs; view one of them:",
+        f"  impedance-lab view {parent / 'dac_1ms'}",
+        f"  impedance-lab view {parent / 'iac_1ms'}",
+    ]
+    assert main(["view", str(parent), "--html", str(tmp_path / "x.html")]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1
-    assert "holds 2 run folders" in err
-    assert str(parent / "dac_1ms") in err and str(parent / "iac_1ms") in err
+    assert len(err.splitlines()) == 1 and "holds 2 run folders" in err
+    assert not (tmp_path / "x.html").exists()
 
 
 def test_live_view_during_a_run(tmp_path):

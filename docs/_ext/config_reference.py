@@ -26,5 +26,7 @@ def _write(app) -> None:
 
 
 def setup(app):
-    app.connect("builder-inited", _write)
+    # Before sphinx-gallery's own builder-inited handler (priority 500) runs the examples: the
+    # reference is the package's registries, not what the examples load into this process.
+    app.connect("builder-inited", _write, priority=100)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

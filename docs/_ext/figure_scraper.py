@@ -1,5 +1,9 @@
 """sphinx-gallery hooks for the examples: figures from matplotlib's object API, and --out.
 
+The examples write into a temporary folder (``--out``); the output they print names it
+relative to that folder (``wrote replay_in_meshcat.html``), as if run with
+``--out replay_in_meshcat``, so no page shows a path of the machine that built the docs.
+
 The project draws with ``matplotlib.figure.Figure`` (no pyplot), so sphinx-gallery's own
 matplotlib scraper (which asks pyplot for its figures) would find none. This scraper looks
 through the example's variables after each code block for figures it has not shown yet.
@@ -8,6 +12,7 @@ through the example's variables after each code block for figures it has not sho
 from __future__ import annotations
 
 import atexit
+import re
 import shutil
 import tempfile
 import weakref
@@ -51,3 +56,15 @@ def example_argv(gallery_conf, script_vars) -> list[str]:
         atexit.register(shutil.rmtree, _OUT_ROOT, True)
     stem = Path(script_vars["src_file"]).stem
     return ["--out", str(_OUT_ROOT / stem)]
+
+
+def relative_outputs(app, docname: str, source: list[str]) -> None:
+    """``source-read``: the gallery pages' captured output with the temporary output folder
+    (this build's, or an earlier one's when sphinx-gallery kept an unchanged example's page)
+    removed from every path it printed."""
+    if docname.startswith(app.config.sphinx_gallery_conf["gallery_dirs"]):
+        source[0] = _TEMP_ROOT.sub(".", _TEMP_PREFIX.sub("", source[0]))
+
+
+_TEMP_ROOT = re.compile(re.escape(tempfile.gettempdir()) + r"/impedance-lab-docs-[A-Za-z0-9_]+")
+_TEMP_PREFIX = re.compile(_TEMP_ROOT.pattern + "/")

@@ -123,6 +123,16 @@ class ParameterizationError(ImpedanceLabError):
     """A robot does not fit a named parameterization (e.g. the paper's 5-parameter set)."""
 
 
+def _shown(source: str) -> str:
+    """A shipped file by its shipped name (``paper/dac_2ms``), never the install's path."""
+    try:
+        from .resources import display_source
+
+        return display_source(source)
+    except Exception:  # noqa: BLE001 - a message must never fail to format
+        return source
+
+
 class ConfigError(ImpedanceLabError):
     """An experiment configuration that cannot be used.
 
@@ -134,7 +144,7 @@ class ConfigError(ImpedanceLabError):
     def __init__(self, problems: Sequence[tuple[str, str]], source: str | None = None) -> None:
         self.problems = list(problems)
         self.source = source
-        where = f" in {source}" if source else ""
+        where = f" in {_shown(source)}" if source else ""
         lines = [f"{key}: {msg}" if key else msg for key, msg in self.problems]
         if len(lines) == 1:
             super().__init__(f"invalid configuration{where}: {lines[0]}")

@@ -93,18 +93,40 @@ def _plot_free_space(result: Result, forces, deflection) -> None:
     deflection.set_ylabel("x_d − x per axis [mm]")
 
 
+def _title_lines(text: str, width: int = 100, most: int = 4) -> list[str]:
+    """``text`` wrapped to lines of at most ``width`` characters (about the width of a 7 in
+    figure at 9 pt), at most ``most`` of them (the last one ends in … when cut)."""
+    import textwrap
+
+    lines = [ln for part in text.split("\n") for ln in textwrap.wrap(part, width) or [""]]
+    if len(lines) > most:
+        lines = [
+            *lines[: most - 1],
+            textwrap.shorten(" ".join(lines[most - 1 :]), width, placeholder=" …"),
+        ]
+    return lines
+
+
+def _compact_ticks(ax) -> None:
+    """y tick labels of a few characters, whatever the values (a diverged run's reach 10⁵ and
+    more): scientific notation outside 10⁻³ … 10⁴, its power of ten above the axis."""
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
+
+
 def _finish_run_figure(fig: Figure, axes, result: Result, path: str | Path) -> Figure:
     status = "" if result.ok else f" — {result.status}: {result.reason}"
     notes = [*result.meta.get("faults", []), *result.meta.get("disturbances", [])]
     if notes:
         status += "\n" + "; ".join(notes)[:200]
-    fig.suptitle(_label(result) + status, fontsize=9)
+    title = _title_lines(_label(result) + status)
+    fig.suptitle("\n".join(title), fontsize=9)
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    # Fixed margins, not tight_layout(): a third of the figure's cost, and the same layout for
-    # every run (the title takes one or two lines).
-    top = 0.93 if "\n" in status else 0.95
-    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.06, top=top, hspace=0.08)
+        _compact_ticks(ax)
+    # Fixed margins, not tight_layout(): a third of the figure's cost. They leave room for
+    # tick labels of up to six characters (_compact_ticks), the y-labels, and each title line.
+    top = 0.965 - 0.02 * len(title)
+    fig.subplots_adjust(left=0.14, right=0.97, bottom=0.06, top=top, hspace=0.1)
     fig.savefig(path, dpi=110)
     return fig
 
@@ -126,8 +148,9 @@ def plot_figure4(dac: Result, iac: Result, path: str | Path) -> Figure:
         axes[1, col].set_xlabel("t [s]")
         for ax in axes[:, col]:
             ax.grid(True, alpha=0.3)
+            _compact_ticks(ax)
     fig.suptitle("Position and contact force errors (cf. paper Figure 4)", fontsize=11)
-    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.09, top=0.9, hspace=0.12, wspace=0.22)
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.09, top=0.89, hspace=0.15, wspace=0.25)
     fig.savefig(path, dpi=110)
     return fig
 
@@ -149,6 +172,7 @@ def plot_comparison(results: Mapping[str, Result], path: str | Path) -> Figure:
     axes[0].legend(loc="best", fontsize=8)
     for ax in axes:
         ax.grid(True, alpha=0.3)
+        _compact_ticks(ax)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return fig
@@ -182,8 +206,9 @@ def plot_joints(result: Result, path: str | Path | None = None) -> Figure:
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=7, ncol=min(result.q.shape[1], 4))
+        _compact_ticks(ax)
     fig.suptitle(_label(result) + ("" if result.ok else f" — {result.status}"), fontsize=9)
-    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.95, hspace=0.1)
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.94, hspace=0.12)
     if path is not None:
         fig.savefig(path, dpi=110)
     return fig

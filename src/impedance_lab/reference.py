@@ -21,8 +21,10 @@ __all__ = [
     "KeyDoc",
     "config_keys",
     "config_reference_markdown",
+    "key_block",
     "plugin_kinds_markdown",
     "plugin_sections",
+    "registered_kinds",
 ]
 
 _UNIT = re.compile(r"\s*\[([^\[\]]*)\]\s*$")
@@ -89,7 +91,7 @@ def _walk(model: type[BaseModel], prefix: str, out: list[KeyDoc]) -> None:
         if dotted in REGISTRIES or dotted in LIST_REGISTRIES:
             listed = dotted in LIST_REGISTRIES
             registry = (LIST_REGISTRIES if listed else REGISTRIES)[dotted]
-            kinds = ", ".join(registry.kinds())
+            kinds = ", ".join(registry.builtin_kinds())
             shape = f"list of {registry.concept}s" if listed else registry.concept
             if listed:
                 default = "[]"
@@ -118,17 +120,48 @@ def plugin_sections() -> list[tuple[str, Registry]]:
     return [*REGISTRIES.items(), *((f"{k}[]", r) for k, r in LIST_REGISTRIES.items())]
 
 
-def _cell(text: str) -> str:
-    return text.replace("|", "\\|").replace("\n", " ") or "—"
+def _inline(text: str) -> str:
+    """Text on one line, safe in a Markdown paragraph (``|`` and ``*`` kept literal)."""
+    return " ".join(str(text).split()).replace("|", "\\|").replace("*", "\\*")
 
 
 def _code(text: str) -> str:
-    return f"`{text}`" if text else "—"
+    """An inline literal (backtick fences long enough for backticks inside)."""
+    text = " ".join(str(text).split())
+    if not text:
+        return "—"
+    fence = "``" if "`" in text else "`"
+    return f"{fence}{text}{fence}" if fence == "`" else f"{fence} {text} {fence}"
+
+
+def key_block(key: str, type_: str, default: str, unit: str, description: str) -> list[str]:
+    """One key as a MyST definition-list item: the key, then a line with its type, default and
+    unit, then its meaning (each key a block of its own, so nothing is cut off in a column)."""
+    facts = f"type {_code(type_)} · default {_code(default)}" + (
+        f" · unit {_inline(unit)}" if unit else ""
+    )
+    lines = [f"`{key}`", f": {facts}"]
+    if description:
+        lines += ["", f"  {_inline(description)}"]
+    return [*lines, ""]
+
+
+def _keys_container(blocks: list[str]) -> list[str]:
+    """Key blocks inside a ``config-keys`` container (the docs' stylesheet lays them out)."""
+    return ["::::{container} config-keys", "", *blocks, "::::", ""]
+
+
+def registered_kinds(registry: Registry) -> list[dict]:
+    """:meth:`Registry.describe` of the registered kinds only (entry points and names given
+    by ``register``): a kind named by a file or import path that some code happened to load in
+    this process (a gallery example's ``./custom_controller.py:TaskPD``) is not a kind of the
+    package, and its name is a machine path."""
+    return [item for item in registry.describe() if ":" not in item["kind"]]
 
 
 def plugin_kinds_markdown(section: str, level: int = 4) -> str:
     """Markdown for each registered kind of one plug-in section: a heading per kind (at
-    ``level``), its summary and origin, and a table of its keys.
+    ``level``), its summary and origin, and one block per key (type, default, unit, meaning).
 
     Args:
         section: A dotted plug-in section, e.g. ``controller`` (``environment.sensor_faults[]``
@@ -138,7 +171,7 @@ def plugin_kinds_markdown(section: str, level: int = 4) -> str:
     registry = dict(plugin_sections())[section]
     hashes = "#" * level
     lines: list[str] = []
-    for item in registry.describe():
+    for item in registered_kinds(registry):
         lines += [
             f"{hashes} `{section.removesuffix('[]')}` kind `{item['kind']}`",
             "",
@@ -148,17 +181,11 @@ def plugin_kinds_markdown(section: str, level: int = 4) -> str:
         if not item["keys"]:
             lines += ["No keys besides `kind`.", ""]
             continue
-        lines += [
-            "| key | type and constraints | default | unit | meaning |",
-            "|---|---|---|---|---|",
-        ]
+        blocks: list[str] = []
         for key in item["keys"]:
             description, unit = _split_unit(key["description"])
-            lines.append(
-                f"| `{key['key']}` | {_code(_cell(key['type']))} | "
-                f"{_code(_cell(key['default']))} | {_cell(unit)} | {_cell(description)} |"
-            )
-        lines.append("")
+            blocks += key_block(key["key"], key["type"], key["default"], unit, description)
+        lines += _keys_container(blocks)
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -175,14 +202,11 @@ def config_reference_markdown() -> str:
         "",
         "## Experiment keys",
         "",
-        "| key | type and constraints | default | unit | meaning |",
-        "|---|---|---|---|---|",
     ]
+    blocks: list[str] = []
     for k in config_keys():
-        lines.append(
-            f"| `{k.key}` | {_code(_cell(k.type))} | {_code(_cell(k.default))} | "
-            f"{_cell(k.unit)} | {_cell(k.description)} |"
-        )
+        blocks += key_block(k.key, k.type, k.default, k.unit, k.description)
+    lines += _keys_container(blocks)
     lines += ["", "## Plug-in sections", ""]
     for dotted, registry in plugin_sections():
         listed = dotted.endswith("[]")

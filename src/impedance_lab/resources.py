@@ -18,18 +18,22 @@ from pathlib import Path
 from .exceptions import ConfigError, ImpedanceLabError
 
 __all__ = [
+    "check_runnable",
     "config_beside",
     "config_files",
     "config_name",
     "configs_dir",
     "data_root",
     "describe_file",
+    "display_source",
+    "extended_by",
     "resolve_config",
     "resolve_study",
     "resolve_tune",
     "shipped_configs",
     "shipped_studies",
     "shipped_tunes",
+    "similar_config_names",
     "studies_dir",
     "study_description",
     "tune_description",
@@ -110,16 +114,41 @@ def config_name(path: Path, root: Path | None = None) -> str:
     return path.relative_to(root).with_suffix("").as_posix()
 
 
+def similar_config_names(name: str) -> list[str]:
+    """Shipped config names (runs and fragments) a mistyped ``name`` probably meant: the
+    name itself when a path's last two parts name one (``configs/paper/dac_2ms.yaml`` outside
+    the clone), else up to three close matches (difflib), else none."""
+    import difflib
+
+    try:
+        names = sorted(config_name(p) for p in config_files())
+    except (ImpedanceLabError, OSError):
+        return []
+    tail = "/".join(Path(str(name).removesuffix(".yaml")).parts[-2:])
+    if tail in names:
+        return [tail]
+    return difflib.get_close_matches(tail, names, n=3, cutoff=0.6)
+
+
+def _did_you_mean(name: str, prefix: str = "") -> str:
+    close = similar_config_names(name)
+    if not close:
+        return ""
+    return "; did you mean " + " or ".join(f"'{prefix}{c}'" for c in close) + "?"
+
+
 def resolve_config(name_or_path: str | Path) -> Path:
     """A config file: ``name_or_path`` itself if it exists, else the shipped config of that name.
 
     Raises:
-        ConfigError: Neither a file nor a shipped name (the message says how to list them).
+        ConfigError: Neither a file nor a shipped name (the message says how to list them, and
+            names the closest shipped configs: "did you mean 'paper/dac_2ms'?").
     """
     path = Path(name_or_path)
     if path.exists():
         return path
     text = str(name_or_path)
+    hint = _did_you_mean(text)
     name = text[: -len(".yaml")] if text.endswith(".yaml") else text
     try:
         root = configs_dir().resolve()
@@ -132,8 +161,113 @@ def resolve_config(name_or_path: str | Path) -> Path:
         [
             (
                 "",
-                f"config file {text} does not exist and is not a shipped config "
-                "(e.g. paper/iac_1ms; 'impedance-lab configs' lists them)",
+                f"config file {text} does not exist and is not a shipped config"
+                + (
+                    f"{hint} ('impedance-lab configs' lists them)"
+                    if hint
+                    else " (e.g. paper/iac_1ms; 'impedance-lab configs' lists them)"
+                ),
+            )
+        ]
+    )
+
+
+def _shipped_config_name(path: Path) -> str | None:
+    """``paper/dac_2ms`` for a file of the shipped ``configs/`` folder, else None."""
+    try:
+        root = configs_dir().resolve()
+        resolved = Path(path).resolve()
+    except (ImpedanceLabError, OSError, ValueError):
+        return None
+    if resolved.suffix == ".yaml" and resolved.is_relative_to(root):
+        return config_name(resolved, root)
+    return None
+
+
+def display_source(source: str | Path) -> str:
+    """How messages name a file: a shipped config by its name (``paper/dac_2ms``), a shipped
+    study or tune file by its name (``payload_robustness``, ``tuned_comparison/dac``), never by
+    the install's absolute path; any other file as given."""
+    text = str(source)
+    if not text or text.startswith("<") or text.startswith("--"):
+        return text
+    shipped = _shipped_config_name(Path(text))
+    if shipped is not None:
+        return shipped
+    try:
+        resolved = Path(text).resolve()
+        studies = studies_dir().resolve()
+    except (OSError, ValueError):
+        return text
+    if resolved.suffix == ".yaml" and resolved.is_relative_to(studies):
+        relative = resolved.relative_to(studies).with_suffix("")
+        if len(relative.parts) <= 2:
+            return relative.as_posix()
+    return text
+
+
+def _extends_of(path: Path) -> list[Path]:
+    """The files ``path`` names in ``extends:`` (relative to it, or shipped names)."""
+    from .config.yaml_io import read_yaml_text
+
+    try:
+        data = read_yaml_text(path.read_bytes(), str(path))
+    except (ImpedanceLabError, OSError):
+        return []
+    parents = data.get("extends", []) if isinstance(data, dict) else []
+    parents = [parents] if isinstance(parents, str) else parents
+    out = []
+    for parent in parents if isinstance(parents, list) else []:
+        if not isinstance(parent, str):
+            continue
+        candidate = path.parent / parent
+        if not candidate.is_file():
+            try:
+                candidate = resolve_config(parent)
+            except ConfigError:
+                continue
+        out.append(candidate.resolve())
+    return out
+
+
+def extended_by(path: str | Path) -> list[str]:
+    """The shipped runnable configs that extend ``path`` (directly or through other
+    fragments), by name, sorted."""
+    target = Path(path).resolve()
+    parents = {p.resolve(): _extends_of(p) for p in config_files()}
+
+    def reaches(p: Path, seen: frozenset = frozenset()) -> bool:
+        if p in seen:
+            return False
+        return any(q == target or reaches(q, seen | {p}) for q in parents.get(p, []))
+
+    root = configs_dir()
+    return [
+        config_name(p, root)
+        for p in config_files(root)
+        if not p.name.startswith("_") and reaches(p.resolve())
+    ]
+
+
+def check_runnable(path: str | Path) -> None:
+    """Refuse a shipped fragment (``paper/_base``) as a run: it says what to run instead.
+
+    Raises:
+        ConfigError: ``path`` is a shipped ``_`` fragment.
+    """
+    name = _shipped_config_name(Path(path))
+    if name is None or not Path(name).name.startswith("_"):
+        return
+    folder = name.rsplit("/", 1)[0] + "/"
+    users = sorted(extended_by(path), key=lambda u: (not u.startswith(folder), u))
+    shown = ", ".join(users[:12]) + (f" and {len(users) - 12} more" if len(users) > 12 else "")
+    raise ConfigError(
+        [
+            (
+                "",
+                f"{name} is a fragment that other configs extend, not a run"
+                + (f"; run one of the configs that extend it: {shown}" if users else "")
+                + " ('impedance-lab configs' lists them)",
             )
         ]
     )

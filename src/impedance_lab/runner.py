@@ -23,7 +23,7 @@ from .outputs import (
     write_text_atomic,
 )
 from .paper import PAPER_RUNS, TABLE1
-from .resources import configs_dir, resolve_config
+from .resources import check_runnable, configs_dir, resolve_config
 from .simulation.result import Result
 
 __all__ = ["Run", "find_configs_dir", "format_table1", "reproduce", "run_config"]
@@ -82,6 +82,7 @@ def run_config(
         plot: Also write plot.png.
     """
     path = resolve_config(path)
+    check_runnable(path)
     cfg = load_config(path, overrides)
     exp = build_experiment(cfg, str(path))
     result = exp.run(observer)

@@ -165,21 +165,11 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
 
 def _suggest_shipped(parent: str) -> str:
     """``; did you mean 'extends: paper/_base'?`` for a path whose tail names a shipped config
-    (or fragment), else the closest shipped names, else ""."""
-    import difflib
+    (or fragment), else the closest shipped names, else "" (the same matcher as a mistyped
+    config name on the command line)."""
+    from ..resources import similar_config_names
 
-    from ..exceptions import ImpedanceLabError
-    from ..resources import config_files, config_name
-
-    try:
-        names = sorted(config_name(p) for p in config_files())
-    except (ImpedanceLabError, OSError):
-        return ""
-    parts = Path(parent.removesuffix(".yaml")).parts
-    tail = "/".join(parts[-2:])
-    if tail in names:
-        return f"; did you mean 'extends: {tail}'?"
-    close = difflib.get_close_matches(tail, names, n=3, cutoff=0.6)
+    close = similar_config_names(parent)
     if close:
         return "; did you mean " + " or ".join(f"'extends: {c}'" for c in close) + "?"
     return ""

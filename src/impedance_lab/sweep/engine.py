@@ -326,7 +326,12 @@ def _client(workers: int | None, scheduler: str | None, timeout: float = CONNECT
             # The scheduler serves HTTP (health, metrics) even without a dashboard, on 8787 by
             # default: a free port on loopback instead, so a second sweep never collides.
             scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
-            silence_logs=logging.ERROR,
+            # Dask's INFO lines only when asked for (`--verbose` sets this variable to info).
+            silence_logs=(
+                False
+                if os.environ.get("DASK_LOGGING__DISTRIBUTED", "").lower() == "info"
+                else logging.ERROR
+            ),
         )
     client = Client(cluster)
     pids: list[int] = []

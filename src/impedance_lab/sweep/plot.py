@@ -20,7 +20,7 @@ import numpy as np
 
 from ..exceptions import SweepError
 
-__all__ = ["plot_sweep"]
+__all__ = ["plot_sweep", "sweep_figure"]
 
 
 def json_key(value: Any) -> str:
@@ -149,7 +149,7 @@ def _free_name(path: Path) -> Path:
     return candidate
 
 
-def plot_sweep(
+def sweep_figure(
     out: str | Path,
     x: str,
     y: str | None = None,
@@ -157,30 +157,11 @@ def plot_sweep(
     by: str | None = None,
     where: list[str] | None = None,
     agg: str | None = None,
-) -> Path:
-    """Draw ``metric`` over ``x`` (lines, one per value of ``by``) or over ``x`` and ``y``
-    (a heatmap, one panel per value of ``by``); write a PNG in the sweep folder.
-
-    Repeats of a cell are averaged (ok cells only). Cells differing in a swept key that is
-    neither plotted nor pinned by ``where`` are combined only with ``agg`` (``mean``, ``max``
-    or ``min``, said in the title); every cell that did not finish ok is drawn as a ×.
-    ``where`` keeps only rows whose column equals a value (``["simulation.dt=0.001"]``;
-    numbers compare as numbers).
-
-    Raises:
-        SweepError: A column that is not in the table, ``x`` equal to ``y``, a text column as
-            the metric, or cells that would be combined without ``agg``.
-
-    Returns:
-        The PNG written (a new name; an earlier plot is never overwritten).
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+) -> tuple[Any, str]:
+    """The figure :func:`plot_sweep` saves, and the file name it saves it under (same
+    arguments, same errors)."""
     from matplotlib.colors import LogNorm
-
-    from ..outputs import write_bytes_atomic
+    from matplotlib.figure import Figure
 
     out = Path(out)
     rows = _load(out)
@@ -255,12 +236,14 @@ def plot_sweep(
             return float(combine([float(np.mean(v)) for v in per.values()])), failed
         return float(np.mean([float(r[metric]) for r in ok])), failed
 
-    fig, axes = plt.subplots(
-        1,
-        len(groups) if y else 1,
-        figsize=(5.2 * (len(groups) if y else 1) + 1, 4.2),
-        squeeze=False,
+    panels = len(groups) if y else 1
+    # A heatmap's panel widens with its columns (about 0.55 in per printed value), so the
+    # values never overlap; lines keep 5.2 in.
+    panel_width = max(5.2, 0.58 * len(xs) + 1.6) if y else 5.2
+    fig = Figure(
+        figsize=(panel_width * panels + 1, 4.2 if y is None else max(4.2, 0.4 * len(ys) + 2.2))
     )
+    axes = fig.subplots(1, panels, squeeze=False)
     values = [
         float(r[metric]) for r in rows if r["status"] == "ok" and _number(r[metric]) is not None
     ]
@@ -342,11 +325,41 @@ def plot_sweep(
     fig.tight_layout()
     name = f"sweep-{metric}-{x}" + (f"-{y}" if y else "") + (f"-by-{by}" if by else "")
     name += "".join(f"-{w}" for w in where or []) + (f"-{agg}" if over else "") + ".png"
-    path = _free_name(out / name.replace("/", "_"))
+    return fig, name.replace("/", "_")
+
+
+def plot_sweep(
+    out: str | Path,
+    x: str,
+    y: str | None = None,
+    metric: str = "sse_force",
+    by: str | None = None,
+    where: list[str] | None = None,
+    agg: str | None = None,
+) -> Path:
+    """Draw ``metric`` over ``x`` (lines, one per value of ``by``) or over ``x`` and ``y``
+    (a heatmap, one panel per value of ``by``); write a PNG in the sweep folder.
+
+    Repeats of a cell are averaged (ok cells only). Cells differing in a swept key that is
+    neither plotted nor pinned by ``where`` are combined only with ``agg`` (``mean``, ``max``
+    or ``min``, said in the title); every cell that did not finish ok is drawn as a ×.
+    ``where`` keeps only rows whose column equals a value (``["simulation.dt=0.001"]``;
+    numbers compare as numbers).
+
+    Raises:
+        SweepError: A column that is not in the table, ``x`` equal to ``y``, a text column as
+            the metric, or cells that would be combined without ``agg``.
+
+    Returns:
+        The PNG written (a new name; an earlier plot is never overwritten).
+    """
     import io
 
+    from ..outputs import write_bytes_atomic
+
+    fig, name = sweep_figure(out, x, y, metric, by, where, agg)
+    path = _free_name(Path(out) / name)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=130)
-    plt.close(fig)
     write_bytes_atomic(path, buffer.getvalue())
     return path

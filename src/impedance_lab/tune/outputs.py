@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import io
+import textwrap
 from pathlib import Path
 from typing import NamedTuple
 
@@ -144,7 +145,8 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
         if ys and min(ys) > 0 and max(ys) / min(ys) > 10:
             ax.set_yscale("log")
         ax.set_xlabel("trial")
-        ax.set_ylabel(_label(setup, i), fontsize=8)
+        # Wrapped: a weighted sum of metrics is longer than the axis is tall.
+        ax.set_ylabel(textwrap.fill(_label(setup, i), 48), fontsize=8)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle(f"tune of {setup.spec.config}: {len(done)} feasible of {len(done) + len(failed)}")
@@ -165,8 +167,8 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
         )
         pts = sorted((t.values[0], t.values[1]) for t in done if t.number in front)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color="C3", label="Pareto front")
-        ax.set_xlabel(_label(setup, 0), fontsize=8)
-        ax.set_ylabel(_label(setup, 1), fontsize=8)
+        ax.set_xlabel(textwrap.fill(_label(setup, 0), 80), fontsize=8)
+        ax.set_ylabel(textwrap.fill(_label(setup, 1), 56), fontsize=8)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
         fig.tight_layout()
