@@ -79,6 +79,74 @@ def test_html_export_holds_the_whole_animation(html_file):
     assert any(p.endswith("/paths/tool") for p in objects)
 
 
+def _caption(html: str) -> list[dict]:
+    """The caption data (``/hud``'s userdata) each set_property of the export carries."""
+    return [
+        c["value"]
+        for c in _commands(html)
+        if c["type"] == "set_property" and c["path"] == "/hud" and c["property"] == "userdata"
+    ]
+
+
+def test_html_export_carries_the_caption_name_time_and_legend(html_file, still_file):
+    """The export holds the caption box (run name, time, legend) and its data: the run's name
+    iac_2ms, t0 = 0 s, the still's time (1.2 s for the --at 1.2 export), and a legend whose
+    colours are the scene's own (tool path, desired path, wall, force arrow)."""
+    from impedance_lab.viz import SceneStyle
+    from impedance_lab.viz.hud import HUD_ID
+
+    style = SceneStyle()
+    for page, t in ((html_file, 0.0), (still_file, 1.2)):
+        html = page.read_text()
+        assert f'<div id="{HUD_ID}"' in html
+        info = _caption(html)[-1]
+        assert (info["name"], info["t0"], info["t"]) == ("iac_2ms", 0.0, t)
+        colours = {label: colour for label, colour, _ in info["legend"]}
+        assert colours == {
+            "tool path": f"#{style.path_rgb:06x}",
+            "desired path": f"#{style.desired_rgb:06x}",
+            "wall": f"#{style.wall_rgb:06x}",
+            "contact force on the tool": f"#{style.force_rgb:06x}",
+        }
+
+
+def test_default_camera_frames_every_joint_of_the_run(run_dir):
+    """The export's camera looks at the world origin (meshcat's orbit target), where the
+    scene is moved so that the centre of every joint's and the tool's positions over the run
+    sits; from its distance, the sphere around them fits in the 75° field of view."""
+    data = load_run(run_dir)
+    with MeshcatScene(data.robot, data.wall) as scene:
+        points = scene.arm_points(data.q[::10])
+        scene.frame_arm(data.q[::10])
+        html = scene.static_html()
+    cmds = _commands(html)
+    root = [
+        c for c in cmds if c["type"] == "set_transform" and c["path"] == "/meshcat/impedance_lab"
+    ]
+    T = np.array(root[-1]["matrix"]).reshape(4, 4).T  # column-major, as three.js reads it
+    shown = (T[:3, :3] @ points.T).T + T[:3, 3]  # the points where meshcat draws them
+    centre = 0.5 * (shown.min(axis=0) + shown.max(axis=0))
+    np.testing.assert_allclose(centre, 0.0, atol=1e-9)
+    (camera,) = [c for c in cmds if c["path"] == "/Cameras/default/rotated/<object>"]
+    distance = float(np.linalg.norm(camera["value"]))
+    radius = float(np.max(np.linalg.norm(shown, axis=1)))
+    assert radius / distance < np.sin(np.radians(37.5))  # all inside the view cone
+
+
+def test_the_live_viewer_page_carries_the_caption(run_dir):
+    """The page the viewer's server serves (its URL) is meshcat's viewer with the caption box
+    and its script added."""
+    import urllib.request
+
+    from impedance_lab.viz.hud import HUD_ID
+
+    data = load_run(run_dir)
+    with MeshcatScene(data.robot, data.wall) as scene:
+        with urllib.request.urlopen(scene.url, timeout=20) as response:
+            page = response.read().decode("utf-8")
+    assert "MeshCat.Viewer" in page and f'<div id="{HUD_ID}"' in page
+
+
 def test_no_meshcat_server_outlives_its_scene(run_dir):
     """The server process a scene starts is gone (not even a zombie) after close()."""
     data = load_run(run_dir)
@@ -301,6 +369,42 @@ def test_headless_chromium_renders_arm_wall_and_force_arrow(still_file, tmp_path
     assert orange > 300, orange
     assert blue > 300, blue
     assert wall > 5000, wall
+
+
+@pytest.mark.browser
+def test_headless_chromium_shows_the_caption_and_the_whole_arm(still_file, tmp_path):
+    """In headless Chromium the still's caption reads the run's name and t = 1.20 s with its
+    four legend entries, and the arm's orange link lies wholly inside the picture (no pixel
+    of it on an edge) while the wall covers less than half of it."""
+    browser = _need_browser()
+    cmd = [
+        browser,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
+        "--no-first-run",
+        f"--user-data-dir={tmp_path / 'pd'}",
+        "--window-size=900,700",
+        "--virtual-time-budget=1500",
+        "--dump-dom",
+        still_file.as_uri(),
+    ]
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False).stdout
+    box = re.search(r'<div id="impedance-lab-hud">(.*?)</div></div>', dom, re.S)
+    assert box, dom[-500:]
+    text = re.sub(r"<[^>]+>", "|", box.group(1))
+    assert "iac_2ms" in text and "t = 1.20 s" in text
+    for label in ("tool path", "desired path", "wall", "contact force on the tool"):
+        assert label in text
+    img = _screenshot(browser, still_file, tmp_path / "c.png", tmp_path / "pc", 1500)
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    orange = (r > 180) & (g > 90) & (g < 190) & (b < 80)
+    wall = (g > r + 20) & (g > b - 10) & (r < 140)
+    assert orange.sum() > 3000
+    assert not (orange[0].any() or orange[-1].any() or orange[:, 0].any() or orange[:, -1].any())
+    assert wall.mean() < 0.5, wall.mean()
 
 
 @pytest.mark.browser

@@ -187,15 +187,14 @@ def load_run(run_dir: str | Path) -> RunData:
     return RunData(robot, setup.wall, t, q, force, tool, desired, cfg.name)
 
 
-def _scene_for(data: RunData, host: str = "127.0.0.1") -> MeshcatScene:
+def _scene_for(data: RunData, host: str = "127.0.0.1", live: bool = False) -> MeshcatScene:
     scene = MeshcatScene(data.robot, data.wall, host=host)
     scene.draw_paths(data.tool_path, data.desired_path)
     scene.fit_wall_to(data.tool_path)
-    points = np.vstack([data.tool_path, np.zeros((1, 3))])  # the tool's path and the base
-    centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
-    extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
-    scene.set_camera(centre, extent)
-    scene.show(data.q[0], float(data.force[0]))
+    # The camera frames the whole arm over the run (every joint, about 50 poses), not the wall.
+    scene.frame_arm(data.q[:: max(1, len(data.q) // 50)])
+    scene.set_caption(data.name, t0=float(data.t[0]), live=live)
+    scene.show(data.q[0], float(data.force[0]), t=float(data.t[0]) if live else None)
     return scene
 
 
@@ -231,6 +230,7 @@ def export_html(
         if at is not None:
             q_at = np.array([np.interp(at, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
             scene.show(q_at, float(np.interp(at, data.t, data.force)))
+            scene.set_caption(data.name, t0=float(data.t[0]), t=at)
         html = scene.static_html()
     html_path.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(html_path, html)
@@ -293,7 +293,7 @@ def replay(
     check_exit_after(exit_after)
     data = load_run(run_dir)
     deadline = None if exit_after is None else time.monotonic() + exit_after
-    with _scene_for(data, host) as scene:
+    with _scene_for(data, host, live=True) as scene:
         plan = (
             "replaying until Ctrl-C"
             if loop
@@ -314,7 +314,7 @@ def replay(
             frame_times = np.arange(data.t[0], data.t[-1] + 1e-12, 1.0 / fps)
             for tk in frame_times:
                 qk = np.array([np.interp(tk, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
-                scene.show(qk, float(np.interp(tk, data.t, data.force)))
+                scene.show(qk, float(np.interp(tk, data.t, data.force)), t=float(tk))
                 delay = start + (tk - data.t[0]) / speed - time.perf_counter()
                 left = _left(deadline)
                 if left is not None and left <= max(delay, 0.0):
@@ -356,14 +356,17 @@ class LiveViewer:
         cls, config: str | Path, overrides: list[str] | None = None, **kwargs
     ) -> LiveViewer:
         """A viewer for the robot and wall of a YAML experiment."""
-        setup = build_plant(load_config(config, overrides), str(config))
+        cfg = load_config(config, overrides)
+        name = cfg.name
+        setup = build_plant(cfg, str(config))
         robot = setup.plant_robot
         viewer = cls(robot, setup.wall, **kwargs)
         reach = float(np.sum([np.linalg.norm(p.translation) for p in robot.model.jointPlacements]))
         tool = robot.tool_pose(setup.q0).position_tool_in_world
         viewer.scene.set_camera(0.5 * tool, max(reach, 0.5))
+        viewer.scene.set_caption(name, live=True)
         if setup.q0 is not None:
-            viewer.scene.show(setup.q0)
+            viewer.scene.show(setup.q0, t=0.0)
         return viewer
 
     @property
@@ -378,7 +381,7 @@ class LiveViewer:
         now = time.perf_counter()
         if self._start is None:
             self._start = now - t / self.speed
-        self.scene.show(q, force)
+        self.scene.show(q, force, t=t)
         self._path.append(self.scene.robot.tool_pose(q).position_tool_in_world)
         if len(self._path) > 1 and len(self._path) % 10 == 0:
             self.scene.draw_paths(np.array(self._path))

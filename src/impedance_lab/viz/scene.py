@@ -324,10 +324,31 @@ class MeshcatScene:
                 )
             )
 
-    def set_camera(self, target: np.ndarray, extent: float) -> None:
+    def arm_points(self, qs: np.ndarray) -> np.ndarray:
+        """World positions [m] of every joint and of the tool at each configuration of ``qs``
+        (joint angles θ or configurations, one per row): what the camera must keep in view."""
+        model, data = self.robot.model, self._data
+        points = []
+        for q in np.atleast_2d(np.asarray(qs, float)):
+            q = self._configuration(q)
+            pin.forwardKinematics(model, data, q)
+            points += [data.oMi[i].translation.copy() for i in range(1, model.njoints)]
+            points.append(self.robot.tool_pose(q).position_tool_in_world)
+        return np.array(points)
+
+    def frame_arm(self, qs: np.ndarray) -> None:
+        """Point the default camera so the whole arm, at every configuration of ``qs``, fills
+        most of the view (the wall behind it only where the arm is)."""
+        points = self.arm_points(qs)
+        low, high = points.min(axis=0), points.max(axis=0)
+        self.set_camera(0.5 * (low + high), float(np.linalg.norm(high - low)), fit=True)
+
+    def set_camera(self, target: np.ndarray, extent: float, fit: bool = False) -> None:
         """Point the default camera at ``target`` (world [m]) from a distance set by ``extent``.
 
         A planar arm (all joint axes parallel) is seen along its joint axis; others diagonally.
+        With ``fit``, ``extent`` [m] is the diameter of what must fit in meshcat's 75° field of
+        view (with a margin); else a rough size of the scene.
         """
         target_view = self.R_view @ np.asarray(target, float)
         J = self.robot.jacobian_world_aligned(pin.neutral(self.robot.model))[3:]
@@ -342,13 +363,25 @@ class MeshcatScene:
             if self.wall is not None:
                 side = self.R_view @ self._normal(self.wall.point)
                 side = side - (side @ direction) * direction
-            direction = direction + 0.5 * side + np.array([0.0, 0.0, 0.25])
+            direction = direction + (0.1 if fit else 0.5) * side + np.array([0.0, 0.0, 0.25])
         else:
             direction = np.array([1.0, -1.4, 0.8])
         direction = direction / np.linalg.norm(direction)
-        distance = max(extent, 0.3) * (1.7 if planar else 2.4)
+        if fit:  # a sphere of diameter extent, seen whole: r / sin(37.5°), plus 15 %
+            distance = max(extent, 0.3) * 0.5 / np.sin(np.radians(37.5)) * 1.15
+        else:
+            distance = max(extent, 0.3) * (1.7 if planar else 2.4)
         offset = direction * distance  # meshcat world frame
-        self.vis["/Cameras/default"].set_transform(self._tf.translation_matrix(target_view))
+        if fit:
+            # meshcat 0.3.2's orbit controls always look at the world origin, wherever the
+            # camera node is: move the scene so that the target sits there instead, and hide
+            # the grid and axes that would then cut through the arm.
+            self.root.set_transform(_homogeneous(self.R_view, -target_view))
+            self.vis["/Cameras/default"].set_transform(np.eye(4))
+            self.vis["/Grid"].set_property("visible", False)
+            self.vis["/Axes"].set_property("visible", False)
+        else:
+            self.vis["/Cameras/default"].set_transform(self._tf.translation_matrix(target_view))
         # The camera's own frame is y-up: (x, y, z)_cam = (x, z, −y)_world.
         self.vis["/Cameras/default/rotated/<object>"].set_property(
             "position", [float(offset[0]), float(offset[2]), float(-offset[1])]
@@ -388,15 +421,50 @@ class MeshcatScene:
             out[self.viz.getViewerNodeName(obj, pin.GeometryType.VISUAL)] = T
         return out
 
-    def show(self, q: np.ndarray, force: float = 0.0) -> None:
+    def show(self, q: np.ndarray, force: float = 0.0, t: float | None = None) -> None:
         """Place the robot at ``q`` [rad] (joint angles θ, nv, or a configuration, nq) and the
-        force arrow for ``force`` [N]."""
+        force arrow for ``force`` [N]; ``t`` [s], when given, is the time the caption shows."""
         q = self._configuration(q)
         self.viz.display(q)
         tool = self.robot.tool_pose(q).position_tool_in_world
         T, length = self._force_transform(tool, force)
         self.root["force"].set_transform(T)
         self._place_arrow(self.root, length)
+        if t is not None:  # the caption's clock (impedance_lab.viz.hud): its x is the time
+            self.vis["/hud/clock"].set_transform(self._tf.translation_matrix([float(t), 0, 0]))
+
+    def legend(self) -> list[list[str]]:
+        """The caption's legend: ``[label, "#rrggbb", "line" | "solid"]`` per drawn thing."""
+        s = self.style
+        items = [
+            ["tool path", f"#{s.path_rgb:06x}", "line"],
+            ["desired path", f"#{s.desired_rgb:06x}", "line"],
+            ["contact force on the tool", f"#{s.force_rgb:06x}", "line"],
+        ]
+        if self.wall is not None:
+            items.insert(2, ["wall" if not getattr(self.wall, "turning", False) else "surface",
+                             f"#{s.wall_rgb:06x}", "solid"])  # fmt: skip
+        return items
+
+    def set_caption(self, name: str, t0: float = 0.0, t: float | None = None, live: bool = False):
+        """The caption over the view (:mod:`impedance_lab.viz.hud`): the run's ``name``, the
+        time and the legend.
+
+        Args:
+            name: The run's name.
+            t0: Time [s] of the run's first sample (an animation's clock starts there).
+            t: Time [s] of the still shown before (or without) playing; default ``t0``.
+            live: The time follows :meth:`show`'s ``t`` (a live view or a replay).
+        """
+        info = {
+            "name": str(name),
+            "t0": float(t0),
+            "t": float(t0 if t is None else t),
+            "live": bool(live),
+            "legend": self.legend(),
+        }
+        self.vis["/hud"].set_property("userdata", info)
+        self.vis["/hud/clock"].set_transform(self._tf.translation_matrix([info["t"], 0, 0]))
 
     def animate(
         self,
@@ -446,8 +514,11 @@ class MeshcatScene:
         return self.vis.url()
 
     def static_html(self) -> str:
-        """meshcat's self-contained HTML of the current scene, animation included."""
-        return self.vis.static_html()
+        """meshcat's self-contained HTML of the current scene, animation included, with the
+        caption box (:meth:`set_caption`)."""
+        from .hud import inject_hud
+
+        return inject_hud(self.vis.static_html())
 
     def close(self) -> None:
         """End the meshcat server process this scene started (by its process id)."""

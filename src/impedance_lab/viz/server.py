@@ -3,7 +3,8 @@
 meshcat 0.3.2's server listens for browsers on every interface (tornado's ``listen(port)``
 with no address), whatever its ``host`` says. This entry point runs the same bridge class with
 its web server bound to ``--host`` (default 127.0.0.1, loopback only), so nothing outside this
-machine can reach the viewer unless the user asks for it.
+machine can reach the viewer unless the user asks for it. Its page carries the caption box of
+:mod:`impedance_lab.viz.hud` (the run's name, the time, a legend).
 
     python -m impedance_lab.viz.server --host 127.0.0.1
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+from pathlib import Path
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -21,11 +23,40 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
     args = parser.parse_args(argv)
 
-    from meshcat.servers.zmqserver import ZMQWebSocketBridge
+    import tornado.web
+    from meshcat.servers.zmqserver import (
+        VIEWER_HTML,
+        VIEWER_ROOT,
+        StaticFileHandlerNoCache,
+        WebSocketHandler,
+        ZMQWebSocketBridge,
+    )
+
+    from .hud import inject_hud
+
+    class ViewerPage(tornado.web.RequestHandler):
+        """meshcat's viewer page with the caption box (run name, time, legend) added."""
+
+        def get(self, _name: str | None = None) -> None:
+            with open(Path(VIEWER_ROOT) / VIEWER_HTML, encoding="utf-8") as fh:
+                page = inject_hud(fh.read())
+            self.set_header("Content-Type", "text/html; charset=utf-8")
+            self.set_header("Cache-Control", "no-store, no-cache, must-revalidate, max-age=0")
+            self.finish(page)
 
     class BoundBridge(ZMQWebSocketBridge):
         def make_app(self):
-            app = super().make_app()
+            app = tornado.web.Application(
+                [
+                    (r"/static/(index\.html)?", ViewerPage),
+                    (
+                        r"/static/(.*)",
+                        StaticFileHandlerNoCache,
+                        {"path": VIEWER_ROOT, "default_filename": VIEWER_HTML},
+                    ),
+                    (r"/", WebSocketHandler, {"bridge": self}),
+                ]
+            )
             app.listen = functools.partial(app.listen, address=self.host)
             return app
 

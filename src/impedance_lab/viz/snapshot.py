@@ -1,0 +1,71 @@
+"""A picture of an exported replay page: headless Chromium's screenshot of the HTML file.
+
+Used by the documentation's gallery (a still of the 3-D replay on the example's page); it
+needs a Chromium browser (Debian's package ``chromium``) and no display.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+from ..exceptions import ViewerError
+
+__all__ = ["chromium", "screenshot_html"]
+
+
+def chromium() -> str | None:
+    """The Chromium executable on PATH, or None."""
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def screenshot_html(
+    html_path: str | Path,
+    png_path: str | Path,
+    size: tuple[int, int] = (900, 700),
+    wait_ms: int = 2000,
+    timeout: float = 150.0,
+) -> Path:
+    """Render ``html_path`` in headless Chromium (WebGL on SwiftShader) and save a PNG.
+
+    Args:
+        html_path: A page, e.g. one written by :func:`impedance_lab.viz.export_html`.
+        png_path: The PNG to write.
+        size: Window width and height [px].
+        wait_ms: Virtual time [ms] the page runs before the picture is taken.
+        timeout: Wall time [s] allowed to the browser.
+
+    Raises:
+        ViewerError: No Chromium on PATH, or it wrote no picture in time.
+    """
+    browser = chromium()
+    if browser is None:
+        raise ViewerError("headless Chromium is not installed (Debian package 'chromium')")
+    png_path = Path(png_path)
+    with tempfile.TemporaryDirectory(prefix="impedance-lab-chromium-") as profile:
+        cmd = [
+            browser,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            f"--user-data-dir={profile}",
+            f"--window-size={size[0]},{size[1]}",
+            f"--virtual-time-budget={wait_ms}",
+            f"--screenshot={png_path}",
+            Path(html_path).resolve().as_uri(),
+        ]
+        try:
+            subprocess.run(cmd, capture_output=True, timeout=timeout, check=False)
+        except subprocess.TimeoutExpired:
+            raise ViewerError(f"Chromium took more than {timeout:g} s") from None
+    if not png_path.is_file():
+        raise ViewerError("Chromium wrote no screenshot")
+    return png_path
