@@ -129,7 +129,7 @@ def _shown(source: str) -> str:
         from .resources import display_source
 
         return display_source(source)
-    except Exception:  # noqa: BLE001 - a message must never fail to format
+    except Exception:  # a message must never fail to format
         return source
 
 
