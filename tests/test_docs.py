@@ -382,3 +382,19 @@ def test_every_key_block_of_the_reference_fits_at_1280_px(built_docs, tmp_path, 
     assert problems == []
     assert n >= (2 * len(config_keys()) if page.startswith("_generated") else 20)
     assert tallest <= 160, tallest
+
+
+@pytest.mark.browser
+def test_the_replay_example_shows_a_picture_of_its_export(built_docs, tmp_path):
+    """Where the build ran the 3-D replay example with Chromium installed, its gallery page
+    shows the headless-Chromium picture of the exported page, and it decodes in the browser
+    (a build that did not run the example shows no output, and is not checked)."""
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("headless Chromium is not installed (Debian package 'chromium')")
+    page = built_docs / "auto_examples" / "replay_in_meshcat.html"
+    if "sphx-glr-script-out" not in page.read_text(encoding="utf-8"):
+        pytest.skip("this build did not run examples/replay_in_meshcat.py")
+    assert (built_docs / "_images" / "sphx_glr_replay_in_meshcat_001.png").is_file()
+    n_images, problems = _probe(browser, page, tmp_path / "p")
+    assert problems == [] and n_images >= 1

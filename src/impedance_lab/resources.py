@@ -294,7 +294,10 @@ def config_beside(
     try:
         return resolve_config(config)
     except ConfigError:
-        raise fail(f"{config!r} is neither a file beside {beside} nor a shipped config") from None
+        raise fail(
+            f"{config!r} is neither a file beside {beside} nor a shipped config"
+            + _did_you_mean(config)
+        ) from None
 
 
 def studies_dir() -> Path:
