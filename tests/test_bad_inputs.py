@@ -192,6 +192,11 @@ CASES = [
         "configs that extend it: paper/baseline_1ms, paper/dac_1ms",
     ),
     (
+        "shipped-fragment-run-view",
+        lambda d, w, g: ["run", "paper/_base", "--view", "--exit-after", "0"],
+        "paper/_base is a fragment",
+    ),
+    (
         "shipped-config-quoted-by-name",
         lambda d, w, g: ["run", "paper/dac_2ms", "--set", "controller.K9=1"],
         "invalid configuration in paper/dac_2ms: controller.K9: unknown key",

@@ -333,10 +333,11 @@ def _fmt(value: float, spec: str, ok: bool) -> str:
 
 
 def _cmd_run(args) -> int:
-    from .resources import resolve_config
+    from .resources import check_runnable, resolve_config
     from .runner import run_config
 
     config = resolve_config(args.config)
+    check_runnable(config)  # before a viewer starts: a fragment is no run
     observer = None
     viewer = None
     deadline = None
