@@ -23,7 +23,7 @@ from .outputs import (
     write_text_atomic,
 )
 from .paper import PAPER_RUNS, TABLE1
-from .resources import configs_dir, resolve_config
+from .resources import check_runnable, configs_dir, resolve_config
 from .robot.cache import process_robot_cache
 from .simulation.result import Result
 
@@ -83,6 +83,7 @@ def run_config(
         plot: Also write plot.png.
     """
     path = resolve_config(path)
+    check_runnable(path)
     cfg = load_config(path, overrides)
     exp = build_experiment(cfg, str(path), robot_cache=process_robot_cache())
     result = exp.run(observer)
