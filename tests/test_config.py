@@ -180,26 +180,13 @@ def test_null_environment_and_null_disturbances_mean_none():
 def test_libyaml_and_pure_python_loaders_read_every_shipped_config_alike():
     """The loader (libyaml's parser where PyYAML has it) gives the same tree as PyYAML's pure
     Python parser with the same YAML 1.2 float rule, on every shipped config file."""
-    import re
-
-    from impedance_lab.config.yaml_io import read_yaml_text
+    from impedance_lab.config.yaml_io import YAML12_FLOAT, read_yaml_text
     from impedance_lab.resources import config_files
 
     class PurePython(yaml.SafeLoader):
         pass
 
-    PurePython.add_implicit_resolver(
-        "tag:yaml.org,2002:float",
-        re.compile(
-            r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-            |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-            |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-            |[-+]?\.(?:inf|Inf|INF)
-            |\.(?:nan|NaN|NAN))$""",
-            re.X,
-        ),
-        list("-+0123456789."),
-    )
+    PurePython.add_implicit_resolver("tag:yaml.org,2002:float", YAML12_FLOAT, list("-+0123456789."))
     files = config_files(CONFIGS)
     assert len(files) > 40
     for path in files:

@@ -10,7 +10,7 @@ import yaml
 
 from ..exceptions import ConfigError
 
-__all__ = ["MAX_YAML_VALUES", "read_yaml_text"]
+__all__ = ["MAX_YAML_VALUES", "YAML12_FLOAT", "read_yaml_text"]
 
 #: Largest number of values a YAML document may expand to (aliases counted each time used).
 MAX_YAML_VALUES = 200_000
@@ -25,18 +25,16 @@ class _SafeLoader(_Base):  # type: ignore[valid-type,misc]
     """``safe_load``'s loader, with YAML 1.2's floats: ``1e-9`` is a number, not a string."""
 
 
-_SafeLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-        |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""",
-        re.X,
-    ),
-    list("-+0123456789."),
+#: YAML 1.2's float syntax (``1e-9`` is a float; YAML 1.1 wants ``1.0e-9``).
+YAML12_FLOAT = re.compile(
+    r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""",
+    re.X,
 )
+_SafeLoader.add_implicit_resolver("tag:yaml.org,2002:float", YAML12_FLOAT, list("-+0123456789."))
 
 
 def _expanded_size(node: Any, memo: dict[int, int], depth: int = 0) -> int:
