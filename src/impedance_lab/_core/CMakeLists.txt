@@ -1,6 +1,20 @@
 # The compiled engine of impedance_lab, built by scikit-build-core (see pyproject.toml).
 # Pinocchio comes from the pin wheel: its CMake files (site-packages/cmeel.prefix/lib/cmake)
 # export the compile definitions the library was built with; Eigen from cmeel-eigen.
+#
+# Build cost (docs/getting-started.md, "The build"; benchmarks/bench_build.py measures it):
+# - Pinocchio's algorithms are not compiled here: the pin library ships them explicitly
+#   instantiated for double, options 0 and the default joint collection
+#   (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, which pinocchio::pinocchio_default exports, makes
+#   its headers declare them `extern template`); src/robot*.cpp call exactly those
+#   instantiations and nothing else of Pinocchio's.
+# - The engine's own sources are compiled as a few unity groups (one translation unit per
+#   group, the groups in parallel), so that Eigen's headers are parsed and its kernels
+#   (products, LU, SVD) are instantiated once per group instead of once per source file.
+#   -DIMPEDANCE_LAB_UNITY=OFF compiles one unit per source file (for a law's quick edit loop).
+# - nanobind's own library is one unit (its nb_combined.cpp).
+# - A fresh build environment (pip's build isolation) reuses the module built last in this
+#   build directory when nothing that goes into it changed (see "Reuse" below).
 cmake_minimum_required(VERSION 3.18...3.31)
 project(impedance_lab_engine LANGUAGES NONE)
 
@@ -20,6 +34,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+option(IMPEDANCE_LAB_UNITY "Compile the engine's sources in a few unity groups" ON)
+option(IMPEDANCE_LAB_REUSE "Reuse the module built last when its inputs are unchanged" ON)
 
 find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
 
@@ -32,26 +48,96 @@ if(NOT CMEEL_PREFIX)
                       "are not on the build's Python path; the build needs the pin wheel, which "
                       "pip installs from pyproject.toml's build requirements.")
 endif()
-list(PREPEND CMAKE_PREFIX_PATH "${CMEEL_PREFIX}")
-find_package(pinocchio 4.1 REQUIRED CONFIG)
 
-execute_process(
-  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
-  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
-find_package(nanobind CONFIG REQUIRED)
-
-# No -march=native: Eigen's alignment must match the pin library's (boost::bad_get otherwise).
-# One translation unit per law and per binding submodule (Pinocchio's templates stay in the
-# robot's three units), so that both cores work and a law's edit rebuilds one file.
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
-nanobind_add_module(_engine NB_STATIC NOMINSIZE ${ENGINE_SOURCES})
-target_include_directories(_engine PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(_engine PRIVATE pinocchio::pinocchio_default)
-target_compile_options(_engine PRIVATE -O2)
-# Find libpinocchio_default.so in the runtime environment's pin wheel, next to this package.
-set_target_properties(_engine PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib")
-install(TARGETS _engine LIBRARY DESTINATION impedance_lab)
+file(GLOB_RECURSE ENGINE_HEADERS CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp" "${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.hpp")
+
+# ---- Reuse -------------------------------------------------------------------------------
+# pip's build isolation installs the build requirements into a new temporary folder for every
+# `pip install .`: every dependency path CMake saw changes and every header is newer than the
+# objects, so Ninja would compile everything again. Instead, the module built last is kept in
+# this build directory (reuse/<key>/) under a key of everything it is made of: the engine's
+# sources and this file, the build requirements' files (their wheels' RECORD hashes, which do
+# not depend on where pip put them: cmake/dependency_key.py), the compiler, the flags and the
+# Python ABI. A configure that finds the key installs that module as it is, without compiling.
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/dependency_key.py"
+  OUTPUT_VARIABLE DEPENDENCY_KEY RESULT_VARIABLE DEPENDENCY_KEY_RC)
+set(REUSE_INPUTS "${DEPENDENCY_KEY}|${DEPENDENCY_KEY_RC}|${CMAKE_CXX_COMPILER}|"
+                 "${CMAKE_CXX_COMPILER_ID}|${CMAKE_CXX_COMPILER_VERSION}|${CMAKE_BUILD_TYPE}|"
+                 "${CMAKE_CXX_FLAGS}|${CMAKE_CXX_FLAGS_${CMAKE_BUILD_TYPE}}|"
+                 "${CMAKE_SHARED_LINKER_FLAGS}|${CMAKE_MODULE_LINKER_FLAGS}|"
+                 "${Python_VERSION}|${Python_SOABI}|${IMPEDANCE_LAB_UNITY}")
+list(SORT ENGINE_SOURCES)
+list(SORT ENGINE_HEADERS)
+foreach(f IN LISTS ENGINE_SOURCES ENGINE_HEADERS ITEMS "${CMAKE_CURRENT_LIST_FILE}"
+        "${CMAKE_CURRENT_SOURCE_DIR}/cmake/dependency_key.py")
+  file(SHA256 "${f}" h)
+  file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${f}")
+  string(APPEND REUSE_INPUTS "|${rel}=${h}")
+endforeach()
+string(SHA256 REUSE_KEY "${REUSE_INPUTS}")
+set(REUSE_DIR "${CMAKE_BINARY_DIR}/reuse")
+file(GLOB REUSED "${REUSE_DIR}/${REUSE_KEY}/_engine*")
+if(IMPEDANCE_LAB_REUSE AND DEPENDENCY_KEY AND REUSED)
+  message(STATUS "impedance_lab: the engine's sources, build requirements and compiler are "
+                 "those of the module built last; installing it without compiling (${REUSED})")
+  install(FILES ${REUSED} DESTINATION impedance_lab
+          PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                      WORLD_READ WORLD_EXECUTE)
+else()
+  list(PREPEND CMAKE_PREFIX_PATH "${CMEEL_PREFIX}")
+  find_package(pinocchio 4.1 REQUIRED CONFIG)
+
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+    OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+
+  # No -march=native: Eigen's alignment must match the pin library's (boost::bad_get otherwise).
+  nanobind_add_module(_engine NB_STATIC NOMINSIZE ${ENGINE_SOURCES})
+  target_include_directories(_engine PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(_engine PRIVATE pinocchio::pinocchio_default)
+  target_compile_options(_engine PRIVATE -O2)
+  # nanobind's library as the single unit it ships for that (same flags as its sources).
+  if(TARGET nanobind-static AND EXISTS "${NB_DIR}/src/nb_combined.cpp")
+    set_property(TARGET nanobind-static PROPERTY SOURCES "${NB_DIR}/src/nb_combined.cpp")
+  endif()
+  if(IMPEDANCE_LAB_UNITY)
+    # Pinocchio's headers cost most of a unit's time to parse whatever it calls (the
+    # algorithms are the pin library's): src/robot*.cpp are one unit; the rest four more.
+    set(S "${CMAKE_CURRENT_SOURCE_DIR}/src")
+    set(B "${CMAKE_CURRENT_SOURCE_DIR}/bindings")
+    set_target_properties(_engine PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+    file(GLOB LAWS CONFIGURE_DEPENDS "${S}/controllers/*.cpp")
+    file(GLOB STAGES CONFIGURE_DEPENDS "${S}/sensors/*.cpp" "${S}/actuators/*.cpp"
+         "${S}/contact/*.cpp" "${S}/profiles/*.cpp" "${S}/plant/*.cpp")
+    set_source_files_properties(${LAWS} "${S}/redundancy.cpp" PROPERTIES UNITY_GROUP laws)
+    set_source_files_properties(${STAGES} "${S}/plant.cpp" PROPERTIES UNITY_GROUP stages)
+    set_source_files_properties("${S}/loop.cpp" "${S}/outer_loop.cpp" PROPERTIES UNITY_GROUP loop)
+    file(GLOB ROBOT CONFIGURE_DEPENDS "${S}/robot*.cpp")
+    set_source_files_properties(${ROBOT} PROPERTIES UNITY_GROUP robot)
+    file(GLOB BINDINGS CONFIGURE_DEPENDS "${B}/*.cpp")
+    set_source_files_properties(${BINDINGS} PROPERTIES UNITY_GROUP bindings)
+  endif()
+  # The module carries its install RPATH from the start, so that the file built here is the
+  # file installed (and reused): libpinocchio_default.so is found in the runtime
+  # environment's pin wheel, next to this package.
+  set_target_properties(_engine PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib"
+                                           BUILD_WITH_INSTALL_RPATH ON)
+  if(IMPEDANCE_LAB_REUSE AND DEPENDENCY_KEY)
+    # After nanobind's strip (its POST_BUILD step comes first): keep this build, only this one.
+    add_custom_command(TARGET _engine POST_BUILD
+      COMMAND "${CMAKE_COMMAND}" -E rm -rf "${REUSE_DIR}"
+      COMMAND "${CMAKE_COMMAND}" -E make_directory "${REUSE_DIR}/${REUSE_KEY}"
+      COMMAND "${CMAKE_COMMAND}" -E copy "$<TARGET_FILE:_engine>" "${REUSE_DIR}/${REUSE_KEY}/"
+      VERBATIM)
+  endif()
+  install(TARGETS _engine LIBRARY DESTINATION impedance_lab)
+endif()
 
 # The shipped configs and URDFs travel inside the package (impedance_lab/_data).
 set(ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../..")
