@@ -384,3 +384,8 @@ def simulate(loop: Loop) -> Log:
     """
     Run the closed loop. A signal handler that raises (KeyboardInterrupt, SystemExit) stops it within 1000 periods.
     """
+
+def simulate_batch(loops: Sequence[Loop], threads: int) -> list[Log]:
+    """
+    Run each loop as simulate() does, on `threads` C++ threads without the GIL; the logs in the loops' order, each equal to simulate(loop) bit for bit. The loops must share no part (prepare each experiment apart) and have compiled controllers. A signal handler that raises stops every run within 1000 periods.
+    """

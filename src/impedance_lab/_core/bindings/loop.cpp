@@ -1,6 +1,16 @@
 // impedance_lab._engine.loop: the plant, the outer loop, the stop record and the closed loop.
 #include "impedance_lab/loop.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <mutex>
+#include <set>
+#include <thread>
+
 #include "bindings.hpp"
 
 namespace impedance_lab {
@@ -23,6 +33,83 @@ Log run(Loop& loop) {
   }
   if (log.stop.kind == StopKind::interrupted) throw nb::python_error();  // re-raise the handler's
   return log;
+}
+
+// The parts a run writes to (Pinocchio's Data of a robot, a law's, a stage's or the outer
+// loop's state): no two loops of a batch may share one.
+std::set<const void*> parts(const Loop& L) {
+  std::set<const void*> p{L.plant.get(), L.robot.get(), L.outer.get(), L.controller.get()};
+  if (L.plant) {
+    p.insert(&L.plant->robot());
+    p.insert(L.plant->contact());
+  }
+  if (L.controller) p.insert(L.controller->robot().get());
+  for (const auto& s : L.sensor) p.insert(s.get());
+  for (const auto& s : L.actuator) p.insert(s.get());
+  p.erase(nullptr);
+  return p;
+}
+
+// simulate() of every loop, on `threads` C++ threads (each loop on one of them, taken in
+// order as threads come free), without the GIL: a loop's result does not depend on the
+// thread that ran it or on the others, so each log equals simulate(loop) bit for bit. The
+// calling thread waits, taking the GIL every 50 ms to run Python's signal handlers; one that
+// raises stops every run within 1000 periods and is re-raised here.
+std::vector<Log> run_batch(const std::vector<Loop*>& loops, int threads) {
+  require(threads >= 1, "threads must be >= 1");
+  std::set<const void*> seen;
+  for (const Loop* L : loops) {
+    require(L != nullptr, "a missing loop in the batch");
+    require(!L->controller || !L->controller->needs_gil(),
+            "a loop with a Python controller runs with simulate(), not in a batch");
+    for (const void* part : parts(*L)) {
+      require(seen.insert(part).second,
+              "two loops of the batch share a part (a robot, plant, stage or controller): "
+              "prepare each experiment apart");
+    }
+  }
+  const std::size_t n = loops.size();
+  std::vector<Log> logs(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::size_t finished = 0;
+  std::mutex mutex;
+  std::condition_variable done;
+  {
+    nb::gil_scoped_release release;
+    auto work = [&] {
+      for (std::size_t i; (i = next++) < n;) {
+        try {
+          logs[i] = simulate(*loops[i], [&stop] { return stop.load(); });
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (++finished == n) done.notify_one();
+      }
+    };
+    std::vector<std::thread> pool;
+    const std::size_t count = std::min<std::size_t>(static_cast<std::size_t>(threads), n);
+    for (std::size_t t = 0; t < count; ++t) pool.emplace_back(work);
+    std::unique_lock<std::mutex> lock(mutex);
+    while (finished < n) {
+      if (done.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished == n; })) break;
+      lock.unlock();
+      {
+        nb::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) stop = true;  // the error stays set until re-raised
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    for (auto& thread : pool) thread.join();
+  }
+  if (stop) throw nb::python_error();
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return logs;
 }
 
 void init_parts(nb::module_& m) {
@@ -73,6 +160,11 @@ void init_loop(nb::module_& m) {
   m.def("simulate", &run, nb::arg("loop"),
         "Run the closed loop. A signal handler that raises (KeyboardInterrupt, SystemExit) "
         "stops it within 1000 periods.");
+  m.def("simulate_batch", &run_batch, nb::arg("loops"), nb::arg("threads"),
+        "Run each loop as simulate() does, on `threads` C++ threads without the GIL; the logs "
+        "in the loops' order, each equal to simulate(loop) bit for bit. The loops must share "
+        "no part (prepare each experiment apart) and have compiled controllers. A signal "
+        "handler that raises stops every run within 1000 periods.");
 }
 
 }  // namespace impedance_lab
