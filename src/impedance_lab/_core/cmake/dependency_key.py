@@ -26,7 +26,9 @@ def main() -> None:
         name = dist.metadata["Name"]
         lines.append(f"{name}=={dist.version}")
         lines += sorted(
-            line for line in record.splitlines() if line.startswith(PREFIXES) and "__pycache__" not in line
+            line
+            for line in record.splitlines()
+            if line.startswith(PREFIXES) and "__pycache__" not in line
         )
     lines.append(sys.implementation.cache_tag or "")
     lines.sort()

@@ -1,5 +1,6 @@
 // impedance_lab::Robot's dynamics: regressors, RNEA, CRBA, Coriolis, gravity and ABA, in their
-// own translation unit (Pinocchio's regressor is the most expensive template to compile).
+// own file; every algorithm here is the pin library's compiled instantiation (this file
+// compiles to a few kB of calls), and CMakeLists.txt compiles src/robot*.cpp as one unit.
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/regressor.hpp>

@@ -1,5 +1,6 @@
 // Internal: Pinocchio's side of impedance_lab::Robot (robot.cpp, robot_dynamics.cpp,
-// robot_load.cpp), split over translation units so that the build uses both cores.
+// robot_load.cpp): one unit when built (CMakeLists.txt), so that Pinocchio's headers, most of
+// the engine's compile time, are parsed once.
 #pragma once
 
 #include <pinocchio/multibody.hpp>

@@ -1,7 +1,7 @@
 // The robot as Pinocchio's own model: pinocchio.Model.saveToString() in Python, loadFromString
 // here (Boost text archive). Every joint type, frame, inertia, armature, limit and the gravity
-// cross over exactly as Python holds them. In its own translation unit: Boost.Serialization of
-// the joint variant is costly to compile.
+// cross over exactly as Python holds them. Its own file (Boost.Serialization of the joint
+// variant); CMakeLists.txt compiles src/robot*.cpp as one unit, so Pinocchio is parsed once.
 #include <pinocchio/serialization/model.hpp>
 
 #include "robot_impl.hpp"
