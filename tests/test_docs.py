@@ -63,11 +63,14 @@ def test_reference_lists_every_schema_key_once_with_its_default():
 
 def test_reference_lists_every_registered_kind_with_all_its_keys():
     """Each plug-in section names every registered kind, and each kind's table holds each
-    of its config keys (so a new plug-in or key shows up without editing the docs)."""
+    of its config keys (so a new plug-in or key shows up without editing the docs); a kind
+    named by a file or import path that this process loaded is not a registered one."""
+    from impedance_lab.reference import registered_kinds
+
     text = config_reference_markdown()
     for dotted, registry in plugin_sections():
         section = dotted.removesuffix("[]")
-        for kind in registry.kinds():
+        for kind in (item["kind"] for item in registered_kinds(registry)):
             heading = f"#### `{section}` kind `{kind}`"
             assert heading in text, heading
             block = text.split(heading, 1)[1].split("\n#### ", 1)[0]

@@ -226,7 +226,11 @@ def test_tune_figures_lie_inside_their_canvas(tmp_path):
         }
     )
     spec = types.SimpleNamespace(objectives=lambda: [objective], config="paper/dac_1ms")
-    setup = types.SimpleNamespace(spec=spec, dimensions=(1, 2))
+    from impedance_lab.resources import resolve_config
+
+    setup = types.SimpleNamespace(
+        spec=spec, dimensions=(1, 2), config_path=resolve_config("paper/dac_1ms")
+    )
     figures = []
 
     import matplotlib.figure

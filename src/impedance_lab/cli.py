@@ -22,7 +22,8 @@ import sys
 from pathlib import Path
 from typing import NoReturn
 
-from .exceptions import ImpedanceLabError, PluginFailure, Terminated
+from . import interrupts
+from .exceptions import ImpedanceLabError, PluginFailure
 
 __all__ = ["main"]
 
@@ -611,16 +612,16 @@ def _dask_logging(verbose: bool) -> None:
         logging.getLogger("distributed").setLevel(logging.INFO if verbose else logging.WARNING)
 
 
-def _terminate(signum, frame) -> NoReturn:
-    # Unwinds (half-written outputs are removed); Terminated, not a bare SystemExit, so that
-    # the plug-in guard does not take the CLI's own exit for a plug-in calling sys.exit.
-    raise Terminated(128 + signum)
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``impedance-lab``; returns the exit code."""
     args = _parser().parse_args(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    # Both unwind (half-written outputs are removed) and are recorded, so that a long loop
+    # raises them again if Python swallowed the first (interrupts.raise_pending); SIGTERM is
+    # Terminated, not a bare SystemExit, so that the plug-in guard does not take the CLI's own
+    # exit for a plug-in calling sys.exit.
+    interrupts.clear()
+    previous = signal.signal(signal.SIGTERM, interrupts.on_sigterm)
+    previous_int = signal.signal(signal.SIGINT, interrupts.on_sigint)
     handler = {
         "run": _cmd_run,
         "reproduce": _cmd_reproduce,
@@ -679,6 +680,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERNAL
     finally:
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGINT, previous_int)
         if getattr(args, "safe", False):
             from .plugins import set_safe_mode
 

@@ -75,20 +75,22 @@ def _read_yaml(path: Path) -> dict:
 
 
 def _read_config_file(path: Path) -> dict:
-    """``path``'s mapping with its paths made absolute, parsed once per file version."""
+    """``path``'s mapping, parsed once per file version, with its paths made absolute on
+    every call (what a relative path names can change while the file does not: a URDF put
+    beside the config later)."""
     try:
         st = path.stat()
         key: tuple[str, int, int] | None = (str(path), st.st_size, st.st_mtime_ns)
     except OSError:
         key = None  # let _read_yaml report it
     if key is not None and key in _PARSED:
-        return _tree_copy(_PARSED[key])
-    data = _absolutize(_read_yaml(path), path.parent)
+        return _absolutize(_PARSED[key], path.parent)  # _absolutize copies
+    data = _read_yaml(path)
     if key is not None:
         if len(_PARSED) >= _PARSED_LIMIT:
             _PARSED.clear()
         _PARSED[key] = _tree_copy(data)
-    return data
+    return _absolutize(data, path.parent)
 
 
 def _deep_merge(base: dict, over: dict) -> dict:

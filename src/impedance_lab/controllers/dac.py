@@ -67,7 +67,7 @@ class DirectAdaptiveController(Controller):
         K̇_a = −α₄ K_a + β₄ σ σᵀ                                      (eq. 14)
 
     with α_i = α_i0 + α_i1 ‖ẋ‖ (of the sample), sampled by ``adaptation_rule``
-    (:mod:`.rules`), for each gain X with rate r_k = −α_k X + β u_k (u: σ, σ ẍ_rᵀ, σ ẋ_rᵀ, σ σᵀ):
+    (:mod:`.rules`), for each gain X with rate r_k = −α_k X + β u_k (u: σ, σ ẍ_rᵀ, σ ẋ_rᵀ, σ σᵀ)::
 
         forward    X_{k+1} = (1 − T_s α_k) X_k + T_s β u_k, after τ_k (the default)
         backward   X_k = (X_{k−1} + T_s β u_k) / (1 + T_s α_k), before τ_k

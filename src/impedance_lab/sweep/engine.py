@@ -743,6 +743,8 @@ def _swept_keys(spec: SweepSpec) -> list[str]:
 def _run_pending(pending, cells_dir, workers, client, keep_runs, out, bar, root) -> int:
     from dask.distributed import as_completed
 
+    from ..interrupts import raise_pending
+
     keep_dir = str((out / "runs").resolve()) if keep_runs else None
     ran = 0
     n_workers = max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1)
@@ -765,6 +767,7 @@ def _run_pending(pending, cells_dir, workers, client, keep_runs, out, bar, root)
                 _write_cell(cells_dir, row)
             ran += len(rows)
             bar.update(rows)
+            raise_pending()  # a Ctrl-C or SIGTERM swallowed in a clean-up callback
     finally:
         for future in futures:
             future.cancel()

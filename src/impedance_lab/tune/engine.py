@@ -513,8 +513,11 @@ def _loop(study, setup: TuneSetup, target: int, flight: int, client, bar, n_obj,
         else:
             submit(t.number, {d.name: values[d.name] for d in setup.dimensions})
 
+    from ..interrupts import raise_pending
+
     try:
         while complete < target:
+            raise_pending()  # a Ctrl-C or SIGTERM swallowed in a clean-up callback
             while len(window) < flight and complete + len(window) < target:
                 trial = study.ask()
                 submit(trial.number, _suggest(trial, setup))
