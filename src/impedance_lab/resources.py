@@ -165,15 +165,19 @@ def shipped_urdf(name: str) -> Path | None:
 
 
 def shipped_urdf_name(path: str | Path) -> str | None:
-    """``puma560_planar.urdf`` for a file of the shipped ``urdf/`` folder, else None."""
+    """``puma560_planar.urdf`` for the shipped URDF of that name, else None: the file in the
+    package's ``urdf/`` folder, or a byte-identical copy of it (a source checkout's
+    ``urdf/`` beside an installed package's)."""
     try:
-        folder = urdf_dir().resolve()
         resolved = Path(path).resolve()
+        shipped = shipped_urdf(resolved.name)
+        if shipped is None:
+            return None
+        if resolved == shipped.resolve() or resolved.read_bytes() == shipped.read_bytes():
+            return resolved.name
     except (ImpedanceLabError, OSError, ValueError):
-        return None
-    if resolved.parent != folder or shipped_urdf(resolved.name) is None:
-        return None
-    return resolved.name
+        pass
+    return None
 
 
 def similar_config_names(name: str) -> list[str]:
@@ -341,8 +345,7 @@ def config_beside(
     if shipped is not None:
         return shipped
     raise fail(
-        f"{config!r} is neither a file beside {beside} nor a shipped config"
-        + _did_you_mean(config)
+        f"{config!r} is neither a file beside {beside} nor a shipped config" + _did_you_mean(config)
     )
 
 
