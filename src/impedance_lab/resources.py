@@ -133,15 +133,28 @@ def shipped_config(name: str) -> Path | None:
 
 
 def shipped_config_name(path: str | Path) -> str | None:
-    """``paper/dac_1ms`` for a file of the shipped ``configs/`` folder, else None."""
+    """``paper/dac_1ms`` for a file of the shipped ``configs/`` folder, or for a
+    byte-identical copy of one under another ``configs/`` folder (a source checkout's beside
+    an installed package's), else None."""
     try:
         root = configs_dir().resolve()
         resolved = Path(path).resolve()
     except (ImpedanceLabError, OSError, ValueError):
         return None
-    if resolved.suffix != ".yaml" or not resolved.is_relative_to(root) or not resolved.is_file():
+    if resolved.suffix != ".yaml" or not resolved.is_file():
         return None
-    return config_name(resolved, root)
+    if resolved.is_relative_to(root):
+        return config_name(resolved, root)
+    parts = resolved.parts
+    if "configs" not in parts:
+        return None
+    name = "/".join(parts[len(parts) - parts[::-1].index("configs") :])
+    shipped = shipped_config(name)
+    try:
+        same = shipped is not None and shipped.read_bytes() == resolved.read_bytes()
+    except OSError:
+        return None
+    return name.removesuffix(".yaml") if same else None
 
 
 def urdf_dir() -> Path:
