@@ -3,6 +3,8 @@ SIGTERM, a real cluster, best.yaml reproducing its trial, the SQLite study."""
 
 from __future__ import annotations
 
+import os
+import signal
 import sqlite3
 import subprocess
 import sys
@@ -767,16 +769,23 @@ def test_a_second_tune_into_a_running_ones_folder_is_refused(tmp_path, cluster, 
     while first.poll() is None and _complete(out) < 1 and time.monotonic() < deadline:
         time.sleep(0.05)
     assert first.poll() is None
-    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name != "study.db"}
-    second = subprocess.run(
-        [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out),
-         "--scheduler", cluster, "--no-progress"],
-        capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
+    # The first is paused (it keeps its lock) while the second tries, so that whatever
+    # changes in DIR meanwhile is the second's doing, however fast the first would finish.
+    os.kill(first.pid, signal.SIGSTOP)
+    try:
+        before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+        second = subprocess.run(
+            [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out),
+             "--scheduler", cluster, "--no-progress"],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+        after = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+    finally:
+        os.kill(first.pid, signal.SIGCONT)
     lines = second.stderr.strip().splitlines()
     assert second.returncode == 2 and len(lines) == 1, second.stderr
     assert f"is in use by another tune (process {first.pid})" in lines[0]
-    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name in before} == before
+    assert after == before
     _, err = first.communicate(timeout=300)
     assert first.returncode == 0, err
     assert _key_rows(out) == reference

@@ -305,15 +305,16 @@ def run_tune(
     # Everything below, up to the lock, only reads.
     fingerprint = tf.fingerprint(setup, seed)
     db_path = out / "study.db"
+    # A running tune's folder is refused before it is read: its state changes under us.
+    pid = _holder(out / ".lock") if out.is_dir() else None
+    if pid is not None:
+        raise tf.TuneBusy(out, pid if pid > 0 else None)
     if restart:
         tf.check_entries(out, restart=True)  # a damaged study may be moved aside
         state = tf.FolderState()
     else:
         state = tf.inspect_folder(out, fingerprint)
         tf.check_in_flight(db_path, state.in_flight, in_flight)
-    pid = _holder(out / ".lock") if out.is_dir() else None
-    if pid is not None:
-        raise tf.TuneBusy(out, pid if pid > 0 else None)
     needs_cluster = restart or state.deferred or state.complete < target
     cluster = _client(workers, scheduler) if needs_cluster else None
     optuna.logging.set_verbosity(optuna.logging.WARNING)
