@@ -422,7 +422,7 @@ def test_the_experiment_page_prints_table1_and_the_gains_the_code_runs():
     assert list(iac.controller.gamma) == [0.02, 0.02, 0.02, 0.002, 0.002]
     assert list(iac.controller.p0) == [3.0, 1.6, 0.4, 70.0, 12.0]
     assert (iac.controller.lambda1, iac.controller.lambda2) == (30.0, 0.15)
-    for stated in ("λ₁ = 30 1/s, λ₂ = 0.15 m/(N·s), K_D = diag(1500, 1500) N·s/m",
+    for stated in ("λ₁ = 30 1/s, λ₂ = 0.15 m/(N·s²) (= 1/kg), K_D = diag(1500, 1500) N·s/m",
                    "Γ = diag(0.02, 0.02, 0.02, 0.002, 0.002), p̂(0) = [3.0, 1.6, 0.4, 70.0, 12.0]",
                    "M_d = diag(2.5, 2.5) kg, K_d = diag(250, 250) N/m", "F = 50 N",
                    "Duration T = 3 s", "B_e = 5 N·s/m"):  # fmt: skip

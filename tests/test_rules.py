@@ -192,3 +192,22 @@ def test_the_rules_converge_to_one_run_as_the_sample_period_shrinks(config, key)
             gaps[r].append(float(np.max(np.abs(runs[r].f_e[::stride] - ref))))
     for r, g in gaps.items():
         assert g[0] > g[1] * 1.6 and g[1] > g[2] * 1.6, (r, g)
+
+
+def test_the_forward_update_applied_before_tau_is_backward_up_to_ts_times_the_leak(rng):
+    """The one other order (the explicit update X_k = (1 − T_s L) X_{k−1} + T_s u_k applied
+    before τ_k instead of after it) is not a rule of its own: without a leak (the IAC's p̂ and
+    every ∫Δf) it equals backward bit for bit in exact sums, and with a leak L (the DAC's α_i)
+    each step differs from backward's by T_s L × that step's increment, to second order
+    (|Δ| ≤ 1.01 · T_s L · |T_s u_k − T_s L X_{k−1}|)."""
+    dt, us = 1e-3, rng.normal(0.0, 5.0, (300, 2))
+    explicit_before = np.cumsum(dt * us, axis=0)  # forward's update, moved before τ_k
+    np.testing.assert_allclose(_values("backward", dt, us), explicit_before, rtol=1e-12)
+    for leak in (0.001, 10.0):  # the paper's α_i0 [1/s], an α_i of α_i1 ‖ẋ‖ = 10 1/s
+        implicit = _values("backward", dt, us, leak)
+        prev = np.vstack([np.zeros((1, 2)), implicit[:-1]])
+        step = dt * us - dt * leak * prev
+        one_step_explicit = prev + step  # the explicit update from the same X_{k−1}
+        gap = np.abs(one_step_explicit - implicit)
+        assert np.all(gap <= 1.01 * dt * leak * np.abs(step) + 1e-15), leak
+        assert gap.max() > 0.5 * dt * leak * np.abs(step).max() * 1e-3  # not identical

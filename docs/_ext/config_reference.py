@@ -1,6 +1,8 @@
 """Writes ``_generated/config.md`` (and the controllers' key tables, ``controller_keys.inc``)
 from the schema and the plug-in registries at each build, and the reproduction page's list of
-reconstruction choices (``reconstruction_choices.inc``) from its table in the package.
+reconstruction choices (``reconstruction_choices.inc``) and the experiment page's view of it
+(``experiment_choices.inc``) from its table in the package. (The reconstruction study's own
+numbers are in ``docs/_study/``, written by the study's driver and committed.)
 
 The page is never edited by hand and never committed (it is regenerated before Sphinx reads
 the sources), so the configuration reference cannot drift from the code.
@@ -24,10 +26,13 @@ def _write(app) -> None:
     _put(generated / "config.md", config_reference_markdown())
     # Included by controllers.md (not a page of its own: .inc is not a source suffix).
     _put(generated / "controller_keys.inc", plugin_kinds_markdown("controller", level=3))
+    from impedance_lab.studies.reconstruction_choices import experiment_markdown
     from impedance_lab.studies.reconstruction_choices import markdown as choices_markdown
 
-    # Included by reproduction.md: studies/reconstruction_choices.py, the one list.
+    # Included by reproduction.md and experiment.md: studies/reconstruction_choices.py, the
+    # one list, in two views.
     _put(generated / "reconstruction_choices.inc", choices_markdown())
+    _put(generated / "experiment_choices.inc", experiment_markdown())
 
 
 def setup(app):
