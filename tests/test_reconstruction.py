@@ -160,6 +160,18 @@ def test_command_refuses_a_foreign_folder(tmp_path, capsys):
 DERIVED = {"noise_density", "lambda2_reading"}  # pairings of the study's cells, not keys
 
 
+def test_docs_option_naming_a_file_is_refused_before_anything_runs(tmp_path, capsys):
+    """`--docs FILE` (not a folder) exits 2 with one line naming the option and the path,
+    before any sweep runs: nothing is written to --out or to the file."""
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    out = tmp_path / "out"
+    assert rec.main(["--out", str(out), "--docs", str(target), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--docs" in err[0] and str(target) in err[0]
+    assert not out.exists() and target.read_text() == "mine"
+
+
 def test_every_listed_choice_has_a_study_axis_or_is_pinned_explicitly():
     """Each choice of studies/reconstruction_choices.py either has axes, every one varied by a
     sweep of the study (or a pairing of its cells), or none and a Pinned reason of a kind in

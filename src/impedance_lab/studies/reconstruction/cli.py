@@ -75,6 +75,10 @@ def docs_includes(rows: Sequence[Explanation], fits: Sequence[tuple[str, dict]])
 def main(argv: list[str] | None = None) -> int:
     """Run (resume) the study into ``--out``, print the conclusion, write the figure."""
     args = _parser().parse_args(argv)
+    if args.docs and Path(args.docs).exists() and not Path(args.docs).is_dir():
+        print(f"error: --docs {args.docs}: not a folder (expected the docs' _study folder)",
+              file=sys.stderr)  # fmt: skip
+        return 2
     from ...exceptions import ImpedanceLabError
     from ...outputs import write_text_atomic
     from .collect import collect, run_studies
