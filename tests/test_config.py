@@ -206,3 +206,48 @@ def test_an_edited_config_file_is_read_again(tmp_path):
     cfg.write_text("extends: paper/iac_1ms\ncontroller:\n  lambda1: 25.0\n")
     assert load_raw(cfg)["controller"]["lambda1"] == 25.0
     assert load_config(cfg).controller.lambda1 == 25.0
+
+
+_IAC_SUBCLASS = '''
+from impedance_lab.controllers.iac import PassivityAdaptiveController
+
+
+class PaperIAC(PassivityAdaptiveController):
+    """The paper's IAC under another name (a user's subclass, its Config the IAC's)."""
+'''
+
+
+def test_an_import_path_subclass_of_the_iac_keeps_the_extended_configs_gains(
+    tmp_path, monkeypatch
+):
+    """A config that `extends: paper/iac_1ms` and names an import-path subclass of the IAC as
+    its controller keeps every IAC key of the parent (the new kind's Config is the IAC's), and
+    its run matches paper/iac_1ms to 1e-9 on both engines."""
+    (tmp_path / "paper_iac_subclass.py").write_text(_IAC_SUBCLASS)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    cfg = tmp_path / "mine.yaml"
+    cfg.write_text(
+        "extends: paper/iac_1ms\nname: iac_1ms\n"
+        "controller:\n  kind: paper_iac_subclass:PaperIAC\n"
+    )
+    parent = load_config(CONFIGS / "paper" / "iac_1ms.yaml")
+    child = load_config(cfg)
+    assert child.controller.kind == "paper_iac_subclass:PaperIAC"
+    kept = child.controller.model_dump(exclude={"kind"})
+    assert kept == parent.controller.model_dump(exclude={"kind"})
+    for engine in ("python", "compiled"):
+        overrides = [f"simulation.engine={engine}"]
+        a = build_experiment(load_config(CONFIGS / "paper" / "iac_1ms.yaml", overrides)).run()
+        b = build_experiment(load_config(cfg, overrides)).run()
+        assert a.ok and b.ok and a.steps == b.steps
+        for name in ("q", "dq", "tau", "f_e", "x"):
+            np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=0, atol=1e-9)
+
+
+def test_a_kind_change_to_an_unrelated_kind_still_replaces_the_section(tmp_path):
+    """A config that `extends:` the IAC's and switches to the baseline controller (whose
+    Config is not the IAC's) gets the baseline's defaults, none of the IAC's keys."""
+    cfg = tmp_path / "mine.yaml"
+    cfg.write_text("extends: paper/iac_1ms\ncontroller:\n  kind: baseline\n")
+    raw = load_raw(cfg)
+    assert raw["controller"] == {"kind": "baseline"}

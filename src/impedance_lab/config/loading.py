@@ -93,25 +93,54 @@ def _read_config_file(path: Path) -> dict:
     return _absolutize(data, path.parent)
 
 
-def _deep_merge(base: dict, over: dict) -> dict:
-    """``over`` merged into ``base``; a plug-in section that names another ``kind`` replaces
-    the base's section whole (the old kind's keys mean nothing to the new one)."""
+def _deep_merge(base: dict, over: dict, at: str = "") -> dict:
+    """``over`` merged into ``base``. A plug-in section that names another ``kind`` replaces
+    the base's section whole (the old kind's keys mean nothing to the new one), unless the new
+    kind keeps them (:func:`_kind_keeps_keys`: e.g. a subclass of a built-in controller, its
+    Config the built-in's): then the sections merge as any other."""
     out = _tree_copy(base)
     for key, value in over.items():
         old = out.get(key)
+        dotted = f"{at}.{key}" if at else str(key)
         if (
             isinstance(value, dict)
             and isinstance(old, dict)
             and "kind" in value
             and "kind" in old
             and value["kind"] != old["kind"]
+            and not _kind_keeps_keys(dotted, old, value["kind"])
         ):
             out[key] = _tree_copy(value)
         elif isinstance(value, dict) and isinstance(old, dict):
-            out[key] = _deep_merge(out[key], value)
+            out[key] = _deep_merge(out[key], value, dotted)
         else:
             out[key] = _tree_copy(value)
     return out
+
+
+def _kind_keeps_keys(dotted: str, old: dict, new_kind: Any) -> bool:
+    """True when the plug-in section at ``dotted`` changes from ``old``'s kind to
+    ``new_kind`` and the new kind's Config accepts the old section's keys: its Config is a
+    subclass of the old kind's Config, or its class a subclass of the old kind's class whose
+    Config has every old key. False when either kind does not resolve (the check of the kinds
+    reports that later, on the merged config) or safe mode refuses it."""
+    from ..plugins import REGISTRIES
+
+    registry = REGISTRIES.get(dotted)
+    if registry is None or not isinstance(new_kind, str) or not isinstance(old["kind"], str):
+        return False
+    try:
+        old_cls = registry.get(old["kind"], f"{dotted}.kind")
+        new_cls = registry.get(new_kind, f"{dotted}.kind")
+    except ConfigError:
+        return False
+    old_config, new_config = getattr(old_cls, "Config", None), getattr(new_cls, "Config", None)
+    if not (isinstance(old_config, type) and isinstance(new_config, type)):
+        return False
+    if issubclass(new_config, old_config):
+        return True
+    fields = getattr(new_config, "model_fields", {})
+    return issubclass(new_cls, old_cls) and all(k in fields for k in old if k != "kind")
 
 
 def _section(raw: dict, dotted: str) -> Any:
