@@ -2,8 +2,8 @@
 
 A user's controller (``examples/custom_controller.py``'s TaskPD, named by file in
 ``examples/custom_controller.yaml``) runs on the Python engine twice per repeat, interleaved:
-as built (guarded: every ``compute`` is checked) and with its class swapped back to the user's
-own (unguarded). Printed: µs per control step of each, and the difference. The built-ins are
+as built (the guarded twin: every ``compute`` is checked) and with the benchmark swapping the
+twin's class back to the user's own (unguarded). Printed: µs per control step of each, and the difference. The built-ins are
 never guarded, so ``bench_paper.py``'s numbers do not move.
 
 Run:  python benchmarks/bench_guard.py [--repeats 7]
@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 from impedance_lab.config import build_experiment, load_config
-from impedance_lab.plugin_guard import _vector_problem
+from impedance_lab.contract import vector_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "examples" / "custom_controller.yaml"
@@ -62,7 +62,7 @@ def main() -> None:
             samples[label].append(per_call_us(lambda: ctrl.compute(sample, target), calls, 1))
     us = {k: statistics.median(v) for k, v in samples.items()}
     tau = user_cls.compute(ctrl, sample, target)
-    check = per_call_us(lambda: _vector_problem(tau, tau.shape), 20_000, args.repeats)
+    check = per_call_us(lambda: vector_problem(tau, tau.shape), 20_000, args.repeats)
     print(f"1. {user_cls.__name__}.compute(), median µs per call ({reps} x {calls} calls)")
     print(
         f"   guarded {us['guarded']:.2f}, unguarded {us['unguarded']:.2f}, "

@@ -3001,7 +3001,7 @@ def test_sigterm_inside_a_user_controller_is_143_not_the_plugins_fault(tmp_path,
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
     caller = marker.read_text()
-    assert caller == ("simulate" if engine == "python" else "_host_class.<locals>.Hosted.compute")
+    assert caller == ("_Run.control" if engine == "python" else "_host_class.<locals>.Hosted.compute")
     assert proc.returncode == 143, err
     assert err.strip().splitlines() == ["impedance-lab: terminated"], err
     assert list(work.rglob("*")) == []
@@ -3010,6 +3010,7 @@ def test_sigterm_inside_a_user_controller_is_143_not_the_plugins_fault(tmp_path,
 def test_terminated_passes_through_the_plugin_guard():
     """The CLI's own exit (Terminated) raised inside a guarded hook reaches the caller as
     itself, while a plug-in's own sys.exit is still its failure (PluginFailure)."""
+    from impedance_lab.controllers import Controller
     from impedance_lab.exceptions import PluginFailure, Terminated
     from impedance_lab.plugin_guard import GuardInfo, _guard_object
 
@@ -3023,7 +3024,7 @@ def test_terminated_passes_through_the_plugin_guard():
     User.__module__ = "users_module"
     info = GuardInfo("plug.py:User", "controller", "controller", 1e-3, 2)
     with pytest.raises(Terminated) as caught:
-        _guard_object(User(Terminated(143)), info).compute(None, None)
+        _guard_object(User(Terminated(143)), info, Controller.contract, Controller).compute(None, None)
     assert caught.value.code == 143
     with pytest.raises(PluginFailure, match=r"it called sys.exit\(143\)"):
-        _guard_object(User(SystemExit(143)), info).compute(None, None)
+        _guard_object(User(SystemExit(143)), info, Controller.contract, Controller).compute(None, None)

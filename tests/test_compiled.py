@@ -395,95 +395,49 @@ WALL_BANDS = (
     "environment.wall.features=[{along: [0.0, 1.0, 0.0], start: -0.44, end: -0.4315, "
     "depth: 0.001}, {along: [0.0, 1.0, 0.0], start: -0.4315, end: -0.40}]"
 )
-CASES: dict[str, tuple[str, list[str], set[str]]] = {
+CASES: dict[str, tuple[str, list[str]]] = {
     "dac": (
         "paper/dac_1ms",
         [],
-        {
-            C + "dac",
-            C + "dac.adaptation_rule=forward",
-            S + "gaussian",
-            K + "paper",
-            P + "cycloidal",
-            F + "cycloidal",
-            "robot.urdf",
-            "robot.task_axes=x",
-            "robot.task_axes=y",
-            "robot.orientation_reference=initial",
-            "robot.mimic=refuse",
-            "environment.sensor",
-            "simulation.engine=compiled",
-            "simulation.joint_limits=stop",
-            "simulation.singularity=stop",
-        },
     ),
-    "dac_alpha1": ("paper/dac_1ms", ["controller.alpha1=0.5"], {C + "dac.alpha1!=0"}),
+    "dac_alpha1": ("paper/dac_1ms", ["controller.alpha1=0.5"]),
     "iac_paper": (
         "paper/iac_1ms",
         [],
-        {
-            C + "iac",
-            C + "iac.parameters=paper",
-            C + "iac.kd_space=task",
-            C + "iac.adapt=true",
-            C + "iac.p0",
-            C + "iac.integral_rule=forward",
-            C + "iac.adaptation_rule=forward",
-        },
     ),
     "iac_base": (
         "planar3/iac",
         [],
-        {
-            C + "iac.parameters=base",
-            C + "iac.p0_scale",
-            "robot.task_axes=rz",
-            "robot.orientation_reference=identity",
-        },
     ),
-    "iac_kd_paper": ("paper/iac_1ms", ["controller.kd_space=paper"], {C + "iac.kd_space=paper"}),
-    "iac_kd_joint": ("paper/iac_1ms", ["controller.kd_space=joint"], {C + "iac.kd_space=joint"}),
-    "iac_frozen": ("paper/iac_1ms", ["controller.adapt=false"], {C + "iac.adapt=false"}),
-    "iac_leak": ("paper/iac_1ms", ["controller.integral_leak=20.0"], {C + "iac.integral_leak!=0"}),
+    "iac_kd_paper": ("paper/iac_1ms", ["controller.kd_space=paper"]),
+    "iac_kd_joint": ("paper/iac_1ms", ["controller.kd_space=joint"]),
+    "iac_frozen": ("paper/iac_1ms", ["controller.adapt=false"]),
+    "iac_leak": ("paper/iac_1ms", ["controller.integral_leak=20.0"]),
     "iac_hold": (
         "paper/iac_1ms",
         ["controller.integral_hold_below=40.0"],
-        {C + "iac.integral_hold_below!=0"},
     ),
-    "baseline": ("paper/baseline_1ms", [], {C + "baseline"}),
+    "baseline": ("paper/baseline_1ms", []),
     "impedance": (
         "zoo/impedance",
         [],
-        {
-            C + "impedance",
-            C + "impedance.coriolis=true",
-            C + "impedance.force_feedforward=true",
-        },
     ),
     "impedance_plain": (
         "zoo/impedance",
         ["controller.coriolis=false", "controller.force_feedforward=false"],
-        {C + "impedance.coriolis=false", C + "impedance.force_feedforward=false"},
     ),
     "admittance": (
         "zoo/admittance",
         [],
-        {C + "admittance", C + "admittance.integral_rule=forward"},
     ),
     "parallel": (
         "zoo/parallel",
         ["controller.KF=0.0001"],
-        {C + "parallel", C + "parallel.KF!=0", C + "parallel.integral_rule=forward"},
     ),
-    "hybrid": ("zoo/hybrid", [], {C + "hybrid", C + "hybrid.integral_rule=forward"}),
+    "hybrid": ("zoo/hybrid", []),
     "seraji_colbert": (
         "zoo/seraji_colbert",
         ["controller.kp=0.0002"],
-        {
-            C + "seraji_colbert",
-            C + "seraji_colbert.kp!=0",
-            C + "seraji_colbert.integral_rule=forward",
-        },
     ),
     # ---- the discretization rules (controllers/rules.py), each law, each non-default rule;
     # with a leak and with conditional integration for the IAC's ∫Δf, α_i1 ≠ 0 for the DAC's
@@ -491,7 +445,6 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         f"{law}_integral_{rule}": (
             f"zoo/{law}",
             [f"controller.integral_rule={rule}"],
-            {f"{C}{law}.integral_rule={rule}"},
         )
         for law in ("parallel", "hybrid", "seraji_colbert", "admittance")
         for rule in ("backward", "trapezoid")
@@ -500,7 +453,6 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         f"iac_integral_{rule}{name}": (
             "paper/iac_1ms",
             [f"controller.integral_rule={rule}", *extra],
-            {f"{C}iac.integral_rule={rule}"},
         )
         for rule in ("backward", "trapezoid")
         for name, extra in (
@@ -513,7 +465,6 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         f"{law}_adaptation_{rule}{name}": (
             f"paper/{law}_1ms",
             [f"controller.adaptation_rule={rule}", *extra],
-            {f"{C}{law}.adaptation_rule={rule}"},
         )
         for law in ("iac", "dac")
         for rule in ("backward", "trapezoid")
@@ -522,39 +473,33 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
     "noise": (
         "paper/iac_1ms",
         ["environment.sensor.noise_std=0.3", "environment.sensor.seed=3"],
-        {S + "gaussian.noise_std!=0", S + "gaussian.seed!=0"},
     ),
     **{
         f"sensor_{kind}": (
             "paper/dac_1ms",
             [FAULTS[kind], "environment.sensor.noise_std=0.2"],
-            {S + kind, "environment.sensor_faults"},
         )
         for kind in ("bias", "lowpass", "delay", "quantization", "saturation")
     },
     "sensor_dropout": (
         "paper/dac_1ms",
         [FAULTS["dropout"]],
-        {S + "dropout", S + "dropout.seed!=0", "environment.sensor_faults"},
     ),
     "actuator_saturation": (
         "paper/iac_1ms",
         [FAULTS["torque_saturation"]],
-        {A + "saturation", "simulation.actuator_faults"},
     ),
-    "actuator_rate_limit": ("paper/iac_1ms", [FAULTS["rate_limit"]], {A + "rate_limit"}),
-    "actuator_delay": ("paper/iac_1ms", [FAULTS["command_delay"]], {A + "delay"}),
+    "actuator_rate_limit": ("paper/iac_1ms", [FAULTS["rate_limit"]]),
+    "actuator_delay": ("paper/iac_1ms", [FAULTS["command_delay"]]),
     "stiffness_constant": (
         "paper/dac_1ms",
         ["environment.stiffness={kind: constant, value: 8000.0}"],
-        {K + "constant"},
     ),
     "stiffness_table": (
         "paper/iac_1ms",
         [
             "environment.stiffness={kind: table, times: [0.0, 0.1, 0.2], values: [9000.0, 12000.0, 10000.0]}"
         ],
-        {K + "table"},
     ),
     "constant_profiles": (
         "paper/dac_1ms",
@@ -562,7 +507,6 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             "task.position={kind: constant, position: [0.432, -0.432]}",
             "task.force={kind: constant, value: 20.0}",
         ],
-        {P + "constant", F + "constant"},
     ),
     "delayed_profiles": (
         "paper/iac_1ms",
@@ -572,71 +516,47 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             "task.force.start_time=0.02",
             "task.force.duration=0.3",
         ],
-        {
-            P + "cycloidal.start_time!=0",
-            P + "cycloidal.duration",
-            F + "cycloidal.start_time!=0",
-            F + "cycloidal.duration",
-        },
     ),
     "ur5": (
         "ur5/iac",
         [],
-        {
-            "robot.stock",
-            "robot.task_axes=z",
-            "robot.task_axes=rx",
-            "robot.task_axes=ry",
-        },
     ),
-    "payload": ("paper/payload_iac_1ms", [], {"robot.payload"}),
+    "payload": ("paper/payload_iac_1ms", []),
     "controller_urdf": (
         "paper/payload_dac_1ms",
         [f"robot.controller_urdf={CONFIGS.parent / 'urdf' / 'puma560_planar.urdf'}"],
-        {"robot.controller_urdf"},
     ),
     "joint_friction": (
         "paper/iac_1ms",
         ["robot.joint_friction={viscous: [0.8, 0.5], coulomb: [0.4, 0.2]}"],
-        {
-            "robot.joint_friction",
-            "robot.joint_friction.viscous!=0",
-            "robot.joint_friction.coulomb!=0",
-        },
     ),
-    "panda_locked": ("panda/iac", [], {"robot.locked_joints", "task.null_space"}),
+    "panda_locked": ("panda/iac", []),
     "panda_free_fingers": (
         "panda/baseline",
         ["robot.locked_joints={}", "robot.mimic=independent", PANDA_Q9],
-        {"robot.mimic=independent"},
     ),
     "null_space_posture": (
         "planar3/position_only_iac",
         ["task.null_space.posture=[-0.9, 1.4, -0.4]"],
-        {"task.null_space.posture"},
     ),
-    "wall_friction": ("contact/friction_dac", [], {"environment.friction"}),
+    "wall_friction": ("contact/friction_dac", []),
     "wall_retreat": (
         "paper/dac_1ms",
         ["environment.wall.retreat={times: [0.0, 0.05, 0.1], values: [0.0, 0.002, 0.0]}"],
-        {"environment.wall.retreat"},
     ),
     "wall_features": (
         "paper/iac_1ms",
         [WALL_BANDS],
-        {"environment.wall.features", "environment.wall.features.depth"},
     ),
     "joint_limits_ignore": (
         "paper/dac_1ms",
         ["simulation.joint_limits=ignore"],
-        {"simulation.joint_limits=ignore"},
     ),
     "singularity_damped": (
         "panda/iac",
         ["simulation.singularity=damped"],
-        {"simulation.singularity=damped"},
     ),
-    "engine_python": ("paper/dac_1ms", ["simulation.engine=python"], {"simulation.engine=python"}),
+    "engine_python": ("paper/dac_1ms", ["simulation.engine=python"]),
     # ---- the URDF's joint dynamics (robot.urdf_dynamics): damping and Coulomb friction from
     # the URDF (the paper's arm with <dynamics> declared; the double pendulum's damping), the
     # switch off, and robot.joint_friction replacing the URDF's values
@@ -645,57 +565,42 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
         [
             f"robot.urdf={CONFIGS.parent / 'tests' / 'data' / 'urdf' / 'puma560_planar_dynamics.urdf'}"
         ],
-        {"robot.urdf_dynamics=apply"},
     ),
-    "urdf_dynamics_double_pendulum": ("double_pendulum/iac", [], {"robot.urdf_dynamics=apply"}),
+    "urdf_dynamics_double_pendulum": ("double_pendulum/iac", []),
     "urdf_dynamics_ignore": (
         "double_pendulum/iac",
         ["robot.urdf_dynamics=ignore"],
-        {"robot.urdf_dynamics=ignore"},
     ),
     "urdf_dynamics_replaced": (
         "double_pendulum/dac",
         ["robot.joint_friction={viscous: [0.2, 0.1], coulomb: 0.05}"],
-        {"robot.joint_friction"},
     ),
     # Continuous joints (nq ≠ nv): the Jaco2's joints 1, 4, 6 integrate on the manifold.
-    "kinova_iac": ("kinova/iac", [], set()),
-    "kinova_baseline": ("kinova/baseline", [], set()),
+    "kinova_iac": ("kinova/iac", []),
+    "kinova_baseline": ("kinova/baseline", []),
     "kinova_admittance": (  # q_r ⊕ T_s q̇_r and q_r ⊖ q in the joint PD
         "kinova/baseline",
         [
             "controller={kind: admittance, M: [2.5, 2.5, 2.5, 0.1, 0.1, 0.1], "
             "D: [50.0, 50.0, 50.0, 2.0, 2.0, 2.0], K: [250.0, 250.0, 0.0, 10.0, 10.0, 10.0]}"
         ],
-        set(),
     ),
-    "kinova_null_space_baseline": ("kinova/baseline", KINOVA_XYZ, set()),  # q₀ ⊖ q
+    "kinova_null_space_baseline": ("kinova/baseline", KINOVA_XYZ),  # q₀ ⊖ q
     # Curved surfaces (environment.surface, issue 20 part 3): the turning S on both engines.
     "surface_cylinder_dac": (
         "surface/cylinder_dac",
         [],
-        {
-            "environment.surface",
-            "impedance_lab.surfaces:cylinder",
-            P + "arc",
-            P + "arc.plane=x",
-            P + "arc.plane=y",
-            P + "arc.start_angle!=0",
-            P + "arc.ramp!=0",
-        },
     ),
-    "surface_cylinder_iac": ("surface/cylinder_iac", [], set()),
-    "surface_cylinder_baseline": ("surface/cylinder_baseline", [], set()),
-    "surface_cylinder_no_ramp": ("surface/cylinder_dac", ["task.position.ramp=0.0"], set()),
+    "surface_cylinder_iac": ("surface/cylinder_iac", []),
+    "surface_cylinder_baseline": ("surface/cylinder_baseline", []),
+    "surface_cylinder_no_ramp": ("surface/cylinder_dac", ["task.position.ramp=0.0"]),
     "surface_cylinder_friction": (
         "surface/cylinder_iac",
         ["environment.friction={mu: 0.3, slip_speed: 0.001}"],
-        set(),
     ),
     "surface_sphere_iac": (
         "surface/sphere_iac",
         [],
-        {"impedance_lab.surfaces:sphere", P + "arc.plane=z"},
     ),
     "surface_plane": (
         "paper/dac_1ms",
@@ -703,26 +608,16 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             "environment.wall=null",
             "environment.surface={kind: plane, point: [0.432, 0.0, 0.0], normal: [-1.0, 0.0, 0.0]}",
         ],
-        {"impedance_lab.surfaces:plane", "environment.wall"},
     ),
     # ---- free space and disturbances on the plant (issue 20, parts 1 and 2). The wall, its
     # K_e and B_e are optional now: every wall case covers them on, this one off.
     "free_space": (
         "free/paper_iac",
         [],
-        {"environment.wall", "environment.stiffness", "environment.damping"},
     ),
     "push_sine_free_space": (
         "push/ur5_impedance",
         [],
-        {
-            "environment.disturbances",
-            "environment.disturbances.kind=wrench",
-            "environment.disturbances.force",
-            "environment.disturbances.torque",
-            f"{W}sine",
-            f"{W}constant",
-        },
     ),
     "push_phase_and_pulse_on_the_wall": (
         "paper/dac_1ms",
@@ -731,7 +626,6 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             "amplitude: [30.0, -20.0, 0.0], frequency: 7.0, phase: 0.4, start: 0.05}, torque: "
             "{kind: step, value: [0.0, 0.0, 3.0], start: 0.03, end: 0.12}}]",
         ],
-        {f"{W}sine.phase!=0", f"{W}sine.start!=0", f"{W}step", f"{W}step.start!=0", f"{W}step.end"},
     ),
     "push_table_substeps": (
         "paper/iac_1ms",
@@ -741,7 +635,6 @@ CASES: dict[str, tuple[str, list[str], set[str]]] = {
             "[0.0, 0.05, 0.1], values: [[0.0, 0.0, 0.0], [10.0, -25.0, 0.0], [0.0, 5.0, 0.0]]}}, "
             "{kind: wrench, frame: link1, torque: {kind: constant, value: [0.0, 0.0, -2.0]}}]",
         ],
-        {f"{W}table"},
     ),
 }
 
@@ -808,13 +701,92 @@ def all_options() -> set[str]:
     return keys
 
 
+def _values(value) -> list:
+    return list(value) if isinstance(value, (list, tuple)) else [value]
+
+
+def _is_on(value) -> bool:
+    """An optional feature is on: set, and not an empty list, dict or all-zero vector."""
+    if value is None:
+        return False
+    if isinstance(value, (list, tuple, dict, str)):
+        return len(value) > 0
+    return True
+
+
+def _options_set(model, prefix: str, plugin: bool = False) -> set[str]:
+    """The options a loaded config model uses (the keys of :func:`_option_keys`, read from the
+    values: each Literal value it has, each bool as it is, each optional feature that is on,
+    each numeric default of 0 that is not), its submodels' too; a plug-in's ``kind`` is its
+    prefix, not an option."""
+    keys: set[str] = set()
+    for name, field in type(model).model_fields.items():
+        if plugin and name == "kind":
+            continue
+        path, ann, default = f"{prefix}.{name}", field.annotation, field.default
+        value = getattr(model, name)
+        literals = _literals(ann)
+        for v in _values(value):
+            if not isinstance(v, bool) and any(v == lit for lit in literals):
+                keys.add(f"{path}={v}")
+        if ann is bool or (isinstance(value, bool) and any(isinstance(x, bool) for x in literals)):
+            keys.add(f"{path}={str(bool(value)).lower()}")
+        optional = (not field.is_required() and default is None) or (
+            field.default_factory is not None
+        )
+        if optional and _is_on(value):
+            keys.add(path)
+        if not isinstance(default, bool) and isinstance(default, (int, float)) and default == 0:
+            if value is not None and np.any(np.asarray(value, float) != 0):
+                keys.add(f"{path}!=0")
+        subs = tuple(_submodels(ann))
+        for item in _values(value):
+            if subs and isinstance(item, subs):
+                keys |= _options_set(item, path)
+    return keys
+
+
+def _section(cfg, dotted: str):
+    node = cfg
+    for part in dotted.split("."):
+        node = getattr(node, part, None) if node is not None else None
+    return node
+
+
+def options_covered(name: str, overrides: list[str]) -> set[str]:
+    """Every option (see :func:`all_options`) the config ``name`` with ``overrides`` uses,
+    read from its loaded config: each plug-in section's kind and options, and the options of
+    the robot, environment, simulation and null-space sections."""
+    from impedance_lab import plugins
+
+    cfg = load_config(CONFIGS / f"{name}.yaml", overrides)
+    parts = [(plugins.REGISTRIES[k], _section(cfg, k)) for k in plugins.REGISTRIES]
+    parts += [
+        (r, item) for k, r in plugins.LIST_REGISTRIES.items() for item in _section(cfg, k) or []
+    ]
+    for key, item_key, registry in plugins.ITEM_REGISTRIES:
+        parts += [(registry, getattr(item, item_key, None)) for item in _section(cfg, key) or []]
+    keys: set[str] = set()
+    for registry, section in parts:
+        if section is not None and isinstance(getattr(section, "kind", None), str):
+            prefix = f"{registry.group}:{section.kind}"
+            keys |= {prefix} | _options_set(section, prefix, plugin=True)
+    for dotted in ("robot", "environment", "simulation", "task.null_space"):
+        section = _section(cfg, dotted)
+        if dotted == "task.null_space" and section is not None:
+            keys.add(dotted)
+        if section is not None:
+            keys |= _options_set(section, dotted)
+    return keys
+
+
 def test_every_option_has_an_equivalence_case():
     """Each option the schema declares (a Literal value, a bool, an optional feature, a
-    built-in kind) is covered by a case of CASES: a new option without a case fails here."""
-    covered = set().union(*(case[2] for case in CASES.values()))
+    built-in kind) is used by the loaded config of a case of CASES (read from the config the
+    case runs, not from a label): a new option without a case fails here."""
+    covered = set().union(*(options_covered(name, ov) for name, ov in CASES.values()))
     missing = all_options() - covered
     assert not missing, f"options without an equivalence case: {sorted(missing)}"
-    assert not covered - all_options(), "CASES names options the schema does not have"
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
@@ -822,7 +794,7 @@ def test_each_option_agrees_on_both_engines(case):
     """A 0.2 s run of the case on the compiled engine (every part compiled) and on the Python
     engine: the same status, reason and steps, every signal, adaptive state, applied torque
     and friction force within 1e-9."""
-    name, overrides, _ = CASES[case]
+    name, overrides = CASES[case]
     overrides = [*overrides, "task.duration=0.2"]
     reference = simulate(_experiment(name, overrides))
     exp = _experiment(name, overrides)
@@ -958,21 +930,100 @@ def test_stop_kinds_are_one_enumeration_on_both_engines():
     }
 
 
-def test_compiled_and_simulator_do_not_import_each_other():
-    """compiled.py and simulator.py each import experiment.py, never one another (the
-    import cycle is gone); compiled.py imports no concrete plug-in."""
+def _package_import_graph() -> dict[str, set[str]]:
+    """Every module of the package to the package modules it imports, read with ``ast``: every
+    import statement anywhere in the file (inside functions and methods too), a relative one
+    resolved; a module's import of ``pkg.mod`` counts as one of ``pkg`` too (its package's
+    ``__init__`` runs first), except of the packages the module is itself in (they are being
+    initialized already). Imports under ``if TYPE_CHECKING:`` never run and are left out."""
     import ast
 
     from .conftest import ROOT
 
-    def imports(name: str) -> set[str]:
-        tree = ast.parse((ROOT / "src" / "impedance_lab" / "simulation" / f"{name}.py").read_text())
-        return {node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+    src = ROOT / "src"
+    files = {
+        ".".join(p.relative_to(src).with_suffix("").parts).removesuffix(".__init__"): p
+        for p in (src / "impedance_lab").rglob("*.py")
+    }
 
-    assert not {m for m in imports("compiled") if m.endswith("simulator")}
-    assert not {m for m in imports("simulator") if m.endswith("compiled")}
+    def type_checking_only(tree: ast.AST) -> set[int]:
+        skip: set[int] = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+                skip |= {id(n) for stmt in node.body for n in ast.walk(stmt)}
+        return skip
+
+    graph: dict[str, set[str]] = {}
+    for name, path in files.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        tree = ast.parse(path.read_text())
+        skip = type_checking_only(tree)
+        found: set[str] = set()
+        for node in ast.walk(tree):
+            if id(node) in skip:
+                continue
+            if isinstance(node, ast.Import):
+                found |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    base = ".".join([*parts, base] if base else parts)
+                found.add(base)
+                found |= {f"{base}.{a.name}" for a in node.names}  # `from . import x`
+        parents = {m.rsplit(".", i)[0] for m in found for i in range(1, m.count(".") + 1)}
+        own = {name.rsplit(".", i)[0] for i in range(1, name.count(".") + 1)}  # initializing
+        graph[name] = {m for m in found | parents if m in files and m != name and m not in own}
+    return graph
+
+
+def _cycles_through(graph: dict[str, set[str]], start: str) -> list[list[str]]:
+    """The import paths from ``start`` back to itself through the simulation package's modules
+    (depth first, each module once)."""
+    out, stack = [], [(start, [start])]
+    seen: set[str] = set()
+    while stack:
+        node, path = stack.pop()
+        for nxt in graph.get(node, ()):
+            if nxt == start:
+                out.append([*path, start])
+            elif nxt not in seen and nxt.startswith("impedance_lab.simulation"):
+                seen.add(nxt)
+                stack.append((nxt, [*path, nxt]))
+    return out
+
+
+def test_no_simulation_module_imports_itself_back_even_lazily():
+    """No module of impedance_lab.simulation is on an import circle of simulation modules
+    (the package's ``__init__`` included), counting imports inside functions (the old compiled.py →
+    experiment.py → simulator.py → experiment.py, lazy imports in Experiment.run, is gone);
+    compiled.py and simulator.py never import one another, only engines.py imports both, and
+    compiled.py and its context import no concrete plug-in."""
+    graph = _package_import_graph()
+    sim = "impedance_lab.simulation"
+    modules = [m for m in graph if m.startswith(sim + ".")]
+    assert {f"{sim}.{m}" for m in ("experiment", "simulator", "compiled", "engines")} <= set(
+        modules
+    )
+    for module in modules:
+        assert _cycles_through(graph, module) == [], module
+    importers = {m for m in modules if {f"{sim}.simulator", f"{sim}.compiled"} <= graph[m]}
+    assert importers == {f"{sim}.engines"}
+    assert f"{sim}.simulator" not in graph[f"{sim}.compiled"]
+    assert f"{sim}.compiled" not in graph[f"{sim}.simulator"]
     concrete = ("controllers", "environment", "actuators", "trajectories", "robot.parameters")
-    assert not {m for m in imports("compiled") if any(c in m for c in concrete)}
+    for module in (f"{sim}.compiled", f"{sim}.context"):
+        assert not {m for m in graph[module] if any(f"impedance_lab.{c}" in m for c in concrete)}
+
+
+def test_the_import_graph_reader_sees_an_import_inside_a_function():
+    """The graph behind the circle test counts imports inside functions: experiment.py's own
+    lazy imports (e.g. of the robot model) appear in it, so a lazy engine import would too."""
+    graph = _package_import_graph()
+    lazy = {
+        m for m in graph["impedance_lab.config.loading"] if m.startswith("impedance_lab.plugins")
+    }
+    assert lazy == {"impedance_lab.plugins"}  # _kind_keeps_keys imports it in its body
 
 
 # ------------------------------------------------------------------ continuous joints (nq ≠ nv)
@@ -985,3 +1036,32 @@ def test_the_kinova_runs_compiled_and_equals_python(name):
     result = exp.run()
     assert result.meta["engine"] == "compiled" and result.status == "ok", result.reason
     _assert_same_run(simulate(_experiment(name)), result)
+
+
+# ------------------------------------------------------------------ the stubs
+def test_the_engine_stubs_are_what_stubgen_makes_of_the_built_engine(tmp_path):
+    """src/impedance_lab/_engine/*.pyi are exactly what nanobind's stubgen writes for the
+    built engine (``python -m nanobind.stubgen -m impedance_lab._engine -r -O DIR``, the
+    command docs/architecture.md gives): a binding changed without regenerating them, or
+    stubs edited by hand, fail here, naming the file and its first differing line. (An engine
+    built from older sources than the checkout's fails too: rebuild it.)"""
+    import difflib
+    import subprocess
+    import sys
+
+    from .conftest import ROOT
+
+    pytest.importorskip("nanobind.stubgen")
+    if engine_module() is None:
+        pytest.skip("the compiled engine is not built here")
+    subprocess.run(
+        [sys.executable, "-m", "nanobind.stubgen", "-m", "impedance_lab._engine", "-r", "-q",
+         "-O", str(tmp_path)],
+        check=True, capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    made = {p.name: p.read_text() for p in (tmp_path / "_engine").glob("*.pyi")}
+    kept = {p.name: p.read_text() for p in (ROOT / "src/impedance_lab/_engine").glob("*.pyi")}
+    assert sorted(made) == sorted(kept)
+    for name, text in kept.items():
+        diff = list(difflib.unified_diff(text.splitlines(), made[name].splitlines(), lineterm=""))
+        assert not diff, f"_engine/{name} drifted from stubgen's output:\n" + "\n".join(diff[:12])

@@ -35,13 +35,16 @@ translational rows (renormalized; S_k = 0 if n_k has no component there). Then
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .robot.model import RobotModel
 from .signals import Sample, Target
 from .trajectories import DesiredMotion
+
+if TYPE_CHECKING:
+    from .simulation.context import CompileContext
 
 __all__ = ["HybridImpedance", "critical_damping", "selection_from_normal"]
 
@@ -172,7 +175,7 @@ class HybridImpedance:
         self.x_t = self.x_t + self.dt * self.dx_t
         return target
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled outer loop (eqs. 4–7) on the experiment's controller robot."""
         o = ctx.engine.loop.OuterLoopOptions()
         o.M_d, o.B_d, o.K_d, o.selection = self.M_d, self.B_d, self.K_d, self.S

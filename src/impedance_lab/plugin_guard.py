@@ -3,20 +3,22 @@
 Every plug-in a config names is built through :func:`build_plugin`. A plug-in that ships with
 impedance_lab is built and returned untouched (no cost at all). A user's plug-in (a class
 whose module is not part of this package: a ``./file.py:Class``, an import path or a
-third-party entry point) is built inside a guard, and the object it returns gets a guarded
-subclass of its own class (same name, same attributes, ``isinstance`` unchanged; only
-``__class__`` is swapped) whose hooks
+third-party entry point) is built inside a guard, and the guard returns its *guarded twin*: an
+instance of a guarded subclass of the user's class (same name, same attributes, ``isinstance``
+unchanged) that shares the plug-in's state (its ``__dict__``; the user's object and class are
+never changed). The twin's hooks are the ones its concept's base class declares in its
+:class:`~impedance_lab.contract.Contract` (:mod:`impedance_lab.contract`), and each
 
-* turn anything the user's code raises (``sys.exit`` included) into :class:`PluginFailure`,
-* check what the hook returned: a controller's or an actuator's τ a float array of shape
-  (nv,), a controller's ``state_norms()`` a dict of finite real numbers, a sensor's reading one of shape (3,), a position profile's ``DesiredMotion`` three of
-  shape (n,), a force or stiffness profile's value one real number, all finite.
+* turns anything the user's code raises (``sys.exit`` included) into :class:`PluginFailure`,
+* checks what the hook returned against the contract (a controller's τ a float array of shape
+  (nv,), a sensor's reading one of shape (3,), a force profile's value one real number …).
 
 :class:`PluginFailure` names the plug-in (``file:Class``), the hook, the control step and time
-(read from the simulation loop's frame, so the loop itself needs no bookkeeping), what was
-expected, and carries the user's own traceback frames (frames of this package, the standard
-library and installed packages are left out). The CLI prints its one-line message, then
-those frames, and exits with :data:`EXIT_PLUGIN`.
+(which the loop running publishes on :data:`LOOP_CLOCK`: the Python loop every period, the
+compiled loop's host of a Python controller at each call), what was expected, and carries the
+user's own traceback frames (frames of this package, the standard library and installed
+packages are left out). The CLI prints its one-line message, then those frames, and exits
+with :data:`EXIT_PLUGIN`.
 
 The guard costs a plain Python call and a shape check per hook call of a user's plug-in; the
 built-ins are never wrapped.
@@ -29,17 +31,30 @@ import math
 import numbers
 import sys
 import sysconfig
+import threading
 import traceback
-from collections.abc import Callable
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .contract import Contract, Returns
 from .exceptions import ImpedanceLabError, PluginFailure, Terminated
+from .plugin_sources import one_line
 
-__all__ = ["EXIT_PLUGIN", "GUARDED", "GuardInfo", "build_plugin", "is_user_class", "user_frames"]
+__all__ = [
+    "EXIT_PLUGIN",
+    "GUARDED",
+    "LOOP_CLOCK",
+    "GuardInfo",
+    "LoopClock",
+    "build_plugin",
+    "is_user_class",
+    "user_frames",
+]
 
 #: Exit code of the CLI when a user's plug-in fails (documented in README's exit-code table).
 EXIT_PLUGIN = 4
@@ -99,151 +114,50 @@ class GuardInfo:
     size: int
 
 
-# --------------------------------------------------------------------------- output checks
-def _got(value: Any) -> str:
-    if value is None:
-        return "None"
-    if isinstance(value, np.ndarray):
-        return f"an array of shape {value.shape} and dtype {value.dtype}"
-    text = repr(value)
-    text = text if len(text) <= 60 else text[:57] + "..."
-    return f"a {type(value).__name__} {text}"
+class LoopClock(threading.local):
+    """The period the simulation loop of this thread is at, published by the loop itself.
+
+    The Python loop sets ``k`` and ``t`` every period (:func:`~impedance_lab.simulation.
+    simulator.simulate`); the compiled loop's host of a Python controller sets ``t`` at each
+    call (the C++ loop's sample time, ``by_time`` True); outside a loop both are None.
+
+    Attributes:
+        k: The control step k (None outside a loop).
+        t: Its time t_k = k T_s [s] (None outside a loop).
+        by_time: True when the step was not published but follows from ``t`` (the compiled
+            loop's host): the messages then say "at t = … s (step k)".
+    """
+
+    def __init__(self) -> None:
+        self.k: int | None = None
+        self.t: float | None = None
+        self.by_time = False
+
+    @contextmanager
+    def running(self, by_time: bool = False) -> Iterator[LoopClock]:
+        """While a loop runs: its ``k``, ``t`` are published; then the previous ones again."""
+        saved = (self.k, self.t, self.by_time)
+        self.by_time = by_time
+        try:
+            yield self
+        finally:
+            self.k, self.t, self.by_time = saved
 
 
-def _vector_problem(value: Any, shape: tuple[int, ...]) -> str:
-    """'' when ``value`` is a finite float array of ``shape``, else what it is instead."""
-    if not isinstance(value, np.ndarray) or value.shape != shape or value.dtype.kind != "f":
-        return f"got {_got(value)}"
-    # A short vector (every step): one Python sum is finite iff every entry is (a sum that
-    # overflowed is looked at again below). A long one (a tabulated profile): numpy.
-    if value.ndim == 1 and value.size <= 64 and math.isfinite(sum(value.tolist())):
-        return ""
-    flat = value.reshape(-1)
-    finite = np.isfinite(flat)
-    if finite.all():
-        return ""
-    bad = int(np.argmin(finite))
-    return f"got a non-finite value {flat[bad]} at index {bad}"
-
-
-def _number_problem(value: Any) -> str:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        return f"got {_got(value)}"
-    if not math.isfinite(value):
-        return f"got {value}"
-    return ""
-
-
-def _norms_problem(value: Any) -> str:
-    """'' when ``value`` is a dict of names to finite real numbers (``state_norms()``)."""
-    if not isinstance(value, dict):
-        return f"got {_got(value)}"
-    for name, number in value.items():
-        if not isinstance(name, str):
-            return f"got the name {name!r}, not a string"
-        problem = _number_problem(number)
-        if problem:
-            return f"{name!r}: {problem}"
-    return ""
-
-
-def _motion_problem(value: Any, shape: tuple[int, ...]) -> str:
-    parts = []
-    for name in ("position", "velocity", "acceleration"):
-        if not hasattr(value, name):
-            return f"got {_got(value)}"
-        problem = _vector_problem(getattr(value, name), shape)
-        if problem:
-            parts.append(f"{name}: {problem}")
-    return "; ".join(parts)
-
-
-def _times(args: tuple) -> tuple[int, ...]:
-    return np.shape(args[0]) if args else ()
-
-
-# hook -> (what it must return, check(info, value, args) -> problem or "")
-Check = Callable[[GuardInfo, Any, tuple], str]
-_VECTOR = "a numpy float array of shape ({size},), finite"
-_HOOKS: dict[str, dict[str, tuple[str, Check | None]]] = {
-    "controller": {
-        "compute": (f"τ [N·m]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (i.size,))),
-        "reset": ("", None),
-        "info": ("", None),
-        "state_norms": (
-            "a dict {{name: one finite real number}} (norms of the adaptive states, logged)",
-            lambda i, v, a: _norms_problem(v),
-        ),
-    },
-    "actuator model": {
-        "apply": (f"applied τ [N·m]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (i.size,))),
-        "reset": ("", None),
-        "describe": ("", None),
-    },
-    "sensor model": {
-        "measure": (f"a force reading [N]: {_VECTOR}", lambda i, v, a: _vector_problem(v, (3,))),
-        "reset": ("", None),
-        "describe": ("", None),
-    },
-    "position profile": {
-        "__call__": (
-            "a DesiredMotion(position, velocity, acceleration) [m | rad, /s, /s²], each " + _VECTOR,
-            lambda i, v, a: _motion_problem(v, (i.size,)),
-        ),
-        "sample": (
-            "a DesiredMotion of arrays of shape (len(times), {size}), finite",
-            lambda i, v, a: _motion_problem(v, (*_times(a), i.size)),
-        ),
-    },
-    "force profile": {
-        "__call__": ("f_d [N]: one finite real number", lambda i, v, a: _number_problem(v)),
-        "sample": (
-            "f_d [N]: a float array shaped like times, finite",
-            lambda i, v, a: _vector_problem(v, _times(a)),
-        ),
-    },
-    "stiffness profile": {
-        "__call__": ("K_e [N/m]: one finite real number", lambda i, v, a: _number_problem(v)),
-        "sample": (
-            "K_e [N/m]: a float array shaped like times, finite",
-            lambda i, v, a: _vector_problem(v, _times(a)),
-        ),
-    },
-    "disturbance profile": {
-        "__call__": (
-            f"a force [N] or torque [N·m] in world axes: {_VECTOR}",
-            lambda i, v, a: _vector_problem(v, (3,)),
-        ),
-        "sample": (
-            "a float array of shape (len(times), 3) [N | N·m], finite",
-            lambda i, v, a: _vector_problem(v, (*_times(a), 3)),
-        ),
-    },
-    "surface": {
-        "signed_distance": ("s(p) [m]: one finite real number", lambda i, v, a: _number_problem(v)),
-        "normal_at": (
-            f"the unit outward normal n(p) [-]: {_VECTOR}",
-            lambda i, v, a: _vector_problem(v, (3,)),
-        ),
-        "distance_and_normal": ("(s(p) [m], n(p) [-])", None),
-    },
-}
+#: The clock the loops publish to and the guard reads (one per thread).
+LOOP_CLOCK = LoopClock()
 
 
 # --------------------------------------------------------------------------- where it failed
 def _when(info: GuardInfo, hook: str, args: tuple) -> str:
-    """'at step k (t = … s)', read from the simulation loop's frame when there is one."""
-    frame: Any = sys._getframe(2)
-    while frame is not None:
-        if frame.f_code.co_name == "simulate" and "k" in frame.f_locals:
-            k, t = frame.f_locals["k"], frame.f_locals.get("t")
-            if isinstance(k, int) and isinstance(t, float):
-                return f"at step {k} (t = {t:.4f} s)"
-        frame = frame.f_back
-    t = None
-    if hook == "compute" and args and hasattr(args[0], "t"):
+    """'at step k (t = … s)' from :data:`LOOP_CLOCK`, else read from the hook's arguments."""
+    clock = LOOP_CLOCK
+    if clock.k is not None and clock.t is not None and not clock.by_time:
+        return f"at step {clock.k} (t = {clock.t:.4f} s)"
+    t = clock.t
+    if t is None and hook == "compute" and args and hasattr(args[0], "t"):
         t = args[0].t
-    elif hook == "__call__" and args and isinstance(args[0], numbers.Real):
+    elif t is None and hook == "__call__" and args and isinstance(args[0], numbers.Real):
         t = float(args[0])
     if t is not None and math.isfinite(t) and info.dt > 0:
         return f"at t = {t:.4f} s (step {math.floor(t / info.dt + 1e-9)})"
@@ -291,20 +205,20 @@ def _failure(
 
 
 def _exception_text(exc: BaseException) -> str:
-    from .plugins import _one_line
-
     if isinstance(exc, SystemExit):
         return f"it called sys.exit({exc.code!r})"
     text = str(exc)
     if "did not match C++ signature" in text:  # Boost.Python: keep the call, not the signature
         call = " ".join(text.split("did not match C++ signature")[0].split())
         return f"{type(exc).__name__}: {call}: wrong argument types for this C++ function"[:300]
-    return _one_line(exc)
+    return one_line(exc)
 
 
 # --------------------------------------------------------------------------- wrapping
-def _wrap(cls: type, hook: str, expected: str, check: Check | None, info: GuardInfo, original=None):
+def _wrap(cls: type, hook: str, returns: Returns, info: GuardInfo, hint: str, original=None):
+    """The guarded ``hook`` of ``cls``: the user's own (or ``original``) inside the checks."""
     original = original if original is not None else getattr(cls, hook)
+    expected, check, size = returns.expected, returns.check, info.size
 
     def guarded(self, *args, **kwargs):
         try:
@@ -317,18 +231,11 @@ def _wrap(cls: type, hook: str, expected: str, check: Check | None, info: GuardI
             frames = user_frames(exc.__traceback__) or _definition(cls, hook)
             when = _when(info, hook, args)
             detail = _exception_text(exc)
-            if (
-                info.concept == "controller"
-                and isinstance(exc, ValueError)
-                and "read-only" in detail
-            ):
-                detail += (
-                    " (the sample and target a controller receives are read-only, on both "
-                    "engines: copy an array first, e.g. np.array(sample.q), to change it)"
-                )
+            if hint and isinstance(exc, ValueError) and "read-only" in detail:
+                detail += f" ({hint})"
             raise _failure(info, hook, when, detail, expected, frames) from None
         if check is not None:
-            problem = check(info, out, args)
+            problem = check(out, size, args)
             if problem:
                 when = _when(info, hook, args)
                 raise _failure(
@@ -360,10 +267,8 @@ def _generic_sample(cls: type, base: type) -> Any:
     return None
 
 
-def _guard_object(obj: Any, info: GuardInfo, base: type | None = None) -> Any:
-    """``obj`` with its class swapped for a guarded subclass (``obj`` itself when its class
-    cannot be subclassed that way)."""
-    cls = type(obj)
+def _guarded_class(cls: type, info: GuardInfo, contract: Contract, base: type) -> type:
+    """A subclass of ``cls`` (same name, module and layout) whose hooks are guarded."""
     namespace: dict[str, Any] = {
         "__slots__": (),
         "__module__": cls.__module__,
@@ -371,17 +276,38 @@ def _guard_object(obj: Any, info: GuardInfo, base: type | None = None) -> Any:
         "__doc__": cls.__doc__,
         GUARDED: True,  # marks the guard's own subclass (its hooks wrap the user's class's)
     }
-    for hook, (expected, check) in _HOOKS[info.concept].items():
+    for hook, returns in contract.hooks.items():
         if callable(getattr(cls, hook, None)):
-            original = _generic_sample(cls, base) if hook == "sample" and base else None
-            namespace[hook] = _wrap(cls, hook, expected, check, info, original)
+            original = _generic_sample(cls, base) if hook == "sample" else None
+            namespace[hook] = _wrap(cls, hook, returns, info, contract.hint, original)
+    meta: Any = type(cls)
+    return meta(cls.__name__, (cls,), namespace)
+
+
+def _slots(cls: type) -> list[str]:
+    names = []
+    for klass in cls.__mro__:
+        slots = vars(klass).get("__slots__", ())
+        names += [slots] if isinstance(slots, str) else list(slots)
+    return [n for n in names if n not in ("__dict__", "__weakref__")]
+
+
+def _guard_object(obj: Any, info: GuardInfo, contract: Contract, base: type) -> Any:
+    """The guarded twin of ``obj``: an instance of its guarded subclass sharing ``obj``'s
+    state (its ``__dict__``, or a copy of its slots); ``obj`` and its class stay as they are.
+    ``obj`` itself when its class cannot be subclassed that way (a C extension type, a custom
+    metaclass)."""
+    cls = type(obj)
     try:
-        meta: Any = type(cls)
-        guarded = meta(cls.__name__, (cls,), namespace)
-        obj.__class__ = guarded
-    except TypeError:  # an exotic class (a C extension, a custom metaclass): left as it is
-        pass
-    return obj
+        twin: Any = object.__new__(_guarded_class(cls, info, contract, base))
+        if hasattr(obj, "__dict__"):
+            object.__setattr__(twin, "__dict__", obj.__dict__)
+        for name in _slots(cls):
+            if hasattr(obj, name):
+                object.__setattr__(twin, name, getattr(obj, name))
+    except TypeError:  # an exotic class: left as it is
+        return obj
+    return twin
 
 
 def _label(kind: str, registry: Any) -> str:
@@ -396,16 +322,6 @@ def _label(kind: str, registry: Any) -> str:
     return f"{module}:{attr}"
 
 
-def _size(concept: str, ctx: Any) -> int:
-    if concept == "controller":
-        return int(ctx.robot.nv)
-    if concept == "actuator model":
-        return int(ctx.plant_robot.nv)
-    if concept == "position profile":
-        return int(ctx.robot.n_task)
-    return 3
-
-
 def build_plugin(registry: Any, config: Any, key: str, ctx: Any) -> Any:
     """Build the plug-in ``config`` names (its ``kind``) with its ``from_config``, under
     ``ctx``; a user's plug-in is built inside the guard and returned guarded.
@@ -417,12 +333,9 @@ def build_plugin(registry: Any, config: Any, key: str, ctx: Any) -> Any:
     cls = registry.get(config.kind, f"{key}.kind")
     if not is_user_class(cls):
         return cls.from_config(config, ctx)
+    contract: Contract = registry.base.contract  # declared by the concept's base class
     info = GuardInfo(
-        _label(config.kind, registry),
-        registry.concept,
-        key,
-        float(ctx.dt),
-        _size(registry.concept, ctx),
+        _label(config.kind, registry), registry.concept, key, float(ctx.dt), contract.size_in(ctx)
     )
     try:
         obj = cls.from_config(config, ctx)
@@ -437,4 +350,4 @@ def build_plugin(registry: Any, config: Any, key: str, ctx: Any) -> Any:
         frames = user_frames(exc.__traceback__) or _definition(cls, "__init__")
         detail = _exception_text(exc)
         raise _failure(info, "from_config", "while being built", detail, expected, frames) from None
-    return _guard_object(obj, info, registry.base)
+    return _guard_object(obj, info, contract, registry.base)

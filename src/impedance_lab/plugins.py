@@ -32,15 +32,15 @@ import importlib.metadata as metadata
 import importlib.util
 import os
 import re
-import sys
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
-import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 from .exceptions import ConfigError, PluginConflict, PluginError, Terminated
+from .plugin_context import BuildContext, PluginConfig
+from .plugin_listing import type_name as _type_name  # noqa: F401 - reference.py's
+from .plugin_sources import import_by_path, source_tree_entry_points
+from .plugin_sources import one_line as _one_line
 
 __all__ = [
     "ACTUATORS",
@@ -79,105 +79,6 @@ def safe_mode() -> bool:
     return _safe or os.environ.get(SAFE_ENV, "").strip().lower() not in ("", "0", "false", "no")
 
 
-class PluginConfig(BaseModel):
-    """Base of every plug-in's config model: strict types (no ``true`` for a number),
-    unknown keys forbidden, no inf/NaN, immutable."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
-
-
-@dataclass
-class BuildContext:
-    """What a plug-in's builder gets, besides its own config.
-
-    Attributes:
-        section: Dotted key of the plug-in's config section, e.g. ``controller``.
-        robot: The model the controller believes (task axes, kinematics, dynamics).
-        plant_robot: The simulated robot.
-        dt: Control period T_s [s].
-        duration: Task duration T [s].
-        problems: ``(dotted_key, message)`` collected so far (shared by all sections).
-        source: The config file, for messages.
-        null_space: The posture task of a redundant arm (None when the task is square).
-        singularity_damping: λ of damped least squares [m]; 0 unless
-            ``simulation.singularity: damped``.
-        robot_cache: A :class:`~impedance_lab.robot.cache.RobotCache` the robots and base
-            parameterizations come from, or None (nothing cached; the default).
-    """
-
-    section: str
-    robot: Any
-    plant_robot: Any
-    dt: float
-    duration: float
-    problems: list[tuple[str, str]] = field(default_factory=list)
-    source: str | None = None
-    null_space: Any = None
-    singularity_damping: float = 0.0
-    robot_cache: Any = None
-
-    def at(self, section: str) -> BuildContext:
-        """The same context for another section (problems stay shared)."""
-        return BuildContext(
-            section,
-            self.robot,
-            self.plant_robot,
-            self.dt,
-            self.duration,
-            self.problems,
-            self.source,
-            self.null_space,
-            self.singularity_damping,
-            self.robot_cache,
-        )
-
-    def require_square(self, what: str) -> None:
-        """Record a problem when the task has fewer axes than the arm has joints."""
-        if self.robot.n_task != self.robot.nv:
-            self.problem(
-                "",
-                f"{what} needs as many task axes as joints ({self.robot.n_task} axes, "
-                f"{self.robot.nv} joints); for a redundant arm use dac, iac or baseline",
-            )
-
-    def key(self, name: str) -> str:
-        """Dotted key of ``name`` in this section."""
-        return f"{self.section}.{name}" if name else self.section
-
-    def problem(self, name: str, message: str) -> None:
-        """Record a problem with key ``name`` of this section."""
-        self.problems.append((self.key(name), message))
-
-    def vector(self, name: str, value: Any, size: int, what: str) -> np.ndarray | None:
-        """``value`` as a finite (size,) array (a scalar is broadcast), else a problem: None."""
-        arr = np.asarray(value, dtype=float)
-        if arr.ndim == 0:
-            arr = np.full(size, float(arr))
-        if arr.shape != (size,):
-            got = len(np.atleast_1d(arr)) if arr.ndim <= 1 else f"shape {arr.shape}"
-            self.problem(name, f"expected {size} numbers ({what}), got {got}")
-            return None
-        if not np.all(np.isfinite(arr)):
-            self.problem(name, "values must be finite")
-            return None
-        return arr
-
-    def per_axis(self, name: str, value: Any) -> np.ndarray | None:
-        """One value per task axis of the controller's robot (see :meth:`vector`)."""
-        axes = ", ".join(self.robot.task_axes)
-        return self.vector(name, value, self.robot.n_task, f"one per task axis {axes}")
-
-    def check(self) -> None:
-        """Raise :class:`ConfigError` with every problem collected so far, if any."""
-        if self.problems:
-            raise ConfigError(self.problems, self.source)
-
-
-def _one_line(exc: BaseException) -> str:
-    text = f"{type(exc).__name__}: {exc}".strip()
-    return text.splitlines()[0][:300] if text else type(exc).__name__
-
-
 class Registry:
     """The plug-ins of one concept, by kind.
 
@@ -210,7 +111,7 @@ class Registry:
             for ep in metadata.entry_points(group=self.group)
         ]
         if not any(dist.replace("-", "_") == "impedance_lab" for *_, dist in found):
-            found += _source_tree_entry_points(self.group)
+            found += source_tree_entry_points(self.group)
         return found
 
     def _load(self) -> dict[str, Any]:
@@ -343,42 +244,7 @@ class Registry:
         )
 
     def _import(self, path: str, key: str) -> Any:
-        module_name, _, attr = path.rpartition(":")
-        mod_name = ""
-        try:
-            if module_name.endswith(".py"):
-                file = Path(module_name)
-                if not file.is_file():
-                    raise FileNotFoundError(f"no file {file}")
-                mod_name = "impedance_lab_plugin_" + re.sub(r"\W", "_", str(file.resolve()))
-                spec = importlib.util.spec_from_file_location(mod_name, file)
-                assert spec is not None and spec.loader is not None
-                module = importlib.util.module_from_spec(spec)
-                sys.modules[mod_name] = module
-                spec.loader.exec_module(module)
-            else:
-                module = importlib.import_module(module_name)
-            cls = getattr(module, attr)
-        except Terminated:
-            sys.modules.pop(mod_name, None)
-            raise  # the CLI's own exit on SIGTERM while the module imported: not the module's
-        except SystemExit as exc:  # would end the program with its code: refused instead
-            sys.modules.pop(mod_name, None)
-            raise ConfigError(
-                [
-                    (
-                        key,
-                        f"cannot import {self.concept} {path!r}: it called sys.exit"
-                        f"({exc.code!r}) while being imported (a plug-in module may only "
-                        "define things)",
-                    )
-                ]
-            ) from None
-        except Exception as exc:
-            sys.modules.pop(mod_name, None)
-            raise ConfigError(
-                [(key, f"cannot import {self.concept} {path!r}: {_one_line(exc)}")]
-            ) from None
+        cls = import_by_path(path, self.concept, key)
         self._add(path, cls, path, key)
         return cls
 
@@ -413,94 +279,16 @@ class Registry:
         return Annotated[annotation, Field(discriminator="kind"), BeforeValidator(fill_default)]
 
     def describe(self) -> list[dict]:
-        """For listings: kind, origin, summary and each key's type, default and description."""
-        out = []
-        for kind in self.kinds():
-            cls = self._get(kind)
-            keys = []
-            for name, f in cls.Config.model_fields.items():
-                constraints = [m for m in f.metadata]
-                annotation = (
-                    Annotated[(f.annotation, *constraints)] if constraints else f.annotation
-                )
-                default = (
-                    "required"
-                    if f.is_required()
-                    else repr(f.get_default(call_default_factory=True))
-                )
-                keys.append(
-                    {
-                        "key": name,
-                        "type": _type_name(annotation),
-                        "default": default,
-                        "description": f.description or "",
-                    }
-                )
-            out.append(
-                {
-                    "kind": kind,
-                    "origin": self._origin.get(kind, ""),
-                    "summary": _summary(cls.__doc__),
-                    "keys": keys,
-                }
-            )
-        return out
+        """For listings: kind, origin, summary and each key's type, default and description
+        (:func:`impedance_lab.plugin_listing.describe`)."""
+        from .plugin_listing import describe
 
-
-def _summary(doc: str | None) -> str:
-    """A docstring's first paragraph on one line (its whole first sentence, never cut)."""
-    paragraph = (doc or "").strip().split("\n\n", 1)[0]
-    text = " ".join(paragraph.split())
-    return text[:-1] if text.endswith("::") else text  # a reST literal-block marker
-
-
-def _type_name(annotation: Any) -> str:
-    """A readable type: ``float > 0 | list[float > 0]``, ``'paper' | 'base'``."""
-    import typing
-
-    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
-    if annotation is type(None):
-        return "None"
-    if origin is Annotated:
-        inner = _type_name(args[0])
-        bounds = []
-        for meta in args[1:]:
-            for attr, sign in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
-                value = getattr(meta, attr, None)
-                if value is not None:
-                    bounds.append(f"{sign} {value:g}")
-            for item in getattr(meta, "metadata", []):
-                for attr, sign in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
-                    value = getattr(item, attr, None)
-                    if value is not None:
-                        bounds.append(f"{sign} {value:g}")
-        return f"{inner} {' '.join(bounds)}".strip()
-    if origin is Literal:
-        return " | ".join(repr(a) for a in args)
-    if origin is Union or type(annotation).__name__ == "UnionType":
-        return " | ".join(_type_name(a) for a in args)
-    if origin is list:
-        return f"list[{_type_name(args[0])}]" if args else "list"
-    return getattr(annotation, "__name__", str(annotation))
+        return describe(self)
 
 
 def _short(value: Any, limit: int = 60) -> str:
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def _source_tree_entry_points(group: str) -> list[tuple[str, str, str]]:
-    """Entry points of this group from pyproject.toml, when running from a checkout that was
-    never installed (so the built-ins are still found the way pip would find them)."""
-    pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
-    if not pyproject.is_file():
-        return []
-    try:
-        import tomllib
-    except ImportError:  # Python 3.10
-        return []
-    table = tomllib.loads(pyproject.read_text()).get("project", {}).get("entry-points", {})
-    return [(k, v, "impedance_lab (source tree)") for k, v in table.get(group, {}).items()]
 
 
 def schema_version() -> int:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
@@ -10,6 +10,9 @@ from pydantic import Field
 from ..delay_line import DelayLine
 from ..plugins import PluginConfig
 from .actuator import ActuatorModel
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["CommandDelay"]
 
@@ -39,7 +42,7 @@ class CommandDelay(ActuatorModel):
     def apply(self, tau: np.ndarray) -> np.ndarray:
         return self._delay.push(tau)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: the command of ``samples`` periods ago."""
         o = ctx.engine.stages.CommandDelayOptions()
         o.samples = self.samples

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
 from .actuator import ActuatorModel
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["RateLimit"]
 
@@ -54,7 +57,7 @@ class RateLimit(ActuatorModel):
             self._last = self._last + np.clip(tau - self._last, -step, step)
         return self._last.copy()
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: |Δτ| ≤ ρ T_s per period, at this stage's own period."""
         o = ctx.engine.stages.RateLimitOptions()
         o.rate = np.broadcast_to(self.rate, (ctx.experiment.plant.robot.nv,)).astype(float)

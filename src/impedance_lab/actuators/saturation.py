@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
 from .actuator import ActuatorModel
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["TorqueSaturation"]
 
@@ -42,7 +45,7 @@ class TorqueSaturation(ActuatorModel):
     def apply(self, tau: np.ndarray) -> np.ndarray:
         return np.clip(tau, -self.limit, self.limit)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: τ clipped to ±τ_max per joint."""
         o = ctx.engine.stages.TorqueSaturationOptions()
         o.limit = np.broadcast_to(self.limit, (ctx.experiment.plant.robot.nv,)).astype(float)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -12,6 +12,9 @@ from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller
 from .rules import RULES, Rule
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["AdmittanceController"]
 
@@ -134,7 +137,7 @@ class AdmittanceController(Controller):
             config.integral_rule,
         )
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/controllers/admittance.cpp``): the exact ZOH of each axis'
         admittance and the inner bandwidth (its gains come from M(q) at the run's start)."""
         eng, n = ctx.engine.controllers, self.robot.n_task

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -12,6 +12,9 @@ from ..robot.model import RobotModel
 from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
 from .controller import Controller, compiled_null_space
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["InverseDynamicsController"]
 
@@ -71,7 +74,7 @@ class InverseDynamicsController(Controller):
         ctx.check()
         return cls(ctx.robot, ctx.dt, Kp, Kv, ctx.null_space, ctx.singularity_damping)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/controllers/baseline.cpp``) with these gains."""
         eng = ctx.engine.controllers
         o = eng.BaselineOptions()

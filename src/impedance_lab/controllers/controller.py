@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import abc
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel
 
+from ..contract import Contract, any_value, norms, vector
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["Controller", "compiled_null_space", "per_axis"]
 
@@ -38,6 +42,14 @@ class Controller(abc.ABC):
     name: ClassVar[str] = "controller"
     #: The config model of this controller's YAML section (without ``kind``).
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        "robot.nv",
+        {"compute": vector("τ [N·m]"), "reset": any_value(), "info": any_value(),
+         "state_norms": norms()},
+        hint="the sample and target a controller receives are read-only, on both engines: "
+        "copy an array first, e.g. np.array(sample.q), to change it",
+    )  # fmt: skip
 
     def __init__(self, robot: RobotModel, dt: float) -> None:
         self.robot = robot
@@ -59,7 +71,7 @@ class Controller(abc.ABC):
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         """Joint torque τ [N·m], shape (nv,), to hold over the next period."""
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """This controller as the compiled loop's C++ ``Controller``.
 
         A built-in law returns its C++ class (``ctx.engine.controllers.DAC`` …) built from its
@@ -85,7 +97,7 @@ def per_axis(value, n: int) -> np.ndarray:
     return np.broadcast_to(np.asarray(value, float), (n,)).copy()
 
 
-def compiled_null_space(ctx: Any, task: Any, nv: int) -> Any:
+def compiled_null_space(ctx: CompileContext, task: Any, nv: int) -> Any:
     """The compiled ``NullSpace`` of a :class:`~impedance_lab.signals.NullSpaceTask` (inactive
     for None): posture q₀ [rad] (a configuration, (nq,)), K_n [N·m/rad], D_n [N·m·s/rad],
     each (nv,)."""

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -14,6 +14,9 @@ from ..robot.redundancy import moore_penrose
 from ..signals import Sample, Target
 from .controller import Controller, compiled_null_space
 from .rules import ADAPTATION_RULE_DESCRIPTION, RULES, Rule
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["DirectAdaptiveController"]
 
@@ -157,7 +160,7 @@ class DirectAdaptiveController(Controller):
             adaptation_rule=config.adaptation_rule,
         )
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/controllers/dac.cpp``) with these gains."""
         eng, n = ctx.engine.controllers, self.robot.n_task
         o = eng.DACOptions()

@@ -13,12 +13,16 @@ engine: writing into one raises the same error on both engines.
 from __future__ import annotations
 
 from functools import cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..plugin_guard import LOOP_CLOCK
 from ..robot.model import TaskKinematics
 from ..signals import Sample, Target
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["hosted"]
 
@@ -64,9 +68,11 @@ def _host_class(engine: Any) -> type:
             return sample, target
 
         def reset(self, s: Any, t: Any) -> None:
+            LOOP_CLOCK.k, LOOP_CLOCK.t = 0, s.t  # the period the compiled loop is at
             self.controller.reset(*self._views(s, t))
 
         def compute(self, s: Any, t: Any) -> np.ndarray:
+            LOOP_CLOCK.k, LOOP_CLOCK.t = round(s.t / self.dt), s.t  # the compiled loop's period
             tau = self.controller.compute(*self._views(s, t))
             return np.ascontiguousarray(tau, dtype=float)
 
@@ -76,7 +82,7 @@ def _host_class(engine: Any) -> type:
     return Hosted
 
 
-def hosted(controller: Any, ctx: Any) -> Any:
+def hosted(controller: Any, ctx: CompileContext) -> Any:
     """``controller`` (any :class:`~impedance_lab.controllers.controller.Controller`) as a
     compiled-loop controller that calls its Python ``compute``."""
     return _host_class(ctx.engine)(controller, ctx.robot(controller.robot), ctx.dt)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -21,6 +21,9 @@ from .rules import (
     DiscreteIntegral,
     Rule,
 )
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["PassivityAdaptiveController"]
 
@@ -238,7 +241,7 @@ class PassivityAdaptiveController(Controller):
             damping=ctx.singularity_damping,
         )
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/controllers/iac.cpp``) with these gains and the compiled
         form of its parameterization."""
         eng = ctx.engine.controllers

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -11,6 +11,9 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller, per_axis
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["ImpedanceController"]
 
@@ -66,7 +69,7 @@ class ImpedanceController(Controller):
         ctx.check()
         return cls(ctx.robot, ctx.dt, K, D, config.coriolis, config.force_feedforward)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/controllers/impedance.cpp``) with these gains."""
         eng, n = ctx.engine.controllers, self.robot.n_task
         o = eng.ImpedanceOptions()

@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -13,6 +13,9 @@ from ..robot.model import RobotModel
 from ..signals import Sample, Target
 from .controller import Controller, per_axis
 from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["AdaptiveForceTrackingImpedance"]
 
@@ -78,7 +81,7 @@ class AdaptiveForceTrackingImpedance(Controller):
         ctx.check()
         return cls(ctx.robot, ctx.dt, K, D, config.kp, config.ki, config.integral_rule)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/controllers/seraji_colbert.cpp``) with these gains."""
         eng, n = ctx.engine.controllers, self.robot.n_task
         o = eng.SerajiColbertOptions()

@@ -26,12 +26,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..exceptions import ShapeError
 from .stiffness.profile import StiffnessProfile
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["SurfaceFeature", "Wall", "regularized_friction", "unit_direction"]
 
@@ -234,7 +237,7 @@ class Wall:
         return -self.force_on_robot(t, position, velocity)
 
     # ---------------------------------------------------------------- compiled
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """This wall as the compiled engine's contact law (``PlaneWall``): the same law, with
         K_e(t) and the retreat r(t), ṙ(t) tabulated at the samples and RK4 stage times."""
         o = ctx.engine.stages.PlaneWallOptions()

@@ -19,13 +19,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import FrameNotFound, ShapeError, TaskSpaceError, URDFError
 from .loading import package_dirs_for, stock_robot_urdf
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["TASK_AXES", "RobotModel", "TaskKinematics", "ToolPose"]
 
@@ -558,7 +561,7 @@ class RobotModel:
         spec.rotation_reference = np.asarray(self.rotation_reference, float)
         return spec
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """This robot as the compiled engine's ``Robot`` (Pinocchio's model rebuilt in C++;
         continuous joints integrate there with ``pinocchio::integrate`` too)."""
         return ctx.engine.robot.Robot(self.compiled_spec(ctx.engine))

@@ -18,12 +18,15 @@ standard regressor stacked over random states, by QR with column pivoting (Gauti
 from __future__ import annotations
 
 import abc
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..exceptions import ParameterizationError
 from .model import RobotModel
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["BaseParameterization", "PaperParameterization", "Parameterization"]
 
@@ -126,7 +129,7 @@ class PaperParameterization(Parameterization):
         W[:, 3:] = self.robot._gravity_regressor(q) @ self._R_g  # (2, 2)
         return W
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ parameterization: W = [Y_i R_i | Y_g R_g] with this arm's maps."""
         return ctx.engine.controllers.PaperParameterization(self._R_i, self._R_g)
 
@@ -202,7 +205,7 @@ class BaseParameterization(Parameterization):
         """Base regressor Y_b(q, q̇, q̈) with Y_b p_b = RNEA(q, q̇, q̈), shape (nv, r)."""
         return self.robot.torque_regressor(q, dq, ddq)[:, self.independent]
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ parameterization: W = (Y_i + Y_g)[:, independent]."""
         return ctx.engine.controllers.BaseParameterization(
             np.asarray(self.independent, dtype=np.int32)

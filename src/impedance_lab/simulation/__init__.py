@@ -1,5 +1,6 @@
 """The fixed-step simulation loop, the plant, the integrator and the run's Result."""
 
+from .engines import run
 from .experiment import DivergenceLimits, Experiment
 from .integrators import rk4_step
 from .plant import Contact, JointFriction, Plant
@@ -17,5 +18,6 @@ __all__ = [
     "Stop",
     "StopKind",
     "rk4_step",
+    "run",
     "simulate",
 ]

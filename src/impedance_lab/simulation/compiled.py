@@ -22,7 +22,6 @@ constructors: the C++ side never sees input it could crash on.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from functools import cache
 from types import ModuleType
 from typing import Any
@@ -30,15 +29,20 @@ from typing import Any
 import numpy as np
 
 from ..exceptions import EngineInputError, NotCompilable
+from ..plugin_guard import LOOP_CLOCK
 from ..robot.model import RobotModel
-from .experiment import Experiment, disturbance_columns, run_meta
+from .context import NO_TO_COMPILED, CompileContext, compile_part
+from .experiment import Experiment
+from .log import RunLog, build_result
 from .result import Result
-from .stop import Stop, StopKind, stop_reason
+from .stop import Stop, StopKind
 
 __all__ = [
+    "NO_TO_COMPILED",
     "CompileContext",
     "NotCompilable",
     "Prepared",
+    "compile_part",
     "engine_module",
     "prepare",
     "robot_spec",
@@ -48,7 +52,6 @@ __all__ = [
 
 # The signals the compiled loop logs, by their Result names.
 _LOGGED = ("q", "dq", "tau", "x", "dx", "x_t", "dx_t", "f_measured", "f_e")
-NO_TO_COMPILED = "this part has no `to_compiled`"
 
 
 @cache
@@ -79,79 +82,6 @@ def robot_spec(robot: RobotModel) -> Any:
     module = engine_module()
     assert module is not None
     return robot.compiled_spec(module)
-
-
-class CompileContext:
-    """What a part's ``to_compiled(ctx)`` may use to build its C++ object.
-
-    Attributes:
-        engine: The extension module (``engine.controllers``, ``engine.stages``,
-            ``engine.loop``, ``engine.robot``).
-        experiment: The experiment being compiled.
-        dt: Control period T_s [s].
-        steps: N periods (N + 1 samples).
-        samples: N + 1.
-        sample_times: t_k = k T_s [s], shape (N + 1,).
-        stage_times: The RK4 stage times t_i, t_i + h/2, t_i + h of every substep [s],
-            shape (N·substeps, 3).
-    """
-
-    def __init__(self, engine: ModuleType, exp: Experiment) -> None:
-        self.engine = engine
-        self.experiment = exp
-        self.dt = float(exp.dt)
-        self.steps = exp.steps
-        self.samples = self.steps + 1
-        N, substeps = self.steps, exp.plant.substeps
-        # Times exactly as the Python loop computes them: t_k = k·T_s, t_i = t_k + i·h.
-        self.sample_times = np.arange(N + 1) * self.dt
-        h = self.dt / substeps
-        t_i = (self.sample_times[:N, None] + np.arange(substeps) * h).ravel()
-        self.stage_times = np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)
-        self._robots: dict[int, Any] = {}
-        self._after: list[Callable[[], None]] = []
-
-    def robot(self, model: RobotModel) -> Any:
-        """The compiled ``Robot`` of ``model`` (one per model object in this experiment)."""
-        key = id(model)
-        if key not in self._robots:
-            self._robots[key] = compile_part(model, self, "robot")
-        return self._robots[key]
-
-    def after_run(self, callback: Callable[[], None]) -> None:
-        """Call ``callback()`` once the compiled run has ended (e.g. to read back a count)."""
-        self._after.append(callback)
-
-    def run_finished(self) -> None:
-        """Call the :meth:`after_run` callbacks, in order (the compiled run has ended)."""
-        for callback in self._after:
-            callback()
-
-    def finite(self, values, shape: tuple, what: str) -> np.ndarray:
-        """``values`` as a C-contiguous float array of ``shape``, all finite.
-
-        Raises:
-            EngineInputError: The shape differs or a value is not finite (names ``what``).
-        """
-        out = np.asarray(values, dtype=float)
-        if out.shape != tuple(shape):
-            raise EngineInputError(f"{what} tabulated to shape {out.shape}, expected {shape}")
-        if not np.all(np.isfinite(out)):
-            k = int(np.argmax(~np.isfinite(out).reshape(len(out), -1).all(axis=1)))
-            raise EngineInputError(f"{what} is not finite at tabulated row {k}")
-        return np.ascontiguousarray(out)
-
-    def compile(self, part: Any, what: str) -> Any:
-        """``part.to_compiled(self)``; :class:`NotCompilable` naming ``what`` without one."""
-        return compile_part(part, self, what)
-
-
-def compile_part(part: Any, ctx: CompileContext, what: str) -> Any:
-    """``part.to_compiled(ctx)``, or :class:`NotCompilable` when the part has none."""
-    to_compiled = getattr(part, "to_compiled", None)
-    if to_compiled is None:
-        raise NotCompilable(f"{what} {type(part).__name__}", NO_TO_COMPILED)
-    return to_compiled(ctx)
 
 
 def _as_list(compiled: Any) -> list:
@@ -201,10 +131,13 @@ class Prepared:
     def run(self) -> Result:
         """Run the compiled loop; the same :class:`Result` as the Python engine."""
         start = time.perf_counter()
-        log = self.ctx.engine.loop.simulate(self.loop)
+        with LOOP_CLOCK.running(by_time=True):  # a hosted Python part publishes the period
+            log = self.ctx.engine.loop.simulate(self.loop)
         sim_wall = self.build_seconds + time.perf_counter() - start
         self.ctx.run_finished()
-        return _result(self.ctx, self.loop, log, sim_wall)
+        return build_result(
+            self.ctx.experiment, _run_log(self.ctx, self.loop, log, sim_wall), "compiled"
+        )
 
 
 def prepare(exp: Experiment, observer=None) -> Prepared | str:
@@ -283,44 +216,28 @@ def _stop(ctx: CompileContext, log: Any) -> Stop:
     return Stop(kind, float(s.t), joint, value, q)
 
 
-def _result(ctx: CompileContext, loop: Any, log: Any, sim_wall: float) -> Result:
+def _run_log(ctx: CompileContext, loop: Any, log: Any, sim_wall: float) -> RunLog:
+    """The compiled loop's ``Log`` and tables as the engines' one :class:`RunLog`."""
     exp = ctx.experiment
-    ctrl, dt, K = exp.controller, ctx.dt, log.last + 1  # samples 0 … last are kept
-    stop = _stop(ctx, log)
-    state_names = list(ctrl.state_norms()) if K > 0 else []
-    states_arr = np.array(log.states[:K])
-    meta = run_meta(exp)
-    meta["engine"] = "compiled"
-    tables = loop.tables
-    wall = exp.plant.wall
+    K, tables, wall = log.last + 1, loop.tables, exp.plant.wall  # samples 0 … last are kept
     stiffness = (
         np.asarray(wall.stiffness.sample(ctx.sample_times[:K]), float)
         if wall is not None
         else np.full(K, np.nan)
     )
-    return Result(
-        t=np.arange(K) * dt,
-        **{key: np.array(getattr(log, key)[:K]) for key in _LOGGED if key != "q"},
-        # The loop logs Pinocchio's q (nq); the result holds the joint angles θ (nv).
-        q=exp.plant.robot.joint_path(np.array(log.q[:K])),
-        x_d=np.array(tables.x_d[:K]),
-        dx_d=np.array(tables.dx_d[:K]),
-        f_d=np.array(tables.f_d[:K]),
+    return RunLog(
+        **{key: np.asarray(getattr(log, key)) for key in _LOGGED},
+        x_d=np.asarray(tables.x_d),
+        dx_d=np.asarray(tables.dx_d),
+        f_d=np.asarray(tables.f_d),
         stiffness=stiffness,
-        states={name: states_arr[:, i].copy() for i, name in enumerate(state_names)},
-        controller_seconds=np.array(log.controller_seconds[:K]),
-        stop=stop,
-        reason=stop_reason(stop, exp),
-        dt=dt,
-        controller=ctrl.name,
-        task_axes=exp.controller_robot.task_axes,
-        push_direction=np.asarray(exp.push_direction, float),
-        selection=exp.outer_loop.S,
-        sim_wall_s=sim_wall,
-        meta=meta,
-        tau_applied=np.array(log.tau_applied[:K]) if exp.actuator is not None else None,
-        f_friction=np.array(log.f_friction[:K]) if len(log.f_friction) else None,
-        push=np.array(log.push[:K]) if len(log.push) else None,
-        free_space=wall is None,
-        disturbances=disturbance_columns(exp, np.arange(K) * dt),
+        controller_seconds=np.asarray(log.controller_seconds),
+        states=np.asarray(log.states),
+        state_names=list(exp.controller.state_norms()) if K > 0 else [],
+        tau_applied=np.asarray(log.tau_applied) if exp.actuator is not None else None,
+        f_friction=np.asarray(log.f_friction) if len(log.f_friction) else None,
+        push=np.asarray(log.push) if len(log.push) else None,
+        last=K - 1,
+        stop=_stop(ctx, log),
+        wall_seconds=sim_wall,
     )

@@ -3,7 +3,9 @@
 Both engines take an :class:`Experiment`: :func:`~impedance_lab.simulation.simulator.simulate`
 (the Python loop, the readable specification) and
 :func:`~impedance_lab.simulation.compiled.simulate_compiled` (the compiled loop). Neither imports
-the other; :meth:`Experiment.run` picks one.
+the other, and this module imports neither: :func:`impedance_lab.simulation.engines.run` picks
+one, and :meth:`Experiment.run` calls it (the ``impedance_lab.simulation`` package installs
+it, see :data:`RUNNER`).
 """
 
 from __future__ import annotations
@@ -99,38 +101,18 @@ class Experiment:
         return round(self.duration / self.dt)
 
     def run(self, observer: Callable[[float, np.ndarray, float], None] | None = None) -> Result:
-        """Simulate on the chosen engine; see :func:`simulate` (the specification) and
-        :func:`~impedance_lab.simulation.compiled.simulate_compiled`.
+        """Simulate on the chosen engine: :func:`impedance_lab.simulation.engines.run`.
 
         ``result.meta["engine"]`` records which loop ran, and why Python when compiled was
         asked for but a part of the experiment has no ``to_compiled``.
         """
-        from .simulator import simulate
+        return RUNNER[0](self, observer)
 
-        if self.engine == "compiled":
-            from .compiled import prepare
 
-            prepared = prepare(self, observer)
-            if not isinstance(prepared, str):
-                return prepared.run()
-            self._check_memory("python")  # the Python loop's log needs more than the compiled
-            result = simulate(self, observer)
-            result.meta["engine"] = f"python ({prepared})"
-            return result
-        result = simulate(self, observer)
-        result.meta["engine"] = "python"
-        return result
-
-    def _check_memory(self, engine: str) -> None:
-        """Refuse (ConfigError on ``simulation.dt``) a run whose log cannot fit in memory on
-        ``engine`` (see :mod:`.budget`)."""
-        from ..exceptions import ConfigError
-        from .budget import memory_problem
-
-        robot = self.plant.robot
-        problem = memory_problem(self.steps, robot.nv, robot.n_task, engine, self.plant.substeps)
-        if problem is not None:
-            raise ConfigError([("simulation.dt", problem)])
+#: The engine-choosing ``run(experiment, observer)``, installed by
+#: :mod:`impedance_lab.simulation.engines` (imported with the ``impedance_lab.simulation``
+#: package, so always there): this module imports no engine.
+RUNNER: list[Callable[..., Result]] = []
 
 
 def applied_joint_friction(robot: RobotModel, friction: Any) -> dict[str, dict]:

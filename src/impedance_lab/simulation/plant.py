@@ -13,6 +13,7 @@ from ..robot.model import RobotModel
 
 if TYPE_CHECKING:
     from ..environment.disturbances import WrenchDisturbance
+    from .context import CompileContext
 
 __all__ = ["Contact", "JointFriction", "Plant"]
 
@@ -62,7 +63,7 @@ class JointFriction(NamedTuple):
     slip_speed: float
     sources: tuple[str, ...] = ()
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled engine's ``JointFriction`` law."""
         o = ctx.engine.stages.JointFrictionOptions()
         o.viscous = np.asarray(self.viscous, float)
@@ -209,7 +210,7 @@ class Plant:
             v = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
         return np.concatenate((q, v))
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled plant: this robot, the wall's contact law, the joint friction and the
         external wrenches."""
         contact = None if self.wall is None else ctx.compile(self.wall, "wall")

@@ -27,17 +27,21 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..plugin_guard import is_user_class
+from ..plugin_guard import LOOP_CLOCK, is_user_class
 from ..signals import Sample, Target
 from ..trajectories import DesiredMotion
-from .experiment import DivergenceLimits, Experiment, disturbance_columns, run_meta
+from .experiment import DivergenceLimits, Experiment
+from .log import RunLog, build_result
+from .plant import Contact
 from .result import Result
-from .stop import Stop, StopKind, stop_reason
+from .stop import Stop, StopKind
 
 __all__ = ["READ_ONLY_BUILTINS", "DivergenceLimits", "Experiment", "simulate"]
 
 #: Give a built-in controller read-only inputs too (a user's always gets them); for tests.
 READ_ONLY_BUILTINS = False
+
+Observer = Callable[[float, np.ndarray, float], None]
 
 
 def _may_be_singular(J: np.ndarray, limits: DivergenceLimits) -> bool:
@@ -53,177 +57,164 @@ def _may_be_singular(J: np.ndarray, limits: DivergenceLimits) -> bool:
     return det < limits.min_singular_value * fro ** (n - 1)
 
 
-def simulate(
-    exp: Experiment, observer: Callable[[float, np.ndarray, float], None] | None = None
-) -> Result:
-    """Run ``exp`` for N = T/T_s periods and return the log (status ``ok`` or ``diverged``).
+_freeze = np.ndarray.setflags  # _freeze(a, write=False): a controller's input is read-only
+
+
+class _Run:
+    """The state of one run of the Python loop: its parts, its log and the signals of the
+    current period (``loop.cpp``'s ``Run``, step for step)."""
+
+    def __init__(self, exp: Experiment, observer: Observer | None) -> None:
+        self.exp, self.observer = exp, observer
+        plant, robot = exp.plant, exp.controller_robot
+        self.plant, self.robot, self.ctrl, self.outer = plant, robot, exp.controller, exp.outer_loop
+        self.N, self.dt, self.limits = exp.steps, exp.dt, exp.limits
+        self.nq, self.n = plant.robot.nq, robot.n_task  # the state is the plant's (q, q̇)
+        self.lin = robot.translational_rows
+        self.d = np.asarray(exp.push_direction, float)
+        wall = plant.wall
+        self.rough = wall is not None and not wall.plain
+        self.normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
+        self.turning = self.outer.turning_rows is not None
+        self.stiffness = wall.stiffness if wall is not None else None
+        self.lower, self.upper = plant.robot.position_limits  # per coordinate of q, (nq,)
+        self.limited = plant.robot.bounded_coordinates  # continuous joints never bind
+        self.check_limits = self.limits.joint_limits and bool(self.limited.any())
+        self.read_only = READ_ONLY_BUILTINS or is_user_class(type(self.ctrl))  # ~2 %: users
+        self.log = RunLog.empty(
+            self.N + 1, self.nq, robot.nv, self.n,
+            applied=exp.actuator is not None, friction=self.rough, push=self.turning,
+        )  # fmt: skip
+        self.log.last = self.N
+        self.y = np.concatenate([np.asarray(exp.q0, float), np.asarray(exp.dq0, float)])
+        exp.sensor.reset()
+        if exp.actuator is not None:
+            exp.actuator.reset()
+
+    def stop(self, stop: Stop, last: int) -> bool:
+        """End the run with ``stop``, keeping samples 0 … ``last``; False (for the loop)."""
+        self.log.stop, self.log.last = stop, last
+        return False
+
+    # 1. measure: the contact force, the sensor's reading, the task kinematics; False when J
+    # is near-singular (the run stops before this sample is logged).
+    def measure(self, k: int, t: float) -> bool:
+        if self.read_only:
+            _freeze(self.y, write=False)  # the plant's state: q and q̇ below are read-only views
+        q, dq = self.y[: self.nq], self.y[self.nq :]
+        self.contact: Contact = self.plant.contact(t, q, dq)
+        f_world = self.exp.sensor.measure(self.contact.force_on_environment)
+        f_task = np.zeros(self.n)
+        f_task[: len(self.lin)] = f_world[self.lin]  # [N], (n,)
+        kin = self.robot.kinematics(q, dq)
+        if self.read_only:
+            for a in (*kin, f_task):  # fresh arrays: read-only for the controller and the log
+                _freeze(a, write=False)
+        bound = self.limits.min_singular_value
+        if bound > 0.0 and _may_be_singular(kin.jacobian, self.limits):
+            sigma_min = float(np.linalg.svd(kin.jacobian, compute_uv=False)[-1])
+            if sigma_min < bound:
+                return self.stop(Stop(StopKind.singular, t, None, sigma_min, q.copy()), k - 1)
+        self.sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
+        return True
+
+    # 2–3. control: the outer loop's target (eqs. 4–7), the controller's τ, the actuators.
+    def control(self, k: int, t: float) -> None:
+        sample, outer, log = self.sample, self.outer, self.log
+        desired = self.exp.position_profile(t)
+        if self.read_only:  # read-only views: the profile's own arrays stay as they are
+            desired = DesiredMotion(
+                desired.position.view(), desired.velocity.view(), desired.acceleration.view()
+            )
+        self.desired, self.f_d = desired, self.exp.force_profile(t)
+        if self.turning:  # a curved surface: S and the push direction from the local normal
+            self.d = outer.turn(self.contact.normal)  # n(p) at the tool, from the plant
+            log.push[k] = self.d  # type: ignore[index]
+        if k == 0:
+            outer.reset(sample.x, sample.dx)
+        target: Target = outer.step(sample, desired, self.f_d * self.d)
+        if self.read_only:  # x_t, ẋ_t, S: the outer loop's, never written in place
+            for a in target:
+                _freeze(a, write=False)
+        if k == 0:
+            self.ctrl.reset(sample, target)
+        self.target = target
+        c0 = time.perf_counter()
+        self.tau = self.ctrl.compute(sample, target)
+        log.controller_seconds[k] = time.perf_counter() - c0
+        actuator = self.exp.actuator
+        self.tau_applied = actuator.apply(self.tau) if actuator is not None else self.tau
+
+    # 3. record: row k of the log.
+    def record(self, k: int, t: float) -> None:
+        log, sample, desired, target, contact = (
+            self.log, self.sample, self.desired, self.target, self.contact
+        )  # fmt: skip
+        log.q[k], log.dq[k], log.tau[k] = sample.q, sample.dq, self.tau
+        log.x[k], log.dx[k] = sample.x, sample.dx
+        log.x_d[k], log.dx_d[k] = desired.position, desired.velocity
+        log.x_t[k], log.dx_t[k] = target.x, target.dx
+        log.f_measured[k] = sample.force
+        log.f_e[k], log.f_d[k] = contact.normal_force, self.f_d
+        log.stiffness[k] = self.stiffness(t) if self.stiffness is not None else float("nan")
+        log.record_states(k, self.ctrl.state_norms())
+        if log.tau_applied is not None:
+            log.tau_applied[k] = self.tau_applied
+        if log.f_friction is not None:  # a rough surface: the tangential part of the force
+            normal = contact.normal if self.turning and contact.normal is not None else self.normal
+            f_env = contact.force_on_environment
+            log.f_friction[k] = float(np.linalg.norm(f_env + contact.normal_force * normal))
+        if self.observer is not None:
+            self.observer(t, sample.q, contact.normal_force)
+
+    # 4. advance: the plant over T_s (RK4, τ held) and the divergence checks; False when the
+    # run stops. One reduction per check: a NaN fails every comparison, so
+    # "not (x <= bound)" catches both a non-finite value and an exceeded bound.
+    def advance(self, k: int, t: float) -> bool:
+        tau, nq, limits = self.tau, self.nq, self.limits
+        if not float(np.abs(tau).max()) <= limits.max_torque:
+            if not np.all(np.isfinite(tau)):
+                return self.stop(Stop(StopKind.torque_nonfinite, t), k)
+            j = int(np.argmax(np.abs(tau)))
+            return self.stop(Stop(StopKind.torque_bound, t, j, float(tau[j])), k)
+        y = self.y = self.plant.step(t, self.y, self.tau_applied, self.dt)
+        speed = float(np.abs(y).max() if not np.isfinite(y[:nq].sum()) else np.abs(y[nq:]).max())
+        if not speed <= limits.max_joint_speed:
+            if not np.all(np.isfinite(y)):
+                return self.stop(Stop(StopKind.state_nonfinite, t), k)
+            j = int(np.argmax(np.abs(y[nq:])))
+            return self.stop(Stop(StopKind.speed_bound, t, j, float(y[nq + j])), k)
+        if self.check_limits:
+            q_next = y[:nq]
+            out = self.limited & ((q_next < self.lower - 1e-9) | (q_next > self.upper + 1e-9))
+            if out.any():
+                i = int(np.argmax(out))  # a coordinate of q; the stop names its joint
+                j = self.plant.robot.joint_of_coordinate(i)
+                return self.stop(
+                    Stop(StopKind.joint_limit, t, j, float(q_next[i]), q_next.copy()), k
+                )
+        return True
+
+
+def simulate(exp: Experiment, observer: Observer | None = None) -> Result:
+    """Run ``exp`` for N = T/T_s periods and return the log (status ``ok`` or ``diverged``):
+    every period k, measure, control, record, advance (``_core/src/loop.cpp``, step for step).
 
     Args:
         exp: The experiment.
         observer: Called as ``observer(t, q, f_e)`` after each sample (e.g. a live viewer).
     """
-    plant, robot, ctrl, outer = exp.plant, exp.controller_robot, exp.controller, exp.outer_loop
-    N, dt = exp.steps, exp.dt
-    nv, nq, n = robot.nv, plant.robot.nq, robot.n_task  # the state is the plant's (q, q̇)
-    lin = robot.translational_rows
-    nl = len(lin)
-    d = np.asarray(exp.push_direction, float)
-    limits = exp.limits
-    exp.sensor.reset()
-    actuator = exp.actuator
-    if actuator is not None:
-        actuator.reset()
-    applied_log: list[np.ndarray] = []
-    friction_log: list[float] = []
-    wall = plant.wall
-    rough = wall is not None and not wall.plain
-    normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
-    turning = outer.turning_rows is not None
-    push_log: list[np.ndarray] = []
-    lower, upper = plant.robot.position_limits  # per coordinate of q, (nq,)
-    limited = plant.robot.bounded_coordinates  # continuous joints never bind
-    check_limits = limits.joint_limits and bool(limited.any())
-
-    # One list per signal, appended each sample (cheap) and stacked once at the end.
-    keys = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured")
-    log: dict[str, list] = {key: [] for key in keys}
-    f_e_log: list[float] = []
-    f_d_log: list[float] = []
-    k_log: list[float] = []
-    ctrl_s: list[float] = []
-    state_log: list[dict[str, float]] = []
-    append = {key: log[key].append for key in keys}
-
-    y = np.concatenate([np.asarray(exp.q0, float), np.asarray(exp.dq0, float)])
-    freeze = np.ndarray.setflags  # freeze(a, write=False): a controller's input is read-only
-    read_only = READ_ONLY_BUILTINS or is_user_class(type(ctrl))  # ~2 % of a period: users only
-    stop, last = Stop(), N
-    stiffness = plant.wall.stiffness if plant.wall is not None else None
-    perf = time.perf_counter
-    wall_start = perf()
-    for k in range(N + 1):
-        t = k * dt
-        if read_only:
-            freeze(y, write=False)  # the plant's state: q and q̇ below are read-only views
-        q, dq = y[:nq], y[nq:]
-        contact = plant.contact(t, q, dq)
-        f_meas_world = exp.sensor.measure(contact.force_on_environment)
-        f_task = np.zeros(n)
-        f_task[:nl] = f_meas_world[lin]  # [N], (n,)
-        kin = robot.kinematics(q, dq)
-        if read_only:
-            for a in (*kin, f_task):  # fresh arrays: read-only for the controller and the log
-                freeze(a, write=False)
-        if limits.min_singular_value > 0.0 and _may_be_singular(kin.jacobian, limits):
-            sigma_min = float(np.linalg.svd(kin.jacobian, compute_uv=False)[-1])
-            if sigma_min < limits.min_singular_value:
-                stop, last = Stop(StopKind.singular, t, None, sigma_min, q.copy()), k - 1
+    run, N, dt = _Run(exp, observer), exp.steps, exp.dt
+    start = time.perf_counter()
+    with LOOP_CLOCK.running():
+        for k in range(N + 1):
+            t = k * dt
+            LOOP_CLOCK.k, LOOP_CLOCK.t = k, t  # what a user plug-in's failure message names
+            if not run.measure(k, t):
                 break
-        sample = Sample(t, q, dq, kin.position, kin.velocity, f_task, kin)
-        desired = exp.position_profile(t)
-        if read_only:  # read-only views: the profile's own arrays stay as they are
-            desired = DesiredMotion(
-                desired.position.view(), desired.velocity.view(), desired.acceleration.view()
-            )
-        f_d = exp.force_profile(t)
-        if turning:  # a curved surface: S and the push direction from the local normal
-            d = outer.turn(contact.normal)  # n(p) at the tool, from the plant's contact
-            push_log.append(d)
-        if k == 0:
-            outer.reset(kin.position, kin.velocity)
-        target: Target = outer.step(sample, desired, f_d * d)
-        if read_only:  # x_t, ẋ_t, S: the outer loop's, never written in place; x_d …: views
-            for a in target:
-                freeze(a, write=False)
-        if k == 0:
-            ctrl.reset(sample, target)
-        c0 = perf()
-        tau = ctrl.compute(sample, target)
-        ctrl_s.append(perf() - c0)
-        tau_applied = actuator.apply(tau) if actuator is not None else tau  # [N·m], (nv,)
-        applied_log.append(tau_applied)
-        if rough:
-            f_env = contact.force_on_environment
-            if turning:
-                normal = contact.normal
-            friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
-
-        append["q"](q), append["dq"](dq), append["tau"](tau)
-        append["x"](kin.position), append["dx"](kin.velocity)
-        append["x_d"](desired.position), append["dx_d"](desired.velocity)
-        append["x_t"](target.x), append["dx_t"](target.dx)
-        append["f_measured"](f_task)
-        f_e_log.append(contact.normal_force)
-        f_d_log.append(f_d)
-        k_log.append(stiffness(t) if stiffness is not None else float("nan"))
-        state_log.append(ctrl.state_norms())
-        if observer is not None:
-            observer(t, q, contact.normal_force)
-
-        if k == N:
-            break
-        # One reduction per check: a NaN fails every comparison, so "not (x <= bound)"
-        # catches both a non-finite value and an exceeded bound.
-        peak = float(np.abs(tau).max())
-        if not peak <= limits.max_torque:
-            last = k
-            if not np.all(np.isfinite(tau)):
-                stop = Stop(StopKind.torque_nonfinite, t)
-            else:
-                j = int(np.argmax(np.abs(tau)))
-                stop = Stop(StopKind.torque_bound, t, j, float(tau[j]))
-            break
-        y = plant.step(t, y, tau_applied, dt)
-        speed = float(np.abs(y).max() if not np.isfinite(y[:nq].sum()) else np.abs(y[nq:]).max())
-        if not speed <= limits.max_joint_speed:
-            last = k
-            if not np.all(np.isfinite(y)):
-                stop = Stop(StopKind.state_nonfinite, t)
-            else:
-                j = int(np.argmax(np.abs(y[nq:])))
-                stop = Stop(StopKind.speed_bound, t, j, float(y[nq + j]))
-            break
-        if check_limits:
-            q_next = y[:nq]
-            out = limited & ((q_next < lower - 1e-9) | (q_next > upper + 1e-9))
-            if out.any():
-                i = int(np.argmax(out))  # a coordinate of q; the stop names its joint
-                j = plant.robot.joint_of_coordinate(i)
-                stop, last = Stop(StopKind.joint_limit, t, j, float(q_next[i]), q_next.copy()), k
+            run.control(k, t)
+            run.record(k, t)
+            if k == N or not run.advance(k, t):
                 break
-    sim_wall = perf() - wall_start
-
-    K = max(last, -1) + 1  # samples 0 … last are kept
-
-    def stack(values: list, width: int) -> np.ndarray:
-        return np.array(values[:K], dtype=float).reshape(K, width)
-
-    widths = {"q": nq, "dq": nv, "tau": nv, "f_measured": n}
-    state_names = list(state_log[0]) if state_log else []
-    meta = run_meta(exp)
-    t_samples = np.arange(K) * dt
-    return Result(
-        t=t_samples,
-        **{key: stack(log[key], widths.get(key, n)) for key in keys if key != "q"},
-        # The log holds Pinocchio's q (nq); the result the joint angles θ (nv, see RobotModel).
-        q=plant.robot.joint_path(stack(log["q"], nq)),
-        f_e=np.array(f_e_log[:K], dtype=float),
-        f_d=np.array(f_d_log[:K], dtype=float),
-        stiffness=np.array(k_log[:K], dtype=float),
-        states={name: np.array([row[name] for row in state_log[:K]]) for name in state_names},
-        controller_seconds=np.array(ctrl_s[:K], dtype=float),
-        stop=stop,
-        reason=stop_reason(stop, exp),
-        dt=dt,
-        controller=ctrl.name,
-        task_axes=robot.task_axes,
-        push_direction=np.asarray(exp.push_direction, float),
-        selection=outer.initial_selection if turning else outer.S,
-        sim_wall_s=sim_wall,
-        meta=meta,
-        tau_applied=stack(applied_log, nv) if actuator is not None else None,
-        f_friction=np.array(friction_log[:K], dtype=float) if rough else None,
-        push=stack(push_log, n) if turning else None,
-        free_space=wall is None,
-        disturbances=disturbance_columns(exp, t_samples),
-    )
+    run.log.wall_seconds = time.perf_counter() - start
+    return build_result(exp, run.log, "python")

@@ -10,12 +10,16 @@ from __future__ import annotations
 
 import abc
 import math
-from typing import Any, ClassVar, NamedTuple
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
 
 import numpy as np
 from pydantic import BaseModel
 
+from ..contract import SIZE, TIMES, VECTOR, Contract, motion, number, vector
 from ..plugins import BuildContext, PluginConfig
+
+if TYPE_CHECKING:
+    from ..simulation.context import CompileContext
 
 __all__ = ["DesiredMotion", "ForceProfile", "PositionProfile", "cycloid", "cycloid_array"]
 
@@ -64,6 +68,14 @@ class PositionProfile(abc.ABC):
     """x_d(t) in task coordinates; a plug-in sets ``Config`` and ``from_config``."""
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        "robot.n_task",
+        {"__call__": motion("a DesiredMotion(position, velocity, acceleration) "
+                            "[m | rad, /s, /s²], each " + VECTOR, SIZE),
+         "sample": motion("a DesiredMotion of arrays of shape (len(times), {size}), finite",
+                          TIMES, SIZE)},
+    )  # fmt: skip
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> PositionProfile:
@@ -87,7 +99,7 @@ class PositionProfile(abc.ABC):
             np.array([r.acceleration for r in rows], dtype=float),
         )
 
-    def to_compiled(self, ctx: Any) -> DesiredMotion:
+    def to_compiled(self, ctx: CompileContext) -> DesiredMotion:
         """x_d, ẋ_d, ẍ_d tabulated at the samples for the compiled engine, each (N + 1, n),
         through :meth:`sample` (so any profile compiles)."""
         return self.sample(ctx.sample_times)
@@ -97,6 +109,12 @@ class ForceProfile(abc.ABC):
     """f_d(t): desired normal contact force [N]; a plug-in sets ``Config`` and ``from_config``."""
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        3,
+        {"__call__": number("f_d [N]: one finite real number"),
+         "sample": vector("", TIMES, words="f_d [N]: a float array shaped like times, finite")},
+    )  # fmt: skip
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> ForceProfile:
@@ -111,6 +129,6 @@ class ForceProfile(abc.ABC):
         """f_d at many times [s] at once [N], shape (len(times),) (default: one call each)."""
         return np.array([float(self(t)) for t in np.asarray(times, float).tolist()])
 
-    def to_compiled(self, ctx: Any) -> np.ndarray:
+    def to_compiled(self, ctx: CompileContext) -> np.ndarray:
         """f_d tabulated at the samples for the compiled engine [N], (N + 1,)."""
         return self.sample(ctx.sample_times)

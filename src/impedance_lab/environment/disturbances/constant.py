@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .profile import WrenchProfile
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["ConstantWrench"]
 
@@ -40,7 +43,7 @@ class ConstantWrench(WrenchProfile):
         t = np.asarray(times, float)
         return np.broadcast_to(self.value, t.shape + (3,)).copy()
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/profiles/constant_wrench.cpp``)."""
         o = ctx.engine.stages.ConstantWrenchOptions()
         o.value = self.value

@@ -11,12 +11,16 @@ K_e(t) is.
 from __future__ import annotations
 
 import abc
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel
 
+from ...contract import TIMES, Contract, vector
 from ...plugins import BuildContext, PluginConfig
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["WrenchProfile"]
 
@@ -25,6 +29,13 @@ class WrenchProfile(abc.ABC):
     """w(t): a force [N] or a torque [N·m] in world axes, shape (3,)."""
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        3,
+        {"__call__": vector("a force [N] or torque [N·m] in world axes"),
+         "sample": vector("", TIMES, 3,
+                          words="a float array of shape (len(times), 3) [N | N·m], finite")},
+    )  # fmt: skip
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> WrenchProfile:
@@ -45,7 +56,7 @@ class WrenchProfile(abc.ABC):
         rows = [np.asarray(self(v), float) for v in t.ravel().tolist()]
         return np.array(rows, dtype=float).reshape(t.shape + (3,))
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled ``TabulatedWrench``: w at the RK4 stage times t_i, t_i + h/2, t_i + h,
         shape (N·substeps, 9) (the three stages' x, y, z side by side), through
         :meth:`sample` (so any profile compiles)."""

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
 from .profile import WrenchProfile
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["SineWrench"]
 
@@ -73,7 +76,7 @@ class SineWrench(WrenchProfile):
         s = np.where(t >= self.start, np.sin(self._omega * t + self.phase), 0.0)
         return s[..., None] * self.amplitude
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/profiles/sine_wrench.cpp``), with this ω = 2πf."""
         o = ctx.engine.stages.SineWrenchOptions()
         o.amplitude, o.omega, o.phase, o.start = self.amplitude, self._omega, self.phase, self.start

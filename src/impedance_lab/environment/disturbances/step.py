@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .profile import WrenchProfile
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["StepWrench"]
 
@@ -52,7 +55,7 @@ class StepWrench(WrenchProfile):
         on = (t >= self.start) & (t < self.end)
         return np.where(on[..., None], self.value, 0.0)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/profiles/step_wrench.cpp``)."""
         o = ctx.engine.stages.StepWrenchOptions()
         o.value, o.start, o.end = self.value, self.start, self.end

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .profile import WrenchProfile
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["TabulatedWrench"]
 
@@ -61,7 +64,7 @@ class TabulatedWrench(WrenchProfile):
         t = np.asarray(times, float)
         return np.stack([np.interp(t, self.times, self.values[:, i]) for i in range(3)], axis=-1)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ law (``_core/src/profiles/table_wrench.cpp``: numpy.interp per axis)."""
         o = ctx.engine.stages.TableWrenchOptions()
         o.times = self.times

@@ -6,12 +6,15 @@ controller learns of the disturbance only through the motion it causes.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 
 from .profile import WrenchProfile
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["WrenchDisturbance"]
 
@@ -66,7 +69,7 @@ class WrenchDisturbance:
         J6 = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)  # (6, nv)
         return J6.T @ self.wrench(t)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled ``FrameWrench`` law with the compiled f(t) and m(t) profiles."""
         o = ctx.engine.stages.FrameWrenchOptions()
         o.frame = self.frame_id

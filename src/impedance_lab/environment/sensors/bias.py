@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["Bias"]
 
@@ -40,7 +43,7 @@ class Bias(ForceSensorModel):
     def measure(self, force: np.ndarray) -> np.ndarray:
         return force + self.value
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: f + b."""
         o = ctx.engine.stages.BiasOptions()
         o.value = np.broadcast_to(self.value, (3,)).astype(float)

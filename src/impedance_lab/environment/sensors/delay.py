@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
@@ -10,6 +10,9 @@ from pydantic import Field
 from ...delay_line import DelayLine
 from ...plugins import PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["Delay"]
 
@@ -39,7 +42,7 @@ class Delay(ForceSensorModel):
     def measure(self, force: np.ndarray) -> np.ndarray:
         return self._delay.push(force)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: the reading of ``samples`` periods ago."""
         o = ctx.engine.stages.SensorDelayOptions()
         o.samples = self.samples

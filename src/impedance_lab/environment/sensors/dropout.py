@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["Dropout"]
 
@@ -55,7 +58,7 @@ class Dropout(ForceSensorModel):
             self.lost += 1
         return self._last.copy()
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage with this stage's uniform draws for the run; after the run
         :attr:`lost` holds the compiled stage's count."""
         o = ctx.engine.stages.DropoutOptions()

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["ForceSensor", "GaussianSensor"]
 
@@ -55,7 +58,7 @@ class GaussianSensor(ForceSensorModel):
             return force
         return force + self._rng.normal(0.0, self.noise_std, size=force.shape)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage, with this stage's draws for the run tabulated (the same seeded
         generator, the same order as :meth:`measure` makes them)."""
         o = ctx.engine.stages.GaussianNoiseOptions()

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["LowPass"]
 
@@ -64,7 +67,7 @@ class LowPass(ForceSensorModel):
         self._u = np.array(force, float)
         return self._y.copy()
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage with this filter's pole a = exp(−T_s/τ)."""
         o = ctx.engine.stages.LowPassOptions()
         o.a = self.a

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["Quantization"]
 
@@ -34,7 +37,7 @@ class Quantization(ForceSensorModel):
     def measure(self, force: np.ndarray) -> np.ndarray:
         return self.step * np.round(np.asarray(force, float) / self.step)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: q round(f / q), half to even."""
         o = ctx.engine.stages.QuantizationOptions()
         o.step = self.step

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
 from .sensor import ForceSensorModel
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["Saturation"]
 
@@ -34,7 +37,7 @@ class Saturation(ForceSensorModel):
     def measure(self, force: np.ndarray) -> np.ndarray:
         return np.clip(np.asarray(force, float), -self.limit, self.limit)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The C++ stage: f clipped to ±limit."""
         o = ctx.engine.stages.SensorSaturationOptions()
         o.limit = self.limit

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import abc
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel
 
+from ...contract import Contract, any_value, vector
 from ...plugins import BuildContext, PluginConfig
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["ForceSensorModel", "SensorChain"]
 
@@ -21,6 +25,11 @@ class ForceSensorModel(abc.ABC):
     """
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        3,
+        {"measure": vector("a force reading [N]"), "reset": any_value(), "describe": any_value()},
+    )
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> ForceSensorModel:
@@ -62,6 +71,6 @@ class SensorChain(ForceSensorModel):
     def describe(self) -> str:
         return " -> ".join(stage.describe() for stage in self.stages)
 
-    def to_compiled(self, ctx: Any) -> list:
+    def to_compiled(self, ctx: CompileContext) -> list:
         """The compiled stages, in order (each stage's own ``to_compiled``)."""
         return [ctx.compile(stage, "stage") for stage in self.stages]

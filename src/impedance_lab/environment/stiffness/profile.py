@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import abc
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, Field
 
+from ...contract import TIMES, Contract, number, vector
 from ...plugins import BuildContext, PluginConfig
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["ScaledStiffness", "StiffnessConfig", "StiffnessProfile"]
 
@@ -27,6 +31,12 @@ class StiffnessProfile(abc.ABC):
     """
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        3,
+        {"__call__": number("K_e [N/m]: one finite real number"),
+         "sample": vector("", TIMES, words="K_e [N/m]: a float array shaped like times, finite")},
+    )  # fmt: skip
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> StiffnessProfile:
@@ -53,7 +63,7 @@ class StiffnessProfile(abc.ABC):
         t = np.asarray(times, float)
         return np.array([float(self(v)) for v in t.ravel().tolist()]).reshape(t.shape)
 
-    def to_compiled(self, ctx: Any) -> tuple[np.ndarray, np.ndarray]:
+    def to_compiled(self, ctx: CompileContext) -> tuple[np.ndarray, np.ndarray]:
         """K_e(t) tabulated for the compiled engine [N/m]: at the samples (N + 1,) and at the
         RK4 stage times (N·substeps, 3), through :meth:`sample` (so any profile compiles)."""
         at_samples = ctx.finite(

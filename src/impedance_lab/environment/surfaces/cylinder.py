@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
@@ -10,6 +10,9 @@ from pydantic import Field
 from ...plugins import BuildContext, PluginConfig
 from ..wall import unit_direction
 from .surface import Surface
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["CylinderSurface"]
 
@@ -81,7 +84,7 @@ class CylinderSurface(Surface):
         norm = float(np.sqrt(r @ r))
         return norm - self.radius, (r / norm if norm != 0.0 else self._side)
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled ``CylinderContact`` law (K_e(t) tabulated at samples and stages)."""
         o = self._contact_options(ctx.engine.stages.CylinderContactOptions(), ctx)
         o.point, o.axis, o.radius, o.side = self.axis_point, self.axis, self.radius, self._side

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
@@ -10,6 +10,9 @@ from pydantic import Field
 from ...plugins import BuildContext, PluginConfig
 from ..wall import Wall, unit_direction
 from .surface import Surface
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["PlaneSurface"]
 
@@ -63,5 +66,5 @@ class PlaneSurface(Surface):
             self._point, self.normal, stiffness, damping, friction=friction, slip_speed=slip_speed
         )
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         raise NotImplementedError("a plane surface is simulated as its Wall (with_contact)")

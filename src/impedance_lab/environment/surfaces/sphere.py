@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
 from .surface import Surface
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["SphereSurface"]
 
@@ -66,7 +69,7 @@ class SphereSurface(Surface):
         norm = float(np.sqrt(r @ r))
         return norm - self.radius, (r / norm if norm != 0.0 else np.array([0.0, 0.0, 1.0]))
 
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """The compiled ``SphereContact`` law (K_e(t) tabulated at samples and stages)."""
         o = self._contact_options(ctx.engine.stages.SphereContactOptions(), ctx)
         o.center, o.radius = self.center, self.radius

@@ -19,14 +19,18 @@ from __future__ import annotations
 
 import abc
 import copy
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel
 
+from ...contract import Contract, any_value, number, vector
 from ...plugins import BuildContext, PluginConfig
 from ..stiffness.profile import StiffnessProfile
 from ..wall import regularized_friction
+
+if TYPE_CHECKING:
+    from ...simulation.context import CompileContext
 
 __all__ = ["Surface"]
 
@@ -45,6 +49,13 @@ class Surface(abc.ABC):
     """
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: Its hooks and what each returns (read by the plug-in guard).
+    contract: ClassVar[Contract] = Contract(
+        3,
+        {"signed_distance": number("s(p) [m]: one finite real number"),
+         "normal_at": vector("the unit outward normal n(p) [-]"),
+         "distance_and_normal": any_value("(s(p) [m], n(p) [-])")},
+    )  # fmt: skip
     plain: ClassVar[bool] = False
     turning: ClassVar[bool] = True
 
@@ -136,7 +147,7 @@ class Surface(abc.ABC):
         return -self.force_on_robot(t, position, velocity)
 
     # ---------------------------------------------------------------- compiled
-    def _contact_options(self, options: Any, ctx: Any) -> Any:
+    def _contact_options(self, options: Any, ctx: CompileContext) -> Any:
         """Fill the contact-law fields every curved law shares (K_e tables, B_e, μ, v_s).
 
         Raises:
@@ -163,5 +174,5 @@ class Surface(abc.ABC):
         return options
 
     @abc.abstractmethod
-    def to_compiled(self, ctx: Any) -> Any:
+    def to_compiled(self, ctx: CompileContext) -> Any:
         """This surface's compiled contact law."""
