@@ -1,4 +1,9 @@
-"""Regenerate tests/data/golden_metrics.json from the shipped configs (after a deliberate change)."""
+"""Regenerate tests/data/golden_metrics.json from the shipped configs (after a deliberate change).
+
+``python tests/make_golden.py`` records both engines: ``configs`` (the Python engine, the
+specification) and ``compiled`` (the default engine). ``--compiled`` re-records the compiled
+rows only, keeping every Python row as it is (e.g. on a new platform for the compiled engine).
+"""
 
 from __future__ import annotations
 
@@ -53,20 +58,24 @@ def shipped_configs(root: Path) -> list[Path]:
     return [p for p in config_files(root) if not p.name.startswith("_")]
 
 
-def golden(root: Path) -> dict:
+def golden(root: Path, engine: str = "python") -> dict:
+    """The recorded metrics of every shipped config run on ``engine``, by config name."""
     out = {}
     for path in shipped_configs(root):
-        m = run_config(path, ["simulation.engine=python"]).metrics.as_dict()
+        m = run_config(path, [f"simulation.engine={engine}"]).metrics.as_dict()
         out[config_name(path, root)] = recorded(m)
     return out
 
 
 if __name__ == "__main__":
     here = Path(__file__).resolve().parent
-    data = {
-        "versions": {"numpy": numpy.__version__, "pin": pinocchio.__version__},
-        "platform": platform_key(),
-        "configs": golden(here.parent / "configs"),
-    }
-    (here / "data" / "golden_metrics.json").write_text(json.dumps(data, indent=1) + "\n")
-    print(f"wrote {len(data['configs'])} configs", file=sys.stderr)
+    target = here / "data" / "golden_metrics.json"
+    compiled_only = "--compiled" in sys.argv[1:]
+    data = json.loads(target.read_text()) if compiled_only else {}
+    data["versions"] = {"numpy": numpy.__version__, "pin": pinocchio.__version__}
+    data["platform"] = platform_key()
+    if not compiled_only:
+        data["configs"] = golden(here.parent / "configs")
+    data["compiled"] = golden(here.parent / "configs", "compiled")
+    target.write_text(json.dumps(data, indent=1) + "\n")
+    print(f"wrote {len(data['configs'])} + {len(data['compiled'])} rows", file=sys.stderr)
