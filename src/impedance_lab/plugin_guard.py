@@ -117,9 +117,9 @@ class GuardInfo:
 class LoopClock(threading.local):
     """The period the simulation loop of this thread is at, published by the loop itself.
 
-    The Python loop sets ``k`` and ``t`` every period (:func:`~impedance_lab.simulation.
-    simulator.simulate`); the compiled loop's host of a Python controller sets ``t`` at each
-    call (the C++ loop's sample time, ``by_time`` True); outside a loop both are None.
+    The Python loop (:func:`~impedance_lab.simulation.simulator.simulate`) sets ``k`` and
+    ``t`` every period; the compiled loop's host of a Python controller sets them at each call
+    (from the C++ loop's sample time; ``by_time`` True); outside a loop both are None.
 
     Attributes:
         k: The control step k (None outside a loop).
