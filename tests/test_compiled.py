@@ -1064,4 +1064,14 @@ def test_the_engine_stubs_are_what_stubgen_makes_of_the_built_engine(tmp_path):
     assert sorted(made) == sorted(kept)
     for name, text in kept.items():
         diff = list(difflib.unified_diff(text.splitlines(), made[name].splitlines(), lineterm=""))
-        assert not diff, f"_engine/{name} drifted from stubgen's output:\n" + "\n".join(diff[:12])
+        lines = [d for d in diff[2:] if d[:1] in "+-"]
+        hint = (
+            "the built engine lacks what the stubs declare: it was built from older sources, "
+            "rebuild it (pip install -e . --no-build-isolation)"
+            if lines and all(d.startswith("-") for d in lines)
+            else "regenerate the stubs: python -m nanobind.stubgen -m impedance_lab._engine -r "
+            "-O src/impedance_lab"
+        )
+        assert not diff, f"_engine/{name} differs from stubgen's output ({hint}):\n" + "\n".join(
+            diff[:12]
+        )
