@@ -1,13 +1,15 @@
 """The log of one run, and the one builder that turns it into a :class:`~.result.Result`.
 
-Both engines fill a :class:`RunLog`: the Python loop (:mod:`.simulator`) row by row as it runs,
-the compiled loop (:mod:`.compiled`) from the C++ ``Log`` and its tables once it has run. Then
+Both engines fill a :class:`RunLog`: the Python loop (:mod:`.simulator`) from the row it keeps
+per sample, the compiled loop (:mod:`.compiled`) from the C++ ``Log`` and its tables once it has
+run. Then
 :func:`build_result` makes the :class:`~.result.Result` of either, the same way: the same
 fields, the same run meta, the same joint-angle conversion, the same disturbance columns.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,7 +18,7 @@ from .experiment import Experiment, disturbance_columns, run_meta
 from .result import Result
 from .stop import Stop, stop_reason
 
-__all__ = ["RunLog", "build_result"]
+__all__ = ["ROW", "RunLog", "build_result"]
 
 #: The (rows, width) signals of a log, and the width each has: the plant's nq or nv, or n.
 _WIDE = ("q", "dq", "tau", "x", "dx", "x_d", "dx_d", "x_t", "dx_t", "f_measured")
@@ -68,36 +70,49 @@ class RunLog:
     wall_seconds: float = 0.0
 
     @classmethod
-    def empty(
-        cls, samples: int, nq: int, nv: int, n: int, *, applied: bool, friction: bool, push: bool
+    def from_rows(
+        cls, rows: list[tuple], nq: int, nv: int, n: int, state_names: list[str]
     ) -> RunLog:
-        """A log of ``samples`` rows, to be filled (the states' columns come with row 0)."""
+        """The log of the samples ``rows``, one tuple per sample in the order of :data:`ROW`
+        (the Python loop appends one each period: one append is cheaper than a row write per
+        signal); an optional signal's entries are None when the run has none."""
+        K = len(rows)
+        columns = list(zip(*rows, strict=True)) if rows else [()] * len(ROW)
+        col = dict(zip(ROW, columns, strict=True))
+        widths = {"q": nq, "dq": nv, "tau": nv, "tau_applied": nv}
 
-        def task() -> np.ndarray:
-            return np.empty((samples, n))
+        def stack(name: str) -> np.ndarray:
+            return np.array(col[name], dtype=float).reshape(K, widths.get(name, n))
 
+        def flat(name: str) -> np.ndarray:
+            return np.array(col[name], dtype=float)
+
+        def optional(name: str, values: Callable[[str], np.ndarray]) -> np.ndarray | None:
+            return None if K and col[name][0] is None else values(name) if K else None
+
+        norms = col["states"]
         return cls(
-            q=np.empty((samples, nq)),
-            dq=np.empty((samples, nv)),
-            tau=np.empty((samples, nv)),
-            x=task(), dx=task(), x_d=task(), dx_d=task(), x_t=task(), dx_t=task(),
-            f_measured=task(),
-            f_e=np.empty(samples),
-            f_d=np.empty(samples),
-            stiffness=np.empty(samples),
-            controller_seconds=np.empty(samples),
-            states=np.empty((samples, 0)),
-            tau_applied=np.empty((samples, nv)) if applied else None,
-            f_friction=np.empty(samples) if friction else None,
-            push=np.empty((samples, n)) if push else None,
+            q=stack("q"), dq=stack("dq"), tau=stack("tau"), x=stack("x"), dx=stack("dx"),
+            x_d=stack("x_d"), dx_d=stack("dx_d"), x_t=stack("x_t"), dx_t=stack("dx_t"),
+            f_measured=stack("f_measured"),
+            f_e=flat("f_e"), f_d=flat("f_d"), stiffness=flat("stiffness"),
+            controller_seconds=flat("controller_seconds"),
+            states=np.array([[row[k] for k in state_names] for row in norms], float).reshape(
+                K, len(state_names)
+            ),
+            state_names=list(state_names),
+            tau_applied=optional("tau_applied", stack),
+            f_friction=optional("f_friction", flat),
+            push=optional("push", stack),
+            last=K - 1,
         )  # fmt: skip
 
-    def record_states(self, k: int, norms: dict[str, float]) -> None:
-        """Row ``k`` of the adaptive-state norms (row 0 fixes their names and columns)."""
-        if k == 0:
-            self.state_names = list(norms)
-            self.states = np.empty((len(self.f_e), len(norms)))
-        self.states[k] = [norms[name] for name in self.state_names]
+
+#: The entries of one sample's row, in order (see :meth:`RunLog.from_rows`).
+ROW = (
+    *_WIDE, "f_e", "f_d", "stiffness", "controller_seconds", "states",
+    "tau_applied", "f_friction", "push",
+)  # fmt: skip
 
 
 def _rows(values: np.ndarray | None, K: int) -> np.ndarray | None:

@@ -81,19 +81,20 @@ class _Run:
         self.limited = plant.robot.bounded_coordinates  # continuous joints never bind
         self.check_limits = self.limits.joint_limits and bool(self.limited.any())
         self.read_only = READ_ONLY_BUILTINS or is_user_class(type(self.ctrl))  # ~2 %: users
-        self.log = RunLog.empty(
-            self.N + 1, self.nq, robot.nv, self.n,
-            applied=exp.actuator is not None, friction=self.rough, push=self.turning,
-        )  # fmt: skip
-        self.log.last = self.N
+        self.rows: list[tuple] = []  # one per sample, in the order of log.ROW
+        self.stopped = Stop()  # how the run ended (ok until a check stops it)
+        self.applied = exp.actuator is not None
+        self.push: np.ndarray | None = None
         self.y = np.concatenate([np.asarray(exp.q0, float), np.asarray(exp.dq0, float)])
         exp.sensor.reset()
         if exp.actuator is not None:
             exp.actuator.reset()
 
     def stop(self, stop: Stop, last: int) -> bool:
-        """End the run with ``stop``, keeping samples 0 … ``last``; False (for the loop)."""
-        self.log.stop, self.log.last = stop, last
+        """End the run with ``stop``, keeping samples 0 … ``last`` (the rows recorded so far:
+        a singular J stops before its sample is recorded); False (for the loop)."""
+        assert len(self.rows) == last + 1
+        self.stopped = stop
         return False
 
     # 1. measure: the contact force, the sensor's reading, the task kinematics; False when J
@@ -120,7 +121,7 @@ class _Run:
 
     # 2–3. control: the outer loop's target (eqs. 4–7), the controller's τ, the actuators.
     def control(self, k: int, t: float) -> None:
-        sample, outer, log = self.sample, self.outer, self.log
+        sample, outer = self.sample, self.outer
         desired = self.exp.position_profile(t)
         if self.read_only:  # read-only views: the profile's own arrays stay as they are
             desired = DesiredMotion(
@@ -128,8 +129,7 @@ class _Run:
             )
         self.desired, self.f_d = desired, self.exp.force_profile(t)
         if self.turning:  # a curved surface: S and the push direction from the local normal
-            self.d = outer.turn(self.contact.normal)  # n(p) at the tool, from the plant
-            log.push[k] = self.d  # type: ignore[index]
+            self.d = self.push = outer.turn(self.contact.normal)  # n(p) at the tool
         if k == 0:
             outer.reset(sample.x, sample.dx)
         target: Target = outer.step(sample, desired, self.f_d * self.d)
@@ -141,31 +141,34 @@ class _Run:
         self.target = target
         c0 = time.perf_counter()
         self.tau = self.ctrl.compute(sample, target)
-        log.controller_seconds[k] = time.perf_counter() - c0
+        self.seconds = time.perf_counter() - c0
         actuator = self.exp.actuator
         self.tau_applied = actuator.apply(self.tau) if actuator is not None else self.tau
 
-    # 3. record: row k of the log.
+    # 3. record: row k of the log (one tuple, see log.ROW).
     def record(self, k: int, t: float) -> None:
-        log, sample, desired, target, contact = (
-            self.log, self.sample, self.desired, self.target, self.contact
-        )  # fmt: skip
-        log.q[k], log.dq[k], log.tau[k] = sample.q, sample.dq, self.tau
-        log.x[k], log.dx[k] = sample.x, sample.dx
-        log.x_d[k], log.dx_d[k] = desired.position, desired.velocity
-        log.x_t[k], log.dx_t[k] = target.x, target.dx
-        log.f_measured[k] = sample.force
-        log.f_e[k], log.f_d[k] = contact.normal_force, self.f_d
-        log.stiffness[k] = self.stiffness(t) if self.stiffness is not None else float("nan")
-        log.record_states(k, self.ctrl.state_norms())
-        if log.tau_applied is not None:
-            log.tau_applied[k] = self.tau_applied
-        if log.f_friction is not None:  # a rough surface: the tangential part of the force
+        sample, desired, target, contact = self.sample, self.desired, self.target, self.contact
+        friction = None
+        if self.rough:  # a rough surface: the tangential part of the force
             normal = contact.normal if self.turning and contact.normal is not None else self.normal
             f_env = contact.force_on_environment
-            log.f_friction[k] = float(np.linalg.norm(f_env + contact.normal_force * normal))
+            friction = float(np.linalg.norm(f_env + contact.normal_force * normal))
+        stiffness = self.stiffness(t) if self.stiffness is not None else float("nan")
+        self.rows.append(
+            (sample.q, sample.dq, self.tau, sample.x, sample.dx, desired.position,
+             desired.velocity, target.x, target.dx, sample.force, contact.normal_force,
+             self.f_d, stiffness, self.seconds, self.ctrl.state_norms(),
+             self.tau_applied if self.applied else None, friction, self.push)
+        )  # fmt: skip
         if self.observer is not None:
             self.observer(t, sample.q, contact.normal_force)
+
+    def finish(self, wall_seconds: float) -> RunLog:
+        """The run's log: its rows, its stop and its wall time."""
+        rows, names = self.rows, list(self.rows[0][14]) if self.rows else []
+        log = RunLog.from_rows(rows, self.nq, self.robot.nv, self.n, names)
+        log.stop, log.wall_seconds = self.stopped, wall_seconds
+        return log
 
     # 4. advance: the plant over T_s (RK4, τ held) and the divergence checks; False when the
     # run stops. One reduction per check: a NaN fails every comparison, so
@@ -216,5 +219,4 @@ def simulate(exp: Experiment, observer: Observer | None = None) -> Result:
             run.record(k, t)
             if k == N or not run.advance(k, t):
                 break
-    run.log.wall_seconds = time.perf_counter() - start
-    return build_result(exp, run.log, "python")
+    return build_result(exp, run.finish(time.perf_counter() - start), "python")
