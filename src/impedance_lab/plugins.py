@@ -542,7 +542,7 @@ ACTUATORS = Registry(
     "actuator model", "impedance_lab.actuators", "impedance_lab.actuators.actuator:ActuatorModel"
 )
 SURFACES = Registry(
-    "surface", "impedance_lab.surfaces", "impedance_lab.environment.surfaces.surface:Surface"
+    "surface", "impedance_lab.surfaces", "impedance_lab.environment.contact_law:ContactLaw"
 )
 
 #: Registries whose config section is a list of plug-ins (applied in order).

@@ -151,18 +151,14 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     ctx.check()
     check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 
-    turning = bool(getattr(wall, "turning", False))
+    turning = wall is not None and wall.turning
     if free_space:  # no contact: S = 0, every axis impedance-controlled, no push direction
         n = controller_robot.n_task
         S, push = np.zeros((n, n)), np.zeros(n)
     else:
         # A curved surface: S of the normal where the tool starts (the loop turns it every
         # period).
-        normal = (
-            wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world)
-            if turning
-            else wall.normal
-        )
+        normal = wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world)
         try:
             S, push = selection_from_normal(controller_robot, normal)
         except ValueError as exc:

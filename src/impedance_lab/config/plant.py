@@ -581,7 +581,7 @@ def check_start(cfg, ctx: BuildContext, robot, wall, q0, position_profile) -> No
                     "initial_state",
                     f"the initial tool {_fmt(p0)} m is {-depth * 1e3:.3g} mm off the "
                     f"{_surface_name(cfg)}"
-                    + ("" if getattr(wall, "turning", False) else f" through {_fmt(wall.point)} m")
+                    + ("" if wall.turning else f" through {_fmt(wall.point)} m")
                     + f" (tolerance {tol * 1e3:g} mm); set "
                     "initial_state.on_wall: false for a start in free space",
                 )

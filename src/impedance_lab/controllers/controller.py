@@ -71,6 +71,10 @@ class Controller(abc.ABC):
 
         return hosted(self, ctx)
 
+    def describe(self) -> str:
+        """One line for logs: the class's name and its short ``name``."""
+        return f"{type(self).__name__} ({self.name})"
+
     def info(self) -> dict:
         """Facts about the built controller for the run's outputs (e.g. a loop bandwidth)."""
         return {}

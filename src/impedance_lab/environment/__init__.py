@@ -1,8 +1,12 @@
-"""The environment: a plane wall with a unilateral spring–damper contact (paper eq. 3), its
-stiffness profile K_e(t) and the force sensor that measures the contact force.
+"""The environment: the contact law between the tool and the environment (a plane wall or a
+curved surface, with a unilateral spring–damper contact, paper eq. 3), its stiffness profile
+K_e(t) and the force sensor that measures the contact force.
 
-Stiffness profiles and sensor models are plug-ins (one file each, registered by ``kind``).
+Contact laws (surfaces), stiffness profiles and sensor models are plug-ins (one file each,
+registered by ``kind``); :class:`ContactLaw` is the interface the plant uses.
 """
+
+from .contact_law import ContactForce, ContactLaw
 
 from .sensors import (
     Bias,
@@ -27,6 +31,8 @@ from .wall import SurfaceFeature, Wall
 __all__ = [
     "Bias",
     "ConstantStiffness",
+    "ContactForce",
+    "ContactLaw",
     "Delay",
     "Dropout",
     "ForceSensor",

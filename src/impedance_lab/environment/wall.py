@@ -29,11 +29,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from pydantic import Field
 
 from ..exceptions import ShapeError
+from ..plugins import BuildContext, PluginConfig
+from .contact_law import ContactForce, ContactLaw
 from .stiffness.profile import StiffnessProfile
 
-__all__ = ["SurfaceFeature", "Wall", "regularized_friction", "unit_direction"]
+__all__ = ["PlaneSurfaceConfig", "SurfaceFeature", "Wall", "regularized_friction", "unit_direction"]
 
 
 def unit_direction(vector) -> np.ndarray:
@@ -100,13 +103,25 @@ class SurfaceFeature:
     depth: float | None
 
 
-class Wall:
-    """A plane wall with a unilateral spring–damper contact (eq. 3).
+class PlaneSurfaceConfig(PluginConfig):
+    """A fixed plane through ``point`` with outward normal ``normal`` (towards the robot)."""
+
+    point: list[float] = Field(description="a point of the plane, 3 numbers [m]")
+    normal: list[float] = Field(description="outward normal (towards the robot), 3 numbers [-]")
+
+
+class Wall(ContactLaw):
+    """A plane wall with a unilateral spring–damper contact (eq. 3): the plane contact law.
+
+    ``environment.wall`` builds it, and so does ``environment.surface: {kind: plane}`` (this
+    class is that kind, :class:`~impedance_lab.environment.surfaces.PlaneSurface`): the two
+    spellings are one law, bit for bit. The moving, stepped and feature options are
+    ``environment.wall``'s.
 
     Args:
         point: A point of the wall surface in the world [m], shape (3,).
         normal: Outward normal (towards the robot), normalised here, shape (3,).
-        stiffness: Profile K_e(t) [N/m].
+        stiffness: Profile K_e(t) [N/m] (None: a bare plane until :meth:`with_contact`).
         damping: B_e [N·s/m] on the normal velocity.
         friction: Coulomb coefficient μ [-] (0: frictionless, the paper's wall).
         slip_speed: Regularization speed v_s of the friction law [m/s].
@@ -115,12 +130,15 @@ class Wall:
         features: Steps and gaps of the surface.
     """
 
+    Config = PlaneSurfaceConfig
+    turning = False
+
     def __init__(
         self,
         point,
         normal,
-        stiffness: StiffnessProfile,
-        damping: float,
+        stiffness: StiffnessProfile | None = None,
+        damping: float = 0.0,
         *,
         friction: float = 0.0,
         slip_speed: float = 1e-3,
@@ -136,7 +154,7 @@ class Wall:
             raise ShapeError("wall.normal", (3,), normal.shape)
         if not np.any(normal):
             raise ValueError("wall normal must be non-zero")
-        self.point = point
+        self._point = point
         self.normal = unit_direction(normal)
         self.stiffness = stiffness
         self.damping = float(damping)
@@ -148,8 +166,46 @@ class Wall:
         self._n0, self._n1, self._n2 = (float(c) for c in self.normal)
         #: n·point [m]: the penetration of a point p is δ = offset − n·p (plain wall).
         self.offset = float(self.normal @ self.point)
-        #: True for the paper's wall: fixed, flat, frictionless (the plant's fast path).
-        self.plain = self.friction == 0.0 and not self.features and self._times is None
+        self.plain = self._is_plain()
+
+    @classmethod
+    def from_config(cls, config: Any, ctx: BuildContext) -> Wall:
+        """The bare plane of ``environment.surface: {kind: plane}`` (its point and normal)."""
+        point = ctx.vector("point", config.point, 3, "x, y, z in m")
+        normal = ctx.vector("normal", config.normal, 3, "x, y, z")
+        if normal is not None and not np.any(normal):
+            ctx.problem("normal", "must be non-zero")
+        ctx.check()
+        return cls(point, normal)
+
+    def with_contact(self, stiffness, damping, friction=0.0, slip_speed=1e-3) -> Wall:
+        """This plane with the contact law's K_e(t) [N/m], B_e [N·s/m], μ [-], v_s [m/s]: the
+        very :class:`Wall` that ``environment.wall`` builds for the same point and normal."""
+        out = super().with_contact(stiffness, damping, friction, slip_speed)
+        out.plain = out._is_plain()
+        return out
+
+    def _is_plain(self) -> bool:
+        return self.friction == 0.0 and not self.features and self._times is None
+
+    #: True for the paper's wall: fixed, flat, frictionless (the plant's fast path, and the
+    #: compiled ``PlaneWallOptions.plain``). Set by the constructor and :meth:`with_contact`.
+    plain: bool
+
+    @property
+    def point(self) -> np.ndarray:
+        """The given point of the wall surface [m], shape (3,)."""
+        return self._point
+
+    @property
+    def moving(self) -> bool:
+        """Whether the surface retreats over time (``environment.wall.retreat``)."""
+        return self._times is not None
+
+    @property
+    def logs_friction(self) -> bool:
+        """Runs log ``f_friction`` on any wall but the plain one."""
+        return not self.plain
 
     # ---------------------------------------------------------------- geometry
     def retreat(self, t: float) -> tuple[float, float]:
@@ -186,6 +242,14 @@ class Wall:
                 return f.depth
         return 0.0
 
+    def signed_distance(self, position) -> float:
+        """s(p) = −δ at t = 0 [m]: positive on the robot's side, +inf over a gap."""
+        return -self.penetration(position)
+
+    def normal_at(self, position) -> np.ndarray:
+        """The plane's constant outward unit normal n [-], shape (3,)."""
+        return self.normal
+
     def penetration(self, position, t: float = 0.0) -> float:
         """δ [m]; positive when the tool is inside the wall, -inf over a gap."""
         p = np.asarray(position, float)
@@ -210,6 +274,7 @@ class Wall:
             rate = self.retreat(t)[1]
         if delta <= 0.0:
             return 0.0
+        assert self.stiffness is not None
         delta_dot = -(n0 * velocity[0] + n1 * velocity[1] + n2 * velocity[2]) - rate  # [m/s]
         force = self.stiffness(t) * delta + self.damping * delta_dot
         return force if force > 0.0 else 0.0
@@ -232,6 +297,45 @@ class Wall:
         if self.plain:
             return -self.normal_force(t, position, velocity) * self.normal
         return -self.force_on_robot(t, position, velocity)
+
+    def contact_at(self, t: float, position, velocity) -> ContactForce:
+        """f_n [N], f_e [N] (3,), δ [m] and n at the tool position [m] and velocity [m/s]."""
+        fn = self.normal_force(t, position, velocity)
+        if self.plain:
+            return ContactForce(fn, -fn * self.normal, self.penetration(position), self.normal)
+        f_env = -(fn * self.normal + self.friction_on_robot(fn, velocity))
+        return ContactForce(fn, f_env, self.penetration(position, t), self.normal)
+
+    def joint_torque(self, t: float, position, jacobian, dq) -> np.ndarray | None:
+        """J_linᵀ (f_n n + f_t) [N·m], (nv,), or None without contact. The plain wall takes
+        the fast path f_n (nᵀ J_lin) with f_n = K_e δ − B_e nᵀ J_lin q̇ (eq. 3)."""
+        if not self.plain:
+            return super().joint_torque(t, position, jacobian, dq)
+        delta = self.offset - float(self.normal @ position)
+        if delta > 0.0:  # in contact: eq. 3 with δ̇ = −nᵀ J q̇
+            Jn = self.normal @ jacobian  # nᵀ J_lin [m/rad], (nv,)
+            assert self.stiffness is not None
+            fn = self.stiffness(t) * delta - self.damping * float(Jn @ dq)  # [N]
+            if fn > 0.0:  # unilateral: the wall only pushes
+                return fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
+        return None
+
+    # ---------------------------------------------------------------- outputs
+    def describe(self) -> dict:
+        """``{"kind": "plane", "point", "normal", "meta"}`` (see :meth:`ContactLaw.describe`):
+        a plain wall adds nothing to the meta, any other a ``faults`` line."""
+        meta: dict = {}
+        if not self.plain:
+            meta["faults"] = [
+                f"wall: friction mu {self.friction:g}, {len(self.features)} surface features, "
+                f"{'moving' if self.moving else 'fixed'}"
+            ]
+        return {
+            "kind": "plane",
+            "point": [float(c) for c in self.point],
+            "normal": [float(c) for c in self.normal],
+            "meta": meta,
+        }
 
     # ---------------------------------------------------------------- compiled
     def to_compiled(self, ctx: Any) -> Any:

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..controllers.controller import Controller
-from ..environment import ForceSensorModel
+from ..environment import ForceSensorModel, SensorChain
 from ..outer_loop import HybridImpedance
 from ..robot.model import RobotModel
 from ..trajectories import ForceProfile, PositionProfile
@@ -171,11 +171,13 @@ def disturbance_columns(exp: Experiment, t: np.ndarray) -> dict[str, np.ndarray]
 def run_meta(exp: Experiment) -> dict:
     """The Result's ``meta`` of a run of ``exp``: its name, the faults and friction models in
     it (one line each), the disturbances on the plant (one line each), the joint friction
-    applied and the controller's facts; the same whichever engine runs it."""
+    applied and the controller's facts; the same whichever engine runs it. Built from the
+    parts' own ``describe()`` (a sensor or actuator chain, the contact law, each disturbance)
+    and the controller's ``info()``."""
     plant, wall = exp.plant, exp.plant.wall
     meta: dict = {"name": exp.name}
     faults = []
-    if hasattr(exp.sensor, "stages"):
+    if isinstance(exp.sensor, SensorChain):  # the build chains a sensor with its faults
         faults.append(f"sensor: {exp.sensor.describe()}")
     if exp.actuator is not None:
         faults.append(f"actuator: {exp.actuator.describe()}")
@@ -186,22 +188,14 @@ def run_meta(exp: Experiment) -> dict:
             f"joint friction{origin}: viscous {jf.viscous.tolist()} N·m·s/rad, coulomb "
             f"{jf.coulomb.tolist()} N·m"
         )
-    if wall is not None and getattr(wall, "turning", False):
-        meta["surface"] = f"{type(wall).__name__}: friction mu {wall.friction:g}, S turning"
-    elif wall is not None and not wall.plain:
-        faults.append(
-            f"wall: friction mu {wall.friction:g}, {len(wall.features)} surface features, "
-            f"{'moving' if wall._times is not None else 'fixed'}"
-        )
+    contact = wall.describe()["meta"] if wall is not None else {}
+    if "surface" in contact:
+        meta["surface"] = contact["surface"]
+    faults.extend(contact.get("faults", []))
     if faults:
         meta["faults"] = faults
     if plant.disturbances:  # pushes on the plant: not faults, listed apart
-        meta["disturbances"] = [
-            f"wrench at {push.frame!r}, force "
-            f"{type(push.force).__name__ if push.force is not None else 'none'}, torque "
-            f"{type(push.torque).__name__ if push.torque is not None else 'none'}"
-            for push in plant.disturbances
-        ]
+        meta["disturbances"] = [push.describe() for push in plant.disturbances]
     meta["joint_friction"] = applied_joint_friction(plant.robot, plant.joint_friction)
     info = exp.controller.info()
     if info:

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from ..environment import Wall
+from ..environment import ContactLaw
 from ..robot.model import RobotModel
 
 if TYPE_CHECKING:
@@ -27,9 +27,9 @@ class Contact(NamedTuple):
         velocity_tool_in_world: Tool linear velocity [m/s], shape (3,).
         normal_force: |f_e| along the push direction −n [N] (eq. 3).
         force_on_environment: f_e in world axes [N], shape (3,) (friction included).
-        penetration: δ [m] (see :class:`~impedance_lab.environment.Wall`).
-        normal: The surface's outward unit normal at the contact point [-], shape (3,), on a
-            curved surface (where it turns); None on a wall or in free space.
+        penetration: δ [m] (see :class:`~impedance_lab.environment.ContactLaw`).
+        normal: The surface's outward unit normal at the contact point [-], shape (3,) (a
+            wall's constant normal; on a curved surface where it turns); None in free space.
     """
 
     position_tool_in_world: np.ndarray
@@ -76,7 +76,7 @@ class JointFriction(NamedTuple):
 
 
 class Plant:
-    """Rigid arm + wall: ẏ = (q̇, ABA(q, q̇, τ + Jᵀ n f_n)), y = (q, q̇), τ held over a period.
+    """Rigid arm + contact law: ẏ = (q̇, ABA(q, q̇, τ + Jᵀ n f_n)), y = (q, q̇), τ held over a period.
 
     The state is y = (q ∈ R^nq, q̇ ∈ R^nv): q is Pinocchio's configuration (a continuous joint
     is (cos θ, sin θ)), q̇ the joint velocities.
@@ -85,7 +85,9 @@ class Plant:
 
     Args:
         robot: The simulated (true) robot.
-        wall: The environment, or None for free motion.
+        wall: The environment's contact law (a plane wall, a curved surface, a user's law:
+            the plant uses the :class:`~impedance_lab.environment.ContactLaw` interface
+            only), or None for free motion.
         substeps: RK4 steps per control period (1 reproduces the paper).
         joint_friction: Friction in the joints (None: frictionless, the paper's arm).
         disturbances: External wrenches on frames of the arm, τ += J_linᵀ f(t) + J_angᵀ m(t)
@@ -95,7 +97,7 @@ class Plant:
     def __init__(
         self,
         robot: RobotModel,
-        wall: Wall | None,
+        wall: ContactLaw | None,
         substeps: int = 1,
         joint_friction: JointFriction | None = None,
         disturbances: Sequence[WrenchDisturbance] = (),
@@ -111,9 +113,6 @@ class Plant:
         self._nv = robot.nv
         self._nq = robot.nq
         self._tau = np.zeros(robot.nv)
-        # A curved surface (sphere, cylinder) has a normal per point: no fixed one.
-        self._turning = bool(getattr(wall, "turning", False))
-        self._normal = np.zeros(3) if wall is None or self._turning else wall.normal
 
     def contact(self, t: float, q: np.ndarray, dq: np.ndarray) -> Contact:
         """True tool pose, velocity and contact force at (t [s], q [rad], q̇ [rad/s])."""
@@ -122,15 +121,8 @@ class Plant:
         v = J6[:3] @ dq
         if self.wall is None:
             return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
-        if self._turning:  # one pass for s(p) and the local normal n(p)
-            surface: Any = self.wall  # a curved Surface (environment/surfaces)
-            s, fn, force, n = surface.contact(t, p, v)
-            return Contact(p, v, fn, -force if fn > 0.0 else force, -s, n)
-        fn = self.wall.normal_force(t, p, v)
-        if self.wall.plain:
-            return Contact(p, v, fn, -fn * self._normal, self.wall.penetration(p))
-        f_env = -(fn * self._normal + self.wall.friction_on_robot(fn, v))
-        return Contact(p, v, fn, f_env, self.wall.penetration(p, t))
+        fn, f_env, delta, n = self.wall.contact_at(t, p, v)
+        return Contact(p, v, fn, f_env, delta, n)
 
     def acceleration(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """q̈ [rad/s²] at (t, q, q̇) with the torque held by :meth:`step` (eq. 1 with eq. 3)."""
@@ -138,20 +130,11 @@ class Plant:
         wall = self.wall
         if self.joint_friction is not None:
             tau = tau + self.joint_friction.torque(v)  # [N·m], (nv,)
-        if wall is not None:
+        if wall is not None:  # the contact's J_linᵀ (f_n n + f_t), from its law [N·m]
             J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
-            if wall.plain:
-                delta = wall.offset - float(self._normal @ self._data.oMf[self._fid].translation)
-                if delta > 0.0:  # in contact: eq. 3 with δ̇ = −nᵀ J q̇
-                    Jn = self._normal @ J6[:3]  # nᵀ J_lin [m/rad], (nv,)
-                    fn = wall.stiffness(t) * delta - wall.damping * float(Jn @ v)  # [N]
-                    if fn > 0.0:  # unilateral: the wall only pushes
-                        tau = tau + fn * Jn  # Jᵀ(f_n n) [N·m], (nv,)
-            else:  # moving, stepped, with friction or curved: the general law
-                p = self._data.oMf[self._fid].translation
-                force = wall.force_on_robot(t, p, J6[:3] @ v)  # f_n n + f_t [N], (3,)
-                if force.any():
-                    tau = tau + J6[:3].T @ force  # [N·m], (nv,)
+            push = wall.joint_torque(t, self._data.oMf[self._fid].translation, J6[:3], v)
+            if push is not None:
+                tau = tau + push  # [N·m], (nv,)
         for push in self.disturbances:  # J_linᵀ f(t) + J_angᵀ m(t) at this stage [N·m]
             tau = tau + push.joint_torque(self._model, self._data, t, q)
         return pin.aba(self._model, self._data, q, v, tau)

@@ -76,8 +76,7 @@ def simulate(
     applied_log: list[np.ndarray] = []
     friction_log: list[float] = []
     wall = plant.wall
-    rough = wall is not None and not wall.plain
-    normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
+    rough = wall is not None and wall.logs_friction
     turning = outer.turning_rows is not None
     push_log: list[np.ndarray] = []
     lower, upper = plant.robot.position_limits  # per coordinate of q, (nq,)
@@ -143,9 +142,7 @@ def simulate(
         tau_applied = actuator.apply(tau) if actuator is not None else tau  # [N·m], (nv,)
         applied_log.append(tau_applied)
         if rough:
-            f_env = contact.force_on_environment
-            if turning:
-                normal = contact.normal
+            f_env, normal = contact.force_on_environment, contact.normal
             friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
 
         append["q"](q), append["dq"](dq), append["tau"](tau)

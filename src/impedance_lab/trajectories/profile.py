@@ -87,6 +87,10 @@ class PositionProfile(abc.ABC):
             np.array([r.acceleration for r in rows], dtype=float),
         )
 
+    def describe(self) -> str:
+        """One line for the run's outputs: by default the class's name (the profile's kind)."""
+        return type(self).__name__
+
     def to_compiled(self, ctx: Any) -> DesiredMotion:
         """x_d, ẋ_d, ẍ_d tabulated at the samples for the compiled engine, each (N + 1, n),
         through :meth:`sample` (so any profile compiles)."""
@@ -110,6 +114,10 @@ class ForceProfile(abc.ABC):
     def sample(self, times: np.ndarray) -> np.ndarray:
         """f_d at many times [s] at once [N], shape (len(times),) (default: one call each)."""
         return np.array([float(self(t)) for t in np.asarray(times, float).tolist()])
+
+    def describe(self) -> str:
+        """One line for the run's outputs: by default the class's name (the profile's kind)."""
+        return type(self).__name__
 
     def to_compiled(self, ctx: Any) -> np.ndarray:
         """f_d tabulated at the samples for the compiled engine [N], (N + 1,)."""

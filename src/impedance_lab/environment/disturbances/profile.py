@@ -45,6 +45,10 @@ class WrenchProfile(abc.ABC):
         rows = [np.asarray(self(v), float) for v in t.ravel().tolist()]
         return np.array(rows, dtype=float).reshape(t.shape + (3,))
 
+    def describe(self) -> str:
+        """One line for the run's outputs: by default the class's name (the profile's kind)."""
+        return type(self).__name__
+
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled ``TabulatedWrench``: w at the RK4 stage times t_i, t_i + h/2, t_i + h,
         shape (N·substeps, 9) (the three stages' x, y, z side by side), through

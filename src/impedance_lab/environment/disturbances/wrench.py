@@ -66,6 +66,12 @@ class WrenchDisturbance:
         J6 = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)  # (6, nv)
         return J6.T @ self.wrench(t)
 
+    def describe(self) -> str:
+        """One line for the run's meta: the frame and the kinds of f(t) and m(t)."""
+        force = self.force.describe() if self.force is not None else "none"
+        torque = self.torque.describe() if self.torque is not None else "none"
+        return f"wrench at {self.frame!r}, force {force}, torque {torque}"
+
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled ``FrameWrench`` law with the compiled f(t) and m(t) profiles."""
         o = ctx.engine.stages.FrameWrenchOptions()

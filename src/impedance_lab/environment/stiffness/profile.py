@@ -53,6 +53,10 @@ class StiffnessProfile(abc.ABC):
         t = np.asarray(times, float)
         return np.array([float(self(v)) for v in t.ravel().tolist()]).reshape(t.shape)
 
+    def describe(self) -> str:
+        """One line for the run's outputs: by default the class's name (the profile's kind)."""
+        return type(self).__name__
+
     def to_compiled(self, ctx: Any) -> tuple[np.ndarray, np.ndarray]:
         """K_e(t) tabulated for the compiled engine [N/m]: at the samples (N + 1,) and at the
         RK4 stage times (N·substeps, 3), through :meth:`sample` (so any profile compiles)."""

@@ -81,6 +81,18 @@ class CylinderSurface(Surface):
         norm = float(np.sqrt(r @ r))
         return norm - self.radius, (r / norm if norm != 0.0 else self._side)
 
+    def describe(self) -> dict:
+        """``kind: cylinder`` with ``point`` on its axis, ``axis`` and ``radius`` [m] (see
+        ContactLaw.describe)."""
+        out = super().describe()
+        out.update(
+            kind="cylinder",
+            point=[float(c) for c in self.axis_point],
+            axis=[float(c) for c in self.axis],
+            radius=self.radius,
+        )
+        return out
+
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled ``CylinderContact`` law (K_e(t) tabulated at samples and stages)."""
         o = self._contact_options(ctx.engine.stages.CylinderContactOptions(), ctx)

@@ -66,6 +66,12 @@ class SphereSurface(Surface):
         norm = float(np.sqrt(r @ r))
         return norm - self.radius, (r / norm if norm != 0.0 else np.array([0.0, 0.0, 1.0]))
 
+    def describe(self) -> dict:
+        """``kind: sphere`` with its ``center`` and ``radius`` [m] (see ContactLaw.describe)."""
+        out = super().describe()
+        out.update(kind="sphere", center=[float(c) for c in self.center], radius=self.radius)
+        return out
+
     def to_compiled(self, ctx: Any) -> Any:
         """The compiled ``SphereContact`` law (K_e(t) tabulated at samples and stages)."""
         o = self._contact_options(ctx.engine.stages.SphereContactOptions(), ctx)

@@ -10,91 +10,43 @@ p (the gradient of s). The contact law is eq. 3 along that local normal:
 plane at p, f_t = −μ f_n v_t / sqrt(|v_t|² + v_s²), v_t = ṗ − (n·ṗ) n, as on the plane wall.
 The robot feels f_n n + f_t; the environment −(f_n n + f_t).
 
-A plug-in's ``from_config`` returns the bare geometry; :meth:`Surface.with_contact` attaches
-the environment's K_e(t), B_e and friction (``environment.stiffness``, ``damping``,
+A surface is a :class:`~impedance_lab.environment.contact_law.ContactLaw` (the interface the
+plant, the loops, the run's meta and the viewer use) whose force law is the one above: a
+plug-in gives the geometry only. Its ``from_config`` returns the bare geometry;
+:meth:`~impedance_lab.environment.contact_law.ContactLaw.with_contact` attaches the
+environment's K_e(t), B_e and friction (``environment.stiffness``, ``damping``,
 ``friction``), and the result is what the plant simulates.
 """
 
 from __future__ import annotations
 
-import abc
-import copy
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel
 
-from ...plugins import BuildContext, PluginConfig
-from ..stiffness.profile import StiffnessProfile
+from ..contact_law import ContactForce, ContactLaw
 from ..wall import regularized_friction
 
 __all__ = ["Surface"]
 
 
-class Surface(abc.ABC):
+class Surface(ContactLaw):
     """A rigid surface with a unilateral spring–damper contact along its local normal (eq. 3).
 
+    A subclass gives ``point``, :meth:`signed_distance` and :meth:`normal_at` (and
+    :meth:`distance_and_normal` to share their work); the shipped kinds also give their C++
+    law (``to_compiled``), a user's runs on the Python engine.
+
     Attributes:
-        stiffness: K_e(t) [N/m] (None until :meth:`with_contact`).
-        damping: B_e [N·s/m].
-        friction: Coulomb coefficient μ [-].
-        slip_speed: Regularization speed v_s of the friction law [m/s].
-        plain: False: the plant takes the general path (local normal, friction).
-        turning: True when the normal depends on the contact point (the outer loop then
-            recomputes S every control period).
+        turning: True (the default) when the normal depends on the contact point (the outer
+            loop then recomputes S every control period).
     """
 
-    Config: ClassVar[type[BaseModel]] = PluginConfig
-    plain: ClassVar[bool] = False
     turning: ClassVar[bool] = True
-
-    stiffness: StiffnessProfile | None = None
-    damping: float = 0.0
-    friction: float = 0.0
-    slip_speed: float = 1e-3
-
-    @classmethod
-    def from_config(cls, config: Any, ctx: BuildContext) -> Surface:
-        """The bare geometry from a validated config (``kind`` excluded)."""
-        return cls(**config.model_dump(exclude={"kind"}))
-
-    def with_contact(
-        self,
-        stiffness: StiffnessProfile,
-        damping: float,
-        friction: float = 0.0,
-        slip_speed: float = 1e-3,
-    ) -> Any:
-        """A copy of this surface with the contact law's K_e(t) [N/m], B_e [N·s/m], μ [-] and
-        v_s [m/s] attached."""
-        out = copy.copy(self)
-        out.stiffness = stiffness
-        out.damping = float(damping)
-        out.friction = float(friction)
-        out.slip_speed = float(slip_speed)
-        return out
-
-    # ---------------------------------------------------------------- geometry
-    @property
-    @abc.abstractmethod
-    def point(self) -> np.ndarray:
-        """A point of the surface [m], shape (3,) (for messages)."""
-
-    @abc.abstractmethod
-    def signed_distance(self, position) -> float:
-        """s(p) [m]: positive outside the material (the robot's side), negative inside."""
-
-    @abc.abstractmethod
-    def normal_at(self, position) -> np.ndarray:
-        """Outward unit normal n(p) at the surface point nearest ``position`` [m], shape (3,)."""
 
     def distance_and_normal(self, position) -> tuple[float, np.ndarray]:
         """(s(p) [m], n(p)) at once; a kind may override it to share the work."""
         return self.signed_distance(position), self.normal_at(position)
-
-    def penetration(self, position, t: float = 0.0) -> float:
-        """δ = −s(p) [m]; positive when the tool is inside the material."""
-        return -self.signed_distance(position)
 
     # ---------------------------------------------------------------- forces
     def normal_force(self, t: float, position, velocity) -> float:
@@ -127,13 +79,14 @@ class Surface(abc.ABC):
             return s, fn, np.zeros(3), n
         return s, fn, fn * n + self.friction_on_robot(fn, velocity, n), n
 
+    def contact_at(self, t: float, position, velocity) -> ContactForce:
+        """f_n [N], f_e [N] (3,), δ = −s(p) [m] and n(p), from one :meth:`contact` pass."""
+        s, fn, force, n = self.contact(t, position, velocity)
+        return ContactForce(fn, -force if fn > 0.0 else force, -s, n)
+
     def force_on_robot(self, t: float, position, velocity) -> np.ndarray:
         """f_n n(p) + f_t, what the surface applies to the robot, world axes [N], shape (3,)."""
         return self.contact(t, position, velocity)[2]
-
-    def force_on_environment(self, t: float, position, velocity) -> np.ndarray:
-        """f_e = −(f_n n + f_t), the force the tool exerts on the surface [N], shape (3,)."""
-        return -self.force_on_robot(t, position, velocity)
 
     # ---------------------------------------------------------------- compiled
     def _contact_options(self, options: Any, ctx: Any) -> Any:
@@ -161,7 +114,3 @@ class Surface(abc.ABC):
         options.damping, options.friction = self.damping, self.friction
         options.slip_speed = self.slip_speed
         return options
-
-    @abc.abstractmethod
-    def to_compiled(self, ctx: Any) -> Any:
-        """This surface's compiled contact law."""
