@@ -7,7 +7,6 @@ registered by ``kind``); :class:`ContactLaw` is the interface the plant uses.
 """
 
 from .contact_law import ContactForce, ContactLaw
-
 from .sensors import (
     Bias,
     Delay,

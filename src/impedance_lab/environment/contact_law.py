@@ -57,7 +57,7 @@ class ContactLaw(abc.ABC):
     """A rigid environment with a unilateral contact law (eq. 3 along its normal).
 
     Attributes:
-        stiffness: K_e(t) [N/m] (None until :meth:`with_contact`).
+        stiffness: K_e(t) [N/m] (None on a bare geometry, until :meth:`with_contact`).
         damping: B_e [N·s/m].
         friction: Coulomb coefficient μ [-].
         slip_speed: Regularization speed v_s of the friction law [m/s].
@@ -68,7 +68,8 @@ class ContactLaw(abc.ABC):
     Config: ClassVar[type[BaseModel]] = PluginConfig
     turning: ClassVar[bool] = True
 
-    stiffness: StiffnessProfile | None = None
+    #: K_e(t) [N/m]; a bare geometry (``from_config``, before :meth:`with_contact`) has none.
+    stiffness: StiffnessProfile = None  # type: ignore[assignment]
     damping: float = 0.0
     friction: float = 0.0
     slip_speed: float = 1e-3

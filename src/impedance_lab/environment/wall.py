@@ -156,7 +156,8 @@ class Wall(ContactLaw):
             raise ValueError("wall normal must be non-zero")
         self._point = point
         self.normal = unit_direction(normal)
-        self.stiffness = stiffness
+        if stiffness is not None:  # else a bare plane (the class's None until with_contact)
+            self.stiffness = stiffness
         self.damping = float(damping)
         self.friction = float(friction)
         self.slip_speed = float(slip_speed)

@@ -132,9 +132,9 @@ class Plant:
             tau = tau + self.joint_friction.torque(v)  # [N·m], (nv,)
         if wall is not None:  # the contact's J_linᵀ (f_n n + f_t), from its law [N·m]
             J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
-            push = wall.joint_torque(t, self._data.oMf[self._fid].translation, J6[:3], v)
-            if push is not None:
-                tau = tau + push  # [N·m], (nv,)
+            pushed = wall.joint_torque(t, self._data.oMf[self._fid].translation, J6[:3], v)
+            if pushed is not None:
+                tau = tau + pushed  # [N·m], (nv,)
         for push in self.disturbances:  # J_linᵀ f(t) + J_angᵀ m(t) at this stage [N·m]
             tau = tau + push.joint_torque(self._model, self._data, t, q)
         return pin.aba(self._model, self._data, q, v, tau)

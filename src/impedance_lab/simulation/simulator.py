@@ -143,6 +143,7 @@ def simulate(
         applied_log.append(tau_applied)
         if rough:
             f_env, normal = contact.force_on_environment, contact.normal
+            assert normal is not None  # every contact law gives its normal
             friction_log.append(float(np.linalg.norm(f_env + contact.normal_force * normal)))
 
         append["q"](q), append["dq"](dq), append["tau"](tau)

@@ -4,7 +4,8 @@ Needs the ``viz`` extra (``pip install 'impedance_lab[viz]'``); nothing here is 
 core package, and meshcat itself is imported only when a scene is created.
 """
 
-from .replay import LiveViewer, RunData, export_html, load_run, replay
+from .live import LiveViewer
+from .replay import RunData, export_html, load_run, replay
 from .scene import MeshcatScene, SceneStyle
 
 __all__ = [

@@ -11,16 +11,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import build_plant, load_config, validate_config
+from ..config import build_plant, validate_config
 from ..config.loading import read_yaml_text
-from ..environment import Wall
+from ..environment import ContactLaw
 from ..exceptions import ImpedanceLabError, OutputExistsError
 from ..outputs import write_text_atomic
 from ..robot.model import RobotModel
 from .scene import MeshcatScene
 
 __all__ = [
-    "LiveViewer",
     "RunData",
     "check_exit_after",
     "export_html",
@@ -36,7 +35,7 @@ class RunData:
 
     Attributes:
         robot: The simulated robot.
-        wall: The wall.
+        wall: The contact law (a wall, a surface), or None in free space.
         t: Sample times [s], (N,).
         q: Joint angles θ [rad], (N, nv) (a continuous joint's angle, as in trajectory.csv).
         force: Normal contact force [N], (N,).
@@ -46,7 +45,7 @@ class RunData:
     """
 
     robot: RobotModel
-    wall: Wall | None
+    wall: ContactLaw | None
     t: np.ndarray
     q: np.ndarray
     force: np.ndarray
@@ -309,104 +308,29 @@ def replay(
         if not loop and not _wait_for_browser(scene, deadline):
             announce(f"no browser opened {scene.url} within {exit_after:g} s: done")
             return
-        while True:
-            start = time.perf_counter()
-            frame_times = np.arange(data.t[0], data.t[-1] + 1e-12, 1.0 / fps)
-            for tk in frame_times:
-                qk = np.array([np.interp(tk, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
-                scene.show(qk, float(np.interp(tk, data.t, data.force)), t=float(tk))
-                delay = start + (tk - data.t[0]) / speed - time.perf_counter()
-                left = _left(deadline)
-                if left is not None and left <= max(delay, 0.0):
-                    if left > 0:
-                        time.sleep(left)
-                    announce(f"--exit-after {exit_after:g} s reached: done")
-                    return
-                if delay > 0:
-                    time.sleep(delay)
+        while _play_once(scene, data, speed, fps, deadline):
             if not loop:
                 announce("replayed once: done")
-                break
+                return
+        announce(f"--exit-after {exit_after:g} s reached: done")
 
 
-class LiveViewer:
-    """Shows a simulation while it runs, throttled to ``speed`` × real time.
-
-    Use :meth:`observe` as the simulator's observer; :meth:`close` ends the server.
-    """
-
-    def __init__(
-        self,
-        robot: RobotModel,
-        wall: Wall | None,
-        speed: float = 1.0,
-        fps: float = 30.0,
-        host: str = "127.0.0.1",
-    ):
-        check_playback(fps=fps, speed=speed)
-        self.scene = MeshcatScene(robot, wall, host=host)
-        self.speed = float(speed)
-        self.period = 1.0 / fps
-        self._next = 0.0
-        self._start: float | None = None
-        self._path: list[np.ndarray] = []
-
-    @classmethod
-    def for_config(
-        cls, config: str | Path, overrides: list[str] | None = None, **kwargs
-    ) -> LiveViewer:
-        """A viewer for the robot and wall of a YAML experiment."""
-        cfg = load_config(config, overrides)
-        name = cfg.name
-        setup = build_plant(cfg, str(config))
-        robot = setup.plant_robot
-        viewer = cls(robot, setup.wall, **kwargs)
-        reach = float(np.sum([np.linalg.norm(p.translation) for p in robot.model.jointPlacements]))
-        tool = robot.tool_pose(setup.q0).position_tool_in_world
-        viewer.scene.set_camera(0.5 * tool, max(reach, 0.5))
-        viewer.scene.set_caption(name, live=True)
-        if setup.q0 is not None:
-            viewer.scene.show(setup.q0, t=0.0)
-        return viewer
-
-    @property
-    def url(self) -> str:
-        """Address of the viewer page."""
-        return self.scene.url
-
-    def observe(self, t: float, q: np.ndarray, force: float) -> None:
-        """Simulator observer: redraw at most every frame period of run time."""
-        if t + 1e-12 < self._next:
-            return
-        now = time.perf_counter()
-        if self._start is None:
-            self._start = now - t / self.speed
-        self.scene.show(q, force, t=t)
-        self._path.append(self.scene.robot.tool_pose(q).position_tool_in_world)
-        if len(self._path) > 1 and len(self._path) % 10 == 0:
-            self.scene.draw_paths(np.array(self._path))
-        self._next = t + self.period
-        delay = self._start + t / self.speed - time.perf_counter()
+def _play_once(
+    scene: MeshcatScene, data: RunData, speed: float, fps: float, deadline: float | None
+) -> bool:
+    """Show the run once at ``speed`` × real time, ``fps`` frames per second of run time;
+    False when ``deadline`` (a ``time.monotonic()`` value) came first."""
+    start = time.perf_counter()
+    frame_times = np.arange(data.t[0], data.t[-1] + 1e-12, 1.0 / fps)
+    for tk in frame_times:
+        qk = np.array([np.interp(tk, data.t, data.q[:, j]) for j in range(data.q.shape[1])])
+        scene.show(qk, float(np.interp(tk, data.t, data.force)), t=float(tk))
+        delay = start + (tk - data.t[0]) / speed - time.perf_counter()
+        left = _left(deadline)
+        if left is not None and left <= max(delay, 0.0):
+            if left > 0:
+                time.sleep(left)
+            return False
         if delay > 0:
             time.sleep(delay)
-
-    def wait_for_browser(self, deadline: float | None = None) -> bool:
-        """Block until a browser page opened :attr:`url` (True) or ``deadline`` (a
-        ``time.monotonic()`` value) passed (False)."""
-        return _wait_for_browser(self.scene, deadline)
-
-    def hold(self, deadline: float | None = None) -> None:
-        """Keep serving the last pose until Ctrl-C or ``deadline`` (``time.monotonic()``);
-        Ctrl-C here is the normal way to stop watching and returns quietly."""
-        try:
-            while True:
-                left = _left(deadline)
-                if left is not None and left <= 0:
-                    return
-                time.sleep(0.25 if left is None else min(0.25, left))
-        except KeyboardInterrupt:
-            return
-
-    def close(self) -> None:
-        """End the meshcat server."""
-        self.scene.close()
+    return True

@@ -13,27 +13,21 @@ outlives its command.
 
 from __future__ import annotations
 
-import atexit
 import contextlib
 import io
-import os
-import signal
-import subprocess
-import sys
-import tempfile
-import threading
-import time
-from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from ..environment import Wall
+from ..environment import ContactLaw
 from ..exceptions import ViewerError, VizUnavailable
 from ..robot.model import RobotModel
+from .process import ServerProcess, start_server
+from .shapes import SceneStyle, contact_shape
+from .shapes import homogeneous as _homogeneous
+from .shapes import rotation_taking as _rotation_taking
 
-__all__ = ["MeshcatScene", "SceneStyle"]
+__all__ = ["MeshcatScene", "SceneStyle", "start_server"]
 
 ROOT = "impedance_lab"
 
@@ -49,99 +43,16 @@ def _import_meshcat():
     return meshcat, g, tf, MeshcatVisualizer
 
 
-@dataclass(frozen=True)
-class SceneStyle:
-    """Colours and sizes of the scene.
+class MeshcatScene(ServerProcess):
+    """Draws one robot and its contact law in a meshcat server started on loopback.
 
-    Attributes:
-        wall_rgb: Wall colour (0xRRGGBB); drawn translucent.
-        wall_opacity: 0 … 1.
-        wall_size: Edge of the square slab [m].
-        wall_thickness: Slab thickness [m].
-        force_rgb: Force arrow colour.
-        force_scale: Arrow length per newton [m/N].
-        force_radius: Arrow shaft radius [m].
-        path_rgb: Colour of the tool's actual path.
-        desired_rgb: Colour of the desired path.
-    """
-
-    wall_rgb: int = 0x2E8B57
-    wall_opacity: float = 0.35
-    wall_size: float = 1.4
-    wall_thickness: float = 0.03
-    force_rgb: int = 0xE0119D
-    force_scale: float = 0.008
-    force_radius: float = 0.012
-    path_rgb: int = 0x1F77B4
-    desired_rgb: int = 0xFFA500
-
-
-def start_server(host: str = "127.0.0.1", timeout: float = 20.0):
-    """Start a meshcat server bound to ``host``; returns (process, zmq_url, web_url).
-
-    Raises:
-        ViewerError: The server did not start (its own message is included).
-    """
-    log = tempfile.TemporaryFile()
-    proc = subprocess.Popen(
-        [sys.executable, "-u", "-m", "impedance_lab.viz.server", "--host", host],
-        stdout=subprocess.PIPE,
-        stderr=log,
-        stdin=subprocess.DEVNULL,
-        start_new_session=True,
-    )
-    assert proc.stdout is not None
-    urls: dict[str, str] = {}
-    deadline = time.monotonic() + timeout
-    while len(urls) < 2:
-        line = proc.stdout.readline().decode("utf-8", "replace").strip()
-        if "=" in line:
-            key, _, value = line.partition("=")
-            urls[key] = value
-        if (not line and proc.poll() is not None) or time.monotonic() > deadline:
-            with contextlib.suppress(ProcessLookupError):
-                proc.kill()
-            proc.wait()
-            log.seek(0)
-            detail = log.read().decode("utf-8", "replace").strip().splitlines()
-            raise ViewerError(
-                f"the meshcat server on {host} did not start"
-                + (f": {detail[-1]}" if detail else "")
-            )
-    log.close()
-    return proc, urls["zmq_url"], urls["web_url"]
-
-
-def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """A rotation matrix R with R a = b for unit vectors a, b."""
-    a = a / np.linalg.norm(a)
-    b = b / np.linalg.norm(b)
-    v = np.cross(a, b)
-    c = float(a @ b)
-    if np.linalg.norm(v) < 1e-12:
-        if c > 0:
-            return np.eye(3)
-        # 180°: any axis orthogonal to a.
-        axis = np.cross(a, [1.0, 0.0, 0.0])
-        if np.linalg.norm(axis) < 1e-6:
-            axis = np.cross(a, [0.0, 1.0, 0.0])
-        return pin.exp3(np.pi * axis / np.linalg.norm(axis))
-    return pin.exp3(v / np.linalg.norm(v) * np.arctan2(np.linalg.norm(v), c))
-
-
-def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = p
-    return T
-
-
-class MeshcatScene:
-    """Draws one robot and its wall in a meshcat server started on loopback.
+    The contact law is drawn from its ``describe()`` (:mod:`.shapes`: a plane, a sphere, a
+    cylinder, or a marker at its point for a user's kind), and the force arrow along its
+    ``normal_at`` the tool.
 
     Args:
         robot: Robot to draw (its URDF text and package folders are used for the visuals).
-        wall: The wall, or None.
+        wall: The contact law (a wall, a surface), or None.
         style: Colours and sizes.
         host: Address the viewer's web server binds (default loopback only).
     """
@@ -149,7 +60,7 @@ class MeshcatScene:
     def __init__(
         self,
         robot: RobotModel,
-        wall: Wall | None,
+        wall: ContactLaw | None,
         style: SceneStyle | None = None,
         host: str = "127.0.0.1",
     ):
@@ -158,13 +69,7 @@ class MeshcatScene:
         self.robot = robot
         self.wall = wall
         self.style = style or SceneStyle()
-        self._server_proc: subprocess.Popen | None = None
-        proc, zmq_url, _ = start_server(host)
-        self._server_proc = proc
-        self.clients = 0  # browser pages connected now
-        self.ever_connected = threading.Event()
-        threading.Thread(target=self._read_clients, args=(proc,), daemon=True).start()
-        atexit.register(self.close)
+        zmq_url = self._start_server(host)
         try:
             with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
                 self.vis = meshcat.Visualizer(zmq_url=zmq_url)
@@ -172,23 +77,6 @@ class MeshcatScene:
         except BaseException:
             self.close()
             raise
-
-    def _read_clients(self, proc: subprocess.Popen) -> None:
-        """Follow the server's ``clients=N`` lines (a daemon thread; ends with the server)."""
-        stream = proc.stdout
-        if stream is None:
-            return
-        with contextlib.suppress(ValueError, OSError):
-            for raw in iter(stream.readline, b""):
-                key, _, value = raw.decode("utf-8", "replace").strip().partition("=")
-                if key == "clients" and value.isdigit():
-                    self.clients = int(value)
-                    if self.clients:
-                        self.ever_connected.set()
-
-    def wait_for_client(self, timeout: float | None = None) -> bool:
-        """Block until a browser page has connected (True), or ``timeout`` seconds passed."""
-        return self.ever_connected.wait(timeout)
 
     def _build(self, robot: RobotModel, MeshcatVisualizer) -> None:
         self.root = self.vis[ROOT]
@@ -219,57 +107,27 @@ class MeshcatScene:
 
     # ------------------------------------------------------------------ static parts
     def _draw_wall(self, centre: np.ndarray | None = None, size: float | None = None) -> None:
-        """The wall as a translucent slab whose surface lies on the wall plane.
+        """The contact law as a translucent solid (:func:`.shapes.contact_shape`): a plane's
+        slab with its surface on the plane, a sphere, a cylinder, or a marker.
 
         Args:
-            centre: A point near which to centre the slab (projected onto the plane) [m];
-                default the wall's own point.
-            size: Edge of the square slab [m]; default the style's.
+            centre: A point near which to centre a slab or a cylinder [m]; default the law's.
+            size: Edge of the square slab, or the cylinder's length [m]; default the style's.
         """
         if self.wall is None:
             return
         g, s = self._g, self.style
-        size = s.wall_size if size is None else size
-        if getattr(self.wall, "turning", False):
-            self._draw_curved(size, centre)
+        shape = contact_shape(g, self.wall, s, s.wall_size if size is None else size, centre)
+        if shape is None:
             return
-        n = self.wall.normal
-        on_plane = (
-            self.wall.point
-            if centre is None
-            else centre - n * float(n @ (centre - self.wall.point))
-        )
-        R = _rotation_taking(np.array([1.0, 0.0, 0.0]), n)  # box x along the normal
-        self.root["wall"].set_object(
-            g.Box([s.wall_thickness, size, size]),
-            g.MeshLambertMaterial(color=s.wall_rgb, opacity=s.wall_opacity, transparent=True),
-        )
-        self.root["wall"].set_transform(_homogeneous(R, on_plane - n * (s.wall_thickness / 2)))
-
-    def _draw_curved(self, size: float, centre: np.ndarray | None) -> None:
-        """A sphere or a cylinder (``size`` [m] long, centred at ``centre``'s foot on the
-        axis) as a translucent solid."""
-        g, s = self._g, self.style
         material = g.MeshLambertMaterial(color=s.wall_rgb, opacity=s.wall_opacity, transparent=True)
-        wall: Any = self.wall
-        if hasattr(wall, "center"):  # a sphere
-            self.root["wall"].set_object(g.Sphere(wall.radius), material)
-            self.root["wall"].set_transform(_homogeneous(np.eye(3), wall.center))
-            return
-        u = wall.axis
-        foot = wall.axis_point
-        if centre is not None:
-            foot = foot + u * float(u @ (np.asarray(centre, float) - foot))
-        R = _rotation_taking(np.array([0.0, 1.0, 0.0]), u)  # meshcat cylinders are along y
-        self.root["wall"].set_object(g.Cylinder(size, wall.radius), material)
-        self.root["wall"].set_transform(_homogeneous(R, foot))
+        self.root["wall"].set_object(shape[0], material)
+        self.root["wall"].set_transform(shape[1])
 
     def _normal(self, point: np.ndarray) -> np.ndarray:
-        """The wall's normal, or a curved surface's at the point nearest ``point`` [m]."""
-        wall: Any = self.wall
-        if getattr(wall, "turning", False):
-            return np.asarray(wall.normal_at(point), float)
-        return np.asarray(wall.normal, float)
+        """The contact law's outward normal at the surface point nearest ``point`` [m]."""
+        assert self.wall is not None
+        return np.asarray(self.wall.normal_at(point), float)
 
     def fit_wall_to(self, points: np.ndarray) -> None:
         """Centre and size the wall slab on the tool's path (world points [m], (N, 3)), so that
@@ -442,8 +300,8 @@ class MeshcatScene:
             ["contact force on the tool", f"#{s.force_rgb:06x}", "line"],
         ]
         if self.wall is not None:
-            items.insert(2, ["wall" if not getattr(self.wall, "turning", False) else "surface",
-                             f"#{s.wall_rgb:06x}", "solid"])  # fmt: skip
+            label = "surface" if self.wall.turning else "wall"
+            items.insert(2, [label, f"#{s.wall_rgb:06x}", "solid"])
         return items
 
     def set_caption(self, name: str, t0: float = 0.0, t: float | None = None, live: bool = False):
@@ -519,40 +377,3 @@ class MeshcatScene:
         from .hud import inject_hud
 
         return inject_hud(self.vis.static_html())
-
-    def close(self) -> None:
-        """End the meshcat server process this scene started (by its process id)."""
-        proc = self._server_proc
-        self._server_proc = None
-        if proc is None:
-            return
-        with contextlib.suppress(AttributeError, ValueError, TypeError):
-            atexit.unregister(self.close)
-        if proc.poll() is None:
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(proc.pid, signal.SIGTERM)
-            try:
-                proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                with contextlib.suppress(ProcessLookupError):
-                    os.kill(proc.pid, signal.SIGKILL)
-                proc.wait(timeout=5)
-        with contextlib.suppress(Exception):
-            self.vis.window.zmq_socket.close(linger=0)
-        if proc.stdout is not None:
-            proc.stdout.close()
-
-    @property
-    def server_pid(self) -> int | None:
-        """Process id of the meshcat server (None once closed)."""
-        return self._server_proc.pid if self._server_proc is not None else None
-
-    def __enter__(self) -> MeshcatScene:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-    def __del__(self) -> None:  # pragma: no cover - best effort
-        with contextlib.suppress(Exception):
-            self.close()

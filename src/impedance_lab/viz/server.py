@@ -16,13 +16,10 @@ import functools
 from pathlib import Path
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Start the bridge; print ``zmq_url=…`` and ``web_url=…`` as meshcat's server does, then
-    ``clients=N`` whenever the number of connected browser pages changes."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
-    args = parser.parse_args(argv)
-
+def _bridge_class():
+    """meshcat's ``ZMQWebSocketBridge`` with its web server bound to its ``host`` and its
+    viewer page carrying the caption box (meshcat and tornado imported here, in the server
+    process only)."""
     import tornado.web
     from meshcat.servers.zmqserver import (
         VIEWER_HTML,
@@ -60,6 +57,16 @@ def main(argv: list[str] | None = None) -> None:
             app.listen = functools.partial(app.listen, address=self.host)
             return app
 
+    return BoundBridge
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Start the bridge; print ``zmq_url=…`` and ``web_url=…`` as meshcat's server does, then
+    ``clients=N`` whenever the number of connected browser pages changes."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
+    args = parser.parse_args(argv)
+    BoundBridge = _bridge_class()
     bridge = BoundBridge(host=args.host)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)

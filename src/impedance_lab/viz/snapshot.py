@@ -19,6 +19,20 @@ from ..exceptions import ViewerError
 __all__ = ["chromium", "screenshot_html"]
 
 
+#: Headless Chromium, WebGL on SwiftShader, nothing fetched or synced.
+_FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+)
+
+
 def chromium() -> str | None:
     """The Chromium executable on PATH, or None."""
     return shutil.which("chromium") or shutil.which("chromium-browser")
@@ -53,15 +67,7 @@ def screenshot_html(
         with tempfile.TemporaryDirectory(prefix="impedance-lab-chromium-") as profile:
             cmd = [
                 browser,
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--use-angle=swiftshader",
-                "--enable-unsafe-swiftshader",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                "--no-first-run",
+                *_FLAGS,
                 f"--user-data-dir={profile}",
                 f"--window-size={size[0]},{size[1]}",
                 f"--virtual-time-budget={wait_ms}",
