@@ -73,8 +73,7 @@ class _Run:
         self.lin = robot.translational_rows
         self.d = np.asarray(exp.push_direction, float)
         wall = plant.wall
-        self.rough = wall is not None and not wall.plain
-        self.normal = getattr(wall, "normal", np.zeros(3)) if wall is not None else np.zeros(3)
+        self.rough = wall is not None and wall.logs_friction
         self.turning = self.outer.turning_rows is not None
         self.stiffness = wall.stiffness if wall is not None else None
         self.lower, self.upper = plant.robot.position_limits  # per coordinate of q, (nq,)
@@ -150,8 +149,8 @@ class _Run:
         sample, desired, target, contact = self.sample, self.desired, self.target, self.contact
         friction = None
         if self.rough:  # a rough surface: the tangential part of the force
-            normal = contact.normal if self.turning and contact.normal is not None else self.normal
-            f_env = contact.force_on_environment
+            f_env, normal = contact.force_on_environment, contact.normal
+            assert normal is not None  # every contact law gives its normal
             friction = float(np.linalg.norm(f_env + contact.normal_force * normal))
         stiffness = self.stiffness(t) if self.stiffness is not None else float("nan")
         self.rows.append(
