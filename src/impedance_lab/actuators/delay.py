@@ -28,6 +28,7 @@ class CommandDelay(ActuatorModel):
     """
 
     Config = CommandDelayConfig
+    delay_key = "samples"
 
     def __init__(self, samples: int) -> None:
         self.samples = int(samples)

@@ -28,8 +28,6 @@ __all__ = ["PlantSetup", "build_experiment", "build_plant"]
 
 def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     """The plug-ins of a list section, built in order (each under ``section[i]``)."""
-    from ..actuators.delay import CommandDelay
-    from ..environment.sensors.delay import Delay
     from ..plugins import LIST_REGISTRIES
 
     registry = LIST_REGISTRIES[section]
@@ -38,11 +36,13 @@ def _chain(ctx: BuildContext, section: str, configs: list, first=None):
     for i, config in enumerate(configs):
         where = f"{section}[{i}]"
         stage = build_plugin(registry, config, where, ctx.at(where))
-        if isinstance(stage, (Delay, CommandDelay)) and steps > 0 and stage.samples >= steps:
+        key = stage.delay_key  # the stage declares its whole-period delay (None: it has none)
+        periods = int(getattr(stage, key)) if key is not None else 0
+        if steps > 0 and periods >= steps:
             ctx.problems.append(
                 (
-                    f"{where}.samples",
-                    f"a delay of {stage.samples} periods ({stage.samples * ctx.dt:g} s) is not "
+                    f"{where}.{key}",
+                    f"a delay of {periods} periods ({periods * ctx.dt:g} s) is not "
                     f"shorter than the run (task.duration {ctx.duration:g} s = {steps} periods): "
                     "every value would be the first one",
                 )
@@ -89,17 +89,51 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         ConfigError: A shape or value that does not fit the robot (dotted key named).
         URDFError, FrameNotFound, RobotNotFound: From loading the robot.
     """
-    from ..outer_loop import HybridImpedance, critical_damping, selection_from_normal
-    from ..simulation import DivergenceLimits, Experiment, Plant
-    from ..trajectories.constant_force import ConstantForce
+    from ..simulation import Experiment, Plant
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source, robot_cache)
     tc, sim = cfg.task, cfg.simulation
-    from ..actuators import ActuatorChain
-    from ..environment import SensorChain
-
-    position_profile = plugin(ctx, "task.position", tc.position)
     free_space = cfg.environment.wall is None and cfg.environment.surface is None
+    position_profile, force_profile = _profiles(cfg, ctx, free_space)
+    sensor, actuator = _stages(cfg, ctx)
+    friction = joint_friction(cfg, ctx, plant_robot)
+    pushes = disturbances(cfg, ctx, plant_robot)
+    gains = _impedance(cfg, ctx)
+    _check_steps(cfg, ctx, plant_robot)
+    ctx.check()
+    check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
+    outer, push = _outer_loop(cfg, source, gains, plant_robot, controller_robot, wall, q0)
+    controller = plugin(ctx, "controller", cfg.controller)
+    ctx.check()
+    assert q0 is not None and dq0 is not None  # else a problem was recorded and raised
+
+    return Experiment(
+        plant=Plant(plant_robot, wall, sim.substeps, friction, pushes),
+        controller_robot=controller_robot,
+        controller=controller,
+        outer_loop=outer,
+        position_profile=position_profile,
+        force_profile=force_profile,
+        push_direction=push,
+        sensor=sensor,
+        q0=q0,
+        dq0=dq0,
+        dt=sim.dt,
+        duration=tc.duration,
+        limits=_limits(sim),
+        name=cfg.name,
+        actuator=actuator,
+        engine=sim.engine,
+    )
+
+
+def _profiles(cfg: ExperimentConfig, ctx: BuildContext, free_space: bool):
+    """The task's position and force profiles; ``task.force`` is required with a wall or a
+    surface and refused in free space (a zero force profile stands in there)."""
+    from ..trajectories.constant_force import ConstantForce
+
+    tc = cfg.task
+    position_profile = plugin(ctx, "task.position", tc.position)
     if free_space and tc.force is not None:
         ctx.problems.append(
             (
@@ -119,14 +153,26 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     force_profile = (
         plugin(ctx, "task.force", tc.force) if tc.force is not None else ConstantForce(0.0)
     )
+    return position_profile, force_profile
+
+
+def _stages(cfg: ExperimentConfig, ctx: BuildContext):
+    """The force sensor (its faults chained after it) and the actuator chain (None: none)."""
+    from ..actuators import ActuatorChain
+    from ..environment import SensorChain
+
     sensor = plugin(ctx, "environment.sensor", cfg.environment.sensor)
     faults = _chain(ctx, "environment.sensor_faults", cfg.environment.sensor_faults)
     if faults:
         sensor = SensorChain([sensor, *faults])
-    actuators = _chain(ctx, "simulation.actuator_faults", sim.actuator_faults)
-    actuator = ActuatorChain(actuators) if actuators else None
-    friction = joint_friction(cfg, ctx, plant_robot)
-    pushes = disturbances(cfg, ctx, plant_robot)
+    actuators = _chain(ctx, "simulation.actuator_faults", cfg.simulation.actuator_faults)
+    return sensor, (ActuatorChain(actuators) if actuators else None)
+
+
+def _impedance(cfg: ExperimentConfig, ctx: BuildContext):
+    """The target impedance (M_d [kg], B_d [N·s/m], K_d [N/m], per task axis); ``B_d:
+    critical`` is 2 √(M_d K_d)."""
+    from ..outer_loop import critical_damping
 
     ic = ctx.at("impedance")
     M_d = ic.per_axis("M_d", cfg.impedance.M_d)
@@ -135,7 +181,13 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         B_d = critical_damping(M_d, K_d) if M_d is not None and K_d is not None else None
     else:
         B_d = ic.per_axis("B_d", cfg.impedance.B_d)
+    return M_d, B_d, K_d
 
+
+def _check_steps(cfg: ExperimentConfig, ctx: BuildContext, plant_robot) -> None:
+    """``simulation.dt`` divides ``task.duration`` into whole steps, and a run of that many
+    steps fits the step cap and the memory (see :func:`run_size_problem`)."""
+    tc, sim = cfg.task, cfg.simulation
     steps = tc.duration / sim.dt
     if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
         ctx.problems.append(
@@ -148,16 +200,21 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         problem = run_size_problem(round(steps), sim, plant_robot)
         if problem is not None:
             ctx.problems.append(problem)
-    ctx.check()
-    check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
 
+
+def _outer_loop(cfg, source, gains, plant_robot, controller_robot, wall, q0):
+    """The hybrid impedance outer loop (eqs. 4–7) and the push direction: S from the wall's
+    normal, or from a curved surface's normal where the tool starts (the loop turns it every
+    period); S = 0 in free space."""
+    from ..outer_loop import HybridImpedance, selection_from_normal
+
+    M_d, B_d, K_d = gains
+    free_space = cfg.environment.wall is None and cfg.environment.surface is None
     turning = bool(getattr(wall, "turning", False))
     if free_space:  # no contact: S = 0, every axis impedance-controlled, no push direction
         n = controller_robot.n_task
         S, push = np.zeros((n, n)), np.zeros(n)
     else:
-        # A curved surface: S of the normal where the tool starts (the loop turns it every
-        # period).
         normal = (
             wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world)
             if turning
@@ -169,35 +226,19 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
             key = "environment.surface" if turning else "environment.wall.normal"
             message = str(exc).replace("the wall normal", "the surface normal at the initial tool")
             raise ConfigError([(key, message if turning else str(exc))], source) from None
-    outer = HybridImpedance(M_d, B_d, K_d, S, sim.dt, controller_robot.task_difference)
+    outer = HybridImpedance(M_d, B_d, K_d, S, cfg.simulation.dt, controller_robot.task_difference)
     if turning:
         outer.turn_with(controller_robot.translational_rows)
-    controller = plugin(ctx, "controller", cfg.controller)
-    ctx.check()
-    assert q0 is not None and dq0 is not None  # else a problem was recorded and raised
+    return outer, push
 
-    limits = DivergenceLimits(
+
+def _limits(sim):
+    """The divergence, singularity and joint-limit stops of ``simulation``."""
+    from ..simulation import DivergenceLimits
+
+    return DivergenceLimits(
         sim.max_joint_speed,
         sim.max_torque,
         sim.min_singular_value if sim.singularity == "stop" else 0.0,
         sim.joint_limits == "stop",
     )
-    exp = Experiment(
-        plant=Plant(plant_robot, wall, sim.substeps, friction, pushes),
-        controller_robot=controller_robot,
-        controller=controller,
-        outer_loop=outer,
-        position_profile=position_profile,
-        force_profile=force_profile,
-        push_direction=push,
-        sensor=sensor,
-        q0=q0,
-        dq0=dq0,
-        dt=sim.dt,
-        duration=tc.duration,
-        limits=limits,
-        name=cfg.name,
-        actuator=actuator,
-        engine=sim.engine,
-    )
-    return exp

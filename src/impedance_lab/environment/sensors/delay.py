@@ -28,6 +28,7 @@ class Delay(ForceSensorModel):
     """
 
     Config = DelayConfig
+    delay_key = "samples"
 
     def __init__(self, samples: int) -> None:
         self.samples = int(samples)

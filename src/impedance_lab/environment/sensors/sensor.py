@@ -21,6 +21,9 @@ class ForceSensorModel(abc.ABC):
     """
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
+    #: The attribute (and config key) holding a whole-period delay [periods] that this stage
+    #: imposes, or None: the builder refuses a delay that is not shorter than the run.
+    delay_key: ClassVar[str | None] = None
 
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> ForceSensorModel:
