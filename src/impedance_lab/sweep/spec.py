@@ -32,11 +32,11 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..config.build import build_experiment
 from ..config.errors import format_errors, short_repr
 from ..config.loading import apply_overrides, load_raw, read_yaml_text, validate_config
 from ..exceptions import ConfigError, ImpedanceLabError, SweepError
 from ..resources import config_beside
+from .cells import _Base, _ident, _reseed
 
 __all__ = [
     "Cell",
@@ -175,10 +175,6 @@ def _hash(raw: dict) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:20]
 
 
-def _ident(value: Any) -> str:
-    return json.dumps(value, sort_keys=True, default=str)
-
-
 def deduplicate(spec: SweepSpec) -> tuple[SweepSpec, list[str]]:
     """``spec`` without a config, a grid value or a zip row listed twice.
 
@@ -243,117 +239,6 @@ STEP_SECONDS = 1.6e-4
 CELL_SECONDS = 3e-3
 
 
-def _diff(base: Any, new: Any, path: tuple = ()) -> list[tuple[tuple, Any]]:
-    """The leaves (paths into nested mappings) where ``new`` differs from ``base``; a mapping
-    whose keys differ, a list or a scalar is one leaf."""
-    if isinstance(base, dict) and isinstance(new, dict) and base.keys() == new.keys():
-        out: list[tuple[tuple, Any]] = []
-        for k in new:
-            out.extend(_diff(base[k], new[k], (*path, k)))
-        return out
-    return [] if base == new else [(path, new)]
-
-
-def _overlap(a: tuple, b: tuple) -> bool:
-    n = min(len(a), len(b))
-    return a[:n] == b[:n]
-
-
-def _put(tree: dict, path: tuple, value: Any) -> dict:
-    """``tree`` with ``value`` at ``path``: the mappings along the path are copied, the rest is
-    shared (so a cell costs a few dict copies, not a deep copy)."""
-    if not path:
-        return value
-    out = dict(tree)
-    out[path[0]] = _put(tree[path[0]], path[1:], value) if len(path) > 1 else value
-    return out
-
-
-def _reseed(tree: Any, offset: int) -> tuple[Any, int]:
-    """``tree`` with every integer ``seed`` (of every seeded stage: sensor, sensor faults,
-    actuator faults, plug-ins) offset by ``offset``; and how many seeds there were."""
-    if isinstance(tree, dict):
-        out, n = {}, 0
-        for k, v in tree.items():
-            if k == "seed" and isinstance(v, int) and not isinstance(v, bool):
-                out[k], n = v + offset, n + 1
-            else:
-                out[k], m = _reseed(v, offset)
-                n += m
-        return out, n
-    if isinstance(tree, list):
-        items = [_reseed(v, offset) for v in tree]
-        return [v for v, _ in items], sum(m for _, m in items)
-    return tree, 0
-
-
-class _Base:
-    """One base config of a sweep, validated (and built) once; each swept key's value is then
-    validated once against it, and a cell is the base with those values' differences."""
-
-    def __init__(self, config: str, base: dict, path: Path, cwd: Path, check: bool) -> None:
-        self.config, self.base, self.path, self.cwd, self.check = config, base, path, cwd, check
-        self.dump = self._resolve(base)
-        self.diffs: dict[str, list[tuple[tuple, Any]] | None] = {}
-        self.verbatim: set[str] = set()
-
-    def bounds(self, key: str, low: float, high: float) -> None:
-        """Validate a random key at its two bounds; when both are stored as given (a plain
-        number field, whose constraints are an interval), the samples between them are used
-        without validating each one."""
-        path = tuple(key.split("."))
-        for value in (low, high):
-            node: Any = self.cell({key: value})
-            for part in path:
-                node = node.get(part) if isinstance(node, dict) else None
-            others = [p for p, _ in self.diffs[_ident({key: value})] or [] if p != path]
-            if isinstance(node, bool) or not isinstance(node, (int, float)) or node != value:
-                return
-            if others:
-                return
-        self.verbatim.add(key)
-
-    def _resolve(self, raw: dict) -> dict:
-        cfg = validate_config(raw, str(self.path))
-        if self.check:
-            build_experiment(cfg, str(self.path))
-        return cfg.model_dump(mode="json")
-
-    def full(self, values: dict[str, Any]) -> dict:
-        """Validate (and build) the whole cell: the slow path, for keys that interact."""
-        items = [f"{k}={json.dumps(v)}" for k, v in values.items()]
-        return self._resolve(apply_overrides(self.base, items, cwd=self.cwd))
-
-    def cell(self, values: dict[str, Any], units: list[dict[str, Any]] | None = None) -> dict:
-        """The resolved config of the base with ``values``, composed from ``units`` (groups of
-        keys validated together: each grid key alone, a zip row as a whole; default one key
-        each). A unit that fails alone, or units that change a common part, fall back to
-        validating the whole cell."""
-        changes: list[tuple[tuple, Any]] = []
-        for unit in units if units is not None else [{k: v} for k, v in values.items()]:
-            if len(unit) == 1 and next(iter(unit)) in self.verbatim:
-                key, value = next(iter(unit.items()))
-                diff: list[tuple[tuple, Any]] | None = [(tuple(key.split(".")), value)]
-            else:
-                ident = _ident(unit)
-                if ident not in self.diffs:
-                    try:
-                        self.diffs[ident] = _diff(self.dump, self.full(unit))
-                    except ImpedanceLabError:
-                        self.diffs[ident] = None  # maybe valid with the other keys' values
-                diff = self.diffs[ident]
-            if diff is None:
-                return self.full(values)
-            for p, _ in diff:
-                if any(_overlap(p, q) for q, _ in changes):
-                    return self.full(values)  # two keys change one part: validate together
-            changes.extend(diff)
-        tree = self.dump
-        for p, v in changes:
-            tree = _put(tree, p, v)
-        return tree
-
-
 def expand_cells(
     spec: SweepSpec,
     base_dir: Path,
@@ -375,35 +260,15 @@ def expand_cells(
     Raises:
         SweepError: One line naming the first bad cell's index, its key and the problem.
     """
-    grid_keys = list(spec.grid)
-    grid_rows = [
-        dict(zip(grid_keys, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
-    ]
-    zip_len = len(next(iter(spec.zip.values()))) if spec.zip else 1
-    zip_rows = (
-        [{k: v[i] for k, v in spec.zip.items()} for i in range(zip_len)] if spec.zip else [{}]
-    )
-    random_rows = _random_rows(spec)
+    rows = list(itertools.product(*_value_rows(spec)))
     total = count_cells(spec)
     cells: list[Cell] = []
     keys: set[str] = set()
     seen = twins = 0
     cwd = base_dir.resolve()
     for config in spec.configs:
-        path = _config_path(config, base_dir)
-        try:
-            raw = apply_overrides(load_raw(path), spec.set, cwd=cwd)
-            base = _Base(config, raw, path, cwd, check)
-        except ImpedanceLabError as exc:
-            raise SweepError(f"config {config}: {_first(exc)}") from None
-        for key, b in spec.random.keys.items() if spec.random.samples else ():
-            try:
-                base.bounds(key, b.low, b.high)
-            except ImpedanceLabError as exc:
-                raise SweepError(
-                    f"random.keys.{key} ({config}, low={b.low:g}, high={b.high:g}): {_first(exc)}"
-                ) from None
-        for g, z, r in itertools.product(grid_rows, zip_rows, random_rows):
+        base = _base(spec, config, base_dir, cwd, check)
+        for g, z, r in rows:
             values = {**g, **z, **r}
             units = (
                 [{k: v} for k, v in g.items()] + ([z] if z else []) + [{k: v} for k, v in r.items()]
@@ -417,9 +282,7 @@ def expand_cells(
                 ) from None
             for repeat in range(spec.repeats):
                 seen += 1
-                tree = resolved
-                if repeat:
-                    tree, _ = _reseed(resolved, repeat)
+                tree = _reseed(resolved, repeat)[0] if repeat else resolved
                 key = _hash(tree)
                 if key not in keys:
                     keys.add(key)
@@ -435,6 +298,39 @@ def expand_cells(
             "each distinct config runs once"
         )
     return cells
+
+
+def _value_rows(spec: SweepSpec) -> tuple[list[dict], list[dict], list[dict]]:
+    """The grid's rows (full factorial), the zip's rows and the random samples, each a list of
+    ``{dotted key: value}`` (one empty row when the part is not given)."""
+    grid_keys = list(spec.grid)
+    grid_rows = [
+        dict(zip(grid_keys, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
+    ]
+    zip_len = len(next(iter(spec.zip.values()))) if spec.zip else 1
+    zip_rows = (
+        [{k: v[i] for k, v in spec.zip.items()} for i in range(zip_len)] if spec.zip else [{}]
+    )
+    return grid_rows, zip_rows, _random_rows(spec)
+
+
+def _base(spec: SweepSpec, config: str, base_dir: Path, cwd: Path, check: bool) -> _Base:
+    """One base config with ``set`` applied, validated (and built when ``check``), and each
+    random key checked at its bounds."""
+    path = _config_path(config, base_dir)
+    try:
+        raw = apply_overrides(load_raw(path), spec.set, cwd=cwd)
+        base = _Base(config, raw, path, cwd, check)
+    except ImpedanceLabError as exc:
+        raise SweepError(f"config {config}: {_first(exc)}") from None
+    for key, b in spec.random.keys.items() if spec.random.samples else ():
+        try:
+            base.bounds(key, b.low, b.high)
+        except ImpedanceLabError as exc:
+            raise SweepError(
+                f"random.keys.{key} ({config}, low={b.low:g}, high={b.high:g}): {_first(exc)}"
+            ) from None
+    return base
 
 
 def unseeded(spec: SweepSpec, base_dir: Path) -> list[str]:
