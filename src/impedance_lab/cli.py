@@ -14,323 +14,28 @@ registered entry points run.
 
 from __future__ import annotations
 
-import argparse
-import math
 import os
 import signal
 import sys
-from pathlib import Path
-from typing import NoReturn
 
 from . import interrupts
+from .cli_parser import (  # noqa: F401  (importable from here, as before)
+    EXIT_USER_ERROR,
+    PROG,
+    _add_exit_after,
+    _add_host,
+    _add_safe,
+    _number,
+    _Parser,
+    _parser,
+)
+from .cli_report import EXIT_DIVERGED, _fmt, _not_ok_lines, _report_run, _swept_columns  # noqa: F401
 from .exceptions import ImpedanceLabError, PluginFailure
 
 __all__ = ["main"]
 
 EXIT_INTERNAL = 1
-EXIT_USER_ERROR = 2
-EXIT_DIVERGED = 3
 EXIT_PLUGIN = 4  # the same as plugin_guard.EXIT_PLUGIN (not imported: keeps startup light)
-PROG = "impedance-lab"
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage mistake is one line and exit 2 (no usage block)."""
-
-    def error(self, message: str) -> NoReturn:
-        print(f"{PROG}: error: {message} (see '{self.prog} --help')", file=sys.stderr)
-        raise SystemExit(EXIT_USER_ERROR)
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
-
-
-def _add_host(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--host",
-        default="127.0.0.1",
-        help="address the meshcat viewer binds (default 127.0.0.1: this machine only; "
-        "0.0.0.0 exposes it to the network)",
-    )
-
-
-def _add_exit_after(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--exit-after",
-        type=_number,
-        metavar="SECONDS",
-        help="stop serving the viewer after this many seconds, whatever happened (for tests "
-        "and scripts)",
-    )
-
-
-def _add_safe(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--safe",
-        action="store_true",
-        help="run only registered plug-ins (entry points): refuse a config that names code by "
-        "file (./x.py:Class) or import path; also IMPEDANCE_LAB_SAFE=1",
-    )
-
-
-def _parser() -> argparse.ArgumentParser:
-    from . import __version__
-
-    p = _Parser(
-        prog=PROG,
-        description="Simulate and compare force/impedance controllers (Pinocchio, URDF, YAML).",
-    )
-    p.add_argument("--version", action="version", version=f"{PROG} {__version__}")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
-    run = sub.add_parser("run", help="run one YAML experiment and write its folder")
-    run.add_argument("config", help="YAML experiment file, or a shipped config (paper/iac_1ms)")
-    run.add_argument("--out", type=Path, help="output folder (default runs/<name>-<time>)")
-    run.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value, VALUE in YAML, e.g. --set controller.K1=[4000,4000]",
-    )
-    run.add_argument(
-        "--view",
-        action="store_true",
-        help="watch in meshcat: it simulates once a browser opens the URL, then keeps serving "
-        "until Ctrl-C",
-    )
-    _add_exit_after(run)
-    run.add_argument("--no-plot", action="store_true", help="skip plot.png")
-    _add_host(run)
-    _add_safe(run)
-
-    rep = sub.add_parser("reproduce", help="run the paper's six configs: Table 1 and Figure 4")
-    rep.add_argument("--out", type=Path, help="output folder (default runs/reproduce-<time>)")
-    rep.add_argument(
-        "--configs", type=Path, help="folder of the paper configs (default: the shipped ones)"
-    )
-
-    view = sub.add_parser("view", help="replay a run folder in meshcat, or export it to HTML")
-    view.add_argument("run_dir", type=Path, help="a folder written by 'run' or 'reproduce'")
-    view.add_argument("--html", type=Path, help="write a self-contained HTML animation and exit")
-    view.add_argument("--speed", type=_number, default=1.0, help="playback speed, 0.01 to 100")
-    view.add_argument(
-        "--loop",
-        action="store_true",
-        help="replay until Ctrl-C (default: play once, when a browser has opened the URL)",
-    )
-    _add_exit_after(view)
-    view.add_argument("--fps", type=_number, default=30.0, help="frames per second, up to 240")
-    view.add_argument("--at", type=_number, help="with --html: the instant [s] shown first")
-    view.add_argument(
-        "--no-autoplay", action="store_true", help="with --html: wait for the Play control"
-    )
-    _add_host(view)
-    _add_safe(view)
-
-    lst = sub.add_parser(
-        "list", help="every registered controller, profile and sensor model, with keys and units"
-    )
-    lst.add_argument(
-        "section",
-        nargs="?",
-        help="only this config section: controller, task.position, task.force, "
-        "environment.stiffness, environment.sensor, environment.surface, "
-        "environment.sensor_faults, simulation.actuator_faults, "
-        "environment.disturbances.force, environment.disturbances.torque",
-    )
-    sub.add_parser(
-        "configs",
-        help="the shipped configs (runnable by name from any folder), their _ fragments, "
-        "studies and tune files",
-    )
-
-    sw = sub.add_parser("sweep", help="run a sweep file (or a shipped study) on Dask")
-    sw.add_argument("sweep", help="sweep YAML, or a shipped study (sample_rate_stability)")
-    sw.add_argument(
-        "--out",
-        type=Path,
-        help="the sweep's folder, reused to resume (default a new runs/<sweep>-<time>)",
-    )
-    sw.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
-    sw.add_argument(
-        "--scheduler",
-        help="address of an existing Dask scheduler, e.g. tcp://host:8786 "
-        "(default $DASK_SCHEDULER_ADDRESS, else a local cluster)",
-    )
-    sw.add_argument("--no-progress", action="store_true", help="no progress bar or lines")
-    sw.add_argument("--keep-runs", action="store_true", help="also write each cell's run folder")
-    sw.add_argument(
-        "--max-cells",
-        type=int,
-        default=1_000_000,
-        help="refuse a sweep of more cells, before building any (default 1000000)",
-    )
-    sw.add_argument(
-        "--connect-timeout",
-        type=_number,
-        default=20.0,
-        metavar="SECONDS",
-        help="how long the scheduler may take to answer (default 20)",
-    )
-    _add_safe(sw)
-
-    sp = sub.add_parser("sweep-plot", help="heatmap or lines of a sweep's results")
-    sp.add_argument("sweep_dir", type=Path, help="a folder written by 'sweep'")
-    sp.add_argument("--x", required=True, help="column on the x axis, e.g. simulation.dt")
-    sp.add_argument("--y", help="column on the y axis (a heatmap)")
-    sp.add_argument("--metric", default="sse_force", help="column shown (default sse_force)")
-    sp.add_argument("--by", help="one line (or panel) per value of this column, e.g. config")
-    sp.add_argument(
-        "--where",
-        action="append",
-        default=[],
-        metavar="COLUMN=VALUE",
-        help="keep only rows with this value (repeatable; numbers compare as numbers), "
-        "e.g. --where simulation.dt=0.001",
-    )
-    sp.add_argument(
-        "--agg",
-        choices=["mean", "max", "min"],
-        help="how cells that differ in swept keys not plotted are combined (never silently: "
-        "pin those keys with --where, or choose --agg; the title says which)",
-    )
-    from .tune.cli import add_parser as _add_tune
-
-    _add_tune(sub)
-    for name, command in sub.choices.items():
-        _describe(command, name)
-        if name in ("sweep", "tune"):
-            command.add_argument(
-                "--verbose",
-                action="store_true",
-                help="also print Dask's own INFO log lines (scheduler, workers, nannies)",
-            )
-    return p
-
-
-_INTERRUPTED = (130, "interrupted by Ctrl-C (143: by SIGTERM); half-written output removed")
-_MISTAKE = (
-    2,
-    "a user mistake (YAML key or value, option, missing file): one line, nothing written",
-)
-_INTERNAL = (1, "an internal error: one line, a bug to report (IMPEDANCE_LAB_DEBUG=1 shows it)")
-_PLUGIN = (4, "a user's plug-in raised or returned something wrong: one line and its frames")
-
-#: What ``impedance-lab COMMAND --help`` says besides the options: a description, examples,
-#: the exit codes and the docs pages (the sources, docs/*.md, which read well unbuilt).
-_HELP: dict[str, tuple[str, list[str], list[tuple[int, str]], list[str]]] = {
-    "run": (
-        "Run one YAML experiment (a file, or a shipped config by name) and write its folder: "
-        "config.yaml, trajectory.csv, metrics.json and plot.png.",
-        [
-            f"{PROG} run paper/iac_1ms",
-            f"{PROG} run my.yaml --set controller.K1=[4000,4000] --out runs/k1",
-        ],
-        [
-            (0, "the run finished"),
-            _MISTAKE,
-            (3, "the run diverged (its folder is still written, with the log up to then)"),
-            _PLUGIN,
-            _INTERNAL,
-            _INTERRUPTED,
-        ],
-        ["docs/getting-started.md", "docs/configs.md"],
-    ),
-    "reproduce": (
-        "Run the paper's six configs and write Table 1 (table1.md, table1.json) and Figure 4.",
-        [f"{PROG} reproduce", f"{PROG} reproduce --out runs/paper"],
-        [(0, "the table and the figure are written"), _MISTAKE, _INTERNAL, _INTERRUPTED],
-        ["docs/reproduction.md"],
-    ),
-    "view": (
-        "Replay a run folder in meshcat (a browser page; it plays once the page opens), or "
-        "export it as one self-contained HTML file. A folder of runs (a reproduction's) lists "
-        "them.",
-        [
-            f"{PROG} view runs/paper/iac_1ms",
-            f"{PROG} view runs/paper/iac_1ms --html iac.html --at 1.2",
-        ],
-        [
-            (0, "replayed, exported, or the runs of a folder listed"),
-            _MISTAKE,
-            _INTERNAL,
-            _INTERRUPTED,
-        ],
-        ["docs/viewer.md"],
-    ),
-    "list": (
-        "List every registered plug-in kind (controllers, profiles, sensor and fault models) "
-        "with its keys, types, defaults and units.",
-        [f"{PROG} list", f"{PROG} list controller"],
-        [(0, "listed"), _MISTAKE, _INTERNAL],
-        ["docs/plugins.md", "docs/controllers.md"],
-    ),
-    "configs": (
-        "List the shipped configs (runnable by name from any folder), the fragments they "
-        "extend, the studies and the tune files.",
-        [f"{PROG} configs"],
-        [(0, "listed"), (2, "an unknown option: one line"), _INTERNAL],
-        ["docs/configs.md"],
-    ),
-    "sweep": (
-        "Run a sweep file (or a shipped study) on Dask: one run per cell, results in "
-        "results.parquet and results.csv; rerun into the same folder to resume.",
-        [
-            f"{PROG} sweep sample_rate_stability --workers 2",
-            f"{PROG} sweep my_sweep.yaml --out runs/sweep --scheduler tcp://host:8786",
-        ],
-        [
-            (0, "every cell ran (cells that diverged are rows with their status, listed)"),
-            _MISTAKE,
-            _INTERNAL,
-            _INTERRUPTED,
-        ],
-        ["docs/studies.md"],
-    ),
-    "sweep-plot": (
-        "Draw a sweep's metric as lines over one swept key, or a heatmap over two; writes a "
-        "new PNG in the sweep folder.",
-        [
-            f"{PROG} sweep-plot runs/sweep --x simulation.dt --by config",
-            f"{PROG} sweep-plot runs/sweep --x simulation.dt --y environment.stiffness.scale",
-        ],
-        [(0, "the PNG is written (its path printed)"), _MISTAKE, _INTERNAL],
-        ["docs/studies.md"],
-    ),
-    "tune": (
-        "Tune a config's gains with Optuna, its trials on Dask; writes best.yaml, trials.csv "
-        "and the history plot; rerun into the same folder to resume.",
-        [f"{PROG} tune tuned_comparison/dac --out runs/tune-dac --trials 20"],
-        [(0, "the trials ran (the best one printed)"), _MISTAKE, _INTERNAL, _INTERRUPTED],
-        ["docs/tuning.md"],
-    ),
-}
-
-
-def _describe(parser: argparse.ArgumentParser, name: str) -> None:
-    """Give a subcommand's ``--help`` its description, examples, exit codes and docs pages."""
-    import textwrap
-
-    description, examples, codes, docs = _HELP[name]
-    parser.description = textwrap.fill(description, width=88)
-    parser.formatter_class = argparse.RawDescriptionHelpFormatter
-    lines = ["examples:", *(f"  {e}" for e in examples), "", "exit codes:"]
-    lines += [f"  {code:<4} {what}" for code, what in codes]
-    lines += ["", "docs: " + ", ".join(docs) + " (in the source tree; built: docs/_build/html)"]
-    parser.epilog = "\n".join(lines)
-
-
-def _fmt(value: float, spec: str, ok: bool) -> str:
-    return format(value, spec) if ok else "—"
 
 
 def _cmd_run(args) -> int:
@@ -379,31 +84,6 @@ def _cmd_run(args) -> int:
         if viewer is not None:
             viewer.close()
     return _report_run(run)
-
-
-def _report_run(run) -> int:
-    m = run.metrics
-    ok = m.status == "ok"
-    print(
-        f"{run.config.name}: {m.status}  SSE(position)={_fmt(m.sse_position, '.4e', ok)} m²  "
-        f"SSE(velocity)={_fmt(m.sse_velocity, '.4e', ok)} m²/s²  "
-        + (f"SSE(force)={_fmt(m.sse_force, '.4f', ok)} N²  " if not m.free_space else "")
-        + f"max|e_pos|={_fmt(m.max_abs_position_error_mm, '.4f', ok)} mm  "
-        + (
-            f"max|e_f|={_fmt(m.max_abs_force_error, '.4f', ok)} N"
-            if not m.free_space
-            else "free space (no force metrics)"
-        )
-    )
-    print(f"written to {run.out_dir}")
-    if not ok:
-        print(
-            f"{PROG}: run stopped at t = {m.t_end:.4f} s: {m.reason} (the log up to then is "
-            "kept; its metrics.json has the SSEs up to that time)",
-            file=sys.stderr,
-        )
-        return EXIT_DIVERGED
-    return 0
 
 
 def _cmd_reproduce(args) -> int:
@@ -528,40 +208,6 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
-def _not_ok_lines(rows: list[dict], total: int, first: int = 10) -> list[str]:
-    """The cells that did not finish ok (index, overrides, status, reason): the first
-    ``first`` of them and how many there are in all."""
-    from .config.errors import short_repr
-
-    fixed = {"config", "repeat", "status", "reason", "cell", "key"}
-    bad = [r for r in rows if r.get("status") != "ok"]
-    missing = total - len(rows)
-    lines = []
-    if bad:
-        shown = "first 10 of " if len(bad) > first else ""
-        lines.append(f"cells not ok ({shown}{len(bad)}):")
-    for r in bad[:first]:
-        keys = [k for k in r if k not in fixed and k in _swept_columns(rows)]
-        overrides = ", ".join(f"{k}={short_repr(r[k], 30)}" for k in keys)
-        rep = f", repeat {r['repeat']}" if r.get("repeat") else ""
-        reason = " ".join(str(r.get("reason") or "").split())
-        reason = reason if len(reason) <= 160 else reason[:157] + "..."
-        lines.append(
-            f"  cell {r['cell']} ({r['config']}{', ' + overrides if overrides else ''}{rep}): "
-            f"{r.get('status')}: {reason}"
-        )
-    if missing > 0:
-        lines.append(f"{missing} cells have no row yet (interrupted); rerun to finish them")
-    return lines
-
-
-def _swept_columns(rows: list[dict]) -> list[str]:
-    if not rows:
-        return []
-    columns = list(rows[0])
-    return columns[1 : columns.index("repeat")] if "repeat" in columns else []
-
-
 def _cpu_count() -> int:
     """CPU cores this process may run on."""
     try:
@@ -612,6 +258,18 @@ def _dask_logging(verbose: bool) -> None:
         logging.getLogger("distributed").setLevel(logging.INFO if verbose else logging.WARNING)
 
 
+_HANDLERS = {
+    "run": _cmd_run,
+    "reproduce": _cmd_reproduce,
+    "view": _cmd_view,
+    "list": _cmd_list,
+    "configs": _cmd_configs,
+    "sweep": _cmd_sweep,
+    "sweep-plot": _cmd_sweep_plot,
+    "tune": _cmd_tune,
+}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``impedance-lab``; returns the exit code."""
     args = _parser().parse_args(argv)
@@ -622,16 +280,7 @@ def main(argv: list[str] | None = None) -> int:
     interrupts.clear()
     previous = signal.signal(signal.SIGTERM, interrupts.on_sigterm)
     previous_int = signal.signal(signal.SIGINT, interrupts.on_sigint)
-    handler = {
-        "run": _cmd_run,
-        "reproduce": _cmd_reproduce,
-        "view": _cmd_view,
-        "list": _cmd_list,
-        "configs": _cmd_configs,
-        "sweep": _cmd_sweep,
-        "sweep-plot": _cmd_sweep_plot,
-        "tune": _cmd_tune,
-    }[args.command]
+    handler = _HANDLERS[args.command]
     _dask_logging(getattr(args, "verbose", False))
     safe_env = os.environ.get("IMPEDANCE_LAB_SAFE")
     if getattr(args, "safe", False):
@@ -643,28 +292,8 @@ def main(argv: list[str] | None = None) -> int:
         code = handler(args)
         sys.stdout.flush()  # inside the try: a reader that left early is handled below
         return code
-    except PluginFailure as exc:  # the user's plug-in: one line, then the user's frames only
-        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
-        frames = exc.format_frames()
-        if frames:
-            print(frames, end="", file=sys.stderr)
-        return EXIT_PLUGIN
-    except ImpedanceLabError as exc:
-        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
-        return EXIT_USER_ERROR
-    except BrokenPipeError:
-        # The reader stopped early (`impedance-lab configs | head`): stop quietly, as Unix
-        # tools do, and keep Python from complaining again when it flushes stdout at exit.
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 128 + signal.SIGPIPE
-    except OSError as exc:  # e.g. an output folder that cannot be written
-        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
-        print(f"{PROG}: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_USER_ERROR
-    except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+    except (PluginFailure, ImpedanceLabError, BrokenPipeError, OSError, KeyboardInterrupt) as exc:
+        return _exit_code(exc)
     except SystemExit as exc:
         if exc.code == 128 + signal.SIGTERM:
             print(f"{PROG}: terminated", file=sys.stderr)
@@ -689,6 +318,33 @@ def main(argv: list[str] | None = None) -> int:
                 os.environ.pop("IMPEDANCE_LAB_SAFE", None)
             else:
                 os.environ["IMPEDANCE_LAB_SAFE"] = safe_env
+
+
+def _exit_code(exc: BaseException) -> int:
+    """The one line on stderr and the exit code of an expected failure of a command: a user's
+    plug-in (4, then its frames), a user mistake (2), a reader that left early (quiet), an
+    output that cannot be written (2), Ctrl-C (130)."""
+    if isinstance(exc, PluginFailure):  # the user's plug-in: one line, then the user's frames only
+        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
+        frames = exc.format_frames()
+        if frames:
+            print(frames, end="", file=sys.stderr)
+        return EXIT_PLUGIN
+    if isinstance(exc, ImpedanceLabError):
+        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    if isinstance(exc, BrokenPipeError):
+        # The reader stopped early (`impedance-lab configs | head`): stop quietly, as Unix
+        # tools do, and keep Python from complaining again when it flushes stdout at exit.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
+    if isinstance(exc, OSError):  # e.g. an output folder that cannot be written
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"{PROG}: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    print(f"{PROG}: interrupted", file=sys.stderr)  # KeyboardInterrupt
+    return 130
 
 
 def _one_line(exc: BaseException) -> str:
