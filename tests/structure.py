@@ -66,7 +66,9 @@ def imports(path: Path) -> set[str]:
     """The package's modules that a module imports (at top level or inside functions), dotted."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
     name = "impedance_lab." + relative(path)[:-3].replace("/", ".")
-    package = name.removesuffix(".__init__") if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    package = (
+        name.removesuffix(".__init__") if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    )
     out: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -103,8 +105,10 @@ def report() -> str:
     sizes = sorted(((module_lines(p), relative(p)) for p in modules()), reverse=True)
     lines += [f"  {n:5d}  {m}" for n, m in sizes if n > MODULE_LIMIT] or ["  none"]
     lines.append(f"functions over {FUNCTION_LIMIT} lines:")
-    long = sorted((f for p in modules() for f in functions(p) if f.lines > FUNCTION_LIMIT),
-                  key=lambda f: -f.lines)
+    long = sorted(
+        (f for p in modules() for f in functions(p) if f.lines > FUNCTION_LIMIT),
+        key=lambda f: -f.lines,
+    )
     lines += [f"  {f.lines:5d}  {f.module}:{f.name}" for f in long] or ["  none"]
     return "\n".join(lines)
 
