@@ -426,9 +426,9 @@ def test_a_profile_subclass_overriding_call_only_is_the_same_on_both_engines(tmp
 def test_workers_beyond_the_cores_is_a_warning(capsys, monkeypatch):
     """--workers more than the cores this process may use prints one warning line on stderr
     naming both numbers; at most the core count prints nothing."""
-    from impedance_lab import cli
+    from impedance_lab import cli, cli_options
 
-    monkeypatch.setattr(cli, "_cpu_count", lambda: 2)
+    monkeypatch.setattr(cli_options, "_cpu_count", lambda: 2)
     cli._warn_workers(2)
     cli._warn_workers(None)
     assert capsys.readouterr().err == ""

@@ -19,16 +19,18 @@ import signal
 import sys
 
 from . import interrupts
-from .cli_parser import (  # noqa: F401  (importable from here, as before)
+from .cli_help import PROG
+from .cli_options import (  # noqa: F401  (importable from here, as before)
     EXIT_USER_ERROR,
-    PROG,
     _add_exit_after,
     _add_host,
     _add_safe,
+    _cpu_count,
     _number,
     _Parser,
-    _parser,
+    _warn_workers,
 )
+from .cli_parser import _parser
 from .cli_report import EXIT_DIVERGED, _fmt, _not_ok_lines, _report_run, _swept_columns  # noqa: F401
 from .exceptions import ImpedanceLabError, PluginFailure
 
@@ -206,26 +208,6 @@ def _cmd_sweep(args) -> int:
     for line in _not_ok_lines(result.rows, result.total):
         print(line)
     return 0
-
-
-def _cpu_count() -> int:
-    """CPU cores this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        return os.cpu_count() or 1
-
-
-def _warn_workers(workers: int | None) -> None:
-    """A warning on stderr when ``--workers`` asks for more processes than there are cores."""
-    cores = _cpu_count()
-    if workers is not None and workers > cores:
-        print(
-            f"{PROG}: warning: --workers {workers} is more than the {cores} CPU core"
-            f"{'s' if cores != 1 else ''} this machine gives this process; the workers will "
-            "share them (no faster, more memory)",
-            file=sys.stderr,
-        )
 
 
 def _cmd_sweep_plot(args) -> int:

@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import argparse
 
-from .cli_parser import PROG
-
 __all__: list[str] = []
+
+#: The command's name, as its help and its messages print it.
+PROG = "impedance-lab"
 
 _INTERRUPTED = (130, "interrupted by Ctrl-C (143: by SIGTERM); half-written output removed")
 _MISTAKE = (

@@ -5,66 +5,16 @@ shared by several, ``--host``, ``--exit-after`` and ``--safe``, added by one fun
 from __future__ import annotations
 
 import argparse
-import math
-import sys
 from pathlib import Path
-from typing import NoReturn
+
+from .cli_help import PROG, _describe
+from .cli_options import _add_exit_after, _add_host, _add_safe, _number, _Parser
 
 __all__: list[str] = []
-
-EXIT_USER_ERROR = 2
-PROG = "impedance-lab"
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage mistake is one line and exit 2 (no usage block)."""
-
-    def error(self, message: str) -> NoReturn:
-        print(f"{PROG}: error: {message} (see '{self.prog} --help')", file=sys.stderr)
-        raise SystemExit(EXIT_USER_ERROR)
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
-
-
-def _add_host(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--host",
-        default="127.0.0.1",
-        help="address the meshcat viewer binds (default 127.0.0.1: this machine only; "
-        "0.0.0.0 exposes it to the network)",
-    )
-
-
-def _add_exit_after(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--exit-after",
-        type=_number,
-        metavar="SECONDS",
-        help="stop serving the viewer after this many seconds, whatever happened (for tests "
-        "and scripts)",
-    )
-
-
-def _add_safe(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--safe",
-        action="store_true",
-        help="run only registered plug-ins (entry points): refuse a config that names code by "
-        "file (./x.py:Class) or import path; also IMPEDANCE_LAB_SAFE=1",
-    )
 
 
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
-    from .cli_help import _describe as describe
 
     p = _Parser(
         prog=PROG,
@@ -82,7 +32,7 @@ def _parser() -> argparse.ArgumentParser:
 
     _add_tune(sub)
     for name, command in sub.choices.items():
-        describe(command, name)
+        _describe(command, name)
         if name in ("sweep", "tune"):
             command.add_argument(
                 "--verbose",

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import sys
 
-from .cli_parser import PROG
+from .cli_help import PROG
 
 __all__: list[str] = []
 

@@ -29,7 +29,7 @@ def add_parser(sub) -> None:
     """Add ``tune`` to the ``impedance-lab`` subcommands."""
     import argparse
 
-    from ..cli import _add_safe
+    from ..cli_options import _add_safe
 
     tu = sub.add_parser(
         "tune",
@@ -74,7 +74,7 @@ def add_parser(sub) -> None:
 
 def command(args: argparse.Namespace) -> int:
     """Run ``impedance-lab tune``; prints the best trial and the files written."""
-    from ..cli import _warn_workers
+    from ..cli_options import _warn_workers
     from .engine import run_tune
 
     _warn_workers(args.workers)
