@@ -49,7 +49,6 @@ LONG_FUNCTIONS_IN_PROGRESS = {
     "viz/replay.py:replay",  # contact branch
     "viz/server.py:main",  # contact branch
     "viz/snapshot.py:screenshot_html",  # contact branch
-    "robot/inspection.py:check_joints",  # not yet assigned
     "controllers/iac.py:PassivityAdaptiveController.compute",  # not yet assigned
 }
 

@@ -170,44 +170,54 @@ def check_joints(xml: str, source: str) -> None:
     """
     root = ET.fromstring(xml)
     for joint in root.iter("joint"):
-        name = joint.get("name", "?")
-        axis = joint.find("axis")
-        if joint.get("type") in _MOVING and axis is not None:
-            xyz = _numbers(axis.get("xyz"), "1 0 0")
-            if xyz is None or len(xyz) != 3 or not np.all(np.isfinite(xyz)):
-                raise URDFError(
-                    source, f"joint {name!r}: axis {axis.get('xyz')!r} is not 3 finite numbers"
-                )
-            if not any(xyz):
-                raise URDFError(
-                    source, f"joint {name!r} has axis (0, 0, 0): a moving joint needs a direction"
-                )
-        for tag in ("limit", "dynamics"):
-            found = joint.findall(tag)
-            if len(found) > 1:
-                said = "; ".join(
-                    " ".join(f'{k}="{v}"' for k, v in element.attrib.items()) or "(empty)"
-                    for element in found
-                )
+        _check_joint(joint, source)
+    _check_origins(root, source)
+
+
+def _check_joint(joint: ET.Element, source: str) -> None:
+    """One ``<joint>``: its axis, its single ``<limit>`` and ``<dynamics>``, lower ≤ upper."""
+    name = joint.get("name", "?")
+    axis = joint.find("axis")
+    if joint.get("type") in _MOVING and axis is not None:
+        xyz = _numbers(axis.get("xyz"), "1 0 0")
+        if xyz is None or len(xyz) != 3 or not np.all(np.isfinite(xyz)):
+            raise URDFError(
+                source, f"joint {name!r}: axis {axis.get('xyz')!r} is not 3 finite numbers"
+            )
+        if not any(xyz):
+            raise URDFError(
+                source, f"joint {name!r} has axis (0, 0, 0): a moving joint needs a direction"
+            )
+    for tag in ("limit", "dynamics"):
+        found = joint.findall(tag)
+        if len(found) > 1:
+            said = "; ".join(
+                " ".join(f'{k}="{v}"' for k, v in element.attrib.items()) or "(empty)"
+                for element in found
+            )
+            raise URDFError(
+                source,
+                f"joint {name!r} has {len(found)} <{tag}> elements ({said}): the URDF parser "
+                "reads the first and silently ignores the others; keep one",
+            )
+    limit = joint.find("limit")
+    if joint.get("type") in ("revolute", "prismatic") and limit is not None:
+        bounds = [_numbers(limit.get(k), "0") for k in ("lower", "upper")]
+        if all(b is not None and len(b) == 1 for b in bounds):
+            lower, upper = bounds[0][0], bounds[1][0]  # type: ignore[index]
+            if lower > upper:
+                unit = "rad" if joint.get("type") == "revolute" else "m"
                 raise URDFError(
                     source,
-                    f"joint {name!r} has {len(found)} <{tag}> elements ({said}): the URDF parser "
-                    "reads the first and silently ignores the others; keep one",
+                    f'joint {name!r}: <limit lower="{limit.get("lower", "0")}" upper='
+                    f'"{limit.get("upper", "0")}"> has its lower limit above its upper '
+                    f"({lower:g} > {upper:g} {unit}; an absent one is 0): the joint would "
+                    "have no range at all; swap them",
                 )
-        limit = joint.find("limit")
-        if joint.get("type") in ("revolute", "prismatic") and limit is not None:
-            bounds = [_numbers(limit.get(k), "0") for k in ("lower", "upper")]
-            if all(b is not None and len(b) == 1 for b in bounds):
-                lower, upper = bounds[0][0], bounds[1][0]  # type: ignore[index]
-                if lower > upper:
-                    unit = "rad" if joint.get("type") == "revolute" else "m"
-                    raise URDFError(
-                        source,
-                        f'joint {name!r}: <limit lower="{limit.get("lower", "0")}" upper='
-                        f'"{limit.get("upper", "0")}"> has its lower limit above its upper '
-                        f"({lower:g} > {upper:g} {unit}; an absent one is 0): the joint would "
-                        "have no range at all; swap them",
-                    )
+
+
+def _check_origins(root: ET.Element, source: str) -> None:
+    """Every ``<origin>`` of a joint or a link's inertial, visual or collision: finite numbers."""
     for parent in root.iter():
         origin = parent.find("origin")
         if origin is None or parent.tag not in ("joint", "inertial", "visual", "collision"):
