@@ -12,7 +12,81 @@ import socket
 import time
 from typing import Any
 
-__all__ = ["run_trial_cell"]
+__all__ = ["run_trial_cell", "run_trial_cells"]
+
+
+def _plugin_row(row: dict, exc: BaseException) -> None:
+    """A cell's error row; a user plug-in's failure also as ``plugin_failure`` (the driver may
+    stop the study)."""
+    from ..exceptions import PluginFailure
+    from ..sweep.worker import failure_reason
+
+    row.update(status="error", reason=failure_reason(exc))
+    if isinstance(exc, PluginFailure):
+        row["plugin_failure"] = {
+            "message": " ".join(str(exc).split()),
+            "plugin": exc.plugin,
+            "hook": exc.hook,
+            "frames": exc.format_frames(),
+        }
+
+
+def run_trial_cells(
+    trial: int, cells: list[tuple[int, dict]], source: str, data_root: str, threads: int = 1
+) -> list[dict[str, Any]]:
+    """Validate (cached), build (cached robots) and run a trial's cells as one batch: their
+    compiled loops together on ``threads`` C++ threads
+    (:func:`~impedance_lab.simulation.batch.run_experiments`), each row equal to
+    :func:`run_trial_cell`'s bit for bit (but the wall times).
+
+    Args:
+        trial: Optuna's trial number.
+        cells: (scenario index, raw config mapping) per cell.
+        source: The base config's path (for messages and relative paths).
+        data_root: The driver's package-data folder (paths under it are translated).
+        threads: C++ threads for the compiled loops.
+
+    Returns:
+        One row per cell, in order, as :func:`run_trial_cell`'s; ``wall_s`` [s] is the cell's
+        build, its share of the batch's loop time, and its metrics.
+    """
+    from ..config import build_experiment
+    from ..metrics import compute_metrics
+    from ..resources import data_root as local_root
+    from ..simulation.batch import run_experiments
+    from ..sweep.engine import _translate
+    from .cache import cached_config, worker_robot_cache
+
+    worker = f"{socket.gethostname()}:{os.getpid()}"
+    rows: list[dict[str, Any]] = []
+    built: list[tuple[int, Any]] = []
+    seconds: list[float] = []
+    for scenario, raw in cells:
+        start = time.perf_counter()
+        rows.append({"trial": trial, "scenario": scenario})
+        try:
+            cfg = cached_config(_translate(raw, (data_root, str(local_root()))), source)
+            exp = build_experiment(cfg, source, robot_cache=worker_robot_cache())
+            built.append((len(rows) - 1, exp))
+        except Exception as exc:  # the cell's own failure: the trial is infeasible
+            _plugin_row(rows[-1], exc)
+        seconds.append(time.perf_counter() - start)
+    start = time.perf_counter()
+    results = run_experiments([exp for _, exp in built], threads)
+    share = (time.perf_counter() - start) / max(len(built), 1)
+    for (i, _), result in zip(built, results, strict=True):
+        start = time.perf_counter()
+        try:
+            if isinstance(result, BaseException):
+                raise result
+            rows[i].update(compute_metrics(result).as_dict())
+        except Exception as exc:
+            _plugin_row(rows[i], exc)
+        seconds[i] += share + time.perf_counter() - start
+    for row, wall in zip(rows, seconds, strict=True):
+        row["wall_s"] = wall
+        row["worker"] = worker
+    return rows
 
 
 def run_trial_cell(
@@ -33,32 +107,4 @@ def run_trial_cell(
         plug-in failed also has ``plugin_failure`` (its message, plug-in, hook and the
         user's own traceback frames as text).
     """
-    from ..config import build_experiment
-    from ..exceptions import ImpedanceLabError, PluginFailure
-    from ..metrics import compute_metrics
-    from ..resources import data_root as local_root
-    from ..sweep.engine import _translate
-    from .cache import cached_config, worker_robot_cache
-
-    start = time.perf_counter()
-    row: dict[str, Any] = {"trial": trial, "scenario": scenario}
-    try:
-        raw = _translate(raw, (data_root, str(local_root())))
-        cfg = cached_config(raw, source)
-        experiment = build_experiment(cfg, source, robot_cache=worker_robot_cache())
-        row.update(compute_metrics(experiment.run()).as_dict())
-    except PluginFailure as exc:  # the user's plug-in: the driver may stop the study
-        row.update(status="error", reason=" ".join(str(exc).split()))
-        row["plugin_failure"] = {
-            "message": " ".join(str(exc).split()),
-            "plugin": exc.plugin,
-            "hook": exc.hook,
-            "frames": exc.format_frames(),
-        }
-    except ImpedanceLabError as exc:
-        row.update(status="error", reason=" ".join(str(exc).split()))
-    except Exception as exc:  # a bug or a plug-in's own failure: the study goes on
-        row.update(status="error", reason=f"{type(exc).__name__}: {' '.join(str(exc).split())}")
-    row["wall_s"] = time.perf_counter() - start
-    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
-    return row
+    return run_trial_cells(trial, [(scenario, raw)], source, data_root)[0]
