@@ -80,3 +80,100 @@ def test_batch_refuses_zero_threads():
     (loop,) = _loops([CONFIGS / "paper" / "dac_1ms.yaml"])
     with pytest.raises(ValueError, match="threads"):
         ENGINE.loop.simulate_batch([loop], threads=0)
+
+
+# --------------------------------------------------------------------------- the batch path
+#: Metrics that are wall times (or derived from them): they differ between any two runs.
+TIMING = {
+    "controller_us_per_step", "controller_us_mean", "sim_wall_s", "real_time_factor",
+    "wall_s", "worker",
+}  # fmt: skip
+
+
+def _bits(row: dict) -> dict:
+    """A row's numbers as exact bit patterns (float.hex; NaN equal to NaN), wall times out."""
+    return {k: (v.hex() if isinstance(v, float) else v) for k, v in row.items() if k not in TIMING}
+
+
+def _single(raw: dict, name: str) -> dict:
+    """The row of one cell run alone, as run_config runs it: validated, built (no cache),
+    run by Experiment.run, its metrics."""
+    from impedance_lab.config import validate_config
+    from impedance_lab.metrics import compute_metrics
+
+    cfg = validate_config(raw, name)
+    return compute_metrics(build_experiment(cfg, name).run()).as_dict()
+
+
+def _sample(items: list, k: int = 3) -> list:
+    """Up to ``k`` items spread over the list: the first, the middle, the last."""
+    picks = sorted({0, len(items) // 2, len(items) - 1})[:k]
+    return [items[i] for i in picks if items]
+
+
+def test_batch_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bit():
+    """Three cells of every shipped study (first, middle, last), run as one sweep task (a
+    batch on 2 C++ threads), give rows whose every metric but the wall times holds the same
+    bits as the cell run alone by the run_config path."""
+    from impedance_lab.resources import data_root, shipped_studies
+    from impedance_lab.sweep.spec import expand_cells, load_sweep
+    from impedance_lab.sweep.worker import run_cells
+
+    studies = shipped_studies()
+    assert studies
+    different = []
+    for name, _ in studies:
+        spec, folder = load_sweep(name)
+        cells = _sample(expand_cells(spec, folder, check=False))
+        payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in cells]
+        rows = run_cells(payload, str(data_root()), threads=2)
+        for cell, row in zip(cells, rows, strict=True):
+            assert row["status"] != "error", (name, cell.index, row.get("reason"))
+            alone = {"cell": cell.index, "key": cell.key, **_single(cell.raw, cell.config)}
+            if _bits(row) != _bits(alone):
+                different.append(f"{name}#{cell.index}")
+    assert different == []
+
+
+def test_batch_trial_of_every_shipped_tune_equals_its_single_runs_bit_for_bit():
+    """One trial (every gain at its range's low end) of every shipped tune file, its scenarios
+    run as one tune task (a batch on 2 C++ threads), gives per scenario the same bits in every
+    metric but the wall times as the cell run alone."""
+    from impedance_lab.resources import data_root, shipped_tunes
+    from impedance_lab.tune.spec import load_tune
+    from impedance_lab.tune.worker import run_trial_cells
+
+    tunes = shipped_tunes()
+    assert tunes
+    different = []
+    for name, _, _ in tunes:
+        setup = load_tune(name)
+        values = {
+            d.name: (int(np.ceil(d.spec.low)) if d.spec.integer else float(d.spec.low))
+            for d in setup.dimensions
+        }
+        cells = [(s, setup.trial_raw(values, s)) for s in range(len(setup.scenario_sets))]
+        source = str(setup.config_path)
+        rows = run_trial_cells(7, cells, source, str(data_root()), threads=2)
+        for (s, raw), row in zip(cells, rows, strict=True):
+            alone = {"trial": 7, "scenario": s, **_single(raw, source)}
+            if _bits(row) != _bits(alone):
+                different.append(f"{name}/scenario {s}")
+    assert different == []
+
+
+def test_run_experiments_falls_back_for_a_python_controller_and_keeps_order():
+    """A batch mixing compiled laws with an experiment on the Python engine returns, in
+    order, each experiment's own result: the Python one from the Python loop, the others
+    equal bit for bit to their single runs."""
+    from impedance_lab.simulation.batch import run_experiments
+
+    paths = [CONFIGS / "paper" / "dac_1ms.yaml", CONFIGS / "paper" / "iac_1ms.yaml"]
+    sets = [["task.duration=0.2"], ["task.duration=0.2", "simulation.engine=python"]]
+    exps = [build_experiment(load_config(p, s), str(p)) for p in paths for s in sets]
+    got = run_experiments(exps, threads=2)
+    alone = [build_experiment(load_config(p, s), str(p)).run() for p in paths for s in sets]
+    assert [r.meta["engine"] for r in got] == [r.meta["engine"] for r in alone]
+    assert [r.meta["engine"] for r in got][:2] == ["compiled", "python"]
+    for a, b in zip(got, alone, strict=True):
+        assert a.q.tobytes() == b.q.tobytes() and a.f_e.tobytes() == b.f_e.tobytes()

@@ -186,6 +186,45 @@ def test_interrupted_sweep_resumes_with_only_the_missing_cells(tmp_path):
     ]
 
 
+def test_sweep_interrupted_mid_batch_keeps_every_finished_cell_and_reruns_none(tmp_path):
+    """A sweep of compiled cells on one local worker process whose tasks run their loops in
+    batches on 2 C++ threads, SIGTERM once some cells are stored: every stored cell is a
+    whole row, the resume leaves each stored file untouched (same bytes, same modification
+    time: none ran again), runs exactly the others, and the table equals an uninterrupted
+    sweep's in every non-timing column."""
+    body = "configs: [paper/iac_1ms, paper/dac_1ms]\ngrid:\n  environment.stiffness.scale: "
+    body += "[0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6]\n"
+    sweep = _sweep_file(tmp_path, body)
+    sweep.write_text(sweep.read_text().replace("task.duration=0.2", "task.duration=1.5"))
+    out, cells = tmp_path / "out", tmp_path / "out" / "cells"
+    cmd = [sys.executable, "-m", "impedance_lab.cli", "sweep", str(sweep), "--out", str(out)]
+    proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and len(list(cells.glob("*.json"))) < 3:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+    stored = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in cells.glob("*.json")}
+    assert 3 <= len(stored) < 24, len(stored)
+    for data, _ in stored.values():
+        assert json.loads(data)["status"] in ("ok", "diverged")  # every file is a whole row
+    rerun = subprocess.run([*cmd, "--workers", "1"], capture_output=True, text=True, timeout=600)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"({24 - len(stored)} run now, {len(stored)} skipped as done)" in rerun.stdout
+    assert {n: (out / "cells" / n).read_bytes() for n in stored} == {
+        n: data for n, (data, _) in stored.items()
+    }
+    assert {n: (out / "cells" / n).stat().st_mtime_ns for n in stored} == {
+        n: mtime for n, (_, mtime) in stored.items()
+    }
+    resumed = pq.read_table(out / "results.parquet").to_pylist()
+    fresh = run_sweep(sweep, tmp_path / "fresh", workers=2, progress=False).rows
+    columns = ["config", "environment.stiffness.scale", "repeat", "key", *EXACT]
+    assert [{c: r[c] for c in columns} for r in resumed] == [
+        {c: r[c] for c in columns} for r in fresh
+    ]
+
+
 def test_diverging_and_raising_cells_are_rows(tmp_path):
     """A diverging cell (DAC at 4 ms) and a cell whose controller raises mid-run are rows with
     their status and reason; the other cells still run."""

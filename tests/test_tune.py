@@ -854,3 +854,42 @@ def test_a_plugin_failing_in_every_first_trial_stops_the_study(tmp_path, cluster
     assert "a user's plug-in failed in every one of the first 5 trials" in lines[0]
     assert "bad gain table" in lines[0] and "Traceback" not in proc.stderr
     assert _complete(out) == PLUGIN_STOP_TRIALS == 5
+
+
+def _stored_rows(out: Path) -> dict[int, list]:
+    """Trial number -> its stored rows (as the study holds them, wall times and worker
+    included), for the trials told so far."""
+    import optuna
+
+    study = optuna.load_study(study_name="tune", storage=f"sqlite:///{out / 'study.db'}")
+    return {
+        t.number: t.user_attrs["rows"]
+        for t in study.get_trials(deepcopy=False)
+        if t.state.name == "COMPLETE"
+    }
+
+
+def test_trials_in_flight_on_threads_interrupted_and_resumed_replay_nothing(tmp_path, reference):
+    """Two trials in flight on one local worker process whose trial tasks run their loops on
+    2 C++ threads, SIGTERM after 5 finished trials, then resumed: every trial told before the
+    interruption keeps its stored rows to the last wall-time digit (none ran again), and the
+    final study equals, trial for trial, the uninterrupted one on a two-worker cluster with
+    the same ``--in-flight`` (the study depends on it, not on the workers or threads)."""
+    path, out = _chain_file(tmp_path), tmp_path / "out"
+    cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
+    proc = subprocess.Popen(
+        [*cmd, "--workers", "1", "--in-flight", "2", "--no-progress"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    err = _interrupt_at(proc, out, 5, signal.SIGTERM)
+    assert proc.returncode == 143, err
+    before = _stored_rows(out)
+    assert 5 <= len(before) < _CHAIN_TRIALS
+    rerun = subprocess.run([*cmd, "--workers", "1", "--no-progress"], capture_output=True,
+                           text=True, timeout=600)  # fmt: skip
+    assert rerun.returncode == 0, rerun.stderr
+    after = _stored_rows(out)
+    assert {n: after[n] for n in before} == before
+    assert _key_rows(out) == reference
