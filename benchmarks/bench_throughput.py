@@ -105,6 +105,9 @@ def main() -> None:
         f"1-s paper cell: loop alone {1e3 * loop_cell:.1f} ms; loop limit of 2 cores {limit:.0f} cells/s"
     )
     for label, marginal in sweeps.items():
+        if marginal <= 0:  # the larger sweep took no longer: the load swamped the difference
+            print(f"1. sweep, {label}: unmeasurable in this run (the machine's load swamped it)")
+            continue
         print(
             f"1. sweep, {label}: {1 / marginal:6.1f} cells/s (marginal) = "
             f"{(1 / marginal) / limit:.2f} x the loop limit (target >= 0.7)"
