@@ -37,6 +37,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -259,7 +260,7 @@ class _Run:
     cells: list[Cell]
     workers: int | None
     scheduler: str | None
-    client: object
+    client: Any  # a dask.distributed.Client
     keep_runs: bool
 
     def start(self, spec_text: str, warn, say, progress: bool) -> tuple[int, int]:

@@ -31,6 +31,7 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -258,7 +259,7 @@ class _Job:
 
         self.fingerprint = tf.fingerprint(self.setup, self.seed)
         self.db_path = self.out / "study.db"
-        self.state = None
+        self.state: Any = None  # the folder's FolderState, read by check()
 
     def check(self, restart: bool) -> None:
         """Everything up to the lock, reading only: a running tune's folder is refused before

@@ -24,6 +24,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from ..exceptions import PluginFailure
 from .objective import judge
@@ -91,7 +92,7 @@ class Window:
         self.plugin_flags: list[dict | None] = []
         self.rows: dict[int, dict[int, dict]] = {}  # trial number -> scenario -> row
         self.futures: list = []
-        self.queue = None
+        self.queue: Any = None  # the as_completed of this run's tasks
 
     def _trial_id(self, number: int) -> int:
         return self.storage.get_trial_id_from_study_id_trial_number(self.study_id, number)
