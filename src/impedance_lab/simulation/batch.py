@@ -83,12 +83,14 @@ def run_experiments(
             got = None
         share = (time.perf_counter() - start) / len(batch)
         if got is not None:
-            from .compiled import _result
+            from .compiled import _run_log
+            from .log import build_result
 
             for i, log in zip(batch, got, strict=True):
                 p = prepared[i]
                 p.ctx.run_finished()
-                out[i] = _result(p.ctx, p.loop, log, p.build_seconds + share)
+                run_log = _run_log(p.ctx, p.loop, log, p.build_seconds + share)
+                out[i] = build_result(p.ctx.experiment, run_log, "compiled")
                 logs[i] = log
     for i, exp in enumerate(experiments):
         if out[i] is not None or i in logs:
