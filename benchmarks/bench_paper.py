@@ -177,6 +177,33 @@ def mujoco_loop(reps: int) -> None:
     print(f"   mujoco {mujoco.__version__}: {us:.2f} µs per step ({1000.0 / us:.0f}x real time)")
 
 
+def mujoco_plant(reps: int) -> None:
+    print("6. simulation.plant: mujoco (Python loop) beside the Pinocchio plant, µs per step")
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        print("   skipped: pip install 'impedance_lab[mujoco]'")
+        return
+    for name in RUNS[:2]:
+        times: dict[str, list[float]] = {"pinocchio": [], "mujoco": []}
+        built = {
+            plant: build_experiment(
+                load_config(
+                    CONFIGS / f"{name}.yaml",
+                    ["simulation.engine=python", f"simulation.plant={plant}"],
+                )
+            )
+            for plant in times
+        }
+        for _ in range(reps):  # interleaved
+            for plant, exp in built.items():
+                t0 = CLOCK()
+                exp.run()
+                times[plant].append((CLOCK() - t0) / (exp.steps + 1) * 1e6)
+        a, b = statistics.median(times["pinocchio"]), statistics.median(times["mujoco"])
+        print(f"   {name:<20} pinocchio {a:7.1f}   mujoco {b:7.1f}   ratio {b / a:5.2f}")
+
+
 def python_stages(reps: int) -> None:
     print("4. the Python engine's stages, median µs per call")
     exp = experiment("paper/iac_1ms", "python")
@@ -237,6 +264,7 @@ def main() -> None:
     if not args.no_reproduce:
         reproduce(max(3, args.repeats // 2))
     mujoco_loop(args.repeats)
+    mujoco_plant(args.repeats)
     python_stages(args.repeats)
 
 

@@ -3027,3 +3027,85 @@ def test_terminated_passes_through_the_plugin_guard():
     assert caught.value.code == 143
     with pytest.raises(PluginFailure, match=r"it called sys.exit\(143\)"):
         _guard_object(User(SystemExit(143)), info).compute(None, None)
+
+
+# --------------------------------------------------------------------------- MuJoCo's plant
+PUSH = str(CONFIGS / "push" / "ur5_iac.yaml")
+SPHERE = str(CONFIGS / "surface" / "sphere_iac.yaml")
+CASES_31 = [
+    (
+        "plant-unknown",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.plant=bullet"],
+        "simulation.plant: Input should be 'pinocchio' or 'mujoco'",
+    ),
+    (
+        "solref-length",
+        lambda d, w, g: [
+            "run", DAC, "--set", "simulation.plant=mujoco", "--set",
+            "simulation.mujoco={contact: native, solref: [0.02, 1, 3]}",
+        ],
+        "simulation.mujoco.solref",
+    ),
+    (
+        "solref-sign",
+        lambda d, w, g: [
+            "run", DAC, "--set", "simulation.plant=mujoco", "--set",
+            "simulation.mujoco={contact: native, solref: [-1000, 5]}",
+        ],
+        "both positive (timeconst [s], dampratio) or both negative",
+    ),
+    (
+        "solref-with-matched",
+        lambda d, w, g: [
+            "run", DAC, "--set", "simulation.plant=mujoco", "--set",
+            "simulation.mujoco.solref=[0.02, 1]",
+        ],
+        "give it with contact: native",
+    ),
+    (
+        "solimp-range",
+        lambda d, w, g: [
+            "run", DAC, "--set", "simulation.plant=mujoco", "--set",
+            "simulation.mujoco={contact: native, solimp: [1.5, 0.95, 0.001, 0.5, 2]}",
+        ],
+        "d0 and dwidth in (0, 1)",
+    ),
+    (
+        "mujoco-contact-word",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.mujoco.contact=soft"],
+        "simulation.mujoco.contact",
+    ),
+    (
+        "mujoco-disturbance",
+        lambda d, w, g: ["run", PUSH, "--set", "simulation.plant=mujoco"],
+        "environment.disturbances: with simulation.plant: mujoco",
+    ),
+    (
+        "mujoco-sphere",
+        lambda d, w, g: ["run", SPHERE, "--set", "simulation.plant=mujoco"],
+        "environment.surface: with simulation.plant: mujoco",
+    ),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("case", "make", "expected"), CASES_31, ids=[c[0] for c in CASES_31])
+def test_mujoco_plant_bad_input(case, make, expected, tmp_path, capsys, monkeypatch):
+    """A bad MuJoCo-plant setting: exit 2, one line naming the key, nothing written."""
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    monkeypatch.chdir(tmp_path)
+    code = main(make(tmp_path, None, None))
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert expected in err[0], err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_mujoco_plant_without_the_extra(tmp_path, capsys, monkeypatch):
+    """plant: mujoco without the mujoco package: exit 2, one line saying how to install it."""
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # `import mujoco` raises ImportError
+    monkeypatch.chdir(tmp_path)
+    code = main(["run", DAC, "--set", "simulation.plant=mujoco"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert "simulation.plant" in err[0] and "pip install 'impedance_lab[mujoco]'" in err[0]
+    assert list(tmp_path.iterdir()) == []

@@ -12,6 +12,7 @@ import numpy as np
 from ..exceptions import ConfigError
 from ..plugin_guard import build_plugin
 from ..plugins import BuildContext
+from ..simulation.mujoco_plant import make_plant
 from .plant import (
     PlantSetup,
     build_plant,
@@ -90,7 +91,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         URDFError, FrameNotFound, RobotNotFound: From loading the robot.
     """
     from ..outer_loop import HybridImpedance, critical_damping, selection_from_normal
-    from ..simulation import DivergenceLimits, Experiment, Plant
+    from ..simulation import DivergenceLimits, Experiment
     from ..trajectories.constant_force import ConstantForce
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source, robot_cache)
@@ -183,7 +184,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         sim.joint_limits == "stop",
     )
     exp = Experiment(
-        plant=Plant(plant_robot, wall, sim.substeps, friction, pushes),
+        plant=make_plant(sim, plant_robot, wall, friction, pushes, source),
         controller_robot=controller_robot,
         controller=controller,
         outer_loop=outer,

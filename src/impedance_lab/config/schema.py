@@ -26,6 +26,7 @@ from ..plugins import (
     SURFACES,
     schema_version,
 )
+from .mujoco import MujocoConfig
 
 __all__ = [
     "DisturbanceConfig",
@@ -319,6 +320,15 @@ class SimulationConfig(_Strict):
         description="compiled: the C++ loop, whenever every part of the run has a to_compiled "
         "(else the Python loop runs, and metrics.json says why); python: the readable "
         "reference loop; both give the same results to 1e-9 [-]",
+    )
+    plant: Literal["pinocchio", "mujoco"] = Field(
+        "pinocchio",
+        description="pinocchio: rigid bodies by RK4 with eq. 3's wall; mujoco: MuJoCo's "
+        "bodies and soft contact (pip install 'impedance_lab[mujoco]'), Python loop only [-]",
+    )
+    mujoco: MujocoConfig = Field(
+        default_factory=lambda: MujocoConfig.model_validate({}),
+        description="MuJoCo's contact and integrator",
     )
     max_steps: Annotated[int, Field(ge=1)] = Field(
         10_000_000, description="a run of more control periods is refused before it starts [-]"

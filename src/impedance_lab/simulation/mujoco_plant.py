@@ -1,0 +1,424 @@
+"""A second physics: the same arm and wall simulated by MuJoCo (``simulation.plant: mujoco``).
+
+The controllers, outer loop, sensors, actuators and metrics are unchanged: they see the same
+measurements from a plant with the interface of :class:`~impedance_lab.simulation.plant.Plant`
+(:meth:`MujocoPlant.contact`, :meth:`MujocoPlant.step`).
+
+**The model.** The MJCF is generated from the plant's own Pinocchio model (the URDF after its
+locked joints and payload), joint by joint: each joint's placement in its parent, its axis, its
+body's mass, centre of mass and inertia about it, the model's gravity and armature, and the
+joints' viscous damping (``robot.joint_friction``/the URDF's ``<dynamics damping>``). So in free
+space the two plants integrate the same ODE with the same RK4, and agree to rounding
+(``tests/test_mujoco_plant.py``, 1e-9). Links carry no collision geometry: the only contact
+MuJoCo computes is the tool's (a sphere of radius :data:`TOOL_RADIUS` at the tool frame) with
+the wall (a ``plane`` geom moved back by that radius, so that MuJoCo's penetration −dist is
+eq. 3's δ = d − nᵀp).
+
+**The contact** is MuJoCo's soft constraint, not eq. 3. MuJoCo solves for the constraint force
+f = (a_ref − a₀)/(A + R) with the reference acceleration a_ref = −b v − k r (``solref`` in its
+direct form (−k, −b), both scaled by 1/d here), the regularizer R = (1 − d)/d · Â (Â: MuJoCo's
+diagonal estimate of the contact's inverse inertia, ``body_invweight0``, computed once at the
+model's reference pose) and d the impedance of ``solimp``. At rest this is f = k r / ((1 − d) Â);
+in motion it differs from a spring-damper by the term in A/R = d A / ((1 − d) Â).
+
+- ``contact: matched`` (the default) sets, once a period from the wall's K_e(t_k) and B_e,
+
+      k = K_e (1 − d) Â,   b = B_e (1 − d) Â,   solimp = (d, d, 0.001, 0.5, 2), d = 10⁻⁴,
+
+  so that f = K_e δ + B_e δ̇ exactly at rest and to O(d) in motion (MuJoCo's smallest
+  impedance, :data:`MATCHED_IMPEDANCE`; a 1-DOF bounce agrees to 1.5 d relative).
+- ``contact: native`` keeps MuJoCo's defaults, or the user's ``solref``/``solimp``.
+
+Friction (``environment.wall.friction`` μ > 0) becomes an elliptic friction cone with MuJoCo's
+coefficient μ (condim 3); MuJoCo's friction is a constraint, not eq. 3's regularized Coulomb
+law. A wall's retreat r(t) moves the plane once a period. What MuJoCo's plant cannot take yet
+is refused when the experiment is built (:func:`unsupported`): curved surfaces, a wall with
+surface features, Coulomb
+joint friction, external wrench disturbances, joints other than revolute, prismatic or
+continuous.
+
+The force sensor reads MuJoCo's contact force (``mj_contactForce``, rotated from the contact
+frame into the world frame) at the state sampled, with the torque then held.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import ImpedanceLabError
+from .plant import Contact, JointFriction
+
+__all__ = [
+    "MATCHED_IMPEDANCE",
+    "TOOL_RADIUS",
+    "MujocoOptions",
+    "MujocoPlant",
+    "MujocoUnavailable",
+    "make_plant",
+    "mjcf_from_model",
+    "unsupported",
+]
+
+#: Radius of the tool's contact sphere [m]; the wall plane is moved back by it.
+TOOL_RADIUS = 1.0e-3
+#: The smallest principal moment of inertia given to MuJoCo [kg·m²].
+MIN_INERTIA = 1.0e-12
+#: The constraint impedance d of ``contact: matched`` [-] (MuJoCo's smallest, mjMINIMP).
+MATCHED_IMPEDANCE = 1.0e-4
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_HINGE = {"JointModelRX": (1, 0, 0), "JointModelRY": (0, 1, 0), "JointModelRZ": (0, 0, 1)}
+_SLIDE = {"JointModelPX": (1, 0, 0), "JointModelPY": (0, 1, 0), "JointModelPZ": (0, 0, 1)}
+_CONTINUOUS = {
+    "JointModelRUBX": (1, 0, 0),
+    "JointModelRUBY": (0, 1, 0),
+    "JointModelRUBZ": (0, 0, 1),
+}
+
+
+class MujocoUnavailable(ImpedanceLabError):
+    """``simulation.plant: mujoco`` without the ``mujoco`` package installed."""
+
+    def __init__(self) -> None:
+        super().__init__(
+            "simulation.plant: mujoco needs the mujoco package: pip install 'impedance_lab[mujoco]'"
+        )
+
+
+class MujocoOptions(NamedTuple):
+    """How MuJoCo's plant integrates and contacts (``simulation.mujoco``).
+
+    Attributes:
+        contact: ``matched`` (solref from K_e, B_e; see the module) or ``native``.
+        integrator: ``RK4`` (the Pinocchio plant's) or ``implicitfast``.
+        solref: The user's solref (2,) for ``native`` [s, -] or (−N/m-like, −N·s/m-like) in
+            MuJoCo's direct form; None: MuJoCo's default (0.02, 1).
+        solimp: The user's solimp (5,) for ``native`` [-, -, m, -, -]; None: MuJoCo's default.
+    """
+
+    contact: str = "matched"
+    integrator: str = "RK4"
+    solref: tuple[float, ...] | None = None
+    solimp: tuple[float, ...] | None = None
+
+
+def _import_mujoco() -> Any:
+    try:
+        import mujoco
+    except ImportError:
+        raise MujocoUnavailable() from None
+    return mujoco
+
+
+def unsupported(
+    wall: Any, joint_friction: JointFriction | None, disturbances
+) -> tuple[str, str] | None:
+    """(dotted key, why) for what MuJoCo's plant cannot simulate in this environment, or None."""
+    from ..environment import Wall
+
+    if wall is not None and type(wall) is not Wall:
+        return "environment.surface", (
+            f"a {type(wall).__name__} surface: MuJoCo's plant takes plane walls only "
+            "(simulation.plant: pinocchio takes it)"
+        )
+    if wall is not None and wall.features:
+        return "environment.wall.features", (
+            "MuJoCo's plant takes a flat plane only (simulation.plant: pinocchio takes features)"
+        )
+    if joint_friction is not None and np.any(np.asarray(joint_friction.coulomb) != 0.0):
+        return "robot.joint_friction.coulomb", (
+            "MuJoCo's plant models viscous joint damping only (set coulomb to 0, or use "
+            "simulation.plant: pinocchio)"
+        )
+    if len(tuple(disturbances)):
+        return "environment.disturbances", (
+            "MuJoCo's plant does not apply external wrenches yet (simulation.plant: pinocchio does)"
+        )
+    return None
+
+
+def make_plant(sim: Any, robot, wall, joint_friction, disturbances, source=None):
+    """The plant ``simulation.plant`` names: Pinocchio's :class:`Plant` or a
+    :class:`MujocoPlant`; a :class:`~impedance_lab.exceptions.ConfigError` naming the key for
+    what MuJoCo's plant cannot take, or when mujoco is not installed."""
+    from ..exceptions import ConfigError
+    from .plant import Plant
+
+    if sim.plant == "pinocchio":
+        return Plant(robot, wall, sim.substeps, joint_friction, disturbances)
+    problem = unsupported(wall, joint_friction, disturbances)
+    if problem is not None:
+        raise ConfigError([(problem[0], f"with simulation.plant: mujoco, {problem[1]}")], source)
+    try:
+        _import_mujoco()
+    except MujocoUnavailable:
+        raise ConfigError(
+            [
+                (
+                    "simulation.plant",
+                    "mujoco needs the mujoco package: pip install 'impedance_lab[mujoco]'",
+                )
+            ],
+            source,
+        ) from None
+    o = sim.mujoco
+    solref = None if o.solref is None else tuple(o.solref)
+    solimp = None if o.solimp is None else tuple(o.solimp)
+    options = MujocoOptions(o.contact, o.integrator, solref, solimp)
+    try:
+        return MujocoPlant(robot, wall, sim.substeps, joint_friction, options)
+    except ImpedanceLabError as exc:
+        raise ConfigError(
+            [("simulation.plant", str(exc).removeprefix("simulation.plant: "))], source
+        ) from None
+
+
+def _fmt(values) -> str:
+    return " ".join(repr(float(v)) for v in np.ravel(values))
+
+
+def _joint_xml(model: pin.Model, i: int, damping: np.ndarray) -> str:
+    joint = model.joints[i]
+    name, idx_v = joint.shortname(), joint.idx_v
+    extra = f'armature="{float(model.armature[idx_v])!r}" damping="{float(damping[idx_v])!r}"'
+    if name in _HINGE or name in _CONTINUOUS:
+        axis = _HINGE.get(name) or _CONTINUOUS[name]
+        return f'<joint name="j{i}" type="hinge" axis="{_fmt(axis)}" limited="false" {extra}/>'
+    if name in _SLIDE:
+        return (
+            f'<joint name="j{i}" type="slide" axis="{_fmt(_SLIDE[name])}" limited="false" {extra}/>'
+        )
+    if name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
+        kind = "hinge" if "Revolute" in name else "slide"
+        axis = joint.extract().axis
+        return f'<joint name="j{i}" type="{kind}" axis="{_fmt(axis)}" limited="false" {extra}/>'
+    raise ImpedanceLabError(
+        f"simulation.plant: mujoco: joint {model.names[i]!r} is a {name}, which MuJoCo's plant "
+        "cannot take (revolute, prismatic or continuous joints only)"
+    )
+
+
+def _positive(inertia: np.ndarray) -> np.ndarray:
+    """The rotational inertia with principal moments below :data:`MIN_INERTIA` raised to it
+    (MuJoCo requires positive ones; a thin rod's zero moment about its axis then becomes
+    1e-12 kg·m², far below rounding in every shipped robot's dynamics)."""
+    w, V = np.linalg.eigh(np.asarray(inertia, float))
+    if w.min() >= MIN_INERTIA:
+        return np.asarray(inertia, float)
+    return (V * np.maximum(w, MIN_INERTIA)) @ V.T
+
+
+def _body_xml(model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children) -> str:
+    placement = model.jointPlacements[i]
+    x, y, z, w = pin.Quaternion(placement.rotation).coeffs()
+    inertia = model.inertias[i]
+    mass = max(float(inertia.mass), 1.0e-12)
+    I = _positive(inertia.inertia)  # about the centre of mass, joint axes [kg·m²], (3, 3)
+    full = (I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])
+    parts = [
+        f'<body name="b{i}" pos="{_fmt(placement.translation)}" quat="{_fmt((w, x, y, z))}">',
+        _joint_xml(model, i, damping),
+        f'<inertial pos="{_fmt(inertia.lever)}" mass="{mass!r}" fullinertia="{_fmt(full)}"/>',
+    ]
+    if tool.parentJoint == i:
+        p = tool.placement.translation
+        parts.append(f'<site name="tool" pos="{_fmt(p)}"/>')
+        parts.append(
+            f'<geom name="tool" type="sphere" size="{TOOL_RADIUS!r}" pos="{_fmt(p)}" '
+            'contype="0" conaffinity="0" mass="0"/>'
+        )
+    parts += [_body_xml(model, c, damping, tool, children) for c in children[i]]
+    parts.append("</body>")
+    return "\n".join(parts)
+
+
+def mjcf_from_model(
+    model: pin.Model,
+    tool_frame_id: int,
+    wall: Any = None,
+    damping: np.ndarray | None = None,
+    friction: float = 0.0,
+) -> str:
+    """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall plane.
+
+    Args:
+        model: The plant's Pinocchio model (after locked joints and payload).
+        tool_frame_id: The tool frame's id in ``model``.
+        wall: A plane :class:`~impedance_lab.environment.Wall`, or None (free space).
+        damping: Viscous damping per velocity coordinate [N·m·s/rad], (nv,); None: zero.
+        friction: The wall's friction coefficient μ [-] (0: a frictionless contact, condim 1).
+    """
+    damping = np.zeros(model.nv) if damping is None else np.asarray(damping, float)
+    children: dict[int, list[int]] = {i: [] for i in range(model.njoints)}
+    for i in range(1, model.njoints):
+        children[model.parents[i]].append(i)
+    tool = model.frames[tool_frame_id]
+    bodies = "\n".join(_body_xml(model, c, damping, tool, children) for c in children[0])
+    g = model.gravity.linear
+    plane = pair = ""
+    if wall is not None:
+        n = np.asarray(wall.normal, float)
+        pos = (wall.offset - TOOL_RADIUS) * n  # MuJoCo's −dist is then δ = d − nᵀp [m]
+        plane = (
+            f'<geom name="wall" type="plane" size="0 0 1" pos="{_fmt(pos)}" zaxis="{_fmt(n)}" '
+            'contype="0" conaffinity="0"/>'
+        )
+        condim = 1 if friction == 0.0 else 3
+        pair = (
+            f'<contact><pair name="tool_wall" geom1="wall" geom2="tool" condim="{condim}" '
+            f'friction="{friction!r} {friction!r} 0 0 0"/></contact>'
+        )
+    return f"""<mujoco model="impedance_lab">
+  <compiler angle="radian" inertiafromgeom="false" balanceinertia="false" boundmass="0"
+            boundinertia="0"/>
+  <option timestep="0.001" integrator="RK4" gravity="{_fmt(g)}" cone="elliptic"/>
+  <worldbody>
+{plane}
+{bodies}
+  </worldbody>
+  {pair}
+</mujoco>
+"""
+
+
+class MujocoPlant:
+    """The arm and the wall in MuJoCo: the interface of
+    :class:`~impedance_lab.simulation.plant.Plant`, with MuJoCo's contact (see the module).
+
+    The state is Pinocchio's y = (q, q̇) as for the Pinocchio plant (a continuous joint's
+    (cos θ, sin θ) is MuJoCo's angle θ inside).
+
+    Args:
+        robot: The simulated (true) robot.
+        wall: A plane wall, or None for free motion.
+        substeps: MuJoCo steps per control period, each of T_s/substeps [s].
+        joint_friction: Viscous joint damping (Coulomb parts are refused).
+        options: :class:`MujocoOptions`.
+    """
+
+    def __init__(
+        self,
+        robot,
+        wall,
+        substeps: int = 1,
+        joint_friction: JointFriction | None = None,
+        options: MujocoOptions | None = None,
+    ) -> None:
+        options = MujocoOptions() if options is None else options
+        mujoco = _import_mujoco()
+        problem = unsupported(wall, joint_friction, ())
+        if problem is not None:
+            raise ImpedanceLabError(f"{problem[0]}: {problem[1]}")
+        self.robot, self.wall, self.substeps, self.options = robot, wall, int(substeps), options
+        self.joint_friction = joint_friction
+        self.disturbances: tuple = ()
+        self._mj = mujoco
+        damping = None if joint_friction is None else joint_friction.viscous
+        mu = 0.0 if wall is None else float(wall.friction)
+        self.xml = mjcf_from_model(robot.model, robot.tool_frame_id, wall, damping, mu)
+        try:
+            self.model = mujoco.MjModel.from_xml_string(self.xml)
+        except ValueError as exc:
+            message = " ".join(str(exc).split())
+            raise ImpedanceLabError(
+                f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
+            ) from None
+        self.model.opt.integrator = getattr(
+            mujoco.mjtIntegrator, f"mjINT_{options.integrator.upper()}"
+        )
+        self.data = mujoco.MjData(self.model)
+        self._site = self.model.site("tool").id
+        self._tool_body = int(self.model.site_bodyid[self._site])
+        self._plane = self.model.geom("wall").id if wall is not None else None
+        #: Â: MuJoCo's estimate of the tool's translational inverse inertia [1/kg].
+        self.inverse_weight = float(self.model.body_invweight0[self._tool_body, 0])
+        if wall is not None:
+            self._set_contact(0.0)
+        self._coords = self._coordinates(robot.model)
+        self._vector_space = all(m == 1 for _, m in self._coords)
+        self._tau = np.zeros(robot.nv)
+        self._jacp = np.zeros((3, self.model.nv))
+
+    @staticmethod
+    def _coordinates(model: pin.Model) -> list[tuple[int, int]]:
+        """(idx_q, nq) of each joint in Pinocchio's q, in MuJoCo's qpos order (one per joint)."""
+        return [(model.joints[i].idx_q, model.joints[i].nq) for i in range(1, model.njoints)]
+
+    def _set_contact(self, t: float) -> None:
+        """The pair's solref/solimp and the plane's place at time t [s]: K_e(t) (eq. 24) and the
+        retreat r(t), once a period."""
+        o, model, wall = self.options, self.model, self.wall
+        shift, _ = wall.retreat(t)  # [m]
+        model.geom_pos[self._plane] = (wall.offset - shift - TOOL_RADIUS) * np.asarray(wall.normal)
+        if o.contact == "matched":
+            d = MATCHED_IMPEDANCE
+            scale = (1.0 - d) * self.inverse_weight  # [1/kg]
+            model.pair_solref[0] = (-wall.stiffness(t) * scale, -wall.damping * scale)
+            model.pair_solimp[0] = (d, d, 0.001, 0.5, 2.0)
+        else:
+            if o.solref is not None:
+                model.pair_solref[0] = o.solref
+            if o.solimp is not None:
+                model.pair_solimp[0] = o.solimp
+
+    def _load(self, t: float, y: np.ndarray) -> None:
+        """Put (t, y = (q, q̇)) into MuJoCo's data (a continuous joint's angle is atan2(s, c))."""
+        nq = self.robot.nq
+        q, data = y[:nq], self.data
+        if self._vector_space:
+            data.qpos[:] = q
+        else:
+            data.qpos[:] = [q[i] if m == 1 else np.arctan2(q[i + 1], q[i]) for i, m in self._coords]
+        data.qvel[:] = y[nq:]
+        data.time = t
+
+    def _state(self) -> np.ndarray:
+        """y = (q, q̇) from MuJoCo's data, in Pinocchio's coordinates."""
+        qpos = np.array(self.data.qpos, float)
+        if not self._vector_space:
+            parts = [
+                qpos[k : k + 1] if m == 1 else np.array([np.cos(qpos[k]), np.sin(qpos[k])])
+                for k, (_, m) in enumerate(self._coords)
+            ]
+            qpos = np.concatenate(parts)
+        return np.concatenate((qpos, np.array(self.data.qvel, float)))
+
+    def contact(self, t: float, q: np.ndarray, dq: np.ndarray) -> Contact:
+        """True tool pose and velocity, and MuJoCo's contact force at (t [s], q, q̇) with the
+        torque held (the last one :meth:`step` applied) [N], world axes."""
+        mj, model, data = self._mj, self.model, self.data
+        self._load(t, np.concatenate((q, dq)))
+        data.qfrc_applied[:] = self._tau
+        if self.wall is not None:
+            self._set_contact(t)
+        mj.mj_forward(model, data)
+        mj.mj_jacSite(model, data, self._jacp, None, self._site)
+        p = np.array(data.site_xpos[self._site], float)
+        v = self._jacp @ dq
+        if self.wall is None:
+            return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
+        on_robot = np.zeros(3)
+        wrench = np.zeros(6)
+        for i in range(data.ncon):
+            mj.mj_contactForce(model, data, i, wrench)
+            frame = np.asarray(data.contact[i].frame, float).reshape(3, 3)
+            on_robot += frame.T @ wrench[:3]  # contact frame → world [N], (3,)
+        n = np.asarray(self.wall.normal, float)
+        fn = max(float(n @ on_robot), 0.0)
+        return Contact(p, v, fn, -on_robot, float(self.wall.penetration(p, t)))
+
+    def step(self, t: float, y: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
+        """State after ``dt`` [s] with τ [N·m] held: ``substeps`` MuJoCo steps of dt/substeps."""
+        mj, model, data = self._mj, self.model, self.data
+        self._tau = np.array(tau, float)
+        self._load(t, y)
+        if self.wall is not None:
+            self._set_contact(t)
+        model.opt.timestep = dt / self.substeps
+        data.qfrc_applied[:] = self._tau
+        for _ in range(self.substeps):
+            mj.mj_step(model, data)
+        return self._state()

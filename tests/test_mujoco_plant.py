@@ -1,0 +1,148 @@
+"""MuJoCo's plant (``simulation.plant: mujoco``) against the Pinocchio plant and eq. 3."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from impedance_lab.config import load_config
+from impedance_lab.config.build import build_experiment
+from impedance_lab.runner import run_config
+from impedance_lab.simulation.plant import JointFriction, Plant
+
+from .conftest import CONFIGS
+
+mujoco = pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+
+from impedance_lab.simulation.mujoco_plant import (  # noqa: E402
+    MATCHED_IMPEDANCE,
+    MujocoPlant,
+)
+
+
+def _experiment(name: str, **sets):
+    overrides = [f"{k}={v}" for k, v in sets.items()]
+    return build_experiment(load_config(CONFIGS / name, overrides=overrides))
+
+
+@pytest.mark.parametrize(
+    "name", ["paper/dac_1ms.yaml", "ur5/iac.yaml", "panda/iac.yaml", "kinova/iac.yaml"]
+)
+def test_free_space_equals_the_pinocchio_plant(name):
+    """In free space, 300 RK4 periods of 1 ms under seeded random torques give the same state
+    on both plants to 1e-9 (the same bodies, gravity, armature and joint damping; the Kinova
+    has continuous joints, the Panda URDF damping)."""
+    exp = _experiment(name)
+    robot = exp.plant.robot
+    ours = Plant(robot, None, 1, exp.plant.joint_friction)
+    theirs = MujocoPlant(robot, None, 1, exp.plant.joint_friction)
+    rng = np.random.default_rng(7)
+    y_ours = y_theirs = np.concatenate([exp.q0, exp.dq0])
+    worst = 0.0
+    for k in range(300):
+        tau = rng.normal(scale=3.0, size=robot.nv)  # [N·m]
+        y_ours = ours.step(k * 1e-3, y_ours, tau, 1e-3)
+        y_theirs = theirs.step(k * 1e-3, y_theirs, tau, 1e-3)
+        worst = max(worst, float(np.max(np.abs(y_ours - y_theirs))))
+    assert np.max(np.abs(y_ours[robot.nq :])) > 0.1  # the arm really moved
+    assert worst < 1e-9
+
+
+def _press(exp, plant, force: float, seconds: float):
+    """Hold τ = g(q) + J_linᵀ (−F n + k_t P_t (p₀ − p)) (gravity compensated, pressing F [N]
+    into the wall, a 2000 N/m spring along it) and return the last contact reading."""
+    robot = plant.robot
+    model, data = robot.model, robot.model.createData()
+    n = np.asarray(exp.plant.wall.normal, float)
+    y = np.concatenate([exp.q0, np.zeros(robot.nv)])
+    along = np.eye(3) - np.outer(n, n)  # P_t [-], (3, 3)
+    start = robot.tool_pose(exp.q0).position_tool_in_world
+    dt = 1e-3
+    for k in range(int(seconds / dt)):
+        q = y[: robot.nq]
+        J = pin.computeFrameJacobian(model, data, q, robot.tool_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        p = data.oMf[robot.tool_frame_id].translation
+        f = -force * n + 2000.0 * along @ (start - p)  # [N], (3,)
+        tau = pin.computeGeneralizedGravity(model, data, q) + J[:3].T @ f
+        plant.contact(k * dt, q, y[robot.nq :])
+        y = plant.step(k * dt, y, tau, dt)
+    return plant.contact(seconds, y[: robot.nq], y[robot.nq :]), y
+
+
+def test_matched_contact_presses_like_eq_3_at_rest():
+    """With contact: matched, the paper's arm pressing 20 N into the wall (constant K_e, joint
+    damping to settle) comes to rest with MuJoCo's normal force equal to eq. 3's K_e δ to
+    1e-4 relative, and to the 20 N pressed."""
+    exp = _experiment(
+        "paper/dac_1ms.yaml", **{"environment.stiffness": "{kind: constant, value: 5000.0}"}
+    )
+    damping = JointFriction(np.full(2, 40.0), np.zeros(2), 0.01)
+    plant = MujocoPlant(exp.plant.robot, exp.plant.wall, 1, damping)
+    contact, y = _press(exp, plant, 20.0, 4.0)
+    assert np.max(np.abs(y[2:])) < 1e-6  # at rest
+    k_e = exp.plant.wall.stiffness(4.0)
+    assert contact.normal_force == pytest.approx(k_e * contact.penetration, rel=1e-4)
+    assert contact.normal_force == pytest.approx(20.0, rel=1e-4)
+    solref = plant.model.pair_solref[0]
+    scale = (1.0 - MATCHED_IMPEDANCE) * plant.inverse_weight
+    assert solref == pytest.approx([-k_e * scale, -exp.plant.wall.damping * scale], rel=1e-15)
+
+
+def test_the_sensor_reads_the_contact_force_in_world_axes():
+    """On a wall with friction, the force the sensor reads (world axes) maps through the
+    contact point's Jacobian transpose onto MuJoCo's joint-space constraint force,
+    qfrc_constraint = J_cᵀ f, to 1e-9; it has a tangential part and pushes the tool out."""
+    exp = _experiment("contact/friction_dac.yaml")
+    plant = MujocoPlant(exp.plant.robot, exp.plant.wall, 1, exp.plant.joint_friction)
+    robot = plant.robot
+    y = np.concatenate([exp.q0, np.zeros(robot.nv)])
+    n = np.asarray(exp.plant.wall.normal, float)
+    tangent = np.cross([0.0, 0.0, 1.0], n)
+    model, data = robot.model, robot.model.createData()
+    for k in range(100):  # press 20 N and slide along the wall (in contact at 0.1 s)
+        q = y[: robot.nq]
+        J = pin.computeFrameJacobian(model, data, q, robot.tool_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        push = -20.0 * n + 15.0 * tangent
+        tau = pin.computeGeneralizedGravity(model, data, q) + J[:3].T @ push
+        y = plant.step(k * 1e-3, y, tau, 1e-3)
+    contact = plant.contact(0.1, y[: robot.nq], y[robot.nq :])
+    on_robot = -contact.force_on_environment  # [N], (3,)
+    mj, m, d = plant._mj, plant.model, plant.data
+    assert d.ncon == 1
+    jac = np.zeros((3, m.nv))
+    mj.mj_jac(m, d, jac, None, d.contact[0].pos, plant._tool_body)
+    assert np.allclose(d.qfrc_constraint, jac.T @ on_robot, atol=1e-9, rtol=0)
+    assert on_robot @ n > 1.0 and abs(on_robot @ tangent) > 0.1
+
+
+@pytest.mark.parametrize("period", ["1ms", "2ms"])
+@pytest.mark.parametrize("controller", ["dac", "iac"])
+def test_table_1_on_the_mujoco_plant(tmp_path, controller, period):
+    """Table 1's cell on MuJoCo's plant (matched contact) is within 5 % of the Pinocchio
+    plant's, in SSE of both the force and the position errors."""
+    config = CONFIGS / "paper" / f"{controller}_{period}.yaml"
+    ours = run_config(config, plot=False)
+    theirs = run_config(config, ["simulation.plant=mujoco"], plot=False)
+    assert ours.result.status == theirs.result.status == "ok"
+    for key in ("sse_force", "sse_position"):
+        mine, other = getattr(ours.metrics, key), getattr(theirs.metrics, key)
+        assert other == pytest.approx(mine, rel=0.05), key
+
+
+def test_the_plant_is_a_sweep_axis_like_any_other(tmp_path):
+    """A sweep over simulation.plant gives, per cell, the metrics of run_config with the same
+    --set, bit for bit, on both plants."""
+    from impedance_lab.sweep import run_sweep
+
+    sweep = tmp_path / "plants.yaml"
+    sweep.write_text(
+        "configs: [paper/iac_1ms]\nset: [task.duration=0.5]\n"
+        "grid:\n  simulation.plant: [pinocchio, mujoco]\n"
+    )
+    rows = run_sweep(sweep, tmp_path / "out", workers=1, progress=False).rows
+    assert [r["simulation.plant"] for r in rows] == ["pinocchio", "mujoco"]
+    for row in rows:
+        sets = ["task.duration=0.5", f"simulation.plant={row['simulation.plant']}"]
+        alone = run_config(CONFIGS / "paper" / "iac_1ms.yaml", sets, plot=False).metrics
+        assert row["sse_force"] == alone.sse_force and row["sse_position"] == alone.sse_position
