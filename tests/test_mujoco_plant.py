@@ -146,3 +146,14 @@ def test_the_plant_is_a_sweep_axis_like_any_other(tmp_path):
         sets = ["task.duration=0.5", f"simulation.plant={row['simulation.plant']}"]
         alone = run_config(CONFIGS / "paper" / "iac_1ms.yaml", sets, plot=False).metrics
         assert row["sse_force"] == alone.sse_force and row["sse_position"] == alone.sse_position
+
+
+def test_rank_changes_names_exactly_the_pairs_ordered_the_other_way():
+    """rank_changes lists each pair whose J order differs between the two plants (the one
+    ahead on the reference first), and skips ties and diverged (infinite) controllers."""
+    from impedance_lab.studies.plant_comparison import rank_changes
+
+    reference = {"a": 1.0, "b": 2.0, "c": 3.0, "d": float("inf")}
+    other = {"a": 2.5, "b": 2.0, "c": 3.0, "d": 0.1}
+    assert rank_changes(reference, other) == [("a", "b")]
+    assert rank_changes(reference, reference) == []
