@@ -157,3 +157,17 @@ def test_rank_changes_names_exactly_the_pairs_ordered_the_other_way():
     other = {"a": 2.5, "b": 2.0, "c": 3.0, "d": 0.1}
     assert rank_changes(reference, other) == [("a", "b")]
     assert rank_changes(reference, reference) == []
+
+
+def test_the_plant_comparisons_docs_text_is_generated_from_its_numbers():
+    """docs/_study/plant_comparison.inc (the verdicts and the table docs/plants.md shows) is
+    exactly what the study driver writes from the numbers stored beside it."""
+    import json
+
+    from impedance_lab.studies.plant_comparison import markdown
+
+    from .conftest import ROOT
+
+    study = ROOT / "docs" / "_study"
+    summary = json.loads((study / "plant_comparison.json").read_text())
+    assert markdown(summary) == (study / "plant_comparison.inc").read_text()

@@ -14,7 +14,9 @@ with its native contact (:doc:`plants`). Each plant sees:
 
 Each part is a sweep (Dask, resumable: rerunning into OUT keeps the cells done). It writes
 ``OUT/summary.json`` and ``OUT/summary.md``, whose sentences about the rankings are generated
-from the numbers; ``--docs FILE`` also writes the Markdown include that docs/plants.md shows.
+from the numbers; ``--docs FILE`` also writes the Markdown include that docs/plants.md shows
+(``docs/_study/plant_comparison.inc``) and its numbers beside it (``.json``), which a test
+turns into the include again.
 """
 
 from __future__ import annotations
@@ -197,26 +199,37 @@ def headline(summary: dict) -> list[str]:
     lines = [f"On Pinocchio's plant the tuned ranking by J is {', '.join(reference)}."]
     pairs = len(ORDER) * (len(ORDER) - 1) // 2
     for label, swaps in summary["swaps"].items():
-        order = _order(summary["J"][label])
+        J = summary["J"][label]
+        failed = [c for c in ORDER if math.isinf(J[c])]
+        ranked = [c for c in _order(J) if not math.isinf(J[c])]
         if not swaps:
-            lines.append(
-                f"On {label}, the ranking holds: {', '.join(order)} (no pair of the {pairs} swaps)."
-            )
+            verdict = f"On {label}, the ranking holds: no pair of the {pairs} swaps"
         else:
-            named = "; ".join(f"{a} ahead of {b} on Pinocchio, behind it here" for a, b in swaps)
-            lines.append(
-                f"On {label}, {len(swaps)} of the {pairs} pairs swap ({named}); the order is {', '.join(order)}."
+            named = ", ".join(f"{a}/{b}" for a, b in swaps)
+            verdict = (
+                f"On {label}, {len(swaps)} of the {pairs} pairs swap (the first of each pair "
+                f"is ahead on Pinocchio, behind here: {named})"
             )
-        same = [
-            c
-            for c in ORDER
-            if summary["largest_stable_period"][label][c]
-            == summary["largest_stable_period"]["pinocchio"][c]
-        ]
+        if failed:
+            verdict += f"; {', '.join(failed)} fail a scenario here (not ok), outside the ranking"
+        lines.append(f"{verdict}. The order here is {', '.join(ranked)}.")
+        edge, ours = (
+            summary["largest_stable_period"][label],
+            summary["largest_stable_period"]["pinocchio"],
+        )
+        same = [c for c in ORDER if edge[c] == ours[c]]
         lines.append(
             f"Its largest stable T_s equals Pinocchio's for {len(same)} of {len(ORDER)} controllers."
         )
     return lines
+
+
+def _number(value: float, form: str) -> str:
+    return "not ok" if math.isinf(value) else form.format(value)
+
+
+def _period(value: float) -> str:
+    return f"< {1e3 * PERIODS[0]:.0f}" if value == 0.0 else f"{1e3 * value:.0f}"
 
 
 def markdown(summary: dict) -> str:
@@ -233,9 +246,9 @@ def markdown(summary: dict) -> str:
     rule = "|---" * (1 + 3 * len(labels)) + "|"
     rows = []
     for c in ORDER:
-        cells = [f"{summary['J'][p][c]:.3f}" for p in labels]
-        cells += [f"{1e3 * summary['largest_stable_period'][p][c]:.0f}" for p in labels]
-        cells += [f"{summary['approach_peak_force'][p][c]:.1f}" for p in labels]
+        cells = [_number(summary["J"][p][c], "{:.3f}") for p in labels]
+        cells += [_period(summary["largest_stable_period"][p][c]) for p in labels]
+        cells += [_number(summary["approach_peak_force"][p][c], "{:.1f}") for p in labels]
         rows.append(f"| {c} | " + " | ".join(cells) + " |")
     text = "\n".join(["- " + s for s in headline(summary)])
     return f"{text}\n\n{head}\n{rule}\n" + "\n".join(rows) + "\n"
@@ -257,8 +270,9 @@ def main(argv: list[str] | None = None) -> int:
     write_text_atomic(args.out / "summary.json", json.dumps(summary, indent=1) + "\n")
     text = markdown(summary)
     write_text_atomic(args.out / "summary.md", text)
-    if args.docs is not None:
+    if args.docs is not None:  # the include and the numbers it was made from
         write_text_atomic(args.docs, text)
+        write_text_atomic(args.docs.with_suffix(".json"), json.dumps(summary, indent=1) + "\n")
     print(text)
     return 0
 
