@@ -23,32 +23,15 @@ DATA_TABLES: set[str] = set()
 
 #: Modules still over 400 lines while their owners split them (issue 29, this session).
 LARGE_MODULES_IN_PROGRESS = {
-    "sweep/engine.py",  # sweep engine branch
-    "studies/reconstruction.py",  # studies branch
     "tune/spec.py",  # tune branch
-    "tune/engine.py",  # tune branch
     "tune/folder.py",  # tune branch
-    "plugins.py",  # loop branch
-    "plugin_guard.py",  # loop branch
-    "viz/scene.py",  # contact branch
-    "viz/replay.py",  # contact branch
 }
 
 #: Functions still over 60 lines while their owners split them (issue 29, this session).
 LONG_FUNCTIONS_IN_PROGRESS = {
-    "simulation/simulator.py:simulate",  # loop branch (the loop in named steps)
-    "tune/engine.py:_loop",  # tune branch
-    "tune/engine.py:run_tune",  # tune branch
     "tune/spec.py:prepare",  # tune branch
     "tune/outputs.py:write_plots",  # tune branch
     "tune/folder.py:read_study",  # tune branch
-    "sweep/engine.py:run_sweep",  # sweep engine branch
-    "sweep/engine.py:_client",  # sweep engine branch
-    "sweep/engine.py:require_main_guard",  # sweep engine branch
-    "studies/reconstruction.py:plot",  # studies branch
-    "viz/replay.py:replay",  # contact branch
-    "viz/server.py:main",  # contact branch
-    "viz/snapshot.py:screenshot_html",  # contact branch
     "controllers/iac.py:PassivityAdaptiveController.compute",  # not yet assigned
 }
 

@@ -89,7 +89,8 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         ConfigError: A shape or value that does not fit the robot (dotted key named).
         URDFError, FrameNotFound, RobotNotFound: From loading the robot.
     """
-    from ..simulation import Experiment, Plant
+    from ..simulation import Experiment
+    from ..simulation.mujoco_plant import make_plant
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source, robot_cache)
     tc, sim = cfg.task, cfg.simulation
@@ -108,7 +109,7 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     assert q0 is not None and dq0 is not None  # else a problem was recorded and raised
 
     return Experiment(
-        plant=Plant(plant_robot, wall, sim.substeps, friction, pushes),
+        plant=make_plant(sim, plant_robot, wall, friction, pushes, source),
         controller_robot=controller_robot,
         controller=controller,
         outer_loop=outer,

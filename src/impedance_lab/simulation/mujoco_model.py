@@ -1,0 +1,142 @@
+"""The MJCF of MuJoCo's plant, written joint by joint from the plant's Pinocchio model.
+
+Each joint's placement in its parent, its axis, its body's mass, centre of mass and inertia
+about it, the model's gravity and armature and the joints' viscous damping; a sphere of radius
+:data:`TOOL_RADIUS` at the tool frame and, given a wall, the wall as a ``plane`` geom moved
+back by that radius (so MuJoCo's penetration −dist is eq. 3's δ = d − nᵀp). See
+:mod:`impedance_lab.simulation.mujoco_plant`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import ImpedanceLabError
+
+__all__ = ["CONTINUOUS", "MATCHED_IMPEDANCE", "MIN_INERTIA", "TOOL_RADIUS", "mjcf_from_model"]
+
+#: Radius of the tool's contact sphere [m]; the wall plane is moved back by it.
+TOOL_RADIUS = 1.0e-3
+#: The smallest principal moment of inertia given to MuJoCo [kg·m²].
+MIN_INERTIA = 1.0e-12
+#: The constraint impedance d of ``contact: matched`` [-] (MuJoCo's smallest, mjMINIMP).
+MATCHED_IMPEDANCE = 1.0e-4
+
+_HINGE = {"JointModelRX": (1, 0, 0), "JointModelRY": (0, 1, 0), "JointModelRZ": (0, 0, 1)}
+_SLIDE = {"JointModelPX": (1, 0, 0), "JointModelPY": (0, 1, 0), "JointModelPZ": (0, 0, 1)}
+CONTINUOUS = {
+    "JointModelRUBX": (1, 0, 0),
+    "JointModelRUBY": (0, 1, 0),
+    "JointModelRUBZ": (0, 0, 1),
+}
+
+
+def _fmt(values) -> str:
+    return " ".join(repr(float(v)) for v in np.ravel(values))
+
+
+def _joint_xml(model: pin.Model, i: int, damping: np.ndarray) -> str:
+    joint = model.joints[i]
+    name, idx_v = joint.shortname(), joint.idx_v
+    extra = f'armature="{float(model.armature[idx_v])!r}" damping="{float(damping[idx_v])!r}"'
+    if name in _HINGE or name in CONTINUOUS:
+        axis = _HINGE.get(name) or CONTINUOUS[name]
+        return f'<joint name="j{i}" type="hinge" axis="{_fmt(axis)}" limited="false" {extra}/>'
+    if name in _SLIDE:
+        return (
+            f'<joint name="j{i}" type="slide" axis="{_fmt(_SLIDE[name])}" limited="false" {extra}/>'
+        )
+    if name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
+        kind = "hinge" if "Revolute" in name else "slide"
+        axis = joint.extract().axis
+        return f'<joint name="j{i}" type="{kind}" axis="{_fmt(axis)}" limited="false" {extra}/>'
+    raise ImpedanceLabError(
+        f"simulation.plant: mujoco: joint {model.names[i]!r} is a {name}, which MuJoCo's plant "
+        "cannot take (revolute, prismatic or continuous joints only)"
+    )
+
+
+def _positive(inertia: np.ndarray) -> np.ndarray:
+    """The rotational inertia with principal moments below :data:`MIN_INERTIA` raised to it
+    (MuJoCo requires positive ones; a thin rod's zero moment about its axis then becomes
+    1e-12 kg·m², far below rounding in every shipped robot's dynamics)."""
+    w, V = np.linalg.eigh(np.asarray(inertia, float))
+    if w.min() >= MIN_INERTIA:
+        return np.asarray(inertia, float)
+    return (V * np.maximum(w, MIN_INERTIA)) @ V.T
+
+
+def _body_xml(model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children) -> str:
+    placement = model.jointPlacements[i]
+    x, y, z, w = pin.Quaternion(placement.rotation).coeffs()
+    inertia = model.inertias[i]
+    mass = max(float(inertia.mass), 1.0e-12)
+    I = _positive(inertia.inertia)  # about the centre of mass, joint axes [kg·m²], (3, 3)
+    full = (I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])
+    parts = [
+        f'<body name="b{i}" pos="{_fmt(placement.translation)}" quat="{_fmt((w, x, y, z))}">',
+        _joint_xml(model, i, damping),
+        f'<inertial pos="{_fmt(inertia.lever)}" mass="{mass!r}" fullinertia="{_fmt(full)}"/>',
+    ]
+    if tool.parentJoint == i:
+        p = tool.placement.translation
+        parts.append(f'<site name="tool" pos="{_fmt(p)}"/>')
+        parts.append(
+            f'<geom name="tool" type="sphere" size="{TOOL_RADIUS!r}" pos="{_fmt(p)}" '
+            'contype="0" conaffinity="0" mass="0"/>'
+        )
+    parts += [_body_xml(model, c, damping, tool, children) for c in children[i]]
+    parts.append("</body>")
+    return "\n".join(parts)
+
+
+def mjcf_from_model(
+    model: pin.Model,
+    tool_frame_id: int,
+    wall: Any = None,
+    damping: np.ndarray | None = None,
+    friction: float = 0.0,
+) -> str:
+    """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall plane.
+
+    Args:
+        model: The plant's Pinocchio model (after locked joints and payload).
+        tool_frame_id: The tool frame's id in ``model``.
+        wall: A plane :class:`~impedance_lab.environment.Wall`, or None (free space).
+        damping: Viscous damping per velocity coordinate [N·m·s/rad], (nv,); None: zero.
+        friction: The wall's friction coefficient μ [-] (0: a frictionless contact, condim 1).
+    """
+    damping = np.zeros(model.nv) if damping is None else np.asarray(damping, float)
+    children: dict[int, list[int]] = {i: [] for i in range(model.njoints)}
+    for i in range(1, model.njoints):
+        children[model.parents[i]].append(i)
+    tool = model.frames[tool_frame_id]
+    bodies = "\n".join(_body_xml(model, c, damping, tool, children) for c in children[0])
+    g = model.gravity.linear
+    plane = pair = ""
+    if wall is not None:
+        n = np.asarray(wall.normal, float)
+        pos = (wall.offset - TOOL_RADIUS) * n  # MuJoCo's −dist is then δ = d − nᵀp [m]
+        plane = (
+            f'<geom name="wall" type="plane" size="0 0 1" pos="{_fmt(pos)}" zaxis="{_fmt(n)}" '
+            'contype="0" conaffinity="0"/>'
+        )
+        condim = 1 if friction == 0.0 else 3
+        pair = (
+            f'<contact><pair name="tool_wall" geom1="wall" geom2="tool" condim="{condim}" '
+            f'friction="{friction!r} {friction!r} 0 0 0"/></contact>'
+        )
+    return f"""<mujoco model="impedance_lab">
+  <compiler angle="radian" inertiafromgeom="false" balanceinertia="false" boundmass="0"
+            boundinertia="0"/>
+  <option timestep="0.001" integrator="RK4" gravity="{_fmt(g)}" cone="elliptic"/>
+  <worldbody>
+{plane}
+{bodies}
+  </worldbody>
+  {pair}
+</mujoco>
+"""
