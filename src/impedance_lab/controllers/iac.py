@@ -273,21 +273,12 @@ class PassivityAdaptiveController(Controller):
         """∫Δf dt as used at the current sample [N·s], (n,)."""
         return self._integral.value
 
-    def compute(self, sample: Sample, target: Target) -> np.ndarray:
+    def _reference_joint_motion(self, sample: Sample, dx_r, ddx_r):
+        """(q̇_r [rad/s], q̈_r [rad/s²], the null-space damping torque [N·m] or None) from the
+        task reference ẋ_r, ẍ_r (eqs. 20–21): J⁻¹ on a square arm, else the dynamically
+        consistent inverse with the null-space motion."""
         kin = sample.kinematics
         J = kin.jacobian
-        dx_err = self.robot.task_difference(target.x, sample.x)  # Δx [m | rad]
-        ddx_err = target.dx - sample.dx  # Δẋ [m/s]
-        df = target.selection @ (target.f_d - sample.force)  # Δf [N]
-        held = (
-            self.integral_hold_below > 0.0
-            and float(np.linalg.norm(target.selection @ sample.force)) <= self.integral_hold_below
-        )  # no contact measured: hold ∫Δf (conditional integration)
-        self._integral.before(df, held)  # backward, trapezoid: sample k included
-        dx_r = (
-            target.dx + self.lambda1 * dx_err + self._lambda2_integral * self.force_integral
-        )  # eq. 20
-        ddx_r = target.ddx + self.lambda1 * ddx_err + self.lambda2 * df  # eq. 21
         null_damping = None
         if self.null_space is None and self.damping == 0.0:
             try:
@@ -310,6 +301,24 @@ class PassivityAdaptiveController(Controller):
                 dq_r = dq_r + P.null @ dq_n
                 ddq_r = ddq_r + P.null_dot @ dq_n + P.null @ ddq_n
                 null_damping = P.null.T @ (ns.damping * (P.null @ (dq_r - dq)))
+        return dq_r, ddq_r, null_damping
+
+    def compute(self, sample: Sample, target: Target) -> np.ndarray:
+        kin = sample.kinematics
+        J = kin.jacobian
+        dx_err = self.robot.task_difference(target.x, sample.x)  # Δx [m | rad]
+        ddx_err = target.dx - sample.dx  # Δẋ [m/s]
+        df = target.selection @ (target.f_d - sample.force)  # Δf [N]
+        held = (
+            self.integral_hold_below > 0.0
+            and float(np.linalg.norm(target.selection @ sample.force)) <= self.integral_hold_below
+        )  # no contact measured: hold ∫Δf (conditional integration)
+        self._integral.before(df, held)  # backward, trapezoid: sample k included
+        dx_r = (
+            target.dx + self.lambda1 * dx_err + self._lambda2_integral * self.force_integral
+        )  # eq. 20
+        ddx_r = target.ddx + self.lambda1 * ddx_err + self.lambda2 * df  # eq. 21
+        dq_r, ddq_r, null_damping = self._reference_joint_motion(sample, dx_r, ddx_r)
         W = self.parameterization.regressor(sample.q, sample.dq, dq_r, ddq_r)  # (nv, m)
         s = dq_r - sample.dq  # [rad/s]
         if self.kd_space == "task":
