@@ -32,7 +32,6 @@ LONG_FUNCTIONS_IN_PROGRESS = {
     "tune/spec.py:prepare",  # tune branch
     "tune/outputs.py:write_plots",  # tune branch
     "tune/folder.py:read_study",  # tune branch
-    "controllers/iac.py:PassivityAdaptiveController.compute",  # not yet assigned
 }
 
 
