@@ -15,7 +15,10 @@ directory, so the checkout's own ``build/`` is never touched:
 
 For each: CPU-seconds (user + sys of pip and every process under it: compilers, CMake, the
 isolated environment's installs; the machine is shared and loaded, so CPU time is the figure
-to compare) and wall seconds, medians over ``--repeats`` (each repeat does all rows).
+to compare) and wall seconds, medians over ``--repeats`` (each repeat does all rows). The
+1-minute load average before and after the rows is printed with them: on a shared machine the
+same compile's CPU-seconds grow with the load (one unit measured 1.6 CPU-s at a load of 19 and
+7.0 at 27), so compare two builds only in alternate runs at a similar load.
 
     python benchmarks/bench_build.py [--repeats 1] [--jobs 2] [--compile-alone] [--build-dir DIR]
 
@@ -79,6 +82,7 @@ def main() -> None:
     skipped = missing_requirements() if args.compile_alone else "not asked (--compile-alone)"
     if skipped is None:
         rows["compile alone"] = []
+    load_before = os.getloadavg()[0]
     for _ in range(args.repeats):
         with tempfile.TemporaryDirectory(prefix="bench-build-") as tmp:
             build_dir, wheels = Path(tmp) / "build", Path(tmp) / "wheels"
@@ -91,6 +95,7 @@ def main() -> None:
                 rows["compile alone"].append(
                     build(Path(tmp) / "plain", wheels, args.jobs, isolated=False)
                 )
+    load_after = os.getloadavg()[0]
     print(f"The engine's build with pip ({args.jobs} jobs), median of {args.repeats}:")
     print(f"   {'':<28} {'CPU s':>8} {'wall s':>8}")
     labels = {
@@ -102,6 +107,7 @@ def main() -> None:
         cpu = statistics.median(v[0] for v in values)
         wall = statistics.median(v[1] for v in values)
         print(f"   {labels[key]:<28} {cpu:8.1f} {wall:8.1f}")
+    print(f"   (1-minute load average: {load_before:.1f} before, {load_after:.1f} after)")
     if skipped is not None:
         print(f"   (the compile alone without isolation: skipped, {skipped})")
 
