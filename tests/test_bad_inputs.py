@@ -1471,6 +1471,55 @@ TUNE_CASES = [
      "'pathlib:Path' names code by file or import path", {}),
 ]  # fmt: skip
 
+# ---- issue 26, item 4: bandwidth spaces (loops) and the search block (widening, budget)
+_ALPHA = "  controller.alpha0: {low: 0.0001, high: 0.01}\n"
+_DACLOOP = "loops:\n  position: {transform: dac_sliding, omega: {low: 30, high: 3000}, zeta: %s}\n"
+TUNE_CASES += [
+    ("tune-loop-unknown-transform", lambda d, w: ["tune", _tune27(d, extra=(
+        "loops:\n  force: {transform: nope, omega: {low: 10, high: 100}}\n")), "--out", str(w / "t")],
+     "loops.force.transform: unknown transform 'nope'", {}),
+    ("tune-loop-negative-bandwidth", lambda d, w: ["tune", _tune27(d, extra=(
+        "loops:\n  force: {transform: target_mass, omega: {low: -5, high: 100}}\n")),
+        "--out", str(w / "t")], "loops.force.omega.low: must be a finite number > 0", {}),
+    ("tune-loop-zero-bandwidth-high", lambda d, w: ["tune", _tune27(d, extra=(
+        "loops:\n  force: {transform: target_mass, omega: {low: 5, high: 0}}\n")),
+        "--out", str(w / "t")], "loops.force.omega.high: must be a finite number > 0", {}),
+    ("tune-loop-zeta-zero", lambda d, w: ["tune", _tune27(d, params=_ALPHA, extra=(
+        _DACLOOP % "{low: 0, high: 2}")), "--out", str(w / "t")],
+     "loops.position.zeta.low: must be a finite number > 0", {}),
+    ("tune-loop-zeta-negative", lambda d, w: ["tune", _tune27(d, params=_ALPHA, extra=(
+        _DACLOOP % "{low: -1, high: 2}")), "--out", str(w / "t")],
+     "loops.position.zeta.low: must be a finite number > 0", {}),
+    ("tune-loop-zeta-missing", lambda d, w: ["tune", _tune27(d, params=_ALPHA, extra=(
+        "loops:\n  position: {transform: dac_sliding, omega: {low: 30, high: 3000}}\n")),
+        "--out", str(w / "t")], "loops.position.zeta: missing: transform dac_sliding has a damping", {}),
+    ("tune-loop-zeta-without-damping", lambda d, w: ["tune", _tune27(d, extra=(
+        "loops:\n  force: {transform: target_mass, omega: {low: 5, high: 500}, "
+        "zeta: {low: 0.5, high: 2}}\n")), "--out", str(w / "t")],
+     "loops.force.zeta: transform target_mass has no damping ratio", {}),
+    ("tune-loop-transform-of-another-kind", lambda d, w: ["tune", _tune27(d, extra=(
+        "loops:\n  force: {transform: parallel_force, omega: {low: 1, high: 100}}\n")),
+        "--out", str(w / "t")], "loops.force.transform: parallel_force is a transform of parallel", {}),
+    ("tune-loop-gain-also-in-params", lambda d, w: ["tune", _tune27(d, extra=(
+        _DACLOOP % "{low: 1, high: 5}")), "--out", str(w / "t")],
+     "loops.position.transform: dac_sliding sets controller.Lambda, which params also tunes", {}),
+    ("tune-search-cap-inside-range", lambda d, w: ["tune", _tune27(d, extra=(
+        "search: {step: 1, cap: 2, widen: {controller.Lambda: [20, 60]}}\n")), "--out", str(w / "t")],
+     "search.widen.controller.Lambda: cap [20, 60] is inside the range [10, 60]", {}),
+    ("tune-search-cap-inside-range-high", lambda d, w: ["tune", _tune27(d, extra=(
+        "search: {step: 1, cap: 2, widen: {controller.Lambda: [1, 50]}}\n")), "--out", str(w / "t")],
+     "search.widen.controller.Lambda: cap [1, 50] is inside the range [10, 60]", {}),
+    ("tune-search-widen-unknown-param", lambda d, w: ["tune", _tune27(d, extra=(
+        "search: {step: 1, cap: 2, widen: {controller.K9: [1, 100]}}\n")), "--out", str(w / "t")],
+     "search.widen.controller.K9: not a tuned parameter", {}),
+    ("tune-search-widen-not-a-pair", lambda d, w: ["tune", _tune27(d, extra=(
+        "search: {step: 1, cap: 2, widen: {controller.Lambda: 100}}\n")), "--out", str(w / "t")],
+     "search.widen.controller.Lambda: expected [lowest, highest]", {}),
+    ("tune-search-cap-below-step", lambda d, w: ["tune", _tune27(d, extra=(
+        "search: {step: 5, cap: 2}\n")), "--out", str(w / "t")],
+     "search.cap: must be at least search.step", {}),
+]  # fmt: skip
+
 
 def test_tune_checks_block_is_large():
     """At least 30 distinct tune inputs refused before anything is written, with ids distinct

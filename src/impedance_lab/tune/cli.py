@@ -46,7 +46,10 @@ def add_parser(sub) -> None:
         help="the tune's folder, reused to resume (default a new runs/<tune>-<time>)",
     )
     tu.add_argument(
-        "--trials", type=int, help="total trials, 1 to 1000000 (default: the file's trials)"
+        "--trials",
+        type=int,
+        help="total trials, 1 to 1000000 (default: the file's trials; with a search block, "
+        "the cap)",
     )
     tu.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
     tu.add_argument(
@@ -75,10 +78,10 @@ def add_parser(sub) -> None:
 def command(args: argparse.Namespace) -> int:
     """Run ``impedance-lab tune``; prints the best trial and the files written."""
     from ..cli import _warn_workers
-    from .engine import run_tune
+    from .search import run_search
 
     _warn_workers(args.workers)
-    result = run_tune(
+    result, search = run_search(
         args.tune,
         args.out,
         trials=args.trials,
@@ -99,4 +102,8 @@ def command(args: argparse.Namespace) -> int:
         values = ", ".join(f"{v:.6g}" for v in result.best_values or ())
         params = ", ".join(f"{k}={v:.6g}" for k, v in result.best_params.items())
         print(f"best: trial {result.best_number}, objective {values}: {params}")
+    if search is not None:
+        state = "converged" if search["converged"] else f"not converged (cap {search['cap']})"
+        print(f"search: {search['trials']} trials, {state}, {len(search['widenings'])} "
+              f"widenings; {result.out_dir / 'search.yaml'}")  # fmt: skip
     return 0

@@ -237,6 +237,7 @@ def run_tune(
     announce: Callable[[str], None] | None = None,
     in_flight: int | None = None,
     restart: bool = False,
+    adjust: Callable[[TuneSetup], TuneSetup] | None = None,
 ) -> TuneResult:
     """Tune a config's gains: run trials until ``trials`` have finished in ``out``'s study.
 
@@ -258,6 +259,8 @@ def run_tune(
             the number it was started with). A seeded study is repeatable for a given value.
         restart: Move a study already in ``out`` aside (into ``out/previous-<UTC time>/``)
             and start a new one.
+        adjust: Applied to the validated setup before the study opens (the widened bounds
+            of :mod:`.search`; the fingerprint is the tune file's own).
 
     Raises:
         TuneError: An invalid tune file, option or folder, a damaged folder, a folder in use
@@ -285,6 +288,8 @@ def run_tune(
         if isinstance(tune, TuneSpec)
         else load_tune(tune)
     )
+    if adjust is not None:
+        setup = adjust(setup)
     spec = setup.spec
     target = trials if trials is not None else spec.trials
     seed = spec.sampler.seed if seed is None else seed

@@ -62,6 +62,7 @@ TUNE_FILES = (
     "history.png",
     "pareto.png",
     "importance.png",
+    "search.yaml",
 )
 _RESULTS = ("trials.parquet", "trials.csv", "best.yaml")
 _SQLITE_SIDE = ("study.db-journal", "study.db-wal", "study.db-shm")
@@ -142,6 +143,8 @@ def fingerprint(setup: TuneSetup, seed: int) -> dict:
     spec = setup.spec.model_dump(mode="json", by_alias=True)
     spec["sampler"]["seed"] = seed
     tune = {k: spec[k] for k in ("params", "scenarios", "objective", "constraints", "sampler")}
+    if spec.get("loops"):  # a bandwidth space (absent: the fingerprint of raw gains, as before)
+        tune["loops"] = spec["loops"]
     return _json(
         {
             "config": resolved,

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -57,6 +57,7 @@ __all__ = [
     "load_tune",
     "metric_problem",
     "prepare",
+    "start_values",
 ]
 
 #: Metrics that are text, not numbers.
@@ -155,6 +156,44 @@ class SamplerSpec(_Strict):
     seed: int = Field(0, ge=0, le=MAX_SEED, description="its seed, 0 to 2³²−1 [-]")
 
 
+class RangeSpec(_Strict):
+    """A loop's bandwidth or damping range (sampled log-uniformly)."""
+
+    low: float = Field(description="lower bound (> 0) [rad/s for omega, - for zeta]")
+    high: float = Field(description="upper bound [rad/s for omega, - for zeta]")
+
+
+class LoopSpec(_Strict):
+    """One loop stated as a bandwidth ω and a damping ratio ζ (:mod:`.bandwidth`)."""
+
+    transform: str = Field(description="the controller's transform (ω, ζ) → gains [-]")
+    omega: RangeSpec = Field(description="bandwidth range [rad/s]")
+    zeta: RangeSpec | None = Field(None, description="damping-ratio range, if the loop has ζ [-]")
+
+
+class SearchSpec(_Strict):
+    """A study that widens its bounds and runs until its best has converged (:mod:`.search`)."""
+
+    step: Annotated[int, Field(ge=1, le=MAX_TRIALS)] = Field(
+        description="trials added per step [-]"
+    )
+    cap: Annotated[int, Field(ge=1, le=MAX_TRIALS)] = Field(description="the trial cap [-]")
+    improvement: float = Field(
+        0.02,
+        gt=0,
+        lt=1,
+        description="converged when the best improved by less over its last third [-]",
+    )
+    near: float = Field(
+        0.05, gt=0, lt=0.5, description="a best within this fraction (log) of a bound widens it [-]"
+    )
+    factor: float = Field(10.0, gt=1, description="a widened bound moves by this factor [-]")
+    widen: dict[str, list[float]] = Field(
+        default_factory=dict,
+        description="parameter -> [lowest, highest] its bounds may widen to (its cap)",
+    )
+
+
 class TuneSpec(_Strict):
     """A whole tune file."""
 
@@ -162,7 +201,11 @@ class TuneSpec(_Strict):
     config: str = Field(description="the base config: a file or a shipped name")
     set: list[str] = Field(default_factory=list, description="fixed KEY=VALUE overrides")
     trials: Annotated[int, Field(ge=1, le=MAX_TRIALS)] = Field(100, description="trial budget [-]")
-    params: dict[str, ParamSpec] = Field(min_length=1, description="dotted key -> range")
+    params: dict[str, ParamSpec] = Field(default_factory=dict, description="dotted key -> range")
+    loops: dict[str, LoopSpec] = Field(
+        default_factory=dict, description="loop name -> bandwidth space (:mod:`.bandwidth`)"
+    )
+    search: SearchSpec | None = Field(None, description="widening and a converged budget")
     scenarios: list[dict[str, Any]] = Field(
         min_length=1, description="override sets (dotted key -> value); the first is nominal"
     )
@@ -206,6 +249,8 @@ class TuneSetup:
         dimensions: Optuna's parameters, in order.
         scenario_sets: Each scenario's overrides as ``KEY=VALUE`` strings.
         cwd: Folder relative paths in ``set`` and scenarios are resolved against.
+        loop_values: Each gain a ``loops`` transform sets: dotted key -> the base config's
+            value (a vector's other axes are kept).
     """
 
     spec: TuneSpec
@@ -215,6 +260,7 @@ class TuneSetup:
     dimensions: tuple[Dimension, ...]
     scenario_sets: tuple[tuple[str, ...], ...]
     cwd: Path
+    loop_values: dict = field(default_factory=dict)
 
     def overrides(self, values: dict[str, float]) -> list[str]:
         """The ``KEY=VALUE`` overrides of one trial's parameter values (by Optuna name)."""
@@ -222,7 +268,10 @@ class TuneSetup:
         by_key: dict[str, list[Dimension]] = {}
         for d in self.dimensions:
             by_key.setdefault(d.key, []).append(d)
+        loops = [d for d in self.dimensions if d.key.startswith("loops.")]
         for key, dims in by_key.items():
+            if key.startswith("loops."):
+                continue
             first = dims[0]
             if first.size is None:
                 out.append(f"{key}={json.dumps(_number(values[first.name], first.spec))}")
@@ -234,6 +283,10 @@ class TuneSetup:
                     _number(values[d.name], d.spec) for d in sorted(dims, key=lambda d: d.axis or 0)
                 ]
                 out.append(f"{key}={json.dumps(vec)}")
+        if loops:
+            from .bandwidth import loop_overrides
+
+            out += loop_overrides(self, values)
         return out
 
     def trial_raw(self, values: dict[str, float], scenario: int) -> dict:
@@ -278,6 +331,11 @@ def load_tune(path: str | Path) -> TuneSetup:
             problems = sorted(format_errors(exc, ParamSpec), key=lambda p: "unknown" not in p[1])
             sub, msg = problems[0]
             raise _fail(where, f"params.{key}" + (f".{sub}" if sub else ""), msg) from None
+    from .bandwidth import check_loops_raw
+    from .search import check_search_raw
+
+    check_loops_raw(data.get("loops"), lambda k, m: _fail(where, k, m))
+    check_search_raw(data.get("search"), lambda k, m: _fail(where, k, m))
     objective = data.get("objective")
     entries = (
         [(f"objective[{i}]", o) for i, o in enumerate(objective)]
@@ -410,13 +468,24 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
         else:
             raise _fail(where, at, f"{key} is {short_repr(value)}, not a number to tune")
 
+    from .bandwidth import loop_dimensions
+    from .search import check_search
+
+    if not spec.params and not spec.loops:
+        raise _fail(where, "params", "give at least one gain to tune (params or loops)")
+    loop_dims, loop_values = loop_dimensions(
+        spec, resolved, {d.key for d in dims}, lambda k, m: _fail(where, k, m)
+    )
+    dims += loop_dims
+    check_search(spec, dims, lambda k, m: _fail(where, k, m))
+
     scenario_sets: list[tuple[str, ...]] = []
     for i, scenario in enumerate(spec.scenarios):
         items = []
         for key, value in scenario.items():
             if not isinstance(key, str) or not key or not all(p.strip() for p in key.split(".")):
                 raise _fail(where, f"scenarios[{i}]", f"{short_repr(key)} is not a dotted key")
-            if key in spec.params:
+            if key in spec.params or key in loop_values:
                 raise _fail(
                     where, f"scenarios[{i}].{key}", "is a tuned param; a scenario may not set it"
                 )
@@ -426,8 +495,10 @@ def prepare(spec: TuneSpec, base_dir: str | Path, where: str = "<tune>", path=No
     _check_objectives(spec, where)
     _check_sampler(spec, dims, where)
 
-    setup_ = TuneSetup(spec, path, config_path, base, tuple(dims), tuple(scenario_sets), base_dir)
-    nominal = {d.name: _start(d, resolved) for d in dims}
+    setup_ = TuneSetup(
+        spec, path, config_path, base, tuple(dims), tuple(scenario_sets), base_dir, loop_values
+    )
+    nominal = start_values(setup_, resolved)
     scenario_cfgs = [
         _check(setup_, nominal, i, f"scenarios[{i}]", where, cache=cache)
         for i in range(len(scenario_sets))
@@ -556,6 +627,14 @@ def _check_metrics(spec: TuneSpec, scenario_cfgs: list, where: str) -> None:
                 "sse_orientation is 0 in every run: no scenario's task has a rotational axis "
                 f"(robot.task_axes: {', '.join(produced[0][1])})",
             )
+
+
+def start_values(setup_: TuneSetup, resolved: dict) -> dict[str, float]:
+    """The config's own value of every dimension (a loop's: the inverse of its transform)."""
+    from .bandwidth import loop_start
+
+    out = {d.name: _start(d, resolved) for d in setup_.dimensions if not d.key.startswith("loops.")}
+    return out | loop_start(setup_)
 
 
 def _start(d: Dimension, resolved: dict) -> float:

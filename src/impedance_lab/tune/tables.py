@@ -3,7 +3,8 @@
 One row per finished trial × scenario, in trial then scenario order. Columns: ``trial``
 (Optuna's number), ``scenario`` (its index), ``value`` (the trial's objective, empty where
 infeasible; ``value_1`` too for a Pareto study), each parameter under its Optuna name (the
-dotted key, ``key[i]`` per axis), then ``status`` and ``reason`` (the scenario's own, else the
+dotted key, ``key[i]`` per axis; with a ``search`` block, each one's range as ``<param>.low`` and
+``<param>.high``: widened ranges are seen per trial), then ``status`` and ``reason`` (the scenario's own, else the
 trial's infeasibility), every metric of ``metrics.json``, ``wall_s`` and ``worker``. Trials an
 interruption cut short are not rows (they never finished).
 """
@@ -32,12 +33,20 @@ def _columns(setup: TuneSetup) -> list[str]:
         "scenario",
         *values,
         *(d.name for d in setup.dimensions),
+        *_range_columns(setup),
         "status",
         "reason",
         *_METRICS,
         "wall_s",
         "worker",
     ]
+
+
+def _range_columns(setup: TuneSetup) -> list[str]:
+    """With a ``search`` block: each parameter's range the trial was drawn from."""
+    if setup.spec.search is None:
+        return []
+    return [f"{d.name}.{b}" for d in setup.dimensions for b in ("low", "high")]
 
 
 def trial_rows(study, setup: TuneSetup) -> list[dict[str, Any]]:
@@ -58,6 +67,10 @@ def trial_rows(study, setup: TuneSetup) -> list[dict[str, Any]]:
             for i in range(n_obj):
                 r["value" if i == 0 else f"value_{i}"] = t.values[i] if feasible else None
             r.update({d.name: t.params.get(d.name) for d in setup.dimensions})
+            for c in _range_columns(setup):
+                name, b = c.rsplit(".", 1)
+                dist = t.distributions.get(name)
+                r[c] = float(getattr(dist, b)) if dist is not None else None
             if not feasible and row.get("status") == "ok":
                 r["reason"] = t.user_attrs["reason"]
             r["reason"] = r["reason"] or ""

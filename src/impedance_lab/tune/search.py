@@ -1,0 +1,309 @@
+"""A study that searches until it is done: bounds widened away from the best, and a budget run
+in steps until the best has converged.
+
+A tune file's ``search`` block::
+
+    search:
+      step: 20               # trials added per step
+      cap: 200               # the trial cap (--trials overrides it)
+      improvement: 0.02      # converged: the best improved by less than 2 % over its last third
+      near: 0.05             # a best within 5 % (log) of a bound widens that bound
+      factor: 10             # ... by ×10
+      widen:                 # parameter -> [lowest, highest] its bounds may reach (the cap)
+        loops.position.omega: [1.0, 1.0e5]
+
+:func:`run_search` runs the study (:func:`~impedance_lab.tune.engine.run_tune`, the same
+``study.db``) to ``step`` trials, then after every step:
+
+* **Widening.** For each parameter named in ``widen``: when the best trial's value is within
+  ``near`` of a bound (the fraction of the range, on a log scale for a log parameter,
+  :func:`near_bound`), that bound moves ×``factor`` outward (÷ for a low bound, for a linear
+  parameter the range's width), clipped at its cap. A bound already at its cap is not moved;
+  the summary names it (``stopped_by``). The widened ranges hold for every later trial:
+  Optuna stores each trial's range in ``study.db`` (its distribution), ``trials.parquet`` has
+  it as ``<param>.low`` / ``<param>.high``, and the widenings are a study user attribute
+  (``impedance_lab_search``) and in ``search.yaml``.
+* **Convergence.** The study is converged when at least two steps have run, no bound moved in
+  the last one, and the best value improved by less than ``improvement`` (relative) over the
+  last third of the trials (:func:`converged`). Otherwise another ``step`` trials run, up to
+  ``cap``.
+
+``search.yaml`` (written atomically) is the summary: trials, converged or not, each step's
+best, every widening, the bounds that stopped at their caps and the final ranges.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..outputs import write_text_atomic
+from .spec import Dimension, TuneSetup
+
+__all__ = [
+    "BOUNDS_KEY",
+    "SEARCH_KEY",
+    "check_search",
+    "check_search_raw",
+    "converged",
+    "near_bound",
+    "run_search",
+    "widen_step",
+    "widened",
+]
+
+#: Study user attribute: the current ranges (parameter -> [low, high]).
+BOUNDS_KEY = "impedance_lab_bounds"
+#: Study user attribute: the search's record (steps, widenings, caps reached).
+SEARCH_KEY = "impedance_lab_search"
+
+
+def check_search_raw(search: Any, fail) -> None:
+    """``search.widen``'s entries as written: each a pair [lowest, highest] of numbers."""
+    if not isinstance(search, dict):
+        return
+    widen = search.get("widen")
+    if widen is None:
+        return
+    if not isinstance(widen, dict):
+        raise fail("search.widen", "expected a mapping: parameter -> [lowest, highest]")
+    for name, cap in widen.items():
+        ok = (
+            isinstance(cap, list)
+            and len(cap) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in cap)
+            and all(math.isfinite(v) for v in cap)
+        )
+        if not ok:
+            raise fail(
+                f"search.widen.{name}",
+                f"expected [lowest, highest], two finite numbers (got {cap!r})",
+            )
+
+
+def check_search(spec, dims: list[Dimension], fail) -> None:
+    """The ``search`` block against the parameters: the cap holds a step, every widened name is
+    a parameter, and every cap contains its parameter's range (a cap inside it is refused)."""
+    s = spec.search
+    if s is None:
+        return
+    if s.cap < s.step:
+        raise fail("search.cap", f"must be at least search.step ({s.step}; got {s.cap})")
+    by_name = {d.name: d for d in dims}
+    for name, (lo, hi) in s.widen.items():
+        at = f"search.widen.{name}"
+        d = by_name.get(name)
+        if d is None:
+            raise fail(at, f"not a tuned parameter; one of {', '.join(by_name)}")
+        if not lo <= d.spec.low or not hi >= d.spec.high:
+            raise fail(
+                at,
+                f"cap [{lo:g}, {hi:g}] is inside the range [{d.spec.low:g}, {d.spec.high:g}]: "
+                "a cap must contain the range it widens",
+            )
+        if d.spec.log and not lo > 0:
+            raise fail(at, f"a log parameter's cap needs 0 < lowest (got {lo:g})")
+        if d.spec.integer:
+            raise fail(at, "an integer parameter is not widened")
+
+
+def near_bound(value: float, low: float, high: float, log: bool, near: float) -> str | None:
+    """``"low"`` or ``"high"`` when ``value`` is within ``near`` of that bound, as a fraction of
+    the range (of log(high/low) for a log parameter), else None."""
+    if log:
+        span = math.log(high / low)
+        a, b = math.log(value / low), math.log(high / value)
+    else:
+        span = high - low
+        a, b = value - low, high - value
+    if a <= near * span:
+        return "low"
+    if b <= near * span:
+        return "high"
+    return None
+
+
+def widened(low: float, high: float, side: str, log: bool, factor: float, cap: tuple[float, float]):
+    """The range with ``side`` moved ×``factor`` outward (clipped at ``cap``); None when that
+    bound is already at its cap."""
+    lo_cap, hi_cap = cap
+    if side == "low":
+        new = low / factor if log else low - (factor - 1) * (high - low)
+        new = max(new, lo_cap)
+        return None if new >= low else (new, high)
+    new = high * factor if log else high + (factor - 1) * (high - low)
+    new = min(new, hi_cap)
+    return None if new <= high else (low, new)
+
+
+def widen_step(
+    s,
+    logs: dict[str, bool],
+    bounds: dict,
+    best: dict,
+    trials: int,
+    record: dict,
+    say=lambda m: None,
+) -> list[str]:
+    """One step's widening, in place: every parameter of ``s.widen`` whose ``best`` value is
+    near a bound of ``bounds`` has that bound moved (recorded in ``record["widenings"]``), or,
+    when it is already at its cap, named in ``record["stopped_by"]``. Returns the bounds moved
+    (``<param>.low`` / ``<param>.high``)."""
+    moved = []
+    for name, (lo_cap, hi_cap) in s.widen.items():
+        low, high = bounds[name]
+        side = near_bound(best[name], low, high, logs[name], s.near)
+        if side is None:
+            continue
+        new = widened(low, high, side, logs[name], s.factor, (lo_cap, hi_cap))
+        bound = f"{name}.{side}"
+        if new is None:
+            if bound not in record["stopped_by"]:
+                record["stopped_by"].append(bound)
+                say(f"tune: search: {bound} is at its cap {low if side == 'low' else high:g}; "
+                    "the best sits there")  # fmt: skip
+            continue
+        record["widenings"].append({"after_trial": trials, "param": name, "bound": side,
+                                    "old": [low, high], "new": list(new)})  # fmt: skip
+        bounds[name] = list(new)
+        moved.append(bound)
+        say(f"tune: search: best at {name}'s {side} bound; widened to [{new[0]:g}, {new[1]:g}]")
+    return moved
+
+
+def best_history(values: list[float | None]) -> list[float]:
+    """The best value so far after each trial (+∞ before the first feasible one)."""
+    out, best = [], math.inf
+    for v in values:
+        if v is not None and v < best:
+            best = v
+        out.append(best)
+    return out
+
+
+def converged(history: list[float], improvement: float, min_trials: int = 3) -> bool:
+    """Whether a best-so-far curve has converged: the best now improved by less than
+    ``improvement`` (relative) on the best before the last third of the trials
+    (``history[n − ⌊n/3⌋ − 1]``). Fewer than ``min_trials`` (and 3) trials, or no feasible
+    trial before the last third, is not converged."""
+    n = len(history)
+    third = n // 3
+    if third < 1 or n < min_trials:
+        return False
+    then, now = history[n - third - 1], history[-1]
+    if not math.isfinite(then):
+        return False
+    if then == 0:
+        return now == 0
+    return (then - now) / abs(then) < improvement
+
+
+def _with_bounds(setup: TuneSetup, bounds: dict[str, list[float]]) -> TuneSetup:
+    dims = tuple(
+        dataclasses.replace(d, spec=d.spec.model_copy(update={"low": bounds[d.name][0],
+                                                              "high": bounds[d.name][1]}))
+        if d.name in bounds else d
+        for d in setup.dimensions
+    )  # fmt: skip
+    return dataclasses.replace(setup, dimensions=dims)
+
+
+def _study(out: Path):
+    import optuna
+
+    from .engine import STUDY_NAME, _storage
+
+    return optuna.load_study(study_name=STUDY_NAME, storage=_storage(out))
+
+
+def _values(study) -> list[float | None]:
+    from optuna.trial import TrialState
+
+    done = sorted(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)),
+                  key=lambda t: t.number)  # fmt: skip
+    return [None if "reason" in t.user_attrs else t.values[0] for t in done]
+
+
+def run_search(
+    tune, out=None, trials: int | None = None, announce=None, step: int | None = None, **kwargs
+):
+    """Run a tune; with a ``search`` block, in steps with widening until converged or capped.
+
+    Args:
+        tune: A tune file or a shipped tune's name (as :func:`run_tune`).
+        out: The tune's folder (rerun into it to resume, bounds and record included).
+        trials: The trial cap (default: ``search.cap``; without ``search``, as run_tune).
+        step: Trials per step (default: ``search.step``).
+        announce: One-line messages (default: stderr).
+        **kwargs: Passed to :func:`~impedance_lab.tune.engine.run_tune` (workers, seed, ...).
+
+    Returns:
+        (the last step's TuneResult, the summary dict of ``search.yaml`` or None).
+    """
+    import sys
+
+    from .engine import run_tune
+    from .spec import load_tune
+
+    setup = load_tune(tune)
+    s = setup.spec.search
+    if s is None:
+        return run_tune(tune, out, trials=trials, announce=announce, **kwargs), None
+    say = announce or (lambda m: print(m, file=sys.stderr, flush=True))
+    if out is None:
+        from ..outputs import default_out_dir
+        from .engine import _stem
+
+        out = default_out_dir(_stem(tune))
+    out = Path(out)
+    cap = trials if trials is not None else s.cap
+    step = step if step is not None else s.step
+    by_name = {d.name: d for d in setup.dimensions}
+    logs = {d.name: d.spec.log for d in setup.dimensions}
+    bounds = {name: [by_name[name].spec.low, by_name[name].spec.high] for name in s.widen}
+    record: dict[str, Any] = {"steps": [], "widenings": [], "stopped_by": []}
+    if (out / "study.db").exists() and not kwargs.get("restart"):
+        try:
+            attrs = _study(out).user_attrs
+            bounds = {k: list(v) for k, v in attrs.get(BOUNDS_KEY, bounds).items()}
+            record = attrs.get(SEARCH_KEY, record)
+        except Exception:
+            pass
+    n = min(max(step, record["steps"][-1]["trials"] if record["steps"] else 0), cap)
+    while True:
+        result = run_tune(tune, out, trials=n, announce=announce,
+                          adjust=lambda su: _with_bounds(su, bounds), **kwargs)  # fmt: skip
+        kwargs.pop("restart", None)
+        study = _study(out)
+        history = best_history(_values(study))
+        moved = []
+        if result.best_number is not None:
+            moved = widen_step(s, logs, bounds, result.best_params, len(history), record, say)
+        done = not moved and converged(history, s.improvement, 2 * step)
+        record["steps"].append({"trials": len(history),
+                                "best": history[-1] if history else None,
+                                "widened": moved})  # fmt: skip
+        study.set_user_attr(BOUNDS_KEY, bounds)
+        study.set_user_attr(SEARCH_KEY, record)
+        if done or len(history) >= cap:
+            break
+        n = min(len(history) + step, cap)
+    summary = {
+        "trials": len(history),
+        "cap": cap,
+        "step": step,
+        "improvement": s.improvement,
+        "converged": bool(done),
+        "best": history[-1] if history and math.isfinite(history[-1]) else None,
+        "bounds": bounds,
+        **record,
+    }
+    write_text_atomic(out / "search.yaml", yaml.safe_dump(summary, sort_keys=False))
+    say(f"tune: search: {len(history)} trials, "
+        + ("converged" if done else f"not converged (cap {cap})")
+        + (f"; at a cap: {', '.join(record['stopped_by'])}" if record["stopped_by"] else ""))  # fmt: skip
+    return result, summary
