@@ -490,6 +490,7 @@ def test_shipped_tunes_validate_and_share_one_protocol():
 
 
 TUNED = sorted(p.stem for p in (CONFIGS / "zoo" / "tuned").glob("*.yaml"))
+ROBUST = sorted(p.stem for p in (CONFIGS / "zoo" / "tuned_robust").glob("*.yaml"))
 
 
 @pytest.mark.parametrize("name", TUNED)
@@ -504,17 +505,32 @@ def test_tuned_configs_agree_on_both_engines(name):
     test_both_engines_agree_on_every_shipped_config(f"zoo/tuned/{name}")
 
 
-def test_tuned_configs_are_their_tunes_best_trials():
-    """Each configs/zoo/tuned config is its tune file's nominal scenario at the parameters
-    its header records: the tuned sections equal those of the tune's own best config."""
+@pytest.mark.parametrize("name", ROBUST)
+def test_tuned_robust_configs_agree_on_both_engines(name):
+    """Each configs/zoo/tuned_robust config (protocol B's best): the two engines agree to 1e-9,
+    as for configs/zoo/tuned."""
+    from .test_compiled import ENGINE, test_both_engines_agree_on_every_shipped_config
+
+    if ENGINE is None:
+        pytest.skip("the compiled engine is not built")
+    test_both_engines_agree_on_every_shipped_config(f"zoo/tuned_robust/{name}")
+
+
+@pytest.mark.parametrize("folder", ["tuned", "tuned_robust"])
+def test_tuned_configs_are_their_tunes_best_trials(folder):
+    """Each configs/zoo/tuned (protocol A) and tuned_robust (protocol B: the same tune file with
+    one scenario more, the same nominal) config is its tune file's nominal scenario at the
+    parameters its header records: the tuned sections (those the trial overrides set) equal
+    those of the tune's own best config."""
     import re
 
     from impedance_lab.config import load_config
     from impedance_lab.tune.outputs import best_config_yaml
 
-    assert len(TUNED) == 8
-    for name in TUNED:
-        path = CONFIGS / "zoo" / "tuned" / f"{name}.yaml"
+    names = TUNED if folder == "tuned" else ROBUST
+    assert len(names) == 8
+    for name in names:
+        path = CONFIGS / "zoo" / folder / f"{name}.yaml"
         header = path.read_text().splitlines()[1]
         setup = load_tune(f"tuned_comparison/{name}")
         params = {d.name: None for d in setup.dimensions}
@@ -524,7 +540,7 @@ def test_tuned_configs_are_their_tunes_best_trials():
             params[key] = float(found.group(1).rstrip("."))
         shipped = load_config(path).model_dump(mode="json")
         best = yaml.safe_load(best_config_yaml(setup, params))
-        for section in {d.key.split(".")[0] for d in setup.dimensions}:
+        for section in {o.split("=", 1)[0].split(".")[0] for o in setup.overrides(params)}:
             for k, v in best[section].items():
                 numeric = isinstance(v, (int, float, list)) and not isinstance(v, bool)
                 want = pytest.approx(v, rel=1e-5) if numeric else v

@@ -28,6 +28,16 @@ def _write(app) -> None:
 
     # Included by reproduction.md: studies/reconstruction_choices.py, the one list.
     _put(generated / "reconstruction_choices.inc", choices_markdown())
+    import json
+
+    from impedance_lab.studies.tuned_comparison_driver import RESULTS
+    from impedance_lab.studies.tuned_comparison_driver import markdown as tuned_markdown
+    from impedance_lab.tune.bandwidth import table_markdown
+
+    # Included by studies.md: the tuned comparison's tables and verdicts, from its shipped
+    # results (studies/results/tuned_comparison.json), and by tuning.md: the transforms.
+    _put(generated / "tuned_comparison.inc", tuned_markdown(json.loads(RESULTS.read_text())))
+    _put(generated / "bandwidth_transforms.inc", table_markdown())
 
 
 def setup(app):

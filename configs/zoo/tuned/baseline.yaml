@@ -1,9 +1,9 @@
-# exact-model baseline, tuned by 'impedance-lab tune tuned_comparison/baseline'
-# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 128 of a tune of paper/baseline_1ms: objective 0.155373; controller.Kp = 8500.39, controller.Kv = 590.426, impedance.M_d = 0.253882.
+# exact-model baseline, tuned by the tuned comparison's protocol A (seed 1, the best of seeds 0-2; J = 0.226775;
+# docs/studies.md). From its best.yaml: Best trial 3 of a tune of paper/baseline_1ms: objective 0.226775; loops.position.omega = 58.9901, loops.position.zeta = 2.75424, loops.force.omega = 208.929.
 extends: ../../paper/baseline_1ms.yaml
 name: tuned_baseline
-controller: {kind: baseline, Kp: 8500.387602227562, Kv: 590.4263665054557}
+controller: {kind: baseline, Kp: 3479.837383496603, Kv: 324.9464793522766}
 impedance:
-  M_d: [0.25388190577989833, 0.25388190577989833]
+  M_d: [0.22908790901601417, 0.22908790901601417]
   K_d: [250.0, 250.0]
   B_d: critical

@@ -1,6 +1,6 @@
-# hybrid, tuned by 'impedance-lab tune tuned_comparison/hybrid'
-# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 28 of a tune of zoo/hybrid: objective 0.727023; controller.Kp = 8766.26, controller.Kd = 271.573, controller.KI = 246.955, controller.Kv = 385.61.
+# hybrid, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 3.79542;
+# docs/studies.md). From its best.yaml: Best trial 5 of a tune of zoo/hybrid: objective 3.79542; controller.KF = 0.144629, loops.position.omega = 169.492, loops.position.zeta = 1.12148, loops.force.omega = 8.52226, loops.force.zeta = 2.64717.
 extends: ../../zoo/hybrid.yaml
 name: tuned_hybrid
-controller: {kind: hybrid, Kp: 8766.255568618406, Kd: 271.57280827871216, KF: 0.0,
-  KI: 246.9545115735142, Kv: 385.609747166854}
+controller: {kind: hybrid, Kp: 28727.55917233128, Kd: 380.16529300089917, KF: 0.1446285818540244,
+  KI: 8.522264173913094, Kv: 45.11971682191324, integral_rule: forward}

@@ -1,10 +1,10 @@
-# impedance, tuned by 'impedance-lab tune tuned_comparison/impedance'
-# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 128 of a tune of zoo/impedance: objective 14.8273; controller.K[0] = 1444.69, controller.K[1] = 96006.7, controller.D[0] = 188.795, controller.D[1] = 1416.1.
+# impedance, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 17.9179;
+# docs/studies.md). From its best.yaml: Best trial 10 of a tune of zoo/impedance: objective 17.9179; loops.position.omega = 577.257, loops.position.zeta = 0.355403, loops.force.omega = 9.51172, loops.force.zeta = 5.16238.
 extends: ../../zoo/impedance.yaml
 name: tuned_impedance
 controller:
   kind: impedance
-  K: [1444.6913814822387, 96006.74845429548]
-  D: [188.79461166853451, 1416.101752661208]
+  K: [90.47274031516854, 333225.77411001874]
+  D: [98.20609411272453, 410.31740878121946]
   coriolis: true
   force_feedforward: true

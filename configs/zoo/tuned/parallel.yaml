@@ -1,6 +1,6 @@
-# parallel, tuned by 'impedance-lab tune tuned_comparison/parallel'
-# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 144 of a tune of zoo/parallel: objective 0.956245; controller.Kp = 8788.28, controller.Kd = 550.836, controller.KI = 0.0130477.
+# parallel, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 3.88735;
+# docs/studies.md). From its best.yaml: Best trial 5 of a tune of zoo/parallel: objective 3.88735; controller.KF = 0.000144629, loops.position.omega = 169.492, loops.position.zeta = 1.12148, loops.force.omega = 17.0445.
 extends: ../../zoo/parallel.yaml
 name: tuned_parallel
-controller: {kind: parallel, Kp: 8788.28437559782, Kd: 550.8357256715543, KF: 0.0,
-  KI: 0.013047711337731045}
+controller: {kind: parallel, Kp: 28727.55917233128, Kd: 380.16529300089917, KF: 0.00014462858185402443,
+  KI: 0.0017044528347826195, integral_rule: forward}

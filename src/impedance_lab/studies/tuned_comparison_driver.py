@@ -1,21 +1,31 @@
-"""The tuned comparison: every controller tuned by the same protocol, twice (seeds 0 and 1).
+"""The tuned comparison: every controller tuned by one protocol over equal bandwidth, seeds 0, 1, 2.
 
-    python -m impedance_lab.studies.tuned_comparison_driver --out runs/tuned_comparison [--workers 2] [--trials N]
+    python -m impedance_lab.studies.tuned_comparison_driver --out runs/tuned_comparison \\
+        [--workers 2] [--step N] [--cap N] [--seeds 0 1 2] [--protocols A B] [--ship]
 
 For each tune file of the shipped study ``tuned_comparison`` (DAC, IAC, the exact-model
-baseline and the five classics, one file each, sharing one sampler, budget, objective and
-scenario set), this runs ``impedance-lab tune`` with seed 0 and seed 1 into
-``OUT/<controller>-seed<s>``, evaluates each controller's one-rule config (configs/zoo, the
-paper's gains) on the same scenarios and objective, then writes:
+baseline and the five classics; every loop a bandwidth space, :mod:`impedance_lab.tune.bandwidth`,
+with a ``search`` block: widening and a converged budget, :mod:`impedance_lab.tune.search`):
 
-* ``OUT/summary.md``: the one-rule and the tuned objective per controller, both seeds, the
-  tuned gains, and each scenario's max force and tangent errors at the tuned gains;
-* ``OUT/summary.json``: the same numbers;
-* ``OUT/history.png``: every tune's best-so-far curve (seed 0 solid, seed 1 dashed);
-* with ``--write-configs``: ``configs/zoo/tuned/<controller>.yaml`` from each seed-0
-  best.yaml (the base config extended by its tuned sections).
+* **Protocol A**: the tune file as shipped (its five scenarios and J), into ``OUT/A/<c>-seed<s>``.
+* **Protocol B**: the same with T_s = 3 ms added as a sixth scenario (``OUT/B/tunes/<c>.yaml``),
+  into ``OUT/B/<c>-seed<s>``.
 
-Rerunning into the same OUT resumes the tunes (finished trials are kept).
+Every best gain set's **largest stable T_s** is found on the nominal scenario by a grid on
+``simulation.dt`` (:data:`TS_GRID`, 0.5 ms steps to 10 ms): the largest grid period such that
+the run ends ``ok`` (the project's divergence detection) there and at every shorter one.
+
+Writes ``OUT/results.json`` (every number below), ``OUT/summary.md`` (:func:`markdown`), the
+figures ``OUT/history.png`` and ``OUT/tradeoff.png`` (J against the largest stable T_s, one
+point per controller and protocol). With ``--ship``: ``configs/zoo/tuned/<c>.yaml`` (protocol A)
+and ``configs/zoo/tuned_robust/<c>.yaml`` (protocol B), each from the best seed's best.yaml,
+``studies/results/tuned_comparison.json`` (the results the docs and the tests read) and the two
+figures under ``studies/figures/``. docs/studies.md's tuned-comparison numbers, rankings and
+the paper's claims are :func:`markdown` of the shipped JSON (docs/_ext writes it to
+``_generated/tuned_comparison.inc``); tests/test_tuned_comparison.py checks both.
+
+Rerunning into the same OUT resumes the tunes (finished trials, widened bounds and the search
+record are kept in each study.db).
 """
 
 from __future__ import annotations
@@ -23,15 +33,15 @@ from __future__ import annotations
 import argparse
 import io
 import json
+import math
 from pathlib import Path
 
 import yaml
 
-from impedance_lab.config.loading import validate_config
-from impedance_lab.resources import configs_dir, shipped_tunes
-from impedance_lab.tune import load_tune, run_tune
+from impedance_lab.config.loading import apply_overrides
+from impedance_lab.resources import configs_dir, shipped_tunes, studies_dir
+from impedance_lab.tune import load_tune
 from impedance_lab.tune.objective import judge
-from impedance_lab.tune.spec import _start
 from impedance_lab.tune.worker import run_trial_cell
 
 ORDER = [
@@ -44,157 +54,462 @@ ORDER = [
     "hybrid",
     "seraji_colbert",
 ]
-SCENARIOS = ["nominal", "K_e x 0.5", "K_e x 4", "payload 2 kg", "T_s = 2 ms"]
+SCENARIOS = {
+    "A": ["nominal", "K_e x 0.5", "K_e x 4", "payload 2 kg", "T_s = 2 ms"],
+    "B": ["nominal", "K_e x 0.5", "K_e x 4", "payload 2 kg", "T_s = 2 ms", "T_s = 3 ms"],
+}
+#: The sample periods tried for the largest stable T_s [s].
+TS_GRID = [round(0.0005 * i, 4) for i in range(2, 21)]
+#: Where --ship puts the results the docs and tests read.
+RESULTS = studies_dir() / "results" / "tuned_comparison.json"
+ZOO = {"A": "tuned", "B": "tuned_robust"}
 
 
-def evaluate(setup, values: dict) -> tuple[list[dict], tuple | None, str]:
-    """Every scenario of ``values`` run in this process; (rows, objective values, reason)."""
+def _cell(setup, raw: dict, s: int = 0) -> dict:
     from impedance_lab.resources import data_root
 
-    rows = [
-        run_trial_cell(0, s, setup.trial_raw(values, s), str(setup.config_path), str(data_root()))
-        for s in range(len(setup.scenario_sets))
-    ]
+    return run_trial_cell(0, s, raw, str(setup.config_path), str(data_root()))
+
+
+def evaluate_raw(setup, raws: list[dict]) -> tuple[list[dict], float | None, str]:
+    """Each scenario's raw config run in this process; (rows, J or None, reason)."""
+    rows = [_cell(setup, raw, s) for s, raw in enumerate(raws)]
     verdict = judge(setup.spec, rows)
-    return rows, verdict.values, verdict.reason
+    return rows, (verdict.values[0] if verdict.values else None), verdict.reason
 
 
-def tuned_config(name: str, setup, best_yaml: Path) -> str:
-    """configs/zoo/tuned/<name>.yaml: the base config extended by best.yaml's tuned sections."""
+def scenario_raws(setup, base: dict) -> list[dict]:
+    """``base`` under each of the tune file's scenarios."""
+    return [apply_overrides(base, list(sc), cwd=setup.cwd) for sc in setup.scenario_sets]
+
+
+def largest_stable_ts(setup, nominal_raw: dict) -> float | None:
+    """The largest period of :data:`TS_GRID` at which the nominal run ends ok, as do all the
+    shorter ones [s] (None: not even the shortest)."""
+    best = None
+    for dt in TS_GRID:
+        row = _cell(setup, apply_overrides(nominal_raw, [f"simulation.dt={dt}"]))
+        if row.get("status") != "ok":
+            break
+        best = dt
+    return best
+
+
+def protocol_b_tune(name: str, source: Path, out: Path) -> Path:
+    """Protocol B's tune file: protocol A's with the T_s = 3 ms scenario appended."""
+    data = yaml.safe_load(source.read_text())
+    data["scenarios"].append({"simulation.dt": 0.003})
+    data["description"] = f"{data['description']}"
+    path = out / "tunes" / f"{name}.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def tuned_config(name: str, protocol: str, setup, best_yaml: Path, seed: int, j: float) -> str:
+    """configs/zoo/<tuned|tuned_robust>/<name>.yaml: the base config extended by the sections
+    best.yaml's tuned gains are in."""
     best = yaml.safe_load(best_yaml.read_text())
-    sections = sorted({d.key.split(".")[0] for d in setup.dimensions})
+    sections = sorted({o.split("=", 1)[0].split(".")[0] for o in setup.overrides(_any(setup))})
     base = setup.config_path.resolve().relative_to(configs_dir().resolve())
-    body = {"extends": f"../../{base.as_posix()}", "name": f"tuned_{name}"}
+    body = {"extends": f"../../{base.as_posix()}", "name": f"{ZOO[protocol]}_{name}"}
     for s in sections:
         body[s] = best[s]
     header = best_yaml.read_text().splitlines()[0].lstrip("# ")
     text = (
-        f"# {setup.spec.description}, tuned by 'impedance-lab tune tuned_comparison/{name}'\n"
-        f"# (seed 0; see the docs' tuning page). From its best.yaml: {header}\n"
+        f"# {setup.spec.description}, tuned by the tuned comparison's protocol {protocol} "
+        f"(seed {seed}, the best of seeds 0-2; J = {j:.6g};\n# docs/studies.md). From its "
+        f"best.yaml: {header}\n"
     )
     return text + yaml.safe_dump(body, sort_keys=False, default_flow_style=None)
 
 
+def _any(setup) -> dict:
+    return {d.name: d.spec.low for d in setup.dimensions}
+
+
+def _history(out: Path) -> list[float | None]:
+    import optuna
+
+    from impedance_lab.tune.search import _values
+
+    study = optuna.load_study(study_name="tune", storage=f"sqlite:///{out}/study.db")
+    return _values(study)
+
+
+def _best_rows(out: Path, number: int | None) -> list[dict]:
+    """The best trial's rows as its study stored them (one per scenario)."""
+    import optuna
+
+    if number is None:
+        return []
+    study = optuna.load_study(study_name="tune", storage=f"sqlite:///{out}/study.db")
+    return next(t for t in study.trials if t.number == number).user_attrs["rows"]
+
+
+def run_one(name: str, tune: str | Path, protocol: str, seed: int, args) -> dict:
+    """One tune (a search), its best's rows, and its gains' largest stable T_s."""
+    from impedance_lab.tune.search import run_search
+
+    setup = load_tune(tune)
+    out = args.out / protocol / f"{name}-seed{seed}"
+    result, search = run_search(tune, out, trials=args.cap, scheduler=args.scheduler, seed=seed,
+                                progress=False, step=args.step)  # fmt: skip
+    best_raw = setup.trial_raw(result.best_params, 0) if result.best_number is not None else None
+    rows = _best_rows(out, result.best_number)
+    ts = largest_stable_ts(setup, best_raw) if best_raw is not None else None
+    entry = {
+        "value": result.best_values[0] if result.best_values else None,
+        "params": result.best_params,
+        "gains": setup.overrides(result.best_params) if best_raw is not None else [],
+        "trial": result.best_number,
+        "trials": result.total,
+        "infeasible": result.infeasible,
+        "converged": search["converged"],
+        "widenings": search["widenings"],
+        "stopped_by": search["stopped_by"],
+        "bounds": search["bounds"],
+        "history": _history(out),
+        "rows": [
+            {k: r.get(k) for k in ("status", "max_abs_force_error", "max_abs_position_error_mm")}
+            for r in rows
+        ],
+        "stable_ts": ts,
+        "out": str(out),
+    }
+    print(f"{protocol} {name} seed {seed}: J {entry['value']} at trial {result.best_number} of "
+          f"{result.total}, converged {search['converged']}, stable to {ts}", flush=True)  # fmt: skip
+    return entry
+
+
+def merge(folders: list[Path], out: Path, ship: bool) -> dict:
+    """The results of several driver folders (e.g. one per seed, run side by side) as one:
+    their seeds united, each protocol's best seed chosen again; written as a run's outputs
+    (and with ``ship`` as the shipped configs, results and figures)."""
+    names = {
+        n.split("/", 1)[1]: p for n, p, _ in shipped_tunes() if n.startswith("tuned_comparison/")
+    }
+    merged: dict | None = None
+    for folder in folders:
+        r = json.loads((folder / "results.json").read_text())
+        if merged is None:
+            merged = r
+            continue
+        merged["seeds"] = sorted(set(merged["seeds"]) | set(r["seeds"]))
+        for c, e in r["controllers"].items():
+            m = merged["controllers"].setdefault(c, e)
+            for pr in ("A", "B"):
+                if pr in e:
+                    m.setdefault(pr, {"seeds": {}})["seeds"].update(e[pr]["seeds"])
+    assert merged is not None
+    for c, e in merged["controllers"].items():
+        for pr in ("A", "B"):
+            if pr not in e:
+                continue
+            done = {s: v for s, v in e[pr]["seeds"].items() if v["value"] is not None}
+            if not done:
+                continue
+            best = min(done, key=lambda s: (done[s]["value"], int(s)))
+            e[pr]["best_seed"] = int(best)
+            if ship:
+                tune = names[c] if pr == "A" else protocol_b_tune(c, names[c], out / "B")
+                dest = configs_dir() / "zoo" / ZOO[pr] / f"{c}.yaml"
+                dest.parent.mkdir(exist_ok=True)
+                dest.write_text(tuned_config(c, pr, load_tune(tune),
+                                             Path(done[best]["out"]) / "best.yaml",
+                                             int(best), done[best]["value"]))  # fmt: skip
+    _write_outputs(merged, out, ship)
+    return merged
+
+
+def _write_outputs(results: dict, out: Path, ship: bool) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    text = json.dumps(results, indent=1)
+    (out / "results.json").write_text(text)
+    (out / "summary.md").write_text(markdown(results))
+    plot_history(results, out / "history.png")
+    plot_tradeoff(results, out / "tradeoff.png")
+    if ship:
+        RESULTS.parent.mkdir(exist_ok=True)
+        RESULTS.write_text(text + "\n")
+        figs = studies_dir() / "figures"
+        (figs / "tuned_comparison.png").write_bytes((out / "history.png").read_bytes())
+        (figs / "tuned_comparison_tradeoff.png").write_bytes((out / "tradeoff.png").read_bytes())
+
+
 def main() -> None:
-    """Run the tunes, then write the summary."""
+    """Run the tunes, then write the results, the summary and the figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--trials", type=int)
-    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    ap.add_argument("--step", type=int, help="trials per step (default: the tune files')")
+    ap.add_argument("--cap", type=int, help="trial cap per tune (default: the tune files')")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    ap.add_argument("--protocols", nargs="+", default=["A", "B"], choices=["A", "B"])
     ap.add_argument("--only", nargs="+", help="only these controllers")
-    ap.add_argument("--write-configs", action="store_true")
+    ap.add_argument("--ship", action="store_true")
+    ap.add_argument("--merge", type=Path, nargs="+", help="unite these driver folders into OUT")
     args = ap.parse_args()
+    if args.merge:
+        print(markdown(merge(args.merge, args.out, args.ship)))
+        return
     names = {
-        n.split("/", 1)[1]: n for n, _, _ in shipped_tunes() if n.startswith("tuned_comparison/")
+        n.split("/", 1)[1]: p for n, p, _ in shipped_tunes() if n.startswith("tuned_comparison/")
     }
     chosen = [c for c in ORDER if c in names and (not args.only or c in args.only)]
-    summary = {}
+    from impedance_lab.sweep.engine import _client
+
+    with _client(args.workers, None) as client:  # one cluster for every tune, ended by its ids
+        args.scheduler = client.scheduler.address
+        results = _run_all(args, names, chosen)
+    args.out.mkdir(parents=True, exist_ok=True)
+    text = json.dumps(results, indent=1)
+    (args.out / "results.json").write_text(text)
+    (args.out / "summary.md").write_text(markdown(results))
+    plot_history(results, args.out / "history.png")
+    plot_tradeoff(results, args.out / "tradeoff.png")
+    if args.ship:
+        RESULTS.parent.mkdir(exist_ok=True)
+        RESULTS.write_text(text + "\n")
+        figs = studies_dir() / "figures"
+        (figs / "tuned_comparison.png").write_bytes((args.out / "history.png").read_bytes())
+        (figs / "tuned_comparison_tradeoff.png").write_bytes(
+            (args.out / "tradeoff.png").read_bytes()
+        )
+    print(markdown(results))
+
+
+def _run_all(args, names: dict, chosen: list[str]) -> dict:
+    """Seed by seed (so that every controller and protocol has a best after seed 0), protocol
+    by protocol, controller by controller; results.json (and with --ship the shipped results
+    and configs) rewritten after every tune."""
+    results: dict = {"seeds": args.seeds, "step": args.step, "cap": args.cap,
+                     "ts_grid": TS_GRID, "controllers": {}}  # fmt: skip
+    if (args.out / "results.json").exists():
+        results = json.loads((args.out / "results.json").read_text())
+        results["seeds"] = sorted(set(results["seeds"]) | set(args.seeds))
+    args.out.mkdir(parents=True, exist_ok=True)
     for c in chosen:
         setup = load_tune(names[c])
-        entry: dict = {"controller": setup.spec.description, "seeds": {}}
-        resolved = validate_config(setup.base).model_dump(mode="json")
-        rule = {d.name: _start(d, resolved) for d in setup.dimensions}
-        rows, values, reason = evaluate(setup, rule)
-        entry["one_rule"] = {"params": rule, "value": values[0] if values else None,
-                             "reason": reason, "rows": rows}  # fmt: skip
-        for seed in args.seeds:
-            out = args.out / f"{c}-seed{seed}"
-            result = run_tune(names[c], out, trials=args.trials, workers=args.workers,
-                              seed=seed, progress=True)  # fmt: skip
-            import optuna
-
-            study = optuna.load_study(study_name="tune", storage=f"sqlite:///{out}/study.db")
-            history, best = [], float("inf")
-            for t in sorted(study.trials, key=lambda t: t.number):
-                if t.values is not None:
-                    best = min(best, t.values[0])
-                history.append(best)
-            best_rows: list = []
-            if result.best_number is not None:
-                best_trial = next(t for t in study.trials if t.number == result.best_number)
-                best_rows = best_trial.user_attrs["rows"]
-            entry["seeds"][seed] = {
-                "value": result.best_values[0] if result.best_values else None,
-                "params": result.best_params,
-                "trial": result.best_number,
-                "trials": result.total,
-                "infeasible": result.infeasible,
-                "history": history,
-                "rows": best_rows,
-            }
-            print(f"{c} seed {seed}: best {entry['seeds'][seed]['value']} at trial "
-                  f"{result.best_number} of {result.total}", flush=True)  # fmt: skip
-            if args.write_configs and seed == args.seeds[0]:
-                dest = configs_dir() / "zoo" / "tuned" / f"{c}.yaml"
-                dest.parent.mkdir(exist_ok=True)
-                dest.write_text(tuned_config(c, setup, out / "best.yaml"))
-        summary[c] = entry
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
-    (args.out / "summary.md").write_text(markdown(summary, args.seeds))
-    plot(summary, args.out / "history.png")
-    print((args.out / "summary.md").read_text())
+        entry = results["controllers"].setdefault(c, {"controller": setup.spec.description})
+        if "one_rule" not in entry:
+            _, one_j, one_reason = evaluate_raw(setup, scenario_raws(setup, setup.base))
+            entry["one_rule"] = {"value": one_j, "reason": one_reason,
+                                 "stable_ts": largest_stable_ts(setup, setup.base)}  # fmt: skip
+    for seed in args.seeds:
+        for protocol in args.protocols:
+            for c in chosen:
+                entry = results["controllers"][c]
+                tune = names[c] if protocol == "A" else protocol_b_tune(c, names[c], args.out / "B")
+                p = entry.setdefault(protocol, {"seeds": {}})
+                p["seeds"][str(seed)] = run_one(c, tune, protocol, seed, args)
+                done = {s: e for s, e in p["seeds"].items() if e["value"] is not None}
+                if done:
+                    best_seed = min(done, key=lambda s: done[s]["value"])
+                    p["best_seed"] = int(best_seed)
+                    if args.ship:
+                        e = done[best_seed]
+                        dest = configs_dir() / "zoo" / ZOO[protocol] / f"{c}.yaml"
+                        dest.parent.mkdir(exist_ok=True)
+                        dest.write_text(tuned_config(c, protocol, load_tune(tune),
+                                                     Path(e["out"]) / "best.yaml",
+                                                     int(best_seed), e["value"]))  # fmt: skip
+                text = json.dumps(results, indent=1)
+                (args.out / "results.json").write_text(text)
+                if args.ship:
+                    RESULTS.parent.mkdir(exist_ok=True)
+                    RESULTS.write_text(text + "\n")
+    return results
 
 
-def _row_cells(rows: list[dict]) -> str:
-    return " | ".join(
-        f"{r['max_abs_force_error']:.2f} / {r['max_abs_position_error_mm']:.2f}"
-        if r.get("status") == "ok" else r.get("status", "—")
-        for r in rows
-    )  # fmt: skip
+# ----------------------------------------------------------------------------- the verdicts
 
 
-def markdown(summary: dict, seeds: list[int]) -> str:
-    """The summary tables."""
-    s0 = seeds[0]
-    lines = [
-        "| controller | objective, one rule | tuned, seed "
-        + " | seed ".join(map(str, seeds))
-        + " | spread | "
-        + " | ".join(f"{s}: max f err [N] / max y err [mm]" for s in SCENARIOS)
-        + " |",
-        "|---" * (3 + len(seeds) + len(SCENARIOS)) + "|",
+def _fmt(v, spec: str = ".3g") -> str:
+    return "—" if v is None else format(v, spec)
+
+
+def _ms(ts) -> str:
+    return "—" if ts is None else f"{1000 * ts:g} ms"
+
+
+def stats(p: dict) -> dict:
+    """One controller's one protocol: best J, its seed, the spread over seeds, the best
+    gains' largest stable T_s, convergence and bound counts."""
+    vals = {s: e["value"] for s, e in p["seeds"].items()}
+    ok = [v for v in vals.values() if v is not None]
+    best_seed = str(p.get("best_seed")) if p.get("best_seed") is not None else None
+    best = p["seeds"][best_seed] if best_seed is not None else None
+    return {
+        "values": vals,
+        "best": min(ok) if ok else None,
+        "spread": (max(ok) - min(ok)) / min(ok) if len(ok) > 1 and min(ok) > 0 else None,
+        "best_seed": best_seed,
+        "stable_ts": best["stable_ts"] if best else None,
+        "force": max((r["max_abs_force_error"] for r in best["rows"]), default=None)
+        if best else None,
+        "position": max((r["max_abs_position_error_mm"] for r in best["rows"]), default=None)
+        if best else None,
+        "converged": sum(bool(e["converged"]) for e in p["seeds"].values()),
+        "widenings": sum(len(e["widenings"]) for e in p["seeds"].values()),
+        "stopped_by": sorted({b for e in p["seeds"].values() for b in e["stopped_by"]}),
+        "trials": [e["trials"] for e in p["seeds"].values()],
+    }  # fmt: skip
+
+
+def ranking(results: dict, protocol: str) -> list[str]:
+    """Controllers by their best J under ``protocol`` (lowest first; infeasible last)."""
+    ctl = results["controllers"]
+    have = [c for c in ORDER if c in ctl and protocol in ctl[c]]
+    return sorted(have, key=lambda c: (stats(ctl[c][protocol])["best"] is None,
+                                       stats(ctl[c][protocol])["best"] or 0.0))  # fmt: skip
+
+
+def claims(results: dict) -> list[tuple[str, bool | None, str]]:
+    """The paper's three claims, each (claim, holds, the numbers), under equal tuning
+    (protocol A's best gains; robustness also under protocol B)."""
+    ctl = results["controllers"]
+    out: list[tuple[str, bool | None, str]] = []
+    if "dac" not in ctl or "iac" not in ctl or "A" not in ctl["dac"] or "A" not in ctl["iac"]:
+        return out
+    d, i = stats(ctl["dac"]["A"]), stats(ctl["iac"]["A"])
+
+    def cmp(a, b):
+        return None if a is None or b is None else a < b
+
+    out.append(
+        (
+            "The IAC tracks force better than the DAC (Table 1: SSE(f_e) 0.81–0.82 of the DAC's)",
+            cmp(i["force"], d["force"]),
+            f"worst-scenario max |f_d − f_e|: IAC {_fmt(i['force'])} N, DAC {_fmt(d['force'])} N",
+        )
+    )
+    out.append(
+        (
+            "The DAC tracks position better than the IAC (Table 1: the IAC's SSE(y) ~20 % higher)",
+            cmp(d["position"], i["position"]),
+            f"worst-scenario max |y_d − y|: DAC {_fmt(d['position'])} mm, "
+            f"IAC {_fmt(i['position'])} mm",
+        )
+    )
+    rob = [(pr, stats(ctl["iac"][pr])["stable_ts"], stats(ctl["dac"][pr])["stable_ts"])
+           for pr in ("A", "B") if pr in ctl["iac"] and pr in ctl["dac"]]  # fmt: skip
+    holds = (
+        None if any(a is None or b is None for _, a, b in rob) else all(a > b for _, a, b in rob)
+    )
+    out.append(
+        (
+            "The IAC tolerates a longer sample period than the DAC (stable at 4 ms where the DAC "
+            "diverges)",
+            holds,
+            "; ".join(f"protocol {pr}: IAC {_ms(a)}, DAC {_ms(b)}" for pr, a, b in rob),
+        )
+    )
+    return out
+
+
+def markdown(results: dict) -> str:
+    """The tuned comparison's tables, ranking and claims, from the results (the docs include)."""
+    ctl = results["controllers"]
+    seeds = [str(s) for s in results["seeds"]]
+    protocols = [p for p in ("A", "B") if any(p in e for e in ctl.values())]
+    lines = []
+    for pr in protocols:
+        lines += [
+            f"**Protocol {pr}** ({', '.join(SCENARIOS[pr])}): J per seed, the best, the spread "
+            "over seeds ((max − min)/min), the best gains' worst-scenario force and position "
+            "errors and their largest stable T_s; trials per seed, seeds converged, widenings.",
+            "",
+            "| controller | J, one rule | " + " | ".join(f"seed {s}" for s in seeds)
+            + " | best J | spread | max f err [N] | max y err [mm] | largest stable T_s "
+            "| trials | converged | widenings | at a cap |",
+            "|---" * (12 + len(seeds)) + "|",
+        ]  # fmt: skip
+        for c in ranking(results, pr):
+            e, st = ctl[c], stats(ctl[c][pr])
+            lines.append(
+                f"| {e['controller']} | {_fmt(e['one_rule']['value'])} | "
+                + " | ".join(_fmt(st["values"].get(s)) for s in seeds)
+                + f" | **{_fmt(st['best'])}** | "
+                + (f"{100 * st['spread']:.1f} %" if st["spread"] is not None else "—")
+                + f" | {_fmt(st['force'])} | {_fmt(st['position'])} | {_ms(st['stable_ts'])} | "
+                + f"{', '.join(map(str, st['trials']))} | {st['converged']}/{len(seeds)} | "
+                + f"{st['widenings']} | {', '.join(st['stopped_by']) or '—'} |"
+            )
+        order = " < ".join(ctl[c]["controller"] for c in ranking(results, pr))
+        lines += ["", f"Ranking by best J under protocol {pr}: {order}.", ""]
+    one = {c: e["one_rule"]["stable_ts"] for c, e in ctl.items()}
+    lines += [
+        "One-rule gains' largest stable T_s: "
+        + ", ".join(f"{ctl[c]['controller']} {_ms(one[c])}" for c in ORDER if c in ctl)
+        + ".",
+        "",
+        "**The paper's claims under equal tuning** (protocol A's best gains; the sample period "
+        "under both protocols):",
+        "",
     ]
-    for entry in summary.values():
-        vals = [entry["seeds"][s]["value"] for s in seeds]
-        ok = [v for v in vals if v is not None]
-        spread = (max(ok) - min(ok)) / min(ok) if len(ok) > 1 and min(ok) > 0 else float("nan")
-        rule = entry["one_rule"]["value"]
-        lines.append(
-            f"| {entry['controller']} | {rule:.3f} | " if rule is not None
-            else f"| {entry['controller']} | infeasible | "
-        )  # fmt: skip
-        lines[-1] += " | ".join(f"{v:.3f}" if v is not None else "—" for v in vals)
-        lines[-1] += f" | {100 * spread:.1f} % | {_row_cells(entry['seeds'][s0]['rows'])} |"
-    lines += ["", "One-rule gains, same scenarios (max f err [N] / max y err [mm]):", ""]
-    for entry in summary.values():
-        lines.append(f"- {entry['controller']}: {_row_cells(entry['one_rule']['rows'])}")
-    lines += ["", "Tuned gains (seed " + str(s0) + "):", ""]
-    for entry in summary.values():
-        params = ", ".join(f"{k} = {v:.4g}" for k, v in entry["seeds"][s0]["params"].items())
-        lines.append(f"- {entry['controller']}: {params}")
+    for claim, holds, numbers in claims(results):
+        verdict = {True: "**holds**", False: "**does not hold**", None: "**undecided**"}[holds]
+        lines.append(f"- {claim}: {verdict} ({numbers}).")
     return "\n".join(lines) + "\n"
 
 
-def plot(summary: dict, path: Path) -> None:
-    """Every tune's best-so-far curve."""
+# ----------------------------------------------------------------------------- the figures
+
+
+def plot_history(results: dict, path: Path) -> None:
+    """Every protocol-A tune's best-so-far curve (seed 0 solid, 1 dashed, 2 dotted)."""
     from matplotlib.figure import Figure
+
+    from impedance_lab.tune.search import best_history
 
     fig = Figure(figsize=(8, 5))
     ax = fig.add_subplot(1, 1, 1)
-    for i, entry in enumerate(summary.values()):
-        for j, (_seed, data) in enumerate(entry["seeds"].items()):
-            h = [v if v != float("inf") else float("nan") for v in data["history"]]
-            ax.plot(range(len(h)), h, color=f"C{i}", ls="-" if j == 0 else "--",
-                    label=entry["controller"] if j == 0 else None)  # fmt: skip
+    styles = ["-", "--", ":"]
+    for i, c in enumerate(c for c in ORDER if c in results["controllers"]):
+        e = results["controllers"][c]
+        for j, (_seed, data) in enumerate(e.get("A", {"seeds": {}})["seeds"].items()):
+            h = [v if math.isfinite(v) else float("nan") for v in best_history(data["history"])]
+            ax.plot(range(1, len(h) + 1), h, color=f"C{i}", ls=styles[j % 3],
+                    label=e["controller"] if j == 0 else None)  # fmt: skip
     ax.set_yscale("log")
     ax.set_xlabel("trial")
-    ax.set_ylabel("best so far [N]: max over scenarios of\nmax|Δf| + 1 N/mm · max|Δy|")
-    ax.set_title("tuned_comparison: seed 0 solid, seed 1 dashed", fontsize=10)
+    ax.set_ylabel("best so far, J [N]: max over scenarios of\nmax|Δf| + 1 N/mm · max|Δy|")
+    ax.set_title("tuned comparison, protocol A: seed 0 solid, 1 dashed, 2 dotted", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_tradeoff(results: dict, path: Path) -> None:
+    """J against the largest stable T_s, one point per controller and protocol."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7, 5))
+    ax = fig.add_subplot(1, 1, 1)
+    for i, c in enumerate(c for c in ORDER if c in results["controllers"]):
+        e = results["controllers"][c]
+        for pr, marker in (("A", "o"), ("B", "s")):
+            if pr not in e:
+                continue
+            st = stats(e[pr])
+            if st["best"] is None or st["stable_ts"] is None:
+                continue
+            ax.scatter([1000 * st["stable_ts"]], [st["best"]], color=f"C{i}", marker=marker,
+                       label=f"{e['controller']} ({pr})")  # fmt: skip
+    ax.set_yscale("log")
+    ax.set_xlabel("largest stable T_s of the tuned gains [ms] (nominal task)")
+    ax.set_ylabel("J [N] (its protocol's scenarios)")
+    ax.set_title("performance against robustness: ○ protocol A, □ protocol B (+ T_s = 3 ms)",
+                 fontsize=10)  # fmt: skip
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _save(fig, path: Path) -> None:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=120)
     path.write_bytes(buffer.getvalue())

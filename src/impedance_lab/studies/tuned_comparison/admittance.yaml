@@ -1,12 +1,20 @@
-# Admittance control (M, D of the target; joint PD inner loop), tuned.
+# Admittance control (M, D of the target; joint PD inner loop), tuned over equal bandwidth.
+# Every loop spans the same bandwidth ratio (100x in omega, centred on the one-rule gains;
+# zeta 0.1 to 10); the transforms are impedance_lab.tune.bandwidth's (docs/tuning.md).
 description: admittance
 config: zoo/admittance
-params:
-  controller.M: {low: 0.25, high: 25.0, log: true, axes: tied}          # admittance mass [kg]
-  controller.D: {low: 5.0, high: 500.0, log: true, axes: tied}          # admittance damping [N s/m]
-  controller.inner_bandwidth: {low: 20.0, high: 400.0, log: true}        # inner joint PD [rad/s]
-trials: 150
-scenarios:                               # every trial is judged on all five (the first is nominal)
+loops:
+  position: {transform: admittance_inner, omega: {low: 10, high: 1000}}   # the inner joint PD's omega_i
+  force: {transform: admittance_force, omega: {low: 6.32, high: 632}, zeta: {low: 0.1, high: 10.0}}   # M = K_REF/omega^2, D = 2 zeta K_REF/omega (every axis)
+trials: 200
+search:                                  # widen a bound the best sits at (x10, twice at most), run
+  step: 20                               # in steps until the best improves < 2 % over its last third
+  cap: 200
+  widen:
+    loops.position.omega: [0.1, 100000]
+    loops.force.omega: [0.0632, 63200]
+    loops.force.zeta: [0.001, 1000]
+scenarios:                               # every trial is judged on all of them (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal
   - {environment.stiffness.scale: 4.0}   # a wall 4x stiffer

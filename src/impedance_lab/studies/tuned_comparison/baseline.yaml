@@ -1,12 +1,20 @@
-# The exact-model inverse-dynamics baseline with the outer impedance loop, tuned.
+# The exact-model inverse-dynamics baseline with the outer impedance loop, tuned over equal bandwidth.
+# Every loop spans the same bandwidth ratio (100x in omega, centred on the one-rule gains;
+# zeta 0.1 to 10); the transforms are impedance_lab.tune.bandwidth's (docs/tuning.md).
 description: exact-model baseline
 config: paper/baseline_1ms
-params:
-  controller.Kp: {low: 90.0, high: 9000.0, log: true}                    # [1/s^2]
-  controller.Kv: {low: 6.0, high: 600.0, log: true}                      # [1/s]
-  impedance.M_d: {low: 0.25, high: 25.0, log: true, axes: tied}          # target mass [kg]: the force loop's speed
-trials: 150
-scenarios:                               # every trial is judged on all five (the first is nominal)
+loops:
+  position: {transform: baseline_pd, omega: {low: 3, high: 300}, zeta: {low: 0.1, high: 10.0}}   # K_p = omega^2, K_v = 2 zeta omega; the paper's 900, 60 at the centre
+  force: {transform: target_mass, omega: {low: 6.32, high: 632}}   # M_d = K_REF/omega^2
+trials: 200
+search:                                  # widen a bound the best sits at (x10, twice at most), run
+  step: 20                               # in steps until the best improves < 2 % over its last third
+  cap: 200
+  widen:
+    loops.position.omega: [0.03, 30000]
+    loops.position.zeta: [0.001, 1000]
+    loops.force.omega: [0.0632, 63200]
+scenarios:                               # every trial is judged on all of them (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal
   - {environment.stiffness.scale: 4.0}   # a wall 4x stiffer

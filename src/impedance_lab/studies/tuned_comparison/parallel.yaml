@@ -1,12 +1,23 @@
-# Parallel force/position control (Chiaverini & Sciavicco 1993), tuned.
+# Parallel force/position control (Chiaverini & Sciavicco 1993), tuned over equal bandwidth.
+# Every loop spans the same bandwidth ratio (100x in omega, centred on the one-rule gains;
+# zeta 0.1 to 10); the transforms are impedance_lab.tune.bandwidth's (docs/tuning.md).
 description: parallel
 config: zoo/parallel
 params:
-  controller.Kp: {low: 90.0, high: 9000.0, log: true}                    # [1/s^2]
-  controller.Kd: {low: 6.0, high: 600.0, log: true}                      # [1/s]
-  controller.KI: {low: 1.0e-4, high: 1.0e-1, log: true}                  # integral force compliance [m/(N s)]
-trials: 150
-scenarios:                               # every trial is judged on all five (the first is nominal)
+  controller.KF: {low: 1e-06, high: 0.001, log: true}   # proportional force compliance K_F [m/N]
+loops:
+  position: {transform: classic_pd, omega: {low: 3, high: 300}, zeta: {low: 0.1, high: 10.0}}   # K_p = omega^2, K_d = 2 zeta omega
+  force: {transform: parallel_force, omega: {low: 1, high: 100}}   # K_I = omega/K_REF [m/(N s)]: the force integral's crossover
+trials: 200
+search:                                  # widen a bound the best sits at (x10, twice at most), run
+  step: 20                               # in steps until the best improves < 2 % over its last third
+  cap: 200
+  widen:
+    controller.KF: [1e-08, 0.1]
+    loops.position.omega: [0.03, 30000]
+    loops.position.zeta: [0.001, 1000]
+    loops.force.omega: [0.01, 10000]
+scenarios:                               # every trial is judged on all of them (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal
   - {environment.stiffness.scale: 4.0}   # a wall 4x stiffer

@@ -1,12 +1,23 @@
-# Impedance control with an adaptive force reference (after Seraji & Colbert 1997), tuned.
+# Impedance control with an adaptive force reference (after Seraji & Colbert 1997), tuned over equal bandwidth.
+# Every loop spans the same bandwidth ratio (100x in omega, centred on the one-rule gains;
+# zeta 0.1 to 10); the transforms are impedance_lab.tune.bandwidth's (docs/tuning.md).
 description: Seraji-Colbert
 config: zoo/seraji_colbert
-params:
-  controller.K: {low: 100.0, high: 100000.0, log: true, axes: per_axis} # [N/m]: normal, tangent
-  controller.D: {low: 10.0, high: 3000.0, log: true, axes: tied}        # [N s/m]
-  controller.ki: {low: 1.0e-4, high: 1.0, log: true}                     # adaptation rate [m/(N s)]
-trials: 150
-scenarios:                               # every trial is judged on all five (the first is nominal)
+loops:
+  position: {transform: impedance_tangent, omega: {low: 5.84, high: 584}, zeta: {low: 0.1, high: 10.0}}   # tangent axis: K[1] = M_REF omega^2, D[1] = 2 zeta omega M_REF
+  force: {transform: impedance_normal, omega: {low: 4.08, high: 408}, zeta: {low: 0.1, high: 10.0}}   # normal axis: K[0], D[0] likewise
+  force_integral: {transform: seraji_force, omega: {low: 7, high: 700}}   # k_i = omega/K_REF [m/(N s)]: the reference's crossover
+trials: 200
+search:                                  # widen a bound the best sits at (x10, twice at most), run
+  step: 20                               # in steps until the best improves < 2 % over its last third
+  cap: 200
+  widen:
+    loops.position.omega: [0.0584, 58400]
+    loops.position.zeta: [0.001, 1000]
+    loops.force.omega: [0.0408, 40800]
+    loops.force.zeta: [0.001, 1000]
+    loops.force_integral.omega: [0.07, 70000]
+scenarios:                               # every trial is judged on all of them (the first is nominal)
   - {}                                   # the paper's task: wall K_e(t) of eq. 24, T_s = 1 ms
   - {environment.stiffness.scale: 0.5}   # a wall 2x softer than the nominal
   - {environment.stiffness.scale: 4.0}   # a wall 4x stiffer
