@@ -1,10 +1,10 @@
-# impedance, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 17.9179;
-# docs/studies.md). From its best.yaml: Best trial 10 of a tune of zoo/impedance: objective 17.9179; loops.position.omega = 577.257, loops.position.zeta = 0.355403, loops.force.omega = 9.51172, loops.force.zeta = 5.16238.
+# impedance, tuned by the tuned comparison's protocol A (seed 1, the best of seeds 0-2; J = 16.6824;
+# docs/studies.md). From its best.yaml: Best trial 6 of a tune of zoo/impedance: objective 16.6824; loops.position.omega = 114.077, loops.position.zeta = 0.514708, loops.force.omega = 23.4913, loops.force.zeta = 9.75941.
 extends: ../../zoo/impedance.yaml
 name: tuned_impedance
 controller:
   kind: impedance
-  K: [90.47274031516854, 333225.77411001874]
-  D: [98.20609411272453, 410.31740878121946]
+  K: [551.840385227225, 13013.622158580716]
+  D: [458.5221034187978, 117.43296986109647]
   coriolis: true
   force_feedforward: true
