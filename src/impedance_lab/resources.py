@@ -415,8 +415,14 @@ def tune_description(path: Path) -> str:
     if not isinstance(data, dict):
         return text
     params = data.get("params")
-    if isinstance(params, dict) and params:
-        text += ": " + ", ".join(str(key).rsplit(".", 1)[-1] for key in params)
+    names = [str(key).rsplit(".", 1)[-1] for key in params] if isinstance(params, dict) else []
+    loops = data.get("loops")
+    if isinstance(loops, dict):  # a bandwidth loop: its omega (and zeta), by the loop's name
+        for loop, entry in loops.items():
+            zeta = isinstance(entry, dict) and entry.get("zeta") is not None
+            names.append(f"{loop} omega" + (", zeta" if zeta else ""))
+    if names:
+        text += ": " + ", ".join(names)
     if isinstance(data.get("config"), str):
         text += f" on {data['config']}"
     trials, scenarios = data.get("trials"), data.get("scenarios")

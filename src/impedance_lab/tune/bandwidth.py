@@ -231,11 +231,15 @@ UNITS = {
     "impedance.M_d": "kg",
     "controller.K": "N/m",
     "controller.D": "N·s/m",
-    "controller.KI": "1/s (hybrid) | m/(N·s) (parallel)",
+    "controller.KI": "1/s",  # hybrid's; parallel's below
     "controller.ki": "m/(N·s)",
     "controller.inner_bandwidth": "rad/s",
     "controller.M": "kg",
 }
+
+
+#: Units that depend on the transform (the parallel law's K_I is a compliance rate).
+_UNIT_OF = {("parallel_force", "controller.KI"): "m/(N·s)"}
 
 
 def gains(name: str, omega: float, zeta: float = 1.0) -> dict[Target, float]:
@@ -258,7 +262,8 @@ def table_markdown() -> str:
     ]
     for t in TRANSFORMS.values():
         units = ", ".join(
-            f"{k} [{UNITS.get(k, '-')}]" for k in dict.fromkeys(k for k, _ in t.targets)
+            f"{k} [{_UNIT_OF.get((t.name, k), UNITS.get(k, '-'))}]"
+            for k in dict.fromkeys(k for k, _ in t.targets)
         )
         lines.append(
             f"| `{t.name}` | {', '.join(t.kinds)} | {'yes' if t.uses_zeta else '—'} | "
