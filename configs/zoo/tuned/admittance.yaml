@@ -1,11 +1,12 @@
-# admittance, tuned by 'impedance-lab tune tuned_comparison/admittance'
-# (seed 0; see the docs' tuning page). From its best.yaml: Best trial 148 of a tune of zoo/admittance: objective 0.204226; controller.M = 8.58139, controller.D = 6.44801, controller.inner_bandwidth = 293.704.
+# admittance, tuned by the tuned comparison's protocol A (seed 1, the best of seeds 0-2; J = 0.883352;
+# docs/studies.md). From its best.yaml: Best trial 3 of a tune of zoo/admittance: objective 0.883352; loops.position.omega = 196.634, loops.force.omega = 208.929, loops.force.zeta = 1.15638.
 extends: ../../zoo/admittance.yaml
 name: tuned_admittance
 controller:
   kind: admittance
-  M: [8.581392827057424, 8.581392827057424]
-  D: [6.448008930831153, 6.448008930831153]
+  M: [0.22908790901601417, 0.22908790901601417]
+  D: [110.69617704645165, 110.69617704645165]
   K: [0.0, 250.0]
-  inner_bandwidth: 293.704304882546
+  inner_bandwidth: 196.6338216498601
   ik_gain: 50.0
+  integral_rule: forward

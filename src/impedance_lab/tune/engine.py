@@ -156,6 +156,7 @@ def run_tune(
     announce: Callable[[str], None] | None = None,
     in_flight: int | None = None,
     restart: bool = False,
+    adjust: Callable[[TuneSetup], TuneSetup] | None = None,
 ) -> TuneResult:
     """Tune a config's gains: run trials until ``trials`` have finished in ``out``'s study.
 
@@ -177,6 +178,8 @@ def run_tune(
             the number it was started with). A seeded study is repeatable for a given value.
         restart: Move a study already in ``out`` aside (into ``out/previous-<UTC time>/``)
             and start a new one.
+        adjust: Applied to the validated setup before the study opens (the widened bounds
+            of :mod:`.search`; the fingerprint is the tune file's own).
 
     Raises:
         TuneError: An invalid tune file, option or folder, a damaged folder, a folder in use
@@ -190,7 +193,7 @@ def run_tune(
 
     require_main_guard("run_tune()", scheduler)  # before the folder is made
     warn, say = _speakers(announce, progress)
-    setup, target, seed = _load(tune, base_dir, trials, workers, seed, in_flight)
+    setup, target, seed = _load(tune, base_dir, trials, workers, seed, in_flight, adjust)
     import optuna
 
     check_scheduler(scheduler)
@@ -206,7 +209,9 @@ def run_tune(
         return job.run(client, restart, warn)
 
 
-def _load(tune, base_dir, trials, workers, seed, in_flight) -> tuple[TuneSetup, int, int]:
+def _load(
+    tune, base_dir, trials, workers, seed, in_flight, adjust=None
+) -> tuple[TuneSetup, int, int]:
     """The checked options and the validated tune: (setup, trials to reach, seed)."""
     check_options(trials, workers, seed)
     if in_flight is not None and in_flight < 1:
@@ -216,6 +221,8 @@ def _load(tune, base_dir, trials, workers, seed, in_flight) -> tuple[TuneSetup, 
         if isinstance(tune, TuneSpec)
         else load_tune(tune)
     )
+    if adjust is not None:
+        setup = adjust(setup)
     spec = setup.spec
     try:
         import optuna  # noqa: F401
