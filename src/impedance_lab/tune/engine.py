@@ -161,8 +161,7 @@ def run_tune(
     """Tune a config's gains: run trials until ``trials`` have finished in ``out``'s study.
 
     Args:
-        tune: A tune file, a shipped tune file's name (``tuned_comparison/dac``) or a
-            :class:`TuneSpec`.
+        tune: A tune file, a shipped one's name (``tuned_comparison/dac``) or a TuneSpec.
         out: The tune's folder (created; rerun into it to resume the same tune). Default: a
             new ``runs/<tune>-<time>``, as a sweep's.
         trials: Total trials (default: the tune file's ``trials``).
@@ -172,12 +171,10 @@ def run_tune(
         seed: The sampler's seed (default: the tune file's ``sampler.seed``).
         progress: Show progress on stderr.
         base_dir: Folder relative paths are resolved against (for a TuneSpec).
-        announce: Called with one-line messages and warnings (default: stderr; progress
-            lines only when ``progress``).
+        announce: Called with one-line messages and warnings (default: stderr).
         in_flight: Trials in flight at once (default: one per worker; a resumed study keeps
             the number it was started with). A seeded study is repeatable for a given value.
-        restart: Move a study already in ``out`` aside (into ``out/previous-<UTC time>/``)
-            and start a new one.
+        restart: Move a study in ``out`` aside (``out/previous-<UTC time>/``), start anew.
         adjust: Applied to the validated setup before the study opens (the widened bounds
             of :mod:`.search`; the fingerprint is the tune file's own).
 
