@@ -785,8 +785,28 @@ def test_every_option_has_an_equivalence_case():
     built-in kind) is used by the loaded config of a case of CASES (read from the config the
     case runs, not from a label): a new option without a case fails here."""
     covered = set().union(*(options_covered(name, ov) for name, ov in CASES.values()))
-    missing = all_options() - covered
+    missing = {o for o in all_options() - covered if not o.startswith(PYTHON_LOOP_ONLY)}
     assert not missing, f"options without an equivalence case: {sorted(missing)}"
+
+
+#: Options of a plant the compiled engine does not drive: such a run takes the Python loop on
+#: either engine setting (tested below), so there is no second engine to agree with.
+PYTHON_LOOP_ONLY = ("simulation.plant=mujoco", "simulation.mujoco")
+
+
+def test_the_mujoco_plant_runs_the_python_loop_and_says_why():
+    """simulation.plant: mujoco with the default (compiled) engine runs the Python loop, with
+    the reason in the run's meta, and gives the same log as engine: python, bit for bit."""
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    from impedance_lab.runner import run_config
+
+    sets = ["simulation.plant=mujoco", "task.duration=0.2"]
+    default = run_config(CONFIGS / "paper" / "iac_1ms.yaml", sets, plot=False).result
+    python = run_config(
+        CONFIGS / "paper" / "iac_1ms.yaml", [*sets, "simulation.engine=python"], plot=False
+    ).result
+    assert default.meta["engine"].startswith("python (") and "MujocoPlant" in default.meta["engine"]
+    assert np.array_equal(default.f_e, python.f_e) and np.array_equal(default.q, python.q)
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
