@@ -7,15 +7,15 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
+
+from .sections import _Strict
 
 __all__ = ["MujocoConfig"]
 
 
-class MujocoConfig(BaseModel):
+class MujocoConfig(_Strict):
     """MuJoCo's plant: its contact and integrator (used only with ``simulation.plant: mujoco``)."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
     contact: Literal["matched", "native"] = Field(
         "matched",

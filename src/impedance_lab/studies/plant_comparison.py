@@ -31,19 +31,10 @@ import yaml
 
 from ..outputs import write_text_atomic
 from ..resources import shipped_tunes
+from .tuned_comparison_driver import ORDER
 
 __all__ = ["PERIODS", "PLANTS", "main", "rank_changes", "summarize"]
 
-ORDER = [
-    "dac",
-    "iac",
-    "baseline",
-    "impedance",
-    "admittance",
-    "parallel",
-    "hybrid",
-    "seraji_colbert",
-]
 #: The plants compared: (label, its overrides).
 PLANTS = [
     ("pinocchio", {"simulation.plant": "pinocchio"}),
