@@ -3126,6 +3126,16 @@ CASES_31 = [
         "simulation.mujoco.contact",
     ),
     (
+        "mujoco-integrator-word",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.mujoco.integrator=euler"],
+        "simulation.mujoco.integrator",
+    ),
+    (
+        "mujoco-unknown-key",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.mujoco.timestep=0.001"],
+        "simulation.mujoco.timestep",
+    ),
+    (
         "mujoco-disturbance",
         lambda d, w, g: ["run", PUSH, "--set", "simulation.plant=mujoco"],
         "environment.disturbances: with simulation.plant: mujoco",
