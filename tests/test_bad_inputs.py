@@ -3080,7 +3080,6 @@ def test_terminated_passes_through_the_plugin_guard():
 
 
 # --------------------------------------------------------------------------- MuJoCo's plant
-PUSH = str(CONFIGS / "push" / "ur5_iac.yaml")
 SPHERE = str(CONFIGS / "surface" / "sphere_iac.yaml")
 CASES_31 = [
     (
@@ -3134,11 +3133,6 @@ CASES_31 = [
         "mujoco-unknown-key",
         lambda d, w, g: ["run", DAC, "--set", "simulation.mujoco.timestep=0.001"],
         "simulation.mujoco.timestep",
-    ),
-    (
-        "mujoco-disturbance",
-        lambda d, w, g: ["run", PUSH, "--set", "simulation.plant=mujoco"],
-        "environment.disturbances: with simulation.plant: mujoco",
     ),
     (
         "mujoco-sphere",

@@ -171,3 +171,79 @@ def test_the_plant_comparisons_docs_text_is_generated_from_its_numbers():
     study = ROOT / "docs" / "_study"
     summary = json.loads((study / "plant_comparison.json").read_text())
     assert markdown(summary) == (study / "plant_comparison.inc").read_text()
+
+
+def _wrench_on(robot, frame: str, force, torque):
+    from impedance_lab.environment.disturbances import ConstantWrench, WrenchDisturbance
+
+    fid = robot.model.getFrameId(frame)
+    return WrenchDisturbance(frame, fid, ConstantWrench(force), ConstantWrench(torque))
+
+
+def test_a_wrench_maps_onto_the_joints_as_the_frame_jacobian_transpose():
+    """xfrc_applied on the disturbed frame's massless body (its centre of mass is the frame's
+    origin) gives MuJoCo the generalized force J_linᵀ f + J_angᵀ m of Pinocchio's frame
+    Jacobian (LOCAL_WORLD_ALIGNED) at a random configuration, to 1e-12 N·m: the wrench acts
+    at the frame's origin, not at its link's centre of mass (no moment shift is missing)."""
+    exp = _experiment("push/ur5_impedance.yaml")
+    robot = exp.plant.robot
+    push = _wrench_on(robot, "tool0", [3.0, -2.0, 5.0], [0.4, 0.3, -0.2])
+    plant = MujocoPlant(robot, None, 1, None, None, [push])
+    q = np.random.default_rng(3).uniform(-2.0, 2.0, robot.nq)
+    mj, m, d = plant._mj, plant.model, plant.data
+    plant._load(0.0, np.concatenate([q, np.zeros(robot.nv)]))
+    mj.mj_forward(m, d)
+    without = d.qfrc_smooth.copy()
+    plant._push(0.0)
+    mj.mj_forward(m, d)
+    data = robot.model.createData()
+    J6 = pin.computeFrameJacobian(robot.model, data, q, push.frame_id, pin.LOCAL_WORLD_ALIGNED)
+    expected = J6.T @ push.wrench(0.0)  # [N·m], (nv,)
+    assert np.max(np.abs(expected)) > 0.5  # a real generalized force
+    assert np.allclose(d.qfrc_smooth - without, expected, atol=1e-12, rtol=0)
+    # the tool link's centre of mass is 8 cm away: a wrench applied there unshifted is not it
+    link = m.body(f"b{robot.model.frames[push.frame_id].parentJoint}").id
+    assert np.linalg.norm(d.xipos[plant._pushes[0][0]] - d.xipos[link]) > 0.05
+
+
+@pytest.mark.parametrize("frame", ["tool0", "wrist_2_link"])
+def test_a_constant_wrench_in_free_space_equals_the_pinocchio_plant(frame):
+    """Under a constant wrench (world axes) at a frame of the UR5, 300 RK4 periods of 1 ms
+    with seeded random torques give the same state on both plants to 1e-9: f(t), m(t) are
+    then the same at every RK4 stage whether taken once a step (MuJoCo) or at each stage's
+    time (Pinocchio), and MuJoCo's massless body applies it at the frame's origin at every
+    stage's configuration, as J(q)ᵀ w does — the same ODE, the same RK4."""
+    exp = _experiment("push/ur5_impedance.yaml")
+    robot = exp.plant.robot
+    push = _wrench_on(robot, frame, [3.0, -2.0, 5.0], [0.4, 0.3, -0.2])
+    ours = Plant(robot, None, 1, None, [push])
+    theirs = MujocoPlant(robot, None, 1, None, None, [push])
+    rng = np.random.default_rng(11)
+    y_ours = y_theirs = np.concatenate([exp.q0, exp.dq0])
+    worst = 0.0
+    for k in range(300):
+        tau = rng.normal(scale=3.0, size=robot.nv)  # [N·m]
+        y_ours = ours.step(k * 1e-3, y_ours, tau, 1e-3)
+        y_theirs = theirs.step(k * 1e-3, y_theirs, tau, 1e-3)
+        worst = max(worst, float(np.max(np.abs(y_ours - y_theirs))))
+    assert np.max(np.abs(y_ours[robot.nq :])) > 0.1  # the arm really moved
+    assert worst < 1e-9
+
+
+def test_the_sinusoidal_push_deflects_the_ur5_alike_on_both_plants():
+    """push/ur5_impedance (a 49 N sine at 3 rad/s on the tool, free space): the largest
+    deflection along x agrees to 2e-6 relative, and the sensor reads zero on both plants.
+    MuJoCo holds f(t_k) over each 1 ms step where RK4 averages f over it: f(t_k + h/2) times
+    sinc(ω h/2), an amplitude factor 1 − (ω h/2)²/6 = 1 − 4e-7 and a delay of h/2."""
+    sets = ["task.duration=4.0"]
+    ours = run_config(CONFIGS / "push" / "ur5_impedance.yaml", sets, plot=False)
+    theirs = run_config(
+        CONFIGS / "push" / "ur5_impedance.yaml", [*sets, "simulation.plant=mujoco"], plot=False
+    )
+    assert ours.result.status == theirs.result.status == "ok"
+    a = ours.metrics.deflection["deflection_max_x"]
+    b = theirs.metrics.deflection["deflection_max_x"]
+    assert a > 0.02  # a real push (about 2.5 cm)
+    assert b == pytest.approx(a, rel=2e-6)
+    assert ours.metrics.sse_force == theirs.metrics.sse_force == 0.0
+    assert theirs.result.meta["disturbances"] == ours.result.meta["disturbances"]

@@ -9,6 +9,7 @@ back by that radius (so MuJoCo's penetration −dist is eq. 3's δ = d − nᵀp
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -69,7 +70,9 @@ def _positive(inertia: np.ndarray) -> np.ndarray:
     return (V * np.maximum(w, MIN_INERTIA)) @ V.T
 
 
-def _body_xml(model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children) -> str:
+def _body_xml(
+    model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children, pushes
+) -> str:
     placement = model.jointPlacements[i]
     x, y, z, w = pin.Quaternion(placement.rotation).coeffs()
     inertia = model.inertias[i]
@@ -88,7 +91,14 @@ def _body_xml(model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, ch
             f'<geom name="tool" type="sphere" size="{TOOL_RADIUS!r}" pos="{_fmt(p)}" '
             'contype="0" conaffinity="0" mass="0"/>'
         )
-    parts += [_body_xml(model, c, damping, tool, children) for c in children[i]]
+    for fid in pushes:
+        frame = model.frames[fid]
+        if frame.parentJoint == i:  # a massless body whose CoM is the frame's origin
+            parts.append(
+                f'<body name="push{fid}" pos="{_fmt(frame.placement.translation)}">'
+                '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/></body>'
+            )
+    parts += [_body_xml(model, c, damping, tool, children, pushes) for c in children[i]]
     parts.append("</body>")
     return "\n".join(parts)
 
@@ -99,8 +109,16 @@ def mjcf_from_model(
     wall: Any = None,
     damping: np.ndarray | None = None,
     friction: float = 0.0,
+    pushes: Sequence[int] = (),
 ) -> str:
     """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall plane.
+
+    Each frame of ``pushes`` (a disturbance's frame) gets a massless body ``push<frame id>``
+    fixed at the frame's origin in its joint's body: MuJoCo applies ``xfrc_applied`` at a
+    body's centre of mass, and that body's is the frame's origin, at every RK4 stage's
+    configuration (the generalized force J_linᵀ f + J_angᵀ m of the Pinocchio plant; a
+    massless body changes no dynamics). A frame on the fixed base (joint 0) gets none: a
+    wrench there moves nothing.
 
     Args:
         model: The plant's Pinocchio model (after locked joints and payload).
@@ -108,13 +126,17 @@ def mjcf_from_model(
         wall: A plane :class:`~impedance_lab.environment.Wall`, or None (free space).
         damping: Viscous damping per velocity coordinate [N·m·s/rad], (nv,); None: zero.
         friction: The wall's friction coefficient μ [-] (0: a frictionless contact, condim 1).
+        pushes: Frame ids of ``model`` where external wrenches act.
     """
     damping = np.zeros(model.nv) if damping is None else np.asarray(damping, float)
     children: dict[int, list[int]] = {i: [] for i in range(model.njoints)}
     for i in range(1, model.njoints):
         children[model.parents[i]].append(i)
     tool = model.frames[tool_frame_id]
-    bodies = "\n".join(_body_xml(model, c, damping, tool, children) for c in children[0])
+    pushes = sorted(set(int(f) for f in pushes))
+    bodies = "\n".join(
+        _body_xml(model, c, damping, tool, children, pushes) for c in children[0]
+    )
     g = model.gravity.linear
     plane = pair = ""
     if wall is not None:

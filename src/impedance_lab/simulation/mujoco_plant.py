@@ -33,9 +33,12 @@ Friction (``environment.wall.friction`` μ > 0) becomes an elliptic friction con
 coefficient μ (condim 3); MuJoCo's friction is a constraint, not eq. 3's regularized Coulomb
 law. A wall's retreat r(t) moves the plane once a period. What MuJoCo's plant cannot take yet
 is refused when the experiment is built (:func:`unsupported`): curved surfaces, a wall with
-surface features, Coulomb
-joint friction, external wrench disturbances, joints other than revolute, prismatic or
-continuous.
+surface features, Coulomb joint friction, joints other than revolute, prismatic or continuous.
+
+External wrenches (``environment.disturbances``) act through ``xfrc_applied`` on a massless
+body at each disturbed frame's origin, once per MuJoCo step at its start time (the Pinocchio
+plant takes f(t), m(t) at every RK4 stage's time: the two agree exactly for a constant
+wrench, and to O(h) in time otherwise).
 
 The force sensor reads MuJoCo's contact force (``mj_contactForce``, rotated from the contact
 frame into the world frame) at the state sampled, with the torque then held.
@@ -43,7 +46,8 @@ frame into the world frame) at the state sampled, with the torque then held.
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -51,6 +55,9 @@ import pinocchio as pin
 from ..exceptions import ImpedanceLabError
 from .mujoco_model import MATCHED_IMPEDANCE, TOOL_RADIUS, mjcf_from_model
 from .plant import Contact, JointFriction
+
+if TYPE_CHECKING:
+    from ..environment.disturbances import WrenchDisturbance
 
 __all__ = [
     "MATCHED_IMPEDANCE",
@@ -98,9 +105,7 @@ def _import_mujoco() -> Any:
     return mujoco
 
 
-def unsupported(
-    wall: Any, joint_friction: JointFriction | None, disturbances
-) -> tuple[str, str] | None:
+def unsupported(wall: Any, joint_friction: JointFriction | None) -> tuple[str, str] | None:
     """(dotted key, why) for what MuJoCo's plant cannot simulate in this environment, or None."""
     from ..environment import Wall
 
@@ -118,10 +123,6 @@ def unsupported(
             "MuJoCo's plant models viscous joint damping only (set coulomb to 0, or use "
             "simulation.plant: pinocchio)"
         )
-    if len(tuple(disturbances)):
-        return "environment.disturbances", (
-            "MuJoCo's plant does not apply external wrenches yet (simulation.plant: pinocchio does)"
-        )
     return None
 
 
@@ -134,7 +135,7 @@ def make_plant(sim: Any, robot, wall, joint_friction, disturbances, source=None)
 
     if sim.plant == "pinocchio":
         return Plant(robot, wall, sim.substeps, joint_friction, disturbances)
-    problem = unsupported(wall, joint_friction, disturbances)
+    problem = unsupported(wall, joint_friction)
     if problem is not None:
         raise ConfigError([(problem[0], f"with simulation.plant: mujoco, {problem[1]}")], source)
     try:
@@ -154,7 +155,7 @@ def make_plant(sim: Any, robot, wall, joint_friction, disturbances, source=None)
     solimp = None if o.solimp is None else tuple(o.solimp)
     options = MujocoOptions(o.contact, o.integrator, solref, solimp)
     try:
-        return MujocoPlant(robot, wall, sim.substeps, joint_friction, options)
+        return MujocoPlant(robot, wall, sim.substeps, joint_friction, options, disturbances)
     except ImpedanceLabError as exc:
         raise ConfigError(
             [("simulation.plant", str(exc).removeprefix("simulation.plant: "))], source
@@ -174,6 +175,12 @@ class MujocoPlant:
         substeps: MuJoCo steps per control period, each of T_s/substeps [s].
         joint_friction: Viscous joint damping (Coulomb parts are refused).
         options: :class:`MujocoOptions`.
+        disturbances: External wrenches on frames of the arm
+            (:class:`~impedance_lab.environment.disturbances.WrenchDisturbance`), world axes,
+            at the frame's origin: MuJoCo's ``xfrc_applied`` on a massless body whose centre
+            of mass is that origin (see :func:`mjcf_from_model`), evaluated once per MuJoCo
+            step at that step's start time (the Pinocchio plant evaluates f(t), m(t) at every
+            RK4 stage's time); the sensor does not see them.
     """
 
     def __init__(
@@ -183,19 +190,21 @@ class MujocoPlant:
         substeps: int = 1,
         joint_friction: JointFriction | None = None,
         options: MujocoOptions | None = None,
+        disturbances: Sequence[WrenchDisturbance] = (),
     ) -> None:
         options = MujocoOptions() if options is None else options
         mujoco = _import_mujoco()
-        problem = unsupported(wall, joint_friction, ())
+        problem = unsupported(wall, joint_friction)
         if problem is not None:
             raise ImpedanceLabError(f"{problem[0]}: {problem[1]}")
         self.robot, self.wall, self.substeps, self.options = robot, wall, int(substeps), options
         self.joint_friction = joint_friction
-        self.disturbances: tuple = ()
+        self.disturbances = tuple(disturbances)
         self._mj = mujoco
         damping = None if joint_friction is None else joint_friction.viscous
         mu = 0.0 if wall is None else float(wall.friction)
-        self.xml = mjcf_from_model(robot.model, robot.tool_frame_id, wall, damping, mu)
+        frames = [push.frame_id for push in self.disturbances]
+        self.xml = mjcf_from_model(robot.model, robot.tool_frame_id, wall, damping, mu, frames)
         try:
             self.model = mujoco.MjModel.from_xml_string(self.xml)
         except ValueError as exc:
@@ -218,6 +227,18 @@ class MujocoPlant:
         self._vector_space = all(m == 1 for _, m in self._coords)
         self._tau = np.zeros(robot.nv)
         self._jacp = np.zeros((3, self.model.nv))
+        #: (MuJoCo body id, the disturbances on it) per disturbed frame off the fixed base.
+        self._pushes: list[tuple[int, list[WrenchDisturbance]]] = []
+        for push in self.disturbances:
+            if robot.model.frames[push.frame_id].parentJoint == 0:
+                continue  # on the fixed base: J = 0, it moves nothing (as on Pinocchio's plant)
+            body = self.model.body(f"push{push.frame_id}").id
+            for b, group in self._pushes:
+                if b == body:
+                    group.append(push)
+                    break
+            else:
+                self._pushes.append((body, [push]))
 
     @staticmethod
     def _coordinates(model: pin.Model) -> list[tuple[int, int]]:
@@ -240,6 +261,17 @@ class MujocoPlant:
                 model.pair_solref[0] = o.solref
             if o.solimp is not None:
                 model.pair_solimp[0] = o.solimp
+
+    def _push(self, t: float) -> None:
+        """xfrc_applied at time t [s]: each disturbed frame's body gets the sum of its
+        wrenches (f [N], m [N·m], world axes), applied at its centre of mass, the frame's
+        origin."""
+        xfrc = self.data.xfrc_applied
+        for body, group in self._pushes:
+            total = group[0].wrench(t)
+            for push in group[1:]:
+                total = total + push.wrench(t)
+            xfrc[body] = total
 
     def _load(self, t: float, y: np.ndarray) -> None:
         """Put (t, y = (q, q̇)) into MuJoCo's data (a continuous joint's angle is atan2(s, c))."""
@@ -269,6 +301,7 @@ class MujocoPlant:
         mj, model, data = self._mj, self.model, self.data
         self._load(t, np.concatenate((q, dq)))
         data.qfrc_applied[:] = self._tau
+        self._push(t)
         if self.wall is not None:
             self._set_contact(t)
         mj.mj_forward(model, data)
@@ -294,8 +327,11 @@ class MujocoPlant:
         self._load(t, y)
         if self.wall is not None:
             self._set_contact(t)
-        model.opt.timestep = dt / self.substeps
+        h = dt / self.substeps
+        model.opt.timestep = h
         data.qfrc_applied[:] = self._tau
-        for _ in range(self.substeps):
+        for i in range(self.substeps):
+            if self._pushes:
+                self._push(t + i * h)  # once per MuJoCo step, at its start time
             mj.mj_step(model, data)
         return self._state()
