@@ -3081,6 +3081,44 @@ def test_terminated_passes_through_the_plugin_guard():
 
 # --------------------------------------------------------------------------- MuJoCo's plant
 SPHERE = str(CONFIGS / "surface" / "sphere_iac.yaml")
+_BALL = """
+import numpy as np
+from pydantic import Field
+from impedance_lab.environment.surfaces import Surface
+from impedance_lab.plugins import PluginConfig
+
+
+class BallConfig(PluginConfig):
+    center: list[float] = Field(description="[m]")
+    radius: float = Field(description="[m]")
+
+
+class Ball(Surface):
+    Config = BallConfig
+
+    def __init__(self, center, radius):
+        self.c, self.r = np.asarray(center, float), float(radius)
+
+    @property
+    def point(self):
+        return self.c + [self.r, 0.0, 0.0]
+
+    def signed_distance(self, position):
+        return float(np.linalg.norm(np.asarray(position, float) - self.c)) - self.r
+
+    def normal_at(self, position):
+        v = np.asarray(position, float) - self.c
+        return v / np.linalg.norm(v)
+"""
+
+
+def _mujoco_user_surface(d: Path) -> str:
+    """surface/sphere_iac with its ball as a user's surface plug-in (``./plug.py:Ball``)."""
+    _file(d, "plug.py", _BALL)
+    surface = "{kind: './plug.py:Ball', center: [0.5, 0.0, 0.1], radius: 0.2}"
+    return _file(d, "exp.yaml", f"extends: {SPHERE}\nenvironment:\n  surface: {surface}\n")
+
+
 CASES_31 = [
     (
         "plant-unknown",
@@ -3135,23 +3173,41 @@ CASES_31 = [
         "simulation.mujoco.timestep",
     ),
     (
-        "mujoco-sphere",
-        lambda d, w, g: ["run", SPHERE, "--set", "simulation.plant=mujoco"],
-        "environment.surface: with simulation.plant: mujoco",
+        "mujoco-user-surface",
+        lambda d, w, g: [
+            "run", _mujoco_user_surface(d), "--set", "simulation.plant=mujoco",
+        ],
+        "environment.surface: with simulation.plant: mujoco, a Ball surface: MuJoCo's plant "
+        "takes a plane, a sphere or a cylinder",
+    ),
+    (
+        "mujoco-surface-radius",
+        lambda d, w, g: [
+            "run", SPHERE, "--set", "simulation.plant=mujoco", "--set",
+            "environment.surface.radius=0.0005", "--set", "initial_state.on_wall=false",
+        ],
+        "environment.surface.radius: with simulation.plant: mujoco, 0.0005 m must exceed the "
+        "tool sphere's radius 0.001 m",
     ),
 ]  # fmt: skip
 
 
 @pytest.mark.parametrize(("case", "make", "expected"), CASES_31, ids=[c[0] for c in CASES_31])
 def test_mujoco_plant_bad_input(case, make, expected, tmp_path, capsys, monkeypatch):
-    """A bad MuJoCo-plant setting: exit 2, one line naming the key, nothing written."""
+    """A bad MuJoCo-plant setting: exit 2, one line naming the key, nothing written (the
+    working folder stays empty; a case's own inputs are written beside it)."""
     pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
-    monkeypatch.chdir(tmp_path)
-    code = main(make(tmp_path, None, None))
+    inputs, work = tmp_path / "inputs", tmp_path / "work"
+    inputs.mkdir()
+    work.mkdir()
+    argv = make(inputs, work, None)
+    before = _snapshot(inputs)
+    monkeypatch.chdir(work)
+    code = main(argv)
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1, err
     assert expected in err[0], err[0]
-    assert list(tmp_path.iterdir()) == []
+    assert list(work.iterdir()) == [] and _snapshot(inputs) == before
 
 
 def test_mujoco_plant_without_the_extra(tmp_path, capsys, monkeypatch):

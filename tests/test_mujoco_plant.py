@@ -247,3 +247,48 @@ def test_the_sinusoidal_push_deflects_the_ur5_alike_on_both_plants():
     assert b == pytest.approx(a, rel=2e-6)
     assert ours.metrics.sse_force == theirs.metrics.sse_force == 0.0
     assert theirs.result.meta["disturbances"] == ours.result.meta["disturbances"]
+
+
+@pytest.mark.parametrize("controller", ["baseline", "dac", "iac"])
+def test_the_steady_force_on_the_cylinder_is_the_pinocchio_plants(controller):
+    """surface/cylinder_*: the paper's arm sliding while pressing 20 N on the cylinder (a
+    cylinder geom of radius R − 1 mm on MuJoCo, the matched contact): once the force is
+    ramped (t ≥ 1.5 s), the normal force equals the Pinocchio plant's eq. 3 force to 1e-4
+    relative (the issue asks 1 %; measured 4e-8), and the push direction S takes from the
+    normal agrees to 1e-6."""
+    config = CONFIGS / "surface" / f"cylinder_{controller}.yaml"
+    sets = ["task.duration=2.0"]
+    ours = run_config(config, sets, plot=False).result
+    theirs = run_config(config, [*sets, "simulation.plant=mujoco"], plot=False).result
+    assert ours.status == theirs.status == "ok"
+    late = ours.t >= 1.5
+    assert np.all(ours.f_e[late] > 19.0)  # in contact, pressing about 20 N
+    assert np.allclose(theirs.f_e[late], ours.f_e[late], rtol=1e-4, atol=0)
+    assert np.allclose(theirs.push[late], ours.push[late], rtol=0, atol=1e-6)
+
+
+def test_mujocos_contact_normal_on_the_sphere_is_the_surfaces():
+    """surface/sphere_iac on MuJoCo (the UR5 pressing on a ball): at a logged state in
+    contact, MuJoCo's contact normal (its contact frame's first axis, oriented from the ball
+    to the tool) is the surface's outward normal n(p) at the tool to 1e-12, the plant reports
+    n(p), MuJoCo's penetration −dist is δ = −s(p) to 1e-12 m, and the force the sensor reads
+    (world axes) maps through the contact point's Jacobian onto qfrc_constraint to 1e-9."""
+    exp = _experiment("surface/sphere_iac.yaml", **{"task.duration": 1.5})
+    result = run_config(
+        CONFIGS / "surface" / "sphere_iac.yaml",
+        ["task.duration=1.5", "simulation.plant=mujoco"],
+        plot=False,
+    ).result
+    plant = MujocoPlant(exp.plant.robot, exp.plant.wall, 1, exp.plant.joint_friction)
+    contact = plant.contact(result.t[-1], result.q[-1], result.dq[-1])
+    d, m = plant.data, plant.model
+    assert d.ncon == 1 and contact.normal_force > 19.0
+    n = exp.plant.wall.normal_at(contact.position_tool_in_world)
+    sign = 1.0 if d.contact[0].geom1 == plant._plane else -1.0
+    assert np.allclose(sign * d.contact[0].frame[:3], n, atol=1e-12, rtol=0)
+    assert np.allclose(contact.normal, n, atol=1e-12, rtol=0)
+    assert -d.contact[0].dist == pytest.approx(contact.penetration, abs=1e-12)
+    jac = np.zeros((3, m.nv))
+    plant._mj.mj_jac(m, d, jac, None, d.contact[0].pos, plant._tool_body)
+    on_robot = -contact.force_on_environment
+    assert np.allclose(d.qfrc_constraint, jac.T @ on_robot, atol=1e-9, rtol=0)

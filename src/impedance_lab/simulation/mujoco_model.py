@@ -3,7 +3,8 @@
 Each joint's placement in its parent, its axis, its body's mass, centre of mass and inertia
 about it, the model's gravity and armature and the joints' viscous damping; a sphere of radius
 :data:`TOOL_RADIUS` at the tool frame and, given a wall, the wall as a ``plane`` geom moved
-back by that radius (so MuJoCo's penetration −dist is eq. 3's δ = d − nᵀp). See
+back by that radius (so MuJoCo's penetration −dist is eq. 3's δ = d − nᵀp), or a curved
+surface as a ``sphere`` or ``cylinder`` geom of its radius less the tool's (δ = −s(p)). See
 :mod:`impedance_lab.simulation.mujoco_plant`.
 """
 
@@ -17,10 +18,19 @@ import pinocchio as pin
 
 from ..exceptions import ImpedanceLabError
 
-__all__ = ["CONTINUOUS", "MATCHED_IMPEDANCE", "MIN_INERTIA", "TOOL_RADIUS", "mjcf_from_model"]
+__all__ = [
+    "CONTINUOUS",
+    "CYLINDER_HALF_LENGTH",
+    "MATCHED_IMPEDANCE",
+    "MIN_INERTIA",
+    "TOOL_RADIUS",
+    "mjcf_from_model",
+]
 
 #: Radius of the tool's contact sphere [m]; the wall plane is moved back by it.
 TOOL_RADIUS = 1.0e-3
+#: Half the length of a cylinder surface's geom [m] (the surface is infinite).
+CYLINDER_HALF_LENGTH = 1.0e3
 #: The smallest principal moment of inertia given to MuJoCo [kg·m²].
 MIN_INERTIA = 1.0e-12
 #: The constraint impedance d of ``contact: matched`` [-] (MuJoCo's smallest, mjMINIMP).
@@ -103,6 +113,30 @@ def _body_xml(
     return "\n".join(parts)
 
 
+def _surface_geom(wall: Any) -> str:
+    """The contact surface as a geom ``wall``, shrunk by the tool sphere's radius so that
+    MuJoCo's penetration −dist is eq. 3's δ = −s(p) of the tool frame's origin p: a plane moved
+    back by it, a sphere or a cylinder of radius R − :data:`TOOL_RADIUS` (the cylinder
+    :data:`CYLINDER_HALF_LENGTH` long each way along its axis: no end is ever reached)."""
+    from ..environment.surfaces import CylinderSurface, SphereSurface
+
+    off = 'contype="0" conaffinity="0"'
+    if isinstance(wall, SphereSurface):
+        size = wall.radius - TOOL_RADIUS
+        return f'<geom name="wall" type="sphere" size="{size!r}" pos="{_fmt(wall.center)}" {off}/>'
+    if isinstance(wall, CylinderSurface):
+        size = f"{wall.radius - TOOL_RADIUS!r} {CYLINDER_HALF_LENGTH!r}"
+        return (
+            f'<geom name="wall" type="cylinder" size="{size}" pos="{_fmt(wall.axis_point)}" '
+            f'zaxis="{_fmt(wall.axis)}" {off}/>'
+        )
+    n = np.asarray(wall.normal, float)
+    pos = (wall.offset - TOOL_RADIUS) * n  # MuJoCo's −dist is then δ = d − nᵀp [m]
+    return (
+        f'<geom name="wall" type="plane" size="0 0 1" pos="{_fmt(pos)}" zaxis="{_fmt(n)}" {off}/>'
+    )
+
+
 def mjcf_from_model(
     model: pin.Model,
     tool_frame_id: int,
@@ -111,7 +145,8 @@ def mjcf_from_model(
     friction: float = 0.0,
     pushes: Sequence[int] = (),
 ) -> str:
-    """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall plane.
+    """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall's geom
+    (a plane, a sphere or a cylinder, see :func:`_surface_geom`).
 
     Each frame of ``pushes`` (a disturbance's frame) gets a massless body ``push<frame id>``
     fixed at the frame's origin in its joint's body: MuJoCo applies ``xfrc_applied`` at a
@@ -123,7 +158,8 @@ def mjcf_from_model(
     Args:
         model: The plant's Pinocchio model (after locked joints and payload).
         tool_frame_id: The tool frame's id in ``model``.
-        wall: A plane :class:`~impedance_lab.environment.Wall`, or None (free space).
+        wall: A plane :class:`~impedance_lab.environment.Wall`, a sphere or a cylinder
+            surface, or None (free space).
         damping: Viscous damping per velocity coordinate [N·m·s/rad], (nv,); None: zero.
         friction: The wall's friction coefficient μ [-] (0: a frictionless contact, condim 1).
         pushes: Frame ids of ``model`` where external wrenches act.
@@ -134,18 +170,11 @@ def mjcf_from_model(
         children[model.parents[i]].append(i)
     tool = model.frames[tool_frame_id]
     pushes = sorted(set(int(f) for f in pushes))
-    bodies = "\n".join(
-        _body_xml(model, c, damping, tool, children, pushes) for c in children[0]
-    )
+    bodies = "\n".join(_body_xml(model, c, damping, tool, children, pushes) for c in children[0])
     g = model.gravity.linear
     plane = pair = ""
     if wall is not None:
-        n = np.asarray(wall.normal, float)
-        pos = (wall.offset - TOOL_RADIUS) * n  # MuJoCo's −dist is then δ = d − nᵀp [m]
-        plane = (
-            f'<geom name="wall" type="plane" size="0 0 1" pos="{_fmt(pos)}" zaxis="{_fmt(n)}" '
-            'contype="0" conaffinity="0"/>'
-        )
+        plane = _surface_geom(wall)
         condim = 1 if friction == 0.0 else 3
         pair = (
             f'<contact><pair name="tool_wall" geom1="wall" geom2="tool" condim="{condim}" '

@@ -12,7 +12,8 @@ space the two plants integrate the same ODE with the same RK4, and agree to roun
 (``tests/test_mujoco_plant.py``, 1e-9). Links carry no collision geometry: the only contact
 MuJoCo computes is the tool's (a sphere of radius :data:`TOOL_RADIUS` at the tool frame) with
 the wall (a ``plane`` geom moved back by that radius, so that MuJoCo's penetration −dist is
-eq. 3's δ = d − nᵀp).
+eq. 3's δ = d − nᵀp), or a curved surface (a ``sphere`` or ``cylinder`` geom of the surface's
+radius less the tool's, so that −dist is δ = −s(p)).
 
 **The contact** is MuJoCo's soft constraint, not eq. 3. MuJoCo solves for the constraint force
 f = (a_ref − a₀)/(A + R) with the reference acceleration a_ref = −b v − k r (``solref`` in its
@@ -32,8 +33,8 @@ in motion it differs from a spring-damper by the term in A/R = d A / ((1 − d) 
 Friction (``environment.wall.friction`` μ > 0) becomes an elliptic friction cone with MuJoCo's
 coefficient μ (condim 3); MuJoCo's friction is a constraint, not eq. 3's regularized Coulomb
 law. A wall's retreat r(t) moves the plane once a period. What MuJoCo's plant cannot take yet
-is refused when the experiment is built (:func:`unsupported`): curved surfaces, a wall with
-surface features, Coulomb joint friction, joints other than revolute, prismatic or continuous.
+is refused when the experiment is built (:func:`unsupported`): a user's surface or contact
+law, a sphere or cylinder no larger than the tool sphere, a wall with surface features, Coulomb joint friction, joints other than revolute, prismatic or continuous.
 
 External wrenches (``environment.disturbances``) act through ``xfrc_applied`` on a massless
 body at each disturbed frame's origin, once per MuJoCo step at its start time (the Pinocchio
@@ -108,13 +109,19 @@ def _import_mujoco() -> Any:
 def unsupported(wall: Any, joint_friction: JointFriction | None) -> tuple[str, str] | None:
     """(dotted key, why) for what MuJoCo's plant cannot simulate in this environment, or None."""
     from ..environment import Wall
+    from ..environment.surfaces import CylinderSurface, SphereSurface
 
-    if wall is not None and type(wall) is not Wall:
+    if wall is not None and type(wall) not in (Wall, SphereSurface, CylinderSurface):
         return "environment.surface", (
-            f"a {type(wall).__name__} surface: MuJoCo's plant takes plane walls only "
-            "(simulation.plant: pinocchio takes it)"
+            f"a {type(wall).__name__} surface: MuJoCo's plant takes a plane, a sphere or a "
+            "cylinder, not a user's geometry or contact law (simulation.plant: pinocchio takes it)"
         )
-    if wall is not None and wall.features:
+    if type(wall) in (SphereSurface, CylinderSurface) and not wall.radius > TOOL_RADIUS:
+        return "environment.surface.radius", (
+            f"{wall.radius:g} m must exceed the tool sphere's radius {TOOL_RADIUS:g} m "
+            "(MuJoCo's surface geom has radius R minus it)"
+        )
+    if type(wall) is Wall and wall.features:
         return "environment.wall.features", (
             "MuJoCo's plant takes a flat plane only (simulation.plant: pinocchio takes features)"
         )
@@ -171,7 +178,7 @@ class MujocoPlant:
 
     Args:
         robot: The simulated (true) robot.
-        wall: A plane wall, or None for free motion.
+        wall: A plane wall, a sphere or cylinder surface, or None for free motion.
         substeps: MuJoCo steps per control period, each of T_s/substeps [s].
         joint_friction: Viscous joint damping (Coulomb parts are refused).
         options: :class:`MujocoOptions`.
@@ -219,6 +226,7 @@ class MujocoPlant:
         self._site = self.model.site("tool").id
         self._tool_body = int(self.model.site_bodyid[self._site])
         self._plane = self.model.geom("wall").id if wall is not None else None
+        self._moving_plane = wall is not None and hasattr(wall, "retreat")  # a plane Wall
         #: Â: MuJoCo's estimate of the tool's translational inverse inertia [1/kg].
         self.inverse_weight = float(self.model.body_invweight0[self._tool_body, 0])
         if wall is not None:
@@ -249,8 +257,10 @@ class MujocoPlant:
         """The pair's solref/solimp and the plane's place at time t [s]: K_e(t) (eq. 24) and the
         retreat r(t), once a period."""
         o, model, wall = self.options, self.model, self.wall
-        shift, _ = wall.retreat(t)  # [m]
-        model.geom_pos[self._plane] = (wall.offset - shift - TOOL_RADIUS) * np.asarray(wall.normal)
+        if self._moving_plane:
+            shift, _ = wall.retreat(t)  # [m]
+            n = np.asarray(wall.normal)
+            model.geom_pos[self._plane] = (wall.offset - shift - TOOL_RADIUS) * n
         if o.contact == "matched":
             d = MATCHED_IMPEDANCE
             scale = (1.0 - d) * self.inverse_weight  # [1/kg]
@@ -315,10 +325,16 @@ class MujocoPlant:
         for i in range(data.ncon):
             mj.mj_contactForce(model, data, i, wrench)
             frame = np.asarray(data.contact[i].frame, float).reshape(3, 3)
-            on_robot += frame.T @ wrench[:3]  # contact frame → world [N], (3,)
-        n = np.asarray(self.wall.normal, float)
+            # the force on geom2 from geom1, contact frame → world [N], (3,); MuJoCo orders a
+            # pair by geom type, so a cylinder's contact has the tool first
+            if data.contact[i].geom1 == self._plane:
+                on_robot += frame.T @ wrench[:3]
+            else:
+                on_robot -= frame.T @ wrench[:3]
+        wall = self.wall
+        n = np.asarray(wall.normal if self._moving_plane else wall.normal_at(p), float)
         fn = max(float(n @ on_robot), 0.0)
-        return Contact(p, v, fn, -on_robot, float(self.wall.penetration(p, t)), n)
+        return Contact(p, v, fn, -on_robot, float(wall.penetration(p, t)), n)
 
     def step(self, t: float, y: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
         """State after ``dt`` [s] with τ [N·m] held: ``substeps`` MuJoCo steps of dt/substeps."""
