@@ -3173,6 +3173,11 @@ CASES_31 = [
         "simulation.mujoco.timestep",
     ),
     (
+        "mujoco-meshes-word",
+        lambda d, w, g: ["run", DAC, "--set", "simulation.mujoco.meshes=some"],
+        "simulation.mujoco.meshes",
+    ),
+    (
         "mujoco-user-surface",
         lambda d, w, g: [
             "run", _mujoco_user_surface(d), "--set", "simulation.plant=mujoco",

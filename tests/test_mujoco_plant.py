@@ -292,3 +292,48 @@ def test_mujocos_contact_normal_on_the_sphere_is_the_surfaces():
     plant._mj.mj_jac(m, d, jac, None, d.contact[0].pos, plant._tool_body)
     on_robot = -contact.force_on_environment
     assert np.allclose(d.qfrc_constraint, jac.T @ on_robot, atol=1e-9, rtol=0)
+
+
+def test_visual_meshes_are_drawn_only_and_change_no_dynamics():
+    """A stock robot with STL visuals (example-robot-data's SO-101): MuJoCo's model compiles
+    with its 17 meshes as visual-only geoms (contype = conaffinity = 0: the tool sphere stays
+    the only contact geom), every body's mass and inertia are those of the mesh-free model
+    exactly, and in free space 300 RK4 periods under seeded random torques equal the
+    Pinocchio plant's to 1e-9."""
+    from impedance_lab.robot.model import RobotModel
+    from impedance_lab.simulation.mujoco_plant import MujocoOptions
+
+    robot = RobotModel.from_example_robot_data("so101", "gripper_frame_link", ("x", "y", "z"))
+    drawn = MujocoPlant(robot, None)
+    bare = MujocoPlant(robot, None, options=MujocoOptions(meshes=False))
+    m = drawn.model
+    assert m.nmesh == 17 and bare.model.nmesh == 0 and drawn.skipped_meshes == []
+    visual = m.geom_type == mujoco.mjtGeom.mjGEOM_MESH
+    assert visual.sum() == 17 and not np.any(m.geom_contype[visual] | m.geom_conaffinity[visual])
+    assert np.array_equal(m.body_mass, bare.model.body_mass)
+    assert np.array_equal(m.body_inertia, bare.model.body_inertia)
+    assert np.array_equal(m.body_ipos, bare.model.body_ipos)
+    ours = Plant(robot, None, 1)
+    rng = np.random.default_rng(5)
+    y_ours = y_theirs = np.zeros(robot.nq + robot.nv)
+    worst = 0.0
+    for k in range(300):
+        tau = rng.normal(scale=0.05, size=robot.nv)  # [N·m] (a small arm: links of 0.1 kg)
+        y_ours = ours.step(k * 1e-3, y_ours, tau, 1e-3)
+        y_theirs = drawn.step(k * 1e-3, y_theirs, tau, 1e-3)
+        worst = max(worst, float(np.max(np.abs(y_ours - y_theirs))))
+    assert np.max(np.abs(y_ours[robot.nq :])) > 0.1  # the arm really moved
+    assert worst < 1e-9
+
+
+def test_a_dae_visual_is_skipped_with_a_note_in_the_runs_meta():
+    """The UR5's visuals are COLLADA (.dae), which MuJoCo does not load: the model compiles
+    without them, and the run's meta (``plant``) says how many were skipped and why."""
+    exp = _experiment("ur5/iac.yaml", **{"simulation.plant": "mujoco"})
+    plant = exp.plant
+    assert plant.model.nmesh == 0 and len(plant.skipped_meshes) == 7
+    assert all("MuJoCo loads .stl and .obj only" in note for note in plant.skipped_meshes)
+    from impedance_lab.simulation.experiment import run_meta
+
+    line = run_meta(exp)["plant"]
+    assert "0 visual mesh(es), 7 skipped: base.dae (MuJoCo loads .stl and .obj only)" in line

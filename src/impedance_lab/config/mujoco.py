@@ -26,6 +26,12 @@ class MujocoConfig(_Strict):
     integrator: Literal["RK4", "implicitfast"] = Field(
         "RK4", description="MuJoCo's integrator, with the torque held over the period [-]"
     )
+    meshes: bool = Field(
+        True,
+        description="the URDF's visual meshes (STL, OBJ) as visual-only geoms of MuJoCo's "
+        "model (no contact, no mass; other formats such as DAE are skipped, and the run's "
+        "meta says which); false: none, a faster build for meshes of many vertices [-]",
+    )
     solref: list[float] | None = Field(
         None,
         description="native only: MuJoCo's solref, (timeconst, dampratio) both positive, or "

@@ -179,6 +179,9 @@ def run_meta(exp: Experiment) -> dict:
     if plant.disturbances:  # pushes on the plant: not faults, listed apart
         meta["disturbances"] = [push.describe() for push in plant.disturbances]
     meta["joint_friction"] = applied_joint_friction(plant.robot, plant.joint_friction)
+    describe = getattr(plant, "describe", None)  # MuJoCo's plant: its version and meshes
+    if describe is not None:
+        meta["plant"] = describe()
     info = exp.controller.info()
     if info:
         meta["controller_info"] = info

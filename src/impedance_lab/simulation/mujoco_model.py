@@ -11,7 +11,9 @@ surface as a ``sphere`` or ``cylinder`` geom of its radius less the tool's (δ =
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from pathlib import Path
+from typing import Any, NamedTuple
+from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pinocchio as pin
@@ -22,13 +24,18 @@ __all__ = [
     "CONTINUOUS",
     "CYLINDER_HALF_LENGTH",
     "MATCHED_IMPEDANCE",
+    "MESH_FORMATS",
     "MIN_INERTIA",
     "TOOL_RADIUS",
+    "VisualMesh",
     "mjcf_from_model",
+    "visual_meshes",
 ]
 
 #: Radius of the tool's contact sphere [m]; the wall plane is moved back by it.
 TOOL_RADIUS = 1.0e-3
+#: The mesh files MuJoCo loads (by extension); a visual mesh of another format is skipped.
+MESH_FORMATS = (".stl", ".obj")
 #: Half the length of a cylinder surface's geom [m] (the surface is infinite).
 CYLINDER_HALF_LENGTH = 1.0e3
 #: The smallest principal moment of inertia given to MuJoCo [kg·m²].
@@ -43,6 +50,95 @@ CONTINUOUS = {
     "JointModelRUBY": (0, 1, 0),
     "JointModelRUBZ": (0, 0, 1),
 }
+
+
+class VisualMesh(NamedTuple):
+    """A URDF ``<visual>`` mesh placed on the plant's model.
+
+    Attributes:
+        joint: The joint whose body carries it (0: the fixed base).
+        placement: Its pose in that joint's frame (the link frame's, then the visual's
+            ``<origin>``).
+        file: The mesh file's absolute path.
+        scale: The URDF's ``scale`` [-], (3,).
+    """
+
+    joint: int
+    placement: pin.SE3
+    file: str
+    scale: tuple[float, float, float]
+
+
+def visual_meshes(robot: Any) -> tuple[list[VisualMesh], list[str]]:
+    """The URDF's visual meshes MuJoCo can load, and one note per visual it cannot.
+
+    Read from the robot's URDF text (not loaded: Pinocchio's geometry builder would read
+    every mesh file, seconds on the stock robots). A mesh of a format other than
+    :data:`MESH_FORMATS` (e.g. COLLADA ``.dae``) is skipped with a note, as is one whose link
+    is not a frame of the plant's model or whose file is not found; primitive visuals (box,
+    cylinder, sphere) are not drawn.
+    """
+    import xml.etree.ElementTree as ET
+
+    from ..robot.loading import resolve_package_uri
+
+    if getattr(robot, "urdf_xml", None) is None:
+        return [], []
+    model = robot.model
+    source = Path(robot.source)
+    base = source.parent if source.is_file() else Path.cwd()
+    meshes: list[VisualMesh] = []
+    skipped: list[str] = []
+    for link in ET.fromstring(robot.urdf_xml).iter("link"):
+        for visual in link.findall("visual"):
+            mesh = visual.find("geometry/mesh")
+            if mesh is None:
+                continue
+            uri = mesh.get("filename", "")
+            name = uri.rsplit("/", 1)[-1]
+            if Path(name).suffix.lower() not in MESH_FORMATS:
+                skipped.append(f"{name} (MuJoCo loads {' and '.join(MESH_FORMATS)} only)")
+                continue
+            try:
+                path = resolve_package_uri(uri, robot.package_dirs)
+            except ImpedanceLabError:
+                skipped.append(f"{name} (not found)")
+                continue
+            path = path if path.is_absolute() else base / path
+            if not path.is_file():
+                skipped.append(f"{name} (not found)")
+                continue
+            if not model.existFrame(link.get("name", "")):
+                skipped.append(f"{name} (link {link.get('name')!r} is not in the model)")
+                continue
+            frame = model.frames[model.getFrameId(link.get("name"))]
+            origin = visual.find("origin")
+            xyz = np.zeros(3)
+            rpy = np.zeros(3)
+            if origin is not None:
+                xyz = np.array([float(v) for v in origin.get("xyz", "0 0 0").split()])
+                rpy = np.array([float(v) for v in origin.get("rpy", "0 0 0").split()])
+            local = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+            scale = tuple(float(v) for v in (mesh.get("scale") or "1 1 1").split())
+            meshes.append(
+                VisualMesh(int(frame.parentJoint), frame.placement * local, str(path), scale)
+            )
+    return meshes, skipped
+
+
+def _visual_geoms(visuals: Sequence[VisualMesh], joint: int) -> list[str]:
+    """The visual-only geoms (contype = conaffinity = 0: no contact, no mass) on ``joint``."""
+    out = []
+    for k, v in enumerate(visuals):
+        if v.joint != joint:
+            continue
+        x, y, z, w = pin.Quaternion(v.placement.rotation).coeffs()
+        out.append(
+            f'<geom name="visual{k}" type="mesh" mesh="visual{k}" '
+            f'pos="{_fmt(v.placement.translation)}" quat="{_fmt((w, x, y, z))}" '
+            'contype="0" conaffinity="0" group="1" mass="0"/>'
+        )
+    return out
 
 
 def _fmt(values) -> str:
@@ -81,7 +177,7 @@ def _positive(inertia: np.ndarray) -> np.ndarray:
 
 
 def _body_xml(
-    model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children, pushes
+    model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children, pushes, visuals
 ) -> str:
     placement = model.jointPlacements[i]
     x, y, z, w = pin.Quaternion(placement.rotation).coeffs()
@@ -108,7 +204,8 @@ def _body_xml(
                 f'<body name="push{fid}" pos="{_fmt(frame.placement.translation)}">'
                 '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/></body>'
             )
-    parts += [_body_xml(model, c, damping, tool, children, pushes) for c in children[i]]
+    parts += _visual_geoms(visuals, i)
+    parts += [_body_xml(model, c, damping, tool, children, pushes, visuals) for c in children[i]]
     parts.append("</body>")
     return "\n".join(parts)
 
@@ -144,6 +241,7 @@ def mjcf_from_model(
     damping: np.ndarray | None = None,
     friction: float = 0.0,
     pushes: Sequence[int] = (),
+    visuals: Sequence[VisualMesh] = (),
 ) -> str:
     """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall's geom
     (a plane, a sphere or a cylinder, see :func:`_surface_geom`).
@@ -163,6 +261,9 @@ def mjcf_from_model(
         damping: Viscous damping per velocity coordinate [N·m·s/rad], (nv,); None: zero.
         friction: The wall's friction coefficient μ [-] (0: a frictionless contact, condim 1).
         pushes: Frame ids of ``model`` where external wrenches act.
+        visuals: The URDF's visual meshes (:func:`visual_meshes`): visual-only mesh geoms
+            (contype = conaffinity = 0, so the tool sphere stays the only contact, and no
+            mass: with ``inertiafromgeom="false"`` the bodies keep Pinocchio's inertias).
     """
     damping = np.zeros(model.nv) if damping is None else np.asarray(damping, float)
     children: dict[int, list[int]] = {i: [] for i in range(model.njoints)}
@@ -170,7 +271,15 @@ def mjcf_from_model(
         children[model.parents[i]].append(i)
     tool = model.frames[tool_frame_id]
     pushes = sorted(set(int(f) for f in pushes))
-    bodies = "\n".join(_body_xml(model, c, damping, tool, children, pushes) for c in children[0])
+    bodies = "\n".join(
+        _body_xml(model, c, damping, tool, children, pushes, visuals) for c in children[0]
+    )
+    base = "\n".join(_visual_geoms(visuals, 0))
+    assets = "".join(
+        f'<mesh name="visual{k}" file={quoteattr(v.file)} scale="{_fmt(v.scale)}"/>'
+        for k, v in enumerate(visuals)
+    )
+    assets = f"<asset>{assets}</asset>" if assets else ""
     g = model.gravity.linear
     plane = pair = ""
     if wall is not None:
@@ -184,8 +293,10 @@ def mjcf_from_model(
   <compiler angle="radian" inertiafromgeom="false" balanceinertia="false" boundmass="0"
             boundinertia="0"/>
   <option timestep="0.001" integrator="RK4" gravity="{_fmt(g)}" cone="elliptic"/>
+  {assets}
   <worldbody>
 {plane}
+{base}
 {bodies}
   </worldbody>
   {pair}

@@ -54,7 +54,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import ImpedanceLabError
-from .mujoco_model import MATCHED_IMPEDANCE, TOOL_RADIUS, mjcf_from_model
+from .mujoco_model import MATCHED_IMPEDANCE, TOOL_RADIUS, mjcf_from_model, visual_meshes
 from .plant import Contact, JointFriction
 
 if TYPE_CHECKING:
@@ -90,12 +90,14 @@ class MujocoOptions(NamedTuple):
         solref: The user's solref (2,) for ``native`` [s, -] or (−N/m-like, −N·s/m-like) in
             MuJoCo's direct form; None: MuJoCo's default (0.02, 1).
         solimp: The user's solimp (5,) for ``native`` [-, -, m, -, -]; None: MuJoCo's default.
+        meshes: Put the URDF's STL/OBJ visual meshes into the model (visual only).
     """
 
     contact: str = "matched"
     integrator: str = "RK4"
     solref: tuple[float, ...] | None = None
     solimp: tuple[float, ...] | None = None
+    meshes: bool = True
 
 
 def _import_mujoco() -> Any:
@@ -160,7 +162,7 @@ def make_plant(sim: Any, robot, wall, joint_friction, disturbances, source=None)
     o = sim.mujoco
     solref = None if o.solref is None else tuple(o.solref)
     solimp = None if o.solimp is None else tuple(o.solimp)
-    options = MujocoOptions(o.contact, o.integrator, solref, solimp)
+    options = MujocoOptions(o.contact, o.integrator, solref, solimp, o.meshes)
     try:
         return MujocoPlant(robot, wall, sim.substeps, joint_friction, options, disturbances)
     except ImpedanceLabError as exc:
@@ -211,14 +213,30 @@ class MujocoPlant:
         damping = None if joint_friction is None else joint_friction.viscous
         mu = 0.0 if wall is None else float(wall.friction)
         frames = [push.frame_id for push in self.disturbances]
-        self.xml = mjcf_from_model(robot.model, robot.tool_frame_id, wall, damping, mu, frames)
+        visuals, self.skipped_meshes = visual_meshes(robot) if options.meshes else ([], [])
+        args = (robot.model, robot.tool_frame_id, wall, damping, mu, frames)
+        self.xml = mjcf_from_model(*args, visuals)
         try:
             self.model = mujoco.MjModel.from_xml_string(self.xml)
         except ValueError as exc:
             message = " ".join(str(exc).split())
-            raise ImpedanceLabError(
-                f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
-            ) from None
+            if not visuals:
+                raise ImpedanceLabError(
+                    f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
+                ) from None
+            # a mesh MuJoCo cannot take: the model without meshes (its errors are then real)
+            self.skipped_meshes.append(f"all {len(visuals)} meshes (MuJoCo: {message})")
+            visuals = []
+            self.xml = mjcf_from_model(*args)
+            try:
+                self.model = mujoco.MjModel.from_xml_string(self.xml)
+            except ValueError as exc2:
+                message = " ".join(str(exc2).split())
+                raise ImpedanceLabError(
+                    f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
+                ) from None
+        #: The visual meshes in the model (drawn only: no contact, no mass).
+        self.meshes = len(visuals)
         self.model.opt.integrator = getattr(
             mujoco.mjtIntegrator, f"mjINT_{options.integrator.upper()}"
         )
@@ -271,6 +289,23 @@ class MujocoPlant:
                 model.pair_solref[0] = o.solref
             if o.solimp is not None:
                 model.pair_solimp[0] = o.solimp
+
+    def describe(self) -> str:
+        """One line for the run's meta (``plant``): MuJoCo's version, contact and integrator,
+        and the visual meshes in the model and those skipped, with why."""
+        o = self.options
+        drawn = f"{self.meshes} visual mesh(es)" if o.meshes else "visual meshes off"
+        line = (
+            f"MuJoCo {self._mj.__version__}, contact {o.contact}, integrator {o.integrator}, "
+            f"{self.substeps} step(s) a period; {drawn}"
+        )
+        if self.skipped_meshes:
+            shown = "; ".join(self.skipped_meshes[:3])
+            more = (
+                f"; and {len(self.skipped_meshes) - 3} more" if len(self.skipped_meshes) > 3 else ""
+            )
+            line += f", {len(self.skipped_meshes)} skipped: {shown}{more}"
+        return line
 
     def _push(self, t: float) -> None:
         """xfrc_applied at time t [s]: each disturbed frame's body gets the sum of its
