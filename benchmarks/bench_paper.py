@@ -12,9 +12,12 @@ Prints, measured in the same process (the machine is shared and noisy: read the 
    force and a joint PD stand-in controller computed in Python every step), µs per step. Needs
    ``pip install 'impedance_lab[bench]'``; skipped without mujoco;
 4. the Python engine's stages (plant RK4 step, sampling, outer loop, each controller);
-5. a Python controller (README's TaskPD) on the Python engine and hosted in the compiled loop.
+5. a Python controller (README's TaskPD) on the Python engine and hosted in the compiled loop;
+6. ``simulation.plant: mujoco`` beside the Pinocchio plant on the Python loop (paper DAC and
+   IAC, 1 ms): the whole run, the plant alone (its calls of a run replayed) and MuJoCo's floor
+   (the same states through ``mj_forward`` and ``mj_step`` alone), µs per step.
 
-Run:  python benchmarks/bench_paper.py [--repeats 5] [--no-reproduce]
+Run:  python benchmarks/bench_paper.py [--repeats 5] [--no-reproduce] [--only 6]
 """
 
 from __future__ import annotations
@@ -177,15 +180,71 @@ def mujoco_loop(reps: int) -> None:
     print(f"   mujoco {mujoco.__version__}: {us:.2f} µs per step ({1000.0 / us:.0f}x real time)")
 
 
+def _recorded_plant_calls(exp) -> list[tuple]:
+    """The plant calls of one run of ``exp``, in order: ("contact", t, q, q̇) and
+    ("step", t, y, τ, dt), copies of the arguments (replayed to time the plant alone)."""
+    plant = exp.plant
+    calls: list[tuple] = []
+    step, contact = plant.step, plant.contact
+
+    def record_step(t, y, tau, dt):
+        calls.append(("step", t, np.array(y), np.array(tau), dt))
+        return step(t, y, tau, dt)
+
+    def record_contact(t, q, dq):
+        calls.append(("contact", t, np.array(q), np.array(dq)))
+        return contact(t, q, dq)
+
+    plant.step, plant.contact = record_step, record_contact
+    try:
+        exp.run()
+    finally:
+        del plant.step, plant.contact  # the class's methods again
+    return calls
+
+
+def _replay(plant, calls) -> None:
+    step, contact = plant.step, plant.contact
+    for call in calls:
+        if call[0] == "step":
+            step(call[1], call[2], call[3], call[4])
+        else:
+            contact(call[1], call[2], call[3])
+
+
+def _replay_mujoco_floor(plant, calls) -> None:
+    """The same calls with MuJoCo's C functions only: the state loaded and mj_forward for a
+    reading, the torque loaded and mj_step for a step (what no Python plant can go below)."""
+    import mujoco
+
+    model, data, nq = plant.model, plant.data, plant.robot.nq
+    for call in calls:
+        if call[0] == "step":
+            data.qpos[:] = call[2][:nq]
+            data.qvel[:] = call[2][nq:]
+            data.qfrc_applied[:] = call[3]
+            mujoco.mj_step(model, data)
+        else:
+            data.qpos[:] = call[2]
+            data.qvel[:] = call[3]
+            mujoco.mj_forward(model, data)
+
+
 def mujoco_plant(reps: int) -> None:
-    print("6. simulation.plant: mujoco (Python loop) beside the Pinocchio plant, µs per step")
+    print("6. simulation.plant: mujoco beside the Pinocchio plant, median µs per control step")
+    print("   (whole run on the Python loop; the plant alone: its calls of that run replayed;")
+    print("   MuJoCo's floor: the same states through mj_forward and mj_step only)")
     try:
         import mujoco  # noqa: F401
     except ImportError:
         print("   skipped: pip install 'impedance_lab[mujoco]'")
         return
+    header = (
+        f"   {'run':<16} {'plant':<10} {'whole run':>10} {'plant alone':>12} {'MuJoCo floor':>13}"
+    )
+    print(header)
     for name in RUNS[:2]:
-        times: dict[str, list[float]] = {"pinocchio": [], "mujoco": []}
+        plants = ("pinocchio", "mujoco")
         built = {
             plant: build_experiment(
                 load_config(
@@ -193,15 +252,33 @@ def mujoco_plant(reps: int) -> None:
                     ["simulation.engine=python", f"simulation.plant={plant}"],
                 )
             )
-            for plant in times
+            for plant in plants
         }
+        calls = {plant: _recorded_plant_calls(exp) for plant, exp in built.items()}
+        run: dict[str, list[float]] = {plant: [] for plant in plants}
+        alone: dict[str, list[float]] = {plant: [] for plant in plants}
+        floor: list[float] = []
         for _ in range(reps):  # interleaved
             for plant, exp in built.items():
+                per = 1e6 / (exp.steps + 1)
                 t0 = CLOCK()
                 exp.run()
-                times[plant].append((CLOCK() - t0) / (exp.steps + 1) * 1e6)
-        a, b = statistics.median(times["pinocchio"]), statistics.median(times["mujoco"])
-        print(f"   {name:<20} pinocchio {a:7.1f}   mujoco {b:7.1f}   ratio {b / a:5.2f}")
+                run[plant].append((CLOCK() - t0) * per)
+                t0 = CLOCK()
+                _replay(exp.plant, calls[plant])
+                alone[plant].append((CLOCK() - t0) * per)
+                if plant == "mujoco":
+                    t0 = CLOCK()
+                    _replay_mujoco_floor(exp.plant, calls[plant])
+                    floor.append((CLOCK() - t0) * per)
+        for plant in plants:
+            low = f"{statistics.median(floor):13.1f}" if plant == "mujoco" else f"{'':>13}"
+            print(
+                f"   {name:<16} {plant:<10} {statistics.median(run[plant]):10.1f} "
+                f"{statistics.median(alone[plant]):12.1f} {low}"
+            )
+        ratio = statistics.median(alone["mujoco"]) / statistics.median(alone["pinocchio"])
+        print(f"   {name:<16} plant alone, mujoco / pinocchio: {ratio:.2f}")
 
 
 def python_stages(reps: int) -> None:
@@ -254,18 +331,23 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--no-reproduce", action="store_true", help="skip the fresh-process timing")
     ap.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="timer (default wall)")
+    ap.add_argument("--only", type=int, choices=range(1, 7), help="run one item (1-6) alone")
     args = ap.parse_args()
     global CLOCK
     if args.clock == "cpu":
         CLOCK = time.process_time
     print(f"impedance_lab benchmark, medians of {args.repeats} repeats, {args.clock} clock")
-    engines(args.repeats)
-    hosted(args.repeats)
-    if not args.no_reproduce:
-        reproduce(max(3, args.repeats // 2))
-    mujoco_loop(args.repeats)
-    mujoco_plant(args.repeats)
-    python_stages(args.repeats)
+    items = {
+        1: lambda: engines(args.repeats),
+        5: lambda: hosted(args.repeats),
+        2: lambda: None if args.no_reproduce else reproduce(max(3, args.repeats // 2)),
+        3: lambda: mujoco_loop(args.repeats),
+        6: lambda: mujoco_plant(args.repeats),
+        4: lambda: python_stages(args.repeats),
+    }
+    for number, item in items.items():  # the order the items always ran in
+        if args.only is None or args.only == number:
+            item()
 
 
 if __name__ == "__main__":

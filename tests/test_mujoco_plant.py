@@ -191,7 +191,7 @@ def test_a_wrench_maps_onto_the_joints_as_the_frame_jacobian_transpose():
     plant = MujocoPlant(robot, None, 1, None, None, [push])
     q = np.random.default_rng(3).uniform(-2.0, 2.0, robot.nq)
     mj, m, d = plant._mj, plant.model, plant.data
-    plant._load(0.0, np.concatenate([q, np.zeros(robot.nv)]))
+    plant._load(0.0, q, np.zeros(robot.nv))
     mj.mj_forward(m, d)
     without = d.qfrc_smooth.copy()
     plant._push(0.0)
@@ -337,3 +337,29 @@ def test_a_dae_visual_is_skipped_with_a_note_in_the_runs_meta():
 
     line = run_meta(exp)["plant"]
     assert "0 visual mesh(es), 7 skipped: base.dae (MuJoCo loads .stl and .obj only)" in line
+
+
+def test_substeps_taken_in_one_call_equal_them_one_by_one():
+    """With the torque held, one mj_step call of 4 steps (the plant without disturbances)
+    gives the state of 4 mj_step calls (the path a disturbance takes, here a zero wrench),
+    bit for bit over 200 periods pressing on the paper's wall, readings included."""
+    exp = _experiment("paper/iac_1ms.yaml")
+    robot, wall = exp.plant.robot, exp.plant.wall
+    zero = _wrench_on(robot, robot.tool_frame, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    at_once = MujocoPlant(robot, wall, 4)
+    one_by_one = MujocoPlant(robot, wall, 4, None, None, [zero])
+    assert not at_once._pushes and one_by_one._pushes
+    y_a = y_b = np.concatenate([exp.q0, np.zeros(robot.nv)])
+    n = np.asarray(wall.normal, float)
+    model, data = robot.model, robot.model.createData()
+    for k in range(200):
+        q = y_a[: robot.nq]
+        J = pin.computeFrameJacobian(model, data, q, robot.tool_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        tau = pin.computeGeneralizedGravity(model, data, q) + J[:3].T @ (-20.0 * n)
+        c_a = at_once.contact(k * 1e-3, q, y_a[robot.nq :])
+        c_b = one_by_one.contact(k * 1e-3, y_b[: robot.nq], y_b[robot.nq :])
+        assert c_a.normal_force == c_b.normal_force
+        y_a = at_once.step(k * 1e-3, y_a, tau, 1e-3)
+        y_b = one_by_one.step(k * 1e-3, y_b, tau, 1e-3)
+        assert np.array_equal(y_a, y_b)
+    assert c_a.normal_force > 1.0  # it pressed on the wall

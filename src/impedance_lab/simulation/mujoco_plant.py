@@ -247,12 +247,33 @@ class MujocoPlant:
         self._moving_plane = wall is not None and hasattr(wall, "retreat")  # a plane Wall
         #: Â: MuJoCo's estimate of the tool's translational inverse inertia [1/kg].
         self.inverse_weight = float(self.model.body_invweight0[self._tool_body, 0])
+        self._contact_time: float | None = None  # the t of the contact settings in the model
         if wall is not None:
+            self._normal = np.asarray(wall.normal, float) if self._moving_plane else None
+            self._solref = self.model.pair_solref[0]
+            #: (1 − d) Â of the matched contact [1/kg].
+            self._scale = (1.0 - MATCHED_IMPEDANCE) * self.inverse_weight
+            if options.contact == "matched":
+                d = MATCHED_IMPEDANCE
+                self.model.pair_solimp[0] = (d, d, 0.001, 0.5, 2.0)
+            else:
+                if options.solref is not None:
+                    self._solref[:] = options.solref
+                if options.solimp is not None:
+                    self.model.pair_solimp[0] = options.solimp
             self._set_contact(0.0)
         self._coords = self._coordinates(robot.model)
         self._vector_space = all(m == 1 for _, m in self._coords)
         self._tau = np.zeros(robot.nv)
         self._jacp = np.zeros((3, self.model.nv))
+        self._wrench = np.zeros(6)  # mj_contactForce's output, contact frame [N, N·m]
+        self._force = self._wrench[:3]  # its force, a view [N]
+        self._nq = robot.nq
+        # views into MuJoCo's arrays, taken once (each attribute access builds a new view)
+        data = self.data
+        self._qpos, self._qvel, self._qfrc = data.qpos, data.qvel, data.qfrc_applied
+        self._site_xpos = data.site_xpos[self._site]
+        self._timestep = float(self.model.opt.timestep)
         #: (MuJoCo body id, the disturbances on it) per disturbed frame off the fixed base.
         self._pushes: list[tuple[int, list[WrenchDisturbance]]] = []
         for push in self.disturbances:
@@ -272,23 +293,20 @@ class MujocoPlant:
         return [(model.joints[i].idx_q, model.joints[i].nq) for i in range(1, model.njoints)]
 
     def _set_contact(self, t: float) -> None:
-        """The pair's solref/solimp and the plane's place at time t [s]: K_e(t) (eq. 24) and the
-        retreat r(t), once a period."""
-        o, model, wall = self.options, self.model, self.wall
+        """The pair's solref and the plane's place at time t [s]: K_e(t) (eq. 24) and the
+        retreat r(t), once a period (both depend on t alone, so a second call at the same t,
+        :meth:`step` after :meth:`contact`, changes nothing and is skipped)."""
+        if t == self._contact_time:
+            return
+        self._contact_time = t
+        wall = self.wall
         if self._moving_plane:
             shift, _ = wall.retreat(t)  # [m]
-            n = np.asarray(wall.normal)
-            model.geom_pos[self._plane] = (wall.offset - shift - TOOL_RADIUS) * n
-        if o.contact == "matched":
-            d = MATCHED_IMPEDANCE
-            scale = (1.0 - d) * self.inverse_weight  # [1/kg]
-            model.pair_solref[0] = (-wall.stiffness(t) * scale, -wall.damping * scale)
-            model.pair_solimp[0] = (d, d, 0.001, 0.5, 2.0)
-        else:
-            if o.solref is not None:
-                model.pair_solref[0] = o.solref
-            if o.solimp is not None:
-                model.pair_solimp[0] = o.solimp
+            self.model.geom_pos[self._plane] = (wall.offset - shift - TOOL_RADIUS) * self._normal
+        if self.options.contact == "matched":
+            scale = self._scale  # [1/kg]
+            self._solref[0] = -wall.stiffness(t) * scale
+            self._solref[1] = -wall.damping * scale
 
     def describe(self) -> str:
         """One line for the run's meta (``plant``): MuJoCo's version, contact and integrator,
@@ -318,71 +336,92 @@ class MujocoPlant:
                 total = total + push.wrench(t)
             xfrc[body] = total
 
-    def _load(self, t: float, y: np.ndarray) -> None:
-        """Put (t, y = (q, q̇)) into MuJoCo's data (a continuous joint's angle is atan2(s, c))."""
-        nq = self.robot.nq
-        q, data = y[:nq], self.data
+    def _load(self, t: float, q: np.ndarray, dq: np.ndarray) -> None:
+        """Put (t [s], q, q̇) into MuJoCo's data (a continuous joint's angle is atan2(s, c))."""
         if self._vector_space:
-            data.qpos[:] = q
+            self._qpos[:] = q
         else:
-            data.qpos[:] = [q[i] if m == 1 else np.arctan2(q[i + 1], q[i]) for i, m in self._coords]
-        data.qvel[:] = y[nq:]
-        data.time = t
+            self._qpos[:] = [
+                q[i] if m == 1 else np.arctan2(q[i + 1], q[i]) for i, m in self._coords
+            ]
+        self._qvel[:] = dq
+        self.data.time = t
 
     def _state(self) -> np.ndarray:
-        """y = (q, q̇) from MuJoCo's data, in Pinocchio's coordinates."""
-        qpos = np.array(self.data.qpos, float)
+        """y = (q, q̇) from MuJoCo's data, in Pinocchio's coordinates (a new array)."""
+        qpos = self._qpos
         if not self._vector_space:
             parts = [
                 qpos[k : k + 1] if m == 1 else np.array([np.cos(qpos[k]), np.sin(qpos[k])])
                 for k, (_, m) in enumerate(self._coords)
             ]
             qpos = np.concatenate(parts)
-        return np.concatenate((qpos, np.array(self.data.qvel, float)))
+        return np.concatenate((qpos, self._qvel))
 
     def contact(self, t: float, q: np.ndarray, dq: np.ndarray) -> Contact:
         """True tool pose and velocity, and MuJoCo's contact force at (t [s], q, q̇) with the
         torque held (the last one :meth:`step` applied) [N], world axes."""
         mj, model, data = self._mj, self.model, self.data
-        self._load(t, np.concatenate((q, dq)))
-        data.qfrc_applied[:] = self._tau
-        self._push(t)
-        if self.wall is not None:
+        if self._vector_space:  # _load, inlined: this runs every period
+            self._qpos[:] = q
+            self._qvel[:] = dq
+            data.time = t
+        else:
+            self._load(t, q, dq)
+        # qfrc_applied holds the torque already: only step writes it, with self._tau
+        if self._pushes:
+            self._push(t)
+        wall = self.wall
+        if wall is not None and t != self._contact_time:
             self._set_contact(t)
         mj.mj_forward(model, data)
         mj.mj_jacSite(model, data, self._jacp, None, self._site)
-        p = np.array(data.site_xpos[self._site], float)
+        p = self._site_xpos.copy()
         v = self._jacp @ dq
-        if self.wall is None:
+        if wall is None:
             return Contact(p, v, 0.0, np.zeros(3), float("-inf"))
         on_robot = np.zeros(3)
-        wrench = np.zeros(6)
-        for i in range(data.ncon):
-            mj.mj_contactForce(model, data, i, wrench)
-            frame = np.asarray(data.contact[i].frame, float).reshape(3, 3)
-            # the force on geom2 from geom1, contact frame → world [N], (3,); MuJoCo orders a
-            # pair by geom type, so a cylinder's contact has the tool first
-            if data.contact[i].geom1 == self._plane:
-                on_robot += frame.T @ wrench[:3]
-            else:
-                on_robot -= frame.T @ wrench[:3]
-        wall = self.wall
-        n = np.asarray(wall.normal if self._moving_plane else wall.normal_at(p), float)
+        ncon = data.ncon
+        if ncon:
+            wrench, force, contacts = self._wrench, self._force, data.contact
+            frames, first = contacts.frame, contacts.geom1
+            for i in range(ncon):
+                mj.mj_contactForce(model, data, i, wrench)
+                frame = frames[i].reshape(3, 3)
+                # the force on geom2 from geom1, contact frame → world [N], (3,); MuJoCo orders
+                # a pair by geom type, so a cylinder's contact has the tool first
+                if first[i] == self._plane:
+                    on_robot += frame.T @ force
+                else:
+                    on_robot -= frame.T @ force
+        n = self._normal if self._moving_plane else np.asarray(wall.normal_at(p), float)
         fn = max(float(n @ on_robot), 0.0)
         return Contact(p, v, fn, -on_robot, float(wall.penetration(p, t)), n)
 
     def step(self, t: float, y: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
-        """State after ``dt`` [s] with τ [N·m] held: ``substeps`` MuJoCo steps of dt/substeps."""
+        """State after ``dt`` [s] with τ [N·m] held: ``substeps`` MuJoCo steps of dt/substeps
+        (one ``mj_step`` call of ``substeps`` steps when no disturbance needs its time)."""
         mj, model, data = self._mj, self.model, self.data
-        self._tau = np.array(tau, float)
-        self._load(t, y)
-        if self.wall is not None:
+        self._tau[:] = tau
+        nq = self._nq
+        if self._vector_space:  # _load, inlined: this runs every period
+            self._qpos[:] = y[:nq]
+            self._qvel[:] = y[nq:]
+            data.time = t
+        else:
+            self._load(t, y[:nq], y[nq:])
+        if self.wall is not None and t != self._contact_time:
             self._set_contact(t)
         h = dt / self.substeps
-        model.opt.timestep = h
-        data.qfrc_applied[:] = self._tau
-        for i in range(self.substeps):
-            if self._pushes:
+        if h != self._timestep:
+            model.opt.timestep = self._timestep = h
+        self._qfrc[:] = self._tau
+        if self._pushes:
+            for i in range(self.substeps):
                 self._push(t + i * h)  # once per MuJoCo step, at its start time
-            mj.mj_step(model, data)
+                mj.mj_step(model, data)
+        else:
+            mj.mj_step(model, data, self.substeps)
+        if self._vector_space:
+            return np.concatenate((self._qpos, self._qvel))
         return self._state()
