@@ -119,9 +119,13 @@ def visual_meshes(robot: Any) -> tuple[list[VisualMesh], list[str]]:
                 xyz = np.array([float(v) for v in origin.get("xyz", "0 0 0").split()])
                 rpy = np.array([float(v) for v in origin.get("rpy", "0 0 0").split()])
             local = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
-            scale = tuple(float(v) for v in (mesh.get("scale") or "1 1 1").split())
+            try:
+                sx, sy, sz = (float(v) for v in (mesh.get("scale") or "1 1 1").split())
+            except ValueError:
+                skipped.append(f"{name} (scale {mesh.get('scale')!r} is not 3 numbers)")
+                continue
             meshes.append(
-                VisualMesh(int(frame.parentJoint), frame.placement * local, str(path), scale)
+                VisualMesh(int(frame.parentJoint), frame.placement * local, str(path), (sx, sy, sz))
             )
     return meshes, skipped
 
@@ -179,6 +183,12 @@ def _positive(inertia: np.ndarray) -> np.ndarray:
 def _body_xml(
     model: pin.Model, i: int, damping: np.ndarray, tool: pin.Frame, children, pushes, visuals
 ) -> str:
+    """Joint ``i``'s body: its joint, inertia, the tool (site and sphere) if it carries it,
+    its visual geoms, and a massless body ``push<frame id>`` at the origin of each frame of
+    ``pushes`` on it: MuJoCo applies ``xfrc_applied`` at a body's centre of mass, and that
+    body's is the frame's origin, at every RK4 stage's configuration (the generalized force
+    J_linᵀ f + J_angᵀ m of the Pinocchio plant; a massless body changes no dynamics). A frame
+    on the fixed base (joint 0) gets none: a wrench there moves nothing."""
     placement = model.jointPlacements[i]
     x, y, z, w = pin.Quaternion(placement.rotation).coeffs()
     inertia = model.inertias[i]
@@ -219,8 +229,10 @@ def _surface_geom(wall: Any) -> str:
 
     off = 'contype="0" conaffinity="0"'
     if isinstance(wall, SphereSurface):
-        size = wall.radius - TOOL_RADIUS
-        return f'<geom name="wall" type="sphere" size="{size!r}" pos="{_fmt(wall.center)}" {off}/>'
+        radius = wall.radius - TOOL_RADIUS
+        return (
+            f'<geom name="wall" type="sphere" size="{radius!r}" pos="{_fmt(wall.center)}" {off}/>'
+        )
     if isinstance(wall, CylinderSurface):
         size = f"{wall.radius - TOOL_RADIUS!r} {CYLINDER_HALF_LENGTH!r}"
         return (
@@ -234,6 +246,15 @@ def _surface_geom(wall: Any) -> str:
     )
 
 
+def _mesh_assets(visuals: Sequence[VisualMesh]) -> str:
+    """The ``<asset>`` of the visual meshes (``visual<k>``), or nothing."""
+    meshes = "".join(
+        f'<mesh name="visual{k}" file={quoteattr(v.file)} scale="{_fmt(v.scale)}"/>'
+        for k, v in enumerate(visuals)
+    )
+    return f"<asset>{meshes}</asset>" if meshes else ""
+
+
 def mjcf_from_model(
     model: pin.Model,
     tool_frame_id: int,
@@ -244,14 +265,8 @@ def mjcf_from_model(
     visuals: Sequence[VisualMesh] = (),
 ) -> str:
     """The MJCF of a Pinocchio model with its tool sphere and, given a wall, the wall's geom
-    (a plane, a sphere or a cylinder, see :func:`_surface_geom`).
-
-    Each frame of ``pushes`` (a disturbance's frame) gets a massless body ``push<frame id>``
-    fixed at the frame's origin in its joint's body: MuJoCo applies ``xfrc_applied`` at a
-    body's centre of mass, and that body's is the frame's origin, at every RK4 stage's
-    configuration (the generalized force J_linᵀ f + J_angᵀ m of the Pinocchio plant; a
-    massless body changes no dynamics). A frame on the fixed base (joint 0) gets none: a
-    wrench there moves nothing.
+    (a plane, a sphere or a cylinder, see :func:`_surface_geom`), a massless body at each
+    frame of ``pushes`` (see :func:`_body_xml`) and the visual meshes.
 
     Args:
         model: The plant's Pinocchio model (after locked joints and payload).
@@ -275,11 +290,7 @@ def mjcf_from_model(
         _body_xml(model, c, damping, tool, children, pushes, visuals) for c in children[0]
     )
     base = "\n".join(_visual_geoms(visuals, 0))
-    assets = "".join(
-        f'<mesh name="visual{k}" file={quoteattr(v.file)} scale="{_fmt(v.scale)}"/>'
-        for k, v in enumerate(visuals)
-    )
-    assets = f"<asset>{assets}</asset>" if assets else ""
+    assets = _mesh_assets(visuals)
     g = model.gravity.linear
     plane = pair = ""
     if wall is not None:

@@ -48,13 +48,15 @@ frame into the world frame) at the state sampled, with the torque then held.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import ImpedanceLabError
 from .mujoco_model import MATCHED_IMPEDANCE, TOOL_RADIUS, mjcf_from_model, visual_meshes
+from .mujoco_setup import MujocoOptions, MujocoUnavailable, make_plant, unsupported
+from .mujoco_setup import import_mujoco as _import_mujoco
 from .plant import Contact, JointFriction
 
 if TYPE_CHECKING:
@@ -70,105 +72,6 @@ __all__ = [
     "mjcf_from_model",
     "unsupported",
 ]
-
-
-class MujocoUnavailable(ImpedanceLabError):
-    """``simulation.plant: mujoco`` without the ``mujoco`` package installed."""
-
-    def __init__(self) -> None:
-        super().__init__(
-            "simulation.plant: mujoco needs the mujoco package: pip install 'impedance_lab[mujoco]'"
-        )
-
-
-class MujocoOptions(NamedTuple):
-    """How MuJoCo's plant integrates and contacts (``simulation.mujoco``).
-
-    Attributes:
-        contact: ``matched`` (solref from K_e, B_e; see the module) or ``native``.
-        integrator: ``RK4`` (the Pinocchio plant's) or ``implicitfast``.
-        solref: The user's solref (2,) for ``native`` [s, -] or (−N/m-like, −N·s/m-like) in
-            MuJoCo's direct form; None: MuJoCo's default (0.02, 1).
-        solimp: The user's solimp (5,) for ``native`` [-, -, m, -, -]; None: MuJoCo's default.
-        meshes: Put the URDF's STL/OBJ visual meshes into the model (visual only).
-    """
-
-    contact: str = "matched"
-    integrator: str = "RK4"
-    solref: tuple[float, ...] | None = None
-    solimp: tuple[float, ...] | None = None
-    meshes: bool = True
-
-
-def _import_mujoco() -> Any:
-    try:
-        import mujoco
-    except ImportError:
-        raise MujocoUnavailable() from None
-    return mujoco
-
-
-def unsupported(wall: Any, joint_friction: JointFriction | None) -> tuple[str, str] | None:
-    """(dotted key, why) for what MuJoCo's plant cannot simulate in this environment, or None."""
-    from ..environment import Wall
-    from ..environment.surfaces import CylinderSurface, SphereSurface
-
-    if wall is not None and type(wall) not in (Wall, SphereSurface, CylinderSurface):
-        return "environment.surface", (
-            f"a {type(wall).__name__} surface: MuJoCo's plant takes a plane, a sphere or a "
-            "cylinder, not a user's geometry or contact law (simulation.plant: pinocchio takes it)"
-        )
-    if type(wall) in (SphereSurface, CylinderSurface) and not wall.radius > TOOL_RADIUS:
-        return "environment.surface.radius", (
-            f"{wall.radius:g} m must exceed the tool sphere's radius {TOOL_RADIUS:g} m "
-            "(MuJoCo's surface geom has radius R minus it)"
-        )
-    if type(wall) is Wall and wall.features:
-        return "environment.wall.features", (
-            "MuJoCo's plant takes a flat plane only (simulation.plant: pinocchio takes features)"
-        )
-    if joint_friction is not None and np.any(np.asarray(joint_friction.coulomb) != 0.0):
-        return "robot.joint_friction.coulomb", (
-            "MuJoCo's plant models viscous joint damping only (set coulomb to 0, or use "
-            "simulation.plant: pinocchio)"
-        )
-    return None
-
-
-def make_plant(sim: Any, robot, wall, joint_friction, disturbances, source=None):
-    """The plant ``simulation.plant`` names: Pinocchio's :class:`Plant` or a
-    :class:`MujocoPlant`; a :class:`~impedance_lab.exceptions.ConfigError` naming the key for
-    what MuJoCo's plant cannot take, or when mujoco is not installed."""
-    from ..exceptions import ConfigError
-    from .plant import Plant
-
-    if sim.plant == "pinocchio":
-        return Plant(robot, wall, sim.substeps, joint_friction, disturbances)
-    problem = unsupported(wall, joint_friction)
-    if problem is not None:
-        raise ConfigError([(problem[0], f"with simulation.plant: mujoco, {problem[1]}")], source)
-    try:
-        _import_mujoco()
-    except MujocoUnavailable:
-        raise ConfigError(
-            [
-                (
-                    "simulation.plant",
-                    "mujoco needs the mujoco package: pip install 'impedance_lab[mujoco]'",
-                )
-            ],
-            source,
-        ) from None
-    o = sim.mujoco
-    solref = None if o.solref is None else tuple(o.solref)
-    solimp = None if o.solimp is None else tuple(o.solimp)
-    options = MujocoOptions(o.contact, o.integrator, solref, solimp, o.meshes)
-    try:
-        return MujocoPlant(robot, wall, sim.substeps, joint_friction, options, disturbances)
-    except ImpedanceLabError as exc:
-        raise ConfigError(
-            [("simulation.plant", str(exc).removeprefix("simulation.plant: "))], source
-        ) from None
 
 
 class MujocoPlant:
@@ -210,33 +113,7 @@ class MujocoPlant:
         self.joint_friction = joint_friction
         self.disturbances = tuple(disturbances)
         self._mj = mujoco
-        damping = None if joint_friction is None else joint_friction.viscous
-        mu = 0.0 if wall is None else float(wall.friction)
-        frames = [push.frame_id for push in self.disturbances]
-        visuals, self.skipped_meshes = visual_meshes(robot) if options.meshes else ([], [])
-        args = (robot.model, robot.tool_frame_id, wall, damping, mu, frames)
-        self.xml = mjcf_from_model(*args, visuals)
-        try:
-            self.model = mujoco.MjModel.from_xml_string(self.xml)
-        except ValueError as exc:
-            message = " ".join(str(exc).split())
-            if not visuals:
-                raise ImpedanceLabError(
-                    f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
-                ) from None
-            # a mesh MuJoCo cannot take: the model without meshes (its errors are then real)
-            self.skipped_meshes.append(f"all {len(visuals)} meshes (MuJoCo: {message})")
-            visuals = []
-            self.xml = mjcf_from_model(*args)
-            try:
-                self.model = mujoco.MjModel.from_xml_string(self.xml)
-            except ValueError as exc2:
-                message = " ".join(str(exc2).split())
-                raise ImpedanceLabError(
-                    f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
-                ) from None
-        #: The visual meshes in the model (drawn only: no contact, no mass).
-        self.meshes = len(visuals)
+        self.model = self._compile(robot, wall, joint_friction, options)
         self.model.opt.integrator = getattr(
             mujoco.mjtIntegrator, f"mjINT_{options.integrator.upper()}"
         )
@@ -249,19 +126,7 @@ class MujocoPlant:
         self.inverse_weight = float(self.model.body_invweight0[self._tool_body, 0])
         self._contact_time: float | None = None  # the t of the contact settings in the model
         if wall is not None:
-            self._normal = np.asarray(wall.normal, float) if self._moving_plane else None
-            self._solref = self.model.pair_solref[0]
-            #: (1 − d) Â of the matched contact [1/kg].
-            self._scale = (1.0 - MATCHED_IMPEDANCE) * self.inverse_weight
-            if options.contact == "matched":
-                d = MATCHED_IMPEDANCE
-                self.model.pair_solimp[0] = (d, d, 0.001, 0.5, 2.0)
-            else:
-                if options.solref is not None:
-                    self._solref[:] = options.solref
-                if options.solimp is not None:
-                    self.model.pair_solimp[0] = options.solimp
-            self._set_contact(0.0)
+            self._init_contact()
         self._coords = self._coordinates(robot.model)
         self._vector_space = all(m == 1 for _, m in self._coords)
         self._tau = np.zeros(robot.nv)
@@ -274,18 +139,65 @@ class MujocoPlant:
         self._qpos, self._qvel, self._qfrc = data.qpos, data.qvel, data.qfrc_applied
         self._site_xpos = data.site_xpos[self._site]
         self._timestep = float(self.model.opt.timestep)
-        #: (MuJoCo body id, the disturbances on it) per disturbed frame off the fixed base.
-        self._pushes: list[tuple[int, list[WrenchDisturbance]]] = []
+        self._pushes = self._push_bodies()
+
+    def _compile(self, robot, wall, joint_friction, options: MujocoOptions) -> Any:
+        """MuJoCo's model of the arm (and wall), with the visual meshes; if MuJoCo refuses a
+        mesh, without them (noted in :attr:`skipped_meshes`). Sets :attr:`xml`,
+        :attr:`meshes` and :attr:`skipped_meshes`."""
+        damping = None if joint_friction is None else joint_friction.viscous
+        mu = 0.0 if wall is None else float(wall.friction)
+        frames = [push.frame_id for push in self.disturbances]
+        visuals, self.skipped_meshes = visual_meshes(robot) if options.meshes else ([], [])
+        args = (robot.model, robot.tool_frame_id, wall, damping, mu, frames)
+        for attempt in (visuals, []) if visuals else ([],):
+            self.xml = mjcf_from_model(*args, attempt)
+            try:
+                model = self._mj.MjModel.from_xml_string(self.xml)
+            except ValueError as exc:
+                message = " ".join(str(exc).split())
+                if attempt:  # a mesh MuJoCo cannot take: the model without meshes
+                    self.skipped_meshes.append(f"all {len(visuals)} meshes (MuJoCo: {message})")
+                    continue
+                raise ImpedanceLabError(
+                    f"simulation.plant: mujoco: MuJoCo refused the model: {message}"
+                ) from None
+            #: The visual meshes in the model (drawn only: no contact, no mass).
+            self.meshes = len(attempt)
+            return model
+        raise AssertionError("unreachable: the mesh-free attempt returns or raises")
+
+    def _init_contact(self) -> None:
+        """The contact pair's constant settings (solimp, a native solref) and K_e(0)."""
+        options, model = self.options, self.model
+        self._normal = np.asarray(self.wall.normal, float) if self._moving_plane else None
+        self._solref = model.pair_solref[0]
+        #: (1 − d) Â of the matched contact [1/kg].
+        self._scale = (1.0 - MATCHED_IMPEDANCE) * self.inverse_weight
+        if options.contact == "matched":
+            d = MATCHED_IMPEDANCE
+            model.pair_solimp[0] = (d, d, 0.001, 0.5, 2.0)
+        else:
+            if options.solref is not None:
+                self._solref[:] = options.solref
+            if options.solimp is not None:
+                model.pair_solimp[0] = options.solimp
+        self._set_contact(0.0)
+
+    def _push_bodies(self) -> list[tuple[int, list[WrenchDisturbance]]]:
+        """(MuJoCo body id, the disturbances on it) per disturbed frame off the fixed base."""
+        out: list[tuple[int, list[WrenchDisturbance]]] = []
         for push in self.disturbances:
-            if robot.model.frames[push.frame_id].parentJoint == 0:
+            if self.robot.model.frames[push.frame_id].parentJoint == 0:
                 continue  # on the fixed base: J = 0, it moves nothing (as on Pinocchio's plant)
             body = self.model.body(f"push{push.frame_id}").id
-            for b, group in self._pushes:
+            for b, group in out:
                 if b == body:
                     group.append(push)
                     break
             else:
-                self._pushes.append((body, [push]))
+                out.append((body, [push]))
+        return out
 
     @staticmethod
     def _coordinates(model: pin.Model) -> list[tuple[int, int]]:
@@ -394,7 +306,7 @@ class MujocoPlant:
                     on_robot += frame.T @ force
                 else:
                     on_robot -= frame.T @ force
-        n = self._normal if self._moving_plane else np.asarray(wall.normal_at(p), float)
+        n = self._normal if self._normal is not None else np.asarray(wall.normal_at(p), float)
         fn = max(float(n @ on_robot), 0.0)
         return Contact(p, v, fn, -on_robot, float(wall.penetration(p, t)), n)
 
