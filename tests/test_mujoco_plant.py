@@ -326,9 +326,12 @@ def test_visual_meshes_are_drawn_only_and_change_no_dynamics():
     assert worst < 1e-9
 
 
-def test_a_dae_visual_is_skipped_with_a_note_in_the_runs_meta():
+def test_a_dae_visual_is_skipped_with_a_note_in_the_runs_meta(tmp_path):
     """The UR5's visuals are COLLADA (.dae), which MuJoCo does not load: the model compiles
-    without them, and the run's meta (``plant``) says how many were skipped and why."""
+    without them, and the run's meta (``plant``, also in metrics.json) says how many were
+    skipped and why."""
+    import json
+
     exp = _experiment("ur5/iac.yaml", **{"simulation.plant": "mujoco"})
     plant = exp.plant
     assert plant.model.nmesh == 0 and len(plant.skipped_meshes) == 7
@@ -337,6 +340,9 @@ def test_a_dae_visual_is_skipped_with_a_note_in_the_runs_meta():
 
     line = run_meta(exp)["plant"]
     assert "0 visual mesh(es), 7 skipped: base.dae (MuJoCo loads .stl and .obj only)" in line
+    sets = ["simulation.plant=mujoco", "task.duration=0.01"]
+    run_config(CONFIGS / "ur5" / "iac.yaml", sets, tmp_path / "run", write=True, plot=False)
+    assert json.loads((tmp_path / "run" / "metrics.json").read_text())["plant"] == line
 
 
 def test_substeps_taken_in_one_call_equal_them_one_by_one():

@@ -201,6 +201,8 @@ def write_run(
         if "joint_friction" in result.meta:
             data["joint_friction"] = result.meta["joint_friction"]
         data["engine"] = result.meta.get("engine", "python")
+        if "plant" in result.meta:  # MuJoCo's plant: its version, contact and meshes
+            data["plant"] = result.meta["plant"]
         data.update(provenance)
         write_json(stage / "metrics.json", data)
         if plot and result.steps > 1:
