@@ -11,6 +11,10 @@ Optuna is imported only when a tune runs (``pip install 'impedance_lab[tune]'``)
 """
 
 from .engine import TuneResult, run_tune
-from .spec import TuneError, TuneSetup, TuneSpec, load_tune, prepare
+from .errors import TuneError
+from .loading import load_tune
+from .schema import TuneSpec
+from .setup import TuneSetup
+from .validate import prepare
 
 __all__ = ["TuneError", "TuneResult", "TuneSetup", "TuneSpec", "load_tune", "prepare", "run_tune"]

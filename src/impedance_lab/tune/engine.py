@@ -35,26 +35,24 @@ from typing import Any
 
 import yaml
 
-from ..outputs import write_text_atomic
+from ..outputs import default_out_dir, write_text_atomic
 from ..progress import Progress
+from .errors import TuneError
+from .loading import load_tune
+from .options import check_options, check_scheduler
 from .sampling import derive as _derive  # noqa: F401  (re-exported)
 from .sampling import sampler as _sampler
 from .sampling import suggest as _suggest  # noqa: F401  (re-exported)
-from .spec import (
-    TuneError,
-    TuneSetup,
-    TuneSpec,
-    check_options,
-    check_scheduler,
-    load_tune,
-    prepare,
-)
+from .schema import TuneSpec
+from .setup import TuneSetup
+from .study import STUDY_NAME, is_feasible
+from .study import finished as _finished
+from .study import storage as _storage
+from .validate import prepare
 from .window import _plugin_failure, _StudyStopped  # noqa: F401  (re-exported)
 
 __all__ = ["PLUGIN_STOP_TRIALS", "STUDY_NAME", "TuneResult", "is_feasible", "run_tune"]
 
-#: The study's name inside ``study.db``.
-STUDY_NAME = "tune"
 #: A study stops when a user's plug-in failed in every one of its first this many trials.
 PLUGIN_STOP_TRIALS = 5
 
@@ -84,9 +82,13 @@ class TuneResult:
     written: list[Path]
 
 
-def _stem(tune: str | Path | TuneSpec) -> str:
+def _stem(tune: str | Path | TuneSpec | TuneSetup) -> str:
     """The default folder's name: the tune file's stem (``dac`` for ``tuned_comparison/dac``),
     ``tune`` for a TuneSpec (as a sweep's, :func:`impedance_lab.sweep.engine._stem`)."""
+    if isinstance(tune, TuneSetup):
+        if tune.path is None:
+            return "tune"
+        tune = tune.path
     if isinstance(tune, TuneSpec):
         return "tune"
     name = Path(str(tune)).name
@@ -109,43 +111,8 @@ class _Bar(Progress):
         self.advance(1, line, best=best, infeasible=infeasible)
 
 
-def _storage(out: Path):
-    import optuna
-
-    return optuna.storages.RDBStorage(
-        f"sqlite:///{(out / 'study.db').resolve()}",
-        engine_kwargs={"connect_args": {"timeout": 60}},
-    )
-
-
-def _finished(study) -> tuple[list, list]:
-    """(finished trials: feasible or infeasible, the infeasible ones)."""
-    from optuna.trial import TrialState
-
-    counted = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
-    return counted, [t for t in counted if "reason" in t.user_attrs]
-
-
-def is_feasible(trial) -> bool:
-    """A finished trial whose every scenario ended ``ok`` within the constraints."""
-    return "reason" not in trial.user_attrs
-
-
-def _best_text(study, n_obj: int) -> str:
-    from optuna.trial import TrialState
-
-    done = [
-        t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)) if is_feasible(t)
-    ]
-    if not done:
-        return "—"
-    if n_obj == 1:
-        return f"{min(t.values[0] for t in done):.4g}"
-    return f"{len(done)} feasible"
-
-
 def run_tune(
-    tune: str | Path | TuneSpec,
+    tune: str | Path | TuneSpec | TuneSetup,
     out: str | Path | None = None,
     trials: int | None = None,
     workers: int | None = None,
@@ -161,7 +128,8 @@ def run_tune(
     """Tune a config's gains: run trials until ``trials`` have finished in ``out``'s study.
 
     Args:
-        tune: A tune file, a shipped one's name (``tuned_comparison/dac``) or a TuneSpec.
+        tune: A tune file, a shipped one's name (``tuned_comparison/dac``), a TuneSpec, or a
+            TuneSetup (:func:`load_tune`'s, used as it is: validated once, at load).
         out: The tune's folder (created; rerun into it to resume the same tune). Default: a
             new ``runs/<tune>-<time>``, as a sweep's.
         trials: Total trials (default: the tune file's ``trials``).
@@ -191,16 +159,14 @@ def run_tune(
     require_main_guard("run_tune()", scheduler)  # before the folder is made
     warn, say = _speakers(announce, progress)
     setup, target, seed = _load(tune, base_dir, trials, workers, seed, in_flight, adjust)
-    import optuna
-
     check_scheduler(scheduler)
     if out is None:  # reserved only now, when every check has passed
-        from ..outputs import default_out_dir
-
         out = default_out_dir(_stem(tune))
     job = _Job(Path(out), setup, seed, target, workers, scheduler, in_flight, progress, say)
     job.check(restart)
     cluster = _client_for(workers, scheduler) if job.needs_cluster(restart) else None
+    import optuna
+
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     with cluster or contextlib.nullcontext() as client:
         return job.run(client, restart, warn)
@@ -213,11 +179,12 @@ def _load(
     check_options(trials, workers, seed)
     if in_flight is not None and in_flight < 1:
         raise TuneError(f"--in-flight: must be at least 1 (got {in_flight})")
-    setup = (
-        prepare(tune, base_dir or ".", "<TuneSpec>")
-        if isinstance(tune, TuneSpec)
-        else load_tune(tune)
-    )
+    if isinstance(tune, TuneSetup):
+        setup = tune
+    elif isinstance(tune, TuneSpec):
+        setup = prepare(tune, base_dir or ".", "<TuneSpec>")
+    else:
+        setup = load_tune(tune)
     if adjust is not None:
         setup = adjust(setup)
     spec = setup.spec

@@ -1,5 +1,5 @@
-"""A tune's folder: what it may hold, its study's fingerprint, and the checks made before it is
-touched.
+"""A tune's folder: what it may hold, its study's fingerprint (:mod:`.fingerprint`), and the
+checks made before it is touched (``study.db`` itself read by :mod:`.study_db`).
 
 * **Files.** ``DIR`` holds ``study.db`` (the Optuna study, the one source of truth),
   ``tune.yaml`` (the fingerprint, for people), the tables, ``best.yaml``, the figures, the
@@ -19,17 +19,17 @@ touched.
 
 from __future__ import annotations
 
-import json
 import os
-import sqlite3
 import stat
 import time
 from pathlib import Path
-from typing import Any
 
 import yaml
 
-from .spec import TuneError, TuneSetup
+from .errors import TuneBusy, TuneError, TuneFolderDamaged, TuneMismatch
+from .fingerprint import difference, fingerprint
+from .study import FINGERPRINT_KEY, IN_FLIGHT_KEY
+from .study_db import FolderState, read_study
 
 __all__ = [
     "FINGERPRINT_KEY",
@@ -48,10 +48,6 @@ __all__ = [
     "read_study",
 ]
 
-#: The study user attribute holding the fingerprint.
-FINGERPRINT_KEY = "impedance_lab_fingerprint"
-#: The study user attribute holding the number of trials in flight the study was run with.
-IN_FLIGHT_KEY = "impedance_lab_in_flight"
 #: The files a tune writes into its folder.
 TUNE_FILES = (
     "study.db",
@@ -67,136 +63,6 @@ TUNE_FILES = (
 _RESULTS = ("trials.parquet", "trials.csv", "best.yaml")
 _SQLITE_SIDE = ("study.db-journal", "study.db-wal", "study.db-shm")
 _ASIDE = "previous-"
-_STUDY_NAME = "tune"
-
-
-class TuneFolderDamaged(TuneError):
-    """A file of a tune folder that cannot be used as it is (nothing is rebuilt over it).
-
-    Attributes:
-        path: The file.
-        reason: What is wrong with it.
-    """
-
-    def __init__(self, path: str | Path, reason: str, advice: str | None = None) -> None:
-        self.path, self.reason = str(path), reason
-        advice = advice or (
-            "move it away, or rerun with --restart (it moves the old study aside), or choose "
-            "another --out"
-        )
-        super().__init__(f"{path} {reason}; {advice}")
-
-
-class TuneMismatch(TuneError):
-    """A resume whose fingerprint differs from the study's: another experiment.
-
-    Attributes:
-        path: The study's database.
-        key: The first key that differs (dotted).
-    """
-
-    def __init__(self, path: str | Path, key: str, detail: str) -> None:
-        self.path, self.key = str(path), key
-        super().__init__(
-            f"{path} is another experiment: {key} differs ({detail}); resume with the same "
-            "tune file, config and seed, choose another --out, or rerun with --restart (the "
-            "old study is moved aside, never deleted)"
-        )
-
-
-class TuneBusy(TuneError):
-    """Another tune is running into the same folder (it holds the folder's lock file).
-
-    Attributes:
-        path: The tune folder.
-        pid: The process holding the lock, when known.
-    """
-
-    def __init__(self, path: str | Path, pid: int | None) -> None:
-        self.path, self.pid = str(path), pid
-        who = f" (process {pid})" if pid else ""
-        super().__init__(
-            f"{path} is in use by another tune{who}; wait for it to end, or choose another --out"
-        )
-
-
-def _short(value: Any) -> str:
-    text = json.dumps(value, default=str)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _json(data: Any) -> Any:
-    return json.loads(json.dumps(data, default=str))
-
-
-def fingerprint(setup: TuneSetup, seed: int) -> dict:
-    """The study's fingerprint: resolved base config, tune spec, seed and versions."""
-    import optuna
-
-    from .. import __version__
-    from ..config import validate_config
-    from ..resources import data_root
-    from ..sweep.engine import _translate
-
-    cfg = validate_config(setup.base, str(setup.config_path))
-    resolved = _translate(cfg.model_dump(mode="json"), (str(data_root()), "<package data>"))
-    spec = setup.spec.model_dump(mode="json", by_alias=True)
-    spec["sampler"]["seed"] = seed
-    tune = {k: spec[k] for k in ("params", "scenarios", "objective", "constraints", "sampler")}
-    if spec.get("loops"):  # a bandwidth space (absent: the fingerprint of raw gains, as before)
-        tune["loops"] = spec["loops"]
-    return _json(
-        {
-            "config": resolved,
-            "tune": tune,
-            "impedance_lab": __version__,
-            "optuna": optuna.__version__,
-        }
-    )
-
-
-def difference(old: Any, new: Any, where: str = "") -> tuple[str, str] | None:
-    """The first dotted key at which ``old`` and ``new`` differ, and both values (or None)."""
-    if isinstance(old, dict) and isinstance(new, dict):
-        for key in [*old, *(k for k in new if k not in old)]:
-            sub = f"{where}.{key}" if where else str(key)
-            if key not in new:
-                return sub, f"{_short(old[key])} there, absent now"
-            if key not in old:
-                return sub, f"absent there, {_short(new[key])} now"
-            found = difference(old[key], new[key], sub)
-            if found:
-                return found
-        return None
-    if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
-        for i, (a, b) in enumerate(zip(old, new, strict=True)):
-            found = difference(a, b, f"{where}[{i}]")
-            if found:
-                return found
-        return None
-    if old == new:
-        return None
-    return where or "(top level)", f"{_short(old)} there, {_short(new)} now"
-
-
-class FolderState:
-    """What a tune folder holds (read before anything is written).
-
-    Attributes:
-        exists: ``study.db`` exists (a study to resume).
-        complete: Finished trials in it.
-        fingerprint: The stored fingerprint (None for a new study, or an adoptable empty one).
-        in_flight: The stored number of trials in flight (None if not stored).
-        deferred: The database could not be opened read-only (a hot journal a killed tune
-            left): its checks are made again, under the lock, by a read-write connection.
-    """
-
-    def __init__(self) -> None:
-        self.exists = False
-        self.complete = 0
-        self.fingerprint: dict | None = None
-        self.in_flight: int | None = None
-        self.deferred = False
 
 
 def _lstat(path: Path) -> os.stat_result | None:
@@ -273,87 +139,6 @@ def _check_tune_yaml(out: Path) -> None:
         raise TuneFolderDamaged(
             path, f"is damaged (expected a mapping with 'tune:' and 'fingerprint:', got {got})"
         )
-
-
-def _query(db: sqlite3.Connection, sql: str, args=()) -> list:
-    return db.execute(sql, args).fetchall()
-
-
-def read_study(path: Path, uri_mode: str = "ro") -> FolderState:
-    """Open ``study.db`` (read-only by default) and read its fingerprint and trial count.
-
-    Raises:
-        TuneFolderDamaged: Not an SQLite database, damaged, not an Optuna study, or a study
-            of another name.
-    """
-    state = FolderState()
-    state.exists = True
-    try:
-        with path.open("rb") as fh:
-            head = fh.read(100)
-    except OSError as exc:
-        raise TuneFolderDamaged(path, f"cannot be read ({exc.strerror or exc})") from None
-    if not head:
-        raise TuneFolderDamaged(path, "is empty (0 bytes): the study it held is lost")
-    if not head.startswith(b"SQLite format 3\x00"):
-        raise TuneFolderDamaged(path, "is not an SQLite database (damaged or another file)")
-    uri = f"file:{path.resolve()}?mode={uri_mode}"
-    try:
-        db = sqlite3.connect(uri, uri=True, timeout=10)
-    except sqlite3.Error as exc:
-        raise TuneFolderDamaged(path, f"cannot be opened ({exc})") from None
-    try:
-        try:
-            check = _query(db, "PRAGMA quick_check")
-            if check != [("ok",)]:
-                detail = " ".join(str(check[0][0]).split())[:120] if check else "no answer"
-                raise TuneFolderDamaged(path, f"is a damaged SQLite database ({detail})")
-            tables = {r[0] for r in _query(db, "SELECT name FROM sqlite_master WHERE type='table'")}
-            needed = {"studies", "trials", "study_user_attributes", "version_info"}
-            if not needed <= tables:
-                raise TuneFolderDamaged(path, "is an SQLite database but not an Optuna study")
-            studies = _query(db, "SELECT study_id, study_name FROM studies")
-            ids = [sid for sid, name in studies if name == _STUDY_NAME]
-            if not ids:
-                names = ", ".join(repr(n) for _, n in studies) or "none"
-                raise TuneFolderDamaged(
-                    path, f"holds no study named {_STUDY_NAME!r} (its studies: {names})"
-                )
-            attrs = dict(
-                _query(
-                    db,
-                    "SELECT key, value_json FROM study_user_attributes WHERE study_id = ?",
-                    (ids[0],),
-                )
-            )
-            state.complete = _query(
-                db,
-                "SELECT count(*) FROM trials WHERE study_id = ? AND state = 'COMPLETE'",
-                (ids[0],),
-            )[0][0]
-            n_trials = _query(db, "SELECT count(*) FROM trials WHERE study_id = ?", (ids[0],))[0][0]
-        except sqlite3.DatabaseError as exc:
-            text = str(exc)
-            if uri_mode == "ro" and ("readonly" in text or "read-only" in text):
-                state.deferred = True  # a hot journal only a writer can roll back
-                return state
-            raise TuneFolderDamaged(path, f"is a damaged SQLite database ({text})") from None
-    finally:
-        db.close()
-    try:
-        if FINGERPRINT_KEY in attrs:
-            state.fingerprint = json.loads(attrs[FINGERPRINT_KEY])
-        if IN_FLIGHT_KEY in attrs:
-            state.in_flight = int(json.loads(attrs[IN_FLIGHT_KEY]))
-    except (ValueError, TypeError):
-        raise TuneFolderDamaged(path, "holds a fingerprint that is not readable") from None
-    if state.fingerprint is None and n_trials:
-        raise TuneFolderDamaged(
-            path,
-            f"holds {n_trials} trials but no fingerprint (not made by this version of "
-            "impedance-lab tune): it cannot be told apart from another experiment",
-        )
-    return state
 
 
 def inspect_folder(out: Path, new: dict) -> FolderState:

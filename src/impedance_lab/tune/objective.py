@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from .spec import TuneSpec
+from .schema import TuneSpec
 
 __all__ = ["Judgement", "judge"]
 

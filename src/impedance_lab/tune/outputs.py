@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from ..outputs import write_bytes_atomic, write_text_atomic
-from .spec import TuneSetup
+from .setup import TuneSetup
 
 __all__ = ["Best", "best_trial", "write_best", "write_plots"]
 
@@ -132,7 +132,6 @@ def _label(setup: TuneSetup, i: int) -> str:
 
 def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
     """Write history.png, pareto.png (two objectives) and importance.png; returns the paths."""
-    from matplotlib.figure import Figure
     from optuna.trial import TrialState
 
     trials = sorted(study.get_trials(deepcopy=False), key=lambda t: t.number)
@@ -140,7 +139,17 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
     done = [t for t in finished if "reason" not in t.user_attrs]
     failed = [t for t in finished if "reason" in t.user_attrs]
     n_obj = len(study.directions)
-    written = []
+    written = [_save(_history_figure(setup, done, failed, n_obj), out / "history.png")]
+    if n_obj == 2 and done:
+        written.append(_save(_pareto_figure(setup, done), out / "pareto.png"))
+    if n_obj == 1 and len(done) >= 2 and len(setup.dimensions) >= 2:
+        written.append(_save(_importance_figure(study, done), out / "importance.png"))
+    return written
+
+
+def _history_figure(setup: TuneSetup, done: list, failed: list, n_obj: int):
+    """Every feasible trial's value and the best so far, infeasible ones as red ticks on top."""
+    from matplotlib.figure import Figure
 
     fig = Figure(figsize=(6.4 * n_obj, 4.2))
     for i in range(n_obj):
@@ -174,41 +183,47 @@ def write_plots(out: Path, study, setup: TuneSetup) -> list[Path]:
         f"tune of {_config_label(setup)}: {len(done)} feasible of {len(done) + len(failed)}"
     )
     fig.tight_layout()
-    written.append(_save(fig, out / "history.png"))
+    return fig
 
-    if n_obj == 2 and done:
-        front = {t.number for t in _front(done)}
-        fig = Figure(figsize=(6.4, 4.8))
-        ax = fig.add_subplot(1, 1, 1)
-        others = [t for t in done if t.number not in front]
-        ax.plot(
-            [t.values[0] for t in others],
-            [t.values[1] for t in others],
-            ".",
-            color="0.6",
-            label="trial",
-        )
-        pts = sorted((t.values[0], t.values[1]) for t in done if t.number in front)
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color="C3", label="Pareto front")
-        ax.set_xlabel(textwrap.fill(_label(setup, 0), 80), fontsize=8)
-        ax.set_ylabel(textwrap.fill(_label(setup, 1), 56), fontsize=8)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        written.append(_save(fig, out / "pareto.png"))
 
-    if n_obj == 1 and len(done) >= 2 and len(setup.dimensions) >= 2:
-        import optuna
+def _pareto_figure(setup: TuneSetup, done: list):
+    """Every feasible trial of a two-objective study, and the Pareto front."""
+    from matplotlib.figure import Figure
 
-        feasible = optuna.create_study(directions=study.directions)  # in memory
-        feasible.add_trials(done)
-        importances = optuna.importance.get_param_importances(feasible)
-        names = list(importances)[::-1]
-        fig = Figure(figsize=(6.4, 0.5 * len(names) + 1.5))
-        ax = fig.add_subplot(1, 1, 1)
-        ax.barh(names, [importances[n] for n in names], color="C0")
-        ax.set_xlabel("importance (Optuna's default evaluator) [-]")
-        ax.grid(True, axis="x", alpha=0.3)
-        fig.tight_layout()
-        written.append(_save(fig, out / "importance.png"))
-    return written
+    front = {t.number for t in _front(done)}
+    fig = Figure(figsize=(6.4, 4.8))
+    ax = fig.add_subplot(1, 1, 1)
+    others = [t for t in done if t.number not in front]
+    ax.plot(
+        [t.values[0] for t in others],
+        [t.values[1] for t in others],
+        ".",
+        color="0.6",
+        label="trial",
+    )
+    pts = sorted((t.values[0], t.values[1]) for t in done if t.number in front)
+    ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color="C3", label="Pareto front")
+    ax.set_xlabel(textwrap.fill(_label(setup, 0), 80), fontsize=8)
+    ax.set_ylabel(textwrap.fill(_label(setup, 1), 56), fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _importance_figure(study, done: list):
+    """The parameters' importances (Optuna's default evaluator) over the feasible trials."""
+    import optuna
+    from matplotlib.figure import Figure
+
+    feasible = optuna.create_study(directions=study.directions)  # in memory
+    feasible.add_trials(done)
+    importances = optuna.importance.get_param_importances(feasible)
+    names = list(importances)[::-1]
+    fig = Figure(figsize=(6.4, 0.5 * len(names) + 1.5))
+    ax = fig.add_subplot(1, 1, 1)
+    ax.barh(names, [importances[n] for n in names], color="C0")
+    ax.set_xlabel("importance (Optuna's default evaluator) [-]")
+    ax.grid(True, axis="x", alpha=0.3)
+    fig.tight_layout()
+    return fig

@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 import zlib
 
-from .spec import TuneSetup, TuneSpec
+from .schema import TuneSpec
+from .setup import TuneSetup
 
 __all__ = ["derive", "sampler", "suggest"]
 

@@ -42,7 +42,8 @@ from typing import Any
 import yaml
 
 from ..outputs import write_text_atomic
-from .spec import Dimension, TuneSetup
+from .search_block import check_search, check_search_raw
+from .setup import TuneSetup
 
 __all__ = [
     "BOUNDS_KEY",
@@ -60,55 +61,6 @@ __all__ = [
 BOUNDS_KEY = "impedance_lab_bounds"
 #: Study user attribute: the search's record (steps, widenings, caps reached).
 SEARCH_KEY = "impedance_lab_search"
-
-
-def check_search_raw(search: Any, fail) -> None:
-    """``search.widen``'s entries as written: each a pair [lowest, highest] of numbers."""
-    if not isinstance(search, dict):
-        return
-    widen = search.get("widen")
-    if widen is None:
-        return
-    if not isinstance(widen, dict):
-        raise fail("search.widen", "expected a mapping: parameter -> [lowest, highest]")
-    for name, cap in widen.items():
-        ok = (
-            isinstance(cap, list)
-            and len(cap) == 2
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in cap)
-            and all(math.isfinite(v) for v in cap)
-        )
-        if not ok:
-            raise fail(
-                f"search.widen.{name}",
-                f"expected [lowest, highest], two finite numbers (got {cap!r})",
-            )
-
-
-def check_search(spec, dims: list[Dimension], fail) -> None:
-    """The ``search`` block against the parameters: the cap holds a step, every widened name is
-    a parameter, and every cap contains its parameter's range (a cap inside it is refused)."""
-    s = spec.search
-    if s is None:
-        return
-    if s.cap < s.step:
-        raise fail("search.cap", f"must be at least search.step ({s.step}; got {s.cap})")
-    by_name = {d.name: d for d in dims}
-    for name, (lo, hi) in s.widen.items():
-        at = f"search.widen.{name}"
-        d = by_name.get(name)
-        if d is None:
-            raise fail(at, f"not a tuned parameter; one of {', '.join(by_name)}")
-        if not lo <= d.spec.low or not hi >= d.spec.high:
-            raise fail(
-                at,
-                f"cap [{lo:g}, {hi:g}] is inside the range [{d.spec.low:g}, {d.spec.high:g}]: "
-                "a cap must contain the range it widens",
-            )
-        if d.spec.log and not lo > 0:
-            raise fail(at, f"a log parameter's cap needs 0 < lowest (got {lo:g})")
-        if d.spec.integer:
-            raise fail(at, "an integer parameter is not widened")
 
 
 def near_bound(value: float, low: float, high: float, log: bool, near: float) -> str | None:
@@ -215,7 +167,8 @@ def _with_bounds(setup: TuneSetup, bounds: dict[str, list[float]]) -> TuneSetup:
 def _study(out: Path):
     import optuna
 
-    from .engine import STUDY_NAME, _storage
+    from .study import STUDY_NAME
+    from .study import storage as _storage
 
     return optuna.load_study(study_name=STUDY_NAME, storage=_storage(out))
 
@@ -234,7 +187,8 @@ def run_search(
     """Run a tune; with a ``search`` block, in steps with widening until converged or capped.
 
     Args:
-        tune: A tune file or a shipped tune's name (as :func:`run_tune`).
+        tune: A tune file or a shipped tune's name (as :func:`run_tune`), or a tune already
+            validated (a TuneSetup): it is validated once, here, not again at every step.
         out: The tune's folder (rerun into it to resume, bounds and record included).
         trials: The trial cap (default: ``search.cap``; without ``search``, as run_tune).
         step: Trials per step (default: ``search.step``).
@@ -246,36 +200,26 @@ def run_search(
     """
     import sys
 
-    from .engine import run_tune
-    from .spec import load_tune
+    from .engine import _stem, run_tune
+    from .loading import load_tune
 
-    setup = load_tune(tune)
+    setup = tune if isinstance(tune, TuneSetup) else load_tune(tune)
     s = setup.spec.search
     if s is None:
-        return run_tune(tune, out, trials=trials, announce=announce, **kwargs), None
+        return run_tune(setup, out, trials=trials, announce=announce, **kwargs), None
     say = announce or (lambda m: print(m, file=sys.stderr, flush=True))
     if out is None:
         from ..outputs import default_out_dir
-        from .engine import _stem
 
-        out = default_out_dir(_stem(tune))
+        out = default_out_dir(_stem(setup))
     out = Path(out)
     cap = trials if trials is not None else s.cap
     step = step if step is not None else s.step
-    by_name = {d.name: d for d in setup.dimensions}
     logs = {d.name: d.spec.log for d in setup.dimensions}
-    bounds = {name: [by_name[name].spec.low, by_name[name].spec.high] for name in s.widen}
-    record: dict[str, Any] = {"steps": [], "widenings": [], "stopped_by": []}
-    if (out / "study.db").exists() and not kwargs.get("restart"):
-        try:
-            attrs = _study(out).user_attrs
-            bounds = {k: list(v) for k, v in attrs.get(BOUNDS_KEY, bounds).items()}
-            record = attrs.get(SEARCH_KEY, record)
-        except Exception:
-            pass
+    bounds, record = _resumed(setup, out, bool(kwargs.get("restart")))
     n = min(max(step, record["steps"][-1]["trials"] if record["steps"] else 0), cap)
     while True:
-        result = run_tune(tune, out, trials=n, announce=announce,
+        result = run_tune(setup, out, trials=n, announce=announce,
                           adjust=lambda su: _with_bounds(su, bounds), **kwargs)  # fmt: skip
         kwargs.pop("restart", None)
         study = _study(out)
@@ -292,12 +236,34 @@ def run_search(
         if done or len(history) >= cap:
             break
         n = min(len(history) + step, cap)
+    return result, _summarize(out, s, history, cap, step, bool(done), bounds, record, say)
+
+
+def _resumed(setup: TuneSetup, out: Path, restart: bool) -> tuple[dict, dict[str, Any]]:
+    """(the ranges, the search's record): the tune file's, or those a study in ``out`` holds
+    (a resumed search keeps its widened bounds and its record)."""
+    by_name = {d.name: d for d in setup.dimensions}
+    widen = setup.spec.search.widen if setup.spec.search is not None else {}
+    bounds = {name: [by_name[name].spec.low, by_name[name].spec.high] for name in widen}
+    record: dict[str, Any] = {"steps": [], "widenings": [], "stopped_by": []}
+    if (out / "study.db").exists() and not restart:
+        try:
+            attrs = _study(out).user_attrs
+            bounds = {k: list(v) for k, v in attrs.get(BOUNDS_KEY, bounds).items()}
+            record = attrs.get(SEARCH_KEY, record)
+        except Exception:
+            pass
+    return bounds, record
+
+
+def _summarize(out: Path, s, history, cap, step, done, bounds, record, say) -> dict:
+    """``search.yaml``'s summary, written atomically and told in one line."""
     summary = {
         "trials": len(history),
         "cap": cap,
         "step": step,
         "improvement": s.improvement,
-        "converged": bool(done),
+        "converged": done,
         "best": history[-1] if history and math.isfinite(history[-1]) else None,
         "bounds": bounds,
         **record,
@@ -306,4 +272,4 @@ def run_search(
     say(f"tune: search: {len(history)} trials, "
         + ("converged" if done else f"not converged (cap {cap})")
         + (f"; at a cap: {', '.join(record['stopped_by'])}" if record["stopped_by"] else ""))  # fmt: skip
-    return result, summary
+    return summary

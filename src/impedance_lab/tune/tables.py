@@ -18,7 +18,7 @@ from typing import Any
 
 from ..metrics import metric_names
 from ..outputs import write_bytes_atomic, write_text_atomic
-from .spec import TuneSetup
+from .setup import TuneSetup
 
 __all__ = ["trial_rows", "write_tables"]
 

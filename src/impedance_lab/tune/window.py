@@ -29,7 +29,8 @@ from typing import Any
 from ..exceptions import PluginFailure
 from .objective import judge
 from .sampling import suggest
-from .spec import TuneSetup
+from .setup import TuneSetup
+from .study import STUDY_NAME, best_text, finished
 
 __all__ = ["Window"]
 
@@ -79,14 +80,13 @@ class Window:
         self, study, setup: TuneSetup, target, flight, client, storage, threads, stop_trials
     ):
         from ..resources import data_root
-        from .engine import STUDY_NAME, _finished
 
         self.study, self.setup, self.target, self.flight = study, setup, target, flight
         self.client, self.storage, self.threads = client, storage, threads
         self.root, self.source = str(data_root()), str(setup.config_path)
         self.n_scen = len(setup.scenario_sets)
         self.study_id = storage.get_study_id_from_name(STUDY_NAME)
-        counted, infeasible = _finished(study)
+        counted, infeasible = finished(study)
         self.complete, self.infeasible = len(counted), len(infeasible)
         self.stop_after = min(stop_trials, target - self.complete)
         self.plugin_flags: list[dict | None] = []
@@ -162,8 +162,6 @@ class Window:
 
     def _tell(self, bar, n_obj: int, out) -> None:
         """Tell the window's first trial (all its rows are in)."""
-        from .engine import _best_text
-
         head = min(self.rows)
         got = self.rows.pop(head)
         rows = [got[s] for s in range(self.n_scen)]
@@ -175,7 +173,7 @@ class Window:
         else:
             self.study.tell(head, list(verdict.values))
         self.complete += 1
-        bar.update(_best_text(self.study, n_obj), self.infeasible)
+        bar.update(best_text(self.study, n_obj), self.infeasible)
         self._check_plugins(rows, out)
 
     def _check_plugins(self, rows: list[dict], out) -> None:
