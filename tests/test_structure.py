@@ -20,10 +20,8 @@ from tests.structure import (
 #: Tables of data (a module or a function that is mostly a literal table), exempt for good.
 DATA_TABLES: set[str] = set()
 
-#: Modules still over 400 lines while a branch splits them.
-LARGE_MODULES_IN_PROGRESS = {
-    "studies/tuned_comparison_driver.py",  # the tuned comparison's driver: not split yet
-}
+#: Modules still over 400 lines while a branch splits them (none: issue 29's rule holds).
+LARGE_MODULES_IN_PROGRESS: set[str] = set()
 
 #: Functions still over 60 lines while a branch splits them (none: issue 29's rule holds).
 LONG_FUNCTIONS_IN_PROGRESS: set[str] = set()

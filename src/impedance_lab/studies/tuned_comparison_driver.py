@@ -31,9 +31,7 @@ record are kept in each study.db).
 from __future__ import annotations
 
 import argparse
-import io
 import json
-import math
 from pathlib import Path
 
 import yaml
@@ -44,20 +42,31 @@ from impedance_lab.tune import load_tune
 from impedance_lab.tune.objective import judge
 from impedance_lab.tune.worker import run_trial_cell
 
-ORDER = [
-    "dac",
-    "iac",
-    "baseline",
-    "impedance",
-    "admittance",
-    "parallel",
-    "hybrid",
-    "seraji_colbert",
+from .tuned_comparison_figures import plot_history, plot_tradeoff
+from .tuned_comparison_report import ORDER, SCENARIOS, claims, markdown, ranking, stats
+
+__all__ = [  # the verdicts and figures are re-exported: docs/_ext and the tests read them here
+    "ORDER",
+    "RESULTS",
+    "SCENARIOS",
+    "TS_GRID",
+    "ZOO",
+    "claims",
+    "evaluate_raw",
+    "largest_stable_ts",
+    "main",
+    "markdown",
+    "merge",
+    "plot_history",
+    "plot_tradeoff",
+    "protocol_b_tune",
+    "ranking",
+    "run_one",
+    "scenario_raws",
+    "stats",
+    "tuned_config",
 ]
-SCENARIOS = {
-    "A": ["nominal", "K_e x 0.5", "K_e x 4", "payload 2 kg", "T_s = 2 ms"],
-    "B": ["nominal", "K_e x 0.5", "K_e x 4", "payload 2 kg", "T_s = 2 ms", "T_s = 3 ms"],
-}
+
 #: The sample periods tried for the largest stable T_s [s].
 TS_GRID = [round(0.0005 * i, 4) for i in range(2, 21)]
 #: Where --ship puts the results the docs and tests read.
@@ -151,9 +160,9 @@ def run_one(name: str, tune: str | Path, protocol: str, seed: int, args) -> dict
     """One tune (a search), its best's rows, and its gains' largest stable T_s."""
     from impedance_lab.tune.search import run_search
 
-    setup = load_tune(tune)
+    setup = load_tune(tune)  # validated once: the search's steps use it as it is
     out = args.out / protocol / f"{name}-seed{seed}"
-    result, search = run_search(tune, out, trials=args.cap, scheduler=args.scheduler, seed=seed,
+    result, search = run_search(setup, out, trials=args.cap, scheduler=args.scheduler, seed=seed,
                                 progress=False, step=args.step)  # fmt: skip
     best_raw = setup.trial_raw(result.best_params, 0) if result.best_number is not None else None
     rows = _best_rows(out, result.best_number)
@@ -262,20 +271,7 @@ def main() -> None:
     with _client(args.workers, None) as client:  # one cluster for every tune, ended by its ids
         args.scheduler = client.scheduler.address
         results = _run_all(args, names, chosen)
-    args.out.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(results, indent=1)
-    (args.out / "results.json").write_text(text)
-    (args.out / "summary.md").write_text(markdown(results))
-    plot_history(results, args.out / "history.png")
-    plot_tradeoff(results, args.out / "tradeoff.png")
-    if args.ship:
-        RESULTS.parent.mkdir(exist_ok=True)
-        RESULTS.write_text(text + "\n")
-        figs = studies_dir() / "figures"
-        (figs / "tuned_comparison.png").write_bytes((args.out / "history.png").read_bytes())
-        (figs / "tuned_comparison_tradeoff.png").write_bytes(
-            (args.out / "tradeoff.png").read_bytes()
-        )
+    _write_outputs(results, args.out, args.ship)
     print(markdown(results))
 
 
@@ -320,199 +316,6 @@ def _run_all(args, names: dict, chosen: list[str]) -> dict:
                     RESULTS.parent.mkdir(exist_ok=True)
                     RESULTS.write_text(text + "\n")
     return results
-
-
-# ----------------------------------------------------------------------------- the verdicts
-
-
-def _fmt(v, spec: str = ".3g") -> str:
-    return "—" if v is None else format(v, spec)
-
-
-def _ms(ts) -> str:
-    return "—" if ts is None else f"{1000 * ts:g} ms"
-
-
-def stats(p: dict) -> dict:
-    """One controller's one protocol: best J, its seed, the spread over seeds, the best
-    gains' largest stable T_s, convergence and bound counts."""
-    vals = {s: e["value"] for s, e in p["seeds"].items()}
-    ok = [v for v in vals.values() if v is not None]
-    best_seed = str(p.get("best_seed")) if p.get("best_seed") is not None else None
-    best = p["seeds"][best_seed] if best_seed is not None else None
-    return {
-        "values": vals,
-        "best": min(ok) if ok else None,
-        "spread": (max(ok) - min(ok)) / min(ok) if len(ok) > 1 and min(ok) > 0 else None,
-        "best_seed": best_seed,
-        "stable_ts": best["stable_ts"] if best else None,
-        "force": max((r["max_abs_force_error"] for r in best["rows"]), default=None)
-        if best else None,
-        "position": max((r["max_abs_position_error_mm"] for r in best["rows"]), default=None)
-        if best else None,
-        "converged": sum(bool(e["converged"]) for e in p["seeds"].values()),
-        "widenings": sum(len(e["widenings"]) for e in p["seeds"].values()),
-        "stopped_by": sorted({b for e in p["seeds"].values() for b in e["stopped_by"]}),
-        "trials": [e["trials"] for e in p["seeds"].values()],
-    }  # fmt: skip
-
-
-def ranking(results: dict, protocol: str) -> list[str]:
-    """Controllers by their best J under ``protocol`` (lowest first; infeasible last)."""
-    ctl = results["controllers"]
-    have = [c for c in ORDER if c in ctl and protocol in ctl[c]]
-    return sorted(have, key=lambda c: (stats(ctl[c][protocol])["best"] is None,
-                                       stats(ctl[c][protocol])["best"] or 0.0))  # fmt: skip
-
-
-def claims(results: dict) -> list[tuple[str, bool | None, str]]:
-    """The paper's three claims, each (claim, holds, the numbers), under equal tuning
-    (protocol A's best gains; robustness also under protocol B)."""
-    ctl = results["controllers"]
-    out: list[tuple[str, bool | None, str]] = []
-    if "dac" not in ctl or "iac" not in ctl or "A" not in ctl["dac"] or "A" not in ctl["iac"]:
-        return out
-    d, i = stats(ctl["dac"]["A"]), stats(ctl["iac"]["A"])
-
-    def cmp(a, b):
-        return None if a is None or b is None else a < b
-
-    out.append(
-        (
-            "The IAC tracks force better than the DAC (Table 1: SSE(f_e) 0.81–0.82 of the DAC's)",
-            cmp(i["force"], d["force"]),
-            f"worst-scenario max |f_d − f_e|: IAC {_fmt(i['force'])} N, DAC {_fmt(d['force'])} N",
-        )
-    )
-    out.append(
-        (
-            "The DAC tracks position better than the IAC (Table 1: the IAC's SSE(y) ~20 % higher)",
-            cmp(d["position"], i["position"]),
-            f"worst-scenario max |y_d − y|: DAC {_fmt(d['position'])} mm, "
-            f"IAC {_fmt(i['position'])} mm",
-        )
-    )
-    rob = [(pr, stats(ctl["iac"][pr])["stable_ts"], stats(ctl["dac"][pr])["stable_ts"])
-           for pr in ("A", "B") if pr in ctl["iac"] and pr in ctl["dac"]]  # fmt: skip
-    holds = (
-        None if any(a is None or b is None for _, a, b in rob) else all(a > b for _, a, b in rob)
-    )
-    out.append(
-        (
-            "The IAC tolerates a longer sample period than the DAC (stable at 4 ms where the DAC "
-            "diverges)",
-            holds,
-            "; ".join(f"protocol {pr}: IAC {_ms(a)}, DAC {_ms(b)}" for pr, a, b in rob),
-        )
-    )
-    return out
-
-
-def markdown(results: dict) -> str:
-    """The tuned comparison's tables, ranking and claims, from the results (the docs include)."""
-    ctl = results["controllers"]
-    seeds = [str(s) for s in results["seeds"]]
-    protocols = [p for p in ("A", "B") if any(p in e for e in ctl.values())]
-    lines = []
-    for pr in protocols:
-        lines += [
-            f"**Protocol {pr}** ({', '.join(SCENARIOS[pr])}): J per seed, the best, the spread "
-            "over seeds ((max − min)/min), the best gains' worst-scenario force and position "
-            "errors and their largest stable T_s; trials per seed, seeds converged, widenings.",
-            "",
-            "| controller | J, one rule | " + " | ".join(f"seed {s}" for s in seeds)
-            + " | best J | spread | max f err [N] | max y err [mm] | largest stable T_s "
-            "| trials | converged | widenings | at a cap |",
-            "|---" * (12 + len(seeds)) + "|",
-        ]  # fmt: skip
-        for c in ranking(results, pr):
-            e, st = ctl[c], stats(ctl[c][pr])
-            lines.append(
-                f"| {e['controller']} | {_fmt(e['one_rule']['value'])} | "
-                + " | ".join(_fmt(st["values"].get(s)) for s in seeds)
-                + f" | **{_fmt(st['best'])}** | "
-                + (f"{100 * st['spread']:.1f} %" if st["spread"] is not None else "—")
-                + f" | {_fmt(st['force'])} | {_fmt(st['position'])} | {_ms(st['stable_ts'])} | "
-                + f"{', '.join(map(str, st['trials']))} | {st['converged']}/{len(seeds)} | "
-                + f"{st['widenings']} | {', '.join(st['stopped_by']) or '—'} |"
-            )
-        order = " < ".join(ctl[c]["controller"] for c in ranking(results, pr))
-        lines += ["", f"Ranking by best J under protocol {pr}: {order}.", ""]
-    one = {c: e["one_rule"]["stable_ts"] for c, e in ctl.items()}
-    lines += [
-        "One-rule gains' largest stable T_s: "
-        + ", ".join(f"{ctl[c]['controller']} {_ms(one[c])}" for c in ORDER if c in ctl)
-        + ".",
-        "",
-        "**The paper's claims under equal tuning** (protocol A's best gains; the sample period "
-        "under both protocols):",
-        "",
-    ]
-    for claim, holds, numbers in claims(results):
-        verdict = {True: "**holds**", False: "**does not hold**", None: "**undecided**"}[holds]
-        lines.append(f"- {claim}: {verdict} ({numbers}).")
-    return "\n".join(lines) + "\n"
-
-
-# ----------------------------------------------------------------------------- the figures
-
-
-def plot_history(results: dict, path: Path) -> None:
-    """Every protocol-A tune's best-so-far curve (seed 0 solid, 1 dashed, 2 dotted)."""
-    from matplotlib.figure import Figure
-
-    from impedance_lab.tune.search import best_history
-
-    fig = Figure(figsize=(8, 5))
-    ax = fig.add_subplot(1, 1, 1)
-    styles = ["-", "--", ":"]
-    for i, c in enumerate(c for c in ORDER if c in results["controllers"]):
-        e = results["controllers"][c]
-        for j, (_seed, data) in enumerate(e.get("A", {"seeds": {}})["seeds"].items()):
-            h = [v if math.isfinite(v) else float("nan") for v in best_history(data["history"])]
-            ax.plot(range(1, len(h) + 1), h, color=f"C{i}", ls=styles[j % 3],
-                    label=e["controller"] if j == 0 else None)  # fmt: skip
-    ax.set_yscale("log")
-    ax.set_xlabel("trial")
-    ax.set_ylabel("best so far, J [N]: max over scenarios of\nmax|Δf| + 1 N/mm · max|Δy|")
-    ax.set_title("tuned comparison, protocol A: seed 0 solid, 1 dashed, 2 dotted", fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    _save(fig, path)
-
-
-def plot_tradeoff(results: dict, path: Path) -> None:
-    """J against the largest stable T_s, one point per controller and protocol."""
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(7, 5))
-    ax = fig.add_subplot(1, 1, 1)
-    for i, c in enumerate(c for c in ORDER if c in results["controllers"]):
-        e = results["controllers"][c]
-        for pr, marker in (("A", "o"), ("B", "s")):
-            if pr not in e:
-                continue
-            st = stats(e[pr])
-            if st["best"] is None or st["stable_ts"] is None:
-                continue
-            ax.scatter([1000 * st["stable_ts"]], [st["best"]], color=f"C{i}", marker=marker,
-                       label=f"{e['controller']} ({pr})")  # fmt: skip
-    ax.set_yscale("log")
-    ax.set_xlabel("largest stable T_s of the tuned gains [ms] (nominal task)")
-    ax.set_ylabel("J [N] (its protocol's scenarios)")
-    ax.set_title("performance against robustness: ○ protocol A, □ protocol B (+ T_s = 3 ms)",
-                 fontsize=10)  # fmt: skip
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=6, ncol=2)
-    fig.tight_layout()
-    _save(fig, path)
-
-
-def _save(fig, path: Path) -> None:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120)
-    path.write_bytes(buffer.getvalue())
 
 
 if __name__ == "__main__":
