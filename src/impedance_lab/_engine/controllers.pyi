@@ -139,25 +139,31 @@ class NullSpace:
     def __init__(self) -> None: ...
 
     @property
-    def active(self) -> bool: ...
+    def active(self) -> bool:
+        """
+        whether the posture task acts (a redundant arm with null_space set) [-]
+        """
 
     @active.setter
     def active(self, arg: bool, /) -> None: ...
 
     @property
-    def posture(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def posture(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """q₀, the posture the null space is pulled to [rad | m], (nq,)"""
 
     @posture.setter
     def posture(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def stiffness(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def stiffness(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_n, the posture stiffness [N·m/rad], (nv,)"""
 
     @stiffness.setter
     def stiffness(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def damping(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def damping(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """D_n, the posture damping [N·m·s/rad], (nv,)"""
 
     @damping.setter
     def damping(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
@@ -208,73 +214,87 @@ class DACOptions:
     def __init__(self) -> None: ...
 
     @property
-    def K1(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def K1(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """diag K₁ of eq. 10 [N·s/m], (n,)"""
 
     @K1.setter
     def K1(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def Lambda(self) -> float: ...
+    def Lambda(self) -> float:
+        """Λ of eqs. 8, 9 [1/s]"""
 
     @Lambda.setter
     def Lambda(self, arg: float, /) -> None: ...
 
     @property
-    def alpha0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def alpha0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """α_i0 of eqs. 11–14, for (f_a, A, B, K_a) [1/s], (4,)"""
 
     @alpha0.setter
     def alpha0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def alpha1(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def alpha1(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """α_i1 of eqs. 11–14, for (f_a, A, B, K_a) [1/m], (4,)"""
 
     @alpha1.setter
     def alpha1(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def beta(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def beta(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """
+        β_i of eqs. 11–14, for (f_a, A, B, K_a) [units making each update consistent], (4,)
+        """
 
     @beta.setter
     def beta(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def f_a0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def f_a0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """f_a(0), the initial adaptive force of eq. 10 [N], (n,) (empty: zero)"""
 
     @f_a0.setter
     def f_a0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def A0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]: ...
+    def A0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]:
+        """A(0), the initial gain on ẍ_r in eq. 10 [kg], (n, n) (empty: zero)"""
 
     @A0.setter
     def A0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')], /) -> None: ...
 
     @property
-    def B0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]: ...
+    def B0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]:
+        """B(0), the initial gain on ẋ_r in eq. 10 [N·s/m], (n, n) (empty: zero)"""
 
     @B0.setter
     def B0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')], /) -> None: ...
 
     @property
-    def K_a0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]: ...
+    def K_a0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]:
+        """K_a(0), the initial gain on σ in eq. 10 [N·s/m], (n, n) (empty: zero)"""
 
     @K_a0.setter
     def K_a0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')], /) -> None: ...
 
     @property
-    def null_space(self) -> NullSpace: ...
+    def null_space(self) -> NullSpace:
+        """the posture task of a redundant arm"""
 
     @null_space.setter
     def null_space(self, arg: NullSpace, /) -> None: ...
 
     @property
-    def damping(self) -> float: ...
+    def damping(self) -> float:
+        """λ of the damped least squares J⁺ [m] (0: exact inverse)"""
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
 
     @property
-    def adaptation_rule(self) -> Rule: ...
+    def adaptation_rule(self) -> Rule:
+        """the discretization of eqs. 11–14 (Rule) [-]"""
 
     @adaptation_rule.setter
     def adaptation_rule(self, arg: Rule, /) -> None: ...
@@ -297,91 +317,108 @@ class IACOptions:
     def __init__(self) -> None: ...
 
     @property
-    def parameterization(self) -> Parameterization: ...
+    def parameterization(self) -> Parameterization:
+        """W(q, q̇, q̇_r, q̈_r) and its parameter order (eq. 16)"""
 
     @parameterization.setter
     def parameterization(self, arg: Parameterization, /) -> None: ...
 
     @property
-    def K_D(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def K_D(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """
+        diag K_D of eq. 22 [N·s/m] (per joint [N·m·s/rad] when kd_space is joint), (n,)
+        """
 
     @K_D.setter
     def K_D(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def gamma_inv(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def gamma_inv(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """Γ⁻¹, the inverse of diag Γ of eq. 23 [N·m·rad per unit of p²], (m,)"""
 
     @gamma_inv.setter
     def gamma_inv(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def p0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def p0(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """p̂(0), the initial parameter estimate [units of p], (m,)"""
 
     @p0.setter
     def p0(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def lambda1(self) -> float: ...
+    def lambda1(self) -> float:
+        """λ₁ of eqs. 20, 21 [1/s]"""
 
     @lambda1.setter
     def lambda1(self, arg: float, /) -> None: ...
 
     @property
-    def lambda2(self) -> float: ...
+    def lambda2(self) -> float:
+        """λ₂ of eqs. 20, 21 [m/(N·s²) = 1/kg]"""
 
     @lambda2.setter
     def lambda2(self, arg: float, /) -> None: ...
 
     @property
-    def adapt(self) -> bool: ...
+    def adapt(self) -> bool:
+        """false freezes p̂ (eq. 23 off) [-]"""
 
     @adapt.setter
     def adapt(self, arg: bool, /) -> None: ...
 
     @property
-    def kd_space(self) -> DampingSpace: ...
+    def kd_space(self) -> DampingSpace:
+        """where K_D acts in eq. 22 (DampingSpace) [-]"""
 
     @kd_space.setter
     def kd_space(self, arg: DampingSpace, /) -> None: ...
 
     @property
-    def integral_scale(self) -> float: ...
+    def integral_scale(self) -> float:
+        """multiplies λ₂ on ∫Δf in eq. 20 [-]"""
 
     @integral_scale.setter
     def integral_scale(self, arg: float, /) -> None: ...
 
     @property
-    def integral_leak(self) -> float: ...
+    def integral_leak(self) -> float:
+        """leak rate of ∫Δf [1/s] (0: none)"""
 
     @integral_leak.setter
     def integral_leak(self, arg: float, /) -> None: ...
 
     @property
-    def integral_hold_below(self) -> float: ...
+    def integral_hold_below(self) -> float:
+        """∫Δf is held while |S f| ≤ this [N] (0: never held)"""
 
     @integral_hold_below.setter
     def integral_hold_below(self, arg: float, /) -> None: ...
 
     @property
-    def integral_rule(self) -> Rule: ...
+    def integral_rule(self) -> Rule:
+        """the discretization of ∫Δf in eq. 20 (Rule) [-]"""
 
     @integral_rule.setter
     def integral_rule(self, arg: Rule, /) -> None: ...
 
     @property
-    def adaptation_rule(self) -> Rule: ...
+    def adaptation_rule(self) -> Rule:
+        """the discretization of p̂ in eq. 23 (Rule) [-]"""
 
     @adaptation_rule.setter
     def adaptation_rule(self, arg: Rule, /) -> None: ...
 
     @property
-    def null_space(self) -> NullSpace: ...
+    def null_space(self) -> NullSpace:
+        """the posture task of a redundant arm"""
 
     @null_space.setter
     def null_space(self, arg: NullSpace, /) -> None: ...
 
     @property
-    def damping(self) -> float: ...
+    def damping(self) -> float:
+        """λ of the damped least squares J⁺ [m] (0: exact inverse)"""
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
@@ -395,25 +432,29 @@ class BaselineOptions:
     def __init__(self) -> None: ...
 
     @property
-    def Kp(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def Kp(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_p, the task stiffness per unit mass [1/s²], (n,)"""
 
     @Kp.setter
     def Kp(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def Kv(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def Kv(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_v, the task damping per unit mass [1/s], (n,)"""
 
     @Kv.setter
     def Kv(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def null_space(self) -> NullSpace: ...
+    def null_space(self) -> NullSpace:
+        """the posture task of a redundant arm"""
 
     @null_space.setter
     def null_space(self, arg: NullSpace, /) -> None: ...
 
     @property
-    def damping(self) -> float: ...
+    def damping(self) -> float:
+        """λ of the damped least squares J⁺ [m] (0: exact inverse)"""
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
@@ -427,25 +468,29 @@ class ImpedanceOptions:
     def __init__(self) -> None: ...
 
     @property
-    def K(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def K(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K, the task stiffness per axis [N/m | N·m/rad], (n,)"""
 
     @K.setter
     def K(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def D(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def D(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """D, the task damping per axis [N·s/m | N·m·s/rad], (n,)"""
 
     @D.setter
     def D(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def coriolis(self) -> bool: ...
+    def coriolis(self) -> bool:
+        """add the believed C(q, q̇) q̇ [-]"""
 
     @coriolis.setter
     def coriolis(self, arg: bool, /) -> None: ...
 
     @property
-    def force_feedforward(self) -> bool: ...
+    def force_feedforward(self) -> bool:
+        """add Jᵀ f_d [-]"""
 
     @force_feedforward.setter
     def force_feedforward(self, arg: bool, /) -> None: ...
@@ -459,25 +504,31 @@ class AdmittanceOptions:
     def __init__(self) -> None: ...
 
     @property
-    def inner_bandwidth(self) -> float: ...
+    def inner_bandwidth(self) -> float:
+        """ω of the inner joint PD [rad/s]"""
 
     @inner_bandwidth.setter
     def inner_bandwidth(self, arg: float, /) -> None: ...
 
     @property
-    def zoh(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def zoh(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """
+        per axis, the exact step z_k = Φ z_{k−1} + Γ u of M ẍ_a + D ẋ_a + K x_a = u held over T_s, z = (x_a [m | rad], ẋ_a [m/s | rad/s]), u = f_d − f_e [N]: (Φ₀₀, Φ₀₁, Φ₁₀, Φ₁₁, Γ₀, Γ₁), (n, 6)
+        """
 
     @zoh.setter
     def zoh(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def ik_gain(self) -> float: ...
+    def ik_gain(self) -> float:
+        """k_ik, the gain of the inverse kinematics of x_r [1/s]"""
 
     @ik_gain.setter
     def ik_gain(self, arg: float, /) -> None: ...
 
     @property
-    def integral_rule(self) -> Rule: ...
+    def integral_rule(self) -> Rule:
+        """the force held over each period (Rule) [-]"""
 
     @integral_rule.setter
     def integral_rule(self, arg: Rule, /) -> None: ...
@@ -491,31 +542,36 @@ class ParallelOptions:
     def __init__(self) -> None: ...
 
     @property
-    def Kp(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def Kp(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_p, the position stiffness per unit mass [1/s²], (n,)"""
 
     @Kp.setter
     def Kp(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def Kd(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def Kd(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_d, the position damping per unit mass [1/s], (n,)"""
 
     @Kd.setter
     def Kd(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def KF(self) -> float: ...
+    def KF(self) -> float:
+        """K_F, the force error's proportional compliance [m/N]"""
 
     @KF.setter
     def KF(self, arg: float, /) -> None: ...
 
     @property
-    def KI(self) -> float: ...
+    def KI(self) -> float:
+        """K_I, the force error's integral compliance [m/(N·s)]"""
 
     @KI.setter
     def KI(self, arg: float, /) -> None: ...
 
     @property
-    def integral_rule(self) -> Rule: ...
+    def integral_rule(self) -> Rule:
+        """the discretization of ∫Δf (Rule) [-]"""
 
     @integral_rule.setter
     def integral_rule(self, arg: Rule, /) -> None: ...
@@ -529,37 +585,43 @@ class HybridOptions:
     def __init__(self) -> None: ...
 
     @property
-    def Kp(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def Kp(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_P, the position gain per unit mass [1/s²], (n,)"""
 
     @Kp.setter
     def Kp(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def Kd(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def Kd(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_D, the position damping per unit mass [1/s], (n,)"""
 
     @Kd.setter
     def Kd(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def KF(self) -> float: ...
+    def KF(self) -> float:
+        """K_F, the force error's proportional gain [-]"""
 
     @KF.setter
     def KF(self, arg: float, /) -> None: ...
 
     @property
-    def KI(self) -> float: ...
+    def KI(self) -> float:
+        """K_I, the force error's integral gain [1/s]"""
 
     @KI.setter
     def KI(self, arg: float, /) -> None: ...
 
     @property
-    def Kv(self) -> float: ...
+    def Kv(self) -> float:
+        """K_v, the active damping along the force direction [1/s]"""
 
     @Kv.setter
     def Kv(self, arg: float, /) -> None: ...
 
     @property
-    def integral_rule(self) -> Rule: ...
+    def integral_rule(self) -> Rule:
+        """the discretization of ∫Δf (Rule) [-]"""
 
     @integral_rule.setter
     def integral_rule(self, arg: Rule, /) -> None: ...
@@ -573,31 +635,36 @@ class SerajiColbertOptions:
     def __init__(self) -> None: ...
 
     @property
-    def K(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def K(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K, the task stiffness per axis [N/m], (n,)"""
 
     @K.setter
     def K(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def D(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def D(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """D, the task damping per axis [N·s/m], (n,)"""
 
     @D.setter
     def D(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def kp(self) -> float: ...
+    def kp(self) -> float:
+        """k_p, the force error's proportional compliance [m/N]"""
 
     @kp.setter
     def kp(self, arg: float, /) -> None: ...
 
     @property
-    def ki(self) -> float: ...
+    def ki(self) -> float:
+        """k_i, the force error's integral compliance [m/(N·s)]"""
 
     @ki.setter
     def ki(self, arg: float, /) -> None: ...
 
     @property
-    def integral_rule(self) -> Rule: ...
+    def integral_rule(self) -> Rule:
+        """the discretization of ∫Δf (Rule) [-]"""
 
     @integral_rule.setter
     def integral_rule(self, arg: Rule, /) -> None: ...

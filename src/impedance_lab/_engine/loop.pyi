@@ -16,7 +16,8 @@ class PlantOptions:
     def __init__(self) -> None: ...
 
     @property
-    def substeps(self) -> int: ...
+    def substeps(self) -> int:
+        """RK4 steps per control period [-]"""
 
     @substeps.setter
     def substeps(self, arg: int, /) -> None: ...
@@ -30,31 +31,36 @@ class OuterLoopOptions:
     def __init__(self) -> None: ...
 
     @property
-    def M_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def M_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the desired inertia per task axis (eqs. 4–7) [kg | kg·m²], (n,)"""
 
     @M_d.setter
     def M_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def B_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def B_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the desired damping per task axis [N·s/m | N·m·s/rad], (n,)"""
 
     @B_d.setter
     def B_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def K_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def K_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the desired stiffness per task axis [N/m | N·m/rad], (n,)"""
 
     @K_d.setter
     def K_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def selection(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def selection(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """S, the projector on the force-controlled subspace [-], (n, n)"""
 
     @selection.setter
     def selection(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def turning(self) -> bool: ...
+    def turning(self) -> bool:
+        """S turns with the surface's normal each period (a curved surface) [-]"""
 
     @turning.setter
     def turning(self, arg: bool, /) -> None: ...
@@ -70,31 +76,36 @@ class Tables:
     def __init__(self) -> None: ...
 
     @property
-    def x_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def x_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """x_d at the samples [m | rad], (N + 1, n)"""
 
     @x_d.setter
     def x_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def dx_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def dx_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """ẋ_d at the samples [m/s | rad/s], (N + 1, n)"""
 
     @dx_d.setter
     def dx_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def ddx_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def ddx_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """ẍ_d at the samples [m/s² | rad/s²], (N + 1, n)"""
 
     @ddx_d.setter
     def ddx_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def f_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def f_d(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the desired normal force at the samples [N], (N + 1,)"""
 
     @f_d.setter
     def f_d(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def push_direction(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def push_direction(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """d, the direction of f_e in task coordinates [-], (n,)"""
 
     @push_direction.setter
     def push_direction(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
@@ -105,43 +116,54 @@ class Limits:
     def __init__(self) -> None: ...
 
     @property
-    def max_joint_speed(self) -> float: ...
+    def max_joint_speed(self) -> float:
+        """a run diverges above this |q̇| [rad/s]"""
 
     @max_joint_speed.setter
     def max_joint_speed(self, arg: float, /) -> None: ...
 
     @property
-    def max_torque(self) -> float: ...
+    def max_torque(self) -> float:
+        """a run diverges above this |τ| [N·m]"""
 
     @max_torque.setter
     def max_torque(self, arg: float, /) -> None: ...
 
     @property
-    def min_singular_value(self) -> float: ...
+    def min_singular_value(self) -> float:
+        """
+        a run stops below this smallest singular value of J [m/rad] (0: no check)
+        """
 
     @min_singular_value.setter
     def min_singular_value(self, arg: float, /) -> None: ...
 
     @property
-    def check_joint_limits(self) -> bool: ...
+    def check_joint_limits(self) -> bool:
+        """stop a run that leaves a joint's range [-]"""
 
     @check_joint_limits.setter
     def check_joint_limits(self, arg: bool, /) -> None: ...
 
     @property
-    def lower(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def lower(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the lower ends of q's coordinates [rad | m], (nq,)"""
 
     @lower.setter
     def lower(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def upper(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def upper(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the upper ends of q's coordinates [rad | m], (nq,)"""
 
     @upper.setter
     def upper(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def limited(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+    def limited(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]:
+        """
+        1 where a coordinate's range binds (never a continuous joint's) [-], (nq,)
+        """
 
     @limited.setter
     def limited(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...

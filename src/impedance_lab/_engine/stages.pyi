@@ -17,13 +17,15 @@ class GaussianNoiseOptions:
     def __init__(self) -> None: ...
 
     @property
-    def noise(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def noise(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """the noise drawn for each sample [N], world axes, (N + 1, 3)"""
 
     @noise.setter
     def noise(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def active(self) -> bool: ...
+    def active(self) -> bool:
+        """σ ≠ 0 (false: readings exact) [-]"""
 
     @active.setter
     def active(self, arg: bool, /) -> None: ...
@@ -37,7 +39,8 @@ class BiasOptions:
     def __init__(self) -> None: ...
 
     @property
-    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """b, added to every reading [N], world axes"""
 
     @value.setter
     def value(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
@@ -51,7 +54,8 @@ class LowPassOptions:
     def __init__(self) -> None: ...
 
     @property
-    def a(self) -> float: ...
+    def a(self) -> float:
+        """a, the pole of y_k = a y_{k−1} + (1 − a) u_{k−1} [-]"""
 
     @a.setter
     def a(self, arg: float, /) -> None: ...
@@ -65,7 +69,8 @@ class SensorDelayOptions:
     def __init__(self) -> None: ...
 
     @property
-    def samples(self) -> int: ...
+    def samples(self) -> int:
+        """d, the delay in control periods [-]"""
 
     @samples.setter
     def samples(self, arg: int, /) -> None: ...
@@ -79,13 +84,15 @@ class DropoutOptions:
     def __init__(self) -> None: ...
 
     @property
-    def probability(self) -> float: ...
+    def probability(self) -> float:
+        """p, the probability of losing a reading (the last one read is held) [-]"""
 
     @probability.setter
     def probability(self, arg: float, /) -> None: ...
 
     @property
-    def uniform(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def uniform(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the stage's uniform draws in [0, 1), one per sample [-], (N + 1,)"""
 
     @uniform.setter
     def uniform(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
@@ -103,7 +110,8 @@ class QuantizationOptions:
     def __init__(self) -> None: ...
 
     @property
-    def step(self) -> float: ...
+    def step(self) -> float:
+        """q, the reading's resolution [N]"""
 
     @step.setter
     def step(self, arg: float, /) -> None: ...
@@ -117,7 +125,8 @@ class SensorSaturationOptions:
     def __init__(self) -> None: ...
 
     @property
-    def limit(self) -> float: ...
+    def limit(self) -> float:
+        """each axis is clamped to [−limit, limit] [N]"""
 
     @limit.setter
     def limit(self, arg: float, /) -> None: ...
@@ -138,7 +147,8 @@ class TorqueSaturationOptions:
     def __init__(self) -> None: ...
 
     @property
-    def limit(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def limit(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """τ_max, the largest |τ| per joint [N·m], (nv,)"""
 
     @limit.setter
     def limit(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
@@ -152,13 +162,15 @@ class RateLimitOptions:
     def __init__(self) -> None: ...
 
     @property
-    def rate(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def rate(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """ρ, the largest |τ̇| per joint [N·m/s], (nv,)"""
 
     @rate.setter
     def rate(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def dt(self) -> float: ...
+    def dt(self) -> float:
+        """the stage's period T_s [s]"""
 
     @dt.setter
     def dt(self, arg: float, /) -> None: ...
@@ -172,7 +184,8 @@ class CommandDelayOptions:
     def __init__(self) -> None: ...
 
     @property
-    def samples(self) -> int: ...
+    def samples(self) -> int:
+        """d, the delay of τ in control periods [-]"""
 
     @samples.setter
     def samples(self, arg: int, /) -> None: ...
@@ -218,91 +231,110 @@ class PlaneWallOptions:
     def __init__(self) -> None: ...
 
     @property
-    def normal(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def normal(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """n, the outward unit normal [-], world axes"""
 
     @normal.setter
     def normal(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def offset(self) -> float: ...
+    def offset(self) -> float:
+        """n·point, the plane's offset along n [m]"""
 
     @offset.setter
     def offset(self, arg: float, /) -> None: ...
 
     @property
-    def damping(self) -> float: ...
+    def damping(self) -> float:
+        """B_e of eq. 3 [N·s/m]"""
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
 
     @property
-    def stiffness_sample(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def stiffness_sample(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_e(k T_s) of eq. 3 at the samples [N/m], (N + 1,)"""
 
     @stiffness_sample.setter
     def stiffness_sample(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def stiffness_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def stiffness_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """
+        K_e at each RK4 stage time t_i, t_i + h/2, t_i + h [N/m], (N·substeps, 3)
+        """
 
     @stiffness_stage.setter
     def stiffness_stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def plain(self) -> bool: ...
+    def plain(self) -> bool:
+        """fixed, flat and frictionless: eq. 3 exactly as printed [-]"""
 
     @plain.setter
     def plain(self, arg: bool, /) -> None: ...
 
     @property
-    def point(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def point(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """a point of the plane [m], world axes"""
 
     @point.setter
     def point(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def friction(self) -> float: ...
+    def friction(self) -> float:
+        """μ, the Coulomb friction coefficient [-]"""
 
     @friction.setter
     def friction(self, arg: float, /) -> None: ...
 
     @property
-    def slip_speed(self) -> float: ...
+    def slip_speed(self) -> float:
+        """v_s of the regularized friction law [m/s]"""
 
     @slip_speed.setter
     def slip_speed(self, arg: float, /) -> None: ...
 
     @property
-    def feature_along(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def feature_along(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """each step's or gap's unit tangent [-], (F, 3)"""
 
     @feature_along.setter
     def feature_along(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def feature_start(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def feature_start(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """where each feature's band starts along its tangent [m], (F,)"""
 
     @feature_start.setter
     def feature_start(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def feature_end(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def feature_end(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """where each feature's band ends along its tangent [m], (F,)"""
 
     @feature_end.setter
     def feature_end(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def feature_depth(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def feature_depth(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """each feature's extra depth [m] (NaN: a gap, no surface), (F,)"""
 
     @feature_depth.setter
     def feature_depth(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def retreat_sample(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def retreat_sample(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """
+        (r, ṙ), the plane's retreat at the samples [m, m/s], (N + 1, 2) (empty: fixed)
+        """
 
     @retreat_sample.setter
     def retreat_sample(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def retreat_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def retreat_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """(r, ṙ) at each RK4 stage time [m, m/s], (N·substeps, 6)"""
 
     @retreat_stage.setter
     def retreat_stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
@@ -314,31 +346,38 @@ class PlaneWall(ContactLaw):
 
 class CurvedContactOptions:
     @property
-    def damping(self) -> float: ...
+    def damping(self) -> float:
+        """B_e of eq. 3 along the local normal [N·s/m]"""
 
     @damping.setter
     def damping(self, arg: float, /) -> None: ...
 
     @property
-    def stiffness_sample(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def stiffness_sample(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """K_e(k T_s) at the samples [N/m], (N + 1,)"""
 
     @stiffness_sample.setter
     def stiffness_sample(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def stiffness_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def stiffness_stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """
+        K_e at each RK4 stage time t_i, t_i + h/2, t_i + h [N/m], (N·substeps, 3)
+        """
 
     @stiffness_stage.setter
     def stiffness_stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
-    def friction(self) -> float: ...
+    def friction(self) -> float:
+        """μ, the Coulomb friction coefficient [-]"""
 
     @friction.setter
     def friction(self, arg: float, /) -> None: ...
 
     @property
-    def slip_speed(self) -> float: ...
+    def slip_speed(self) -> float:
+        """v_s of the regularized friction law [m/s]"""
 
     @slip_speed.setter
     def slip_speed(self, arg: float, /) -> None: ...
@@ -352,13 +391,15 @@ class SphereContactOptions(CurvedContactOptions):
     def __init__(self) -> None: ...
 
     @property
-    def center(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def center(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """c, the sphere's center [m], world axes"""
 
     @center.setter
     def center(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def radius(self) -> float: ...
+    def radius(self) -> float:
+        """R, its radius [m]"""
 
     @radius.setter
     def radius(self, arg: float, /) -> None: ...
@@ -372,25 +413,29 @@ class CylinderContactOptions(CurvedContactOptions):
     def __init__(self) -> None: ...
 
     @property
-    def point(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def point(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """a, a point of the axis [m], world axes"""
 
     @point.setter
     def point(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def axis(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def axis(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """u, the axis' unit direction [-]"""
 
     @axis.setter
     def axis(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def radius(self) -> float: ...
+    def radius(self) -> float:
+        """R, the radius [m]"""
 
     @radius.setter
     def radius(self, arg: float, /) -> None: ...
 
     @property
-    def side(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def side(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """a unit vector normal to u, the normal used on the axis itself [-]"""
 
     @side.setter
     def side(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
@@ -407,19 +452,22 @@ class JointFrictionOptions:
     def __init__(self) -> None: ...
 
     @property
-    def viscous(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def viscous(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """b, the viscous friction per joint [N·m·s/rad], (nv,)"""
 
     @viscous.setter
     def viscous(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def coulomb(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def coulomb(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """τ_c, the Coulomb friction per joint [N·m], (nv,)"""
 
     @coulomb.setter
     def coulomb(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def slip_speed(self) -> float: ...
+    def slip_speed(self) -> float:
+        """ω_s of the regularized Coulomb law [rad/s]"""
 
     @slip_speed.setter
     def slip_speed(self, arg: float, /) -> None: ...
@@ -438,7 +486,8 @@ class ConstantWrenchOptions:
     def __init__(self) -> None: ...
 
     @property
-    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """the force [N] or torque [N·m], world axes"""
 
     @value.setter
     def value(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
@@ -452,25 +501,29 @@ class SineWrenchOptions:
     def __init__(self) -> None: ...
 
     @property
-    def amplitude(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def amplitude(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """a, the amplitude [N | N·m], world axes"""
 
     @amplitude.setter
     def amplitude(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def omega(self) -> float: ...
+    def omega(self) -> float:
+        """ω = 2π f, the angular frequency [rad/s]"""
 
     @omega.setter
     def omega(self, arg: float, /) -> None: ...
 
     @property
-    def phase(self) -> float: ...
+    def phase(self) -> float:
+        """φ, the phase [rad]"""
 
     @phase.setter
     def phase(self, arg: float, /) -> None: ...
 
     @property
-    def start(self) -> float: ...
+    def start(self) -> float:
+        """t₀, when it starts [s] (zero before)"""
 
     @start.setter
     def start(self, arg: float, /) -> None: ...
@@ -484,19 +537,22 @@ class StepWrenchOptions:
     def __init__(self) -> None: ...
 
     @property
-    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
+    def value(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """the step's force [N] or torque [N·m], world axes"""
 
     @value.setter
     def value(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
 
     @property
-    def start(self) -> float: ...
+    def start(self) -> float:
+        """when it is switched on [s]"""
 
     @start.setter
     def start(self, arg: float, /) -> None: ...
 
     @property
-    def end(self) -> float: ...
+    def end(self) -> float:
+        """when it is switched off [s] (inf: never)"""
 
     @end.setter
     def end(self, arg: float, /) -> None: ...
@@ -510,13 +566,15 @@ class TableWrenchOptions:
     def __init__(self) -> None: ...
 
     @property
-    def times(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def times(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """the table's times, strictly increasing [s], (m,)"""
 
     @times.setter
     def times(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
 
     @property
-    def values(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def values(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """the force [N] or torque [N·m] at those times, world axes, (m, 3)"""
 
     @values.setter
     def values(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
@@ -530,7 +588,10 @@ class TabulatedWrenchOptions:
     def __init__(self) -> None: ...
 
     @property
-    def stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+    def stage(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """
+        the wrench at each RK4 stage time t_i, t_i + h/2, t_i + h, x y z each [N | N·m], (N·substeps, 9)
+        """
 
     @stage.setter
     def stage(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
@@ -547,19 +608,22 @@ class FrameWrenchOptions:
     def __init__(self) -> None: ...
 
     @property
-    def frame(self) -> int: ...
+    def frame(self) -> int:
+        """the frame's index in the plant's model [-]"""
 
     @frame.setter
     def frame(self, arg: int, /) -> None: ...
 
     @property
-    def force(self) -> WrenchProfile: ...
+    def force(self) -> WrenchProfile:
+        """f(t) on the frame [N], world axes (None: zero)"""
 
     @force.setter
     def force(self, arg: WrenchProfile, /) -> None: ...
 
     @property
-    def torque(self) -> WrenchProfile: ...
+    def torque(self) -> WrenchProfile:
+        """m(t) on the frame [N·m], world axes (None: zero)"""
 
     @torque.setter
     def torque(self, arg: WrenchProfile, /) -> None: ...

@@ -21,3 +21,5 @@ void init_loop(nb::module_& m);
 
 // A read-write field of an options struct, by its C++ name.
 #define IL_RW(Class, field) .def_rw(#field, &Class::field)
+// The same with its docstring: the field's meaning and unit ([N·s/m], [-]) and shape.
+#define IL_RW_DOC(Class, field, doc) .def_rw(#field, &Class::field, doc)

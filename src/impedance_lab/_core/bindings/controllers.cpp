@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "bindings.hpp"
@@ -33,22 +34,24 @@ struct PyController : Controller {
   bool needs_gil() const override { return true; }
 };
 
-// One option of a law: its Python name and the member it sets.
+// One option of a law: its Python name, the member it sets and its docstring (meaning, unit).
 template <typename Options, typename T>
-std::pair<const char*, T Options::*> option(const char* name, T Options::*member) {
-  return {name, member};
+std::tuple<const char*, T Options::*, const char*> option(const char* name, T Options::*member,
+                                                          const char* doc) {
+  return {name, member, doc};
 }
 
 // A law and its options struct, in one statement: bind_law<Law, LawOptions>(m, "Law", doc,
-// option("gain", &LawOptions::gain), …) binds LawOptions (default-constructible, one
-// read-write attribute per option) and Law(robot, dt, options).
+// option("gain", &LawOptions::gain, "its meaning [unit]"), …) binds LawOptions
+// (default-constructible, one documented read-write attribute per option) and
+// Law(robot, dt, options).
 template <typename Law, typename Options, typename... Fields>
 void bind_law(nb::module_& m, const char* name, const char* doc, Fields... fields) {
   static std::deque<std::string> names;  // the options' type names outlive the module's init
   names.push_back(std::string(name) + "Options");
   nb::class_<Options> cls(m, names.back().c_str());
   cls.def(nb::init<>());
-  (cls.def_rw(fields.first, fields.second), ...);
+  (cls.def_rw(std::get<0>(fields), std::get<1>(fields), std::get<2>(fields)), ...);
   nb::class_<Law, Controller>(m, name, doc)
       .def(nb::init<std::shared_ptr<Robot>, double, const Options&>(), nb::arg("robot"),
            nb::arg("dt"), nb::arg("options"));
@@ -66,8 +69,10 @@ void init_signals(nb::module_& m) {
       IL_RW(Target, dx_d) IL_RW(Target, ddx_d) IL_RW(Target, f_d) IL_RW(Target, selection);
   nb::class_<NullSpace>(m, "NullSpace", "The posture task of a redundant arm.")
       .def(nb::init<>())
-      IL_RW(NullSpace, active) IL_RW(NullSpace, posture) IL_RW(NullSpace, stiffness)
-      IL_RW(NullSpace, damping);
+      IL_RW_DOC(NullSpace, active, "whether the posture task acts (a redundant arm with null_space set) [-]")
+      IL_RW_DOC(NullSpace, posture, "q₀, the posture the null space is pulled to [rad | m], (nq,)")
+      IL_RW_DOC(NullSpace, stiffness, "K_n, the posture stiffness [N·m/rad], (nv,)")
+      IL_RW_DOC(NullSpace, damping, "D_n, the posture damping [N·m·s/rad], (nv,)");
 }
 
 }  // namespace
@@ -96,54 +101,118 @@ void init_controllers(nb::module_& m) {
       .value("forward", Rule::forward).value("backward", Rule::backward)
       .value("trapezoid", Rule::trapezoid);
   using D = DACOptions;
-  bind_law<DAC, D>(m, "DAC", "controllers/dac.py, eqs. 8–14.", option("K1", &D::K1),
-                   option("Lambda", &D::Lambda), option("alpha0", &D::alpha0),
-                   option("alpha1", &D::alpha1), option("beta", &D::beta),
-                   option("f_a0", &D::f_a0), option("A0", &D::A0), option("B0", &D::B0),
-                   option("K_a0", &D::K_a0), option("null_space", &D::null_space),
-                   option("damping", &D::damping),
-                   option("adaptation_rule", &D::adaptation_rule));
+  bind_law<DAC, D>(m, "DAC", "controllers/dac.py, eqs. 8–14.",
+                   option("K1", &D::K1, "diag K₁ of eq. 10 [N·s/m], (n,)"),
+                   option("Lambda", &D::Lambda, "Λ of eqs. 8, 9 [1/s]"),
+                   option("alpha0", &D::alpha0,
+                          "α_i0 of eqs. 11–14, for (f_a, A, B, K_a) [1/s], (4,)"),
+                   option("alpha1", &D::alpha1,
+                          "α_i1 of eqs. 11–14, for (f_a, A, B, K_a) [1/m], (4,)"),
+                   option("beta", &D::beta,
+                          "β_i of eqs. 11–14, for (f_a, A, B, K_a) [units making each update "
+                          "consistent], (4,)"),
+                   option("f_a0", &D::f_a0,
+                          "f_a(0), the initial adaptive force of eq. 10 [N], (n,) (empty: zero)"),
+                   option("A0", &D::A0,
+                          "A(0), the initial gain on ẍ_r in eq. 10 [kg], (n, n) (empty: zero)"),
+                   option("B0", &D::B0,
+                          "B(0), the initial gain on ẋ_r in eq. 10 [N·s/m], (n, n) (empty: zero)"),
+                   option("K_a0", &D::K_a0,
+                          "K_a(0), the initial gain on σ in eq. 10 [N·s/m], (n, n) (empty: zero)"),
+                   option("null_space", &D::null_space, "the posture task of a redundant arm"),
+                   option("damping", &D::damping,
+                          "λ of the damped least squares J⁺ [m] (0: exact inverse)"),
+                   option("adaptation_rule", &D::adaptation_rule,
+                          "the discretization of eqs. 11–14 (Rule) [-]"));
   nb::enum_<DampingSpace>(m, "DampingSpace", "Where K_D acts in eq. 22.")
       .value("task", DampingSpace::task).value("paper", DampingSpace::paper)
       .value("joint", DampingSpace::joint);
   using I = IACOptions;
   bind_law<IAC, I>(m, "IAC", "controllers/iac.py, eqs. 15–23.",
-                   option("parameterization", &I::parameterization), option("K_D", &I::K_D),
-                   option("gamma_inv", &I::gamma_inv), option("p0", &I::p0),
-                   option("lambda1", &I::lambda1), option("lambda2", &I::lambda2),
-                   option("adapt", &I::adapt), option("kd_space", &I::kd_space),
-                   option("integral_scale", &I::integral_scale),
-                   option("integral_leak", &I::integral_leak),
-                   option("integral_hold_below", &I::integral_hold_below),
-                   option("integral_rule", &I::integral_rule),
-                   option("adaptation_rule", &I::adaptation_rule),
-                   option("null_space", &I::null_space), option("damping", &I::damping));
+                   option("parameterization", &I::parameterization,
+                          "W(q, q̇, q̇_r, q̈_r) and its parameter order (eq. 16)"),
+                   option("K_D", &I::K_D,
+                          "diag K_D of eq. 22 [N·s/m] (per joint [N·m·s/rad] when kd_space is "
+                          "joint), (n,)"),
+                   option("gamma_inv", &I::gamma_inv,
+                          "Γ⁻¹, the inverse of diag Γ of eq. 23 [N·m·rad per unit of p²], (m,)"),
+                   option("p0", &I::p0, "p̂(0), the initial parameter estimate [units of p], (m,)"),
+                   option("lambda1", &I::lambda1, "λ₁ of eqs. 20, 21 [1/s]"),
+                   option("lambda2", &I::lambda2, "λ₂ of eqs. 20, 21 [m/(N·s²) = 1/kg]"),
+                   option("adapt", &I::adapt, "false freezes p̂ (eq. 23 off) [-]"),
+                   option("kd_space", &I::kd_space, "where K_D acts in eq. 22 (DampingSpace) [-]"),
+                   option("integral_scale", &I::integral_scale,
+                          "multiplies λ₂ on ∫Δf in eq. 20 [-]"),
+                   option("integral_leak", &I::integral_leak, "leak rate of ∫Δf [1/s] (0: none)"),
+                   option("integral_hold_below", &I::integral_hold_below,
+                          "∫Δf is held while |S f| ≤ this [N] (0: never held)"),
+                   option("integral_rule", &I::integral_rule,
+                          "the discretization of ∫Δf in eq. 20 (Rule) [-]"),
+                   option("adaptation_rule", &I::adaptation_rule,
+                          "the discretization of p̂ in eq. 23 (Rule) [-]"),
+                   option("null_space", &I::null_space, "the posture task of a redundant arm"),
+                   option("damping", &I::damping,
+                          "λ of the damped least squares J⁺ [m] (0: exact inverse)"));
   using B = BaselineOptions;
-  bind_law<Baseline, B>(m, "Baseline", "controllers/baseline.py.", option("Kp", &B::Kp),
-                        option("Kv", &B::Kv), option("null_space", &B::null_space),
-                        option("damping", &B::damping));
+  bind_law<Baseline, B>(m, "Baseline", "controllers/baseline.py.",
+                        option("Kp", &B::Kp, "K_p, the task stiffness per unit mass [1/s²], (n,)"),
+                        option("Kv", &B::Kv, "K_v, the task damping per unit mass [1/s], (n,)"),
+                        option("null_space", &B::null_space, "the posture task of a redundant arm"),
+                        option("damping", &B::damping,
+                               "λ of the damped least squares J⁺ [m] (0: exact inverse)"));
   using Im = ImpedanceOptions;
-  bind_law<Impedance, Im>(m, "Impedance", "controllers/impedance.py.", option("K", &Im::K),
-                          option("D", &Im::D), option("coriolis", &Im::coriolis),
-                          option("force_feedforward", &Im::force_feedforward));
+  bind_law<Impedance, Im>(m, "Impedance", "controllers/impedance.py.",
+                          option("K", &Im::K,
+                                 "K, the task stiffness per axis [N/m | N·m/rad], (n,)"),
+                          option("D", &Im::D,
+                                 "D, the task damping per axis [N·s/m | N·m·s/rad], (n,)"),
+                          option("coriolis", &Im::coriolis, "add the believed C(q, q̇) q̇ [-]"),
+                          option("force_feedforward", &Im::force_feedforward,
+                                 "add Jᵀ f_d [-]"));
   using Ad = AdmittanceOptions;
   bind_law<Admittance, Ad>(m, "Admittance", "controllers/admittance.py.",
-                           option("inner_bandwidth", &Ad::inner_bandwidth),
-                           option("zoh", &Ad::zoh), option("ik_gain", &Ad::ik_gain),
-                           option("integral_rule", &Ad::integral_rule));
+                           option("inner_bandwidth", &Ad::inner_bandwidth,
+                                  "ω of the inner joint PD [rad/s]"),
+                           option("zoh", &Ad::zoh,
+                                  "per axis, the exact step z_k = Φ z_{k−1} + Γ u of "
+                                  "M ẍ_a + D ẋ_a + K x_a = u held over T_s, z = (x_a [m | rad], "
+                                  "ẋ_a [m/s | rad/s]), u = f_d − f_e [N]: "
+                                  "(Φ₀₀, Φ₀₁, Φ₁₀, Φ₁₁, Γ₀, Γ₁), (n, 6)"),
+                           option("ik_gain", &Ad::ik_gain,
+                                  "k_ik, the gain of the inverse kinematics of x_r [1/s]"),
+                           option("integral_rule", &Ad::integral_rule,
+                                  "the force held over each period (Rule) [-]"));
   using Pa = ParallelOptions;
-  bind_law<Parallel, Pa>(m, "Parallel", "controllers/parallel.py.", option("Kp", &Pa::Kp),
-                         option("Kd", &Pa::Kd), option("KF", &Pa::KF), option("KI", &Pa::KI),
-                         option("integral_rule", &Pa::integral_rule));
+  bind_law<Parallel, Pa>(m, "Parallel", "controllers/parallel.py.",
+                         option("Kp", &Pa::Kp,
+                                "K_p, the position stiffness per unit mass [1/s²], (n,)"),
+                         option("Kd", &Pa::Kd,
+                                "K_d, the position damping per unit mass [1/s], (n,)"),
+                         option("KF", &Pa::KF,
+                                "K_F, the force error's proportional compliance [m/N]"),
+                         option("KI", &Pa::KI,
+                                "K_I, the force error's integral compliance [m/(N·s)]"),
+                         option("integral_rule", &Pa::integral_rule,
+                                "the discretization of ∫Δf (Rule) [-]"));
   using Hy = HybridOptions;
-  bind_law<Hybrid, Hy>(m, "Hybrid", "controllers/hybrid.py.", option("Kp", &Hy::Kp),
-                       option("Kd", &Hy::Kd), option("KF", &Hy::KF), option("KI", &Hy::KI),
-                       option("Kv", &Hy::Kv), option("integral_rule", &Hy::integral_rule));
+  bind_law<Hybrid, Hy>(m, "Hybrid", "controllers/hybrid.py.",
+                       option("Kp", &Hy::Kp, "K_P, the position gain per unit mass [1/s²], (n,)"),
+                       option("Kd", &Hy::Kd, "K_D, the position damping per unit mass [1/s], (n,)"),
+                       option("KF", &Hy::KF, "K_F, the force error's proportional gain [-]"),
+                       option("KI", &Hy::KI, "K_I, the force error's integral gain [1/s]"),
+                       option("Kv", &Hy::Kv, "K_v, the active damping along the force direction [1/s]"),
+                       option("integral_rule", &Hy::integral_rule,
+                              "the discretization of ∫Δf (Rule) [-]"));
   using SC = SerajiColbertOptions;
   bind_law<SerajiColbert, SC>(m, "SerajiColbert", "controllers/seraji_colbert.py.",
-                              option("K", &SC::K), option("D", &SC::D), option("kp", &SC::kp),
-                              option("ki", &SC::ki),
-                              option("integral_rule", &SC::integral_rule));
+                              option("K", &SC::K, "K, the task stiffness per axis [N/m], (n,)"),
+                              option("D", &SC::D, "D, the task damping per axis [N·s/m], (n,)"),
+                              option("kp", &SC::kp,
+                                     "k_p, the force error's proportional compliance [m/N]"),
+                              option("ki", &SC::ki,
+                                     "k_i, the force error's integral compliance [m/(N·s)]"),
+                              option("integral_rule", &SC::integral_rule,
+                                     "the discretization of ∫Δf (Rule) [-]"));
 }
 
 }  // namespace impedance_lab

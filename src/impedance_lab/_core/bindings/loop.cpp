@@ -113,7 +113,8 @@ std::vector<Log> run_batch(const std::vector<Loop*>& loops, int threads) {
 }
 
 void init_parts(nb::module_& m) {
-  nb::class_<PlantOptions>(m, "PlantOptions").def(nb::init<>()) IL_RW(PlantOptions, substeps);
+  nb::class_<PlantOptions>(m, "PlantOptions").def(nb::init<>())
+      IL_RW_DOC(PlantOptions, substeps, "RK4 steps per control period [-]");
   nb::class_<Plant>(m, "Plant", "simulation/plant.py: the arm, its contact law, RK4.")
       .def(nb::init<std::shared_ptr<Robot>, std::shared_ptr<ContactLaw>,
                     std::vector<std::shared_ptr<JointForce>>, const PlantOptions&,
@@ -121,18 +122,34 @@ void init_parts(nb::module_& m) {
            nb::arg("robot"), nb::arg("contact").none(), nb::arg("joint_forces"),
            nb::arg("options"), nb::arg("wrenches") = std::vector<std::shared_ptr<ExternalWrench>>());
   nb::class_<OuterLoopOptions>(m, "OuterLoopOptions").def(nb::init<>())
-      IL_RW(OuterLoopOptions, M_d) IL_RW(OuterLoopOptions, B_d) IL_RW(OuterLoopOptions, K_d)
-      IL_RW(OuterLoopOptions, selection) IL_RW(OuterLoopOptions, turning);
+      IL_RW_DOC(OuterLoopOptions, M_d,
+                "the desired inertia per task axis (eqs. 4–7) [kg | kg·m²], (n,)")
+      IL_RW_DOC(OuterLoopOptions, B_d,
+                "the desired damping per task axis [N·s/m | N·m·s/rad], (n,)")
+      IL_RW_DOC(OuterLoopOptions, K_d, "the desired stiffness per task axis [N/m | N·m/rad], (n,)")
+      IL_RW_DOC(OuterLoopOptions, selection,
+                "S, the projector on the force-controlled subspace [-], (n, n)")
+      IL_RW_DOC(OuterLoopOptions, turning,
+                "S turns with the surface's normal each period (a curved surface) [-]");
   nb::class_<OuterLoop>(m, "OuterLoop", "outer_loop.py HybridImpedance, eqs. 4–7.")
       .def(nb::init<std::shared_ptr<Robot>, double, const OuterLoopOptions&>(), nb::arg("robot"),
            nb::arg("dt"), nb::arg("options"));
   nb::class_<Tables>(m, "Tables", "x_d(t), f_d(t) tabulated at the samples.").def(nb::init<>())
-      IL_RW(Tables, x_d) IL_RW(Tables, dx_d) IL_RW(Tables, ddx_d) IL_RW(Tables, f_d)
-      IL_RW(Tables, push_direction);
+      IL_RW_DOC(Tables, x_d, "x_d at the samples [m | rad], (N + 1, n)")
+      IL_RW_DOC(Tables, dx_d, "ẋ_d at the samples [m/s | rad/s], (N + 1, n)")
+      IL_RW_DOC(Tables, ddx_d, "ẍ_d at the samples [m/s² | rad/s²], (N + 1, n)")
+      IL_RW_DOC(Tables, f_d, "the desired normal force at the samples [N], (N + 1,)")
+      IL_RW_DOC(Tables, push_direction, "d, the direction of f_e in task coordinates [-], (n,)");
   nb::class_<Limits>(m, "Limits", "Divergence bounds and joint ranges.").def(nb::init<>())
-      IL_RW(Limits, max_joint_speed) IL_RW(Limits, max_torque) IL_RW(Limits, min_singular_value)
-      IL_RW(Limits, check_joint_limits) IL_RW(Limits, lower) IL_RW(Limits, upper)
-      IL_RW(Limits, limited);
+      IL_RW_DOC(Limits, max_joint_speed, "a run diverges above this |q̇| [rad/s]")
+      IL_RW_DOC(Limits, max_torque, "a run diverges above this |τ| [N·m]")
+      IL_RW_DOC(Limits, min_singular_value,
+                "a run stops below this smallest singular value of J [m/rad] (0: no check)")
+      IL_RW_DOC(Limits, check_joint_limits, "stop a run that leaves a joint's range [-]")
+      IL_RW_DOC(Limits, lower, "the lower ends of q's coordinates [rad | m], (nq,)")
+      IL_RW_DOC(Limits, upper, "the upper ends of q's coordinates [rad | m], (nq,)")
+      IL_RW_DOC(Limits, limited,
+                "1 where a coordinate's range binds (never a continuous joint's) [-], (nq,)");
 }
 
 }  // namespace
