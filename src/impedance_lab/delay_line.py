@@ -6,6 +6,8 @@ from collections import deque
 
 import numpy as np
 
+from .state import StateField
+
 __all__ = ["DelayLine"]
 
 
@@ -23,6 +25,24 @@ class DelayLine:
     def reset(self) -> None:
         """Forget everything (the next input fills the line)."""
         self._line: deque[np.ndarray] = deque()
+
+    def state_fields(self, width: int) -> tuple[StateField, ...]:
+        """Its memory: the d inputs waiting, oldest first (``line``, (d, width); empty before
+        the first input); none for d = 0."""
+        if self.samples == 0:
+            return ()
+        return (StateField("line", (self.samples, int(width)), "delays", flag="line"),)
+
+    def state_values(self) -> list:
+        if self.samples == 0:
+            return []
+        return [np.array(list(self._line)) if self._line else None]
+
+    def put_state_values(self, values: list) -> None:
+        if self.samples == 0:
+            return
+        line = values[0]
+        self._line = deque() if line is None else deque(np.array(row) for row in line)
 
     def push(self, value: np.ndarray) -> np.ndarray:
         """Add this sample's input; return the one d samples old."""

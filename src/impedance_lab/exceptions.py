@@ -27,6 +27,7 @@ __all__ = [
     "ShapeError",
     "SimulationDiverged",
     "SingularConfiguration",
+    "StateSizeError",
     "SweepBusy",
     "SweepError",
     "SweepFolderDamaged",
@@ -102,6 +103,10 @@ class ShapeError(ImpedanceLabError):
         self.expected = expected
         self.got = got
         super().__init__(f"{name}: expected shape {expected}, got {got}")
+
+
+class StateSizeError(ShapeError):
+    """A state vector of the wrong size for a part's ``set_state``: ``name`` names the part."""
 
 
 class TaskSpaceError(ImpedanceLabError):
@@ -389,10 +394,7 @@ def _duration(seconds: float) -> str:
 
 
 class Terminated(SystemExit):
-    """The CLI's own exit on a signal (SIGTERM): raised by its signal handler with code
-    128 + signum, wherever the program is at that moment, a user's plug-in's code included.
-
-    Not an :class:`ImpedanceLabError` and never a plug-in's failure: the plug-in guard lets it
-    through, so the run unwinds (half-written outputs removed) and the CLI exits 143 with one
-    line.
-    """
+    """The CLI's own exit on a signal (SIGTERM), code 128 + signum, raised by its handler
+    wherever the program is (a user's plug-in's code included). Not an :class:`ImpedanceLabError`
+    nor a plug-in's failure: the plug-in guard lets it through, the run unwinds (half-written
+    outputs removed) and the CLI exits 143 with one line."""

@@ -41,6 +41,7 @@ import numpy as np
 
 from .robot.model import RobotModel
 from .signals import Sample, Target
+from .state import StateField, Stateful
 from .trajectories import DesiredMotion
 
 if TYPE_CHECKING:
@@ -86,7 +87,7 @@ def selection_from_normal(robot: RobotModel, normal) -> tuple[np.ndarray, np.nda
     return np.outer(d, d), d
 
 
-class HybridImpedance:
+class HybridImpedance(Stateful):
     """Target generator of the hybrid impedance controller (eqs. 4–7).
 
     Args:
@@ -115,6 +116,18 @@ class HybridImpedance:
         self.dx_t = np.zeros(n)
         #: Translational task rows when S turns with the surface normal (None: S fixed).
         self.turning_rows: np.ndarray | None = None
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """The target x_t [m | rad] and ẋ_t [m/s | rad/s], (n,) each (a turning S is
+        recomputed from the normal every period: not state)."""
+        n = len(self.M_d)
+        return (StateField("x_t", (n,), "outer_loop"), StateField("dx_t", (n,), "outer_loop"))
+
+    def state_values(self) -> list:
+        return [self.x_t, self.dx_t]
+
+    def put_state_values(self, values: list) -> None:
+        self.x_t, self.dx_t = values
 
     def turn_with(self, translational_rows) -> None:
         """Let S turn: :meth:`turn` then sets S = d dᵀ from a surface normal each period.

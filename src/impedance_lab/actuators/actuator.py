@@ -10,6 +10,7 @@ from pydantic import BaseModel
 
 from ..contract import Contract, any_value, vector
 from ..plugins import BuildContext, PluginConfig
+from ..state import StateField, Stateful
 
 if TYPE_CHECKING:
     from ..simulation.context import CompileContext
@@ -17,13 +18,19 @@ if TYPE_CHECKING:
 __all__ = ["ActuatorChain", "ActuatorModel"]
 
 
-class ActuatorModel(abc.ABC):
+class ActuatorModel(Stateful, abc.ABC):
     """``apply(commanded τ [N·m]) -> applied τ [N·m]``, once per control period.
 
     A plug-in (entry-point group ``impedance_lab.actuators``, config list
     ``simulation.actuator_faults``): set ``Config``, implement :meth:`apply` (and
     :meth:`reset` when it has state). The controller never sees it: it models the plant.
+    A stage with memory between periods (a delay line, the last applied torque) exposes it as
+    a state vector (:class:`~impedance_lab.state.Stateful`), of :attr:`state_width` (nv)
+    columns where it holds torques.
     """
+
+    #: nv, the width of a held torque in the state (set by the period map; None: unknown).
+    state_width: int | None = None
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
     #: Its hooks and what each returns (read by the plug-in guard).
@@ -40,7 +47,7 @@ class ActuatorModel(abc.ABC):
         """Build from a validated config (``kind`` excluded from the keyword arguments)."""
         return cls(**config.model_dump(exclude={"kind"}))
 
-    def reset(self) -> None:  # noqa: B027 - optional hook
+    def reset(self) -> None:
         """Restart for a new run."""
 
     @abc.abstractmethod
@@ -70,6 +77,24 @@ class ActuatorChain(ActuatorModel):
 
     def describe(self) -> str:
         return " -> ".join(stage.describe() for stage in self.stages)
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """Every stage's fields, each named ``stage<i>.<name>``."""
+        return tuple(
+            StateField(f"stage{i}.{f.label}", f.shape, f.group,
+                       None if f.flag is None else f"stage{i}.{f.flag}")
+            for i, stage in enumerate(self.stages)
+            for f in stage.state_layout().fields
+        )  # fmt: skip
+
+    def state_values(self) -> list:
+        return [v for stage in self.stages for v in stage.state_values()]
+
+    def put_state_values(self, values: list) -> None:
+        for stage in self.stages:
+            k = len(stage.state_layout().fields)
+            stage.put_state_values(values[:k])
+            values = values[k:]
 
     def to_compiled(self, ctx: CompileContext) -> list:
         """The compiled stages, in order (each stage's own ``to_compiled``)."""

@@ -40,6 +40,24 @@ class CommandDelay(ActuatorModel):
     def reset(self) -> None:
         self._delay.reset()
 
+    def _width(self) -> int:
+        if self.state_width is not None:
+            return int(self.state_width)
+        line = self._delay.state_values()
+        if line and line[0] is not None:
+            return int(line[0].shape[1])
+        raise ValueError("CommandDelay: state_width (nv) is not set and no command arrived yet")
+
+    def state_fields(self):
+        """The d commands waiting [N·m], oldest first (``line``, (d, nv))."""
+        return self._delay.state_fields(self._width()) if self.samples else ()
+
+    def state_values(self) -> list:
+        return self._delay.state_values()
+
+    def put_state_values(self, values: list) -> None:
+        self._delay.put_state_values(values)
+
     def apply(self, tau: np.ndarray) -> np.ndarray:
         return self._delay.push(tau)
 

@@ -8,6 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from ..plugins import BuildContext, PluginConfig
+from ..state import StateField
 from .actuator import ActuatorModel
 
 if TYPE_CHECKING:
@@ -48,6 +49,17 @@ class RateLimit(ActuatorModel):
 
     def reset(self) -> None:
         self._last: np.ndarray | None = None
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """The torque applied last [N·m] (``last``, (nv,); empty before the first command)."""
+        width = self.state_width if self.state_width is not None else self.rate.size
+        return (StateField("last", (int(width),), "filters", flag="last"),)
+
+    def state_values(self) -> list:
+        return [self._last]
+
+    def put_state_values(self, values: list) -> None:
+        self._last = values[0]
 
     def apply(self, tau: np.ndarray) -> np.ndarray:
         if self._last is None:

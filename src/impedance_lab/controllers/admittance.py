@@ -10,6 +10,7 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
+from ..state import StateField
 from .controller import Controller
 from .rules import RULES, Rule
 
@@ -159,6 +160,32 @@ class AdmittanceController(Controller):
             m_jj = np.diag(self.robot.mass_matrix(sample.q))  # gains at the run's start
             self.Kp = m_jj * self.inner_bandwidth**2
             self.Kv = 2.0 * m_jj * self.inner_bandwidth
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """The admittance's reference state x_a [m | rad], ẋ_a [m/s | rad/s] (n,); the
+        reference configuration q_r (Pinocchio's q, (nq,); empty before the first sample);
+        for the trapezoid, the previous f_d − f_e [N] (``prev_error``). The inner gains K_p,
+        K_v are fixed at the run's start (not state)."""
+        n, nq = self.robot.n_task, self.robot.nq
+        fields = [
+            StateField("x_a", (n,), "integrals"),
+            StateField("dx_a", (n,), "integrals"),
+            StateField("q_r", (nq,), "integrals", flag="q_r"),
+        ]
+        if self.integral_rule == "trapezoid":
+            fields.append(StateField("prev_error", (n,), "integrals", flag="prev_error"))
+        return tuple(fields)
+
+    def state_values(self) -> list:
+        values = [self.x_a, self.dx_a, self.q_r]
+        if self.integral_rule == "trapezoid":
+            values.append(self._prev_error)
+        return values
+
+    def put_state_values(self, values: list) -> None:
+        self.x_a, self.dx_a, self.q_r = values[:3]
+        if self.integral_rule == "trapezoid":
+            self._prev_error = values[3]
 
     def admittance_step(self, force_error: np.ndarray) -> None:
         """Advance x_a, ẋ_a by one period with f_d − f_e [N] held."""

@@ -12,6 +12,7 @@ from ..contract import Contract, any_value, norms, vector
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
+from ..state import Stateful
 
 if TYPE_CHECKING:
     from ..simulation.context import CompileContext
@@ -19,11 +20,16 @@ if TYPE_CHECKING:
 __all__ = ["Controller", "compiled_null_space", "per_axis"]
 
 
-class Controller(abc.ABC):
+class Controller(Stateful, abc.ABC):
     """An inner-loop controller: turns a measured sample and the outer loop's target into τ.
 
     Subclasses implement :meth:`compute` (and :meth:`reset` when they have state). They see the
     measurements and their own robot model only (which may differ from the simulated plant).
+
+    A controller with memory between periods exposes it as a state vector
+    (:class:`~impedance_lab.state.Stateful`: ``state_names()``, ``state()``, ``set_state(z)``,
+    by listing its ``state_fields()``); one that declares none has no state (the default), and
+    the period map (:mod:`impedance_lab.simulation.period_map`) says so.
 
     A controller is a plug-in: its file also holds ``Config``, its pydantic config model (a
     :class:`~impedance_lab.plugins.PluginConfig`, a unit in each field's description), and
@@ -64,7 +70,7 @@ class Controller(abc.ABC):
         """
         return cls(ctx.robot, ctx.dt, **config.model_dump(exclude={"kind"}))
 
-    def reset(self, sample: Sample, target: Target) -> None:  # noqa: B027 - optional hook
+    def reset(self, sample: Sample, target: Target) -> None:
         """Prepare for a new run starting at ``sample``; stateless controllers need nothing."""
 
     @abc.abstractmethod

@@ -12,6 +12,7 @@ from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..robot.redundancy import moore_penrose
 from ..signals import Sample, Target
+from ..state import StateField
 from .controller import Controller, compiled_null_space
 from .rules import ADAPTATION_RULE_DESCRIPTION, RULES, Rule
 
@@ -179,6 +180,38 @@ class DirectAdaptiveController(Controller):
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self.f_a, self.A, self.B, self.K_a = (v.copy() for v in self._initial)
         self._prev: tuple | None = None  # σ, ẋ_r, ẍ_r, α of the previous sample (trapezoid)
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """The adaptive gains f_a [N] (n,), A [kg] (n, n), B [kg/s] (n, n), K_a [N·s/m] (n, n)
+        (eqs. 11–14), and for the trapezoid the previous sample's σ [m/s], ẋ_r [m/s],
+        ẍ_r [m/s²] (n,) and α [1/s] (4,) (``prev``, empty before the first sample)."""
+        n = self.robot.n_task
+        fields = [
+            StateField("f_a", (n,), "adaptation"),
+            StateField("A", (n, n), "adaptation"),
+            StateField("B", (n, n), "adaptation"),
+            StateField("K_a", (n, n), "adaptation"),
+        ]
+        if self.adaptation_rule == "trapezoid":
+            fields += [
+                StateField("prev_sigma", (n,), "adaptation", flag="prev"),
+                StateField("prev_dx_r", (n,), "adaptation", flag="prev"),
+                StateField("prev_ddx_r", (n,), "adaptation", flag="prev"),
+                StateField("prev_alpha", (4,), "adaptation", flag="prev"),
+            ]
+        return tuple(fields)
+
+    def state_values(self) -> list:
+        values = [self.f_a, self.A, self.B, self.K_a]
+        if self.adaptation_rule == "trapezoid":
+            values += list(self._prev) if self._prev is not None else [None] * 4
+        return values
+
+    def put_state_values(self, values: list) -> None:
+        self.f_a, self.A, self.B, self.K_a = values[:4]
+        if self.adaptation_rule == "trapezoid":
+            sigma, dx_r, ddx_r, alpha = values[4:]
+            self._prev = None if sigma is None else (sigma, dx_r, ddx_r, [float(a) for a in alpha])
 
     def _alphas(self, sample: Sample) -> list[float]:
         """α_i = α_i0 + α_i1 ‖ẋ‖ of this sample [1/s], (f_a, A, B, K_a)."""

@@ -10,6 +10,7 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
+from ..state import StateField
 from .controller import Controller, per_axis
 from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
 
@@ -85,6 +86,16 @@ class HybridForcePositionController(Controller):
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self._integral.reset()
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """∫Δf [N·s] (``force_integral``) and, for the trapezoid, its previous Δf [N]."""
+        return self._integral.state_fields("force_integral")
+
+    def state_values(self) -> list:
+        return self._integral.state_values()
+
+    def put_state_values(self, values: list) -> None:
+        self._integral.put_state_values(values)
 
     @property
     def force_integral(self) -> np.ndarray:

@@ -13,6 +13,7 @@ from ..robot.model import RobotModel
 from ..robot.parameters import BaseParameterization, PaperParameterization, Parameterization
 from ..robot.redundancy import dynamically_consistent
 from ..signals import Sample, Target
+from ..state import StateField
 from .controller import Controller, compiled_null_space
 from .rules import (
     ADAPTATION_RULE_DESCRIPTION,
@@ -267,6 +268,30 @@ class PassivityAdaptiveController(Controller):
         self.p_hat = self.p0.copy()
         self._integral.reset()
         self._prev_rate: np.ndarray | None = None  # Γ⁻¹ Wᵀ s of the previous sample
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """p̂ (eq. 23, the parameterization's units) (m,); ∫Δf [N·s] (eq. 20,
+        ``force_integral``) (n,) with, for the trapezoid ``integral_rule``, its previous Δf [N];
+        for the trapezoid ``adaptation_rule``, the previous Γ⁻¹ Wᵀ s (``prev_rate``, (m,))."""
+        m = len(self.p0)
+        fields = [StateField("p_hat", (m,), "adaptation")]
+        fields += self._integral.state_fields("force_integral")
+        if self.adaptation_rule == "trapezoid":
+            fields.append(StateField("prev_rate", (m,), "adaptation", flag="prev_rate"))
+        return tuple(fields)
+
+    def state_values(self) -> list:
+        values = [self.p_hat, *self._integral.state_values()]
+        if self.adaptation_rule == "trapezoid":
+            values.append(self._prev_rate)
+        return values
+
+    def put_state_values(self, values: list) -> None:
+        self.p_hat = values[0]
+        k = 1 + len(self._integral.state_values())
+        self._integral.put_state_values(values[1:k])
+        if self.adaptation_rule == "trapezoid":
+            self._prev_rate = values[k]
 
     @property
     def force_integral(self) -> np.ndarray:

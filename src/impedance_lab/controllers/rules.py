@@ -29,6 +29,8 @@ from typing import Literal
 
 import numpy as np
 
+from ..state import StateField
+
 __all__ = [
     "ADAPTATION_RULE_DESCRIPTION",
     "INTEGRAL_RULE_DESCRIPTION",
@@ -86,6 +88,25 @@ class DiscreteIntegral:
         """I = 0 and no previous sample (a new run)."""
         self.value = np.zeros(self.size)
         self._prev: np.ndarray | None = None
+
+    def state_fields(self, label: str, group: str = "integrals") -> tuple[StateField, ...]:
+        """Its memory as state fields: I (``label``, (size,)) and, for the trapezoid, the
+        previous sample's u (``label_prev``, empty after a held sample)."""
+        fields = [StateField(label, (self.size,), group)]
+        if self.rule == "trapezoid":
+            prev = f"{label}_prev"
+            fields.append(StateField(prev, (self.size,), group, flag=prev))
+        return tuple(fields)
+
+    def state_values(self) -> list:
+        """I and (trapezoid) the previous u, for :meth:`state_fields`."""
+        return [self.value] if self.rule != "trapezoid" else [self.value, self._prev]
+
+    def put_state_values(self, values: list) -> None:
+        """Set I and (trapezoid) the previous u from :meth:`state_values`' layout."""
+        self.value = values[0]
+        if self.rule == "trapezoid":
+            self._prev = values[1]
 
     def before(self, u: np.ndarray, held: bool = False) -> None:
         """Sample k's contribution for the rules that include it in I_k (backward, trapezoid)."""

@@ -40,6 +40,16 @@ class Delay(ForceSensorModel):
     def reset(self) -> None:
         self._delay.reset()
 
+    def state_fields(self):
+        """The d forces waiting [N], oldest first (``line``, (d, 3))."""
+        return self._delay.state_fields(3)
+
+    def state_values(self) -> list:
+        return self._delay.state_values()
+
+    def put_state_values(self, values: list) -> None:
+        self._delay.put_state_values(values)
+
     def measure(self, force: np.ndarray) -> np.ndarray:
         return self._delay.push(force)
 

@@ -8,6 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from ...plugins import PluginConfig
+from ...state import StateField
 from .sensor import ForceSensorModel
 
 if TYPE_CHECKING:
@@ -50,6 +51,21 @@ class Dropout(ForceSensorModel):
         engine is handed this table; one draw of ``samples`` is the same sequence)."""
         return np.random.default_rng(self.seed).uniform(size=samples)
 
+    def state_fields(self) -> tuple[StateField, ...]:
+        """The reading held [N] (``held``, (3,); empty before the first sample). The lost
+        count is a statistic, not state; the draws are the period's input (:meth:`seek`)."""
+        return (StateField("held", (3,), "delays", flag="held"),)
+
+    def state_values(self) -> list:
+        return [self._last]
+
+    def put_state_values(self, values: list) -> None:
+        self._last = values[0]
+
+    def seek(self, k: int) -> None:
+        """The next reading uses the run's draw of sample ``k``."""
+        self._rng = _Draws(uniform=float(self.uniform_table(k + 1)[k]))
+
     def measure(self, force: np.ndarray) -> np.ndarray:
         lost = self._rng.uniform() < self.probability
         if self._last is None or not lost:
@@ -67,3 +83,17 @@ class Dropout(ForceSensorModel):
         stage = ctx.engine.stages.Dropout(o)
         ctx.after_run(lambda: setattr(self, "lost", int(stage.lost)))
         return stage
+
+
+class _Draws:
+    """A generator that gives one prepared draw (a stage put at sample k by ``seek``)."""
+
+    def __init__(self, uniform: float = 0.0, normal: np.ndarray | None = None) -> None:
+        self._uniform, self._normal = uniform, normal
+
+    def uniform(self) -> float:
+        return self._uniform
+
+    def normal(self, loc: float, scale: float, size) -> np.ndarray:
+        assert self._normal is not None
+        return self._normal

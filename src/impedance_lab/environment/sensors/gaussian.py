@@ -52,6 +52,14 @@ class GaussianSensor(ForceSensorModel):
             return np.zeros((samples, 3))
         return np.random.default_rng(self.seed).normal(0.0, self.noise_std, size=(samples, 3))
 
+    def seek(self, k: int) -> None:
+        """The next reading adds the run's noise of sample ``k`` (the noise is the period's
+        input, not state)."""
+        from .dropout import _Draws
+
+        if self.noise_std != 0.0:
+            self._rng = _Draws(normal=self.noise_table(k + 1)[k].copy())
+
     def measure(self, force: np.ndarray) -> np.ndarray:
         """A reading of ``force`` [N]."""
         if self.noise_std == 0.0:

@@ -9,6 +9,7 @@ import numpy as np
 from pydantic import Field
 
 from ...plugins import BuildContext, PluginConfig
+from ...state import StateField
 from .sensor import ForceSensorModel
 
 if TYPE_CHECKING:
@@ -58,6 +59,20 @@ class LowPass(ForceSensorModel):
     def reset(self) -> None:
         self._y: np.ndarray | None = None
         self._u: np.ndarray | None = None
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """The filter's output y and its last input u [N] ((3,) each, sharing the flag
+        ``primed``: empty before the first sample)."""
+        return (
+            StateField("y", (3,), "filters", flag="primed"),
+            StateField("u", (3,), "filters", flag="primed"),
+        )
+
+    def state_values(self) -> list:
+        return [self._y, self._u]
+
+    def put_state_values(self, values: list) -> None:
+        self._y, self._u = values
 
     def measure(self, force: np.ndarray) -> np.ndarray:
         if self._y is None or self._u is None:

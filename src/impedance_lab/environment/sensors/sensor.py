@@ -10,6 +10,7 @@ from pydantic import BaseModel
 
 from ...contract import Contract, any_value, vector
 from ...plugins import BuildContext, PluginConfig
+from ...state import StateField, Stateful
 
 if TYPE_CHECKING:
     from ...simulation.context import CompileContext
@@ -17,11 +18,14 @@ if TYPE_CHECKING:
 __all__ = ["ForceSensorModel", "SensorChain"]
 
 
-class ForceSensorModel(abc.ABC):
+class ForceSensorModel(Stateful, abc.ABC):
     """A wrist force sensor: ``measure(true force [N]) -> reading [N]``, once per sample.
 
     A plug-in subclass sets ``Config`` and implements :meth:`measure` (and :meth:`reset` when
-    it has state, e.g. a random generator or a delay line).
+    it has state, e.g. a random generator or a delay line). A stage with memory between
+    samples (a filter, a delay line, a held reading) exposes it as a state vector
+    (:class:`~impedance_lab.state.Stateful`); a random generator's draws are not state: they
+    are the period's input (:meth:`seek` puts a stage at sample k's draws).
     """
 
     Config: ClassVar[type[BaseModel]] = PluginConfig
@@ -39,8 +43,12 @@ class ForceSensorModel(abc.ABC):
         """Build from a validated config (``kind`` excluded from the keyword arguments)."""
         return cls(**config.model_dump(exclude={"kind"}))
 
-    def reset(self) -> None:  # noqa: B027 - optional hook
+    def reset(self) -> None:
         """Restart for a new run (the same readings again for the same forces)."""
+
+    def seek(self, k: int) -> None:
+        """Make the next :meth:`measure` use the random draws of sample ``k`` of a run
+        (stages without randomness need nothing)."""
 
     @abc.abstractmethod
     def measure(self, force: np.ndarray) -> np.ndarray:
@@ -65,6 +73,28 @@ class SensorChain(ForceSensorModel):
     def reset(self) -> None:
         for stage in self.stages:
             stage.reset()
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """Every stage's fields, each named ``stage<i>.<name>``."""
+        return tuple(
+            StateField(f"stage{i}.{f.label}", f.shape, f.group,
+                       None if f.flag is None else f"stage{i}.{f.flag}")
+            for i, stage in enumerate(self.stages)
+            for f in stage.state_layout().fields
+        )  # fmt: skip
+
+    def state_values(self) -> list:
+        return [v for stage in self.stages for v in stage.state_values()]
+
+    def put_state_values(self, values: list) -> None:
+        for stage in self.stages:
+            k = len(stage.state_layout().fields)
+            stage.put_state_values(values[:k])
+            values = values[k:]
+
+    def seek(self, k: int) -> None:
+        for stage in self.stages:
+            stage.seek(k)
 
     def measure(self, force: np.ndarray) -> np.ndarray:
         for stage in self.stages:
