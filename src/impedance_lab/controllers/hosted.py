@@ -32,7 +32,8 @@ def _host_class(engine: Any) -> type:
     base = engine.controllers.Controller
 
     class Hosted(base):  # type: ignore[misc, valid-type]
-        """Calls a Python controller's reset, compute and state_norms from the compiled loop."""
+        """Calls a Python controller's reset, compute, state_norms and state from the compiled
+        loop."""
 
         def __init__(self, controller: Any, robot: Any, dt: float) -> None:
             super().__init__(robot, dt)
@@ -78,6 +79,12 @@ def _host_class(engine: Any) -> type:
 
         def states(self) -> np.ndarray:
             return np.array(list(self.controller.state_norms().values()), dtype=float)
+
+        def state(self) -> np.ndarray:  # the Python controller's own state vector
+            return np.ascontiguousarray(self.controller.state(), dtype=float)
+
+        def set_state(self, z: Any) -> None:
+            self.controller.set_state(np.array(z, dtype=float))
 
     return Hosted
 

@@ -58,7 +58,7 @@ from .experiment import Experiment
 from .simulator import _Run
 from .stop import Stop
 
-__all__ = ["GROUPS", "PeriodMap", "StateSamples", "period_map"]
+__all__ = ["GROUPS", "PeriodMap", "StateSamples", "near_changes", "period_map"]
 
 ENGINES = ("python", "compiled")
 
@@ -270,19 +270,25 @@ class PeriodMap:
                 run.control(k, t)
                 if not run.advance(k, t):
                     break
-        got = [k for k in ks if k in rows and k < len(contact)]
-        inside = np.array(contact, dtype=bool)
-        near = []
-        for k in got:
-            before = k > 0 and inside[k - 1] != inside[k]
-            after = k + 1 < len(inside) and inside[k + 1] != inside[k]
-            near.append(bool(before or after))
-        return StateSamples(
-            times=np.array(got, dtype=float) * self.dt,
-            z=np.array([rows[k] for k in got]).reshape(len(got), self.size),
-            in_contact=inside[got] if got else np.zeros(0, bool),
-            near_change=np.array(near, dtype=bool),
-        )
+        return near_changes(ks, rows, contact, self.dt, self.size)
+
+
+def near_changes(ks, rows: dict, contact: list[bool], dt: float, size: int) -> StateSamples:
+    """The :class:`StateSamples` of the periods ``ks`` reached (``rows``), with contact at
+    every period run (``contact``, from k = 0) and its changes within one period."""
+    got = [k for k in ks if k in rows and k < len(contact)]
+    inside = np.array(contact, dtype=bool)
+    near = []
+    for k in got:
+        before = k > 0 and inside[k - 1] != inside[k]
+        after = k + 1 < len(inside) and inside[k + 1] != inside[k]
+        near.append(bool(before or after))
+    return StateSamples(
+        times=np.array(got, dtype=float) * dt,
+        z=np.array([rows[k] for k in got]).reshape(len(got), size),
+        in_contact=inside[got] if got else np.zeros(0, bool),
+        near_change=np.array(near, dtype=bool),
+    )
 
 
 def period_map(experiment: Experiment, engine: str = "python") -> PeriodMap:

@@ -22,7 +22,7 @@ namespace {
 
 // A Controller written in Python: the compiled loop calls its methods (holding the GIL).
 struct PyController : Controller {
-  NB_TRAMPOLINE(Controller, 3);
+  NB_TRAMPOLINE(Controller, 5);
   void reset(const Sample& sample, const Target& target) override {
     NB_OVERRIDE(reset, sample, target);
   }
@@ -30,6 +30,8 @@ struct PyController : Controller {
     NB_OVERRIDE_PURE(compute, sample, target);
   }
   Vec states() const override { NB_OVERRIDE(states); }
+  Vec state() const override { NB_OVERRIDE(state); }
+  void set_state(const Vec& z) override { NB_OVERRIDE(set_state, z); }
   bool needs_gil() const override { return true; }
 };
 
@@ -89,6 +91,9 @@ void init_controllers(nb::module_& m) {
       .def("reset", &Controller::reset, nb::arg("sample"), nb::arg("target"))
       .def("compute", &Controller::compute, nb::arg("sample"), nb::arg("target"))
       .def("states", &Controller::states)
+      .def("state", &Controller::state,
+           "The law's memory between periods, as its Python twin's state() (same order).")
+      .def("set_state", &Controller::set_state, nb::arg("z"))
       .def_prop_ro("robot", &Controller::robot)
       .def_prop_ro("dt", &Controller::dt);
   nb::enum_<Rule>(m, "Rule", "The discretization rule of a discrete integral or adaptation "

@@ -125,7 +125,9 @@ void init_parts(nb::module_& m) {
       IL_RW(OuterLoopOptions, selection) IL_RW(OuterLoopOptions, turning);
   nb::class_<OuterLoop>(m, "OuterLoop", "outer_loop.py HybridImpedance, eqs. 4–7.")
       .def(nb::init<std::shared_ptr<Robot>, double, const OuterLoopOptions&>(), nb::arg("robot"),
-           nb::arg("dt"), nb::arg("options"));
+           nb::arg("dt"), nb::arg("options"))
+      .def("state", &OuterLoop::state, "x_t, ẋ_t, as HybridImpedance.state().")
+      .def("set_state", &OuterLoop::set_state, nb::arg("z"));
   nb::class_<Tables>(m, "Tables", "x_d(t), f_d(t) tabulated at the samples.").def(nb::init<>())
       IL_RW(Tables, x_d) IL_RW(Tables, dx_d) IL_RW(Tables, ddx_d) IL_RW(Tables, f_d)
       IL_RW(Tables, push_direction);
@@ -157,6 +159,17 @@ void init_loop(nb::module_& m) {
       IL_RW(Log, dx) IL_RW(Log, x_t) IL_RW(Log, dx_t) IL_RW(Log, f_measured) IL_RW(Log, f_e)
       IL_RW(Log, f_friction) IL_RW(Log, push) IL_RW(Log, states) IL_RW(Log, controller_seconds)
       IL_RW(Log, last) IL_RW(Log, stop) IL_RW(Log, loop_seconds);
+  nb::class_<Stepper>(m, "Stepper",
+                      "One period at a time from any state (simulation/period_map.py).")
+      .def(nb::init<const Loop&, bool>(), nb::arg("loop"), nb::arg("bounded"))
+      .def_prop_ro("size", &Stepper::size)
+      .def("sizes", &Stepper::sizes,
+           "The state size of the plant, controller, outer loop, each sensor and actuator stage.")
+      .def("state", &Stepper::state)
+      .def("set_state", &Stepper::set_state, nb::arg("z"))
+      .def("period", &Stepper::period, nb::arg("k"),
+           "Period k from the current state; False when it stopped.")
+      .def("step", &Stepper::step, nb::arg("k"), nb::arg("z"), "set_state(z), period(k), state().");
   m.def("simulate", &run, nb::arg("loop"),
         "Run the closed loop. A signal handler that raises (KeyboardInterrupt, SystemExit) "
         "stops it within 1000 periods.");

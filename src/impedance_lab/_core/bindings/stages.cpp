@@ -34,6 +34,8 @@ nb::class_<Stage, Base> bind_stage(nb::module_& m, const char* name, const char*
 void init_sensors(nb::module_& m) {
   nb::class_<SensorStage>(m, "SensorStage", "One stage of the force sensor.")
       .def("reset", &SensorStage::reset)
+      .def("state", &SensorStage::state, "Its memory, as its Python twin's state().")
+      .def("set_state", &SensorStage::set_state, nb::arg("z"))
       .def("measure", &SensorStage::measure, nb::arg("k"), nb::arg("f"));
   nb::class_<GaussianNoiseOptions>(m, "GaussianNoiseOptions").def(nb::init<>())
       IL_RW(GaussianNoiseOptions, noise) IL_RW(GaussianNoiseOptions, active);
@@ -61,6 +63,9 @@ void init_sensors(nb::module_& m) {
 void init_actuators(nb::module_& m) {
   nb::class_<ActuatorStage>(m, "ActuatorStage", "One stage between τ and the plant.")
       .def("reset", &ActuatorStage::reset)
+      .def("state", &ActuatorStage::state, nb::arg("nv"),
+           "Its memory (a held torque of nv entries), as its Python twin's state().")
+      .def("set_state", &ActuatorStage::set_state, nb::arg("z"), nb::arg("nv"))
       .def("apply", &ActuatorStage::apply, nb::arg("tau"));
   nb::class_<TorqueSaturationOptions>(m, "TorqueSaturationOptions").def(nb::init<>())
       IL_RW(TorqueSaturationOptions, limit);

@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -202,6 +204,100 @@ struct Run {
 };
 
 }  // namespace
+
+struct Stepper::Impl {
+  Loop L;
+  Run run;
+  Impl(const Loop& loop, bool bounded) : L(with_bounds(loop, bounded)), run(L) {}
+  static Loop with_bounds(const Loop& loop, bool bounded) {
+    check(loop);
+    Loop L = loop;
+    if (!bounded) {
+      L.limits.max_joint_speed = L.limits.max_torque = std::numeric_limits<double>::infinity();
+      L.limits.min_singular_value = 0.0;
+      L.limits.check_joint_limits = false;
+    }
+    return L;
+  }
+};
+
+Stepper::Stepper(const Loop& loop, bool bounded) : impl_(std::make_unique<Impl>(loop, bounded)) {}
+Stepper::~Stepper() = default;
+
+std::vector<Eigen::Index> Stepper::sizes() const {
+  const Loop& L = impl_->L;
+  std::vector<Eigen::Index> out{impl_->run.q.size() + impl_->run.dq.size(),
+                                L.controller->state().size(), L.outer->state().size()};
+  for (const auto& s : L.sensor) out.push_back(s->state().size());
+  for (const auto& a : L.actuator) out.push_back(a->state(impl_->run.nv).size());
+  return out;
+}
+
+Eigen::Index Stepper::size() const {
+  Eigen::Index n = 0;
+  for (Eigen::Index s : sizes()) n += s;
+  return n;
+}
+
+Vec Stepper::state() const {
+  const Loop& L = impl_->L;
+  const Run& run = impl_->run;
+  std::vector<Vec> parts{run.q, run.dq, L.controller->state(), L.outer->state()};
+  for (const auto& s : L.sensor) parts.push_back(s->state());
+  for (const auto& a : L.actuator) parts.push_back(a->state(run.nv));
+  Eigen::Index n = 0;
+  for (const Vec& p : parts) n += p.size();
+  Vec z(n);
+  Eigen::Index i = 0;
+  for (const Vec& p : parts) {
+    z.segment(i, p.size()) = p;
+    i += p.size();
+  }
+  return z;
+}
+
+void Stepper::set_state(const Vec& z) {
+  const std::vector<Eigen::Index> n = sizes();
+  Eigen::Index total = 0;
+  for (Eigen::Index s : n) total += s;
+  require(z.size() == total, "the state vector has the wrong size for this loop");
+  Loop& L = impl_->L;
+  Run& run = impl_->run;
+  const Eigen::Index nq = run.q.size(), nv = run.dq.size();
+  run.q = z.segment(0, nq);
+  run.dq = z.segment(nq, nv);
+  Eigen::Index i = n[0];
+  auto next = [&](Eigen::Index size) {
+    Vec part = z.segment(i, size);
+    i += size;
+    return part;
+  };
+  L.controller->set_state(next(n[1]));
+  L.outer->set_state(next(n[2]));
+  size_t p = 3;
+  for (auto& s : L.sensor) s->set_state(next(n[p++]));
+  for (auto& a : L.actuator) a->set_state(next(n[p++]), run.nv);
+}
+
+bool Stepper::period(int k) {
+  Run& run = impl_->run;
+  require(k >= 0 && k < run.N, "the period is outside the run");
+  run.log.stop = Stop();
+  if (!run.measure(k)) return false;
+  run.control(k);
+  if (run.advance(k)) return true;
+  if (!run.tau.allFinite()) {  // no next state
+    run.q.setConstant(std::numeric_limits<double>::quiet_NaN());
+    run.dq.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return false;
+}
+
+Vec Stepper::step(int k, const Vec& z) {
+  set_state(z);
+  period(k);
+  return state();
+}
 
 Log simulate(Loop& loop, const std::function<bool()>& interrupted) {
   check(loop);

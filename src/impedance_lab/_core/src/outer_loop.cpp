@@ -60,4 +60,20 @@ void OuterLoop::step(const Sample& s, const Vec& x_d, const Vec& dx_d, const Vec
   x_t_ = x_t_ + dt_ * dx_t_;
 }
 
+Vec OuterLoop::state() const {  // zeros before the first reset, as HybridImpedance's
+  const Eigen::Index n = M_inv_.size();
+  StateOut out;
+  out.put(x_t_.size() ? x_t_ : Vec(Vec::Zero(n)));
+  out.put(dx_t_.size() ? dx_t_ : Vec(Vec::Zero(n)));
+  return out.vector();
+}
+
+void OuterLoop::set_state(const Vec& z) {
+  StateIn in(z);
+  const Eigen::Index n = M_inv_.size();
+  x_t_ = in.vec(n);
+  dx_t_ = in.vec(n);
+  in.done();
+}
+
 }  // namespace impedance_lab

@@ -7,6 +7,7 @@
 
 #include "impedance_lab/robot.hpp"
 #include "impedance_lab/signals.hpp"
+#include "impedance_lab/state.hpp"
 
 namespace impedance_lab {
 
@@ -20,6 +21,10 @@ class Controller {
   virtual Vec compute(const Sample& sample, const Target& target) = 0;
   // The logged state values, in the order of the Python law's state_norms().
   virtual Vec states() const { return Vec(); }
+  // The law's memory between periods, in the layout of its Python twin's state_fields()
+  // (state.hpp); none by default.
+  virtual Vec state() const { return Vec(); }
+  virtual void set_state(const Vec& z) { StateIn(z).done(); }
   // True for a Python subclass: the loop then keeps the interpreter lock.
   virtual bool needs_gil() const { return false; }
 

@@ -58,6 +58,30 @@ struct Log {
   double loop_seconds = 0.0;                  // wall time of the loop alone [s]
 };
 
+// One period of the loop at a time, from any state (simulation/period_map.py): the state z is
+// the plant's (q, q̇), then the controller's, the outer loop's, each sensor stage's and each
+// actuator stage's state(), in that order. Holds a copy of the loop (its parts shared).
+class Stepper {
+ public:
+  // bounded: the loop's own divergence bounds stop a period; else none does.
+  Stepper(const Loop& loop, bool bounded);
+  ~Stepper();
+  Eigen::Index size() const;
+  // The size of each part's state: plant, controller, outer loop, sensors…, actuators….
+  std::vector<Eigen::Index> sizes() const;
+  Vec state() const;
+  void set_state(const Vec& z);
+  // Period k from the current state (measure, control, advance, as simulate's period k
+  // without its log row); false when it stopped (a non-finite torque leaves q, q̇ NaN).
+  bool period(int k);
+  // set_state(z), period(k), state().
+  Vec step(int k, const Vec& z);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // Runs the loop; `interrupted` is asked every 1000 periods whether to stop.
 Log simulate(Loop& loop, const std::function<bool()>& interrupted);
 

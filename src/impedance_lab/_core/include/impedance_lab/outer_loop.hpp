@@ -23,6 +23,9 @@ class OuterLoop {
   void step(const Sample& s, const Vec& x_d, const Vec& dx_d, const Vec& ddx_d, const Vec& f_d,
             Target& target);
   bool turning() const { return turning_; }
+  // outer_loop.py state_fields: x_t, ẋ_t.
+  Vec state() const;
+  void set_state(const Vec& z);
   // S ← d dᵀ, d = −n on the translational rows, normalized (0 if n has no component there);
   // returns d, (n,) (HybridImpedance.turn).
   const Vec& turn(const Vec3& normal);

@@ -3,6 +3,7 @@
 // Python stage from its own seeded generator.
 #pragma once
 
+#include "impedance_lab/state.hpp"
 #include "impedance_lab/types.hpp"
 
 namespace impedance_lab {
@@ -13,6 +14,9 @@ class SensorStage {
   virtual void reset() {}
   // The reading at sample k of the force f [N], world axes.
   virtual Vec3 measure(int k, const Vec3& f) = 0;
+  // Its memory between samples, as its Python twin's state_fields() (state.hpp); none by default.
+  virtual Vec state() const { return Vec(); }
+  virtual void set_state(const Vec& z) { StateIn(z).done(); }
   // The samples this stage needs tabulated (0: none).
   virtual Eigen::Index table_length() const { return 0; }
 };

@@ -18,4 +18,17 @@ Vec RateLimit::apply(const Vec& tau) {
   return last_;
 }
 
+Vec RateLimit::state(int nv) const {  // rate_limit.py state_fields: the flag, the last torque
+  StateOut out;
+  out.maybe(started_, last_, nv);
+  return out.vector();
+}
+
+void RateLimit::set_state(const Vec& z, int nv) {
+  StateIn in(z);
+  started_ = in.flag();
+  last_ = in.vec(nv);
+  in.done();
+}
+
 }  // namespace impedance_lab

@@ -59,4 +59,31 @@ Vec Admittance::compute(const Sample& s, const Target& t) {
 
 Vec Admittance::states() const { return Vec::Constant(1, x_a_.norm()); }
 
+// admittance.py state_fields: x_a, ẋ_a, the flag and q_r (nq), then (trapezoid) the flag and
+// the previous f_d − f_e. K_p, K_v are fixed at the run's start (not state).
+Vec Admittance::state() const {
+  const Eigen::Index n = robot_->n();
+  StateOut out;
+  out.put(x_a_.size() ? x_a_ : Vec(Vec::Zero(n)));
+  out.put(dx_a_.size() ? dx_a_ : Vec(Vec::Zero(n)));
+  out.maybe(q_r_.size() > 0, q_r_, robot_->nq());
+  if (o_.integral_rule == Rule::trapezoid) out.maybe(have_prev_, prev_error_, n);
+  return out.vector();
+}
+
+void Admittance::set_state(const Vec& z) {
+  const Eigen::Index n = robot_->n();
+  StateIn in(z);
+  x_a_ = in.vec(n);
+  dx_a_ = in.vec(n);
+  const bool have_q_r = in.flag();
+  q_r_ = in.vec(robot_->nq());
+  if (!have_q_r) q_r_.resize(0);
+  if (o_.integral_rule == Rule::trapezoid) {
+    have_prev_ = in.flag();
+    prev_error_ = in.vec(n);
+  }
+  in.done();
+}
+
 }  // namespace impedance_lab

@@ -34,6 +34,46 @@ void DAC::reset(const Sample&, const Target&) {
   have_prev_ = false;
 }
 
+// dac.py state_fields: f_a, A, B, K_a (row-major), then (trapezoid) the flag and the previous
+// σ, ẋ_r, ẍ_r, α.
+Vec DAC::state() const {
+  const Eigen::Index n = robot_->n();
+  StateOut out;
+  out.put(f_a_);
+  out.put(A_);
+  out.put(B_);
+  out.put(K_a_);
+  if (o_.adaptation_rule == Rule::trapezoid) {
+    out.flag(have_prev_);
+    if (have_prev_) {
+      out.put(prev_sigma_);
+      out.put(prev_dx_r_);
+      out.put(prev_ddx_r_);
+      out.put(Eigen::Map<const Eigen::Vector4d>(prev_alpha_));
+    } else {
+      out.zeros(3 * n + 4);
+    }
+  }
+  return out.vector();
+}
+
+void DAC::set_state(const Vec& z) {
+  const Eigen::Index n = robot_->n();
+  StateIn in(z);
+  f_a_ = in.vec(n);
+  A_ = in.mat(n, n);
+  B_ = in.mat(n, n);
+  K_a_ = in.mat(n, n);
+  if (o_.adaptation_rule == Rule::trapezoid) {
+    have_prev_ = in.flag();
+    prev_sigma_ = in.vec(n);
+    prev_dx_r_ = in.vec(n);
+    prev_ddx_r_ = in.vec(n);
+    for (double& a : prev_alpha_) a = in.next();
+  }
+  in.done();
+}
+
 void DAC::alphas(const Sample& s, double alpha[4]) const {
   if (alpha_constant_) {
     for (int i = 0; i < 4; ++i) alpha[i] = o_.alpha0[i];

@@ -101,4 +101,26 @@ Vec IAC::states() const {
   return out;
 }
 
+// iac.py state_fields: p̂, ∫Δf (and its trapezoid memory), then (trapezoid adaptation) the
+// flag and the previous Γ⁻¹ Wᵀ s.
+Vec IAC::state() const {
+  StateOut out;
+  out.put(p_hat_);
+  force_integral_.write_state(out);
+  if (o_.adaptation_rule == Rule::trapezoid) out.maybe(have_prev_rate_, prev_rate_, p_hat_.size());
+  return out.vector();
+}
+
+void IAC::set_state(const Vec& z) {
+  StateIn in(z);
+  const Eigen::Index m = o_.p0.size();
+  p_hat_ = in.vec(m);
+  force_integral_.read_state(in);
+  if (o_.adaptation_rule == Rule::trapezoid) {
+    have_prev_rate_ = in.flag();
+    prev_rate_ = in.vec(m);
+  }
+  in.done();
+}
+
 }  // namespace impedance_lab

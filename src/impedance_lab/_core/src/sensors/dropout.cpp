@@ -21,4 +21,17 @@ Vec3 Dropout::measure(int k, const Vec3& f) {
   return last_;
 }
 
+Vec Dropout::state() const {  // dropout.py state_fields: the flag, the reading held
+  StateOut out;
+  out.maybe(started_, last_, 3);
+  return out.vector();
+}
+
+void Dropout::set_state(const Vec& z) {
+  StateIn in(z);
+  started_ = in.flag();
+  last_ = in.vec3();
+  in.done();
+}
+
 }  // namespace impedance_lab

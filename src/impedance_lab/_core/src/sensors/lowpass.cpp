@@ -18,4 +18,24 @@ Vec3 LowPass::measure(int, const Vec3& f) {
   return y_;
 }
 
+Vec LowPass::state() const {  // lowpass.py state_fields: the flag, y, u
+  StateOut out;
+  out.flag(started_);
+  if (started_) {
+    out.put(y_);
+    out.put(u_);
+  } else {
+    out.zeros(6);
+  }
+  return out.vector();
+}
+
+void LowPass::set_state(const Vec& z) {
+  StateIn in(z);
+  started_ = in.flag();
+  y_ = in.vec3();
+  u_ = in.vec3();
+  in.done();
+}
+
 }  // namespace impedance_lab

@@ -15,6 +15,8 @@ class CommandDelay : public ActuatorStage {
   explicit CommandDelay(const CommandDelayOptions& options);
   void reset() override;
   Vec apply(const Vec& tau) override;
+  Vec state(int nv) const override;
+  void set_state(const Vec& z, int nv) override;
 
  private:
   CommandDelayOptions o_;

@@ -15,6 +15,8 @@ class RateLimit : public ActuatorStage {
   explicit RateLimit(const RateLimitOptions& options);
   void reset() override;
   Vec apply(const Vec& tau) override;
+  Vec state(int nv) const override;
+  void set_state(const Vec& z, int nv) override;
 
  private:
   RateLimitOptions o_;

@@ -18,6 +18,8 @@ class Admittance : public Controller {
   Admittance(std::shared_ptr<Robot> robot, double dt, const AdmittanceOptions& options);
   void reset(const Sample& sample, const Target& target) override;
   Vec compute(const Sample& s, const Target& t) override;
+  Vec state() const override;
+  void set_state(const Vec& z) override;
   Vec states() const override;  // ‖x_a‖
 
  private:

@@ -23,6 +23,8 @@ class DAC : public Controller {
   DAC(std::shared_ptr<Robot> robot, double dt, const DACOptions& options);
   void reset(const Sample& sample, const Target& target) override;
   Vec compute(const Sample& s, const Target& t) override;
+  Vec state() const override;
+  void set_state(const Vec& z) override;
   Vec states() const override;  // ‖f_a‖, ‖A‖_F, ‖B‖_F, ‖K_a‖_F
 
  private:

@@ -33,6 +33,8 @@ class IAC : public Controller {
   IAC(std::shared_ptr<Robot> robot, double dt, const IACOptions& options);
   void reset(const Sample& sample, const Target& target) override;
   Vec compute(const Sample& s, const Target& t) override;
+  Vec state() const override;
+  void set_state(const Vec& z) override;
   Vec states() const override;  // ‖p̂ − p̂(0)‖, ‖∫Δf‖, p̂
 
  private:

@@ -7,6 +7,7 @@
 // A held sample (IAC's conditional integration) freezes I; the trapezoid restarts after it.
 #pragma once
 
+#include "impedance_lab/state.hpp"
 #include "impedance_lab/types.hpp"
 
 namespace impedance_lab {
@@ -56,6 +57,19 @@ class DiscreteIntegral {
     else value_ = keep_ * value_ + dt_ * u;
   }
   const Vec& value() const { return value_; }
+  // rules.py state_fields: I, then (trapezoid) the flag and the previous u.
+  void write_state(StateOut& out) const {
+    out.put(value_);
+    if (rule_ == Rule::trapezoid) out.maybe(have_prev_, prev_, value_.size());
+  }
+  void read_state(StateIn& in) {
+    const Eigen::Index n = value_.size();
+    value_ = in.vec(n);
+    if (rule_ == Rule::trapezoid) {
+      have_prev_ = in.flag();
+      prev_ = in.vec(n);
+    }
+  }
 
  private:
   Rule rule_ = Rule::forward;

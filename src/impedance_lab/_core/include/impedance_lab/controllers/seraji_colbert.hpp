@@ -17,6 +17,17 @@ class SerajiColbert : public Controller {
   SerajiColbert(std::shared_ptr<Robot> robot, double dt, const SerajiColbertOptions& options);
   void reset(const Sample& sample, const Target& target) override;
   Vec compute(const Sample& s, const Target& t) override;
+  // rules.py: ∫Δf and (trapezoid) its previous Δf, as the Python law's state_fields().
+  Vec state() const override {
+    StateOut out;
+    integral_.write_state(out);
+    return out.vector();
+  }
+  void set_state(const Vec& z) override {
+    StateIn in(z);
+    integral_.read_state(in);
+    in.done();
+  }
   Vec states() const override;  // ‖k_i ∫Δf‖
 
  private:

@@ -16,6 +16,8 @@ class SensorDelay : public SensorStage {
   explicit SensorDelay(const SensorDelayOptions& options);
   void reset() override;
   Vec3 measure(int k, const Vec3& f) override;
+  Vec state() const override;
+  void set_state(const Vec& z) override;
 
  private:
   SensorDelayOptions o_;

@@ -15,6 +15,8 @@ class Dropout : public SensorStage {
   explicit Dropout(const DropoutOptions& options);
   void reset() override;
   Vec3 measure(int k, const Vec3& f) override;
+  Vec state() const override;
+  void set_state(const Vec& z) override;
   Eigen::Index table_length() const override { return o_.uniform.size(); }
   int lost() const { return lost_; }  // readings lost after the first
 

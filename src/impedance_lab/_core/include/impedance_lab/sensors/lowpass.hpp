@@ -14,6 +14,8 @@ class LowPass : public SensorStage {
   explicit LowPass(const LowPassOptions& options);
   void reset() override;
   Vec3 measure(int k, const Vec3& f) override;
+  Vec state() const override;
+  void set_state(const Vec& z) override;
 
  private:
   LowPassOptions o_;
