@@ -156,3 +156,50 @@ def test_times_outside_the_run_are_refused_naming_them():
         pm.step_from(np.zeros(pm.size), -0.1)
     with pytest.raises(ConfigError, match="engine"):
         period_map(pm.experiment, engine="rust")
+
+
+# ------------------------------------------------------------------ the compiled engine
+def _compiled_or_skip():
+    from impedance_lab.simulation.compiled import engine_module
+
+    module = engine_module()
+    if module is None or not hasattr(module.loop, "Stepper"):
+        pytest.skip("the compiled engine here has no Stepper (built from older sources)")
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> float:
+    """max |a − b| over max(1, max |a|) entry by entry scale: each entry against its own size."""
+    scale = np.maximum(1.0, np.abs(a))
+    return float(np.max(np.abs(a - b) / scale, initial=0.0))
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_the_compiled_map_has_the_same_state_and_steps_within_1e_9(case):
+    """On the compiled engine: the same names and groups; the compiled run's states equal
+    the Python run's entry by entry to 1e-9 (so each part writes the same vector, in the same
+    order); compiled step_from equals Python step_from from the same z to 1e-9."""
+    _compiled_or_skip()
+    name, overrides = CASES[case]
+    python = period_map(_experiment(name, overrides))
+    compiled = period_map(_experiment(name, overrides), engine="compiled")
+    assert compiled.engine == "compiled"
+    assert (compiled.names, compiled.groups) == (python.names, python.groups)
+    times = [k * python.dt for k in range(1, python.steps, max(1, python.steps // 12))]
+    a, b = python.states_at(times), compiled.states_at(times)
+    assert np.array_equal(a.times, b.times) and np.array_equal(a.in_contact, b.in_contact)
+    assert _relative(a.z, b.z) <= 1e-9
+    for t, z in zip(a.times, a.z, strict=True):
+        assert _relative(python.step_from(z, t), compiled.step_from(z, t)) <= 1e-9
+
+
+def test_the_compiled_map_refuses_a_wrong_size_and_each_part_round_trips():
+    """Compiled step_from refuses a z one entry short (StateSizeError, the period map named);
+    the compiled parts' set_state(z) then state() give z back exactly."""
+    _compiled_or_skip()
+    compiled = period_map(_experiment("paper/dac_1ms", FAULTY), engine="compiled")
+    z = compiled.states_at([0.3]).z[0]
+    with pytest.raises(StateSizeError, match="period map state vector"):
+        compiled.step_from(z[:-1], 0.3)
+    stepper = compiled._stepper
+    stepper.set_state(z)
+    assert np.array_equal(np.asarray(stepper.state()), z)
