@@ -187,6 +187,13 @@ class Controller:
 
     def states(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
 
+    def state(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """
+        The law's memory between periods, as its Python twin's state() (same order).
+        """
+
+    def set_state(self, z: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> None: ...
+
     @property
     def robot(self) -> impedance_lab._engine.robot.Robot: ...
 

@@ -64,6 +64,11 @@ class OuterLoop:
 
     def __init__(self, robot: impedance_lab._engine.robot.Robot, dt: float, options: OuterLoopOptions) -> None: ...
 
+    def state(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """x_t, ẋ_t, as HybridImpedance.state()."""
+
+    def set_state(self, z: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> None: ...
+
 class Tables:
     """x_d(t), f_d(t) tabulated at the samples."""
 
@@ -379,6 +384,29 @@ class Log:
 
     @loop_seconds.setter
     def loop_seconds(self, arg: float, /) -> None: ...
+
+class Stepper:
+    """One period at a time from any state (simulation/period_map.py)."""
+
+    def __init__(self, loop: Loop, bounded: bool) -> None: ...
+
+    @property
+    def size(self) -> int: ...
+
+    def sizes(self) -> list[int]:
+        """
+        The state size of the plant, controller, outer loop, each sensor and actuator stage.
+        """
+
+    def state(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    def set_state(self, z: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> None: ...
+
+    def period(self, k: int) -> bool:
+        """Period k from the current state; False when it stopped."""
+
+    def step(self, k: int, z: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """set_state(z), period(k), state()."""
 
 def simulate(loop: Loop) -> Log:
     """

@@ -11,6 +11,11 @@ class SensorStage:
 
     def reset(self) -> None: ...
 
+    def state(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """Its memory, as its Python twin's state()."""
+
+    def set_state(self, z: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> None: ...
+
     def measure(self, k: int, f: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]: ...
 
 class GaussianNoiseOptions:
@@ -131,6 +136,13 @@ class ActuatorStage:
     """One stage between τ and the plant."""
 
     def reset(self) -> None: ...
+
+    def state(self, nv: int) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """
+        Its memory (a held torque of nv entries), as its Python twin's state().
+        """
+
+    def set_state(self, z: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], nv: int) -> None: ...
 
     def apply(self, tau: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
 
