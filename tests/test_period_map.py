@@ -203,3 +203,81 @@ def test_the_compiled_map_refuses_a_wrong_size_and_each_part_round_trips():
     stepper = compiled._stepper
     stepper.set_state(z)
     assert np.array_equal(np.asarray(stepper.state()), z)
+
+
+USER_CONTROLLER = '''
+import numpy as np
+from impedance_lab.controllers.controller import Controller
+from impedance_lab.plugins import PluginConfig
+from impedance_lab.state import StateField
+
+
+class PIConfig(PluginConfig):
+    Kp: float = 2.5e5
+    Kv: float = 1.0e3
+    Ki: float = 1.0e3
+
+
+class TaskPI(Controller):
+    """τ = Jᵀ (K_p e + K_i ∫e + K_v ė) + f_e; ∫e summed by forward Euler; declares ∫e."""
+
+    Config = PIConfig
+
+    def __init__(self, robot, dt, Kp=2.5e5, Kv=1.0e3, Ki=1.0e3):
+        super().__init__(robot, dt)
+        self.Kp, self.Kv, self.Ki = Kp, Kv, Ki
+        self.e_int = np.zeros(robot.n_task)
+
+    def reset(self, sample, target):
+        self.e_int = np.zeros(self.robot.n_task)
+
+    def compute(self, sample, target):
+        e = target.x - sample.x
+        f = self.Kp * e + self.Ki * self.e_int + self.Kv * (target.dx - sample.dx)
+        self.e_int = self.e_int + self.dt * e
+        return sample.kinematics.jacobian.T @ (f + sample.force)
+
+    def state_fields(self):
+        return (StateField("e_int", (self.robot.n_task,), "integrals"),)
+
+    def state_values(self):
+        return [self.e_int]
+
+    def put_state_values(self, values):
+        (self.e_int,) = values
+'''
+
+
+def test_a_users_controller_declares_its_state_or_has_none(tmp_path):
+    """A user's controller that lists its fields gets them in z (``controller.e_int[i]``,
+    step_from bit for bit on Python, within 1e-9 hosted in the compiled loop); one that
+    lists none has no entries and the map names it in ``stateless``."""
+    from .conftest import ROOT
+
+    (tmp_path / "pi.py").write_text(USER_CONTROLLER)
+    path = ROOT / "examples" / "custom_controller.yaml"
+    yaml = tmp_path / "pi.yaml"
+    yaml.write_text(f"extends: {path}\ncontroller:\n  kind: {tmp_path}/pi.py:TaskPI\n")
+    exp = build_experiment(load_config(yaml, ["task.duration=0.3"]), str(yaml))
+    exp.engine = "python"
+    pm = period_map(exp)
+    assert [n for n in pm.names if n.startswith("controller.")] == [
+        "controller.e_int[0]", "controller.e_int[1]"
+    ] and pm.stateless == ()  # fmt: skip
+    zs, _ = _every_state(pm, 10)
+    assert np.array_equal(pm.step_from(zs[100], 100 * pm.dt), zs[101])
+    assert np.any(zs[100][pm.names.index("controller.e_int[0]")] != 0.0)
+    plain = period_map(_experiment_at(path))
+    assert plain.stateless == ("controller (TaskPD)",)
+    assert not [n for n in plain.names if n.startswith("controller.")]
+    _compiled_or_skip()
+    compiled = period_map(build_experiment(load_config(yaml, ["task.duration=0.3"]), str(yaml)),
+                          engine="compiled")  # fmt: skip
+    assert compiled.names == pm.names
+    assert _relative(pm.step_from(zs[100], 0.1), compiled.step_from(zs[100], 0.1)) <= 1e-9
+
+
+def _experiment_at(path):
+    exp = build_experiment(load_config(path, ["task.duration=0.3"]), str(path))
+    exp.engine = "python"
+    return exp
