@@ -31,6 +31,12 @@ CASES = {
          "controller.adaptation_rule=trapezoid"],
     ),
     "seraji_colbert": ("zoo/seraji_colbert", ["controller.integral_rule=trapezoid"]),
+    "hybrid": ("zoo/hybrid", ["controller.integral_rule=trapezoid", "task.duration=0.6"]),
+    "iac_held_integral": (
+        "paper/iac_1ms",
+        ["task.duration=0.6", "controller.integral_rule=trapezoid",
+         "controller.integral_hold_below=20.0"],
+    ),
     "admittance": ("zoo/admittance", ["controller.integral_rule=trapezoid"]),
     "sensor_faults_rate_limit": ("paper/dac_1ms", FAULTY),
     "command_delay": (
