@@ -1,6 +1,6 @@
 """The one-period map on the compiled engine (``period_map(exp, engine="compiled")``).
 
-The same map as :class:`~.period_map.PeriodMap` (same names, groups and state layout: every
+The same map as :class:`~.period_map_python.PeriodMap` (same names, groups and state layout: every
 C++ part writes its state in the order of its Python twin's ``state_fields()``), stepped by the
 compiled loop's ``Stepper`` (``_core/src/loop.cpp``): ``step_from`` sets every C++ part from z
 and runs the compiled loop's period k (measure, control, advance). It agrees with the Python
@@ -21,13 +21,13 @@ from ..plugin_guard import LOOP_CLOCK
 from ..state import check_state_size
 from .compiled import prepare
 from .experiment import Experiment
-from .period_map import PeriodMap, StateSamples, near_changes
+from .period_map_python import PeriodMap, StateSamples, near_changes
 
 __all__ = ["CompiledPeriodMap"]
 
 
 class CompiledPeriodMap(PeriodMap):
-    """:class:`~.period_map.PeriodMap` stepped by the compiled engine.
+    """:class:`~.period_map_python.PeriodMap` stepped by the compiled engine.
 
     Raises:
         NotCompilable: A part of the experiment does not compile, or its compiled twin keeps
