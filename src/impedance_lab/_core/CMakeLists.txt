@@ -7,7 +7,12 @@
 #   instantiated for double, options 0 and the default joint collection
 #   (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, which pinocchio::pinocchio_default exports, makes
 #   its headers declare them `extern template`); src/robot*.cpp call exactly those
-#   instantiations and nothing else of Pinocchio's.
+#   instantiations and nothing else of Pinocchio's. The ones Pinocchio defines `inline` (the
+#   frame placement and Jacobians, the joint torque regressor), which g++ would instantiate
+#   again despite the `extern template`, are declared without their headers' definitions in
+#   src/pinocchio_instantiated.hpp; integrate/difference take the VectorXd arguments the
+#   library instantiates.
+# - The bindings' unit is compiled at -O1 (it runs once per object built, not per step).
 # - The engine's own sources are compiled as a few unity groups (one translation unit per
 #   group, the groups in parallel), so that Eigen's headers are parsed and its kernels
 #   (products, LU, SVD) are instantiated once per group instead of once per source file.
@@ -98,7 +103,16 @@ else()
   find_package(nanobind CONFIG REQUIRED)
 
   # No -march=native: Eigen's alignment must match the pin library's (boost::bad_get otherwise).
-  nanobind_add_module(_engine NB_STATIC NOMINSIZE ${ENGINE_SOURCES})
+  # The bindings' sources come last. Where two units emit the same inline function, the
+  # linker keeps the first unit's copy; with this order CMake links the bindings' (-O1) unit
+  # after the laws' and stages' units (before the loop's, which shares only a few helpers
+  # with it: copies of a Log, shared_ptr's release). benchmarks/bench_paper.py's per-step
+  # figures of this build did not drop (docs/getting-started.md, "The build").
+  set(LINK_ORDER ${ENGINE_SOURCES})
+  list(FILTER LINK_ORDER EXCLUDE REGEX "/bindings/")
+  set(BINDING_SOURCES ${ENGINE_SOURCES})
+  list(FILTER BINDING_SOURCES INCLUDE REGEX "/bindings/")
+  nanobind_add_module(_engine NB_STATIC NOMINSIZE ${LINK_ORDER} ${BINDING_SOURCES})
   target_include_directories(_engine PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
   target_link_libraries(_engine PRIVATE pinocchio::pinocchio_default)
   target_compile_options(_engine PRIVATE -O2)
@@ -122,6 +136,15 @@ else()
     set_source_files_properties(${ROBOT} PROPERTIES UNITY_GROUP robot)
     file(GLOB BINDINGS CONFIGURE_DEPENDS "${B}/*.cpp")
     set_source_files_properties(${BINDINGS} PROPERTIES UNITY_GROUP bindings)
+    # The bindings run once per object built from Python, not inside the C++ laws' loop (a
+    # Python controller hosted in it calls back through them, but its own Python call is the
+    # cost): -O1 halves their compile (nanobind's casters and wrappers for every method), and
+    # benchmarks/bench_paper.py's per-step figures, hosted controller included, did not drop.
+    # (A per-source option would take a file out of its unity group, so it is set on the
+    # group's generated unit.)
+    set_source_files_properties(
+      "${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/_engine.dir/Unity/unity_bindings_cxx.cxx"
+      PROPERTIES COMPILE_OPTIONS -O1)
   endif()
   # The module carries its install RPATH from the start, so that the file built here is the
   # file installed (and reused): libpinocchio_default.so is found in the runtime

@@ -3,11 +3,9 @@
 #include <stdexcept>
 #include <string>
 
-#include <pinocchio/algorithm/frames.hpp>
-#include <pinocchio/algorithm/jacobian.hpp>
-#include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/spatial.hpp>
 
+#include "pinocchio_instantiated.hpp"
 #include "robot_impl.hpp"
 
 namespace impedance_lab {
@@ -60,7 +58,7 @@ Robot::~Robot() = default;
 
 void Robot::kinematics(const Vec& q, const Vec& dq, Vec& x, Mat& J, Mat& dJ) {
   Impl& r = *impl_;
-  pin::computeJointJacobiansTimeVariation(r.model, r.data, CRef(q), CRef(dq));
+  pin::impl::computeJointJacobiansTimeVariation(r.model, r.data, CRef(q), CRef(dq));
   pin::updateFramePlacement(r.model, r.data, r.fid);
   r.J6.setZero();
   r.dJ6.setZero();
@@ -131,12 +129,16 @@ bool Robot::has_frame(int frame) const {
 
 Vec Robot::integrate(const Vec& q, const Vec& v) const {
   if (nq_ == nv_) return q + v;
-  return pin::integrate(impl_->model, CRef(q), CRef(v));
+  Vec out(nq_);  // the pin library's instantiation: VectorXd arguments, an output argument
+  pin::integrate(impl_->model, q, v, out);
+  return out;
 }
 
 Vec Robot::configuration_difference(const Vec& q0, const Vec& q1) const {
   if (nq_ == nv_) return q1 - q0;
-  return pin::difference(impl_->model, CRef(q0), CRef(q1));
+  Vec out(nv_);
+  pin::difference(impl_->model, q0, q1, out);
+  return out;
 }
 
 }  // namespace impedance_lab

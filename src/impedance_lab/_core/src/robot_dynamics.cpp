@@ -5,21 +5,8 @@
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
+#include "pinocchio_instantiated.hpp"  // computeJointTorqueRegressor, the library's
 #include "robot_impl.hpp"
-
-// The joint torque regressor is declared `inline` in Pinocchio's header, so its `extern
-// template` there does not stop the compiler from instantiating it (its pass over every joint
-// type, about half of this file's compile) in every unit that calls it. Declared here without
-// its header, the call is one to the pin library's instantiation for double, options 0, the
-// default joints and Eigen::VectorXd arguments (exported by libpinocchio_default.so).
-namespace pinocchio {
-template <typename Scalar, int Options, template <typename, int> class JointCollectionTpl,
-          typename ConfigVectorType, typename TangentVectorType1, typename TangentVectorType2>
-typename DataTpl<Scalar, Options, JointCollectionTpl>::MatrixXs& computeJointTorqueRegressor(
-    const ModelTpl<Scalar, Options, JointCollectionTpl>& model,
-    DataTpl<Scalar, Options, JointCollectionTpl>& data, const Eigen::MatrixBase<ConfigVectorType>& q,
-    const Eigen::MatrixBase<TangentVectorType1>& v, const Eigen::MatrixBase<TangentVectorType2>& a);
-}  // namespace pinocchio
 
 namespace impedance_lab {
 
