@@ -1,4 +1,5 @@
-"""The ``impedance-lab`` command: run, reproduce, view, list, configs, sweep, sweep-plot, tune.
+"""The ``impedance-lab`` command: run, reproduce, view, list, configs, sweep, sweep-plot, tune,
+stability.
 
 Exit codes: 0 ok; 2 a user mistake (bad YAML, key, value, file, option, taken output folder),
 always one line on stderr and never a traceback; 3 a run that diverged (its folder is still
@@ -223,6 +224,12 @@ def _cmd_tune(args) -> int:
     return command(args)
 
 
+def _cmd_stability(args) -> int:
+    from .analysis.cli import command
+
+    return command(args)
+
+
 #: Dask's setting of the level of its ``distributed`` loggers (read by dask.config from the
 #: environment when distributed is first imported, here and in every worker process).
 DASK_LOG_ENV = "DASK_LOGGING__DISTRIBUTED"
@@ -249,6 +256,7 @@ _HANDLERS = {
     "sweep": _cmd_sweep,
     "sweep-plot": _cmd_sweep_plot,
     "tune": _cmd_tune,
+    "stability": _cmd_stability,
 }
 
 

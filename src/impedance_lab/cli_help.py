@@ -107,6 +107,19 @@ _HELP: dict[str, tuple[str, list[str], list[tuple[int, str]], list[str]]] = {
         [(0, "the trials ran (the best one printed)"), _MISTAKE, _INTERNAL, _INTERRUPTED],
         ["docs/tuning.md"],
     ),
+    "stability": (
+        "Linearize the loop's one-period map at states along the run: the frozen-time "
+        "eigenvalues and spectral radius rho(t), the dominant mode's frequency, damping and "
+        "states, the finite-time growth rate; with --periods, the largest stable T_s. Writes "
+        "stability.json, rho.png and spectrum.png and prints a short table.",
+        [
+            f"{PROG} stability paper/dac_4ms --out runs/why",
+            f"{PROG} stability paper/iac_2ms --every 0.25 --periods 0.001,0.002,0.004 "
+            "--out runs/edge",
+        ],
+        [(0, "analysed and written"), _MISTAKE, _PLUGIN, _INTERNAL, _INTERRUPTED],
+        ["docs/stability.md"],
+    ),
 }
 
 

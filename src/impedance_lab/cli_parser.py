@@ -31,6 +31,9 @@ def _parser() -> argparse.ArgumentParser:
     from .tune.cli import add_parser as _add_tune
 
     _add_tune(sub)
+    from .analysis.cli import add_parser as _add_stability
+
+    _add_stability(sub)
     for name, command in sub.choices.items():
         _describe(command, name)
         if name in ("sweep", "tune"):

@@ -1,0 +1,204 @@
+"""The stability analysis of a config: build its experiment, take its one-period map
+(:func:`impedance_lab.simulation.period_map`) and analyse it (:mod:`.stability`).
+
+Example:
+    >>> from impedance_lab.analysis.runs import analyse_config
+    >>> report = analyse_config("paper/dac_4ms", times=[0.5, 1.0, 1.5])
+    >>> report.margin, report.worst.dominant.frequency_hz
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from .stability import (
+    PeriodVerdict,
+    StabilityError,
+    StabilityReport,
+    StablePeriod,
+    analyse,
+    check_periods,
+    check_times,
+    every,
+    largest_stable_period,
+    verdict_of,
+)
+
+__all__ = [
+    "DEFAULT_TIMES",
+    "DEFAULT_WINDOW",
+    "analyse_config",
+    "analyse_experiment",
+    "build",
+    "default_times",
+    "margin_of",
+    "predict_period",
+]
+
+#: Analysed times when none are asked for: this many, evenly spread over the run.
+DEFAULT_TIMES = 10
+#: Periods in a growth window (the CLI's ``--window``).
+DEFAULT_WINDOW = 10
+#: Midpoints of the bisection are rounded to this grid [s] (a period a config can state).
+PERIOD_GRID = 1e-5
+
+
+def build(config: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, Any, Path]:
+    """(validated config, experiment, config path) of ``config`` with ``overrides``."""
+    from ..config import build_experiment, load_config
+    from ..resources import check_runnable, resolve_config
+    from ..robot.cache import process_robot_cache
+
+    path = resolve_config(config)
+    check_runnable(path)
+    cfg = load_config(path, list(overrides))
+    exp = build_experiment(cfg, str(path), robot_cache=process_robot_cache())
+    return cfg, exp, path
+
+
+def _period_map(exp: Any, engine: str | None):
+    """The experiment's one-period map, refusing one the analysis cannot linearize."""
+    from .. import simulation
+
+    make = getattr(simulation, "period_map", None)
+    if make is None:  # pragma: no cover - only before the state API is merged
+        raise StabilityError(
+            "stability: this build has no one-period map (impedance_lab.simulation.period_map)"
+        )
+    check_stateful(exp)
+    return make(exp, engine=engine or _engine_of(exp))
+
+
+def _engine_of(exp: Any) -> str:
+    return "python" if getattr(exp, "engine", "compiled") == "python" else "compiled"
+
+
+def check_stateful(exp: Any) -> None:
+    """Refuse a controller without the state API (``state_names``, ``state``, ``set_state``):
+    its period cannot be stepped from a given state, so nothing can be linearized."""
+    ctrl = exp.controller
+    missing = [m for m in ("state_names", "state", "set_state") if not hasattr(ctrl, m)]
+    if missing:
+        raise StabilityError(
+            f"controller.kind: {type(ctrl).__name__} has no {', '.join(missing)}: the "
+            "stability analysis needs a stateful controller whose state can be set (the "
+            "built-in controllers have it; see docs/stability.md)"
+        )
+
+
+def default_times(duration: float, dt: float, count: int = DEFAULT_TIMES) -> list[float]:
+    """``count`` times spread evenly over the run, the first at T/count, the last one window
+    before the end: t_j = j·T/count, j = 1 … count, pulled in to T − (W + 1)·T_s [s]."""
+    last = duration - (DEFAULT_WINDOW + 1) * dt
+    return [min(j * duration / count, last) for j in range(1, count + 1)]
+
+
+def resolve_times(
+    at: Sequence[float] | None, spacing: float | None, duration: float, dt: float
+) -> list[float]:
+    """The analysed times of ``--at`` / ``--every`` (default :func:`default_times`), each
+    checked to lie in the run."""
+    if at is not None:
+        if not at:
+            raise StabilityError("--at: give at least one time [s], e.g. --at 0.5,1.0")
+        return check_times(at, duration)
+    if spacing is not None:
+        return every(spacing, duration, dt)
+    return default_times(duration, dt)
+
+
+def analyse_experiment(
+    exp: Any,
+    times: Sequence[float],
+    window: int = DEFAULT_WINDOW,
+    engine: str | None = None,
+) -> StabilityReport:
+    """:func:`~.stability.analyse` of an experiment's one-period map at ``times`` [s]; the
+    growth windows are cut at the end of the run."""
+    pmap = _period_map(exp, engine)
+    times = check_times(times, exp.duration)
+    last_start = exp.duration - exp.dt
+    w = max(0, min(window, int(math.floor((last_start - max(times)) / exp.dt + 1e-9)) + 1))
+    return analyse(pmap, times, window=w if window else 0)
+
+
+def analyse_config(
+    config: str | Path,
+    overrides: Sequence[str] = (),
+    times: Sequence[float] | None = None,
+    window: int = DEFAULT_WINDOW,
+    engine: str | None = None,
+) -> StabilityReport:
+    """Build ``config`` and analyse its loop at ``times`` [s] (default :func:`default_times`)."""
+    _, exp, _ = build(config, overrides)
+    if times is None:
+        times = default_times(exp.duration, exp.dt)
+    return analyse_experiment(exp, times, window, engine)
+
+
+def _diverged_before(exp: Any, times: Sequence[float], engine: str | None) -> float | None:
+    """When the plain run of ``exp`` stops before the last analysed time: that time [s]."""
+    result = exp.run()
+    if result.status == "ok":
+        return None
+    t_end = float(result.t[-1]) if result.steps else 0.0
+    return t_end if t_end < max(times) + exp.dt else None
+
+
+def period_verdict(
+    config: str | Path,
+    overrides: Sequence[str],
+    period: float,
+    times: Sequence[float] | None,
+    window: int = DEFAULT_WINDOW,
+    engine: str | None = None,
+) -> PeriodVerdict:
+    """Whether T_s = ``period`` [s] is stable for ``config``: its growth windows at ``times``
+    (default :func:`default_times` of that period). A run that diverges before the last
+    analysed time is unstable (growth rate +inf, its stop time as the worst time)."""
+    _, exp, _ = build(config, [*overrides, f"simulation.dt={period!r}"])
+    ts = list(times) if times is not None else default_times(exp.duration, exp.dt)
+    stopped = _diverged_before(exp, ts, engine)
+    if stopped is not None:
+        early = [t for t in ts if t < stopped - exp.dt]
+        mode = None
+        if early:
+            report = analyse_experiment(exp, early, window, engine)
+            mode = report.worst.dominant
+        return PeriodVerdict(period, False, math.inf, float("nan"), stopped, mode)
+    return verdict_of(analyse_experiment(exp, ts, window, engine), period)
+
+
+def _snap(period: float) -> float:
+    return round(period / PERIOD_GRID) * PERIOD_GRID
+
+
+def predict_period(
+    config: str | Path,
+    overrides: Sequence[str],
+    periods: Sequence[float],
+    times: Sequence[float] | None = None,
+    window: int = DEFAULT_WINDOW,
+    engine: str | None = None,
+    bisections: int = 4,
+) -> StablePeriod:
+    """The largest stable T_s of ``config``: each of ``periods`` [s], then bisection
+    between the last stable and the first unstable on the growth rate
+    (:func:`~.stability.largest_stable_period`; midpoints on a 10 µs grid)."""
+    listed = check_periods(periods)
+    return largest_stable_period(
+        lambda p: period_verdict(config, overrides, p, times, window, engine),
+        listed,
+        bisections=bisections,
+        snap=_snap,
+    )
+
+
+def margin_of(exp: Any, engine: str | None = None) -> tuple[float, float]:
+    """The ``stability_margin`` metric of an experiment: 1 − max ρ over
+    :func:`default_times` (frozen Jacobians only, no windows), and the time of that max ρ [s]."""
+    report = analyse_experiment(exp, default_times(exp.duration, exp.dt), window=0, engine=engine)
+    return report.margin, report.worst.time
