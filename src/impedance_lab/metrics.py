@@ -24,11 +24,13 @@ from .simulation.result import Result
 __all__ = [
     "DEFLECTION_METRICS",
     "FORCE_METRICS",
+    "ON_REQUEST_METRICS",
     "Metrics",
     "compute_metrics",
     "contact_events",
     "deflections",
     "metric_names",
+    "requested_metrics",
     "tangent_errors",
 ]
 
@@ -49,6 +51,36 @@ FORCE_METRICS = (
     "contact_losses",
     "settling_time",
 )
+
+
+#: Metrics a run computes only when asked (a sweep's ``metrics: [stability_margin]``, a tune's
+#: objective or constraint naming it): they cost more than the run. Name -> the columns it
+#: adds, each with its meaning and unit.
+ON_REQUEST_METRICS: dict[str, dict[str, str]] = {
+    "stability_margin": {
+        "stability_margin": "1 − max ρ of the loop's frozen one-period Jacobians over ten times "
+        "spread over the run (impedance_lab.analysis.runs.default_times) [-]; > 0 when every "
+        "frozen mode decays",
+        "stability_margin_t": "the analysed time of that max ρ [s]",
+    },
+}
+
+
+def requested_metrics(experiment, names) -> dict[str, float]:
+    """The :data:`ON_REQUEST_METRICS` ``names`` of ``experiment`` (built, run or not): its
+    columns -> values. ``stability_margin``: :func:`impedance_lab.analysis.runs.margin_of`
+    (one more run of the experiment for its states, then 2n one-period steps per analysed
+    time, n the size of the loop's state) on the experiment's own engine."""
+    out: dict[str, float] = {}
+    for name in names:
+        if name == "stability_margin":
+            from .analysis.runs import margin_of
+
+            margin, at = margin_of(experiment)
+            out["stability_margin"], out["stability_margin_t"] = margin, at
+        else:  # the specs refuse any other name before a run
+            raise KeyError(name)
+    return out
 
 
 @dataclass(frozen=True)

@@ -68,24 +68,27 @@ def _period_map(exp: Any, engine: str | None):
         raise StabilityError(
             "stability: this build has no one-period map (impedance_lab.simulation.period_map)"
         )
-    check_stateful(exp)
-    return make(exp, engine=engine or _engine_of(exp))
+    pmap = make(exp, engine=engine or _engine_of(exp))
+    check_stateful(exp, pmap)
+    return pmap
 
 
 def _engine_of(exp: Any) -> str:
     return "python" if getattr(exp, "engine", "compiled") == "python" else "compiled"
 
 
-def check_stateful(exp: Any) -> None:
-    """Refuse a controller without the state API (``state_names``, ``state``, ``set_state``):
-    its period cannot be stepped from a given state, so nothing can be linearized."""
+def check_stateful(exp: Any, pmap: Any = None) -> None:
+    """Refuse a user's controller that declares no state (``state_fields``; the period map
+    lists it in ``stateless``): whatever memory it keeps, a period cannot be stepped from a
+    given state, so its loop cannot be linearized."""
     ctrl = exp.controller
     missing = [m for m in ("state_names", "state", "set_state") if not hasattr(ctrl, m)]
-    if missing:
+    stateless = [s for s in getattr(pmap, "stateless", ()) if s.startswith("controller")]
+    if missing or stateless:
         raise StabilityError(
-            f"controller.kind: {type(ctrl).__name__} has no {', '.join(missing)}: the "
-            "stability analysis needs a stateful controller whose state can be set (the "
-            "built-in controllers have it; see docs/stability.md)"
+            f"controller.kind: {type(ctrl).__name__} declares no state: the stability "
+            "analysis steps the loop from a given state and needs a controller whose memory "
+            "is its state (state_fields; see docs/stability.md)"
         )
 
 
@@ -139,15 +142,6 @@ def analyse_config(
     return analyse_experiment(exp, times, window, engine)
 
 
-def _diverged_before(exp: Any, times: Sequence[float], engine: str | None) -> float | None:
-    """When the plain run of ``exp`` stops before the last analysed time: that time [s]."""
-    result = exp.run()
-    if result.status == "ok":
-        return None
-    t_end = float(result.t[-1]) if result.steps else 0.0
-    return t_end if t_end < max(times) + exp.dt else None
-
-
 def period_verdict(
     config: str | Path,
     overrides: Sequence[str],
@@ -157,19 +151,17 @@ def period_verdict(
     engine: str | None = None,
 ) -> PeriodVerdict:
     """Whether T_s = ``period`` [s] is stable for ``config``: its growth windows at ``times``
-    (default :func:`default_times` of that period). A run that diverges before the last
-    analysed time is unstable (growth rate +inf, its stop time as the worst time)."""
+    (default :func:`default_times` of that period). A run that stops before the last
+    analysed time is unstable (growth rate +inf, the first time it missed as the worst)."""
     _, exp, _ = build(config, [*overrides, f"simulation.dt={period!r}"])
     ts = list(times) if times is not None else default_times(exp.duration, exp.dt)
-    stopped = _diverged_before(exp, ts, engine)
-    if stopped is not None:
-        early = [t for t in ts if t < stopped - exp.dt]
-        mode = None
-        if early:
-            report = analyse_experiment(exp, early, window, engine)
-            mode = report.worst.dominant
-        return PeriodVerdict(period, False, math.inf, float("nan"), stopped, mode)
-    return verdict_of(analyse_experiment(exp, ts, window, engine), period)
+    try:
+        report = analyse_experiment(exp, ts, window, engine)
+    except StabilityError as exc:
+        if "stopped before" not in str(exc):
+            raise
+        return PeriodVerdict(period, False, math.inf, float("nan"), min(ts), None)
+    return verdict_of(report, period)
 
 
 def _snap(period: float) -> float:

@@ -190,6 +190,7 @@ class StabilityReport:
         points: One frozen linearization per analysed time, in time order.
         windows: The growth windows (one per analysed time, when asked for).
         steps: The central-difference steps h_i, (n,) [units of each entry].
+        unreached: Asked times the run did not reach (it stopped, diverged, first) [s].
     """
 
     dt: float
@@ -199,6 +200,7 @@ class StabilityReport:
     points: tuple[FrozenPoint, ...]
     windows: tuple[GrowthWindow, ...]
     steps: np.ndarray = field(repr=False)
+    unreached: tuple[float, ...] = ()
 
     @property
     def worst(self) -> FrozenPoint:
@@ -240,6 +242,7 @@ class StabilityReport:
             "worst_time": worst.time,
             "worst_marked": worst.marked,
             "max_growth_rate": _finite(self.max_growth_rate),
+            "unreached": list(self.unreached),
             "times": [
                 {
                     "time": p.time,
@@ -413,9 +416,13 @@ def analyse(
         wanted = sorted({round(t / dt) * dt + j * dt for t in asked for j in range(window)})
     samples = pmap.states_at(wanted)
     ts = np.asarray(samples.times, float)
-    Z = np.asarray(samples.z, float)
-    if Z.ndim != 2 or Z.shape[1] != pmap.size:
-        raise StabilityError(f"stability: states_at gave states of shape {Z.shape}")
+    Z = np.asarray(samples.z, float).reshape(len(ts), pmap.size)
+    reached = {round(t / dt) for t in ts}
+    unreached = tuple(t for t in asked if round(t / dt) not in reached)
+    if not len(ts):
+        raise StabilityError(
+            f"stability: the run stopped before the first analysed time, t = {asked[0]:g} s"
+        )
     scale = np.max(np.abs(Z), axis=0) if len(Z) else np.ones(pmap.size)
     names, groups = tuple(pmap.names), tuple(pmap.groups)
     cache: dict[int, np.ndarray] = {}
@@ -431,8 +438,6 @@ def analyse(
     points: list[FrozenPoint] = []
     windows: list[GrowthWindow] = []
     firsts = sorted({index[k] for k in (round(t / dt) for t in asked) if k in index})
-    if not firsts:  # the map rounded the times its own way: take what it gave
-        firsts = sorted({int(np.argmin(np.abs(ts - t))) for t in asked})
     for i in firsts:
         J = jac(i)
         w, mode = dominant_mode(J, dt, names, groups)
@@ -454,29 +459,37 @@ def analyse(
             )
     return StabilityReport(
         dt, engine or getattr(pmap, "engine", "python"), names, groups,
-        tuple(points), tuple(windows), steps_all,
+        tuple(points), tuple(windows), steps_all, unreached,
     )  # fmt: skip
 
 
 def check_times(times: Sequence[float], duration: float) -> list[float]:
-    """``times`` [s] if every one lies in [0, duration], else one line naming the first not."""
+    """``times`` [s] if every one lies in (0, duration), else one line naming the first not
+    (t = 0 is refused: its period resets the outer loop and the controller; t = T has no
+    period after it)."""
     out = []
     for t in times:
-        if not (math.isfinite(t) and 0.0 <= t <= duration):
+        if not (math.isfinite(t) and 0.0 < t < duration):
             raise StabilityError(
-                f"--at: time {t:g} s is outside the run [0, {duration:g}] s"
+                f"--at: time {t:g} s is outside the run: 0 < t < {duration:g} s (T = "
+                f"task.duration; t = 0 is the loop's reset)"
             )
         out.append(float(t))
     return out
 
 
 def every(spacing: float, duration: float, dt: float) -> list[float]:
-    """Times 0, S, 2S, … up to the last full period before ``duration`` [s]."""
+    """Times S, 2S, … up to the last full period before ``duration`` [s] (not t = 0: the
+    loop's first period resets the outer loop and the controller, so it is no map of z)."""
     if not (math.isfinite(spacing) and spacing > 0.0):
         raise StabilityError(f"--every must be a positive number of seconds, got {spacing:g}")
     last = duration - dt
     n = int(math.floor(last / spacing + 1e-9))
-    return [k * spacing for k in range(n + 1)]
+    if n < 1:
+        raise StabilityError(
+            f"--every: {spacing:g} s leaves no time inside the run (T = {duration:g} s)"
+        )
+    return [k * spacing for k in range(1, n + 1)]
 
 
 # --------------------------------------------------------------------------- the largest T_s
@@ -599,9 +612,14 @@ def largest_stable_period(
 
 
 def verdict_of(report: StabilityReport, period: float) -> PeriodVerdict:
-    """A :class:`PeriodVerdict` from one period's analysis: stable when every growth window's
-    rate is below 0 (or, without windows, when max ρ < 1)."""
+    """A :class:`PeriodVerdict` from one period's analysis: stable when the run reached every
+    analysed time and every growth window's rate is below 0 (without windows, max ρ < 1); a
+    run that stopped first is unstable, its worst time the first time it did not reach."""
     worst = report.worst
+    if report.unreached:
+        return PeriodVerdict(
+            period, False, math.inf, report.max_rho, report.unreached[0], worst.dominant
+        )
     rate = report.max_growth_rate
     stable = rate < 0.0 if math.isfinite(rate) else report.max_rho < 1.0
     if report.windows:

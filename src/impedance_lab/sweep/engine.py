@@ -198,7 +198,7 @@ def run_sweep(
 
             out = default_out_dir(_stem(sweep))
         with _locked(out):
-            run = _Run(out, cells, workers, scheduler, client, keep_runs)
+            run = _Run(out, cells, workers, scheduler, client, keep_runs, tuple(spec.metrics))
             try:
                 ran, skipped = run.start(spec_text, warn, say, progress)
             finally:  # the tables also on an interruption, from the cells stored so far
@@ -262,6 +262,7 @@ class _Run:
     scheduler: str | None
     client: Any  # a dask.distributed.Client
     keep_runs: bool
+    metrics: tuple[str, ...] = ()  # the sweep's metrics computed on request
 
     def start(self, spec_text: str, warn, say, progress: bool) -> tuple[int, int]:
         """Write ``sweep.yaml``, run the cells not yet stored; (ran, skipped)."""
@@ -333,12 +334,16 @@ def _run_pending(pending, cells_dir, run: _Run, bar, root) -> int:
 
     client = run.client
     keep_dir = str((run.out / "runs").resolve()) if run.keep_runs else None
+    extra = list(run.metrics)
     ran = 0
     n_workers = max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1)
     threads = task_threads(run.workers, run.scheduler, n_workers)
     futures = {}
     for batch in _batches(pending, (run.workers or n_workers) * threads):
-        payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in batch]
+        payload = [
+            {"index": c.index, "key": c.key, "raw": c.raw, "name": c.config, "metrics": extra}
+            for c in batch
+        ]
         future = client.submit(run_cells, payload, root, keep_dir, threads, pure=False, retries=2)
         futures[future] = batch
     try:

@@ -6,6 +6,7 @@
     zip: {}                                     # keys varying together (equal-length lists)
     random: {samples: 0, seed: 0, keys: {robot.payload.mass: {low: 0, high: 5}}}
     repeats: 1                                  # replicas: every seeded stage's seed + replica
+    metrics: [stability_margin]                 # optional: metrics computed on request only
 
 Relative paths in ``set`` and swept values (URDFs, ``./plugin.py:Class`` kinds) are resolved
 against the sweep file's folder. A cell is one base config with one value per swept key
@@ -79,6 +80,11 @@ class SweepSpec(_Strict):
     zip: dict[str, list[Any]] = Field(default_factory=dict, description="keys varied together")
     random: RandomSpec = Field(default_factory=lambda: RandomSpec.model_validate({}))
     repeats: Annotated[int, Field(ge=1, le=10_000)] = Field(1, description="replicas [-]")
+    metrics: list[str] = Field(
+        default_factory=list,
+        description="metrics computed on request only (metrics.ON_REQUEST_METRICS), e.g. "
+        "stability_margin",
+    )
 
 
 @dataclass(frozen=True)
@@ -124,6 +130,15 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
 
 
 def _check_axes(spec: SweepSpec, path: Path) -> None:
+    from ..metrics import ON_REQUEST_METRICS
+
+    for i, name in enumerate(spec.metrics):
+        if name not in ON_REQUEST_METRICS:
+            raise SweepError(
+                f"sweep file {path}: metrics[{i}]: {name!r} is not a metric computed on "
+                f"request; one of {', '.join(ON_REQUEST_METRICS)} (the others are always in "
+                "the table)"
+            )
     seen: dict[str, str] = {}
     for where, keys in (("grid", spec.grid), ("zip", spec.zip), ("random.keys", spec.random.keys)):
         for key in keys:

@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from ..metrics import DEFLECTION_METRICS, metric_names
+from ..metrics import DEFLECTION_METRICS, ON_REQUEST_METRICS, metric_names
 from ..outputs import write_text_atomic
 
 __all__ = ["COLUMNS_AFTER_KEYS", "read_rows", "read_stored", "write_tables"]
@@ -28,6 +28,7 @@ COLUMNS_AFTER_KEYS = [
     "reason",
     "t_end",
     *_METRICS,
+    *(column for columns in ON_REQUEST_METRICS.values() for column in columns),
     "wall_s",
     "worker",
     "cell",
@@ -102,9 +103,15 @@ def write_tables(out: Path, cells: list, spec) -> list[dict]:
     rows = read_rows(out / "cells", cells)
     keys = [*spec.grid, *spec.zip, *spec.random.keys]
     columns = ["config", *keys, *COLUMNS_AFTER_KEYS]
-    # A deflection column of a task axis no cell has (rx on a planar arm) is left out.
+    # A deflection column of a task axis no cell has (rx on a planar arm) is left out, and
+    # so is a metric computed on request the sweep did not ask for.
+    asked = {c for name in getattr(spec, "metrics", ()) for c in ON_REQUEST_METRICS[name]}
+    on_request = {c for columns in ON_REQUEST_METRICS.values() for c in columns} - asked
     columns = [
-        c for c in columns if c not in DEFLECTION_METRICS or any(r.get(c) is not None for r in rows)
+        c
+        for c in columns
+        if c not in on_request
+        and (c not in DEFLECTION_METRICS or any(r.get(c) is not None for r in rows))
     ]
     rows = [{c: r.get(c) for c in columns} for r in rows]
     for c in columns:

@@ -49,7 +49,8 @@ def run_cells(
     its share of the batch's loop time, and its metrics.
 
     Args:
-        cells: ``{"index", "key", "raw", "name"}`` per cell.
+        cells: ``{"index", "key", "raw", "name"}`` per cell (and ``metrics``: the
+            :data:`~impedance_lab.metrics.ON_REQUEST_METRICS` to add to its row).
         data_root: The driver's package-data folder (paths under it are translated).
         keep_dir: Write each cell's usual run folder under this folder.
         threads: C++ threads for the batch's compiled loops.
@@ -79,9 +80,9 @@ def run_cells(
     start = time.perf_counter()
     results = run_experiments([exp for _, _, exp in built], threads)
     share = (time.perf_counter() - start) / max(len(built), 1)
-    for (i, cfg, _), result in zip(built, results, strict=True):
+    for (i, cfg, exp), result in zip(built, results, strict=True):
         start = time.perf_counter()
-        _finish(rows[i], cells[i], cfg, result, keep_dir)
+        _finish(rows[i], cells[i], cfg, result, keep_dir, exp)
         seconds[i] += share + time.perf_counter() - start
     for row, wall in zip(rows, seconds, strict=True):
         row["wall_s"] = wall
@@ -89,12 +90,15 @@ def run_cells(
     return rows
 
 
-def _finish(row: dict, cell: dict, cfg: Any, result: Any, keep_dir: str | None) -> None:
-    """A built cell's row from its result (or the exception its run raised); with
+def _finish(
+    row: dict, cell: dict, cfg: Any, result: Any, keep_dir: str | None, exp: Any = None
+) -> None:
+    """A built cell's row from its result (or the exception its run raised), with the
+    metrics computed on request (``cell["metrics"]``) of a run that ended ok; with
     ``keep_dir``, its run folder too (written before the row is returned)."""
     from ..config import config_to_yaml
     from ..exceptions import OutputExistsError
-    from ..metrics import compute_metrics
+    from ..metrics import compute_metrics, requested_metrics
     from ..outputs import write_run
 
     try:
@@ -102,6 +106,8 @@ def _finish(row: dict, cell: dict, cfg: Any, result: Any, keep_dir: str | None) 
             raise result
         metrics = compute_metrics(result)
         row.update(metrics.as_dict())
+        if cell.get("metrics") and metrics.status == "ok":
+            row.update(requested_metrics(exp, cell["metrics"]))
         if keep_dir is not None:
             dest = Path(keep_dir) / f"{cell['index']:05d}-{cell['key'][:8]}"
             for attempt in range(3):  # an earlier, interrupted run of this cell may race

@@ -2,7 +2,9 @@
 
 Each objective is Σ_m w_m · metric_m per scenario, then the ``max`` or ``mean`` over the
 scenarios (every objective is minimized). A trial is infeasible when any scenario does not end
-``ok``, when a metric it needs is not finite, or when a ``constraints.max`` bound is exceeded.
+``ok``, when a metric it needs is not finite, when a ``constraints.max`` bound is exceeded or
+a ``constraints.min`` bound not reached (e.g. ``stability_margin``, a metric computed on
+request).
 """
 
 from __future__ import annotations
@@ -42,6 +44,13 @@ def judge(spec: TuneSpec, rows: list[dict]) -> Judgement:
             if not isinstance(value, (int, float)) or not value <= bound:
                 return Judgement(
                     None, f"scenario {row['scenario']}: {name} = {value} exceeds {bound:g}"
+                )
+    for name, bound in spec.constraints.min.items():
+        for row in rows:
+            value = row.get(name)
+            if not isinstance(value, (int, float)) or not value >= bound:
+                return Judgement(
+                    None, f"scenario {row['scenario']}: {name} = {value} is below {bound:g}"
                 )
     values = []
     for obj in spec.objectives():

@@ -73,17 +73,21 @@ _FIXED_BY = {
     "steps": ("simulation.dt", "task.duration"),
     "t_end": ("simulation.dt", "task.duration"),
 }
-#: Metrics an objective or a constraint may name (deterministic numbers of the run).
+#: Metrics an objective or a constraint may name (deterministic numbers of the run), the
+#: metrics computed on request last (a trial computes one only when its tune names it).
 OBJECTIVE_METRICS = tuple(
     name
     for name in metric_names()
     if name not in (*_TEXT_METRICS, *_TIMING_METRICS, *_BOOLEAN_METRICS)
-)
+) + ("stability_margin",)
 #: The least value each objective metric takes in any run: a ``constraints.max`` bound below it
 #: (for ``dt``, at or below it) can never be met. Sums of squares, magnitudes, counts and times
 #: are at least 0 (``peak_force`` is the true normal force, unilateral: f_n ≥ 0, eq. 3); a run
 #: logs at least one sample.
-LEAST = {name: 0.0 for name in OBJECTIVE_METRICS} | {"steps": 1.0}
+LEAST = {name: 0.0 for name in OBJECTIVE_METRICS} | {"steps": 1.0, "stability_margin": -math.inf}
+#: The largest value a metric takes in any run, where there is one: a ``constraints.min``
+#: bound above it can never be met (1 − ρ ≤ 1: a spectral radius is at least 0).
+MOST = {"stability_margin": 1.0}
 #: The largest sampler seed (NumPy's seeds, which Optuna's samplers use, are 32-bit).
 MAX_SEED = 2**32 - 1
 #: The largest trial budget, of a tune file's ``trials`` and of ``--trials``.
@@ -146,6 +150,10 @@ class ConstraintsSpec(_Strict):
     ok: Literal[True] = Field(True, description="every scenario ends ok (always required) [-]")
     max: dict[str, float] = Field(
         default_factory=dict, description="metric -> largest value allowed in any scenario"
+    )
+    min: dict[str, float] = Field(
+        default_factory=dict,
+        description="metric -> least value allowed in any scenario (e.g. stability_margin)",
     )
 
 
@@ -262,6 +270,17 @@ class TuneSetup:
     cwd: Path
     loop_values: dict = field(default_factory=dict)
 
+    @property
+    def requested_metrics(self) -> tuple[str, ...]:
+        """The metrics computed on request (:data:`~impedance_lab.metrics.ON_REQUEST_METRICS`)
+        that an objective or a constraint names: each trial's runs compute them."""
+        from ..metrics import ON_REQUEST_METRICS
+
+        spec = self.spec
+        named = {m for o in spec.objectives() for m in o.weights()}
+        named |= set(spec.constraints.max) | set(spec.constraints.min)
+        return tuple(m for m in ON_REQUEST_METRICS if m in named)
+
     def overrides(self, values: dict[str, float]) -> list[str]:
         """The ``KEY=VALUE`` overrides of one trial's parameter values (by Optuna name)."""
         out: list[str] = []
@@ -345,18 +364,20 @@ def load_tune(path: str | Path) -> TuneSetup:
     for at, entry in entries if objective is not None else ():
         _check_objective_raw(entry, at, where)
     constraints = data.get("constraints")
-    bounds = constraints.get("max") if isinstance(constraints, dict) else None
-    for name, bound in bounds.items() if isinstance(bounds, dict) else ():
-        if (
-            isinstance(bound, bool)
-            or not isinstance(bound, (int, float))
-            or not math.isfinite(bound)
-        ):
-            raise _fail(
-                where,
-                f"constraints.max.{name}",
-                f"expected a finite number, the largest value allowed (got {short_repr(bound)})",
-            )
+    for side, what in (("max", "largest"), ("min", "least")):
+        bounds = constraints.get(side) if isinstance(constraints, dict) else None
+        for name, bound in bounds.items() if isinstance(bounds, dict) else ():
+            if (
+                isinstance(bound, bool)
+                or not isinstance(bound, (int, float))
+                or not math.isfinite(bound)
+            ):
+                raise _fail(
+                    where,
+                    f"constraints.{side}.{name}",
+                    f"expected a finite number, the {what} value allowed (got "
+                    f"{short_repr(bound)})",
+                )
     try:
         spec = TuneSpec.model_validate(data)
     except ValidationError as exc:
@@ -554,6 +575,16 @@ def _check_objectives(spec: TuneSpec, where: str) -> None:
                 at,
                 f"no run can meet {name} <= {bound:g}: it is {op} {least:g} in every run",
             )
+    for name, bound in spec.constraints.min.items():
+        at = f"constraints.min.{name}"
+        problem = metric_problem(name)
+        if problem:
+            raise _fail(where, at, problem)
+        most = MOST.get(name, math.inf)
+        if bound > most:
+            raise _fail(
+                where, at, f"no run can meet {name} >= {bound:g}: it is at most {most:g}"
+            )
 
 
 def _check_sampler(spec: TuneSpec, dims: list[Dimension], where: str) -> None:
@@ -591,6 +622,7 @@ def _check_metrics(spec: TuneSpec, scenario_cfgs: list, where: str) -> None:
         at = f"{_objective_at(spec, o)}.metric"
         named += [(at if isinstance(obj.metric, str) else f"{at}.{m}", m) for m in obj.weights()]
     named += [(f"constraints.max.{m}", m) for m in spec.constraints.max]
+    named += [(f"constraints.min.{m}", m) for m in spec.constraints.min]
     tuned = set(spec.params)
     produced = [_produced(cfg) for cfg in scenario_cfgs]
     for at, name in named:

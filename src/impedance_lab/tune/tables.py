@@ -16,7 +16,7 @@ import io
 from pathlib import Path
 from typing import Any
 
-from ..metrics import metric_names
+from ..metrics import ON_REQUEST_METRICS, metric_names
 from ..outputs import write_bytes_atomic, write_text_atomic
 from .spec import TuneSetup
 
@@ -37,6 +37,7 @@ def _columns(setup: TuneSetup) -> list[str]:
         "status",
         "reason",
         *_METRICS,
+        *(c for name in setup.requested_metrics for c in ON_REQUEST_METRICS[name]),
         "wall_s",
         "worker",
     ]

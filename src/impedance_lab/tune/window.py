@@ -112,7 +112,7 @@ class Window:
         if cells:
             f = self.client.submit(
                 run_trial_cells, number, cells, self.source, self.root, self.threads,
-                pure=False, retries=2,
+                self.setup.requested_metrics, pure=False, retries=2,
             )  # fmt: skip
             f.trial = (number, [s for s, _ in cells])
             self.futures.append(f)

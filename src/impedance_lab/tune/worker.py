@@ -32,7 +32,12 @@ def _plugin_row(row: dict, exc: BaseException) -> None:
 
 
 def run_trial_cells(
-    trial: int, cells: list[tuple[int, dict]], source: str, data_root: str, threads: int = 1
+    trial: int,
+    cells: list[tuple[int, dict]],
+    source: str,
+    data_root: str,
+    threads: int = 1,
+    metrics: tuple[str, ...] = (),
 ) -> list[dict[str, Any]]:
     """Validate (cached), build (cached robots) and run a trial's cells as one batch: their
     compiled loops together on ``threads`` C++ threads
@@ -45,13 +50,15 @@ def run_trial_cells(
         source: The base config's path (for messages and relative paths).
         data_root: The driver's package-data folder (paths under it are translated).
         threads: C++ threads for the compiled loops.
+        metrics: The metrics computed on request to add to each row of a run that ended ok
+            (:data:`~impedance_lab.metrics.ON_REQUEST_METRICS`).
 
     Returns:
         One row per cell, in order, as :func:`run_trial_cell`'s; ``wall_s`` [s] is the cell's
         build, its share of the batch's loop time, and its metrics.
     """
     from ..config import build_experiment
-    from ..metrics import compute_metrics
+    from ..metrics import compute_metrics, requested_metrics
     from ..resources import data_root as local_root
     from ..simulation.batch import run_experiments
     from ..sweep.engine import _translate
@@ -74,12 +81,14 @@ def run_trial_cells(
     start = time.perf_counter()
     results = run_experiments([exp for _, exp in built], threads)
     share = (time.perf_counter() - start) / max(len(built), 1)
-    for (i, _), result in zip(built, results, strict=True):
+    for (i, exp), result in zip(built, results, strict=True):
         start = time.perf_counter()
         try:
             if isinstance(result, BaseException):
                 raise result
             rows[i].update(compute_metrics(result).as_dict())
+            if metrics and rows[i].get("status") == "ok":
+                rows[i].update(requested_metrics(exp, metrics))
         except Exception as exc:
             _plugin_row(rows[i], exc)
         seconds[i] += share + time.perf_counter() - start
