@@ -102,6 +102,8 @@ def command(args: argparse.Namespace) -> int:
         periods = check_periods(parse_list(args.periods, "--periods"))
     cfg, exp, path = runs.build(args.config, args.overrides)
     times = runs.resolve_times(at, args.every, exp.duration, exp.dt)
+    if at is None and args.every is None:
+        times = None  # the default times (over the periods reached, if the run diverges)
     runs.check_stateful(exp)
     report = runs.analyse_experiment(exp, times, window, args.engine)
     data: dict = {}
@@ -156,6 +158,9 @@ def format_table(report, predicted=None) -> str:
             f"{shown_rate}  "
             f"{top} {share:4.0%}".ljust(64) + f" {contact}"
         )
+    if report.unreached:
+        shown = ", ".join(f"{t:g}" for t in report.unreached[:5])
+        lines.append(f"the run stopped (diverged) before t = {shown} s: not analysed there")
     w = report.worst
     lines.append(
         f"stability_margin = 1 - max rho = {report.margin:.5f} (max rho {w.rho:.5f} at "

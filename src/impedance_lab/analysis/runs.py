@@ -115,14 +115,43 @@ def resolve_times(
 
 def analyse_experiment(
     exp: Any,
-    times: Sequence[float],
+    times: Sequence[float] | None = None,
     window: int = DEFAULT_WINDOW,
     engine: str | None = None,
 ) -> StabilityReport:
-    """:func:`~.stability.analyse` of an experiment's one-period map at ``times`` [s]; the
-    growth windows are cut at the end of the run."""
+    """:func:`~.stability.analyse` of an experiment's one-period map at ``times`` [s]
+    (default :func:`default_times`); the growth windows are cut at the end of the run.
+
+    A run that stops (diverges) before the default times is analysed at up to
+    :data:`DEFAULT_TIMES` periods spread over the periods it reached instead (one more run,
+    for its stop time): the linearization of the periods before a divergence says which
+    mode left the unit circle.
+    """
     pmap = _period_map(exp, engine)
-    times = check_times(times, exp.duration)
+    defaulted = times is None
+    times = default_times(exp.duration, exp.dt) if defaulted else check_times(times, exp.duration)
+    try:
+        report = _analyse(pmap, exp, times, window)
+    except StabilityError as exc:
+        if not (defaulted and "stopped before" in str(exc)):
+            raise
+        report = None
+    if defaulted and (report is None or report.unreached):
+        result = exp.run()
+        k_stop = int(round(float(result.t[-1]) / exp.dt)) if result.steps else 0
+        if k_stop < 2:
+            raise StabilityError(
+                f"stability: the run stops at t = {k_stop * exp.dt:g} s, before a period "
+                "that can be linearized (t > 0)"
+            ) from None
+        count = min(DEFAULT_TIMES, k_stop - 1)
+        ks = sorted({max(1, round(j * (k_stop - 1) / count)) for j in range(1, count + 1)})
+        report = _analyse(pmap, exp, [k * exp.dt for k in ks], window)
+    assert report is not None
+    return report
+
+
+def _analyse(pmap: Any, exp: Any, times: Sequence[float], window: int) -> StabilityReport:
     last_start = exp.duration - exp.dt
     w = max(0, min(window, int(math.floor((last_start - max(times)) / exp.dt + 1e-9)) + 1))
     return analyse(pmap, times, window=w if window else 0)
@@ -137,8 +166,6 @@ def analyse_config(
 ) -> StabilityReport:
     """Build ``config`` and analyse its loop at ``times`` [s] (default :func:`default_times`)."""
     _, exp, _ = build(config, overrides)
-    if times is None:
-        times = default_times(exp.duration, exp.dt)
     return analyse_experiment(exp, times, window, engine)
 
 
@@ -160,7 +187,10 @@ def period_verdict(
     except StabilityError as exc:
         if "stopped before" not in str(exc):
             raise
-        return PeriodVerdict(period, False, math.inf, float("nan"), min(ts), None)
+        # diverged before the first time: the periods it reached say which mode grew
+        report = analyse_experiment(exp, None, window, engine)
+        v = verdict_of(report, period)
+        return PeriodVerdict(period, False, math.inf, report.max_rho, min(ts), v.mode)
     return verdict_of(report, period)
 
 
@@ -192,5 +222,5 @@ def predict_period(
 def margin_of(exp: Any, engine: str | None = None) -> tuple[float, float]:
     """The ``stability_margin`` metric of an experiment: 1 − max ρ over
     :func:`default_times` (frozen Jacobians only, no windows), and the time of that max ρ [s]."""
-    report = analyse_experiment(exp, default_times(exp.duration, exp.dt), window=0, engine=engine)
+    report = analyse_experiment(exp, None, window=0, engine=engine)
     return report.margin, report.worst.time
