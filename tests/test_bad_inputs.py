@@ -1027,6 +1027,38 @@ CASES += [
 ]  # fmt: skip
 
 
+# ---- impedance-lab stability (issue 30)
+_STATELESS = str(CONFIGS.parent / "examples" / "custom_controller.yaml")
+CASES += [
+    ("stability-time-outside-run", lambda d, w, g: ["stability", DAC, "--at", "0.5,3.5", "--out",
+     str(w / "s")], "--at: time 3.5 s is outside the run: 0 < t < 3 s"),
+    ("stability-time-negative", lambda d, w, g: ["stability", DAC, "--at=-0.1", "--out",
+     str(w / "s")], "--at: time -0.1 s is outside the run"),
+    ("stability-time-not-a-number", lambda d, w, g: ["stability", DAC, "--at", "0.5,soon",
+     "--out", str(w / "s")], "--at: expected comma-separated numbers [s], got 'soon'"),
+    ("stability-every-beyond-run", lambda d, w, g: ["stability", DAC, "--every", "5", "--out",
+     str(w / "s")], "--every: 5 s leaves no time inside the run"),
+    ("stability-every-negative", lambda d, w, g: ["stability", DAC, "--every=-1", "--out",
+     str(w / "s")], "--every must be a positive number of seconds"),
+    ("stability-periods-empty", lambda d, w, g: ["stability", DAC, "--periods=", "--out",
+     str(w / "s")], "--periods: give at least one sample period [s]"),
+    ("stability-periods-negative", lambda d, w, g: ["stability", DAC, "--periods=0.001,-0.002",
+     "--out", str(w / "s")], "--periods: each period must be a positive number of s, got -0.002"),
+    ("stability-periods-zero", lambda d, w, g: ["stability", DAC, "--periods", "0", "--out",
+     str(w / "s")], "--periods: each period must be a positive number of s, got 0"),
+    ("stability-window-negative", lambda d, w, g: ["stability", DAC, "--window=-1", "--out",
+     str(w / "s")], "--window must be at least 0 periods"),
+    ("stability-no-out", lambda d, w, g: ["stability", DAC], "--out"),
+    ("stability-out-taken", lambda d, w, g: ["stability", DAC, "--out", str(g)], "already"),
+    ("stability-engine-unknown", lambda d, w, g: ["stability", DAC, "--engine", "fast", "--out",
+     str(w / "s")], "invalid choice"),
+    ("stability-bad-set", lambda d, w, g: ["stability", DAC, "--set", "controller.K1=[1,", "--out",
+     str(w / "s")], "not valid YAML"),
+    ("stability-stateless-controller", lambda d, w, g: ["stability", _STATELESS, "--out",
+     str(w / "s")], "controller.kind: TaskPD declares no state"),
+]  # fmt: skip
+
+
 def _snapshot(folder: Path) -> dict[str, str]:
     out = {}
     for path in sorted(folder.rglob("*")):

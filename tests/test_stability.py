@@ -162,28 +162,50 @@ def test_participation_of_a_decoupled_mode_is_its_own_group():
     assert mode.states[0] == "k"
 
 
-def test_growth_rate_of_a_frozen_map_tends_to_log_rho_over_ts():
-    """For a constant, non-normal J the QR growth rate over W periods tends to log ρ / T_s
-    (within 1 % at W = 400), and stays finite where the plain product would overflow."""
+def test_growth_rate_of_a_frozen_map_is_log_rho_over_ts():
+    """For a constant, non-normal J the window's growth rate is log ρ / T_s exactly for any W
+    (no transient of the non-normal part), and stays finite where the plain product would
+    overflow (1e3²⁰⁰)."""
     dt = 0.002
     J = np.array([[1.01, 50.0], [0.0, 0.9]])
-    rate = st.growth_rate([J] * 400, dt)
-    assert rate == pytest.approx(math.log(1.01) / dt, rel=1e-2)
+    for W in (1, 3, 10, 400):
+        assert st.growth_rate([J] * W, dt) == pytest.approx(math.log(1.01) / dt, rel=1e-9)
     huge = st.growth_rate([np.diag([1e3, 1e-3])] * 200, dt)
     assert huge == pytest.approx(math.log(1e3) / dt, rel=1e-12)
 
 
+def test_growth_rate_does_not_depend_on_the_units_of_the_states():
+    """The window rate of D J_j D⁻¹ equals that of J_j (ρ of a product is a similarity
+    invariant), for states whose units differ by 10⁶ (the analysis multiplies in coordinates
+    scaled by each entry's size, so its products see no such spread)."""
+    rng = np.random.default_rng(7)
+    Js = [0.4 * rng.normal(size=(4, 4)) for _ in range(6)]
+    D = np.diag([1e-3, 1.0, 30.0, 1e3])
+    Di = np.linalg.inv(D)
+    a = st.growth_rate(Js, 0.001)
+    b = st.growth_rate([D @ J @ Di for J in Js], 0.001)
+    assert a == pytest.approx(b, rel=1e-8)
+
+
 def test_growth_rate_sees_a_time_varying_instability_frozen_eigenvalues_miss():
     """Two Jacobians each with ρ < 1 whose product has ρ > 1: the frozen eigenvalues say
-    stable, the growth rate over the alternating product says unstable (log ρ(J₂J₁) / 2T_s)."""
+    stable, the growth rate over the alternating product says unstable, log ρ(J₂J₁) / 2T_s."""
     dt = 0.001
     J1 = np.array([[0.1, 2.0], [0.0, 0.5]])
     J2 = np.array([[0.5, 0.0], [2.0, 0.1]])
     assert max(abs(np.linalg.eigvals(J1))) < 1 and max(abs(np.linalg.eigvals(J2))) < 1
-    rate = st.growth_rate([J1, J2] * 1000, dt)
+    rate = st.growth_rate([J1, J2] * 10, dt)
     expected = math.log(max(abs(np.linalg.eigvals(J2 @ J1)))) / (2 * dt)
     assert rate > 0
-    assert rate == pytest.approx(expected, rel=1e-2)
+    assert rate == pytest.approx(expected, rel=1e-9)
+
+
+def test_growth_rate_leaves_neutral_directions_out():
+    """Integrator directions (λ = 1) do not count: a window of diag(1, 0.9) grows at
+    log 0.9 / T_s, not 0."""
+    dt = 0.002
+    rate = st.growth_rate([np.diag([1.0, 0.9])] * 5, dt, st.NEUTRAL_RATE)
+    assert rate == pytest.approx(math.log(0.9) / dt, rel=1e-9)
 
 
 def test_jacobian_step_rule_is_relative_and_exact_in_floating_point():
@@ -216,10 +238,12 @@ def test_bad_period_lists_are_refused(periods):
 
 
 def test_times_outside_the_run_are_refused():
-    """A time before 0 or after the run's end is a StabilityError naming it."""
-    with pytest.raises(st.StabilityError, match="outside the run"):
-        st.check_times([0.5, 3.5], 3.0)
-    assert st.check_times([0.0, 3.0], 3.0) == [0.0, 3.0]
+    """A time at or before 0 (the loop's reset) or at or after the run's end is a
+    StabilityError naming it; times inside pass unchanged."""
+    for bad in ([0.5, 3.5], [0.0], [-1.0], [3.0], [math.inf]):
+        with pytest.raises(st.StabilityError, match="outside the run"):
+            st.check_times(bad, 3.0)
+    assert st.check_times([0.001, 2.999], 3.0) == [0.001, 2.999]
 
 
 def test_windows_follow_the_run_and_report_is_plain_json():
@@ -236,7 +260,20 @@ def test_windows_follow_the_run_and_report_is_plain_json():
     scale = np.max(np.abs(samples.z), axis=0)
     Js = [
         st.jacobian(lambda x, t=t: pmap.step_from(x, t), z, st.step_sizes(z, scale))
+        * scale[None, :] / scale[:, None]
         for t, z in zip(samples.times, samples.z, strict=True)
     ]
-    assert w.rate == pytest.approx(st.growth_rate(Js, dt), rel=1e-12)
+    assert w.rate == pytest.approx(st.growth_rate(Js, dt, st.NEUTRAL_RATE), rel=1e-12)
     json.dumps(report.as_dict())
+
+
+def test_neutral_integrator_modes_are_left_out_of_rho():
+    """An eigenvalue at 1 (an estimate the regressor does not see: a pure integrator) is
+    neutral: counted, and ρ is the largest modulus of the others; a mode at 1 + 1e-3 (a
+    growth of 0.5 1/s at 2 ms) is not neutral."""
+    dt = 0.002
+    J = np.diag([1.0, 1.0 + 1e-9, 0.95, -0.5])
+    w, mode, neutral = st.dominant_mode(J, dt, tuple("abcd"), ("adaptation",) * 2 + ("plant",) * 2, st.NEUTRAL_RATE)
+    assert neutral == 2 and mode.modulus == pytest.approx(0.95)
+    J[1, 1] = 1.0 + 1e-3
+    assert st.dominant_mode(J, dt, neutral_rate=st.NEUTRAL_RATE)[1].modulus == pytest.approx(1.001)

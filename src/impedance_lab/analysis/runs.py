@@ -60,15 +60,27 @@ def build(config: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, Any, 
 
 
 def _period_map(exp: Any, engine: str | None):
-    """The experiment's one-period map, refusing one the analysis cannot linearize."""
-    from .. import simulation
+    """The experiment's one-period map on ``engine``, refusing one the analysis cannot
+    linearize. Without ``engine``, the config's: ``compiled`` when every part has a compiled
+    state, else Python (as a run falls back); ``compiled`` asked for explicitly and not
+    available is one line."""
+    from ..exceptions import NotCompilable
+    from ..simulation import period_map
 
-    make = getattr(simulation, "period_map", None)
-    if make is None:  # pragma: no cover - only before the state API is merged
-        raise StabilityError(
-            "stability: this build has no one-period map (impedance_lab.simulation.period_map)"
-        )
-    pmap = make(exp, engine=engine or _engine_of(exp))
+    if engine is None:
+        engine = _engine_of(exp)
+        try:
+            pmap = period_map(exp, engine=engine)
+        except (NotCompilable, ImportError):
+            pmap = period_map(exp, engine="python")
+    else:
+        try:
+            pmap = period_map(exp, engine=engine)
+        except ImportError:
+            raise StabilityError(
+                "--engine compiled: this build's compiled engine has no one-period map; use "
+                "--engine python"
+            ) from None
     check_stateful(exp, pmap)
     return pmap
 

@@ -17,15 +17,20 @@ is linearized here at states along the run's own trajectory:
   dominant mode's frequency f = |Im s| / 2π [Hz] and damping ratio ζ = −Re s / |s| [-] of
   s = log λ / T_s (the principal logarithm: a real negative λ is a ring at the Nyquist
   frequency 1 / (2 T_s)).
+* **Neutral modes.** An adaptive estimate that the regressor does not see this period (the IAC's
+  p̂ has 5 entries, the torque 2) is a pure integrator: its eigenvalue is 1 up to rounding. Such
+  a mode neither grows nor decays on the time scale of any run, so eigenvalues with
+  |λ − 1| ≤ ν T_s, ν = :data:`NEUTRAL_RATE` = 0.01 1/s (a time constant beyond 100 s), are
+  *neutral*: counted (``FrozenPoint.neutral``), left out of ρ, the dominant mode and the margin.
 * **Participation** of each state group in a mode: the Pérez-Arriaga participation factors
   p_i = |w_i v_i| of the right eigenvector v and left eigenvector w (wᴴ v = 1), normalized to
   sum 1, summed per group. Unlike |v_i| alone they do not depend on the units of the states.
-* **Finite-time growth rate** over a window of W consecutive periods: the largest finite-time
-  Lyapunov exponent of the product J(t_{k+W−1}) ··· J(t_k), accumulated by QR (Benettin):
-  Q_{j+1} R_{j+1} = J(t_j) Q_j, rate = max_i Σ_j log |R_j,ii| / (W T_s) [1/s]. The QR keeps the
-  product well-conditioned (no overflow, no collapse onto one direction). For a frozen J it tends
-  to log ρ / T_s; for a time-varying loop it is the honest measure (frozen eigenvalues inside the
-  unit circle do not prove a time-varying loop stable). Negative is stable.
+* **Finite-time growth rate** over a window of W consecutive periods: log ρ(Π) / (W T_s) [1/s]
+  of the product Π = J(t_{k+W−1}) ··· J(t_k), accumulated by QR with its scale carried apart
+  (:func:`growth_rate`: well-conditioned for any W, independent of the states' units; its
+  neutral eigenvalues left out as below). For a frozen J it is log ρ / T_s; for a
+  time-varying loop it is the honest measure (frozen eigenvalues inside the unit circle do not
+  prove a time-varying loop stable). Below ν = :data:`NEUTRAL_RATE` is stable.
 * **Contact modes.** Contact is nonsmooth: a state out of contact, or within one period of a
   contact change, is linearized in its own mode (the differences stay on one side when the
   perturbation is small) and is *marked* (``FrozenPoint.marked``); the margin is taken over all
@@ -69,6 +74,9 @@ __all__ = [
 
 #: The state groups of the period map (``PeriodMap.groups`` takes each entry's from these).
 GROUPS = ("plant", "outer_loop", "adaptation", "integrals", "filters", "delays")
+
+#: ν [1/s]: an eigenvalue with |λ − 1| ≤ ν T_s is neutral (see the module's docstring).
+NEUTRAL_RATE = 0.01
 
 #: ε^(1/3): the relative step of the central differences (see the module's docstring).
 RELATIVE_STEP = float(np.finfo(float).eps) ** (1.0 / 3.0)
@@ -136,12 +144,13 @@ class FrozenPoint:
 
     Attributes:
         time: t_k, the start of the period [s].
-        rho: Spectral radius max |λ| [-].
+        rho: Spectral radius max |λ| over the modes that are not neutral [-].
         eigenvalues: Every λ of J(t_k), complex, largest modulus first, (n,) [-].
-        dominant: The mode of largest modulus.
+        dominant: The mode of largest modulus that is not neutral.
         in_contact: The tool is in contact at t_k.
         near_change: Contact changes within one period of t_k.
         jacobian: J(t_k), (n, n) [-] (mixed units: ∂z'_i/∂z_j).
+        neutral: How many eigenvalues are neutral (|λ − 1| ≤ ν T_s), left out of ρ [-].
     """
 
     time: float
@@ -151,6 +160,7 @@ class FrozenPoint:
     in_contact: bool
     near_change: bool
     jacobian: np.ndarray = field(repr=False)
+    neutral: int = 0
 
     @property
     def marked(self) -> bool:
@@ -165,8 +175,8 @@ class GrowthWindow:
     Attributes:
         start: Time of the window's first period [s].
         periods: W, the periods in the window [-].
-        rate: Largest finite-time Lyapunov exponent of the product of the W Jacobians [1/s];
-            negative is stable.
+        rate: log ρ(Π) / (W T_s) of the product Π of the W Jacobians [1/s] (neutral
+            eigenvalues left out); below :data:`NEUTRAL_RATE` is stable.
         factor_per_period: exp(rate · T_s) [-], comparable with ρ.
         marked: Some period of the window is out of contact or near a contact change.
     """
@@ -231,6 +241,10 @@ class StabilityReport:
             "size": len(self.names),
             "names": list(self.names),
             "groups": list(self.groups),
+            "neutral_rule": (
+                f"|lambda - 1| <= {NEUTRAL_RATE:g} 1/s * T_s: neutral (an integrator's "
+                "direction), left out of rho and the margin"
+            ),
             "step_rule": (
                 f"central differences, h_i = eps^(1/3) * max(|z_i|, s_i) = "
                 f"{RELATIVE_STEP:.3g} * max(|z_i|, s_i), s_i the largest |z_i| over the "
@@ -250,6 +264,7 @@ class StabilityReport:
                     "in_contact": p.in_contact,
                     "near_change": p.near_change,
                     "marked": p.marked,
+                    "neutral": p.neutral,
                     "dominant": p.dominant.as_dict(),
                 }
                 for p in self.points
@@ -364,26 +379,67 @@ def _eig(J: np.ndarray):
     return w[order], vl[:, order], vr[:, order]
 
 
-def dominant_mode(J: np.ndarray, dt: float, names=(), groups=()) -> tuple[np.ndarray, Mode]:
-    """Every eigenvalue of J (largest modulus first) and the dominant :class:`Mode`."""
+def dominant_mode(
+    J: np.ndarray, dt: float, names=(), groups=(), neutral_rate: float = 0.0
+) -> tuple[np.ndarray, Mode, int]:
+    """Every eigenvalue of J (largest modulus first), the dominant :class:`Mode` (the largest
+    not neutral: |λ − 1| > ``neutral_rate`` · T_s) and how many are neutral."""
     w, vl, vr = _eig(J)
-    return w, mode_of(w[0], dt, vr[:, 0], np.conj(vl[:, 0]), names, groups)
+    neutral = np.abs(w - 1.0) <= neutral_rate * dt
+    live = np.flatnonzero(~neutral)
+    if len(live) == 0:
+        return w, mode_of(1.0, dt), int(neutral.sum())
+    j = int(live[0])
+    return w, mode_of(w[j], dt, vr[:, j], np.conj(vl[:, j]), names, groups), int(neutral.sum())
 
 
-def growth_rate(jacobians: Sequence[np.ndarray], dt: float) -> float:
-    """The largest finite-time Lyapunov exponent of J_{W−1} ··· J_0 [1/s] by QR accumulation:
-    Q_{j+1} R_{j+1} = J_j Q_j (Q_0 = I), rate = max_i Σ_j log |R_j,ii| / (W T_s)."""
+def growth_rate(
+    jacobians: Sequence[np.ndarray], dt: float, neutral_rate: float = 0.0
+) -> float:
+    """The finite-time growth rate of the window J_{W−1} ··· J_0 [1/s]: log ρ(Π) / (W T_s),
+    ρ(Π) the largest modulus of the product's eigenvalues that are not neutral
+    (|μ − 1| ≤ ``neutral_rate`` · W T_s; 0 when all are).
+
+    The product is accumulated by QR, Π = Q_W R_W ··· R_1 (Q_j R_j = J_{j−1} Q_{j−1}, Q_0 = I),
+    each R_j renormalized by its largest diagonal entry and the log of the scale carried
+    apart: no overflow or underflow whatever W, and no dependence on the units of the states
+    (ρ(Π) is a similarity invariant). For a frozen J it is exactly log ρ(J) / T_s; for a
+    time-varying loop it is the growth of the window's own monodromy (frozen eigenvalues
+    inside the unit circle do not prove a time-varying loop stable).
+
+    (The Benettin estimate max_i Σ_j log |R_j,ii| / (W T_s) from the same QR factors is not
+    used: over windows of a few periods it measures the transient growth of a non-normal
+    J in the units of its states — on the paper's DAC at 0.5 ms, 1200 1/s with every frozen
+    ρ at 0.996 — not whether the loop grows.)
+    """
     if not jacobians:
         return float("nan")
     n = jacobians[0].shape[0]
     Q = np.eye(n)
-    sums = np.zeros(n)
+    T = np.eye(n)  # R_W ··· R_1, renormalized
+    log_scale = 0.0
     for J in jacobians:
         Q, R = np.linalg.qr(J @ Q)
-        d = np.abs(np.diag(R))
-        with np.errstate(divide="ignore"):
-            sums += np.log(d)
-    return float(np.max(sums)) / (len(jacobians) * dt)
+        T = R @ T
+        c = float(np.max(np.abs(T)))
+        if not (c > 0.0 and math.isfinite(c)):
+            return -math.inf if c == 0.0 else math.inf
+        T /= c
+        log_scale += math.log(c)
+    mu = np.linalg.eigvals(Q @ T)
+    with np.errstate(divide="ignore"):
+        log_mod = np.log(np.abs(mu)) + log_scale
+    W = len(jacobians)
+    live = []
+    for lm, m in zip(log_mod, mu, strict=True):
+        if abs(lm) < 1.0:  # |μ| near 1: neutral if μ itself is near 1
+            full = m * math.exp(log_scale)
+            if abs(full - 1.0) <= neutral_rate * W * dt:
+                continue
+        live.append(lm)
+    if not live:
+        return 0.0
+    return float(max(live)) / (W * dt)
 
 
 # --------------------------------------------------------------------------- along a run
@@ -440,17 +496,21 @@ def analyse(
     firsts = sorted({index[k] for k in (round(t / dt) for t in asked) if k in index})
     for i in firsts:
         J = jac(i)
-        w, mode = dominant_mode(J, dt, names, groups)
+        w, mode, neutral = dominant_mode(J, dt, names, groups, NEUTRAL_RATE)
         points.append(
             FrozenPoint(
-                float(ts[i]), float(np.abs(w[0])), w, mode,
-                bool(samples.in_contact[i]), bool(samples.near_change[i]), J,
+                float(ts[i]), mode.modulus, w, mode,
+                bool(samples.in_contact[i]), bool(samples.near_change[i]), J, neutral,
             )
         )  # fmt: skip
         if window >= 1:
             k0 = round(float(ts[i]) / dt)
             members = [index[k0 + j] for j in range(window) if (k0 + j) in index]
-            rate = growth_rate([jac(m) for m in members], dt)
+            # in coordinates scaled by each entry's size (z̃ = z / s): the same ρ(Π),
+            # better conditioned when the units of the states differ by orders of magnitude
+            d = np.where(scale > 0.0, scale, 1.0)
+            scaled = [jac(m) * d[None, :] / d[:, None] for m in members]
+            rate = growth_rate(scaled, dt, NEUTRAL_RATE)
             marked = any(
                 (not samples.in_contact[m]) or samples.near_change[m] for m in members
             )
@@ -499,7 +559,8 @@ class PeriodVerdict:
 
     Attributes:
         period: T_s [s].
-        stable: Every growth window's rate is below 0 (and the run reached every time).
+        stable: Every growth window's rate is below ν = :data:`NEUTRAL_RATE` (and the run
+            reached every time).
         growth_rate: The largest windowed growth rate [1/s] (+inf: the run diverged first).
         max_rho: The largest frozen ρ [-] (NaN when the run diverged first).
         worst_time: The time of the largest ρ, or of the divergence [s].
@@ -621,7 +682,7 @@ def verdict_of(report: StabilityReport, period: float) -> PeriodVerdict:
             period, False, math.inf, report.max_rho, report.unreached[0], worst.dominant
         )
     rate = report.max_growth_rate
-    stable = rate < 0.0 if math.isfinite(rate) else report.max_rho < 1.0
+    stable = rate < NEUTRAL_RATE if not math.isnan(rate) else report.max_rho < 1.0
     if report.windows:
         w = max(report.windows, key=lambda w: w.rate)
         at = min(report.points, key=lambda p: abs(p.time - w.start))
