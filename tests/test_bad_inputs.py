@@ -860,6 +860,15 @@ CASES += [
      str(w / "t")], "scenarios"),
     ("tune-scenario-refused", lambda d, w, g: ["tune", _tune(
         d, scenarios="[{}, {simulation.dt: -1}]"), "--out", str(w / "t")], "scenarios[1]"),
+    ("tune-constraint-min-unreachable", lambda d, w, g: ["tune", _tune(
+        d, extra="constraints: {min: {stability_margin: 1.5}}\n"), "--out", str(w / "t")],
+     "constraints.min.stability_margin: no run can meet stability_margin >= 1.5: it is at most 1"),
+    ("tune-constraint-min-not-a-number", lambda d, w, g: ["tune", _tune(
+        d, extra="constraints: {min: {stability_margin: high}}\n"), "--out", str(w / "t")],
+     "constraints.min.stability_margin: expected a finite number, the least value allowed"),
+    ("tune-constraint-min-unknown-metric", lambda d, w, g: ["tune", _tune(
+        d, extra="constraints: {min: {margin: 0.1}}\n"), "--out", str(w / "t")],
+     "constraints.min.margin: unknown metric 'margin'"),
     ("tune-unknown-metric", lambda d, w, g: ["tune", _tune(
         d, objective="{metric: max_force}"), "--out", str(w / "t")],
      "objective.metric: unknown metric 'max_force'"),
@@ -1221,6 +1230,11 @@ def _results(d: Path) -> str:
 _OK_SWEEP = f"configs: [{DAC}]\ngrid: {{simulation.dt: [0.001, 0.002]}}\n"
 
 SWEEP_CASES = [
+    ("sweep-metrics-unknown", lambda d, w: ["sweep", _sweep(d, _OK_SWEEP + "metrics: [stability]\n"),
+     "--out", str(w / "o")], "metrics[0]: 'stability' is not a metric computed on request; one of "
+     "stability_margin", {}),
+    ("sweep-metrics-not-a-list", lambda d, w: ["sweep", _sweep(d, _OK_SWEEP + "metrics: 5\n"),
+     "--out", str(w / "o")], "metrics", {}),
     ("sweep-too-many-cells", lambda d, w: ["sweep", _huge_sweep(d), "--out", str(w / "o")],
      "1,000,000,000 cells, more than --max-cells 1,000,000", {}),
     ("sweep-past-max-cells-option",

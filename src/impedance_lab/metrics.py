@@ -62,6 +62,7 @@ ON_REQUEST_METRICS: dict[str, dict[str, str]] = {
         "spread over the run (impedance_lab.analysis.runs.default_times) [-]; > 0 when every "
         "frozen mode decays",
         "stability_margin_t": "the analysed time of that max ρ [s]",
+        "stability_rho": "that max ρ [-] (a tune minimizes it: every objective is minimized)",
     },
 }
 
@@ -78,6 +79,7 @@ def requested_metrics(experiment, names) -> dict[str, float]:
 
             margin, at = margin_of(experiment)
             out["stability_margin"], out["stability_margin_t"] = margin, at
+            out["stability_rho"] = 1.0 - margin
         else:  # the specs refuse any other name before a run
             raise KeyError(name)
     return out

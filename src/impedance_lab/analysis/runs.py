@@ -42,8 +42,6 @@ __all__ = [
 DEFAULT_TIMES = 10
 #: Periods in a growth window (the CLI's ``--window``).
 DEFAULT_WINDOW = 10
-#: Midpoints of the bisection are rounded to this grid [s] (a period a config can state).
-PERIOD_GRID = 1e-5
 
 
 def build(config: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, Any, Path]:
@@ -206,10 +204,6 @@ def period_verdict(
     return verdict_of(report, period)
 
 
-def _snap(period: float) -> float:
-    return round(period / PERIOD_GRID) * PERIOD_GRID
-
-
 def predict_period(
     config: str | Path,
     overrides: Sequence[str],
@@ -221,13 +215,20 @@ def predict_period(
 ) -> StablePeriod:
     """The largest stable T_s of ``config``: each of ``periods`` [s], then bisection
     between the last stable and the first unstable on the growth rate
-    (:func:`~.stability.largest_stable_period`; midpoints on a 10 µs grid)."""
+    (:func:`~.stability.largest_stable_period`; each midpoint moved to the nearest
+    T / N, N whole, that the run's duration T allows)."""
     listed = check_periods(periods)
+    _, exp, _ = build(config, overrides)
+    duration = exp.duration
+
+    def snap(period: float) -> float:
+        return duration / max(1, round(duration / period))
+
     return largest_stable_period(
         lambda p: period_verdict(config, overrides, p, times, window, engine),
         listed,
         bisections=bisections,
-        snap=_snap,
+        snap=snap,
     )
 
 

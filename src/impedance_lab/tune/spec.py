@@ -79,7 +79,7 @@ OBJECTIVE_METRICS = tuple(
     name
     for name in metric_names()
     if name not in (*_TEXT_METRICS, *_TIMING_METRICS, *_BOOLEAN_METRICS)
-) + ("stability_margin",)
+) + ("stability_margin", "stability_rho")
 #: The least value each objective metric takes in any run: a ``constraints.max`` bound below it
 #: (for ``dt``, at or below it) can never be met. Sums of squares, magnitudes, counts and times
 #: are at least 0 (``peak_force`` is the true normal force, unilateral: f_n ≥ 0, eq. 3); a run
@@ -279,7 +279,7 @@ class TuneSetup:
         spec = self.spec
         named = {m for o in spec.objectives() for m in o.weights()}
         named |= set(spec.constraints.max) | set(spec.constraints.min)
-        return tuple(m for m in ON_REQUEST_METRICS if m in named)
+        return tuple(m for m, columns in ON_REQUEST_METRICS.items() if named & set(columns))
 
     def overrides(self, values: dict[str, float]) -> list[str]:
         """The ``KEY=VALUE`` overrides of one trial's parameter values (by Optuna name)."""
