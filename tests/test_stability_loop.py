@@ -153,14 +153,17 @@ def test_docs_page_numbers_are_those_of_a_rerun():
 
 def test_predicted_edges_stored_for_the_docs_are_within_a_grid_step_or_explained():
     """Every stored prediction of the largest stable T_s is within one grid step of the
-    simulated map, or is among the rows docs/stability.md explains (listed there by
-    controller and K_e scale)."""
+    simulated map, or its explanation shows the prediction right: at a period the map calls
+    stable and the prediction not, the simulated f_e ring grows (or the run loses contact),
+    i.e. the loop is unstable and saturates without reaching a divergence bound."""
     summary = json.loads((ROOT / "docs" / "_study" / "stability.json").read_text())
-    page = (ROOT / "docs" / "stability.md").read_text()
+    explained = {(e["controller"], e["scale"]): e for e in summary.get("explained", [])}
     for r in summary.get("edges", []):
         if r["grid_steps"] is not None and r["grid_steps"] <= 1:
             continue
-        assert f"{r['controller']} at K_e × {r['scale']:g}" in page, r
+        e = explained.get((r["controller"], r["scale"]))
+        assert e is not None, r
+        assert e["growing"] or e["contact_lost"], e
 
 
 @pytest.mark.slow

@@ -183,12 +183,68 @@ def edges(progress=print) -> list[dict]:
     return rows
 
 
+#: Windows [s] over which the f_e ring's amplitude is compared in :func:`explain`.
+EARLY, LATE = (0.4, 0.6), (1.2, 1.4)
+
+
+def _ring_amplitude(result, window: tuple[float, float]) -> float:
+    """Peak-to-peak of f_e [N] over ``window`` after removing a quadratic trend."""
+    t, f = result.t, result.f_e
+    sel = (t >= window[0]) & (t < window[1])
+    if sel.sum() < 4:
+        return float("nan")
+    x = f[sel] - np.polyval(np.polyfit(t[sel], f[sel], 2), t[sel])
+    return float(np.ptp(x))
+
+
+def explain(rows: list[dict]) -> list[dict]:
+    """For each edge more than one grid step from the map (or with no stable period
+    predicted): the run at the smallest grid period the prediction calls unstable and the map
+    ok, on the compiled engine: its f_e ring's amplitude over :data:`EARLY` and :data:`LATE`
+    (growing when the second is larger) and whether it loses contact (f_e = 0) on the way."""
+    from ..analysis.runs import build
+
+    out = []
+    for r in rows:
+        if r["grid_steps"] is not None and r["grid_steps"] <= 1:
+            continue
+        if r["simulated"] is None or r["first_unstable"] is None:
+            continue
+        grid = [p for p in EDGE_PERIODS if p >= r["first_unstable"] - 1e-12 and p <= r["simulated"]]
+        if not grid:
+            continue
+        period = grid[0]
+        _, exp, _ = build(
+            f"paper/{r['controller']}_1ms",
+            [f"simulation.dt={period!r}", f"environment.stiffness.scale={r['scale']!r}"],
+        )
+        exp.engine = "compiled"
+        result = exp.run()
+        early, late = _ring_amplitude(result, EARLY), _ring_amplitude(result, LATE)
+        first = int(np.argmax(result.f_e > 0))
+        lost = bool(np.any(result.f_e[first:] <= 0.0))
+        out.append(
+            {
+                "controller": r["controller"],
+                "scale": r["scale"],
+                "period": period,
+                "status": result.status,
+                "early_ptp": early,
+                "late_ptp": late,
+                "growing": bool(late > early),
+                "contact_lost": lost,
+            }
+        )
+    return out
+
+
 def collect(skip_edges: bool = False, progress=print) -> dict:
     """Every number of the page."""
     summary = {"dac_4ms": dac_4ms(), "ring": ring(), "user_check": user_check()}
     progress("parts 1-3 done")
     if not skip_edges:
         summary["edges"] = edges(progress)
+        summary["explained"] = explain(summary["edges"])
     return summary
 
 
@@ -271,6 +327,23 @@ def markdown(summary: dict) -> str:
             )
         within = sum(1 for r in summary["edges"] if r["grid_steps"] is not None and r["grid_steps"] <= 1)
         lines += ["", f"Within one grid step: {within} of {len(summary['edges'])}."]
+        explained = summary.get("explained", [])
+        if explained:
+            lines += [
+                "",
+                "Where they differ, the run at the smallest grid period predicted unstable but "
+                "ending ok (f_e's ring, peak to peak after a quadratic trend, over "
+                f"{EARLY[0]:g}–{EARLY[1]:g} s and {LATE[0]:g}–{LATE[1]:g} s):",
+                "",
+            ]
+            for e in explained:
+                trend = "grows" if e["growing"] else "does not grow"
+                lost = ", losing contact on the way" if e["contact_lost"] else ""
+                lines.append(
+                    f"- {e['controller']} at K_e × {e['scale']:g}, {_ms(e['period'])} "
+                    f"({e['status']}): the ring {trend}, {e['early_ptp']:.3g} N → "
+                    f"{e['late_ptp']:.3g} N{lost}."
+                )
     return "\n".join(lines) + "\n"
 
 
@@ -284,6 +357,7 @@ def main(argv: list[str] | None = None) -> int:
     summary = collect(skip_edges=args.skip_edges or args.edges_from is not None)
     if args.edges_from is not None:
         summary["edges"] = json.loads(args.edges_from.read_text())["edges"]
+        summary["explained"] = explain(summary["edges"])
     from ..outputs import write_json, write_text_atomic
 
     args.out.mkdir(parents=True, exist_ok=True)
