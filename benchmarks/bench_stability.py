@@ -53,9 +53,11 @@ def main() -> None:
         samples: dict[str, list[float]] = {"run": [], "margin": [], "windows": [], "frozen": []}
         jobs = {
             "run": exp.run,
-            "margin": lambda: runs.margin_of(exp, used),
-            "windows": lambda: runs.analyse_experiment(exp, None, runs.DEFAULT_WINDOW, used),
-            "frozen": lambda: runs.analyse_experiment(exp, None, 0, used),
+            "margin": lambda exp=exp, used=used: runs.margin_of(exp, used),
+            "windows": lambda exp=exp, used=used: runs.analyse_experiment(
+                exp, None, runs.DEFAULT_WINDOW, used
+            ),
+            "frozen": lambda exp=exp, used=used: runs.analyse_experiment(exp, None, 0, used),
         }
         for r in range(args.repeats):
             order = list(jobs) if r % 2 == 0 else list(jobs)[::-1]
@@ -74,9 +76,7 @@ def main() -> None:
         print(
             f"  analysis, 10 times, frozen        {med['frozen']:8.3f} s   (target <= 2 s compiled)"
         )
-        print(
-            f"  analysis, 10 times, windows of {runs.DEFAULT_WINDOW:<2d} {med['windows']:8.3f} s"
-        )
+        print(f"  analysis, 10 times, windows of {runs.DEFAULT_WINDOW:<2d} {med['windows']:8.3f} s")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,9 @@ class WallPD:
     (names, groups, dt, states_at, step_from, contact_at), the plant integrated by RK4 with
     ``substeps`` steps per period as the loop does. z = (x [m], v [m/s]), x > 0 in the wall."""
 
-    def __init__(self, dt, m=1.0, k_e=1.0e4, b_e=5.0, K_p=400.0, K_d=20.0, x_d=0.01, f0=0.0, substeps=64):
+    def __init__(
+        self, dt, m=1.0, k_e=1.0e4, b_e=5.0, K_p=400.0, K_d=20.0, x_d=0.01, f0=0.0, substeps=64
+    ):
         self.dt, self.m, self.k_e, self.b_e = dt, m, k_e, b_e
         self.K_p, self.K_d, self.x_d, self.substeps = K_p, K_d, x_d, substeps
         self.f0 = f0  # a constant push [N] (affine: it moves the equilibrium, not J)
@@ -71,9 +73,7 @@ class WallPD:
                 k += 1
             out.append(z.copy())
         Z = np.array(out)
-        return _Samples(
-            np.array(ks) * self.dt, Z, Z[:, 0] > 0, np.zeros(len(ks), bool)
-        )
+        return _Samples(np.array(ks) * self.dt, Z, Z[:, 0] > 0, np.zeros(len(ks), bool))
 
     def exact_eigenvalues(self):
         """The eigenvalues of the ZOH discretization: Φ − Γ K, (Φ, Γ) from expm of the
@@ -157,7 +157,9 @@ def test_participation_of_a_decoupled_mode_is_its_own_group():
     """A block-diagonal J: the dominant mode lives entirely in its own block's group."""
     J = np.diag([0.5, 0.6, 1.02, 0.3])
     J[0, 1] = 0.1
-    mode = st.dominant_mode(J, 0.002, ("q", "v", "k", "i"), ("plant", "plant", "adaptation", "integrals"))[1]
+    mode = st.dominant_mode(
+        J, 0.002, ("q", "v", "k", "i"), ("plant", "plant", "adaptation", "integrals")
+    )[1]
     assert mode.participation["adaptation"] == pytest.approx(1.0)
     assert mode.states[0] == "k"
 
@@ -220,6 +222,7 @@ def test_jacobian_step_rule_is_relative_and_exact_in_floating_point():
 def test_bisection_brackets_the_edge_of_a_known_stability_boundary():
     """With a verdict stable iff T_s < 3.3 ms, the listed periods 1…6 ms give 3 ms stable and
     4 ms unstable, and four bisections bracket 3.3 ms within 1/16 of the step."""
+
     def evaluate(p):
         rate = p - 0.0033
         return st.PeriodVerdict(p, rate < 0, rate, 1 + rate, 1.0, None)
@@ -260,7 +263,8 @@ def test_windows_follow_the_run_and_report_is_plain_json():
     scale = np.max(np.abs(samples.z), axis=0)
     Js = [
         st.jacobian(lambda x, t=t: pmap.step_from(x, t), z, st.step_sizes(z, scale))
-        * scale[None, :] / scale[:, None]
+        * scale[None, :]
+        / scale[:, None]
         for t, z in zip(samples.times, samples.z, strict=True)
     ]
     assert w.rate == pytest.approx(st.growth_rate(Js, dt, st.NEUTRAL_RATE), rel=1e-12)
@@ -273,7 +277,9 @@ def test_neutral_integrator_modes_are_left_out_of_rho():
     growth of 0.5 1/s at 2 ms) is not neutral."""
     dt = 0.002
     J = np.diag([1.0, 1.0 + 1e-9, 0.95, -0.5])
-    w, mode, neutral = st.dominant_mode(J, dt, tuple("abcd"), ("adaptation",) * 2 + ("plant",) * 2, st.NEUTRAL_RATE)
+    _, mode, neutral = st.dominant_mode(
+        J, dt, tuple("abcd"), ("adaptation",) * 2 + ("plant",) * 2, st.NEUTRAL_RATE
+    )
     assert neutral == 2 and mode.modulus == pytest.approx(0.95)
     J[1, 1] = 1.0 + 1e-3
     assert st.dominant_mode(J, dt, neutral_rate=st.NEUTRAL_RATE)[1].modulus == pytest.approx(1.001)

@@ -115,7 +115,7 @@ def test_command_writes_the_analysis_and_the_predicted_edge(tmp_path, capsys):
     --periods, equal to its periods section, between a stable and an unstable period),
     rho.png and spectrum.png, prints the table, and refuses the same --out again."""
     out = tmp_path / "s"
-    argv = ["stability", "paper/dac_1ms", *sum((["--set", s] for s in SHORT), []),
+    argv = ["stability", "paper/dac_1ms", *[a for s in SHORT for a in ("--set", s)],
             "--at", "0.1,0.2", "--window", "3", "--engine", "python",
             "--periods", "0.001,0.004", "--out", str(out)]  # fmt: skip
     assert main(argv) == 0
@@ -190,3 +190,27 @@ def test_readme_bullet_names_the_command_and_its_outputs():
     assert "stability.json" in line and "stability_margin" in line
     assert "stability_margin" in ON_REQUEST_METRICS
     assert math.isfinite(NEUTRAL_RATE)
+
+
+def _compiled_map_or_skip(exp):
+    from impedance_lab.exceptions import NotCompilable
+    from impedance_lab.simulation import period_map
+
+    try:
+        return period_map(exp, engine="compiled")
+    except (NotCompilable, ImportError) as exc:  # an engine built before the compiled state
+        pytest.skip(f"no compiled period map in this build: {exc}")
+
+
+@pytest.mark.parametrize("config", ["paper/dac_1ms", "paper/iac_1ms", "paper/baseline_1ms"])
+def test_both_engines_give_the_same_jacobians(config):
+    """The Jacobians of the compiled and the Python one-period maps at the same times agree to
+    1e-6 relative (largest entry difference over the largest entry)."""
+    _, exp, _ = runs.build(config)
+    _compiled_map_or_skip(exp)
+    a = runs.analyse_experiment(exp, [0.5, 1.5], window=0, engine="compiled")
+    b = runs.analyse_experiment(exp, [0.5, 1.5], window=0, engine="python")
+    assert a.engine == "compiled" and b.engine == "python"
+    for p, q in zip(a.points, b.points, strict=True):
+        assert np.max(np.abs(p.jacobian - q.jacobian)) <= 1e-6 * np.max(np.abs(q.jacobian))
+        assert p.rho == pytest.approx(q.rho, rel=1e-6)

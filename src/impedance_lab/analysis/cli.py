@@ -156,7 +156,8 @@ def format_table(report, predicted=None) -> str:
         lines.append(
             f"{p.time:8.4f} {p.rho:8.5f} {m.frequency_hz:8.2f} {m.damping_ratio:8.4f} "
             f"{shown_rate}  "
-            f"{top} {share:4.0%}".ljust(64) + f" {contact}"
+            f"{top} {share:4.0%}".ljust(64)
+            + f" {contact}"
         )
     if report.unreached:
         shown = ", ".join(f"{t:g}" for t in report.unreached[:5])

@@ -148,7 +148,7 @@ def analyse_experiment(
         report = None
     if defaulted and (report is None or report.unreached):
         result = exp.run()
-        k_stop = int(round(float(result.t[-1]) / exp.dt)) if result.steps else 0
+        k_stop = round(float(result.t[-1]) / exp.dt) if result.steps else 0
         if k_stop < 2:
             raise StabilityError(
                 f"stability: the run stops at t = {k_stop * exp.dt:g} s, before a period "
@@ -163,7 +163,7 @@ def analyse_experiment(
 
 def _analyse(pmap: Any, exp: Any, times: Sequence[float], window: int) -> StabilityReport:
     last_start = exp.duration - exp.dt
-    w = max(0, min(window, int(math.floor((last_start - max(times)) / exp.dt + 1e-9)) + 1))
+    w = max(0, min(window, math.floor((last_start - max(times)) / exp.dt + 1e-9) + 1))
     return analyse(pmap, times, window=w if window else 0)
 
 

@@ -46,12 +46,20 @@ from __future__ import annotations
 import cmath
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
 from ..exceptions import ImpedanceLabError
+from .results import (
+    GROUPS,
+    NEUTRAL_RATE,
+    RELATIVE_STEP,
+    FrozenPoint,
+    GrowthWindow,
+    Mode,
+    StabilityReport,
+)
 
 __all__ = [
     "GROUPS",
@@ -64,22 +72,17 @@ __all__ = [
     "StabilityReport",
     "StablePeriod",
     "analyse",
+    "check_periods",
+    "check_times",
+    "every",
     "growth_rate",
     "jacobian",
     "largest_stable_period",
     "mode_of",
     "participation",
     "step_sizes",
+    "verdict_of",
 ]
-
-#: The state groups of the period map (``PeriodMap.groups`` takes each entry's from these).
-GROUPS = ("plant", "outer_loop", "adaptation", "integrals", "filters", "delays")
-
-#: ν [1/s]: an eigenvalue with |λ − 1| ≤ ν T_s is neutral (see the module's docstring).
-NEUTRAL_RATE = 0.01
-
-#: ε^(1/3): the relative step of the central differences (see the module's docstring).
-RELATIVE_STEP = float(np.finfo(float).eps) ** (1.0 / 3.0)
 
 
 class StabilityError(ImpedanceLabError):
@@ -102,191 +105,6 @@ class PeriodMapLike(Protocol):
     def contact_at(self, z: np.ndarray, t: float) -> bool: ...
 
 
-@dataclass(frozen=True)
-class Mode:
-    """One eigenvalue of a frozen-time Jacobian and what it means.
-
-    Attributes:
-        eigenvalue: λ, a complex number [-] (per period).
-        modulus: |λ| [-]; above 1 the mode grows.
-        frequency_hz: |Im log λ| / (2π T_s) [Hz]; 1 / (2 T_s) for a real negative λ.
-        damping_ratio: ζ = −Re s / |s| of s = log λ / T_s [-]; negative when it grows, NaN for
-            λ = 1 exactly.
-        growth_per_second: Re s = log |λ| / T_s [1/s].
-        participation: State group -> its share of the mode (participation factors, sum 1) [-].
-        states: The entries with the largest participation, at most five, largest first.
-    """
-
-    eigenvalue: complex
-    modulus: float
-    frequency_hz: float
-    damping_ratio: float
-    growth_per_second: float
-    participation: dict[str, float]
-    states: tuple[str, ...]
-
-    def as_dict(self) -> dict:
-        """Plain JSON (the eigenvalue as [re, im]; NaN as None)."""
-        return {
-            "eigenvalue": [self.eigenvalue.real, self.eigenvalue.imag],
-            "modulus": self.modulus,
-            "frequency_hz": self.frequency_hz,
-            "damping_ratio": _finite(self.damping_ratio),
-            "growth_per_second": _finite(self.growth_per_second),
-            "participation": dict(self.participation),
-            "states": list(self.states),
-        }
-
-
-@dataclass(frozen=True)
-class FrozenPoint:
-    """The frozen-time linearization at one analysed time.
-
-    Attributes:
-        time: t_k, the start of the period [s].
-        rho: Spectral radius max |λ| over the modes that are not neutral [-].
-        eigenvalues: Every λ of J(t_k), complex, largest modulus first, (n,) [-].
-        dominant: The mode of largest modulus that is not neutral.
-        in_contact: The tool is in contact at t_k.
-        near_change: Contact changes within one period of t_k.
-        jacobian: J(t_k), (n, n) [-] (mixed units: ∂z'_i/∂z_j).
-        neutral: How many eigenvalues are neutral (|λ − 1| ≤ ν T_s), left out of ρ [-].
-    """
-
-    time: float
-    rho: float
-    eigenvalues: np.ndarray
-    dominant: Mode
-    in_contact: bool
-    near_change: bool
-    jacobian: np.ndarray = field(repr=False)
-    neutral: int = 0
-
-    @property
-    def marked(self) -> bool:
-        """Linearized in its own contact mode: out of contact or near a contact change."""
-        return (not self.in_contact) or self.near_change
-
-
-@dataclass(frozen=True)
-class GrowthWindow:
-    """The finite-time growth rate over W consecutive periods.
-
-    Attributes:
-        start: Time of the window's first period [s].
-        periods: W, the periods in the window [-].
-        rate: log ρ(Π) / (W T_s) of the product Π of the W Jacobians [1/s] (neutral
-            eigenvalues left out); below :data:`NEUTRAL_RATE` is stable.
-        factor_per_period: exp(rate · T_s) [-], comparable with ρ.
-        marked: Some period of the window is out of contact or near a contact change.
-    """
-
-    start: float
-    periods: int
-    rate: float
-    factor_per_period: float
-    marked: bool
-
-
-@dataclass(frozen=True)
-class StabilityReport:
-    """The analysis of one run.
-
-    Attributes:
-        dt: T_s [s].
-        engine: The engine whose period map was linearized (``python`` or ``compiled``).
-        names: The state entries, (n,).
-        groups: Each entry's group, (n,).
-        points: One frozen linearization per analysed time, in time order.
-        windows: The growth windows (one per analysed time, when asked for).
-        steps: The central-difference steps h_i, (n,) [units of each entry].
-        unreached: Asked times the run did not reach (it stopped, diverged, first) [s].
-    """
-
-    dt: float
-    engine: str
-    names: tuple[str, ...]
-    groups: tuple[str, ...]
-    points: tuple[FrozenPoint, ...]
-    windows: tuple[GrowthWindow, ...]
-    steps: np.ndarray = field(repr=False)
-    unreached: tuple[float, ...] = ()
-
-    @property
-    def worst(self) -> FrozenPoint:
-        """The analysed time of largest ρ."""
-        return max(self.points, key=lambda p: p.rho)
-
-    @property
-    def max_rho(self) -> float:
-        """max ρ over the analysed times [-]."""
-        return self.worst.rho
-
-    @property
-    def margin(self) -> float:
-        """The stability margin 1 − max ρ [-]: positive when every frozen mode decays."""
-        return 1.0 - self.max_rho
-
-    @property
-    def max_growth_rate(self) -> float:
-        """Largest finite-time growth rate over the windows [1/s] (NaN without windows)."""
-        return max((w.rate for w in self.windows), default=float("nan"))
-
-    def as_dict(self) -> dict:
-        """stability.json's analysis part (plain JSON; NaN as None)."""
-        worst = self.worst
-        return {
-            "dt": self.dt,
-            "engine": self.engine,
-            "size": len(self.names),
-            "names": list(self.names),
-            "groups": list(self.groups),
-            "neutral_rule": (
-                f"|lambda - 1| <= {NEUTRAL_RATE:g} 1/s * T_s: neutral (an integrator's "
-                "direction), left out of rho and the margin"
-            ),
-            "step_rule": (
-                f"central differences, h_i = eps^(1/3) * max(|z_i|, s_i) = "
-                f"{RELATIVE_STEP:.3g} * max(|z_i|, s_i), s_i the largest |z_i| over the "
-                "analysed states (1 when 0 throughout)"
-            ),
-            "steps": self.steps.tolist(),
-            "stability_margin": self.margin,
-            "max_rho": self.max_rho,
-            "worst_time": worst.time,
-            "worst_marked": worst.marked,
-            "max_growth_rate": _finite(self.max_growth_rate),
-            "unreached": list(self.unreached),
-            "times": [
-                {
-                    "time": p.time,
-                    "rho": p.rho,
-                    "in_contact": p.in_contact,
-                    "near_change": p.near_change,
-                    "marked": p.marked,
-                    "neutral": p.neutral,
-                    "dominant": p.dominant.as_dict(),
-                }
-                for p in self.points
-            ],
-            "worst_eigenvalues": [[complex(v).real, complex(v).imag] for v in worst.eigenvalues],
-            "windows": [
-                {
-                    "start": w.start,
-                    "periods": w.periods,
-                    "rate": w.rate,
-                    "factor_per_period": w.factor_per_period,
-                    "marked": w.marked,
-                }
-                for w in self.windows
-            ],
-        }
-
-
-def _finite(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
 # --------------------------------------------------------------------------- numeric core
 def step_sizes(z: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
     """The central-difference steps h_i = ε^(1/3) · max(|z_i|, s_i) [units of each entry].
@@ -302,9 +120,7 @@ def step_sizes(z: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
     return (z + h) - z  # exactly representable: z ± h are the points evaluated
 
 
-def jacobian(
-    f: Callable[[np.ndarray], np.ndarray], z: np.ndarray, steps: np.ndarray
-) -> np.ndarray:
+def jacobian(f: Callable[[np.ndarray], np.ndarray], z: np.ndarray, steps: np.ndarray) -> np.ndarray:
     """∂f/∂z at ``z`` by central differences: column i is (f(z + h_i e_i) − f(z − h_i e_i))
     / (2 h_i). Error O(h²) (f smooth on the segment; a contact change inside it is not).
 
@@ -393,9 +209,7 @@ def dominant_mode(
     return w, mode_of(w[j], dt, vr[:, j], np.conj(vl[:, j]), names, groups), int(neutral.sum())
 
 
-def growth_rate(
-    jacobians: Sequence[np.ndarray], dt: float, neutral_rate: float = 0.0
-) -> float:
+def growth_rate(jacobians: Sequence[np.ndarray], dt: float, neutral_rate: float = 0.0) -> float:
     """The finite-time growth rate of the window J_{W−1} ··· J_0 [1/s]: log ρ(Π) / (W T_s),
     ρ(Π) the largest modulus of the product's eigenvalues that are not neutral
     (|μ − 1| ≤ ``neutral_rate`` · W T_s; 0 when all are).
@@ -443,6 +257,52 @@ def growth_rate(
 
 
 # --------------------------------------------------------------------------- along a run
+class _Along:
+    """The states of one run at the analysed periods and their Jacobians (each taken once)."""
+
+    def __init__(self, pmap: PeriodMapLike, samples: Any) -> None:
+        self.pmap, self.samples, self.dt = pmap, samples, float(pmap.dt)
+        self.ts = np.asarray(samples.times, float)
+        self.Z = np.asarray(samples.z, float).reshape(len(self.ts), pmap.size)
+        self.scale = np.max(np.abs(self.Z), axis=0) if len(self.Z) else np.ones(pmap.size)
+        self.index = {round(t / self.dt): i for i, t in enumerate(self.ts)}
+        self.cache: dict[int, np.ndarray] = {}
+
+    def jac(self, i: int) -> np.ndarray:
+        if i not in self.cache:
+            z, t = self.Z[i], float(self.ts[i])
+            step = self.pmap.step_from
+            self.cache[i] = jacobian(lambda x: step(x, t), z, step_sizes(z, self.scale))
+        return self.cache[i]
+
+    def marked(self, i: int) -> bool:
+        return bool((not self.samples.in_contact[i]) or self.samples.near_change[i])
+
+    def point(self, i: int) -> FrozenPoint:
+        J = self.jac(i)
+        w, mode, neutral = dominant_mode(
+            J, self.dt, tuple(self.pmap.names), tuple(self.pmap.groups), NEUTRAL_RATE
+        )
+        s = self.samples
+        return FrozenPoint(
+            float(self.ts[i]), mode.modulus, w, mode,
+            bool(s.in_contact[i]), bool(s.near_change[i]), J, neutral,
+        )  # fmt: skip
+
+    def window(self, i: int, periods: int) -> GrowthWindow:
+        k0 = round(float(self.ts[i]) / self.dt)
+        members = [self.index[k0 + j] for j in range(periods) if (k0 + j) in self.index]
+        # in coordinates scaled by each entry's size (z̃ = z / s): the same ρ(Π), better
+        # conditioned when the units of the states differ by orders of magnitude
+        d = np.where(self.scale > 0.0, self.scale, 1.0)
+        scaled = [self.jac(m) * d[None, :] / d[:, None] for m in members]
+        rate = growth_rate(scaled, self.dt, NEUTRAL_RATE)
+        marked = any(self.marked(m) for m in members)
+        return GrowthWindow(
+            float(self.ts[i]), len(members), rate, math.exp(rate * self.dt), marked
+        )
+
+
 def analyse(
     pmap: PeriodMapLike,
     times: Sequence[float],
@@ -457,8 +317,8 @@ def analyse(
     2n per time, W times that with windows.
 
     Raises:
-        StabilityError: No time given, or ``window`` negative (a time outside the run is
-            refused by ``pmap.states_at``).
+        StabilityError: No time given, ``window`` negative, or a run that stops before the
+            first time (a time outside the run is refused by ``pmap.states_at``).
     """
     times = [float(t) for t in times]
     if not times:
@@ -470,56 +330,19 @@ def analyse(
     wanted = list(asked)
     if window > 1:  # the W − 1 periods after each time too (the window's own states)
         wanted = sorted({round(t / dt) * dt + j * dt for t in asked for j in range(window)})
-    samples = pmap.states_at(wanted)
-    ts = np.asarray(samples.times, float)
-    Z = np.asarray(samples.z, float).reshape(len(ts), pmap.size)
-    reached = {round(t / dt) for t in ts}
-    unreached = tuple(t for t in asked if round(t / dt) not in reached)
-    if not len(ts):
+    run = _Along(pmap, pmap.states_at(wanted))
+    if not len(run.ts):
         raise StabilityError(
             f"stability: the run stopped before the first analysed time, t = {asked[0]:g} s"
         )
-    scale = np.max(np.abs(Z), axis=0) if len(Z) else np.ones(pmap.size)
-    names, groups = tuple(pmap.names), tuple(pmap.groups)
-    cache: dict[int, np.ndarray] = {}
-    index = {round(t / dt): i for i, t in enumerate(ts)}
-    steps_all = step_sizes(np.zeros(pmap.size), scale)
-
-    def jac(i: int) -> np.ndarray:
-        if i not in cache:
-            z, t = Z[i], float(ts[i])
-            cache[i] = jacobian(lambda x: pmap.step_from(x, t), z, step_sizes(z, scale))
-        return cache[i]
-
-    points: list[FrozenPoint] = []
-    windows: list[GrowthWindow] = []
-    firsts = sorted({index[k] for k in (round(t / dt) for t in asked) if k in index})
-    for i in firsts:
-        J = jac(i)
-        w, mode, neutral = dominant_mode(J, dt, names, groups, NEUTRAL_RATE)
-        points.append(
-            FrozenPoint(
-                float(ts[i]), mode.modulus, w, mode,
-                bool(samples.in_contact[i]), bool(samples.near_change[i]), J, neutral,
-            )
-        )  # fmt: skip
-        if window >= 1:
-            k0 = round(float(ts[i]) / dt)
-            members = [index[k0 + j] for j in range(window) if (k0 + j) in index]
-            # in coordinates scaled by each entry's size (z̃ = z / s): the same ρ(Π),
-            # better conditioned when the units of the states differ by orders of magnitude
-            d = np.where(scale > 0.0, scale, 1.0)
-            scaled = [jac(m) * d[None, :] / d[:, None] for m in members]
-            rate = growth_rate(scaled, dt, NEUTRAL_RATE)
-            marked = any(
-                (not samples.in_contact[m]) or samples.near_change[m] for m in members
-            )
-            windows.append(
-                GrowthWindow(float(ts[i]), len(members), rate, math.exp(rate * dt), bool(marked))
-            )
+    unreached = tuple(t for t in asked if round(t / dt) not in run.index)
+    firsts = sorted({run.index[k] for k in (round(t / dt) for t in asked) if k in run.index})
+    points = tuple(run.point(i) for i in firsts)
+    windows = tuple(run.window(i, window) for i in firsts) if window >= 1 else ()
     return StabilityReport(
-        dt, engine or getattr(pmap, "engine", "python"), names, groups,
-        tuple(points), tuple(windows), steps_all, unreached,
+        dt, engine or getattr(pmap, "engine", "python"), tuple(pmap.names),
+        tuple(pmap.groups), points, windows, step_sizes(np.zeros(pmap.size), run.scale),
+        unreached,
     )  # fmt: skip
 
 
@@ -544,7 +367,7 @@ def every(spacing: float, duration: float, dt: float) -> list[float]:
     if not (math.isfinite(spacing) and spacing > 0.0):
         raise StabilityError(f"--every must be a positive number of seconds, got {spacing:g}")
     last = duration - dt
-    n = int(math.floor(last / spacing + 1e-9))
+    n = math.floor(last / spacing + 1e-9)
     if n < 1:
         raise StabilityError(
             f"--every: {spacing:g} s leaves no time inside the run (T = {duration:g} s)"
@@ -552,140 +375,11 @@ def every(spacing: float, duration: float, dt: float) -> list[float]:
     return [k * spacing for k in range(1, n + 1)]
 
 
-# --------------------------------------------------------------------------- the largest T_s
-@dataclass(frozen=True)
-class PeriodVerdict:
-    """One evaluated T_s.
-
-    Attributes:
-        period: T_s [s].
-        stable: Every growth window's rate is below ν = :data:`NEUTRAL_RATE` (and the run
-            reached every time).
-        growth_rate: The largest windowed growth rate [1/s] (+inf: the run diverged first).
-        max_rho: The largest frozen ρ [-] (NaN when the run diverged first).
-        worst_time: The time of the largest ρ, or of the divergence [s].
-        mode: The dominant mode at that time (None when the run diverged first).
-        bisection: Evaluated while bisecting (not one of the listed periods).
-    """
-
-    period: float
-    stable: bool
-    growth_rate: float
-    max_rho: float
-    worst_time: float
-    mode: Mode | None
-    bisection: bool = False
-
-    def as_dict(self) -> dict:
-        """Plain JSON (NaN and inf as None)."""
-        return {
-            "period": self.period,
-            "stable": self.stable,
-            "growth_rate": _finite(self.growth_rate),
-            "max_rho": _finite(self.max_rho),
-            "worst_time": self.worst_time,
-            "mode": self.mode.as_dict() if self.mode is not None else None,
-            "bisection": self.bisection,
-        }
-
-
-@dataclass(frozen=True)
-class StablePeriod:
-    """The predicted largest stable T_s.
-
-    Attributes:
-        period: The largest T_s found stable [s] (None: none of the listed ones is).
-        first_unstable: The smallest T_s found unstable above it [s] (None: all stable).
-        crossing_mode: The dominant mode at the first unstable T_s's worst time.
-        crossing_time: That time of the task [s].
-        verdicts: Every evaluated T_s, in increasing order.
-    """
-
-    period: float | None
-    first_unstable: float | None
-    crossing_mode: Mode | None
-    crossing_time: float | None
-    verdicts: tuple[PeriodVerdict, ...]
-
-    def as_dict(self) -> dict:
-        """stability.json's ``periods`` part."""
-        return {
-            "largest_stable_period": self.period,
-            "first_unstable_period": self.first_unstable,
-            "crossing_mode": self.crossing_mode.as_dict() if self.crossing_mode else None,
-            "crossing_time": self.crossing_time,
-            "verdicts": [v.as_dict() for v in self.verdicts],
-        }
-
-
-def check_periods(periods: Sequence[float]) -> list[float]:
-    """The listed T_s [s], sorted, if the list is non-empty and every one positive and finite."""
-    if not periods:
-        raise StabilityError("--periods: give at least one sample period [s], e.g. 0.001,0.002")
-    for p in periods:
-        if not (math.isfinite(p) and p > 0.0):
-            raise StabilityError(f"--periods: each period must be a positive number of s, got {p:g}")
-    return sorted(set(float(p) for p in periods))
-
-
-def largest_stable_period(
-    evaluate: Callable[[float], PeriodVerdict],
-    periods: Sequence[float],
-    bisections: int = 4,
-    snap: Callable[[float], float] | None = None,
-) -> StablePeriod:
-    """Evaluate each of ``periods`` [s] (:func:`check_periods`), then bisect between the last
-    stable and the first unstable one above it on the growth rate (``bisections`` halvings,
-    each midpoint through ``snap`` when given, e.g. to a period the run's duration allows).
-
-    Args:
-        evaluate: T_s -> its :class:`PeriodVerdict` (one run and its Jacobians).
-    """
-    listed = check_periods(periods)
-    verdicts = {p: evaluate(p) for p in listed}
-    stable = [p for p in listed if verdicts[p].stable]
-    lo = max(stable) if stable else None
-    above = [p for p in listed if not verdicts[p].stable and (lo is None or p > lo)]
-    hi = min(above) if above else None
-    if lo is not None and hi is not None:
-        for _ in range(bisections):
-            mid = 0.5 * (lo + hi)
-            if snap is not None:
-                mid = snap(mid)
-            if not (lo < mid < hi) or mid in verdicts:
-                break
-            v = evaluate(mid)
-            verdicts[mid] = PeriodVerdict(
-                v.period, v.stable, v.growth_rate, v.max_rho, v.worst_time, v.mode, True
-            )
-            if v.stable:
-                lo = mid
-            else:
-                hi = mid
-    crossing = verdicts[hi] if hi is not None else None
-    return StablePeriod(
-        lo,
-        hi,
-        crossing.mode if crossing is not None else None,
-        crossing.worst_time if crossing is not None else None,
-        tuple(verdicts[p] for p in sorted(verdicts)),
-    )
-
-
-def verdict_of(report: StabilityReport, period: float) -> PeriodVerdict:
-    """A :class:`PeriodVerdict` from one period's analysis: stable when the run reached every
-    analysed time and every growth window's rate is below 0 (without windows, max ρ < 1); a
-    run that stopped first is unstable, its worst time the first time it did not reach."""
-    worst = report.worst
-    if report.unreached:
-        return PeriodVerdict(
-            period, False, math.inf, report.max_rho, report.unreached[0], worst.dominant
-        )
-    rate = report.max_growth_rate
-    stable = rate < NEUTRAL_RATE if not math.isnan(rate) else report.max_rho < 1.0
-    if report.windows:
-        w = max(report.windows, key=lambda w: w.rate)
-        at = min(report.points, key=lambda p: abs(p.time - w.start))
-    else:
-        at = worst
-    return PeriodVerdict(period, bool(stable), rate, report.max_rho, at.time, at.dominant)
+# The largest T_s lives in .periods (imported here for one import path).
+from .periods import (  # noqa: E402
+    PeriodVerdict,
+    StablePeriod,
+    check_periods,
+    largest_stable_period,
+    verdict_of,
+)

@@ -58,7 +58,6 @@ def run_trial_cells(
         build, its share of the batch's loop time, and its metrics.
     """
     from ..config import build_experiment
-    from ..metrics import compute_metrics, requested_metrics
     from ..resources import data_root as local_root
     from ..simulation.batch import run_experiments
     from ..sweep.engine import _translate
@@ -83,19 +82,27 @@ def run_trial_cells(
     share = (time.perf_counter() - start) / max(len(built), 1)
     for (i, exp), result in zip(built, results, strict=True):
         start = time.perf_counter()
-        try:
-            if isinstance(result, BaseException):
-                raise result
-            rows[i].update(compute_metrics(result).as_dict())
-            if metrics and rows[i].get("status") == "ok":
-                rows[i].update(requested_metrics(exp, metrics))
-        except Exception as exc:
-            _plugin_row(rows[i], exc)
+        _finish(rows[i], exp, result, metrics)
         seconds[i] += share + time.perf_counter() - start
     for row, wall in zip(rows, seconds, strict=True):
         row["wall_s"] = wall
         row["worker"] = worker
     return rows
+
+
+def _finish(row: dict, exp: Any, result: Any, metrics: tuple[str, ...]) -> None:
+    """A built cell's row from its result (or the exception its run raised), with the
+    metrics computed on request of a run that ended ok."""
+    from ..metrics import compute_metrics, requested_metrics
+
+    try:
+        if isinstance(result, BaseException):
+            raise result
+        row.update(compute_metrics(result).as_dict())
+        if metrics and row.get("status") == "ok":
+            row.update(requested_metrics(exp, metrics))
+    except Exception as exc:
+        _plugin_row(row, exc)
 
 
 def run_trial_cell(
