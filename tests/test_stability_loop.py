@@ -186,8 +186,12 @@ def test_readme_bullet_names_the_command_and_its_outputs():
     from impedance_lab.metrics import ON_REQUEST_METRICS
 
     readme = (ROOT / "README.md").read_text()
-    (line,) = [ln for ln in readme.splitlines() if "impedance-lab stability" in ln]
-    assert "stability.json" in line and "stability_margin" in line
+    bullets = [b for b in readme.split("\n- ") if "impedance-lab stability" in b]
+    assert len(bullets) == 1
+    (line,) = bullets
+    assert "stability.json" in line and "stability_margin" in line and "--periods" in line
+    argv = line.split("`impedance-lab ", 1)[1].split("`", 1)[0].split()
+    assert argv[0] == "stability" and argv[1] == "paper/dac_4ms" and "--out" in argv
     assert "stability_margin" in ON_REQUEST_METRICS
     assert math.isfinite(NEUTRAL_RATE)
 
