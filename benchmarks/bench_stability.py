@@ -13,6 +13,7 @@ The compiled engine is measured when its one-period map is built
 (``engine`` printed on each line is the map's).
 
 Run:  python benchmarks/bench_stability.py [--repeats 5] [--config paper/iac_1ms]
+      [--engines compiled,python]
 """
 
 from __future__ import annotations
@@ -45,8 +46,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--config", default="paper/iac_1ms")
+    ap.add_argument("--engines", default="compiled,python", help="comma-separated")
     args = ap.parse_args()
-    for engine in ("compiled", "python"):
+    for engine in args.engines.split(","):
         _, exp, _ = runs.build(args.config, [f"simulation.engine={engine}"])
         used = _map_engine(exp, engine)
         n = runs._period_map(exp, used).size

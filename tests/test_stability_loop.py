@@ -173,7 +173,7 @@ def test_predicted_edge_of_the_iac_on_the_paper_wall_matches_the_sweep():
     simulated = wd.simulated_edge("iac", 1)
     edge = runs.predict_period(
         "paper/iac_1ms", [], wd.EDGE_PERIODS, times=list(wd.EDGE_TIMES),
-        window=wd.EDGE_WINDOW, engine="python", bisections=0,
+        window=wd.EDGE_WINDOW, engine=None, bisections=0,
     )  # fmt: skip
     grid = list(wd.EDGE_PERIODS)
     assert edge.period is not None and simulated is not None
