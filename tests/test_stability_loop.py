@@ -218,3 +218,34 @@ def test_both_engines_give_the_same_jacobians(config):
     for p, q in zip(a.points, b.points, strict=True):
         assert np.max(np.abs(p.jacobian - q.jacobian)) <= 1e-6 * np.max(np.abs(q.jacobian))
         assert p.rho == pytest.approx(q.rho, rel=1e-6)
+
+
+def test_a_tune_trial_computes_the_stability_metrics_it_names():
+    """A tune naming stability_rho in its objective and stability_margin in constraints.min
+    asks its trial cells for them (TuneSetup.requested_metrics), and a trial cell's row then
+    holds the margin runs.margin_of gives for that config, and ρ = 1 − margin."""
+    from impedance_lab.config.loading import apply_overrides, load_raw
+    from impedance_lab.resources import data_root, resolve_config
+    from impedance_lab.tune.spec import TuneSpec, prepare
+    from impedance_lab.tune.worker import run_trial_cells
+
+    spec = TuneSpec.model_validate(
+        {
+            "config": "paper/iac_1ms",
+            "set": SHORT,
+            "params": {"controller.lambda1": {"low": 10, "high": 60}},
+            "scenarios": [{}],
+            "objective": {"metric": {"sse_force": 1.0, "stability_rho": 100.0}},
+            "constraints": {"min": {"stability_margin": 0.0}},
+        }
+    )
+    setup = prepare(spec, ROOT, "tune")
+    assert setup.requested_metrics == ("stability_margin",)
+    path = resolve_config("paper/iac_1ms")
+    raw = apply_overrides(load_raw(path), SHORT)
+    (row,) = run_trial_cells(0, [(0, raw)], str(path), str(data_root()), 1, ("stability_margin",))
+    assert row["status"] == "ok", row
+    _, exp, _ = runs.build("paper/iac_1ms", SHORT)
+    margin, _ = runs.margin_of(exp)
+    assert row["stability_margin"] == margin
+    assert row["stability_rho"] == 1.0 - margin
