@@ -67,18 +67,20 @@ def _check_raw(data: dict, where: str) -> None:
     for at, entry in entries if objective is not None else ():
         _check_objective_raw(entry, at, where)
     constraints = data.get("constraints")
-    bounds = constraints.get("max") if isinstance(constraints, dict) else None
-    for name, bound in bounds.items() if isinstance(bounds, dict) else ():
-        if (
-            isinstance(bound, bool)
-            or not isinstance(bound, (int, float))
-            or not math.isfinite(bound)
-        ):
-            raise fail(
-                where,
-                f"constraints.max.{name}",
-                f"expected a finite number, the largest value allowed (got {short_repr(bound)})",
-            )
+    for side, what in (("max", "largest"), ("min", "least")):
+        bounds = constraints.get(side) if isinstance(constraints, dict) else None
+        for name, bound in bounds.items() if isinstance(bounds, dict) else ():
+            if (
+                isinstance(bound, bool)
+                or not isinstance(bound, (int, float))
+                or not math.isfinite(bound)
+            ):
+                raise fail(
+                    where,
+                    f"constraints.{side}.{name}",
+                    f"expected a finite number, the {what} value allowed (got "
+                    f"{short_repr(bound)})",
+                )
 
 
 def _check_objective_raw(entry: Any, at: str, where: str) -> None:

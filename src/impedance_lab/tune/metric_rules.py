@@ -41,17 +41,21 @@ _FIXED_BY = {
     "steps": ("simulation.dt", "task.duration"),
     "t_end": ("simulation.dt", "task.duration"),
 }
-#: Metrics an objective or a constraint may name (deterministic numbers of the run).
+#: Metrics an objective or a constraint may name (deterministic numbers of the run), the
+#: metrics computed on request last (a trial computes one only when its tune names it).
 OBJECTIVE_METRICS = tuple(
     name
     for name in metric_names()
     if name not in (*_TEXT_METRICS, *_TIMING_METRICS, *_BOOLEAN_METRICS)
-)
+) + ("stability_margin", "stability_rho")
 #: The least value each objective metric takes in any run: a ``constraints.max`` bound below it
 #: (for ``dt``, at or below it) can never be met. Sums of squares, magnitudes, counts and times
 #: are at least 0 (``peak_force`` is the true normal force, unilateral: f_n ≥ 0, eq. 3); a run
 #: logs at least one sample.
-LEAST = {name: 0.0 for name in OBJECTIVE_METRICS} | {"steps": 1.0}
+LEAST = {name: 0.0 for name in OBJECTIVE_METRICS} | {"steps": 1.0, "stability_margin": -math.inf}
+#: The largest value a metric takes in any run, where there is one: a ``constraints.min``
+#: bound above it can never be met (1 − ρ ≤ 1: a spectral radius is at least 0).
+MOST = {"stability_margin": 1.0}
 
 
 def metric_problem(name: str) -> str | None:
@@ -112,6 +116,19 @@ def check_objectives(spec: TuneSpec, where: str) -> None:
                 at,
                 f"no run can meet {name} <= {bound:g}: it is {op} {least:g} in every run",
             )
+    _check_min_constraints(spec, where)
+
+
+def _check_min_constraints(spec: TuneSpec, where: str) -> None:
+    """Each ``constraints.min`` bound names a metric and is not above its largest value."""
+    for name, bound in spec.constraints.min.items():
+        at = f"constraints.min.{name}"
+        problem = metric_problem(name)
+        if problem:
+            raise fail(where, at, problem)
+        most = MOST.get(name, math.inf)
+        if bound > most:
+            raise fail(where, at, f"no run can meet {name} >= {bound:g}: it is at most {most:g}")
 
 
 def check_sampler(spec: TuneSpec, dims: Sequence[Dimension], where: str) -> None:
@@ -149,6 +166,7 @@ def check_metrics(spec: TuneSpec, scenario_cfgs: list, where: str) -> None:
         at = f"{_objective_at(spec, o)}.metric"
         named += [(at if isinstance(obj.metric, str) else f"{at}.{m}", m) for m in obj.weights()]
     named += [(f"constraints.max.{m}", m) for m in spec.constraints.max]
+    named += [(f"constraints.min.{m}", m) for m in spec.constraints.min]
     tuned = set(spec.params)
     produced = [_produced(cfg) for cfg in scenario_cfgs]
     for at, name in named:

@@ -66,6 +66,10 @@ class ConstraintsSpec(_Strict):
     max: dict[str, float] = Field(
         default_factory=dict, description="metric -> largest value allowed in any scenario"
     )
+    min: dict[str, float] = Field(
+        default_factory=dict,
+        description="metric -> least value allowed in any scenario (e.g. stability_margin)",
+    )
 
 
 class SamplerSpec(_Strict):

@@ -65,6 +65,17 @@ class TuneSetup:
     loop_values: dict = field(default_factory=dict)
     resolved: dict = field(default_factory=dict)
 
+    @property
+    def requested_metrics(self) -> tuple[str, ...]:
+        """The metrics computed on request (:data:`~impedance_lab.metrics.ON_REQUEST_METRICS`)
+        that an objective or a constraint names: each trial's runs compute them."""
+        from ..metrics import ON_REQUEST_METRICS
+
+        spec = self.spec
+        named = {m for o in spec.objectives() for m in o.weights()}
+        named |= set(spec.constraints.max) | set(spec.constraints.min)
+        return tuple(m for m, columns in ON_REQUEST_METRICS.items() if named & set(columns))
+
     def overrides(self, values: dict[str, float]) -> list[str]:
         """The ``KEY=VALUE`` overrides of one trial's parameter values (by Optuna name)."""
         out: list[str] = []
