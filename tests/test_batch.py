@@ -135,10 +135,51 @@ def test_batch_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bit(
     assert different == []
 
 
+def _grouped_cells(cells: list, k: int = 3) -> list:
+    """Up to ``k`` cells of the largest group (cells equal but in their controller and
+    impedance numbers, :mod:`impedance_lab.config.groups`), spread over it."""
+    from impedance_lab.config.groups import _key
+
+    groups: dict[str, list] = {}
+    for c in cells:
+        groups.setdefault(_key(c.raw, c.config), []).append(c)
+    return _sample(max(groups.values(), key=len), k)
+
+
+def test_grouped_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bit():
+    """Cells of one group (built once, each rebuilding only its controller and outer loop) of
+    every shipped study, run as one sweep task on 2 C++ threads, give rows whose every metric
+    but the wall times holds the same bits as the cell built whole and run alone; the
+    grouped path is taken (a group hit for every study whose group has two cells)."""
+    from impedance_lab.config.groups import group_stats
+    from impedance_lab.resources import data_root, shipped_studies
+    from impedance_lab.sweep.spec import expand_cells, load_sweep
+    from impedance_lab.sweep.worker import run_cells
+
+    different, expected_hits = [], 0
+    before = group_stats()["group_hits"]
+    for name, _ in shipped_studies():
+        spec, folder = load_sweep(name)
+        cells = _grouped_cells(expand_cells(spec, folder, check=False))
+        expected_hits += len(cells) - 1
+        payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in cells]
+        rows = run_cells(payload, str(data_root()), threads=2)
+        for cell, row in zip(cells, rows, strict=True):
+            assert row["status"] != "error", (name, cell.index, row.get("reason"))
+            alone = {"cell": cell.index, "key": cell.key, **_single(cell.raw, cell.config)}
+            if _bits(row) != _bits(alone):
+                different.append(f"{name}#{cell.index}")
+    assert different == []
+    assert expected_hits > 0
+    assert group_stats()["group_hits"] - before >= expected_hits
+
+
 def test_batch_trial_of_every_shipped_tune_equals_its_single_runs_bit_for_bit():
-    """One trial (every gain at its range's low end) of every shipped tune file, its scenarios
-    run as one tune task (a batch on 2 C++ threads), gives per scenario the same bits in every
-    metric but the wall times as the cell run alone."""
+    """Two trials (every gain at its range's low end, then at its high end) of every shipped
+    tune file, each trial's scenarios run as one tune task (a batch on 2 C++ threads), give
+    per scenario the same bits in every metric but the wall times as the cell built whole
+    and run alone; the second trial's cells come from their scenario's group."""
+    from impedance_lab.config.groups import group_stats
     from impedance_lab.resources import data_root, shipped_tunes
     from impedance_lab.tune.spec import load_tune
     from impedance_lab.tune.worker import run_trial_cells
@@ -148,17 +189,25 @@ def test_batch_trial_of_every_shipped_tune_equals_its_single_runs_bit_for_bit():
     different = []
     for name, _, _ in tunes:
         setup = load_tune(name)
-        values = {
-            d.name: (int(np.ceil(d.spec.low)) if d.spec.integer else float(d.spec.low))
-            for d in setup.dimensions
-        }
-        cells = [(s, setup.trial_raw(values, s)) for s in range(len(setup.scenario_sets))]
-        source = str(setup.config_path)
-        rows = run_trial_cells(7, cells, source, str(data_root()), threads=2)
-        for (s, raw), row in zip(cells, rows, strict=True):
-            alone = {"trial": 7, "scenario": s, **_single(raw, source)}
-            if _bits(row) != _bits(alone):
-                different.append(f"{name}/scenario {s}")
+        for trial, end in ((7, "low"), (8, "high")):
+            values = {
+                d.name: (
+                    int(np.floor(getattr(d.spec, end)))
+                    if d.spec.integer
+                    else float(getattr(d.spec, end))
+                )
+                for d in setup.dimensions
+            }
+            cells = [(s, setup.trial_raw(values, s)) for s in range(len(setup.scenario_sets))]
+            source = str(setup.config_path)
+            hits = group_stats()["group_hits"]
+            rows = run_trial_cells(trial, cells, source, str(data_root()), threads=2)
+            if end == "high":
+                assert group_stats()["group_hits"] - hits == len(cells), name
+            for (s, raw), row in zip(cells, rows, strict=True):
+                alone = {"trial": trial, "scenario": s, **_single(raw, source)}
+                if _bits(row) != _bits(alone):
+                    different.append(f"{name}/trial {trial}/scenario {s}")
     assert different == []
 
 

@@ -7,6 +7,8 @@ sections are built by their own ``from_config``; nothing here depends on which k
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from ..exceptions import ConfigError
@@ -23,7 +25,14 @@ from .plant import (
 )
 from .schema import ExperimentConfig
 
-__all__ = ["PlantSetup", "build_experiment", "build_plant"]
+__all__ = [
+    "Numbers",
+    "PlantSetup",
+    "assemble",
+    "build_experiment",
+    "build_plant",
+    "rebuild_numbers",
+]
 
 
 def _chain(ctx: BuildContext, section: str, configs: list, first=None):
@@ -89,6 +98,12 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         ConfigError: A shape or value that does not fit the robot (dotted key named).
         URDFError, FrameNotFound, RobotNotFound: From loading the robot.
     """
+    return assemble(cfg, source, robot_cache)[0]
+
+
+def assemble(cfg: ExperimentConfig, source: str | None = None, robot_cache=None):
+    """:func:`build_experiment`'s experiment, with what :func:`rebuild_numbers` needs to build
+    another cell of the same structure from it: ``(experiment, Numbers)``."""
     from ..simulation import Experiment
     from ..simulation.mujoco_plant import make_plant
 
@@ -103,12 +118,14 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
     _check_steps(cfg, ctx, plant_robot)
     ctx.check()
     check_start(cfg, ctx, plant_robot, wall, q0, position_profile)
-    outer, push = _outer_loop(cfg, source, gains, plant_robot, controller_robot, wall, q0)
+    S, push = _selection(cfg, source, plant_robot, controller_robot, wall, q0)
+    turning = wall is not None and wall.turning
+    outer = _hybrid(gains, S, sim.dt, controller_robot, turning)
     controller = plugin(ctx, "controller", cfg.controller)
     ctx.check()
     assert q0 is not None and dq0 is not None  # else a problem was recorded and raised
 
-    return Experiment(
+    exp = Experiment(
         plant=make_plant(sim, plant_robot, wall, friction, pushes, source),
         controller_robot=controller_robot,
         controller=controller,
@@ -126,6 +143,36 @@ def build_experiment(cfg: ExperimentConfig, source: str | None = None, robot_cac
         actuator=actuator,
         engine=sim.engine,
     )
+    return exp, Numbers(ctx, S, turning)
+
+
+class Numbers(NamedTuple):
+    """What a cell that differs from a built experiment only in its ``controller`` and
+    ``impedance`` sections needs to rebuild those two parts (:func:`rebuild_numbers`): the
+    build context (robots, periods, null space), the selection S and whether S turns."""
+
+    ctx: BuildContext
+    S: np.ndarray
+    turning: bool
+
+
+def rebuild_numbers(template, numbers: Numbers, cfg: ExperimentConfig):
+    """``template`` (built by :func:`assemble` from a config equal to ``cfg`` but in its
+    ``name``, ``controller`` and ``impedance`` sections) with ``cfg``'s outer loop and
+    controller built as :func:`build_experiment` builds them, every other part shared; None
+    when a problem is recorded (the caller builds the cell whole, for the same error)."""
+    import dataclasses
+
+    ctx = dataclasses.replace(numbers.ctx, problems=[])
+    gains = _impedance(cfg, ctx)
+    if ctx.problems:
+        return None
+    robot = template.controller_robot
+    outer = _hybrid(gains, numbers.S.copy(), cfg.simulation.dt, robot, numbers.turning)
+    controller = plugin(ctx, "controller", cfg.controller)
+    if ctx.problems:
+        return None
+    return dataclasses.replace(template, controller=controller, outer_loop=outer, name=cfg.name)
 
 
 def _profiles(cfg: ExperimentConfig, ctx: BuildContext, free_space: bool):
@@ -203,30 +250,36 @@ def _check_steps(cfg: ExperimentConfig, ctx: BuildContext, plant_robot) -> None:
             ctx.problems.append(problem)
 
 
-def _outer_loop(cfg, source, gains, plant_robot, controller_robot, wall, q0):
-    """The hybrid impedance outer loop (eqs. 4–7) and the push direction: S from the wall's
-    normal, or from a curved surface's normal where the tool starts (the loop turns it every
-    period); S = 0 in free space."""
-    from ..outer_loop import HybridImpedance, selection_from_normal
+def _selection(cfg, source, plant_robot, controller_robot, wall, q0):
+    """The selection S and the push direction of the outer loop: S from the wall's normal, or
+    from a curved surface's normal where the tool starts (the loop turns it every period);
+    S = 0 in free space."""
+    from ..outer_loop import selection_from_normal
 
-    M_d, B_d, K_d = gains
     free_space = cfg.environment.wall is None and cfg.environment.surface is None
     turning = wall is not None and wall.turning
     if free_space:  # no contact: S = 0, every axis impedance-controlled, no push direction
         n = controller_robot.n_task
-        S, push = np.zeros((n, n)), np.zeros(n)
-    else:
-        normal = wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world)
-        try:
-            S, push = selection_from_normal(controller_robot, normal)
-        except ValueError as exc:
-            key = "environment.surface" if turning else "environment.wall.normal"
-            message = str(exc).replace("the wall normal", "the surface normal at the initial tool")
-            raise ConfigError([(key, message if turning else str(exc))], source) from None
-    outer = HybridImpedance(M_d, B_d, K_d, S, cfg.simulation.dt, controller_robot.task_difference)
+        return np.zeros((n, n)), np.zeros(n)
+    normal = wall.normal_at(plant_robot.tool_pose(q0).position_tool_in_world)
+    try:
+        return selection_from_normal(controller_robot, normal)
+    except ValueError as exc:
+        key = "environment.surface" if turning else "environment.wall.normal"
+        message = str(exc).replace("the wall normal", "the surface normal at the initial tool")
+        raise ConfigError([(key, message if turning else str(exc))], source) from None
+
+
+def _hybrid(gains, S, dt: float, controller_robot, turning: bool):
+    """The hybrid impedance outer loop (eqs. 4–7) of the gains (M_d, B_d, K_d) and S, at the
+    control period ``dt`` [s]."""
+    from ..outer_loop import HybridImpedance
+
+    M_d, B_d, K_d = gains
+    outer = HybridImpedance(M_d, B_d, K_d, S, dt, controller_robot.task_difference)
     if turning:
         outer.turn_with(controller_robot.translational_rows)
-    return outer, push
+    return outer
 
 
 def _limits(sim):

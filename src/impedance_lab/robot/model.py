@@ -254,7 +254,7 @@ class RobotModel(Manifold, Kinematics, Dynamics, Regressors):
     def to_compiled(self, ctx: CompileContext) -> Any:
         """This robot as the compiled engine's ``Robot`` (Pinocchio's model rebuilt in C++;
         continuous joints integrate there with ``pinocchio::integrate`` too)."""
-        return ctx.engine.robot.Robot(self.compiled_spec(ctx.engine))
+        return ctx.engine.robot.Robot(ctx.robot_spec(self))
 
     def with_locked_joints(
         self, names: Sequence[str], positions: Sequence[float] | None = None

@@ -167,8 +167,8 @@ def prepare(exp: Experiment, observer=None) -> Prepared | str:
         loop.actuator = (
             [] if actuator is None else _as_list(compile_part(actuator, ctx, "actuator"))
         )
-        loop.tables = _tables(ctx)
-        loop.limits = _limits(ctx)
+        loop.tables = ctx.cached("tables", lambda: _tables(ctx))
+        loop.limits = ctx.cached("limits", lambda: _limits(ctx))
     except NotCompilable as exc:
         return str(exc)
     except ValueError as exc:  # a bound constructor refused a size: a part Python must run

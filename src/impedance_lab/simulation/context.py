@@ -46,13 +46,26 @@ class CompileContext:
         self.steps = exp.steps
         self.samples = self.steps + 1
         N, substeps = self.steps, exp.plant.substeps
-        # Times exactly as the Python loop computes them: t_k = k·T_s, t_i = t_k + i·h.
-        self.sample_times = np.arange(N + 1) * self.dt
-        h = self.dt / substeps
-        t_i = (self.sample_times[:N, None] + np.arange(substeps) * h).ravel()
-        self.stage_times = np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)
+        #: The experiment's group cache (see :meth:`cached`), or None.
+        self.cache = exp.compile_cache
+        times = self.cached("times", lambda: _times(self.dt, N, substeps))
+        self.sample_times, self.stage_times = times
         self._robots: dict[int, Any] = {}  # by id() of the model
         self._after: list[Callable[[], None]] = []
+
+    def cached(self, key: Any, make: Callable[[], Any]) -> Any:
+        """``make()``, once per experiment group when the experiment has a compile cache
+        (only for values the loop copies and that depend on the parts a group shares: its
+        robots, profiles, plant and periods); every call otherwise."""
+        if self.cache is None:
+            return make()
+        if key not in self.cache:
+            self.cache[key] = make()
+        return self.cache[key]
+
+    def robot_spec(self, model: RobotModel) -> Any:
+        """``model.compiled_spec(engine)``, the serialized model (once per group's model)."""
+        return self.cached(("spec", id(model)), lambda: model.compiled_spec(self.engine))
 
     def robot(self, model: RobotModel) -> Any:
         """The compiled ``Robot`` of ``model`` (one per model object in this experiment)."""
@@ -87,6 +100,14 @@ class CompileContext:
     def compile(self, part: Any, what: str) -> Any:
         """``part.to_compiled(self)``; :class:`NotCompilable` naming ``what`` without one."""
         return compile_part(part, self, what)
+
+
+def _times(dt: float, N: int, substeps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Times exactly as the Python loop computes them: t_k = k·T_s, t_i = t_k + i·h [s]."""
+    sample_times = np.arange(N + 1) * dt
+    h = dt / substeps
+    t_i = (sample_times[:N, None] + np.arange(substeps) * h).ravel()
+    return sample_times, np.stack([t_i, t_i + 0.5 * h, t_i + h], axis=1)
 
 
 def compile_part(part: Any, ctx: CompileContext, what: str) -> Any:

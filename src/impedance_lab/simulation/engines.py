@@ -42,6 +42,8 @@ def run(
         prepared = prepare(exp, observer)
         if not isinstance(prepared, str):
             return prepared.run()
+        if exp.whole is not None:  # a group's cell shares parts: the Python loop gets its own
+            return run(exp.whole(), observer)
         check_memory(exp, "python")  # the Python loop's log needs more than the compiled
         result = simulate(exp, observer)
         result.meta["engine"] = f"python ({prepared})"

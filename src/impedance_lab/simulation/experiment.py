@@ -11,7 +11,7 @@ it, see :data:`RUNNER`).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -76,6 +76,11 @@ class Experiment:
         engine: ``compiled`` (the C++ loop of :mod:`.compiled` when every part has a
             ``to_compiled``, else the Python loop of :mod:`.simulator`) or ``python`` (always
             the Python loop).
+        compile_cache: Values the compiled engine may reuse between the experiments of one
+            group (:mod:`impedance_lab.config.groups`: they share every part but the
+            controller and the outer loop); None: nothing reused.
+        whole: With a compile cache, builds this experiment whole (no part shared), for a
+            run the compiled engine cannot take (the Python loop steps the parts it runs).
     """
 
     plant: Plant
@@ -94,6 +99,8 @@ class Experiment:
     name: str = "run"
     actuator: Any = None
     engine: str = "compiled"
+    compile_cache: dict | None = field(default=None, repr=False, compare=False)
+    whole: Callable[[], Experiment] | None = field(default=None, repr=False, compare=False)
 
     @property
     def steps(self) -> int:

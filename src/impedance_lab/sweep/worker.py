@@ -42,8 +42,10 @@ def run_cells(
 ) -> list[dict]:
     """Run a batch of cells (a Dask task); every cell returns a row, never raises.
 
-    Each cell is validated and built as :func:`~impedance_lab.runner.run_config` does (the
-    process's robot cache shared), then the batch's compiled loops run together on
+    Each cell is validated, and built as :func:`~impedance_lab.runner.run_config` builds it
+    (the process's robot cache shared; a cell that differs from an earlier one of this
+    worker only in its controller and impedance numbers rebuilds only those parts,
+    :func:`~impedance_lab.config.groups.build_cell`), then the batch's compiled loops run together on
     ``threads`` C++ threads (:func:`~impedance_lab.simulation.batch.run_experiments`): each
     cell's metrics equal its single run's bit for bit. A cell's ``wall_s`` [s] is its build,
     its share of the batch's loop time, and its metrics.
@@ -54,7 +56,8 @@ def run_cells(
         keep_dir: Write each cell's usual run folder under this folder.
         threads: C++ threads for the batch's compiled loops.
     """
-    from ..config import build_experiment, validate_config
+    from ..config import validate_config
+    from ..config.groups import build_cell
     from ..resources import data_root as local_root
     from ..robot.cache import process_robot_cache
     from ..simulation.batch import run_experiments
@@ -69,10 +72,9 @@ def run_cells(
         start = time.perf_counter()
         rows.append({"cell": cell["index"], "key": cell["key"]})
         try:
-            cfg = validate_config(_translate(cell["raw"], roots), cell["name"])
-            built.append(
-                (len(rows) - 1, cfg, build_experiment(cfg, cell["name"], robot_cache=robots))
-            )
+            raw = _translate(cell["raw"], roots)
+            cfg = validate_config(raw, cell["name"])
+            built.append((len(rows) - 1, cfg, build_cell(cfg, cell["name"], robots, raw)))
         except Exception as exc:  # a cell's own error: the sweep goes on
             rows[-1].update(status="error", reason=failure_reason(exc))
         seconds.append(time.perf_counter() - start)

@@ -131,19 +131,6 @@ def is_feasible(trial) -> bool:
     return "reason" not in trial.user_attrs
 
 
-def _best_text(study, n_obj: int) -> str:
-    from optuna.trial import TrialState
-
-    done = [
-        t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)) if is_feasible(t)
-    ]
-    if not done:
-        return "—"
-    if n_obj == 1:
-        return f"{min(t.values[0] for t in done):.4g}"
-    return f"{len(done)} feasible"
-
-
 def run_tune(
     tune: str | Path | TuneSpec,
     out: str | Path | None = None,

@@ -88,6 +88,9 @@ class Window:
         self.study_id = storage.get_study_id_from_name(STUDY_NAME)
         counted, infeasible = _finished(study)
         self.complete, self.infeasible = len(counted), len(infeasible)
+        # The feasible trials' first objective values so far (the progress line's best),
+        # kept up to date at each tell instead of reading every trial back from study.db.
+        self.feasible = [t.values[0] for t in counted if "reason" not in t.user_attrs]
         self.stop_after = min(stop_trials, target - self.complete)
         self.plugin_flags: list[dict | None] = []
         self.rows: dict[int, dict[int, dict]] = {}  # trial number -> scenario -> row
@@ -160,10 +163,17 @@ class Window:
             if len(self.rows[number]) == self.n_scen:
                 self._store(number)
 
+    def _best_text(self, n_obj: int) -> str:
+        """The progress line's best: the least objective value of the feasible trials (one
+        objective), or how many are feasible (several)."""
+        if not self.feasible:
+            return "—"
+        if n_obj == 1:
+            return f"{min(self.feasible):.4g}"
+        return f"{len(self.feasible)} feasible"
+
     def _tell(self, bar, n_obj: int, out) -> None:
         """Tell the window's first trial (all its rows are in)."""
-        from .engine import _best_text
-
         head = min(self.rows)
         got = self.rows.pop(head)
         rows = [got[s] for s in range(self.n_scen)]
@@ -174,8 +184,9 @@ class Window:
             self.infeasible += 1
         else:
             self.study.tell(head, list(verdict.values))
+            self.feasible.append(float(verdict.values[0]))
         self.complete += 1
-        bar.update(_best_text(self.study, n_obj), self.infeasible)
+        bar.update(self._best_text(n_obj), self.infeasible)
         self._check_plugins(rows, out)
 
     def _check_plugins(self, rows: list[dict], out) -> None:

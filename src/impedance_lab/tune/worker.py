@@ -34,7 +34,9 @@ def _plugin_row(row: dict, exc: BaseException) -> None:
 def run_trial_cells(
     trial: int, cells: list[tuple[int, dict]], source: str, data_root: str, threads: int = 1
 ) -> list[dict[str, Any]]:
-    """Validate (cached), build (cached robots) and run a trial's cells as one batch: their
+    """Validate (cached), build (cached robots; a cell that differs from an earlier one of
+    this worker only in its controller and impedance numbers rebuilds only those parts,
+    :func:`~impedance_lab.config.groups.build_cell`) and run a trial's cells as one batch: their
     compiled loops together on ``threads`` C++ threads
     (:func:`~impedance_lab.simulation.batch.run_experiments`), each row equal to
     :func:`run_trial_cell`'s bit for bit (but the wall times).
@@ -50,7 +52,7 @@ def run_trial_cells(
         One row per cell, in order, as :func:`run_trial_cell`'s; ``wall_s`` [s] is the cell's
         build, its share of the batch's loop time, and its metrics.
     """
-    from ..config import build_experiment
+    from ..config.groups import build_cell
     from ..metrics import compute_metrics
     from ..resources import data_root as local_root
     from ..simulation.batch import run_experiments
@@ -65,8 +67,9 @@ def run_trial_cells(
         start = time.perf_counter()
         rows.append({"trial": trial, "scenario": scenario})
         try:
-            cfg = cached_config(_translate(raw, (data_root, str(local_root()))), source)
-            exp = build_experiment(cfg, source, robot_cache=worker_robot_cache())
+            local = _translate(raw, (data_root, str(local_root())))
+            cfg = cached_config(local, source)
+            exp = build_cell(cfg, source, worker_robot_cache(), local)
             built.append((len(rows) - 1, exp))
         except Exception as exc:  # the cell's own failure: the trial is infeasible
             _plugin_row(rows[-1], exc)
