@@ -226,3 +226,68 @@ def test_run_experiments_falls_back_for_a_python_controller_and_keeps_order():
     assert [r.meta["engine"] for r in got][:2] == ["compiled", "python"]
     for a, b in zip(got, alone, strict=True):
         assert a.q.tobytes() == b.q.tobytes() and a.f_e.tobytes() == b.f_e.tobytes()
+
+
+def test_run_config_like_an_earlier_run_is_built_from_its_group_bit_for_bit():
+    """run_config of a config that differs from the run before it only in its controller and
+    impedance numbers is built from that run's group (a group hit) and logs the same bits in
+    every signal as the experiment built whole and run alone."""
+    from impedance_lab.config.groups import group_stats
+    from impedance_lab.runner import run_config
+
+    path = CONFIGS / "paper" / "iac_1ms.yaml"
+    first = ["task.duration=0.3"]
+    second = [*first, "controller.lambda1=25.0", "impedance.K_d=[180.0, 260.0]"]
+    run_config(path, first)
+    hits = group_stats()["group_hits"]
+    got = run_config(path, second).result
+    assert group_stats()["group_hits"] == hits + 1
+    alone = build_experiment(load_config(path, second), str(path)).run()
+    for name in ("q", "dq", "tau", "x", "f_e", "f_measured", "x_d"):
+        assert getattr(got, name).tobytes() == getattr(alone, name).tobytes(), name
+
+
+def test_a_group_cell_with_a_bad_gain_fails_as_its_whole_build():
+    """A cell of a group whose impedance gain has the wrong length is refused with the same
+    ConfigError (the same dotted keys and messages) as the config built whole."""
+    from impedance_lab.exceptions import ConfigError
+    from impedance_lab.runner import run_config
+
+    path = CONFIGS / "paper" / "dac_1ms.yaml"
+    run_config(path, ["task.duration=0.1"])
+    bad = ["task.duration=0.1", "impedance.K_d=[1.0, 2.0, 3.0]"]
+    with pytest.raises(ConfigError) as grouped:
+        run_config(path, bad)
+    with pytest.raises(ConfigError) as whole:
+        build_experiment(load_config(path, bad), str(path))
+    assert str(grouped.value) == str(whole.value)
+
+
+def test_a_group_cell_the_compiled_engine_refuses_runs_whole_on_the_python_loop(monkeypatch):
+    """A group's cell that the compiled engine cannot take runs on the Python loop with parts
+    of its own (built whole), logging the same bits as the Python loop on the config built
+    whole, and its group is dropped (the next such cell starts a new group)."""
+    from impedance_lab.config import validate_config
+    from impedance_lab.config.groups import build_cell, group_stats
+    from impedance_lab.config.loading import apply_overrides, load_raw
+    from impedance_lab.robot.cache import RobotCache
+    from impedance_lab.simulation import engines
+    from impedance_lab.simulation.simulator import simulate
+
+    path = CONFIGS / "paper" / "dac_1ms.yaml"
+    cache, sets = RobotCache(), ["task.duration=0.05", "controller.Lambda=20.0"]
+    raw = [apply_overrides(load_raw(path), sets[:n]) for n in (1, 2)]
+    cfgs = [validate_config(r, str(path)) for r in raw]
+    build_cell(cfgs[0], str(path), cache, raw[0])
+    hits = group_stats()["group_hits"]
+    cell = build_cell(cfgs[1], str(path), cache, raw[1])
+    assert group_stats()["group_hits"] == hits + 1 and cell.whole is not None
+    monkeypatch.setattr(engines, "prepare", lambda exp, observer=None: "refused in this test")
+    got = cell.run()
+    alone = simulate(build_experiment(cfgs[1], str(path)))
+    assert got.meta["engine"].startswith("python")
+    for name in ("q", "tau", "x", "f_e", "f_measured"):
+        assert getattr(got, name).tobytes() == getattr(alone, name).tobytes(), name
+    misses = group_stats()["group_misses"]
+    build_cell(cfgs[1], str(path), cache, raw[1])
+    assert group_stats()["group_misses"] == misses + 1

@@ -12,7 +12,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .config import ExperimentConfig, build_experiment, config_to_yaml, load_config
+from .config import (
+    ExperimentConfig,
+    apply_overrides,
+    build_experiment,
+    config_to_yaml,
+    load_raw,
+    validate_config,
+)
+from .config.groups import build_cell
 from .metrics import Metrics, compute_metrics
 from .outputs import (
     default_out_dir,
@@ -73,6 +81,11 @@ def run_config(
 ) -> Run:
     """Load, validate, build and simulate a YAML experiment; optionally write its folder.
 
+    A run that differs from an earlier one of this thread only in its ``controller`` and
+    ``impedance`` numbers shares that run's robots, trajectories and plant and builds only its
+    own outer loop and controller (:func:`~impedance_lab.config.groups.build_cell`); its
+    result is the same, bit for bit.
+
     Args:
         path: The YAML file, or a shipped config's name (``paper/iac_1ms``).
         overrides: ``KEY=VALUE`` strings (VALUE as YAML), e.g. ``controller.K1=[4000,4000]``.
@@ -84,8 +97,14 @@ def run_config(
     """
     path = resolve_config(path)
     check_runnable(path)
-    cfg = load_config(path, overrides)
-    exp = build_experiment(cfg, str(path), robot_cache=process_robot_cache())
+    raw = load_raw(path)
+    if overrides:
+        raw = apply_overrides(raw, overrides)
+    cfg = validate_config(raw, str(path))
+    if observer is None:  # a run like an earlier one but in its gains: built from its group
+        exp = build_cell(cfg, str(path), process_robot_cache(), raw)
+    else:  # the Python loop steps the parts: its own
+        exp = build_experiment(cfg, str(path), robot_cache=process_robot_cache())
     result = exp.run(observer)
     metrics = compute_metrics(result)
     run = Run(cfg, result, metrics)

@@ -16,11 +16,11 @@ experiments of a group also share a compile cache (the robots' serialized models
 tabulated trajectories, the limits: values the compiled loop copies), so each cell's compiled
 parts are still its own objects.
 
-A cell whose numbers make a problem (a gain of the wrong length), a cell of an experiment that
-does not run on the compiled engine, and any cell built without a robot cache are built whole,
-as today; a grouped cell that the compiled engine cannot take after all (its own controller
-does not compile) is built whole before the Python loop runs it (``Experiment.whole``): every
-cell's result equals its single ``run_config`` run bit for bit (``tests/test_batch.py``). Each thread keeps its own groups (least recently used first out).
+A cell whose numbers make a problem (a gain of the wrong length), a cell whose config asks for
+the Python engine or runs longer than :data:`MAX_STEPS`, and any cell built without a robot
+cache are built whole, as today; a grouped cell that the compiled engine cannot take after all
+is built whole before the Python loop runs it (``Experiment.whole``; its group is dropped):
+every cell's result equals its single ``run_config`` run bit for bit (``tests/test_batch.py``). Each thread keeps its own groups (least recently used first out).
 """
 
 from __future__ import annotations
@@ -37,10 +37,10 @@ from .build import assemble, rebuild_numbers
 __all__ = ["build_cell", "group_stats"]
 
 #: Groups kept per thread.
-LIMIT = 32
+LIMIT = 16
 #: Longest run kept as a group [control periods]: a group holds its trajectories' tables, and
 #: a longer run's build is small beside its loop anyway.
-MAX_STEPS = 200_000
+MAX_STEPS = 20_000
 #: The sections a cell of a group may change (rebuilt for every cell).
 NUMBERS = ("name", "controller", "impedance")
 
@@ -126,11 +126,13 @@ def _key(raw: dict, source: str | None) -> str:
     return f"{schema_version()}\0{source}\0{os.getcwd()}\0{text}"
 
 
-def _compiles(exp: Any) -> bool:
-    """``exp`` runs on the compiled engine (its Python parts are only read to compile it)."""
-    from ..simulation.compiled import prepare
+def _whole(key: str, cfg: Any, source: str | None, robot_cache: Any) -> Any:
+    """A group's cell built whole, for the Python loop (the compiled engine cannot run it):
+    the group is dropped, so its later cells are built whole at once."""
+    from .build import build_experiment
 
-    return exp.engine == "compiled" and not isinstance(prepare(exp), str)
+    _groups().pop(key, None)
+    return build_experiment(cfg, source, robot_cache=robot_cache)
 
 
 def build_cell(cfg: Any, source: str | None, robot_cache: Any, raw: Any) -> Any:
@@ -160,14 +162,14 @@ def build_cell(cfg: Any, source: str | None, robot_cache: Any, raw: Any) -> Any:
         exp = group.cell(cfg)
         if exp is not None:
             _count("group_hits")
-            exp.whole = lambda: build_experiment(cfg, source, robot_cache=robot_cache)
+            exp.whole = lambda: _whole(key, cfg, source, robot_cache)
             return exp
         _count("whole")
         return build_experiment(cfg, source, robot_cache=robot_cache)
     recording = _Recording(robot_cache)
     exp, numbers = assemble(cfg, source, recording)
     _count("group_misses")
-    if exp.steps <= MAX_STEPS and _compiles(exp):
+    if exp.engine == "compiled" and exp.steps <= MAX_STEPS:
         groups[key] = _Group(exp, numbers, recording.files)
         while len(groups) > LIMIT:
             groups.popitem(last=False)
