@@ -1,12 +1,12 @@
-# admittance, tuned by the tuned comparison's protocol A (seed 1, the best of seeds 0-2; J = 0.883352;
-# docs/studies.md). From its best.yaml: Best trial 3 of a tune of zoo/admittance: objective 0.883352; loops.position.omega = 196.634, loops.force.omega = 208.929, loops.force.zeta = 1.15638.
+# admittance, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 0.395811;
+# docs/studies.md). From its best.yaml: Best trial 26 of a tune of zoo/admittance: objective 0.395811; loops.position.omega = 267.584, loops.force.omega = 70.1635, loops.force.zeta = 0.153034.
 extends: ../../zoo/admittance.yaml
 name: tuned_admittance
 controller:
   kind: admittance
-  M: [0.22908790901601417, 0.22908790901601417]
-  D: [110.69617704645165, 110.69617704645165]
+  M: [2.0313135867726193, 2.0313135867726193]
+  D: [43.62210809634621, 43.62210809634621]
   K: [0.0, 250.0]
-  inner_bandwidth: 196.6338216498601
+  inner_bandwidth: 267.58385423684814
   ik_gain: 50.0
   integral_rule: forward

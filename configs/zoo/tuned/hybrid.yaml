@@ -1,6 +1,6 @@
-# hybrid, tuned by the tuned comparison's protocol A (seed 2, the best of seeds 0-2; J = 3.35018;
-# docs/studies.md). From its best.yaml: Best trial 11 of a tune of zoo/hybrid: objective 3.35018; controller.KF = 0.0011529, loops.position.omega = 204.732, loops.position.zeta = 0.50094, loops.force.omega = 9.93974, loops.force.zeta = 0.714042.
+# hybrid, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 0.0775913;
+# docs/studies.md). From its best.yaml: Best trial 199 of a tune of zoo/hybrid: objective 0.0775913; controller.KF = 3.27095, loops.position.omega = 550.186, loops.position.zeta = 0.307397, loops.force.omega = 1684.01, loops.force.zeta = 0.245947.
 extends: ../../zoo/hybrid.yaml
 name: tuned_hybrid
-controller: {kind: hybrid, Kp: 41915.09907358853, Kd: 205.1166016365727, KF: 0.00115290286651145,
-  KI: 9.939743181773359, Kv: 14.194786408632995, integral_rule: forward}
+controller: {kind: hybrid, Kp: 302705.0596211099, Kd: 338.2510829573451, KF: 3.270945978510225,
+  KI: 1684.0111802975061, Kv: 828.3547665980191, integral_rule: forward}

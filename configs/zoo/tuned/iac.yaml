@@ -1,17 +1,17 @@
-# IAC, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 1.46124;
-# docs/studies.md). From its best.yaml: Best trial 7 of a tune of paper/iac_1ms: objective 1.46124; controller.gamma = 0.0129492, loops.position.omega = 269.757, loops.position.zeta = 2.00029, loops.force.omega = 21.9913, loops.force_integral.omega = 10.8068.
+# IAC, tuned by the tuned comparison's protocol A (seed 0, the best of seeds 0-2; J = 0.214569;
+# docs/studies.md). From its best.yaml: Best trial 43 of a tune of paper/iac_1ms: objective 0.214569; controller.gamma = 17.1152, loops.position.omega = 850.545, loops.position.zeta = 0.76215, loops.force.omega = 137.002, loops.force_integral.omega = 5.84225.
 extends: ../../paper/iac_1ms.yaml
 name: tuned_iac
 controller:
   kind: iac
-  K_D: [1079.186374884629, 1079.186374884629]
-  gamma: [0.012949233881465893, 0.012949233881465893, 0.012949233881465893, 0.012949233881465893,
-    0.012949233881465893]
+  K_D: [1296.4861284264687, 1296.4861284264687]
+  gamma: [17.115154313007633, 17.115154313007633, 17.115154313007633, 17.115154313007633,
+    17.115154313007633]
   parameters: paper
   p0: [3.0, 1.6, 0.4, 70.0, 12.0]
   p0_scale: null
-  lambda1: 67.4293860498
-  lambda2: 0.01167867513435743
+  lambda1: 557.990046477701
+  lambda2: 0.0034131935836733533
   adapt: true
   kd_space: task
   integral_scale: 1.0
@@ -20,6 +20,6 @@ controller:
   integral_rule: forward
   adaptation_rule: forward
 impedance:
-  M_d: [20.677497690241694, 20.677497690241694]
+  M_d: [0.5327814762194443, 0.5327814762194443]
   K_d: [250.0, 250.0]
   B_d: critical

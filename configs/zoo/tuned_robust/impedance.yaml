@@ -1,10 +1,10 @@
-# impedance, tuned by the tuned comparison's protocol B (seed 1, the best of seeds 0-2; J = 16.6824;
-# docs/studies.md). From its best.yaml: Best trial 6 of a tune of zoo/impedance: objective 16.6824; loops.position.omega = 114.077, loops.position.zeta = 0.514708, loops.force.omega = 23.4913, loops.force.zeta = 9.75941.
+# impedance, tuned by the tuned comparison's protocol B (seed 1, the best of seeds 0-2; J = 15.1068;
+# docs/studies.md). From its best.yaml: Best trial 32 of a tune of zoo/impedance: objective 15.1068; loops.position.omega = 443.002, loops.position.zeta = 1.23198, loops.force.omega = 35.2093, loops.force.zeta = 2.67051.
 extends: ../../zoo/impedance.yaml
 name: tuned_robust_impedance
 controller:
   kind: impedance
-  K: [551.840385227225, 13013.622158580716]
-  D: [458.5221034187978, 117.43296986109647]
+  K: [1239.6966489513454, 196250.66934566875]
+  D: [188.053476018354, 1091.536166483781]
   coriolis: true
   force_feedforward: true
