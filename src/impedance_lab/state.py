@@ -179,3 +179,28 @@ class Stateful:
         z = check_state_size(type(self).__name__, z, layout.size)
         if layout.size:
             self.put_state_values(layout.unpack(z))
+
+
+class StatefulChain(Stateful):
+    """The state of a chain of stateful stages (``self.stages``, in order): every stage's
+    fields, each named ``stage<i>.<name>``, the stages' values one after the other."""
+
+    stages: list
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """Every stage's fields, each named ``stage<i>.<name>``."""
+        return tuple(
+            StateField(f"stage{i}.{f.label}", f.shape, f.group,
+                       None if f.flag is None else f"stage{i}.{f.flag}")
+            for i, stage in enumerate(self.stages)
+            for f in stage.state_layout().fields
+        )  # fmt: skip
+
+    def state_values(self) -> list:
+        return [v for stage in self.stages for v in stage.state_values()]
+
+    def put_state_values(self, values: list) -> None:
+        for stage in self.stages:
+            k = len(stage.state_layout().fields)
+            stage.put_state_values(values[:k])
+            values = values[k:]

@@ -10,9 +10,8 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
-from ..state import StateField
 from .controller import Controller, per_axis
-from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
+from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, ForceIntegralState, Rule
 
 if TYPE_CHECKING:
     from ..simulation.context import CompileContext
@@ -36,7 +35,7 @@ class HybridConfig(PluginConfig):
     )
 
 
-class HybridForcePositionController(Controller):
+class HybridForcePositionController(ForceIntegralState, Controller):
     """Raibert & Craig's hybrid position/force control with the selection S of the wall normal,
     in the operational-space form (Khatib 1987) on the believed model:
 
@@ -86,21 +85,6 @@ class HybridForcePositionController(Controller):
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self._integral.reset()
-
-    def state_fields(self) -> tuple[StateField, ...]:
-        """∫Δf [N·s] (``force_integral``) and, for the trapezoid, its previous Δf [N]."""
-        return self._integral.state_fields("force_integral")
-
-    def state_values(self) -> list:
-        return self._integral.state_values()
-
-    def put_state_values(self, values: list) -> None:
-        self._integral.put_state_values(values)
-
-    @property
-    def force_integral(self) -> np.ndarray:
-        """∫S Δf dt as used at the current sample [N·s]."""
-        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics

@@ -10,9 +10,8 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
-from ..state import StateField
 from .controller import Controller, per_axis
-from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
+from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, ForceIntegralState, Rule
 
 if TYPE_CHECKING:
     from ..simulation.context import CompileContext
@@ -37,7 +36,7 @@ class ParallelConfig(PluginConfig):
     integral_rule: Rule = Field("forward", description="∫Δf of x_F: " + INTEGRAL_RULE_DESCRIPTION)
 
 
-class ParallelForcePositionController(Controller):
+class ParallelForcePositionController(ForceIntegralState, Controller):
     """Parallel force/position control (Chiaverini & Sciavicco 1993; Siciliano & Villani's
     book, Sec. 4.4): the force error acts through a PI compliance in parallel with the
     position loop,
@@ -90,21 +89,6 @@ class ParallelForcePositionController(Controller):
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self._integral.reset()
-
-    def state_fields(self) -> tuple[StateField, ...]:
-        """∫Δf [N·s] (``force_integral``) and, for the trapezoid, its previous Δf [N]."""
-        return self._integral.state_fields("force_integral")
-
-    def state_values(self) -> list:
-        return self._integral.state_values()
-
-    def put_state_values(self, values: list) -> None:
-        self._integral.put_state_values(values)
-
-    @property
-    def force_integral(self) -> np.ndarray:
-        """∫Δf dt as used at the current sample [N·s]."""
-        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         kin = sample.kinematics

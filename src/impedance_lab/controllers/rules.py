@@ -138,3 +138,26 @@ class DiscreteIntegral:
             self.value = self.value + self.dt * u
         else:
             self.value = self._keep * self.value + self.dt * u
+
+
+class ForceIntegralState:
+    """The state interface of a law whose only memory is one :class:`DiscreteIntegral` of its
+    force error, ``self._integral`` (parallel, hybrid, Seraji–Colbert): ∫Δf [N·s]
+    (``force_integral``) and, for the trapezoid, its previous Δf [N]."""
+
+    _integral: DiscreteIntegral
+
+    def state_fields(self) -> tuple[StateField, ...]:
+        """∫Δf [N·s] (``force_integral``) and, for the trapezoid, its previous Δf [N]."""
+        return self._integral.state_fields("force_integral")
+
+    def state_values(self) -> list:
+        return self._integral.state_values()
+
+    def put_state_values(self, values: list) -> None:
+        self._integral.put_state_values(values)
+
+    @property
+    def force_integral(self) -> np.ndarray:
+        """The integral of the (selected) force error as used at the current sample [N·s]."""
+        return self._integral.value

@@ -11,9 +11,8 @@ from pydantic import Field
 from ..plugins import BuildContext, PluginConfig
 from ..robot.model import RobotModel
 from ..signals import Sample, Target
-from ..state import StateField
 from .controller import Controller, per_axis
-from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, Rule
+from .rules import INTEGRAL_RULE_DESCRIPTION, DiscreteIntegral, ForceIntegralState, Rule
 
 if TYPE_CHECKING:
     from ..simulation.context import CompileContext
@@ -40,7 +39,7 @@ class SerajiColbertConfig(PluginConfig):
     )
 
 
-class AdaptiveForceTrackingImpedance(Controller):
+class AdaptiveForceTrackingImpedance(ForceIntegralState, Controller):
     """Force tracking in impedance control with an on-line reference, after Seraji & Colbert
     (1997, "Force tracking in impedance control", IJRR 16(1)): neither the stiffness K_e nor
     the location of the environment is known; along the force direction S the impedance's
@@ -93,21 +92,6 @@ class AdaptiveForceTrackingImpedance(Controller):
 
     def reset(self, sample: Sample | None, target: Target | None) -> None:
         self._integral.reset()
-
-    def state_fields(self) -> tuple[StateField, ...]:
-        """∫Δf [N·s] (``force_integral``) and, for the trapezoid, its previous Δf [N]."""
-        return self._integral.state_fields("force_integral")
-
-    def state_values(self) -> list:
-        return self._integral.state_values()
-
-    def put_state_values(self, values: list) -> None:
-        self._integral.put_state_values(values)
-
-    @property
-    def force_integral(self) -> np.ndarray:
-        """∫Δf dt as used at the current sample [N·s]."""
-        return self._integral.value
 
     def compute(self, sample: Sample, target: Target) -> np.ndarray:
         S = target.selection

@@ -10,7 +10,7 @@ from pydantic import BaseModel
 
 from ...contract import Contract, any_value, vector
 from ...plugins import BuildContext, PluginConfig
-from ...state import StateField, Stateful
+from ...state import Stateful, StatefulChain
 
 if TYPE_CHECKING:
     from ...simulation.context import CompileContext
@@ -60,7 +60,7 @@ class ForceSensorModel(Stateful, abc.ABC):
         return f"{type(self).__name__}({settings})"
 
 
-class SensorChain(ForceSensorModel):
+class SensorChain(StatefulChain, ForceSensorModel):
     """A sensor model followed by faults, each reading the previous one's output.
 
     Args:
@@ -73,24 +73,6 @@ class SensorChain(ForceSensorModel):
     def reset(self) -> None:
         for stage in self.stages:
             stage.reset()
-
-    def state_fields(self) -> tuple[StateField, ...]:
-        """Every stage's fields, each named ``stage<i>.<name>``."""
-        return tuple(
-            StateField(f"stage{i}.{f.label}", f.shape, f.group,
-                       None if f.flag is None else f"stage{i}.{f.flag}")
-            for i, stage in enumerate(self.stages)
-            for f in stage.state_layout().fields
-        )  # fmt: skip
-
-    def state_values(self) -> list:
-        return [v for stage in self.stages for v in stage.state_values()]
-
-    def put_state_values(self, values: list) -> None:
-        for stage in self.stages:
-            k = len(stage.state_layout().fields)
-            stage.put_state_values(values[:k])
-            values = values[k:]
 
     def seek(self, k: int) -> None:
         for stage in self.stages:
