@@ -101,7 +101,7 @@ def command(args: argparse.Namespace) -> int:
 
         periods = check_periods(parse_list(args.periods, "--periods"))
     cfg, exp, path = runs.build(args.config, args.overrides)
-    times = runs.resolve_times(at, args.every, exp.duration, exp.dt)
+    times: list[float] | None = runs.resolve_times(at, args.every, exp.duration, exp.dt)
     if at is None and args.every is None:
         times = None  # the default times (over the periods reached, if the run diverges)
     runs.check_stateful(exp)

@@ -139,7 +139,9 @@ def analyse_experiment(
     """
     pmap = _period_map(exp, engine)
     defaulted = times is None
-    times = default_times(exp.duration, exp.dt) if defaulted else check_times(times, exp.duration)
+    times = (
+        default_times(exp.duration, exp.dt) if times is None else check_times(times, exp.duration)
+    )
     try:
         report = _analyse(pmap, exp, times, window)
     except StabilityError as exc:

@@ -298,9 +298,7 @@ class _Along:
         scaled = [self.jac(m) * d[None, :] / d[:, None] for m in members]
         rate = growth_rate(scaled, self.dt, NEUTRAL_RATE)
         marked = any(self.marked(m) for m in members)
-        return GrowthWindow(
-            float(self.ts[i]), len(members), rate, math.exp(rate * self.dt), marked
-        )
+        return GrowthWindow(float(self.ts[i]), len(members), rate, math.exp(rate * self.dt), marked)
 
 
 def analyse(

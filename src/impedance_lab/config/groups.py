@@ -65,7 +65,8 @@ class _Recording:
     """A robot cache that notes the URDF files it loads (to tell when one changes on disk)."""
 
     def __init__(self, cache: Any) -> None:
-        self._cache, self.files = cache, []
+        self._cache = cache
+        self.files: list[str] = []
 
     def from_urdf(self, path, *args, **kwargs):
         self.files.append(str(path))
@@ -77,7 +78,7 @@ class _Recording:
 
 def _signature(files: list[str]) -> tuple:
     """Each file's resolved path, size and modification time (None for a missing file)."""
-    out = []
+    out: list[tuple[str, int | None, int | None]] = []
     for f in files:
         try:
             st = Path(f).resolve().stat()

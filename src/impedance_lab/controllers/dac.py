@@ -202,7 +202,7 @@ class DirectAdaptiveController(Controller):
         return tuple(fields)
 
     def state_values(self) -> list:
-        values = [self.f_a, self.A, self.B, self.K_a]
+        values: list = [self.f_a, self.A, self.B, self.K_a]
         if self.adaptation_rule == "trapezoid":
             values += list(self._prev) if self._prev is not None else [None] * 4
         return values

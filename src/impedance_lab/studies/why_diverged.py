@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -240,7 +241,7 @@ def explain(rows: list[dict]) -> list[dict]:
 
 def collect(skip_edges: bool = False, progress=print) -> dict:
     """Every number of the page."""
-    summary = {"dac_4ms": dac_4ms(), "ring": ring(), "user_check": user_check()}
+    summary: dict[str, Any] = {"dac_4ms": dac_4ms(), "ring": ring(), "user_check": user_check()}
     progress("parts 1-3 done")
     if not skip_edges:
         summary["edges"] = edges(progress)

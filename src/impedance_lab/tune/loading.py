@@ -78,8 +78,7 @@ def _check_raw(data: dict, where: str) -> None:
                 raise fail(
                     where,
                     f"constraints.{side}.{name}",
-                    f"expected a finite number, the {what} value allowed (got "
-                    f"{short_repr(bound)})",
+                    f"expected a finite number, the {what} value allowed (got {short_repr(bound)})",
                 )
 
 

@@ -10,7 +10,6 @@ __all__ = [
     "FINGERPRINT_KEY",
     "IN_FLIGHT_KEY",
     "STUDY_NAME",
-    "best_text",
     "finished",
     "is_feasible",
     "storage",
@@ -45,17 +44,3 @@ def finished(study) -> tuple[list, list]:
 def is_feasible(trial) -> bool:
     """A finished trial whose every scenario ended ``ok`` within the constraints."""
     return "reason" not in trial.user_attrs
-
-
-def best_text(study, n_obj: int) -> str:
-    """The best so far as the progress line shows it (``—`` before any feasible trial)."""
-    from optuna.trial import TrialState
-
-    done = [
-        t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)) if is_feasible(t)
-    ]
-    if not done:
-        return "—"
-    if n_obj == 1:
-        return f"{min(t.values[0] for t in done):.4g}"
-    return f"{len(done)} feasible"

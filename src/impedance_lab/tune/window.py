@@ -30,7 +30,7 @@ from ..exceptions import PluginFailure
 from .objective import judge
 from .sampling import suggest
 from .setup import TuneSetup
-from .study import STUDY_NAME, best_text, finished
+from .study import STUDY_NAME, finished
 
 __all__ = ["Window"]
 

@@ -41,7 +41,7 @@ class Dropout(ForceSensorModel):
         self.reset()
 
     def reset(self) -> None:
-        self._rng = np.random.default_rng(self.seed)
+        self._rng: Any = np.random.default_rng(self.seed)  # or the run's draws (seek)
         self._last: np.ndarray | None = None
         self.lost = 0
 

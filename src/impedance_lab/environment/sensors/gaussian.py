@@ -40,7 +40,7 @@ class GaussianSensor(ForceSensorModel):
 
     def reset(self) -> None:
         """Restart the noise sequence."""
-        self._rng = np.random.default_rng(self.seed)
+        self._rng: Any = np.random.default_rng(self.seed)  # or the run's draws (seek)
 
     def noise_table(self, samples: int) -> np.ndarray:
         """The noise that ``samples`` readings after :meth:`reset` add [N], shape (samples, 3).
