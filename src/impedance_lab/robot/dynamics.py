@@ -60,6 +60,7 @@ class Dynamics(RobotBase):
         if force_on_environment is not None:
             f = _as_vector("force_on_environment", force_on_environment, 3)
             J6 = pin.computeFrameJacobian(self.model, self.data, q, self.tool_frame_id, _LWA)
+            J6 = np.reshape(J6, (6, self.nv))  # eigenpy gives a 1-D (6,) when nv = 1
             tau = tau - J6[:3].T @ f
         return pin.aba(self.model, self.data, q, dq, tau).copy()
 

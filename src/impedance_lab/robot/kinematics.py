@@ -85,7 +85,8 @@ class Kinematics(RobotBase):
     def jacobian_world_aligned(self, q) -> np.ndarray:
         """6-D tool Jacobian (linear rows first) in the world-aligned frame, shape (6, nv)."""
         q = self.check_q(q)
-        return pin.computeFrameJacobian(self.model, self.data, q, self.tool_frame_id, _LWA).copy()
+        J6 = pin.computeFrameJacobian(self.model, self.data, q, self.tool_frame_id, _LWA)
+        return np.reshape(J6, (6, self.model.nv)).copy()  # eigenpy gives (6,) when nv = 1
 
     def _orientation_coordinates(self, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Rotation vector φ = log(R R_refᵀ) [rad] and the inverse left Jacobian Jl(φ)⁻¹."""
@@ -120,8 +121,9 @@ class Kinematics(RobotBase):
         model, data, fid = self.model, self.data, self.tool_frame_id
         pin.computeJointJacobiansTimeVariation(model, data, q, dq)
         pin.updateFramePlacement(model, data, fid)
-        J6 = pin.getFrameJacobian(model, data, fid, _LWA)  # (6, nv)
-        dJ6 = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)  # (6, nv)
+        # (6, nv); eigenpy returns a 1-D (6,) for a one-joint robot (nv = 1): reshape
+        J6 = np.reshape(pin.getFrameJacobian(model, data, fid, _LWA), (6, model.nv))
+        dJ6 = np.reshape(pin.getFrameJacobianTimeVariation(model, data, fid, _LWA), (6, model.nv))
         oMf = data.oMf[fid]
         p = oMf.translation.copy()  # [m], (3,)
         R = oMf.rotation.copy()

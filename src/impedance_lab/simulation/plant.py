@@ -118,6 +118,7 @@ class Plant:
     def contact(self, t: float, q: np.ndarray, dq: np.ndarray) -> Contact:
         """True tool pose, velocity and contact force at (t [s], q [rad], q̇ [rad/s])."""
         J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
+        J6 = np.reshape(J6, (6, self._model.nv))  # eigenpy gives a 1-D (6,) when nv = 1
         p = self._data.oMf[self._fid].translation.copy()
         v = J6[:3] @ dq
         if self.wall is None:
@@ -133,6 +134,7 @@ class Plant:
             tau = tau + self.joint_friction.torque(v)  # [N·m], (nv,)
         if wall is not None:  # the contact's J_linᵀ (f_n n + f_t), from its law [N·m]
             J6 = pin.computeFrameJacobian(self._model, self._data, q, self._fid, _LWA)
+            J6 = np.reshape(J6, (6, self._model.nv))  # (6,) when nv = 1
             pushed = wall.joint_torque(t, self._data.oMf[self._fid].translation, J6[:3], v)
             if pushed is not None:
                 tau = tau + pushed  # [N·m], (nv,)
