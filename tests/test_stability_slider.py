@@ -125,3 +125,31 @@ def test_the_substeps_bound_rk4s_period_map_error(dt):
         rk4 = np.sort_complex(np.linalg.eigvals(RN[:2, :2] + RN[:2, 2:] @ K))
         exact = np.sort_complex(exact_eigenvalues(dt, Kp, Kd))
         assert np.max(np.abs(rk4 - exact)) < RK4_TOLERANCE
+
+
+@pytest.mark.parametrize(("dt", "gains"), [(0.001, (1000.0, 20.0)), (0.004, (4000.0, 60.0))])
+def test_slider_jacobians_agree_on_both_engines(dt, gains):
+    """The compiled engine's period map (the PD hosted in the compiled loop) gives the same
+    Jacobians as the Python engine's on the slider, to 1e-9 relative (issue 30, both engines)."""
+    pmap = slider_map(dt, *gains, periods=40)
+    python = st.analyse(pmap, [10 * dt, 40 * dt])
+    compiled = st.analyse(period_map(pmap.experiment, engine="compiled"), [10 * dt, 40 * dt])
+    for a, b in zip(python.points, compiled.points, strict=True):
+        scale = np.max(np.abs(a.jacobian))
+        assert np.max(np.abs(a.jacobian - b.jacobian)) <= 1e-9 * scale
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the step rule h_i = ε^(1/3)·max(|z_i|, s_i) takes s_i = max |z_i| along the run: a "
+    "run resting at its equilibrium has |v| ~ 1e-17 m/s of round-off, so h_v ~ 3e-22 m/s and "
+    "the v column of J is round-off (ρ = 3.3e3 reported for a stable loop)",
+)
+def test_slider_at_rest_at_its_equilibrium_matches_the_closed_form():
+    """Started exactly at its static equilibrium (the YAML's own initial state, q̇ = 0 along
+    the whole run), the slider's eigenvalues still equal the closed form's to 1e-6."""
+    exp = build_experiment(load_config(CONFIG), str(CONFIG))  # T_s = 1 ms, K_p 1000, K_d 20
+    report = st.analyse(period_map(exp, engine="python"), [0.01, 0.05])
+    expected = np.sort_complex(np.concatenate([exact_eigenvalues(0.001, 1000.0, 20.0), [1, 1]]))
+    for p in report.points:
+        assert np.max(np.abs(np.sort_complex(p.eigenvalues) - expected)) < 1e-6
