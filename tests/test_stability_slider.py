@@ -139,12 +139,6 @@ def test_slider_jacobians_agree_on_both_engines(dt, gains):
         assert np.max(np.abs(a.jacobian - b.jacobian)) <= 1e-9 * scale
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the step rule h_i = ε^(1/3)·max(|z_i|, s_i) takes s_i = max |z_i| along the run: a "
-    "run resting at its equilibrium has |v| ~ 1e-17 m/s of round-off, so h_v ~ 3e-22 m/s and "
-    "the v column of J is round-off (ρ = 3.3e3 reported for a stable loop)",
-)
 def test_slider_at_rest_at_its_equilibrium_matches_the_closed_form():
     """Started exactly at its static equilibrium (the YAML's own initial state, q̇ = 0 along
     the whole run), the slider's eigenvalues still equal the closed form's to 1e-6."""

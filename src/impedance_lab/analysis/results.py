@@ -175,7 +175,7 @@ class StabilityReport:
             "step_rule": (
                 f"central differences, h_i = eps^(1/3) * max(|z_i|, s_i) = "
                 f"{RELATIVE_STEP:.3g} * max(|z_i|, s_i), s_i the largest |z_i| over the "
-                "analysed states (1 when 0 throughout)"
+                "analysed states (1 when below 1e-9 throughout: zero up to rounding)"
             ),
             "steps": self.steps.tolist(),
             "stability_margin": self.margin,

@@ -7,8 +7,9 @@ is linearized here at states along the run's own trajectory:
 
 * **Jacobian** J(t_k) = ∂F/∂z by central differences, column i from F(z ± h_i e_i). The step is
   per entry and relative: h_i = ε^(1/3) · max(|z_i|, s_i), ε the float64 machine epsilon
-  (ε^(1/3) ≈ 6.1e-6) and s_i the largest |z_i| over the analysed states (1 when the entry is 0
-  all along). ε^(1/3) balances the O(h²) truncation error of the central difference against its
+  (ε^(1/3) ≈ 6.1e-6) and s_i the largest |z_i| over the analysed states (1 when that is below
+  :data:`ZERO_SCALE` = 1e-9 in the entry's SI unit: an entry that is zero up to rounding all
+  along, such as a speed at rest, whose own size would give a step of pure rounding). ε^(1/3) balances the O(h²) truncation error of the central difference against its
   O(ε/h) rounding error; scaling by the entry's own size makes the step the same *relative*
   perturbation for an angle [rad], a speed [rad/s] or an adaptive estimate (whose sizes differ
   by 10⁶ on the paper's arm), so no entry is perturbed below its rounding or far beyond its
@@ -106,6 +107,12 @@ class PeriodMapLike(Protocol):
 
 
 # --------------------------------------------------------------------------- numeric core
+#: An entry's largest size below which it counts as zero up to rounding (its SI unit): its step
+#: is then scaled by 1, not by that size (a speed of 1e-17 m/s at rest would give a step of
+#: 6e-23 m/s, whose differences are rounding).
+ZERO_SCALE = 1e-9
+
+
 def step_sizes(z: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
     """The central-difference steps h_i = ε^(1/3) · max(|z_i|, s_i) [units of each entry].
 
@@ -115,7 +122,7 @@ def step_sizes(z: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
     """
     z = np.asarray(z, float)
     s = np.ones_like(z) if scale is None else np.asarray(scale, float)
-    s = np.where(s > 0.0, s, 1.0)
+    s = np.where(s > ZERO_SCALE, s, 1.0)  # zero up to rounding: a speed at rest, say
     h = RELATIVE_STEP * np.maximum(np.abs(z), s)
     return (z + h) - z  # exactly representable: z ± h are the points evaluated
 
@@ -294,7 +301,7 @@ class _Along:
         members = [self.index[k0 + j] for j in range(periods) if (k0 + j) in self.index]
         # in coordinates scaled by each entry's size (z̃ = z / s): the same ρ(Π), better
         # conditioned when the units of the states differ by orders of magnitude
-        d = np.where(self.scale > 0.0, self.scale, 1.0)
+        d = np.where(self.scale > ZERO_SCALE, self.scale, 1.0)
         scaled = [self.jac(m) * d[None, :] / d[:, None] for m in members]
         rate = growth_rate(scaled, self.dt, NEUTRAL_RATE)
         marked = any(self.marked(m) for m in members)
