@@ -123,7 +123,7 @@ def markdown(results: dict) -> str:
             "| controller | J, one rule | " + " | ".join(f"seed {s}" for s in seeds)
             + " | best J | spread | max f err [N] | max y err [mm] | largest stable T_s "
             "| trials | converged | widenings | at a cap |",
-            "|---" * (12 + len(seeds)) + "|",
+            "|---" * (11 + len(seeds)) + "|",
         ]  # fmt: skip
         for c in ranking(results, pr):
             e, st = ctl[c], stats(ctl[c][pr])
