@@ -21,7 +21,7 @@ is linearized here at states along the run's own trajectory:
 * **Neutral modes.** An adaptive estimate that the regressor does not see this period (the IAC's
   p̂ has 5 entries, the torque 2) is a pure integrator: its eigenvalue is 1 up to rounding. Such
   a mode neither grows nor decays on the time scale of any run, so eigenvalues with
-  |λ − 1| ≤ ν T_s, ν = :data:`NEUTRAL_RATE` = 0.01 1/s (a time constant beyond 100 s), are
+  ``|λ − 1| ≤ ν T_s``, ν = :data:`NEUTRAL_RATE` = 0.01 1/s (a time constant beyond 100 s), are
   *neutral*: counted (``FrozenPoint.neutral``), left out of ρ, the dominant mode and the margin.
 * **Participation** of each state group in a mode: the Pérez-Arriaga participation factors
   p_i = |w_i v_i| of the right eigenvector v and left eigenvector w (wᴴ v = 1), normalized to
@@ -206,7 +206,7 @@ def dominant_mode(
     J: np.ndarray, dt: float, names=(), groups=(), neutral_rate: float = 0.0
 ) -> tuple[np.ndarray, Mode, int]:
     """Every eigenvalue of J (largest modulus first), the dominant :class:`Mode` (the largest
-    not neutral: |λ − 1| > ``neutral_rate`` · T_s) and how many are neutral."""
+    not neutral: ``|λ − 1| > neutral_rate · T_s``) and how many are neutral."""
     w, vl, vr = _eig(J)
     neutral = np.abs(w - 1.0) <= neutral_rate * dt
     live = np.flatnonzero(~neutral)

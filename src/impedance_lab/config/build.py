@@ -105,7 +105,7 @@ def assemble(cfg: ExperimentConfig, source: str | None = None, robot_cache=None)
     """:func:`build_experiment`'s experiment, with what :func:`rebuild_numbers` needs to build
     another cell of the same structure from it: ``(experiment, Numbers)``."""
     from ..simulation import Experiment
-    from ..simulation.mujoco_plant import make_plant
+    from ..simulation.plant_choice import make_plant
 
     (plant_robot, controller_robot, wall, q0, dq0), ctx = setup(cfg, source, robot_cache)
     tc, sim = cfg.task, cfg.simulation

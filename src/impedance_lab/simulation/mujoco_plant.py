@@ -55,7 +55,7 @@ import pinocchio as pin
 
 from ..exceptions import ImpedanceLabError
 from .mujoco_model import MATCHED_IMPEDANCE, TOOL_RADIUS, mjcf_from_model, visual_meshes
-from .mujoco_setup import MujocoOptions, MujocoUnavailable, make_plant, unsupported
+from .mujoco_setup import MujocoOptions, MujocoUnavailable, unsupported
 from .mujoco_setup import import_mujoco as _import_mujoco
 from .plant import Contact, JointFriction
 
@@ -68,7 +68,6 @@ __all__ = [
     "MujocoOptions",
     "MujocoPlant",
     "MujocoUnavailable",
-    "make_plant",
     "mjcf_from_model",
     "unsupported",
 ]

@@ -13,7 +13,7 @@ from ..exceptions import ImpedanceLabError
 from .mujoco_model import TOOL_RADIUS
 from .plant import JointFriction
 
-__all__ = ["MujocoOptions", "MujocoUnavailable", "import_mujoco", "make_plant", "unsupported"]
+__all__ = ["MujocoOptions", "MujocoUnavailable", "import_mujoco", "unsupported"]
 
 
 class MujocoUnavailable(ImpedanceLabError):
@@ -77,40 +77,3 @@ def unsupported(wall: Any, joint_friction: JointFriction | None) -> tuple[str, s
             "simulation.plant: pinocchio)"
         )
     return None
-
-
-def make_plant(sim: Any, robot, wall, joint_friction, disturbances, source=None):
-    """The plant ``simulation.plant`` names: Pinocchio's :class:`Plant` or a
-    :class:`MujocoPlant`; a :class:`~impedance_lab.exceptions.ConfigError` naming the key for
-    what MuJoCo's plant cannot take, or when mujoco is not installed."""
-    from ..exceptions import ConfigError
-    from .mujoco_plant import MujocoPlant
-    from .plant import Plant
-
-    if sim.plant == "pinocchio":
-        return Plant(robot, wall, sim.substeps, joint_friction, disturbances)
-    problem = unsupported(wall, joint_friction)
-    if problem is not None:
-        raise ConfigError([(problem[0], f"with simulation.plant: mujoco, {problem[1]}")], source)
-    try:
-        import_mujoco()
-    except MujocoUnavailable:
-        raise ConfigError(
-            [
-                (
-                    "simulation.plant",
-                    "mujoco needs the mujoco package: pip install 'impedance_lab[mujoco]'",
-                )
-            ],
-            source,
-        ) from None
-    o = sim.mujoco
-    solref = None if o.solref is None else tuple(o.solref)
-    solimp = None if o.solimp is None else tuple(o.solimp)
-    options = MujocoOptions(o.contact, o.integrator, solref, solimp, o.meshes)
-    try:
-        return MujocoPlant(robot, wall, sim.substeps, joint_friction, options, disturbances)
-    except ImpedanceLabError as exc:
-        raise ConfigError(
-            [("simulation.plant", str(exc).removeprefix("simulation.plant: "))], source
-        ) from None
