@@ -15,12 +15,12 @@ from pathlib import Path
 from .config import (
     ExperimentConfig,
     apply_overrides,
+    build_cell,
     build_experiment,
     config_to_yaml,
     load_raw,
     validate_config,
 )
-from .config.groups import build_cell
 from .metrics import Metrics, compute_metrics
 from .outputs import (
     default_out_dir,

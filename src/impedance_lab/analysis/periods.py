@@ -7,8 +7,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from .results import NEUTRAL_RATE, Mode, StabilityReport, _finite
-from .stability import StabilityError
+from .results import NEUTRAL_RATE, Mode, StabilityError, StabilityReport, _finite
 
 __all__ = [
     "PeriodVerdict",

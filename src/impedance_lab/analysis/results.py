@@ -9,6 +9,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..exceptions import ImpedanceLabError
+
 __all__ = [
     "GROUPS",
     "NEUTRAL_RATE",
@@ -16,8 +18,15 @@ __all__ = [
     "FrozenPoint",
     "GrowthWindow",
     "Mode",
+    "StabilityError",
     "StabilityReport",
 ]
+
+
+class StabilityError(ImpedanceLabError):
+    """A stability analysis that cannot be done as asked (a time outside the run, a bad list
+    of periods, a config without the state the analysis needs): one line, exit 2."""
+
 
 #: The state groups of the period map (``PeriodMap.groups`` takes each entry's from these).
 GROUPS = ("plant", "outer_loop", "adaptation", "integrals", "filters", "delays")

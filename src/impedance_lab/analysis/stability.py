@@ -51,7 +51,6 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..exceptions import ImpedanceLabError
 from .results import (
     GROUPS,
     NEUTRAL_RATE,
@@ -59,6 +58,7 @@ from .results import (
     FrozenPoint,
     GrowthWindow,
     Mode,
+    StabilityError,
     StabilityReport,
 )
 
@@ -84,11 +84,6 @@ __all__ = [
     "step_sizes",
     "verdict_of",
 ]
-
-
-class StabilityError(ImpedanceLabError):
-    """A stability analysis that cannot be done as asked (a time outside the run, a bad list
-    of periods, a config without the state the analysis needs): one line, exit 2."""
 
 
 class PeriodMapLike(Protocol):

@@ -4,10 +4,12 @@
   registries of :mod:`impedance_lab.plugins`;
 * :mod:`.loading`: YAML files, ``extends:``, ``--set`` overrides, validation;
 * :mod:`.errors`: pydantic errors as dotted-key messages;
-* :mod:`.build`: an :class:`~impedance_lab.simulation.Experiment` from a validated config.
+* :mod:`.build`: an :class:`~impedance_lab.simulation.Experiment` from a validated config;
+* :mod:`.groups`: a cell built from its group's shared parts (sweeps, tunes, repeated runs).
 """
 
 from .build import PlantSetup, build_experiment, build_plant
+from .groups import build_cell
 from .loading import (
     apply_overrides,
     config_to_yaml,
@@ -21,6 +23,7 @@ __all__ = [
     "ExperimentConfig",
     "PlantSetup",
     "apply_overrides",
+    "build_cell",
     "build_experiment",
     "build_plant",
     "config_to_yaml",

@@ -57,8 +57,7 @@ def run_cells(
         keep_dir: Write each cell's usual run folder under this folder.
         threads: C++ threads for the batch's compiled loops.
     """
-    from ..config import validate_config
-    from ..config.groups import build_cell
+    from ..config import build_cell, validate_config
     from ..resources import data_root as local_root
     from ..robot.cache import process_robot_cache
     from ..simulation.batch import run_experiments

@@ -59,7 +59,7 @@ def run_trial_cells(
         One row per cell, in order, as :func:`run_trial_cell`'s; ``wall_s`` [s] is the cell's
         build, its share of the batch's loop time, and its metrics.
     """
-    from ..config.groups import build_cell
+    from ..config import build_cell
     from ..resources import data_root as local_root
     from ..simulation.batch import run_experiments
     from ..sweep.engine import _translate
