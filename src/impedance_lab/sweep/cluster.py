@@ -21,7 +21,7 @@ import threading
 import time
 
 from ..exceptions import SchedulerError
-from .guard import require_main_guard
+from .guard import _scheduler_address, require_main_guard
 
 __all__ = ["CONNECT_TIMEOUT", "SCHEMES", "check_address", "task_threads"]
 
@@ -57,16 +57,6 @@ def check_address(address: str, source: str = "--scheduler") -> tuple[str, str, 
     if not 1 <= port <= 65535:
         raise SchedulerError(address, source, f"port {port} is not in 1..65535; {expected}")
     return scheme, m["host"].strip("[]"), port
-
-
-def _scheduler_address(scheduler: str | None) -> tuple[str, str] | None:
-    """The scheduler address in force and where it came from, or None (a local cluster)."""
-    if scheduler is not None:
-        return scheduler, "--scheduler"
-    env = os.environ.get("DASK_SCHEDULER_ADDRESS")
-    if env is not None and env.strip():
-        return env, "DASK_SCHEDULER_ADDRESS"
-    return None
 
 
 def _probe(address: str, source: str, host: str, port: int, timeout: float) -> None:

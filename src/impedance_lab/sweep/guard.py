@@ -7,6 +7,7 @@ a call that this import would repeat.
 
 from __future__ import annotations
 
+import os
 import sys
 import types
 from pathlib import Path
@@ -84,6 +85,16 @@ def _script_frame(main: types.ModuleType) -> types.FrameType | None:
     return frame
 
 
+def _scheduler_address(scheduler: str | None) -> tuple[str, str] | None:
+    """The scheduler address in force and where it came from, or None (a local cluster)."""
+    if scheduler is not None:
+        return scheduler, "--scheduler"
+    env = os.environ.get("DASK_SCHEDULER_ADDRESS")
+    if env is not None and env.strip():
+        return env, "DASK_SCHEDULER_ADDRESS"
+    return None
+
+
 def require_main_guard(caller: str, scheduler: str | None = None) -> None:
     """Refuse, before anything starts or is written, a local cluster started from the top
     level of a script that lacks ``if __name__ == "__main__":``.
@@ -102,8 +113,6 @@ def require_main_guard(caller: str, scheduler: str | None = None) -> None:
     Raises:
         SystemExit: With code 2, after the one line.
     """
-    from .cluster import _scheduler_address
-
     if _scheduler_address(scheduler) is not None:
         return
     import multiprocessing
