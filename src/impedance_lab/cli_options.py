@@ -55,6 +55,18 @@ def _add_exit_after(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_set(parser) -> None:
+    """``--set KEY=VALUE`` (repeatable): a config override, VALUE in YAML (into ``overrides``)."""
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config value, VALUE in YAML, e.g. --set controller.K1=[4000,4000]",
+    )
+
+
 def _add_safe(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--safe",

@@ -8,7 +8,7 @@ import argparse
 from pathlib import Path
 
 from .cli_help import PROG, _describe
-from .cli_options import _add_exit_after, _add_host, _add_safe, _number, _Parser
+from .cli_options import _add_exit_after, _add_host, _add_safe, _number, _Parser, add_set
 
 __all__: list[str] = []
 
@@ -50,14 +50,7 @@ def _add_run(sub) -> None:
     run = sub.add_parser("run", help="run one YAML experiment and write its folder")
     run.add_argument("config", help="YAML experiment file, or a shipped config (paper/iac_1ms)")
     run.add_argument("--out", type=Path, help="output folder (default runs/<name>-<time>)")
-    run.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value, VALUE in YAML, e.g. --set controller.K1=[4000,4000]",
-    )
+    add_set(run)
     run.add_argument(
         "--view",
         action="store_true",

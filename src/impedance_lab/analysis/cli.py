@@ -40,21 +40,14 @@ def parse_list(text: str, option: str) -> list[float]:
 
 def add_parser(sub) -> None:
     """Add ``stability`` to the ``impedance-lab`` subcommands."""
-    from ..cli_options import _add_safe, _number
+    from ..cli_options import _add_safe, _number, add_set
 
     st = sub.add_parser(
         "stability",
         help="linearize the loop's one-period map along a run: ρ(t), modes, largest stable T_s",
     )
     st.add_argument("config", help="YAML experiment file, or a shipped config (paper/dac_4ms)")
-    st.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config value, VALUE in YAML, e.g. --set controller.K1=[4000,4000]",
-    )
+    add_set(st)
     when = st.add_mutually_exclusive_group()
     when.add_argument(
         "--at", metavar="T1,T2,…", help="analyse at these times of the run [s] (comma-separated)"
