@@ -111,13 +111,29 @@ def _sample(items: list, k: int = 3) -> list:
     return [items[i] for i in picks if items]
 
 
+def _differing(name: str, cells: list) -> list[str]:
+    """The cells of study ``name`` whose row, run as one sweep task on 2 C++ threads, holds
+    other bits than the cell run alone (every metric but the wall times)."""
+    from impedance_lab.resources import data_root
+    from impedance_lab.sweep.worker import run_cells
+
+    payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in cells]
+    rows = run_cells(payload, str(data_root()), threads=2)
+    out = []
+    for cell, row in zip(cells, rows, strict=True):
+        assert row["status"] != "error", (name, cell.index, row.get("reason"))
+        alone = {"cell": cell.index, "key": cell.key, **_single(cell.raw, cell.config)}
+        if _bits(row) != _bits(alone):
+            out.append(f"{name}#{cell.index}")
+    return out
+
+
 def test_batch_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bit():
     """Three cells of every shipped study (first, middle, last), run as one sweep task (a
     batch on 2 C++ threads), give rows whose every metric but the wall times holds the same
     bits as the cell run alone by the run_config path."""
-    from impedance_lab.resources import data_root, shipped_studies
+    from impedance_lab.resources import shipped_studies
     from impedance_lab.sweep.spec import expand_cells, load_sweep
-    from impedance_lab.sweep.worker import run_cells
 
     studies = shipped_studies()
     assert studies
@@ -125,13 +141,7 @@ def test_batch_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bit(
     for name, _ in studies:
         spec, folder = load_sweep(name)
         cells = _sample(expand_cells(spec, folder, check=False))
-        payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in cells]
-        rows = run_cells(payload, str(data_root()), threads=2)
-        for cell, row in zip(cells, rows, strict=True):
-            assert row["status"] != "error", (name, cell.index, row.get("reason"))
-            alone = {"cell": cell.index, "key": cell.key, **_single(cell.raw, cell.config)}
-            if _bits(row) != _bits(alone):
-                different.append(f"{name}#{cell.index}")
+        different += _differing(name, cells)
     assert different == []
 
 
@@ -152,9 +162,8 @@ def test_grouped_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bi
     but the wall times holds the same bits as the cell built whole and run alone; the
     grouped path is taken (a group hit for every study whose group has two cells)."""
     from impedance_lab.config.groups import group_stats
-    from impedance_lab.resources import data_root, shipped_studies
+    from impedance_lab.resources import shipped_studies
     from impedance_lab.sweep.spec import expand_cells, load_sweep
-    from impedance_lab.sweep.worker import run_cells
 
     different, expected_hits = [], 0
     before = group_stats()["group_hits"]
@@ -162,13 +171,7 @@ def test_grouped_cells_of_every_shipped_study_equal_their_single_runs_bit_for_bi
         spec, folder = load_sweep(name)
         cells = _grouped_cells(expand_cells(spec, folder, check=False))
         expected_hits += len(cells) - 1
-        payload = [{"index": c.index, "key": c.key, "raw": c.raw, "name": c.config} for c in cells]
-        rows = run_cells(payload, str(data_root()), threads=2)
-        for cell, row in zip(cells, rows, strict=True):
-            assert row["status"] != "error", (name, cell.index, row.get("reason"))
-            alone = {"cell": cell.index, "key": cell.key, **_single(cell.raw, cell.config)}
-            if _bits(row) != _bits(alone):
-                different.append(f"{name}#{cell.index}")
+        different += _differing(name, cells)
     assert different == []
     assert expected_hits > 0
     assert group_stats()["group_hits"] - before >= expected_hits

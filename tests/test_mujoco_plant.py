@@ -37,16 +37,24 @@ def test_free_space_equals_the_pinocchio_plant(name):
     robot = exp.plant.robot
     ours = Plant(robot, None, 1, exp.plant.joint_friction)
     theirs = MujocoPlant(robot, None, 1, exp.plant.joint_friction)
-    rng = np.random.default_rng(7)
+    y_ours, worst = _random_torques(exp, ours, theirs, seed=7)
+    assert np.max(np.abs(y_ours[robot.nq :])) > 0.1  # the arm really moved
+    assert worst < 1e-9
+
+
+def _random_torques(exp, ours, theirs, seed: int, steps: int = 300):
+    """Both plants from the experiment's initial state under the same seeded random torques
+    (3 N·m rms, 1 ms held): (our last state, the largest |difference| of the states)."""
+    robot = exp.plant.robot
+    rng = np.random.default_rng(seed)
     y_ours = y_theirs = np.concatenate([exp.q0, exp.dq0])
     worst = 0.0
-    for k in range(300):
+    for k in range(steps):
         tau = rng.normal(scale=3.0, size=robot.nv)  # [N·m]
         y_ours = ours.step(k * 1e-3, y_ours, tau, 1e-3)
         y_theirs = theirs.step(k * 1e-3, y_theirs, tau, 1e-3)
         worst = max(worst, float(np.max(np.abs(y_ours - y_theirs))))
-    assert np.max(np.abs(y_ours[robot.nq :])) > 0.1  # the arm really moved
-    assert worst < 1e-9
+    return y_ours, worst
 
 
 def _press(exp, plant, force: float, seconds: float):
@@ -218,14 +226,7 @@ def test_a_constant_wrench_in_free_space_equals_the_pinocchio_plant(frame):
     push = _wrench_on(robot, frame, [3.0, -2.0, 5.0], [0.4, 0.3, -0.2])
     ours = Plant(robot, None, 1, None, [push])
     theirs = MujocoPlant(robot, None, 1, None, None, [push])
-    rng = np.random.default_rng(11)
-    y_ours = y_theirs = np.concatenate([exp.q0, exp.dq0])
-    worst = 0.0
-    for k in range(300):
-        tau = rng.normal(scale=3.0, size=robot.nv)  # [N·m]
-        y_ours = ours.step(k * 1e-3, y_ours, tau, 1e-3)
-        y_theirs = theirs.step(k * 1e-3, y_theirs, tau, 1e-3)
-        worst = max(worst, float(np.max(np.abs(y_ours - y_theirs))))
+    y_ours, worst = _random_torques(exp, ours, theirs, seed=11)
     assert np.max(np.abs(y_ours[robot.nq :])) > 0.1  # the arm really moved
     assert worst < 1e-9
 

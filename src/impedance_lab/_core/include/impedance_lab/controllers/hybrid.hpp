@@ -19,16 +19,8 @@ class Hybrid : public Controller {
   void reset(const Sample& sample, const Target& target) override;
   Vec compute(const Sample& s, const Target& t) override;
   // rules.py: ∫Δf and (trapezoid) its previous Δf, as the Python law's state_fields().
-  Vec state() const override {
-    StateOut out;
-    integral_.write_state(out);
-    return out.vector();
-  }
-  void set_state(const Vec& z) override {
-    StateIn in(z);
-    integral_.read_state(in);
-    in.done();
-  }
+  Vec state() const override { return integral_.state(); }
+  void set_state(const Vec& z) override { integral_.set_state(z); }
   Vec states() const override;  // ‖∫Δf‖
 
  private:

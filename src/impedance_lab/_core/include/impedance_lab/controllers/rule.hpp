@@ -62,6 +62,18 @@ class DiscreteIntegral {
     out.put(value_);
     if (rule_ == Rule::trapezoid) out.maybe(have_prev_, prev_, value_.size());
   }
+  // The whole state of a law whose only memory is this integral (parallel, hybrid,
+  // Seraji–Colbert; rules.py ForceIntegralState).
+  Vec state() const {
+    StateOut out;
+    write_state(out);
+    return out.vector();
+  }
+  void set_state(const Vec& z) {
+    StateIn in(z);
+    read_state(in);
+    in.done();
+  }
   void read_state(StateIn& in) {
     const Eigen::Index n = value_.size();
     value_ = in.vec(n);
