@@ -358,3 +358,35 @@ def test_sweep_via_the_cli_prints_no_dask_info_lines_unless_verbose(tmp_path):
     assert [ln for ln in quiet.splitlines() if "distributed." in ln and "INFO" in ln] == []
     loud = sweep_output("--out", str(tmp_path / "b"), "--verbose")
     assert any("distributed." in ln and "INFO" in ln for ln in loud.splitlines())
+
+
+def test_event_loop_errors_are_silenced_only_after_an_interrupt(caplog):
+    """An event loop's "Exception in callback" record (tornado's or asyncio's logger) reaches
+    the log while no signal is recorded, and is dropped once Ctrl-C is recorded: Dask's
+    clean-up racing an interrupt must not print a traceback after "interrupted"."""
+    import logging
+
+    from impedance_lab import interrupts
+
+    interrupts.clear()
+    interrupts.quiet_teardown()
+    interrupts.quiet_teardown()  # idempotent: one filter per logger
+    try:
+        for name in interrupts.LOOP_LOGGERS:
+            assert (
+                sum(
+                    isinstance(f, interrupts._AfterInterrupt)
+                    for f in logging.getLogger(name).filters
+                )
+                == 1
+            )
+        with caplog.at_level(logging.ERROR):
+            logging.getLogger("tornado.application").error("Exception in callback before")
+            with pytest.raises(KeyboardInterrupt):
+                interrupts.on_sigint(2, None)
+            logging.getLogger("tornado.application").error("Exception in callback after")
+            logging.getLogger("asyncio").error("Exception in callback after")
+        messages = [r.getMessage() for r in caplog.records]
+        assert messages == ["Exception in callback before"]
+    finally:
+        interrupts.clear()

@@ -268,6 +268,7 @@ def main(argv: list[str] | None = None) -> int:
     # Terminated, not a bare SystemExit, so that the plug-in guard does not take the CLI's own
     # exit for a plug-in calling sys.exit.
     interrupts.clear()
+    interrupts.quiet_teardown()
     previous = signal.signal(signal.SIGTERM, interrupts.on_sigterm)
     previous_int = signal.signal(signal.SIGINT, interrupts.on_sigint)
     handler = _HANDLERS[args.command]
