@@ -8,7 +8,12 @@
 4. the UR5 IAC's build (config, experiment, compiled parts; the process caches warm, as a
    second ``run_config`` has them) / its run (target <= 0.5).
 
-    python benchmarks/bench_throughput.py [--repeats 3] [--cells 24] [--trials 16]
+    python benchmarks/bench_throughput.py [--repeats 3] [--cells 24] [--large 480] [--trials 16]
+
+A sweep's rate is its marginal one: (time of the ``--large`` sweep - time of the ``--cells``
+sweep) / the cells between them, so that the cluster's start-up and the validation cancel. The
+difference must be seconds of work for the start-up's jitter (a few tenths of a second) not to
+swamp it: hence 480 cells against 24 by default.
 
 The machine is shared and noisy: the load average is printed with the ratios, which are
 medians of ``--repeats``, every figure measured in this run.
@@ -78,12 +83,13 @@ def build_vs_run(config: str, repeats: int) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--cells", type=int, default=24, help="the small sweep; the large has 3x")
+    ap.add_argument("--cells", type=int, default=24, help="cells of the small sweep")
+    ap.add_argument("--large", type=int, default=480, help="cells of the large sweep")
     ap.add_argument("--trials", type=int, default=16)
     args = ap.parse_args()
     r = args.repeats
     load0 = os.getloadavg()[0]
-    small, large = spec(args.cells), spec(3 * args.cells)
+    small, large = spec(args.cells), spec(args.large)
     n_small = len(expand_cells(small, Path("."), check=False))
     n_large = len(expand_cells(large, Path("."), check=False))
     loop_cell = med(loop_alone(large) for _ in range(r)) / n_large
