@@ -395,6 +395,12 @@ WALL_BANDS = (
     "environment.wall.features=[{along: [0.0, 1.0, 0.0], start: -0.44, end: -0.4315, "
     "depth: 0.001}, {along: [0.0, 1.0, 0.0], start: -0.4315, end: -0.40}]"
 )
+MUJOCO = "simulation.plant=mujoco"
+PUSH_TABLE = (
+    "environment.disturbances=[{kind: wrench, frame: tool, force: {kind: table, times: "
+    "[0.0, 0.05, 0.1], values: [[0.0, 0.0, 0.0], [10.0, -25.0, 0.0], [0.0, 5.0, 0.0]]}}, "
+    "{kind: wrench, frame: link1, torque: {kind: constant, value: [0.0, 0.0, -2.0]}}]"
+)
 CASES: dict[str, tuple[str, list[str]]] = {
     "dac": (
         "paper/dac_1ms",
@@ -631,11 +637,43 @@ CASES: dict[str, tuple[str, list[str]]] = {
         "paper/iac_1ms",
         [
             "simulation.substeps=3",
-            "environment.disturbances=[{kind: wrench, frame: tool, force: {kind: table, times: "
-            "[0.0, 0.05, 0.1], values: [[0.0, 0.0, 0.0], [10.0, -25.0, 0.0], [0.0, 5.0, 0.0]]}}, "
-            "{kind: wrench, frame: link1, torque: {kind: constant, value: [0.0, 0.0, -2.0]}}]",
+            PUSH_TABLE,
         ],
     ),
+    # ---- MuJoCo's plant (simulation.plant: mujoco) driven from C++: DAC and IAC on the
+    # matched and the native contact (K_e(t) of eq. 24 once a period), its integrators and
+    # meshes, disturbances through xfrc_applied, curved surfaces, friction, a retreating wall,
+    # continuous joints and free space
+    "mujoco_dac_matched": ("paper/dac_1ms", [MUJOCO]),
+    "mujoco_iac_matched": ("paper/iac_1ms", [MUJOCO]),
+    "mujoco_dac_native": ("paper/dac_1ms", [MUJOCO, "simulation.mujoco.contact=native"]),
+    "mujoco_iac_native_solref": (
+        "paper/iac_1ms",
+        [
+            MUJOCO,
+            "simulation.mujoco={contact: native, solref: [0.005, 1.0], "
+            "solimp: [0.9, 0.95, 0.001, 0.5, 2]}",
+        ],
+    ),
+    "mujoco_implicitfast_substeps": (
+        "paper/iac_1ms",
+        [MUJOCO, "simulation.mujoco.integrator=implicitfast", "simulation.substeps=2"],
+    ),
+    "mujoco_meshes_off": ("ur5/iac", [MUJOCO, "simulation.mujoco.meshes=false"]),
+    "mujoco_push_table_substeps": (
+        "paper/iac_1ms",
+        [MUJOCO, "simulation.substeps=3", PUSH_TABLE],
+    ),
+    "mujoco_push_free_space": ("push/ur5_impedance", [MUJOCO]),
+    "mujoco_cylinder": ("surface/cylinder_iac", [MUJOCO]),
+    "mujoco_sphere": ("surface/sphere_iac", [MUJOCO]),
+    "mujoco_friction": ("contact/friction_dac", [MUJOCO]),
+    "mujoco_retreat": (
+        "paper/dac_1ms",
+        [MUJOCO, "environment.wall.retreat={times: [0.0, 0.05, 0.1], values: [0.0, 0.002, 0.0]}"],
+    ),
+    "mujoco_kinova": ("kinova/iac", [MUJOCO]),
+    "mujoco_free_space": ("free/paper_iac", [MUJOCO]),
 }
 
 
@@ -785,36 +823,18 @@ def test_every_option_has_an_equivalence_case():
     built-in kind) is used by the loaded config of a case of CASES (read from the config the
     case runs, not from a label): a new option without a case fails here."""
     covered = set().union(*(options_covered(name, ov) for name, ov in CASES.values()))
-    missing = {o for o in all_options() - covered if not o.startswith(PYTHON_LOOP_ONLY)}
+    missing = all_options() - covered
     assert not missing, f"options without an equivalence case: {sorted(missing)}"
-
-
-#: Options of a plant the compiled engine does not drive: such a run takes the Python loop on
-#: either engine setting (tested below), so there is no second engine to agree with.
-PYTHON_LOOP_ONLY = ("simulation.plant=mujoco", "simulation.mujoco")
-
-
-def test_the_mujoco_plant_runs_the_python_loop_and_says_why():
-    """simulation.plant: mujoco with the default (compiled) engine runs the Python loop, with
-    the reason in the run's meta, and gives the same log as engine: python, bit for bit."""
-    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
-    from impedance_lab.runner import run_config
-
-    sets = ["simulation.plant=mujoco", "task.duration=0.2"]
-    default = run_config(CONFIGS / "paper" / "iac_1ms.yaml", sets, plot=False).result
-    python = run_config(
-        CONFIGS / "paper" / "iac_1ms.yaml", [*sets, "simulation.engine=python"], plot=False
-    ).result
-    assert default.meta["engine"].startswith("python (") and "MujocoPlant" in default.meta["engine"]
-    assert np.array_equal(default.f_e, python.f_e) and np.array_equal(default.q, python.q)
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_each_option_agrees_on_both_engines(case):
     """A 0.2 s run of the case on the compiled engine (every part compiled) and on the Python
     engine: the same status, reason and steps, every signal, adaptive state, applied torque
-    and friction force within 1e-9."""
+    and friction force within 1e-9 (the friction on the scale of the contact force)."""
     name, overrides = CASES[case]
+    if MUJOCO in overrides:
+        pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
     overrides = [*overrides, "task.duration=0.2"]
     reference = simulate(_experiment(name, overrides))
     exp = _experiment(name, overrides)
@@ -828,7 +848,13 @@ def test_each_option_agrees_on_both_engines(case):
     for key in ("tau_applied", "f_friction"):
         a, b = getattr(reference, key), getattr(result, key)
         assert (a is None) == (b is None), key
-        if a is not None:
+        if a is None:
+            continue
+        if key == "f_friction":  # a part of the contact force: on its scale (a frictionless
+            # curved surface on MuJoCo's plant logs round-off, 1e-16 N, of f_e + f_n n)
+            scale = max(float(np.max(np.abs(a), initial=0)), float(np.max(reference.f_e)))
+            assert float(np.max(np.abs(a - b), initial=0)) <= 1e-9 * scale, key
+        else:
             assert _close(a, b) <= 1e-9, key
 
 

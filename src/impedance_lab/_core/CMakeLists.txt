@@ -68,6 +68,30 @@ file(GLOB_RECURSE ENGINE_HEADERS CONFIGURE_DEPENDS
 # sources and this file, the build requirements' files (their wheels' RECORD hashes, which do
 # not depend on where pip put them: cmake/dependency_key.py), the compiler, the flags and the
 # Python ABI. A configure that finds the key installs that module as it is, without compiling.
+# ---- MuJoCo's headers (optional) ---------------------------------------------------------
+# With the mujoco wheel in the build environment, src/mujoco/mujoco_plant.cpp is compiled with
+# its headers, and the compiled engine drives MuJoCo's plant (simulation.plant: mujoco). The
+# engine does not link against MuJoCo: at run time it takes MuJoCo's functions from the
+# libmujoco that Python's mujoco package has loaded. Without the wheel, the engine builds as
+# before and MuJoCo's plant runs the Python loop (the run's meta says why).
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -c "import os, mujoco; print(os.path.join(os.path.dirname(mujoco.__file__), 'include'), end='')"
+  OUTPUT_VARIABLE MUJOCO_INCLUDE RESULT_VARIABLE MUJOCO_RC ERROR_QUIET)
+set(MUJOCO_HEADERS_KEY "none")
+if(MUJOCO_RC EQUAL 0 AND EXISTS "${MUJOCO_INCLUDE}/mujoco/mujoco.h")
+  file(GLOB MUJOCO_HEADER_FILES "${MUJOCO_INCLUDE}/mujoco/*.h")
+  list(SORT MUJOCO_HEADER_FILES)
+  set(MUJOCO_HEADERS_KEY "")
+  foreach(f IN LISTS MUJOCO_HEADER_FILES)
+    file(SHA256 "${f}" h)
+    string(APPEND MUJOCO_HEADERS_KEY "${h}")
+  endforeach()
+  message(STATUS "impedance_lab: MuJoCo's headers from ${MUJOCO_INCLUDE}: the engine drives MuJoCo's plant")
+else()
+  set(MUJOCO_INCLUDE "")
+  message(STATUS "impedance_lab: no mujoco wheel in the build environment: MuJoCo's plant will run the Python loop")
+endif()
+
 execute_process(
   COMMAND "${Python_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/dependency_key.py"
   OUTPUT_VARIABLE DEPENDENCY_KEY RESULT_VARIABLE DEPENDENCY_KEY_RC)
@@ -75,7 +99,7 @@ set(REUSE_INPUTS "${DEPENDENCY_KEY}|${DEPENDENCY_KEY_RC}|${CMAKE_CXX_COMPILER}|"
                  "${CMAKE_CXX_COMPILER_ID}|${CMAKE_CXX_COMPILER_VERSION}|${CMAKE_BUILD_TYPE}|"
                  "${CMAKE_CXX_FLAGS}|${CMAKE_CXX_FLAGS_${CMAKE_BUILD_TYPE}}|"
                  "${CMAKE_SHARED_LINKER_FLAGS}|${CMAKE_MODULE_LINKER_FLAGS}|"
-                 "${Python_VERSION}|${Python_SOABI}|${IMPEDANCE_LAB_UNITY}")
+                 "${Python_VERSION}|${Python_SOABI}|${IMPEDANCE_LAB_UNITY}|mujoco=${MUJOCO_HEADERS_KEY}")
 list(SORT ENGINE_SOURCES)
 list(SORT ENGINE_HEADERS)
 foreach(f IN LISTS ENGINE_SOURCES ENGINE_HEADERS ITEMS "${CMAKE_CURRENT_LIST_FILE}"
@@ -116,6 +140,11 @@ else()
   target_include_directories(_engine PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
   target_link_libraries(_engine PRIVATE pinocchio::pinocchio_default)
   target_compile_options(_engine PRIVATE -O2)
+  if(MUJOCO_INCLUDE)  # its own unit (a unit with its own include path is never merged)
+    set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco/mujoco_plant.cpp"
+      PROPERTIES INCLUDE_DIRECTORIES "${MUJOCO_INCLUDE}" COMPILE_DEFINITIONS IMPEDANCE_LAB_MUJOCO)
+    target_link_libraries(_engine PRIVATE ${CMAKE_DL_LIBS})
+  endif()
   # nanobind's library as the single unit it ships for that (same flags as its sources).
   if(TARGET nanobind-static AND EXISTS "${NB_DIR}/src/nb_combined.cpp")
     set_property(TARGET nanobind-static PROPERTY SOURCES "${NB_DIR}/src/nb_combined.cpp")

@@ -439,3 +439,155 @@ def simulate_batch(loops: Sequence[Loop], threads: int) -> list[Log]:
     """
     Run each loop as simulate() does, on `threads` C++ threads without the GIL; the logs in the loops' order, each equal to simulate(loop) bit for bit. The loops must share no part (prepare each experiment apart) and have compiled controllers. A signal handler that raises stops every run within 1000 periods.
     """
+
+def mujoco_header_version() -> int:
+    """
+    The mjVERSION_HEADER of MuJoCo's headers the engine was built with (4002000: 4.2.0); 0: built without them (MujocoPlant then refuses to build).
+    """
+
+class MujocoPlantOptions:
+    def __init__(self) -> None: ...
+
+    @property
+    def library(self) -> str:
+        """the libmujoco file Python's mujoco loaded"""
+
+    @library.setter
+    def library(self, arg: str, /) -> None: ...
+
+    @property
+    def model(self) -> int:
+        """mjModel* (MjModel._address) [-]"""
+
+    @model.setter
+    def model(self, arg: int, /) -> None: ...
+
+    @property
+    def data(self) -> int:
+        """mjData* (MjData._address) [-]"""
+
+    @data.setter
+    def data(self, arg: int, /) -> None: ...
+
+    @property
+    def qpos(self) -> int:
+        """the address of data.qpos, to check the layout [-]"""
+
+    @qpos.setter
+    def qpos(self, arg: int, /) -> None: ...
+
+    @property
+    def substeps(self) -> int:
+        """MuJoCo steps per control period [-]"""
+
+    @substeps.setter
+    def substeps(self, arg: int, /) -> None: ...
+
+    @property
+    def dt(self) -> float:
+        """T_s [s]"""
+
+    @dt.setter
+    def dt(self, arg: float, /) -> None: ...
+
+    @property
+    def site(self) -> int:
+        """the tool site's id [-]"""
+
+    @site.setter
+    def site(self, arg: int, /) -> None: ...
+
+    @property
+    def plane(self) -> int:
+        """the wall geom's id, -1 without a wall [-]"""
+
+    @plane.setter
+    def plane(self, arg: int, /) -> None: ...
+
+    @property
+    def matched(self) -> bool:
+        """write the matched solref at each sample [-]"""
+
+    @matched.setter
+    def matched(self, arg: bool, /) -> None: ...
+
+    @property
+    def stiffness(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+        """solref[0] = −K_e(t_k)(1 − d)Â per sample, (N + 1,)"""
+
+    @stiffness.setter
+    def stiffness(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def damping(self) -> float:
+        """solref[1] = −B_e(1 − d)Â"""
+
+    @damping.setter
+    def damping(self, arg: float, /) -> None: ...
+
+    @property
+    def plane_pos(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """the plane geom's position per sample [m], (N + 1, 3); 0 rows: fixed"""
+
+    @plane_pos.setter
+    def plane_pos(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def fixed_normal(self) -> bool:
+        """n is `normal` (a plane), else n(p) [-]"""
+
+    @fixed_normal.setter
+    def fixed_normal(self, arg: bool, /) -> None: ...
+
+    @property
+    def normal(self) -> Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')]:
+        """the plane's outward unit normal [-], (3,)"""
+
+    @normal.setter
+    def normal(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(3), order='C')], /) -> None: ...
+
+    @property
+    def coord_q(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]:
+        """per joint, its idx_q in Pinocchio's q [-]"""
+
+    @coord_q.setter
+    def coord_q(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def coord_nq(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]:
+        """per joint, its nq in Pinocchio's q (1, 2) [-]"""
+
+    @coord_nq.setter
+    def coord_nq(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def push_bodies(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]:
+        """MuJoCo body ids of the disturbed frames [-]"""
+
+    @push_bodies.setter
+    def push_bodies(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def pushes(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]:
+        """
+        their (f, m) per MuJoCo step start [N, N·m], ((N + 1)·substeps, 6·bodies)
+        """
+
+    @pushes.setter
+    def pushes(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+class MujocoPlant(Plant):
+    """simulation/mujoco_plant.py: MuJoCo's plant, from C++."""
+
+    def __init__(self, robot: impedance_lab._engine.robot.Robot, contact: impedance_lab._engine.stages.ContactLaw | None, options: MujocoPlantOptions, owner: object) -> None:
+        """
+        `owner` holds the MjModel and MjData (kept alive as long as this plant).
+        """
+
+    def sample(self, k: int, q: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], dq: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> tuple:
+        """
+        MujocoPlant.contact at t_k: (f_n [N], the force on the robot [N], its tangential part [N]), world axes.
+        """
+
+    def step(self, k: int, dt: float, q: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], dq: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], tau: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> tuple[Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]]:
+        """MujocoPlant.step from t_k over dt [s] with τ [N·m] held: (q, q̇)."""

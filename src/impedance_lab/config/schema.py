@@ -140,7 +140,7 @@ class SimulationConfig(_Strict):
     plant: Literal["pinocchio", "mujoco"] = Field(
         "pinocchio",
         description="pinocchio: rigid bodies by RK4 with eq. 3's wall; mujoco: MuJoCo's "
-        "bodies and soft contact (pip install 'impedance_lab[mujoco]'), Python loop only [-]",
+        "bodies and soft contact (pip install 'impedance_lab[mujoco]'), on both engines [-]",
     )
     mujoco: MujocoConfig = Field(
         default_factory=lambda: MujocoConfig.model_validate({}),

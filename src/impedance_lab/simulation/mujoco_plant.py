@@ -43,6 +43,9 @@ wrench, and to O(h) in time otherwise).
 
 The force sensor reads MuJoCo's contact force (``mj_contactForce``, rotated from the contact
 frame into the world frame) at the state sampled, with the torque then held.
+
+**The compiled engine** drives this plant from C++ (:mod:`.mujoco_compiled`): the same MuJoCo
+calls, in this order, with this arithmetic, on a copy of this plant's model and data.
 """
 
 from __future__ import annotations
@@ -61,6 +64,7 @@ from .plant import Contact, JointFriction
 
 if TYPE_CHECKING:
     from ..environment.disturbances import WrenchDisturbance
+    from .context import CompileContext
 
 __all__ = [
     "MATCHED_IMPEDANCE",
@@ -242,10 +246,15 @@ class MujocoPlant:
         origin."""
         xfrc = self.data.xfrc_applied
         for body, group in self._pushes:
-            total = group[0].wrench(t)
-            for push in group[1:]:
-                total = total + push.wrench(t)
-            xfrc[body] = total
+            xfrc[body] = self._total(group, t)
+
+    @staticmethod
+    def _total(group: list[WrenchDisturbance], t: float) -> np.ndarray:
+        """The sum of a body's wrenches at time t [s]: (f [N], m [N·m]), (6,)."""
+        total = group[0].wrench(t)
+        for push in group[1:]:
+            total = total + push.wrench(t)
+        return total
 
     def _load(self, t: float, q: np.ndarray, dq: np.ndarray) -> None:
         """Put (t [s], q, q̇) into MuJoCo's data (a continuous joint's angle is atan2(s, c))."""
@@ -336,3 +345,15 @@ class MujocoPlant:
         if self._vector_space:
             return np.concatenate((self._qpos, self._qvel))
         return self._state()
+
+    def to_compiled(self, ctx: CompileContext) -> Any:
+        """The compiled engine's ``MujocoPlant``: this plant's calls from C++, on copies of its
+        model and data (:func:`~.mujoco_compiled.compile_plant`).
+
+        Raises:
+            NotCompilable: The engine cannot drive MuJoCo here (the run takes the Python loop,
+                and says why).
+        """
+        from .mujoco_compiled import compile_plant
+
+        return compile_plant(self, ctx)

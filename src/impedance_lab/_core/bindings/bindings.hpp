@@ -16,6 +16,7 @@ void init_robot(nb::module_& m);
 void init_controllers(nb::module_& m);
 void init_stages(nb::module_& m);
 void init_loop(nb::module_& m);
+void init_mujoco(nb::module_& m);  // into loop, after its Plant
 
 }  // namespace impedance_lab
 

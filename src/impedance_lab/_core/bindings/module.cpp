@@ -20,4 +20,5 @@ NB_MODULE(_engine, m) {
   init_stages(stages);
   nb::module_ loop = m.def_submodule("loop", "The plant, the outer loop and the closed loop.");
   init_loop(loop);
+  init_mujoco(loop);
 }
