@@ -13,9 +13,10 @@ Prints, measured in the same process (the machine is shared and noisy: read the 
    ``pip install 'impedance_lab[bench]'``; skipped without mujoco;
 4. the Python engine's stages (plant RK4 step, sampling, outer loop, each controller);
 5. a Python controller (README's TaskPD) on the Python engine and hosted in the compiled loop;
-6. ``simulation.plant: mujoco`` beside the Pinocchio plant on the Python loop (paper DAC and
-   IAC, 1 ms): the whole run, the plant alone (its calls of a run replayed) and MuJoCo's floor
-   (the same states through ``mj_forward`` and ``mj_step`` alone), µs per step.
+6. ``simulation.plant: mujoco`` beside the Pinocchio plant (paper DAC and IAC, 1 ms): on the
+   Python loop the whole run, the plant alone (its calls of a run replayed) and MuJoCo's floor
+   (the same states through ``mj_forward`` and ``mj_step`` alone); on the compiled engine the
+   whole run and the C++ loop alone (MuJoCo's plant driven from C++), µs per step.
 
 Run:  python benchmarks/bench_paper.py [--repeats 5] [--no-reproduce] [--only 6]
 """
@@ -230,33 +231,53 @@ def _replay_mujoco_floor(plant, calls) -> None:
             mujoco.mj_forward(model, data)
 
 
+def _timed_compiled(exp) -> tuple[float, float]:
+    """(the whole compiled run, its C++ loop alone) of ``exp`` [s], on CLOCK: the run compiles
+    the experiment and builds the Result; the loop alone runs a second prepared loop."""
+    module = engine_module()
+    assert module is not None
+    t0 = CLOCK()
+    result = exp.run()
+    whole = CLOCK() - t0
+    assert result.meta["engine"] == "compiled", result.meta["engine"]
+    prepared = prepare(exp)
+    assert not isinstance(prepared, str), prepared
+    t0 = CLOCK()
+    module.loop.simulate(prepared.loop)
+    return whole, CLOCK() - t0
+
+
 def mujoco_plant(reps: int) -> None:
     print("6. simulation.plant: mujoco beside the Pinocchio plant, median µs per control step")
-    print("   (whole run on the Python loop; the plant alone: its calls of that run replayed;")
-    print("   MuJoCo's floor: the same states through mj_forward and mj_step only)")
+    print("   (Python loop: the whole run; the plant alone, its calls of that run replayed;")
+    print("   MuJoCo's floor, the same states through mj_forward and mj_step only. Compiled")
+    print("   engine: the whole run, and its C++ loop alone, MuJoCo's plant driven from C++)")
     try:
         import mujoco  # noqa: F401
     except ImportError:
         print("   skipped: pip install 'impedance_lab[mujoco]'")
         return
+    compiled = engine_module() is not None
     header = (
         f"   {'run':<16} {'plant':<10} {'whole run':>10} {'plant alone':>12} {'MuJoCo floor':>13}"
+        f" {'compiled run':>13} {'C++ loop':>9}"
     )
     print(header)
     for name in RUNS[:2]:
         plants = ("pinocchio", "mujoco")
-        built = {
-            plant: build_experiment(
-                load_config(
-                    CONFIGS / f"{name}.yaml",
-                    ["simulation.engine=python", f"simulation.plant={plant}"],
-                )
-            )
-            for plant in plants
-        }
+
+        def build(plant: str, engine: str, name: str = name):
+            path = CONFIGS / f"{name}.yaml"
+            sets = [f"simulation.engine={engine}", f"simulation.plant={plant}"]
+            return build_experiment(load_config(path, sets), str(path))
+
+        built = {plant: build(plant, "python") for plant in plants}
+        on_compiled = {plant: build(plant, "compiled") for plant in plants} if compiled else {}
         calls = {plant: _recorded_plant_calls(exp) for plant, exp in built.items()}
         run: dict[str, list[float]] = {plant: [] for plant in plants}
         alone: dict[str, list[float]] = {plant: [] for plant in plants}
+        c_run: dict[str, list[float]] = {plant: [] for plant in plants}
+        c_loop: dict[str, list[float]] = {plant: [] for plant in plants}
         floor: list[float] = []
         for _ in range(reps):  # interleaved
             for plant, exp in built.items():
@@ -271,11 +292,20 @@ def mujoco_plant(reps: int) -> None:
                     t0 = CLOCK()
                     _replay_mujoco_floor(exp.plant, calls[plant])
                     floor.append((CLOCK() - t0) * per)
+                if compiled:
+                    whole, loop = _timed_compiled(on_compiled[plant])
+                    c_run[plant].append(whole * per)
+                    c_loop[plant].append(loop * per)
         for plant in plants:
             low = f"{statistics.median(floor):13.1f}" if plant == "mujoco" else f"{'':>13}"
+            comp = (
+                f" {statistics.median(c_run[plant]):13.1f} {statistics.median(c_loop[plant]):9.1f}"
+                if compiled
+                else f" {'(not built)':>13}"
+            )
             print(
                 f"   {name:<16} {plant:<10} {statistics.median(run[plant]):10.1f} "
-                f"{statistics.median(alone[plant]):12.1f} {low}"
+                f"{statistics.median(alone[plant]):12.1f} {low}{comp}"
             )
         ratio = statistics.median(alone["mujoco"]) / statistics.median(alone["pinocchio"])
         print(f"   {name:<16} plant alone, mujoco / pinocchio: {ratio:.2f}")

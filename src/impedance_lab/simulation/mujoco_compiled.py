@@ -81,8 +81,9 @@ def _contact_tables(plant: MujocoPlant, o: Any, times: list[float]) -> None:
         o.damping = -wall.damping * plant._scale
     if plant._moving_plane:  # a plane: its constant normal, its place once a period
         o.fixed_normal, o.normal = True, plant._normal
-        places = [(wall.offset - wall.retreat(t)[0] - TOOL_RADIUS) * plant._normal for t in times]
-        o.plane_pos = np.array(places, float).reshape(n, 3)
+        shifts = np.array([wall.retreat(t)[0] for t in times], float)  # [m]
+        # elementwise, the same operations as (offset − shift − radius)·n per period
+        o.plane_pos = ((wall.offset - shifts - TOOL_RADIUS)[:, None] * plant._normal).reshape(n, 3)
     else:  # a curved surface: n(p) from its compiled law
         o.fixed_normal = False
 
