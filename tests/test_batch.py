@@ -294,3 +294,92 @@ def test_a_group_cell_the_compiled_engine_refuses_runs_whole_on_the_python_loop(
     misses = group_stats()["group_misses"]
     build_cell(cfgs[1], str(path), cache, raw[1])
     assert group_stats()["group_misses"] == misses + 1
+
+
+#: The signals of a Result compared bit for bit between a warm and a fresh process.
+_SIGNALS = ("q", "dq", "tau", "x", "dx", "f_e", "f_measured", "x_d", "f_d", "stiffness")
+
+
+def test_a_warm_run_config_equals_a_fresh_process_run_bit_for_bit(tmp_path):
+    """The second run_config of a process (its config merged from the process's memo, its
+    --set items parsed from the memo, built from the first run's group, its compiled robots
+    copies of the group's) logs the same bits in every signal and gives the same metrics
+    (but the wall times) as the same run in a fresh Python process."""
+    import json
+    import subprocess
+    import sys
+
+    from impedance_lab.config.groups import group_stats
+    from impedance_lab.runner import run_config
+
+    path = CONFIGS / "paper" / "dac_1ms.yaml"
+    sets = ["task.duration=0.3", "task.position.duration=3.0"]
+    second = [*sets, "impedance.K_d=[180.0, 260.0]", "controller.Lambda=25.0"]
+    run_config(path, sets)
+    hits = group_stats()["group_hits"]
+    warm = run_config(path, second)
+    assert group_stats()["group_hits"] == hits + 1
+    out = tmp_path / "fresh.npz"
+    code = (
+        "import json, sys, numpy as np\n"
+        "from impedance_lab.runner import run_config\n"
+        f"run = run_config({str(path)!r}, {second!r})\n"
+        f"np.savez({str(out)!r}, **{{k: getattr(run.result, k) for k in {_SIGNALS!r}}})\n"
+        "print(json.dumps(run.metrics.as_dict()))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True
+    )
+    fresh = np.load(out)
+    for name in _SIGNALS:
+        assert getattr(warm.result, name).tobytes() == fresh[name].tobytes(), name
+    wall = {"sim_wall_s", "real_time_factor", "controller_us_per_step", "controller_us_mean"}
+    got = {k: v for k, v in warm.metrics.as_dict().items() if k not in wall}
+    want = {k: v for k, v in json.loads(done.stdout.splitlines()[-1]).items() if k not in wall}
+    assert json.dumps(got, sort_keys=True) == json.dumps(want, sort_keys=True)
+
+
+def test_run_config_sees_files_edited_between_two_runs_of_a_process(tmp_path):
+    """Nothing a process keeps between runs (the merged configs, the groups, the robots)
+    hides a change on disk: after a URDF is put beside the config where a shipped one of that
+    name was used, after that URDF is edited (a link's mass), and after the config's parent
+    (``extends``) changes a gain, each next run equals a run built whole from fresh parses of
+    the files and differs from the run before; with nothing changed, a run repeats the last."""
+    import re
+
+    from impedance_lab.config.loading import _PARSED, _load_raw, apply_overrides, validate_config
+    from impedance_lab.runner import run_config
+
+    shipped = CONFIGS.parent / "urdf" / "puma560_planar.urdf"
+    base = tmp_path / "base.yaml"
+    text = (CONFIGS / "paper" / "_base.yaml").read_text()
+    base.write_text(re.sub(r"urdf: \S+", "urdf: puma560_planar.urdf", text, count=1))
+    dac = (CONFIGS / "paper" / "_dac.yaml").read_text().replace("extends: _base.yaml", "")
+    cfg = tmp_path / "cell.yaml"
+    cfg.write_text("extends: base.yaml\n" + dac + "\nname: cell\n")
+    sets = ["task.duration=0.05"]
+
+    def whole():
+        """The run built from scratch: no memo of parsed files, no group, no robot cache."""
+        _PARSED.clear()
+        raw = apply_overrides(_load_raw(cfg), sets)
+        return build_experiment(validate_config(raw, str(cfg)), str(cfg)).run()
+
+    def same(a, b) -> bool:
+        return all(getattr(a, n).tobytes() == getattr(b, n).tobytes() for n in ("q", "f_e"))
+
+    runs = [run_config(cfg, sets).result, run_config(cfg, sets).result]
+    assert same(runs[0], runs[1]) and same(runs[1], whole())
+    urdf = shipped.read_text()
+    assert 'value="11.36"' in urdf
+    beside = tmp_path / "puma560_planar.urdf"
+    beside.write_text(urdf.replace('value="11.36"', 'value="17.0"'))
+    runs.append(run_config(cfg, sets).result)  # the URDF beside the config, now there
+    assert same(runs[-1], whole()) and not same(runs[-1], runs[-2])
+    beside.write_text(urdf.replace('value="11.36"', 'value="22.72"'))
+    runs.append(run_config(cfg, sets).result)  # that URDF edited
+    assert same(runs[-1], whole()) and not same(runs[-1], runs[-2])
+    assert "M_d: [2.5, 2.5]" in base.read_text()
+    base.write_text(base.read_text().replace("M_d: [2.5, 2.5]", "M_d: [2.0, 2.0]"))
+    runs.append(run_config(cfg, sets).result)  # the parent config edited
+    assert same(runs[-1], whole()) and not same(runs[-1], runs[-2])

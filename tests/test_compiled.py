@@ -159,6 +159,48 @@ def test_the_compiled_robot_is_the_python_robot(name, joints, rng):
     _assert_compiled_robot_matches(robot, rng)
 
 
+@pytest.mark.parametrize("name", ["paper/iac_1ms", "ur5/iac", "kinova/iac"])
+def test_a_copied_compiled_robot_is_the_robot_rebuilt_from_its_spec(name, rng):
+    """``Robot.copy()`` (what a group's cells get instead of parsing the serialized model
+    again) gives the same bits as ``Robot(spec)`` in every probe (task x, J, J̇, ABA, RNEA,
+    M, C, g, the regressors, ⊖), also after the original has been used, and is its own object."""
+    if not hasattr(ENGINE.robot.Robot, "copy"):
+        pytest.skip("this engine predates Robot.copy")
+    robot = _experiment(name).controller_robot
+    spec = robot_spec(robot)
+    fresh, original = ENGINE.robot.Robot(spec), ENGINE.robot.Robot(spec)
+    q0 = robot.configuration(rng.uniform(-2, 2, robot.nv))
+    original.kinematics(q0, rng.normal(0, 2, robot.nv))  # its data used before the copy
+    copied = original.copy()
+    assert copied is not original and (copied.nq, copied.nv, copied.n) == (
+        fresh.nq,
+        fresh.nv,
+        fresh.n,
+    )
+    for _ in range(5):
+        q = robot.configuration(rng.uniform(-2, 2, robot.nv))
+        dq, tau = rng.normal(0, 2, robot.nv), rng.normal(0, 5, robot.nv)
+        probes = (
+            lambda r: r.kinematics(q, dq),  # noqa: B023
+            lambda r: r.aba(q, dq, tau),  # noqa: B023
+            lambda r: r.rnea(q, dq, tau),  # noqa: B023
+            lambda r: r.mass_matrix(q),  # noqa: B023
+            lambda r: r.coriolis_matrix(q, dq),  # noqa: B023
+            lambda r: r.gravity_torque(q),  # noqa: B023
+            lambda r: r.inertial_regressor(q, dq, dq, tau),  # noqa: B023
+            lambda r: r.gravity_regressor(q),  # noqa: B023
+            lambda r: r.difference(dq[: r.n], tau[: r.n]),  # noqa: B023
+        )
+        for probe in probes:
+            a, b = probe(fresh), probe(copied)
+            for x, y in zip(
+                a if isinstance(a, tuple) else (a,),
+                b if isinstance(b, tuple) else (b,),
+                strict=True,
+            ):
+                assert np.asarray(x).tobytes() == np.asarray(y).tobytes()
+
+
 def _assert_compiled_robot_matches(robot, rng, q_range: float = 2.0) -> None:
     compiled = ENGINE.robot.Robot(robot_spec(robot))
     nv = robot.nv

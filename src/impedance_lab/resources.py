@@ -56,17 +56,28 @@ __all__ = [
 ]
 
 
+#: data_root's answer, found once per process: where the running package's data lies does not
+#: move under it (a run, a sweep's or a tune's cell asks for it several times).
+_DATA_ROOT: list[Path] = []
+#: Resolved folders (the shipped configs' root), by the folder asked for.
+_RESOLVED: dict[Path, Path] = {}
+
+
 def data_root() -> Path:
     """The folder holding ``configs/`` and ``urdf/`` (package data, else the source tree).
 
     Raises:
         ImpedanceLabError: Neither exists (a broken install).
     """
+    if _DATA_ROOT:
+        return _DATA_ROOT[0]
     packaged = Path(str(importlib.resources.files("impedance_lab"))) / "_data"
     if (packaged / "configs").is_dir():
+        _DATA_ROOT.append(packaged)
         return packaged
     source = Path(__file__).resolve().parents[2]
     if (source / "configs" / "paper").is_dir():
+        _DATA_ROOT.append(source)
         return source
     raise ImpedanceLabError(
         "the shipped configs are missing from this install: reinstall impedance_lab"
@@ -76,6 +87,15 @@ def data_root() -> Path:
 def configs_dir() -> Path:
     """The shipped ``configs/`` folder."""
     return data_root() / "configs"
+
+
+def _resolved_configs_dir() -> Path:
+    """:func:`configs_dir`, resolved (once per folder: the package's data does not move)."""
+    root = configs_dir()
+    found = _RESOLVED.get(root)
+    if found is None:
+        found = _RESOLVED[root] = root.resolve()
+    return found
 
 
 def shipped_configs(fragments: bool = False) -> list[tuple[str, Path, str]]:
@@ -114,7 +134,7 @@ def shipped_config(name: str) -> Path | None:
     """The shipped config named ``name`` (``paper/iac_1ms``, ``.yaml`` optional), or None."""
     name = name[: -len(".yaml")] if name.endswith(".yaml") else name
     try:
-        root = configs_dir().resolve()
+        root = _resolved_configs_dir()
         candidate = (root / f"{name}.yaml").resolve()
         if candidate.is_file() and candidate.is_relative_to(root):
             return candidate
@@ -128,7 +148,7 @@ def shipped_config_name(path: str | Path) -> str | None:
     byte-identical copy of one under another ``configs/`` folder (a source checkout's beside
     an installed package's), else None."""
     try:
-        root = configs_dir().resolve()
+        root = _resolved_configs_dir()
         resolved = Path(path).resolve()
     except (ImpedanceLabError, OSError, ValueError):
         return None

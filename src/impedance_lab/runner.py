@@ -21,6 +21,7 @@ from .config import (
     load_raw,
     validate_config,
 )
+from .config.loading import merged_config
 from .metrics import Metrics, compute_metrics
 from .outputs import (
     default_out_dir,
@@ -97,9 +98,7 @@ def run_config(
     """
     path = resolve_config(path)
     check_runnable(path)
-    raw = load_raw(path)
-    if overrides:
-        raw = apply_overrides(raw, overrides)
+    raw = apply_overrides(merged_config(path), overrides) if overrides else load_raw(path)
     cfg = validate_config(raw, str(path))
     if observer is None:  # a run like an earlier one but in its gains: built from its group
         exp = build_cell(cfg, str(path), process_robot_cache(), raw)

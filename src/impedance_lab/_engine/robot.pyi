@@ -46,6 +46,11 @@ class Robot:
 
     def __init__(self, spec: RobotSpec) -> None: ...
 
+    def copy(self) -> Robot:
+        """
+        An independent robot of the same model (the model copied, its data fresh), as Robot(spec) of the spec it was built from gives.
+        """
+
     @property
     def nq(self) -> int: ...
 

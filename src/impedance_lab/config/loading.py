@@ -21,6 +21,8 @@ from pydantic import ValidationError
 from ..exceptions import ConfigError
 from ..plugins import ITEM_REGISTRIES, LIST_REGISTRIES, REGISTRIES
 from .errors import format_errors, short_repr
+from .memo import merged_config, not_kept, parsed_override, probe
+from .memo import tree_copy as _tree_copy
 from .schema import ExperimentConfig, experiment_model
 from .yaml_io import MAX_YAML_VALUES, read_yaml_text
 
@@ -43,16 +45,6 @@ _PATH_KEYS = (("robot", "urdf"), ("robot", "controller_urdf"))
 #: own copy; an edited file has a new size or time and is parsed again.
 _PARSED: dict[tuple[str, int, int], dict] = {}
 _PARSED_LIMIT = 512
-
-
-def _tree_copy(node: Any) -> Any:
-    """A copy of a parsed YAML tree (dicts, lists and immutable scalars): ``deepcopy`` without
-    its memo, several times faster on configs."""
-    if isinstance(node, dict):
-        return {k: _tree_copy(v) for k, v in node.items()}
-    if isinstance(node, list):
-        return [_tree_copy(v) for v in node]
-    return node
 
 
 def _read_yaml(path: Path) -> dict:
@@ -78,11 +70,8 @@ def _read_config_file(path: Path) -> dict:
     """``path``'s mapping, parsed once per file version, with its paths made absolute on
     every call (what a relative path names can change while the file does not: a URDF put
     beside the config later)."""
-    try:
-        st = path.stat()
-        key: tuple[str, int, int] | None = (str(path), st.st_size, st.st_mtime_ns)
-    except OSError:
-        key = None  # let _read_yaml report it
+    sig = probe("stat", str(path))
+    key = None if sig is None else (str(path), *sig)  # None: let _read_yaml report it
     if key is not None and key in _PARSED:
         return _absolutize(_PARSED[key], path.parent)  # _absolutize copies
     data = _read_yaml(path)
@@ -129,6 +118,8 @@ def _kind_keeps_keys(dotted: str, old: dict, new_kind: Any) -> bool:
     registry = REGISTRIES.get(dotted)
     if registry is None or not isinstance(new_kind, str) or not isinstance(old["kind"], str):
         return False
+    if ":" in new_kind or ":" in old["kind"]:
+        not_kept()  # an import path's class (a file's) may change; a registered kind's does not
     try:
         old_cls = registry.get(old["kind"], f"{dotted}.kind")
         new_cls = registry.get(new_kind, f"{dotted}.kind")
@@ -155,6 +146,7 @@ def _absolute_plugin_path(kind: Any, base_dir: Path) -> Any:
     if isinstance(kind, str) and ":" in kind:
         module, _, attr = kind.rpartition(":")
         if module.endswith(".py") and not Path(module).is_absolute():
+            not_kept()
             return f"{(base_dir / module).resolve()}:{attr}"
     return kind
 
@@ -163,14 +155,12 @@ def _urdf_path(value: str, base_dir: Path) -> str:
     """A relative ``robot.urdf``: the file beside the config, else the shipped URDF of that
     name (``puma560_planar.urdf``: what a tune's ``best.yaml`` writes, portable between
     installs), else the path beside the config (which the robot loader then reports missing)."""
-    beside = (base_dir / value).resolve()
-    if not beside.exists():
-        from ..resources import shipped_urdf
-
-        shipped = shipped_urdf(value)
+    beside = probe("resolve", str(base_dir / value))
+    if not probe("exists", beside):
+        shipped = probe("shipped urdf", value)
         if shipped is not None:
-            return str(shipped.resolve())
-    return str(beside)
+            return probe("resolve", shipped)
+    return beside
 
 
 def _absolutize(data: dict, base_dir: Path) -> dict:
@@ -199,13 +189,19 @@ def _absolutize(data: dict, base_dir: Path) -> dict:
     return data
 
 
-def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
-    """The merged mapping of ``path`` and everything it ``extends``, paths made absolute.
+def load_raw(path: str | Path) -> dict:
+    """The merged mapping of ``path`` and everything it ``extends``, paths made absolute (an
+    own copy; merged once while its files and what they name are unchanged, see
+    :mod:`.memo`).
 
     Raises:
         ConfigError: A missing or unreadable file, bad YAML, or an ``extends`` cycle.
     """
-    path = Path(path).resolve()
+    return _tree_copy(merged_config(path))
+
+
+def _load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
+    path = Path(probe("resolve", str(path)))
     if path in _seen:
         chain = " -> ".join(p.name for p in (*_seen, path))
         raise ConfigError([("extends", f"cycle: {chain}")], str(path))
@@ -220,14 +216,11 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
     merged: dict = {}
     for parent in parents:
         parent_path = path.parent / parent
-        if not parent_path.is_file() and not parent.startswith("."):
-            from ..resources import resolve_config  # a shipped config by name: paper/_base
-
-            try:
-                parent_path = resolve_config(parent)
-            except ConfigError:
-                pass
-        if not parent_path.is_file():
+        if not probe("is_file", str(parent_path)) and not parent.startswith("."):
+            shipped = probe("shipped config", parent)  # a shipped config by name: paper/_base
+            if shipped is not None:
+                parent_path = Path(shipped)
+        if not probe("is_file", str(parent_path)):
             raise ConfigError(
                 [
                     (
@@ -238,7 +231,7 @@ def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
                 ],
                 str(path),
             )
-        merged = _deep_merge(merged, load_raw(parent_path, (*_seen, path)))
+        merged = _deep_merge(merged, _load_raw(parent_path, (*_seen, path)))
     return _deep_merge(merged, data)
 
 
@@ -255,7 +248,12 @@ def _suggest_shipped(parent: str) -> str:
 
 
 def parse_override(item: str) -> tuple[list[str], Any]:
-    """``"a.b=VALUE"`` → (["a", "b"], VALUE parsed as YAML)."""
+    """``"a.b=VALUE"`` → (["a", "b"], VALUE parsed as YAML; once per item, see
+    :func:`.memo.parsed_override`)."""
+    return parsed_override(item, _parse_override)
+
+
+def _parse_override(item: str) -> tuple[list[str], Any]:
     if not isinstance(item, str) or "=" not in item:
         raise ConfigError(
             [("--set", f"{short_repr(item)}: expected KEY=VALUE, e.g. controller.K1=[4000,4000]")]
@@ -276,7 +274,9 @@ def parse_override(item: str) -> tuple[list[str], Any]:
 def _absolute_paths_in(parts: list[str], value: Any, base: Path) -> Any:
     """``value`` set at ``parts`` with its relative paths resolved against ``base``, by the same
     rules as a file's (:func:`_absolutize`): the value is nested under its key, resolved, and
-    taken back out."""
+    taken back out. A value without a string (a number, a list of numbers) has no path."""
+    if not _has_string(value):
+        return value
     nested: Any = value
     for part in reversed(parts):
         nested = {part: nested}
@@ -284,6 +284,16 @@ def _absolute_paths_in(parts: list[str], value: Any, base: Path) -> Any:
     for part in parts:
         node = node[part]
     return node
+
+
+def _has_string(node: Any) -> bool:
+    if isinstance(node, str):
+        return True
+    if isinstance(node, dict):
+        return any(_has_string(v) for v in node.values())  # paths are values, never keys
+    if isinstance(node, list):
+        return any(_has_string(v) for v in node)
+    return False
 
 
 def apply_overrides(raw: dict, overrides: list[str], cwd: Path | None = None) -> dict:
@@ -363,9 +373,7 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> Experim
     from ..resources import resolve_config
 
     path = resolve_config(path)
-    raw = load_raw(path)
-    if overrides:
-        raw = apply_overrides(raw, overrides)
+    raw = apply_overrides(merged_config(path), overrides) if overrides else load_raw(path)
     return validate_config(raw, str(path))
 
 

@@ -253,8 +253,9 @@ class RobotModel(Manifold, Kinematics, Dynamics, Regressors):
 
     def to_compiled(self, ctx: CompileContext) -> Any:
         """This robot as the compiled engine's ``Robot`` (Pinocchio's model rebuilt in C++;
-        continuous joints integrate there with ``pinocchio::integrate`` too)."""
-        return ctx.engine.robot.Robot(ctx.robot_spec(self))
+        continuous joints integrate there with ``pinocchio::integrate`` too; in a group of
+        cells, a copy of the group's, see :meth:`CompileContext.new_robot`)."""
+        return ctx.new_robot(self)
 
     def with_locked_joints(
         self, names: Sequence[str], positions: Sequence[float] | None = None

@@ -16,6 +16,10 @@ void init_robot(nb::module_& m) {
 
   nb::class_<Robot>(m, "Robot", "Pinocchio's model rebuilt from a RobotSpec (SI units).")
       .def(nb::init<const RobotSpec&>(), nb::arg("spec"))
+      .def(
+          "copy", [](const Robot& r) { return std::make_shared<Robot>(r); },
+          "An independent robot of the same model (the model copied, its data fresh), as "
+          "Robot(spec) of the spec it was built from gives.")
       .def_prop_ro("nq", &Robot::nq)
       .def_prop_ro("nv", &Robot::nv)
       .def_prop_ro("n", &Robot::n, "task dimension")

@@ -54,6 +54,16 @@ Robot::Robot(const RobotSpec& spec) {
   lin_rows_ = spec.lin_rows;
 }
 
+Robot::Robot(const Robot& other)
+    : nq_(other.nq_), nv_(other.nv_), nl_(other.nl_), na_(other.na_), lin_rows_(other.lin_rows_) {
+  const Impl& o = *other.impl_;
+  RobotSpec spec;  // what Impl reads of a spec besides the model
+  spec.tool_frame = static_cast<int>(o.fid);
+  spec.ang_rows = o.ang_rows;
+  spec.rotation_reference = o.R_ref_T.transpose();
+  impl_ = std::make_unique<Impl>(o.model, spec);
+}
+
 Robot::~Robot() = default;
 
 void Robot::kinematics(const Vec& q, const Vec& dq, Vec& x, Mat& J, Mat& dJ) {

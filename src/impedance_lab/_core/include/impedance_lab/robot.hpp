@@ -23,7 +23,9 @@ class Robot {
  public:
   explicit Robot(const RobotSpec& spec);
   ~Robot();
-  Robot(const Robot&) = delete;
+  // An independent robot of the same model: Pinocchio's model copied (no parsing of the
+  // serialized text), its data fresh, as Robot(spec) makes them.
+  Robot(const Robot& other);
   Robot& operator=(const Robot&) = delete;
 
   int nq() const { return nq_; }
