@@ -11,6 +11,7 @@ subfolders, named ``<study>/<stem>`` (``tuned_comparison/dac``).
 from __future__ import annotations
 
 import importlib.resources
+import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -135,9 +136,9 @@ def shipped_config(name: str) -> Path | None:
     name = name[: -len(".yaml")] if name.endswith(".yaml") else name
     try:
         root = _resolved_configs_dir()
-        candidate = (root / f"{name}.yaml").resolve()
-        if candidate.is_file() and candidate.is_relative_to(root):
-            return candidate
+        found = os.path.realpath(os.path.join(root, f"{name}.yaml"))  # Path.resolve's answer
+        if os.path.isfile(found) and Path(found).is_relative_to(root):
+            return Path(found)
     except (ImpedanceLabError, OSError, ValueError):
         pass
     return None
@@ -328,6 +329,8 @@ def check_runnable(path: str | Path) -> None:
     Raises:
         ConfigError: ``path`` is a shipped ``_`` fragment.
     """
+    if not os.path.basename(os.path.realpath(path)).startswith("_"):
+        return  # not a fragment (a shipped config's name ends in its resolved file's name)
     name = shipped_config_name(path)
     if name is None or not Path(name).name.startswith("_"):
         return

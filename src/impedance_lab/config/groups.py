@@ -29,7 +29,6 @@ import json
 import os
 import threading
 from collections import OrderedDict
-from pathlib import Path
 from typing import Any
 
 from .build import assemble, rebuild_numbers
@@ -81,7 +80,7 @@ def _signature(files: list[str]) -> tuple:
     out: list[tuple[str, int | None, int | None]] = []
     for f in files:
         try:
-            st = Path(f).resolve().stat()
+            st = os.stat(os.path.realpath(f))  # Path(f).resolve().stat(), without the objects
             out.append((f, st.st_size, st.st_mtime_ns))
         except OSError:
             out.append((f, None, None))

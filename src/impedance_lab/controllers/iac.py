@@ -199,13 +199,19 @@ class PassivityAdaptiveController(Controller):
     @classmethod
     def from_config(cls, config: Any, ctx: BuildContext) -> PassivityAdaptiveController:
         try:
-            param = (
-                PaperParameterization(ctx.robot)
-                if config.parameters == "paper"
-                else BaseParameterization(ctx.robot)
-                if ctx.robot_cache is None
-                else ctx.robot_cache.base_parameterization(ctx.robot)
-            )
+            cache = ctx.robot_cache
+            if config.parameters == "paper":
+                param = (
+                    PaperParameterization(ctx.robot)
+                    if cache is None or not hasattr(cache, "paper_parameterization")
+                    else cache.paper_parameterization(ctx.robot)
+                )
+            else:
+                param = (
+                    BaseParameterization(ctx.robot)
+                    if cache is None
+                    else cache.base_parameterization(ctx.robot)
+                )
         except ImpedanceLabError as exc:
             ctx.problem("parameters", f"{exc} (use parameters: base for other arms)")
             ctx.check()

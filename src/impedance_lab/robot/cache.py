@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from .model import RobotModel
-from .parameters import BaseParameterization
+from .parameters import BaseParameterization, PaperParameterization
 
 __all__ = ["RobotCache", "process_robot_cache"]
 
@@ -28,7 +28,7 @@ class RobotCache:
 
     * Robot models are keyed by the URDF file (resolved path, size, modification time), the
       tool frame, the task axes and gravity; each use gets its own :meth:`RobotModel.copy`.
-    * Base parameterizations are keyed by the URDF text, the tool frame, the task axes, gravity
+    * Base (and the paper's) parameterizations are keyed by the URDF text, the tool frame, the task axes, gravity
       and the standard parameters (a payload, locked joints or another URDF get their own);
       each use gets a shallow copy bound to the robot it is built for.
 
@@ -91,7 +91,20 @@ class RobotCache:
 
     def base_parameterization(self, robot: RobotModel) -> BaseParameterization:
         """``BaseParameterization(robot)``, identified once per robot model; bound to ``robot``."""
+        return self._parameterization(BaseParameterization, robot)
+
+    def paper_parameterization(self, robot: RobotModel) -> PaperParameterization:
+        """``PaperParameterization(robot)`` (the paper's five parameters of a planar 2R arm),
+        its maps made once per robot model; bound to ``robot``.
+
+        Raises:
+            ParameterizationError: As ``PaperParameterization(robot)`` (never cached).
+        """
+        return self._parameterization(PaperParameterization, robot)
+
+    def _parameterization(self, kind: type, robot: RobotModel) -> Any:
         key = (
+            kind.__name__,
             robot.urdf_xml,
             robot.tool_frame,
             tuple(robot.task_axes),
@@ -100,7 +113,7 @@ class RobotCache:
         )
         found = self._get(self._params, key, "param")
         if found is None:
-            found = BaseParameterization(robot)
+            found = kind(robot)
             self._put(self._params, key, found)
         bound = copy.copy(found)
         bound.robot = robot

@@ -65,12 +65,12 @@ class CompileContext:
 
     def robot_spec(self, model: RobotModel) -> Any:
         """``model.compiled_spec(engine)``, the serialized model (once per group's model)."""
-        return self._per_model("spec", model, lambda: model.compiled_spec(self.engine))
+        return self.cached_for(model, "spec", lambda: model.compiled_spec(self.engine))
 
-    def _per_model(self, what: str, model: RobotModel, make: Callable[[], Any]) -> Any:
-        """:meth:`cached` by the model object: the entry holds the model, so its ``id`` is
-        not reused by another model while the entry lives."""
-        return self.cached((what, id(model)), lambda: (model, make()))[1]
+    def cached_for(self, part: Any, what: str, make: Callable[[], Any]) -> Any:
+        """:meth:`cached` by a part a group shares (a robot model, a stiffness profile): the
+        entry holds the part, so its ``id`` is not reused by another part while it lives."""
+        return self.cached((what, id(part)), lambda: (part, make()))[1]
 
     def new_robot(self, model: RobotModel) -> Any:
         """A new compiled ``Robot`` of ``model``: in a group, a copy of the group's robot of
@@ -80,7 +80,7 @@ class CompileContext:
         robot_class = self.engine.robot.Robot
         if self.cache is None or not hasattr(robot_class, "copy"):
             return robot_class(self.robot_spec(model))
-        template = self._per_model("robot", model, lambda: robot_class(self.robot_spec(model)))
+        template = self.cached_for(model, "robot", lambda: robot_class(self.robot_spec(model)))
         return template.copy()
 
     def robot(self, model: RobotModel) -> Any:

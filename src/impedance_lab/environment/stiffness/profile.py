@@ -69,13 +69,18 @@ class StiffnessProfile(abc.ABC):
 
     def to_compiled(self, ctx: CompileContext) -> tuple[np.ndarray, np.ndarray]:
         """K_e(t) tabulated for the compiled engine [N/m]: at the samples (N + 1,) and at the
-        RK4 stage times (N·substeps, 3), through :meth:`sample` (so any profile compiles)."""
-        at_samples = ctx.finite(
-            self.sample(ctx.sample_times), (ctx.samples,), "environment.stiffness"
-        )
-        times = ctx.stage_times
-        at_stages = ctx.finite(self.sample(times), times.shape, "environment.stiffness")
-        return at_samples, at_stages
+        RK4 stage times (N·substeps, 3), through :meth:`sample` (so any profile compiles);
+        once per group of cells sharing this profile (the loop copies the tables)."""
+
+        def tables() -> tuple[np.ndarray, np.ndarray]:
+            at_samples = ctx.finite(
+                self.sample(ctx.sample_times), (ctx.samples,), "environment.stiffness"
+            )
+            times = ctx.stage_times
+            at_stages = ctx.finite(self.sample(times), times.shape, "environment.stiffness")
+            return at_samples, at_stages
+
+        return ctx.cached_for(self, "stiffness tables", tables)
 
 
 class ScaledStiffness(StiffnessProfile):
