@@ -95,3 +95,28 @@ def _chain_urdf(n: int) -> str:
         f'<joint name="jt" type="fixed"><parent link="l{n}"/><child link="tool"/>'
         f'<origin xyz="0.3 0 0"/></joint></robot>'
     )
+
+
+def test_the_robot_cache_makes_the_paper_parameterization_once_per_robot_model(paper_robot, rng):
+    """RobotCache.paper_parameterization (what a group's IAC cells use) gives, for each of two
+    copies of one model, maps equal bit for bit to a fresh PaperParameterization's, bound to
+    that copy (its true parameters are the copy's), and made once; a payload (other standard
+    parameters) gets its own, equal to a fresh one of the loaded arm; a 3-link arm is refused
+    as PaperParameterization refuses it, each time."""
+    from impedance_lab.robot.cache import RobotCache
+
+    cache = RobotCache()
+    robots = [paper_robot.copy(), paper_robot.copy(), paper_robot.with_payload(2.0)]
+    fresh = [PaperParameterization(r) for r in robots]
+    cached = [cache.paper_parameterization(r) for r in robots]
+    assert cache.stats()["param_misses"] == 2 and cache.stats()["param_hits"] == 1
+    for robot, a, b in zip(robots, fresh, cached, strict=True):
+        assert b.robot is robot
+        assert b.true_parameters().tobytes() == a.true_parameters().tobytes()
+        q, dq, dqr, ddqr = rng.uniform(-np.pi, np.pi, 2), *rng.normal(0, 3, (3, 2))
+        assert b.regressor(q, dq, dqr, ddqr).tobytes() == a.regressor(q, dq, dqr, ddqr).tobytes()
+    assert cached[2].true_parameters().tobytes() != cached[0].true_parameters().tobytes()
+    three = RobotModel.from_urdf_string(_chain_urdf(3), "tool")
+    for _ in range(2):
+        with pytest.raises(ParameterizationError):
+            cache.paper_parameterization(three)
