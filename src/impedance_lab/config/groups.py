@@ -13,8 +13,9 @@ robots, base parameters, wall, sensor, actuator, trajectories and plant, and bui
 own outer loop and controller from its validated sections
 (:func:`~impedance_lab.config.build.rebuild_numbers`), exactly as the whole build does. The
 experiments of a group also share a compile cache (the robots' serialized models, the
-tabulated trajectories, the limits: values the compiled loop copies), so each cell's compiled
-parts are still its own objects.
+tabulated trajectories and K_e(t), the limits: values the compiled loop copies; and each
+robot compiled once, which every cell gets a copy of, ``Robot.copy()``), so each cell's
+compiled parts are still its own objects.
 
 A cell whose numbers make a problem (a gain of the wrong length), a cell whose config asks for
 the Python engine or runs longer than :data:`MAX_STEPS`, and any cell built without a robot
