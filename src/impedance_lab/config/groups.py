@@ -13,8 +13,9 @@ robots, base parameters, wall, sensor, actuator, trajectories and plant, and bui
 own outer loop and controller from its validated sections
 (:func:`~impedance_lab.config.build.rebuild_numbers`), exactly as the whole build does. The
 experiments of a group also share a compile cache (the robots' serialized models, the
-tabulated trajectories, the limits: values the compiled loop copies), so each cell's compiled
-parts are still its own objects.
+tabulated trajectories and K_e(t), the limits: values the compiled loop copies; and each
+robot compiled once, which every cell gets a copy of, ``Robot.copy()``), so each cell's
+compiled parts are still its own objects.
 
 A cell whose numbers make a problem (a gain of the wrong length), a cell whose config asks for
 the Python engine or runs longer than :data:`MAX_STEPS`, and any cell built without a robot
@@ -29,7 +30,6 @@ import json
 import os
 import threading
 from collections import OrderedDict
-from pathlib import Path
 from typing import Any
 
 from .build import assemble, rebuild_numbers
@@ -81,7 +81,7 @@ def _signature(files: list[str]) -> tuple:
     out: list[tuple[str, int | None, int | None]] = []
     for f in files:
         try:
-            st = Path(f).resolve().stat()
+            st = os.stat(os.path.realpath(f))  # Path(f).resolve().stat(), without the objects
             out.append((f, st.st_size, st.st_mtime_ns))
         except OSError:
             out.append((f, None, None))
