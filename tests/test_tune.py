@@ -3,6 +3,7 @@ SIGTERM, a real cluster, best.yaml reproducing its trial, the SQLite study."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sqlite3
@@ -162,7 +163,7 @@ def test_sigterm_then_rerun_counts_every_trial_once(tmp_path):
         time.sleep(0.3)
         if (out / "study.db").is_file():
             try:
-                with sqlite3.connect(out / "study.db", timeout=1) as db:
+                with contextlib.closing(sqlite3.connect(out / "study.db", timeout=1)) as db:
                     first = db.execute(
                         "SELECT number, state FROM trials WHERE state != 'RUNNING'"
                     ).fetchall()
@@ -360,9 +361,14 @@ def test_best_yaml_is_portable(default_out_tune, tmp_path, monkeypatch):
 
 def test_the_study_is_a_sqlite_database(tmp_path):
     """DIR/study.db opens with sqlite3: it holds every trial as COMPLETE, each one's
-    objective value and parameters exactly as in the table (feasible trials here)."""
+    objective value and parameters exactly as in the table (feasible trials here); the run
+    (in SQLite's WAL mode) leaves it alone in its rollback journal mode, no study.db-wal or
+    study.db-shm beside it."""
     out = tmp_path / "out"
     run_tune(_small(tmp_path, trials=4), out, workers=1, progress=False)
+    assert not any(p.name.startswith("study.db-") for p in out.iterdir())
+    with sqlite3.connect(f"file:{out / 'study.db'}?mode=ro", uri=True) as db:
+        assert db.execute("PRAGMA journal_mode").fetchone() == ("delete",)
     with sqlite3.connect(out / "study.db") as db:
         states = db.execute("SELECT number, state FROM trials ORDER BY number").fetchall()
         params = db.execute(
@@ -669,8 +675,11 @@ def _key_rows(out: Path) -> list[tuple]:
 
 
 def _complete(out: Path) -> int:
+    """Finished trials in ``out``'s study, read by a connection closed at once (one left to
+    the garbage collector would hold a read lock that keeps study.db in WAL mode)."""
     try:
-        with sqlite3.connect(f"file:{out / 'study.db'}?mode=ro", uri=True, timeout=1) as db:
+        uri = f"file:{out / 'study.db'}?mode=ro"
+        with contextlib.closing(sqlite3.connect(uri, uri=True, timeout=1)) as db:
             return db.execute("SELECT count(*) FROM trials WHERE state = 'COMPLETE'").fetchone()[0]
     except sqlite3.Error:
         return 0
@@ -703,14 +712,17 @@ def test_interrupted_and_resumed_study_equals_the_uninterrupted_one(tmp_path, cl
     each time: the final study equals, trial for trial, the same study run uninterrupted
     (same parameters, same values, same statuses); every trial is one row per scenario,
     numbered 0…13 with no gap (no trial added, none replayed); each resume after a kill -9
-    warns that it takes over the dead process's lock, the others do not."""
+    warns that it takes over the dead process's lock, the others do not; a kill -9 leaves
+    study.db-wal and study.db-shm (the run's WAL journal) for the resume to recover, every
+    other end leaves study.db alone."""
     path, out = _chain_file(tmp_path), tmp_path / "out"
-    errs = []
+    errs, sides = [], []
     for done, signum, code in ((2, 2, 130), (5, 9, -9), (8, 15, 143), (10, 9, -9)):
         proc = _tune_proc(path, out, cluster)
         errs.append(_interrupt_at(proc, out, done, signum))
         assert proc.returncode == code, errs[-1]
         assert "Traceback" not in errs[-1]
+        sides.append(sorted(p.name for p in out.iterdir() if p.name.startswith("study.db-")))
     last = _tune_proc(path, out, cluster)
     _, err = last.communicate(timeout=300)
     errs.append(err)
@@ -719,6 +731,9 @@ def test_interrupted_and_resumed_study_equals_the_uninterrupted_one(tmp_path, cl
     with sqlite3.connect(out / "study.db") as db:
         states = db.execute("SELECT number, state FROM trials ORDER BY number").fetchall()
     assert states == [(n, "COMPLETE") for n in range(_CHAIN_TRIALS)]
+    wal = ["study.db-shm", "study.db-wal"]
+    sides.append(sorted(p.name for p in out.iterdir() if p.name.startswith("study.db-")))
+    assert sides == [[], wal, [], wal, []]
     taken_over = ["taking the folder over" in e for e in errs]
     assert taken_over == [False, False, True, False, True]
 

@@ -294,14 +294,13 @@ class _Job:
         return state
 
 
-def _open_study(job: _Job, flight: int):
-    """The study of ``job``'s folder (created if new) and its storage; ``tune.yaml`` written."""
+def _open_study(job: _Job, flight: int, storage):
+    """The study of ``job``'s folder in ``storage`` (created if new); ``tune.yaml`` written."""
     import optuna
 
     from . import folder as tf
 
     setup, out = job.setup, job.out
-    storage = _storage(out)
     study = optuna.create_study(
         storage=storage,
         study_name=STUDY_NAME,
@@ -322,15 +321,27 @@ def _open_study(job: _Job, flight: int):
         sort_keys=False,
     )
     write_text_atomic(out / "tune.yaml", text)
-    return study, storage
+    return study
 
 
 def _run_locked(job: _Job, flight: int, threads: int, client) -> TuneResult:
-    """The tune in its locked folder: open (or create) the study, run, write the outputs."""
+    """The tune in its locked folder: open (or create) the study, run, write the outputs;
+    ``study.db`` in SQLite's WAL mode meanwhile, back to its rollback journal at the end
+    (:func:`~.study.close`), however the run ends in Python."""
+    from .study import close
+
+    storage = _storage(job.out, wal=True)
+    try:
+        return _run_study(job, flight, threads, client, storage)
+    finally:
+        close(storage, job.out)
+
+
+def _run_study(job: _Job, flight: int, threads: int, client, storage) -> TuneResult:
     from .window import Window
 
     out, setup, target = job.out, job.setup, job.target
-    study, storage = _open_study(job, flight)
+    study = _open_study(job, flight, storage)
     n_obj = len(setup.spec.objectives())
     before = len(_finished(study)[0])
     if before:

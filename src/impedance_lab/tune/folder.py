@@ -4,8 +4,12 @@ checks made before it is touched (``study.db`` itself read by :mod:`.study_db`).
 * **Files.** ``DIR`` holds ``study.db`` (the Optuna study, the one source of truth),
   ``tune.yaml`` (the fingerprint, for people), the tables, ``best.yaml``, the figures, the
   lock file ``.lock`` and the studies a ``--restart`` moved aside (``previous-<UTC time>/``);
-  hidden files (an atomic write's temporary file, a desktop's) are let be. Anything else
-  makes ``DIR`` "not a tune folder". None of these may be a symbolic link: a
+  hidden files (an atomic write's temporary file, a desktop's) are let be. SQLite's own
+  files beside ``study.db`` are a tune's too: ``study.db-wal`` and ``study.db-shm`` while a
+  tune runs (its WAL journal, :mod:`.study`) and after a kill -9 (the next open recovers
+  them), ``study.db-journal`` after a kill -9 in a rollback-journal phase; they are moved
+  aside with ``study.db`` and never without it, and one without ``study.db`` is refused.
+  Anything else makes ``DIR`` "not a tune folder". None of these may be a symbolic link: a
   tune never follows a link out of ``DIR``.
 * **Fingerprint.** What makes a study one experiment: the resolved base config (its package
   data paths written as ``<package data>``), the tune spec (params, scenarios, objective,
@@ -155,10 +159,10 @@ def inspect_folder(out: Path, new: dict) -> FolderState:
         return state
     _check_tune_yaml(out)
     db = out / "study.db"
-    results = [n for n in _RESULTS if (out / n).exists()]
+    results = [n for n in (*_RESULTS, "tune.yaml", *_SQLITE_SIDE) if (out / n).exists()]
     if not db.exists():
-        if results or (out / "tune.yaml").exists():
-            shown = ", ".join([*results, *(["tune.yaml"] if (out / "tune.yaml").exists() else [])])
+        if results:
+            shown = ", ".join(results)
             raise TuneFolderDamaged(
                 db, f"is missing beside the tune's {shown} (its trials are not there to resume)"
             )

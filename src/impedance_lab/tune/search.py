@@ -34,6 +34,7 @@ best, every widening, the bounds that stopped at their caps and the final ranges
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 from pathlib import Path
@@ -164,13 +165,20 @@ def _with_bounds(setup: TuneSetup, bounds: dict[str, list[float]]) -> TuneSetup:
     return dataclasses.replace(setup, dimensions=dims)
 
 
+@contextlib.contextmanager
 def _study(out: Path):
+    """The study in ``out``, its connections closed afterwards (none is left open while the
+    next step runs)."""
     import optuna
 
-    from .study import STUDY_NAME
+    from .study import STUDY_NAME, close
     from .study import storage as _storage
 
-    return optuna.load_study(study_name=STUDY_NAME, storage=_storage(out))
+    storage = _storage(out)
+    try:
+        yield optuna.load_study(study_name=STUDY_NAME, storage=storage)
+    finally:
+        close(storage, out)
 
 
 def _values(study) -> list[float | None]:
@@ -222,17 +230,18 @@ def run_search(
         result = run_tune(setup, out, trials=n, announce=announce,
                           adjust=lambda su: _with_bounds(su, bounds), **kwargs)  # fmt: skip
         kwargs.pop("restart", None)
-        study = _study(out)
-        history = best_history(_values(study))
-        moved = []
-        if result.best_number is not None:
-            moved = widen_step(s, logs, bounds, result.best_params, len(history), record, say)
-        done = not moved and converged(history, s.improvement, 2 * step)
-        record["steps"].append({"trials": len(history),
-                                "best": history[-1] if history else None,
-                                "widened": moved})  # fmt: skip
-        study.set_user_attr(BOUNDS_KEY, bounds)
-        study.set_user_attr(SEARCH_KEY, record)
+        with _study(out) as study:
+            history = best_history(_values(study))
+            moved = []
+            if result.best_number is not None:
+                moved = widen_step(s, logs, bounds, result.best_params, len(history), record,
+                                   say)  # fmt: skip
+            done = not moved and converged(history, s.improvement, 2 * step)
+            record["steps"].append({"trials": len(history),
+                                    "best": history[-1] if history else None,
+                                    "widened": moved})  # fmt: skip
+            study.set_user_attr(BOUNDS_KEY, bounds)
+            study.set_user_attr(SEARCH_KEY, record)
         if done or len(history) >= cap:
             break
         n = min(len(history) + step, cap)
@@ -248,7 +257,8 @@ def _resumed(setup: TuneSetup, out: Path, restart: bool) -> tuple[dict, dict[str
     record: dict[str, Any] = {"steps": [], "widenings": [], "stopped_by": []}
     if (out / "study.db").exists() and not restart:
         try:
-            attrs = _study(out).user_attrs
+            with _study(out) as study:
+                attrs = study.user_attrs
             bounds = {k: list(v) for k, v in attrs.get(BOUNDS_KEY, bounds).items()}
             record = attrs.get(SEARCH_KEY, record)
         except Exception:
