@@ -94,11 +94,17 @@ class Window:
         self.stop_after = min(stop_trials, target - self.complete)
         self.plugin_flags: list[dict | None] = []
         self.rows: dict[int, dict[int, dict]] = {}  # trial number -> scenario -> row
+        self.ids: dict[int, int] = {}  # trial number -> storage id, of the trials open here
         self.futures: list = []
         self.queue: Any = None  # the as_completed of this run's tasks
 
     def _trial_id(self, number: int) -> int:
-        return self.storage.get_trial_id_from_study_id_trial_number(self.study_id, number)
+        """The storage's id of trial ``number`` (known from its ask, or its resume: no query)."""
+        if number not in self.ids:
+            self.ids[number] = self.storage.get_trial_id_from_study_id_trial_number(
+                self.study_id, number
+            )
+        return self.ids[number]
 
     def submit(self, number: int, values: dict[str, float]) -> None:
         """Open trial ``number``: its cells as one task (a cell whose config cannot even be
@@ -137,6 +143,7 @@ class Window:
         for t in sorted(open_trials, key=lambda t: t.number):
             if self.complete + len(self.rows) >= self.target:
                 break  # beyond this run's budget: left as they are for a later, larger one
+            self.ids[t.number] = t._trial_id
             values = dict(t.params)
             if any(d.name not in values for d in self.setup.dimensions):
                 import optuna
@@ -176,10 +183,12 @@ class Window:
         """Tell the window's first trial (all its rows are in)."""
         head = min(self.rows)
         got = self.rows.pop(head)
+        trial_id = self._trial_id(head)
+        self.ids.pop(head)
         rows = [got[s] for s in range(self.n_scen)]
         verdict = judge(self.setup.spec, rows)
         if verdict.values is None:
-            self.storage.set_trial_user_attr(self._trial_id(head), "reason", verdict.reason)
+            self.storage.set_trial_user_attr(trial_id, "reason", verdict.reason)
             self.study.tell(head, [math.inf] * n_obj)
             self.infeasible += 1
         else:
@@ -218,6 +227,7 @@ class Window:
                 raise_pending()  # a Ctrl-C or SIGTERM swallowed in a clean-up callback
                 while len(self.rows) < self.flight and self.complete + len(self.rows) < self.target:
                     trial = self.study.ask()
+                    self.ids[trial.number] = trial._trial_id
                     self.submit(trial.number, suggest(trial, self.setup))
                 if len(self.rows[min(self.rows)]) < self.n_scen:
                     self._collect()
