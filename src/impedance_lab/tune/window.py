@@ -95,6 +95,7 @@ class Window:
         self.plugin_flags: list[dict | None] = []
         self.rows: dict[int, dict[int, dict]] = {}  # trial number -> scenario -> row
         self.ids: dict[int, int] = {}  # trial number -> storage id, of the trials open here
+        self.waiting = False  # the study holds an enqueued trial (see _ask)
         self.futures: list = []
         self.queue: Any = None  # the as_completed of this run's tasks
 
@@ -105,6 +106,23 @@ class Window:
                 self.study_id, number
             )
         return self.ids[number]
+
+    def _ask(self):
+        """A new trial, as ``study.ask()`` makes it but for its look for an enqueued (WAITING)
+        trial to run first: a tune never enqueues one (:meth:`resume` takes back the RUNNING
+        ones), and that look re-reads every open trial from ``study.db`` at each ask (a fifth
+        of the driver's time per trial). Optuna's own ``ask`` if its internals are not those
+        of the versions this was written for (5.x), or if the study holds a WAITING trial."""
+        import optuna
+
+        study = self.study
+        storage = getattr(study, "_storage", None)
+        study_id = getattr(study, "_study_id", None)
+        local = getattr(study, "_thread_local", None)
+        if self.waiting or storage is None or study_id is None or local is None:
+            return study.ask()
+        local.cached_all_trials = None  # as ask does: each trial's sampler reads the study anew
+        return optuna.trial.Trial(study, storage.create_new_trial(study_id))
 
     def submit(self, number: int, values: dict[str, float]) -> None:
         """Open trial ``number``: its cells as one task (a cell whose config cannot even be
@@ -140,6 +158,7 @@ class Window:
         open_trials = self.study.get_trials(
             deepcopy=False, states=(TrialState.RUNNING, TrialState.WAITING)
         )
+        self.waiting = any(t.state == TrialState.WAITING for t in open_trials)
         for t in sorted(open_trials, key=lambda t: t.number):
             if self.complete + len(self.rows) >= self.target:
                 break  # beyond this run's budget: left as they are for a later, larger one
@@ -226,7 +245,7 @@ class Window:
             while self.complete < self.target:
                 raise_pending()  # a Ctrl-C or SIGTERM swallowed in a clean-up callback
                 while len(self.rows) < self.flight and self.complete + len(self.rows) < self.target:
-                    trial = self.study.ask()
+                    trial = self._ask()
                     self.ids[trial.number] = trial._trial_id
                     self.submit(trial.number, suggest(trial, self.setup))
                 if len(self.rows[min(self.rows)]) < self.n_scen:
