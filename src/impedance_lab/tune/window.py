@@ -62,6 +62,19 @@ def _error_row(number: int, scenario: int, reason: str) -> dict:
     return {"trial": number, "scenario": scenario, "status": "error", "reason": reason}
 
 
+def _tell(study, number: int, values: list[float]) -> None:
+    """Tell trial ``number`` its values as ``study.tell`` does (through the function Optuna's
+    own ``optimize`` tells with), without reading the told trial back from ``study.db`` and
+    deep-copying it for a return value that is not used (a fifth of a tell's time); Optuna's
+    ``tell`` if that function is not there."""
+    try:
+        from optuna.study._tell import _tell_with_warning
+    except ImportError:
+        study.tell(number, values)
+        return
+    _tell_with_warning(study=study, trial=number, value_or_values=values)
+
+
 class Window:
     """The trials in flight of one run of a study (see the module's description).
 
@@ -208,10 +221,10 @@ class Window:
         verdict = judge(self.setup.spec, rows)
         if verdict.values is None:
             self.storage.set_trial_user_attr(trial_id, "reason", verdict.reason)
-            self.study.tell(head, [math.inf] * n_obj)
+            _tell(self.study, head, [math.inf] * n_obj)
             self.infeasible += 1
         else:
-            self.study.tell(head, list(verdict.values))
+            _tell(self.study, head, list(verdict.values))
             self.feasible.append(float(verdict.values[0]))
         self.complete += 1
         bar.update(self._best_text(n_obj), self.infeasible)
