@@ -13,7 +13,8 @@
   (one per scenario, every metric) are stored with it as user attributes as soon as its last
   cell returns, before it is told: the database alone holds everything, and the tables are
   rebuilt from it. ``study.db`` also holds the study's fingerprint and ``in_flight``
-  (:mod:`.folder`); ``DIR`` is locked while a tune runs into it.
+  (:mod:`.folder`); ``DIR`` is locked while a tune runs into it. While it runs, ``study.db``
+  is in SQLite's WAL journal mode, switched back at the end (:mod:`.study`).
 * **Resume.** Rerunning into ``DIR`` continues until ``trials`` trials have finished in total.
   Trials an interrupted run (Ctrl-C, SIGTERM, kill -9) left open are taken back with their
   parameters, so nothing is replayed: the resumed study equals an uninterrupted one.
