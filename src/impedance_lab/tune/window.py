@@ -62,6 +62,19 @@ def _error_row(number: int, scenario: int, reason: str) -> dict:
     return {"trial": number, "scenario": scenario, "status": "error", "reason": reason}
 
 
+def _tell(study, number: int, values: list[float]) -> None:
+    """Tell trial ``number`` its values as ``study.tell`` does (through the function Optuna's
+    own ``optimize`` tells with), without reading the told trial back from ``study.db`` and
+    deep-copying it for a return value that is not used (a fifth of a tell's time); Optuna's
+    ``tell`` if that function is not there."""
+    try:
+        from optuna.study._tell import _tell_with_warning
+    except ImportError:
+        study.tell(number, values)
+        return
+    _tell_with_warning(study=study, trial=number, value_or_values=values)
+
+
 class Window:
     """The trials in flight of one run of a study (see the module's description).
 
@@ -94,11 +107,35 @@ class Window:
         self.stop_after = min(stop_trials, target - self.complete)
         self.plugin_flags: list[dict | None] = []
         self.rows: dict[int, dict[int, dict]] = {}  # trial number -> scenario -> row
+        self.ids: dict[int, int] = {}  # trial number -> storage id, of the trials open here
+        self.waiting = False  # the study holds an enqueued trial (see _ask)
         self.futures: list = []
         self.queue: Any = None  # the as_completed of this run's tasks
 
     def _trial_id(self, number: int) -> int:
-        return self.storage.get_trial_id_from_study_id_trial_number(self.study_id, number)
+        """The storage's id of trial ``number`` (known from its ask, or its resume: no query)."""
+        if number not in self.ids:
+            self.ids[number] = self.storage.get_trial_id_from_study_id_trial_number(
+                self.study_id, number
+            )
+        return self.ids[number]
+
+    def _ask(self):
+        """A new trial, as ``study.ask()`` makes it but for its look for an enqueued (WAITING)
+        trial to run first: a tune never enqueues one (:meth:`resume` takes back the RUNNING
+        ones), and that look re-reads every open trial from ``study.db`` at each ask (a fifth
+        of the driver's time per trial). Optuna's own ``ask`` if its internals are not those
+        of the versions this was written for (5.x), or if the study holds a WAITING trial."""
+        import optuna
+
+        study = self.study
+        storage = getattr(study, "_storage", None)
+        study_id = getattr(study, "_study_id", None)
+        local = getattr(study, "_thread_local", None)
+        if self.waiting or storage is None or study_id is None or local is None:
+            return study.ask()
+        local.cached_all_trials = None  # as ask does: each trial's sampler reads the study anew
+        return optuna.trial.Trial(study, storage.create_new_trial(study_id))
 
     def submit(self, number: int, values: dict[str, float]) -> None:
         """Open trial ``number``: its cells as one task (a cell whose config cannot even be
@@ -134,9 +171,11 @@ class Window:
         open_trials = self.study.get_trials(
             deepcopy=False, states=(TrialState.RUNNING, TrialState.WAITING)
         )
+        self.waiting = any(t.state == TrialState.WAITING for t in open_trials)
         for t in sorted(open_trials, key=lambda t: t.number):
             if self.complete + len(self.rows) >= self.target:
                 break  # beyond this run's budget: left as they are for a later, larger one
+            self.ids[t.number] = t._trial_id
             values = dict(t.params)
             if any(d.name not in values for d in self.setup.dimensions):
                 import optuna
@@ -176,14 +215,16 @@ class Window:
         """Tell the window's first trial (all its rows are in)."""
         head = min(self.rows)
         got = self.rows.pop(head)
+        trial_id = self._trial_id(head)
+        self.ids.pop(head)
         rows = [got[s] for s in range(self.n_scen)]
         verdict = judge(self.setup.spec, rows)
         if verdict.values is None:
-            self.storage.set_trial_user_attr(self._trial_id(head), "reason", verdict.reason)
-            self.study.tell(head, [math.inf] * n_obj)
+            self.storage.set_trial_user_attr(trial_id, "reason", verdict.reason)
+            _tell(self.study, head, [math.inf] * n_obj)
             self.infeasible += 1
         else:
-            self.study.tell(head, list(verdict.values))
+            _tell(self.study, head, list(verdict.values))
             self.feasible.append(float(verdict.values[0]))
         self.complete += 1
         bar.update(self._best_text(n_obj), self.infeasible)
@@ -217,7 +258,8 @@ class Window:
             while self.complete < self.target:
                 raise_pending()  # a Ctrl-C or SIGTERM swallowed in a clean-up callback
                 while len(self.rows) < self.flight and self.complete + len(self.rows) < self.target:
-                    trial = self.study.ask()
+                    trial = self._ask()
+                    self.ids[trial.number] = trial._trial_id
                     self.submit(trial.number, suggest(trial, self.setup))
                 if len(self.rows[min(self.rows)]) < self.n_scen:
                     self._collect()
