@@ -151,12 +151,194 @@ def test_a_part_without_to_compiled_runs_on_python_and_says_which():
     ],
 )
 def test_the_compiled_robot_is_the_python_robot(name, joints, rng):
-    """Rebuilt in C++ from Pinocchio's own serialization, each robot gives Pinocchio's own
+    """Rebuilt in C++ from Pinocchio's model field by field, each robot gives Pinocchio's own
     ABA, RNEA, task position, J, J̇ and Slotine–Li regressor to 1e-12 at seeded random
     states."""
     robot = _experiment(name).controller_robot
     assert robot.nv == joints
     _assert_compiled_robot_matches(robot, rng)
+
+
+def _bits(value) -> tuple:
+    """An array's dtype, shape and bytes: equal only when bit for bit equal (−0.0 ≠ 0.0)."""
+    a = np.ascontiguousarray(value)
+    return a.dtype.str, a.shape, a.tobytes()
+
+
+def _se3_rows(placements) -> np.ndarray:
+    return np.array(
+        [np.hstack([M.rotation, M.translation[:, None]]).reshape(12) for M in placements]
+    )
+
+
+def _inertia_rows(inertias) -> np.ndarray:
+    return np.array(
+        [[Y.mass, *Y.lever, *(Y.inertia[i, j] for i, j in ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2)))]
+         for Y in inertias]
+    )  # fmt: skip
+
+
+def _xml_vector(model, name: str) -> np.ndarray:
+    """A vector of ``model`` that pinocchio's Python bindings do not expose, read from its XML
+    archive."""
+    import tempfile
+    import xml.etree.ElementTree as ET
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "model.xml"
+        model.saveToXML(str(path), "model")
+        node = ET.parse(path).getroot().find(f".//{name}")
+    assert node is not None, name
+    return np.array([float(item.text) for item in node.find("data")])
+
+
+#: Every robot the shipped configs build (the paper arm, its payload variant as the plant,
+#: UR5, Panda with its fingers locked, Kinova's continuous joints, the planar 3-link, the double
+#: pendulum), the test URDFs (the prismatic slider, unaligned axes, continuous joints, joint
+#: damping and friction), and the paper arm with armature, rotor inertia, gear ratio and an
+#: operational frame carrying inertia set from Python.
+COMPILED_ROBOTS = (
+    "paper/iac_1ms", "paper/payload_iac_1ms plant", "ur5/iac", "panda/iac", "kinova/iac",
+    "planar3/iac", "double_pendulum/iac", "slider1.urdf", "unaligned3.urdf",
+    "planar2_continuous.urdf", "puma560_planar_dynamics.urdf", "paper arm with armature",
+)  # fmt: skip
+URDF_ROBOTS = {
+    "slider1.urdf": ("tool_link", ["x"], (0.0, 0.0, -9.81)),
+    "unaligned3.urdf": ("tool", ["x", "y", "z"], (0.0, 0.0, -9.81)),
+    "planar2_continuous.urdf": ("tool_link", ["x", "y"], (0.0, -9.81, 0.0)),
+    "puma560_planar_dynamics.urdf": ("tool", ["x", "y"], (0.0, -9.81, 0.0)),
+}
+
+
+def _compiled_robot(case: str):
+    """The RobotModel of one of COMPILED_ROBOTS."""
+    import pinocchio as pin
+
+    from impedance_lab.robot.model import RobotModel
+
+    from .conftest import ROOT
+
+    if case in URDF_ROBOTS:
+        return RobotModel.from_urdf(ROOT / "tests" / "data" / "urdf" / case, *URDF_ROBOTS[case])
+    if case.endswith(" plant"):
+        return _experiment(case.removesuffix(" plant")).plant.robot
+    if case != "paper arm with armature":
+        return _experiment(case).controller_robot
+    armed = _experiment("paper/iac_1ms").controller_robot.copy()
+    model = armed.model
+    model.armature = np.array([0.013, 0.0071])
+    model.rotorInertia = np.array([1e-4, 3e-5])
+    model.rotorGearRatio = np.array([100.0, 50.0])
+    model.addFrame(
+        pin.Frame("probe", 2, 0, pin.SE3(pin.rpy.rpyToMatrix(0.1, -0.2, 0.3), np.array([0.1, 0.2, -0.3])),
+                  pin.FrameType.OP_FRAME, pin.Inertia(0.3, np.array([0.01, 0.02, 0.03]), np.diag([1e-3, 2e-3, 3e-3]))),
+        False,
+    )  # fmt: skip
+    return armed
+
+
+@pytest.mark.parametrize("case", COMPILED_ROBOTS)
+def test_the_compiled_model_is_the_python_model_bit_for_bit(case):
+    """The C++ model built from a RobotSpec, read back field by field, equals the Python
+    pinocchio.Model bit for bit in every field Pinocchio's Model::operator== compares: nq, nv,
+    the joints (type, axis, id, idx_q, idx_v), names, parents, placements, inertias, every
+    vector over q or v (armature, damping, dry friction, effort, velocity and position limits
+    and margin, rotor inertia and gear ratio; the acceleration and jerk limits against the
+    model's XML archive), gravity, nbodies, the frames (name, type, parent joint and frame,
+    placement, inertia) and the structure addJoint derives (children, supports, subtrees,
+    sparsity patterns, mimic lists)."""
+    robot = _compiled_robot(case)
+    model = robot.model
+    compiled = ENGINE.robot.Robot(robot_spec(robot))
+    back = compiled.model_spec()
+    joints, frames = list(model.joints), list(model.frames)
+    axes = np.zeros((len(joints), 3))
+    for i, joint in enumerate(joints):
+        if "Unaligned" in joint.shortname():
+            axes[i] = joint.extract().axis
+    expected = {
+        "name": model.name,
+        "joint_names": list(model.names),
+        "joint_types": [j.shortname() for j in joints],
+        "parents": np.array(list(model.parents), dtype=np.int32),
+        "joint_axes": axes,
+        "joint_placements": _se3_rows(model.jointPlacements),
+        "inertias": _inertia_rows(model.inertias),
+        "nbodies": model.nbodies,
+        "gravity": np.concatenate([model.gravity.linear, model.gravity.angular]),
+        "frame_names": [f.name for f in frames],
+        "frame_types": np.array([int(f.type) for f in frames], dtype=np.int32),
+        "frame_parent_joints": np.array([f.parentJoint for f in frames], dtype=np.int32),
+        "frame_parent_frames": np.array([f.parentFrame for f in frames], dtype=np.int32),
+        "frame_placements": _se3_rows(f.placement for f in frames),
+        "frame_inertias": _inertia_rows(f.inertia for f in frames),
+        "tool_frame": robot.tool_frame_id,
+        "lin_rows": np.array(robot.translational_rows, dtype=np.int32),
+        "ang_rows": np.array(robot.rotational_rows, dtype=np.int32),
+        "rotation_reference": np.asarray(robot.rotation_reference, float),
+    }
+    for field, value in expected.items():
+        got = getattr(back, field)
+        if isinstance(value, np.ndarray):
+            assert _bits(got) == _bits(value), field
+        else:
+            assert got == value, field
+    vectors = {name: np.asarray(getattr(model, name), float) for name in (
+        "armature", "rotorInertia", "rotorGearRatio", "lowerDryFrictionLimit",
+        "upperDryFrictionLimit", "damping", "lowerEffortLimit", "upperEffortLimit",
+        "lowerVelocityLimit", "upperVelocityLimit", "lowerPositionLimit", "upperPositionLimit",
+        "positionLimitMargin")}  # fmt: skip
+    for name in ("lowerAccelerationLimit", "upperAccelerationLimit", "lowerJerkLimit",
+                 "upperJerkLimit"):  # fmt: skip
+        vectors[name] = _xml_vector(model, name)
+    assert sorted(back.vectors) == sorted(vectors)
+    for name, value in vectors.items():
+        assert _bits(back.vectors[name]) == _bits(value), name
+    structure = compiled.model_structure()
+    universe = 2**64 - 1  # the universe joint's id (size_t(-1))
+    nested = lambda vv: [[int(i) for i in v] for v in vv]  # noqa: E731
+    assert structure == {
+        "nq": [[model.nq]], "nv": [[model.nv]], "nvExtended": [[model.nvExtended]],
+        "njoints": [[model.njoints]], "nbodies": [[model.nbodies]], "nframes": [[model.nframes]],
+        "idx_qs": [list(model.idx_qs)], "nqs": [list(model.nqs)], "idx_vs": [list(model.idx_vs)],
+        "nvs": [list(model.nvs)], "idx_vExtendeds": [list(model.idx_vExtendeds)],
+        "nvExtendeds": [list(model.nvExtendeds)],
+        "mimicking_joints": [list(model.mimicking_joints)],
+        "mimicked_joints": [list(model.mimicked_joints)],
+        "children": nested(model.children), "supports": nested(model.supports),
+        "subtrees": nested(model.subtrees),
+        "mimic_joint_supports": nested(model.mimic_joint_supports),
+        "span_indexes_vector": nested(model.span_indexes_vector),
+        "sparsity_pattern_vector": nested(model.sparsity_pattern_vector),
+        "joints": [[-1 if j.id == universe else j.id, j.idx_q, j.idx_v, j.nq, j.nv] for j in joints],
+    }  # fmt: skip
+    assert (compiled.nq, compiled.nv) == (model.nq, model.nv)
+
+
+def test_a_joint_type_the_engine_does_not_build_is_refused_with_its_name():
+    """A RobotSpec naming a joint type outside the compiled engine's list (a helical joint)
+    is a ValueError naming the type, and an experiment with such a robot runs on the Python
+    engine, which names it as the reason."""
+    spec = robot_spec(_experiment("paper/iac_1ms").controller_robot)
+    types = list(spec.joint_types)
+    types[1] = "JointModelHx"
+    spec.joint_types = types
+    with pytest.raises(ValueError, match="JointModelHx"):
+        ENGINE.robot.Robot(spec)
+
+    exp = _experiment("paper/iac_1ms")
+    robot = exp.controller_robot
+    made = robot.compiled_spec
+
+    def helical(engine):
+        spec = made(engine)
+        spec.joint_types = [spec.joint_types[0], "JointModelHx", *spec.joint_types[2:]]
+        return spec
+
+    robot.compiled_spec = helical
+    assert "JointModelHx" in unsupported_reason(exp)
+    assert exp.run().meta["engine"].startswith("python (")
 
 
 def _assert_compiled_robot_matches(robot, rng, q_range: float = 2.0) -> None:

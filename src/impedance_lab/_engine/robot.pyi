@@ -1,5 +1,6 @@
 """Pinocchio's model of a robot, its task and probes."""
 
+from collections.abc import Mapping, Sequence
 from typing import Annotated
 
 import numpy
@@ -7,15 +8,107 @@ from numpy.typing import NDArray
 
 
 class RobotSpec:
-    """A robot as Pinocchio's serialized model, its tool frame and task rows."""
+    """
+    A robot as Pinocchio's model field by field, its tool frame and task rows (RobotModel.compiled_spec).
+    """
 
     def __init__(self) -> None: ...
 
     @property
-    def model(self) -> str: ...
+    def name(self) -> str: ...
 
-    @model.setter
-    def model(self, arg: str, /) -> None: ...
+    @name.setter
+    def name(self, arg: str, /) -> None: ...
+
+    @property
+    def joint_names(self) -> list[str]: ...
+
+    @joint_names.setter
+    def joint_names(self, arg: Sequence[str], /) -> None: ...
+
+    @property
+    def joint_types(self) -> list[str]: ...
+
+    @joint_types.setter
+    def joint_types(self, arg: Sequence[str], /) -> None: ...
+
+    @property
+    def parents(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+
+    @parents.setter
+    def parents(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def joint_axes(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @joint_axes.setter
+    def joint_axes(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def joint_placements(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @joint_placements.setter
+    def joint_placements(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def inertias(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @inertias.setter
+    def inertias(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def nbodies(self) -> int: ...
+
+    @nbodies.setter
+    def nbodies(self, arg: int, /) -> None: ...
+
+    @property
+    def vectors(self) -> dict[str, Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]]: ...
+
+    @vectors.setter
+    def vectors(self, arg: Mapping[str, Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]], /) -> None: ...
+
+    @property
+    def gravity(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+
+    @gravity.setter
+    def gravity(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def frame_names(self) -> list[str]: ...
+
+    @frame_names.setter
+    def frame_names(self, arg: Sequence[str], /) -> None: ...
+
+    @property
+    def frame_types(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+
+    @frame_types.setter
+    def frame_types(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def frame_parent_joints(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+
+    @frame_parent_joints.setter
+    def frame_parent_joints(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def frame_parent_frames(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+
+    @frame_parent_frames.setter
+    def frame_parent_frames(self, arg: Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')], /) -> None: ...
+
+    @property
+    def frame_placements(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @frame_placements.setter
+    def frame_placements(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
+
+    @property
+    def frame_inertias(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')]: ...
+
+    @frame_inertias.setter
+    def frame_inertias(self, arg: Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='C')], /) -> None: ...
 
     @property
     def tool_frame(self) -> int: ...
@@ -78,3 +171,11 @@ class Robot:
 
     def difference(self, a: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')], b: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
         """a ⊖ b in task space."""
+
+    def model_spec(self) -> RobotSpec:
+        """The C++ model read back field by field (for the tests' comparison)."""
+
+    def model_structure(self) -> dict[str, list[list[int]]]:
+        """
+        What Model::addJoint derived (idx_qs, children, supports, …; a scalar as [[n]]).
+        """

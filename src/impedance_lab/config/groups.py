@@ -12,7 +12,7 @@ cell is built whole (:func:`~impedance_lab.config.build.assemble`); every later 
 robots, base parameters, wall, sensor, actuator, trajectories and plant, and builds only its
 own outer loop and controller from its validated sections
 (:func:`~impedance_lab.config.build.rebuild_numbers`), exactly as the whole build does. The
-experiments of a group also share a compile cache (the robots' serialized models, the
+experiments of a group also share a compile cache (the robots' model specs, the
 tabulated trajectories, the limits: values the compiled loop copies), so each cell's compiled
 parts are still its own objects.
 

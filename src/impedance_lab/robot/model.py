@@ -240,11 +240,13 @@ class RobotModel(Manifold, Kinematics, Dynamics, Regressors):
         return other
 
     def compiled_spec(self, engine: Any) -> Any:
-        """The compiled engine's ``RobotSpec`` of this robot: the Pinocchio model as Pinocchio
-        serializes it (``saveToString``: every joint type, placement, inertia, armature, limit
-        and the gravity, exactly), the tool frame and the task rows."""
+        """The compiled engine's ``RobotSpec`` of this robot: the Pinocchio model field by
+        field (every joint type and axis, placement, inertia [kg, m, kg·m²], armature, limit,
+        frame and the gravity [m/s²], as Pinocchio holds them: the C++ model equals this one
+        bit for bit), the tool frame and the task rows."""
         spec = engine.robot.RobotSpec()
-        spec.model = self.model.saveToString()
+        for name, value in model_fields(self.model).items():
+            setattr(spec, name, value)
         spec.tool_frame = int(self.tool_frame_id)
         spec.lin_rows = np.asarray(self.translational_rows, dtype=np.int32)
         spec.ang_rows = np.asarray(self.rotational_rows, dtype=np.int32)
@@ -307,3 +309,67 @@ class RobotModel(Manifold, Kinematics, Dynamics, Regressors):
             f"RobotModel({self.source!r}, nv={self.nv}, tool={self.tool_frame!r}, "
             f"task={self.task_axes}, gravity={self.gravity.tolist()})"
         )
+
+
+# The model's vectors over q or v that the compiled engine's RobotSpec carries (the C++ list
+# is robot_load.cpp's kVectors), by Pinocchio's names.
+MODEL_VECTORS = (
+    "armature",
+    "rotorInertia",
+    "rotorGearRatio",
+    "lowerDryFrictionLimit",
+    "upperDryFrictionLimit",
+    "damping",
+    "lowerEffortLimit",
+    "upperEffortLimit",
+    "lowerVelocityLimit",
+    "upperVelocityLimit",
+    "lowerPositionLimit",
+    "upperPositionLimit",
+    "positionLimitMargin",
+)
+
+
+def _se3_rows(placements) -> np.ndarray:
+    """Each SE3 as the 12 numbers of its [R | p] row by row, (n, 12)."""
+    return np.array([M.homogeneous[:3].reshape(12) for M in placements], float).reshape(-1, 12)
+
+
+def _inertia_rows(inertias) -> np.ndarray:
+    """Each inertia as mass [kg], lever [m], I_xx I_xy I_yy I_xz I_yz I_zz [kg·m²], (n, 10)."""
+    rows = []
+    for Y in inertias:
+        I = Y.inertia
+        sym = (I[0, 0], I[1, 0], I[1, 1], I[2, 0], I[2, 1], I[2, 2])
+        rows.append((Y.mass, *Y.lever, *sym))
+    return np.array(rows, float).reshape(-1, 10)
+
+
+def model_fields(model: pin.Model) -> dict[str, Any]:
+    """A Pinocchio model as the compiled engine's ``RobotSpec`` fields: numbers copied as they
+    are (the C++ model rebuilt from them equals ``model`` bit for bit)."""
+    joints = list(model.joints)
+    frames = list(model.frames)
+    axes = np.zeros((len(joints), 3))
+    for i, joint in enumerate(joints):
+        axis = getattr(joint.extract(), "axis", None) if "Unaligned" in joint.shortname() else None
+        if axis is not None:
+            axes[i] = axis
+    return {
+        "name": model.name,
+        "joint_names": list(model.names),
+        "joint_types": [j.shortname() for j in joints],
+        "parents": np.asarray(list(model.parents), dtype=np.int32),
+        "joint_axes": axes,
+        "joint_placements": _se3_rows(model.jointPlacements),
+        "inertias": _inertia_rows(model.inertias),
+        "nbodies": int(model.nbodies),
+        "vectors": {name: np.asarray(getattr(model, name), float) for name in MODEL_VECTORS},
+        "gravity": np.asarray(model.gravity.vector, float),
+        "frame_names": [f.name for f in frames],
+        "frame_types": np.asarray([int(f.type) for f in frames], dtype=np.int32),
+        "frame_parent_joints": np.asarray([f.parentJoint for f in frames], dtype=np.int32),
+        "frame_parent_frames": np.asarray([f.parentFrame for f in frames], dtype=np.int32),
+        "frame_placements": _se3_rows(f.placement for f in frames),
+        "frame_inertias": _inertia_rows(f.inertia for f in frames),
+    }

@@ -6,7 +6,7 @@ with nanobind) runs the same closed loop, step for step, composed of C++ parts:
 
 * every part of an experiment says how it compiles: its optional ``to_compiled(ctx)`` returns
   its C++ object (a controller law, a sensor or actuator stage, the contact law, the joint
-  friction, the plant, the outer loop, the robot as Pinocchio's own serialized model) or, for
+  friction, the plant, the outer loop, the robot as Pinocchio's own model, field by field) or, for
   a profile of time (x_d(t), f_d(t), K_e(t)), its table at the samples and RK4 stage times;
 * this module asks each part for that and nothing else: it imports no concrete plug-in, reads
   no private state and tests no names. A part without ``to_compiled`` sends the run to the
@@ -76,8 +76,8 @@ def engine_module() -> ModuleType | None:
 
 
 def robot_spec(robot: RobotModel) -> Any:
-    """The ``_engine.robot.RobotSpec`` of ``robot``: its Pinocchio model as Pinocchio serializes
-    it (every joint type, placement, inertia [kg, m, kg·m²], armature, limit and gravity
+    """The ``_engine.robot.RobotSpec`` of ``robot``: its Pinocchio model field by field
+    (every joint type, placement, inertia [kg, m, kg·m²], armature, limit, frame and gravity
     [m/s²], exactly), its tool frame and its task rows."""
     module = engine_module()
     assert module is not None

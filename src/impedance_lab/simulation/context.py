@@ -64,7 +64,7 @@ class CompileContext:
         return self.cache[key]
 
     def robot_spec(self, model: RobotModel) -> Any:
-        """``model.compiled_spec(engine)``, the serialized model (once per group's model)."""
+        """``model.compiled_spec(engine)``, the model field by field (once per group's model)."""
         return self.cached(("spec", id(model)), lambda: model.compiled_spec(self.engine))
 
     def robot(self, model: RobotModel) -> Any:

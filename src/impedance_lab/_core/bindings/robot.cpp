@@ -1,6 +1,7 @@
 // impedance_lab._engine.robot: RobotSpec and Robot.
 #include "impedance_lab/robot.hpp"
 
+#include <nanobind/stl/map.h>
 #include <nanobind/stl/tuple.h>
 
 #include "bindings.hpp"
@@ -9,10 +10,17 @@ namespace impedance_lab {
 
 void init_robot(nb::module_& m) {
   nb::class_<RobotSpec>(m, "RobotSpec",
-                        "A robot as Pinocchio's serialized model, its tool frame and task rows.")
+                        "A robot as Pinocchio's model field by field, its tool frame and task "
+                        "rows (RobotModel.compiled_spec).")
       .def(nb::init<>())
-      IL_RW(RobotSpec, model) IL_RW(RobotSpec, tool_frame) IL_RW(RobotSpec, lin_rows)
-      IL_RW(RobotSpec, ang_rows) IL_RW(RobotSpec, rotation_reference);
+      IL_RW(RobotSpec, name) IL_RW(RobotSpec, joint_names) IL_RW(RobotSpec, joint_types)
+      IL_RW(RobotSpec, parents) IL_RW(RobotSpec, joint_axes) IL_RW(RobotSpec, joint_placements)
+      IL_RW(RobotSpec, inertias) IL_RW(RobotSpec, nbodies) IL_RW(RobotSpec, vectors)
+      IL_RW(RobotSpec, gravity) IL_RW(RobotSpec, frame_names) IL_RW(RobotSpec, frame_types)
+      IL_RW(RobotSpec, frame_parent_joints) IL_RW(RobotSpec, frame_parent_frames)
+      IL_RW(RobotSpec, frame_placements) IL_RW(RobotSpec, frame_inertias)
+      IL_RW(RobotSpec, tool_frame) IL_RW(RobotSpec, lin_rows) IL_RW(RobotSpec, ang_rows)
+      IL_RW(RobotSpec, rotation_reference);
 
   nb::class_<Robot>(m, "Robot", "Pinocchio's model rebuilt from a RobotSpec (SI units).")
       .def(nb::init<const RobotSpec&>(), nb::arg("spec"))
@@ -37,7 +45,11 @@ void init_robot(nb::module_& m) {
       .def("inertial_regressor", &Robot::inertial_regressor, nb::arg("q"), nb::arg("v"),
            nb::arg("w"), nb::arg("a"), "M a + C(q, v) w as a regressor, gravity off.")
       .def("gravity_regressor", &Robot::gravity_regressor, nb::arg("q"))
-      .def("difference", &Robot::difference, nb::arg("a"), nb::arg("b"), "a ⊖ b in task space.");
+      .def("difference", &Robot::difference, nb::arg("a"), nb::arg("b"), "a ⊖ b in task space.")
+      .def("model_spec", &Robot::model_spec,
+           "The C++ model read back field by field (for the tests' comparison).")
+      .def("model_structure", &Robot::model_structure,
+           "What Model::addJoint derived (idx_qs, children, supports, …; a scalar as [[n]]).");
 }
 
 }  // namespace impedance_lab

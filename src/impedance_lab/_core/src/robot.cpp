@@ -43,7 +43,7 @@ Robot::Robot(const RobotSpec& spec) {
     require(rows->size() <= 3 && (rows->size() == 0 || (rows->minCoeff() >= 0 && rows->maxCoeff() <= 2)),
             "task rows must be 0, 1 or 2");
   }
-  pin::Model model = load_model(spec.model);
+  pin::Model model = build_model(spec);
   require(spec.tool_frame >= 0 && spec.tool_frame < static_cast<int>(model.nframes),
           "tool_frame is not a frame of the model");
   impl_ = std::make_unique<Impl>(std::move(model), spec);

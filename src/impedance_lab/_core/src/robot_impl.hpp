@@ -14,8 +14,8 @@ namespace pin = pinocchio;
 // The argument type the pin library instantiates its algorithms with.
 using CRef = Eigen::Ref<const Vec>;
 
-// pinocchio.Model.loadFromString of the serialized model (robot_load.cpp).
-pin::Model load_model(const std::string& text);
+// Pinocchio's model of the spec, field by field (robot_load.cpp).
+pin::Model build_model(const RobotSpec& spec);
 
 struct Robot::Impl {
   pin::Model model, model0;  // with gravity, and its gravity-free twin (inertial regressor)

@@ -3,16 +3,40 @@
 // the pointer so that the laws compile against Eigen alone.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "impedance_lab/types.hpp"
 
 namespace impedance_lab {
 
-// What crosses over from Python: the model as pinocchio.Model.saveToString() writes it.
+// What crosses over from Python: Pinocchio's model field by field, as pinocchio.Model holds it
+// (robot/model.py RobotModel.compiled_spec), and the task. Robot rebuilds the model with
+// Model::addJoint in joint order, then sets every field below to these values as they are, so
+// the C++ model equals the Python one bit for bit (tests/test_compiled.py). Rows are per joint
+// (njoints, universe first) or per frame (nframes); an SE3 is the 12 numbers of its [R | p]
+// row by row [-, m]; an inertia is mass [kg], lever [m], then I_xx I_xy I_yy I_xz I_yz I_zz
+// about the lever [kg·m²].
 struct RobotSpec {
-  std::string model;          // joints, frames, inertias, armature, limits and gravity
+  std::string name;                      // model.name
+  std::vector<std::string> joint_names;  // model.names
+  std::vector<std::string> joint_types;  // each joint's shortname(), e.g. "JointModelRZ"
+  IVec parents;                          // model.parents
+  RowMat joint_axes;                     // (njoints, 3): the axis of an *Unaligned joint, else 0
+  RowMat joint_placements;               // (njoints, 12): model.jointPlacements
+  RowMat inertias;                       // (njoints, 10): model.inertias
+  int nbodies = 1;                       // model.nbodies
+  // model's vectors over q or v by Pinocchio's names: armature, damping, the limits, …
+  std::map<std::string, Vec> vectors;
+  Vec gravity;                           // model.gravity: linear [m/s²], angular [rad/s²], (6,)
+  std::vector<std::string> frame_names;  // model.frames[i].name
+  IVec frame_types;                      // model.frames[i].type (pinocchio.FrameType)
+  IVec frame_parent_joints;              // model.frames[i].parentJoint
+  IVec frame_parent_frames;              // model.frames[i].parentFrame
+  RowMat frame_placements;               // (nframes, 12)
+  RowMat frame_inertias;                 // (nframes, 10)
   int tool_frame = 0;         // index of the tool frame in the model's frames
   IVec lin_rows;              // task rows among x y z (indices 0..2)
   IVec ang_rows;              // task rows among rx ry rz (indices 0..2)
@@ -53,6 +77,11 @@ class Robot {
   // into J6 (resized); forward kinematics of the frame done on the way.
   void frame_jacobian(const Vec& q, int frame, Mat& J6);
   bool has_frame(int frame) const;
+  // The model as built, read back field by field into a RobotSpec (the task too), and the
+  // structure Model::addJoint derived (idx_qs, nvs, children, supports, subtrees, sparsity
+  // patterns, …; a scalar as [[n]]): a test compares both with the Python model.
+  RobotSpec model_spec() const;
+  std::map<std::string, std::vector<std::vector<long>>> model_structure() const;
   // q ⊕ v·1: pinocchio::integrate (q + v for nq == nv joints).
   Vec integrate(const Vec& q, const Vec& v) const;
   // q1 ⊖ q0 (nv): pinocchio::difference (q1 − q0 for nq == nv joints; RobotModel.difference).
