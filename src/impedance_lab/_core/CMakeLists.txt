@@ -1,5 +1,5 @@
 # The compiled engine of impedance_lab, built by scikit-build-core (see pyproject.toml).
-# Pinocchio comes from the pin wheel: its CMake files (site-packages/cmeel.prefix/lib/cmake)
+# Pinocchio comes from the libpinocchio wheel (pin's C++ library): its CMake files (site-packages/cmeel.prefix/lib/cmake)
 # export the compile definitions the library was built with; Eigen from cmeel-eigen.
 #
 # Build cost (docs/getting-started.md, "The build"; benchmarks/bench_build.py measures it):
@@ -50,8 +50,8 @@ execute_process(
   OUTPUT_VARIABLE CMEEL_PREFIX)
 if(NOT CMEEL_PREFIX)
   message(FATAL_ERROR "impedance_lab: Pinocchio's CMake files (cmeel.prefix/lib/cmake/pinocchio) "
-                      "are not on the build's Python path; the build needs the pin wheel, which "
-                      "pip installs from pyproject.toml's build requirements.")
+                      "are not on the build's Python path; the build needs the libpinocchio "
+                      "wheel, which pip installs from pyproject.toml's build requirements.")
 endif()
 
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS
@@ -122,16 +122,18 @@ else()
   endif()
   if(IMPEDANCE_LAB_UNITY)
     # Pinocchio's headers cost most of a unit's time to parse whatever it calls (the
-    # algorithms are the pin library's): src/robot*.cpp are one unit; the rest four more.
+    # algorithms are the pin library's): src/robot*.cpp are one unit. The laws, the stages
+    # and the loop are one more (Eigen's headers parsed and its products, LU and SVD
+    # instantiated once for all three: 38 CPU-s against 42 as three units), the bindings one.
     set(S "${CMAKE_CURRENT_SOURCE_DIR}/src")
     set(B "${CMAKE_CURRENT_SOURCE_DIR}/bindings")
     set_target_properties(_engine PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
     file(GLOB LAWS CONFIGURE_DEPENDS "${S}/controllers/*.cpp")
     file(GLOB STAGES CONFIGURE_DEPENDS "${S}/sensors/*.cpp" "${S}/actuators/*.cpp"
          "${S}/contact/*.cpp" "${S}/profiles/*.cpp" "${S}/plant/*.cpp")
-    set_source_files_properties(${LAWS} "${S}/redundancy.cpp" PROPERTIES UNITY_GROUP laws)
-    set_source_files_properties(${STAGES} "${S}/plant.cpp" PROPERTIES UNITY_GROUP stages)
-    set_source_files_properties("${S}/loop.cpp" "${S}/outer_loop.cpp" PROPERTIES UNITY_GROUP loop)
+    set_source_files_properties(${LAWS} "${S}/redundancy.cpp" PROPERTIES UNITY_GROUP engine)
+    set_source_files_properties(${STAGES} "${S}/plant.cpp" PROPERTIES UNITY_GROUP engine)
+    set_source_files_properties("${S}/loop.cpp" "${S}/outer_loop.cpp" PROPERTIES UNITY_GROUP engine)
     file(GLOB ROBOT CONFIGURE_DEPENDS "${S}/robot*.cpp")
     set_source_files_properties(${ROBOT} PROPERTIES UNITY_GROUP robot)
     file(GLOB BINDINGS CONFIGURE_DEPENDS "${B}/*.cpp")
@@ -148,7 +150,7 @@ else()
   endif()
   # The module carries its install RPATH from the start, so that the file built here is the
   # file installed (and reused): libpinocchio_default.so is found in the runtime
-  # environment's pin wheel, next to this package.
+  # environment's libpinocchio wheel (pin's dependency), next to this package.
   set_target_properties(_engine PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib"
                                            BUILD_WITH_INSTALL_RPATH ON)
   if(IMPEDANCE_LAB_REUSE AND DEPENDENCY_KEY)
