@@ -10,8 +10,8 @@ directory, so the checkout's own ``build/`` is never touched:
    build directory of (1): what a second ``pip install .`` (e.g. into a fresh venv) does;
 3. with ``--compile-alone``, the compile without the isolated environment's installs: a clean
    build with ``--no-build-isolation`` in the running Python's environment, which then needs
-   the build requirements (scikit-build-core, nanobind, pin, cmeel-eigen,
-   cmeel-urdfdom-headers).
+   the build requirements (scikit-build-core, nanobind, libpinocchio or pin, which brings
+   it, cmeel-eigen, cmeel-urdfdom-headers).
 
 For each: CPU-seconds (user + sys of pip and every process under it: compilers, CMake, the
 isolated environment's installs; the machine is shared and loaded, so CPU time is the figure
@@ -25,6 +25,10 @@ same compile's CPU-seconds grow with the load (one unit measured 1.6 CPU-s at a 
 ``--build-dir`` keeps the build directory of (1) and (2) there (emptied first) instead of in
 a temporary folder, e.g. ``build/cp311-cp311-linux_x86_64`` so that the next ``pip install .``
 of the unchanged checkout reuses it.
+
+Each unit's own CPU-seconds (docs/getting-started.md's per-unit table) come from a compiler
+launcher that times each compile, which scikit-build-core passes to CMake from this script's
+environment: ``CMAKE_ARGS=-DCMAKE_CXX_COMPILER_LAUNCHER=/path/to/wrapper``.
 """
 
 from __future__ import annotations
