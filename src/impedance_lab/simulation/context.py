@@ -64,7 +64,7 @@ class CompileContext:
         return self.cache[key]
 
     def robot_spec(self, model: RobotModel) -> Any:
-        """``model.compiled_spec(engine)``, the serialized model (once per group's model)."""
+        """``model.compiled_spec(engine)``, the model field by field (once per group's model)."""
         return self.cached_for(model, "spec", lambda: model.compiled_spec(self.engine))
 
     def cached_for(self, part: Any, what: str, make: Callable[[], Any]) -> Any:
@@ -75,7 +75,7 @@ class CompileContext:
     def new_robot(self, model: RobotModel) -> Any:
         """A new compiled ``Robot`` of ``model``: in a group, a copy of the group's robot of
         that model (Pinocchio's model copied in C++, its data fresh: the same robot as one
-        rebuilt from the serialized model, without parsing it again); else built from
+        rebuilt from its spec, without building it again); else built from
         :meth:`robot_spec`."""
         robot_class = self.engine.robot.Robot
         if self.cache is None or not hasattr(robot_class, "copy"):
