@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ..config.build import build_experiment
+from ..config.groups import build_cell
 from ..config.loading import apply_overrides, validate_config
 from ..exceptions import ImpedanceLabError
 from ..robot.cache import process_robot_cache
@@ -94,8 +94,8 @@ class _Base:
 
     def _resolve(self, raw: dict) -> dict:
         cfg = validate_config(raw, str(self.path))
-        if self.check:  # built as a worker builds it: each robot loaded once (the process cache)
-            build_experiment(cfg, str(self.path), robot_cache=process_robot_cache())
+        if self.check:  # built as a worker builds it: from its group (build_cell), each robot
+            build_cell(cfg, str(self.path), process_robot_cache(), raw)  # loaded once
         return cfg.model_dump(mode="json")
 
     def full(self, values: dict[str, Any]) -> dict:
