@@ -43,7 +43,7 @@ _PATH_KEYS = (("robot", "urdf"), ("robot", "controller_urdf"))
 #: Parsed config files of this process by (resolved path, size, modification time): a sweep, a
 #: tune or a loop of ``run_config`` reads the same few files over and over. Each use gets its
 #: own copy; an edited file has a new size or time and is parsed again.
-_PARSED: dict[tuple[str, int, int], dict] = {}
+_PARSED: dict[tuple, dict] = {}  # (path, size, mtime) -> the parsed mapping
 _PARSED_LIMIT = 512
 
 

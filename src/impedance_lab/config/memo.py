@@ -88,7 +88,7 @@ def _shipped_config_of(name: str) -> str | None:
 
 
 #: The file-system questions a merged config depends on, by name.
-_ASK = {
+_ASK: dict[str, Callable[[str], Any]] = {
     "resolve": os.path.realpath,  # Path.resolve's answer
     "stat": _stat_of,
     "exists": os.path.exists,
