@@ -151,9 +151,12 @@ def test_sigterm_then_rerun_counts_every_trial_once(tmp_path):
     """SIGTERM part way through a 10-trial study (one worker), then a rerun into the same
     folder: the study ends with exactly 10 finished trials, no (trial, scenario) row twice,
     the finished trials of the first run unchanged, and best.yaml naming the trial with the
-    smallest value of the table."""
+    smallest value of the table. (The Python engine, about 0.3 s a trial, so that the first
+    run is still going when three trials have finished: the compiled one can finish all ten
+    between two polls.)"""
     path = _small(tmp_path, trials=10)
-    path.write_text(path.read_text().replace("task.duration=0.2", "task.duration=0.6"))
+    longer = "task.duration=0.6\n  - simulation.engine=python"
+    path.write_text(path.read_text().replace("task.duration=0.2", longer))
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "impedance_lab.cli", "tune", str(path), "--out", str(out)]
     proc = subprocess.Popen([*cmd, "--workers", "1", "--no-progress"], stderr=subprocess.PIPE)
